@@ -1,0 +1,43 @@
+cmake_minimum_required(VERSION 3.25)
+project(gazecast VERSION 0.1.0 LANGUAGES CXX)
+
+option(GAZECAST_BUILD_TESTS "Build the GoogleTest suites" ON)
+option(GAZECAST_BUILD_BENCH "Build the Google Benchmark programs in bench/" OFF)
+option(GAZECAST_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(GAZECAST_WERROR "Treat warnings in gazecast's own code as errors" ON)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo)
+endif()
+
+find_package(glm CONFIG REQUIRED)
+find_package(nlohmann_json CONFIG REQUIRED)
+find_package(CLI11 CONFIG REQUIRED)
+
+# Warnings, determinism and sanitizer flags for gazecast's own targets only.
+add_library(gazecast_options INTERFACE)
+target_compile_options(gazecast_options INTERFACE
+  -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion
+  # Determinism: no fused multiply-add contraction, never -ffast-math.
+  -ffp-contract=off
+  $<$<BOOL:${GAZECAST_WERROR}>:-Werror>)
+if(GAZECAST_SANITIZE)
+  target_compile_options(gazecast_options INTERFACE
+    -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  target_link_options(gazecast_options INTERFACE -fsanitize=address,undefined)
+endif()
+
+add_subdirectory(server/core)
+add_subdirectory(server/sim)
+
+if(GAZECAST_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(GAZECAST_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

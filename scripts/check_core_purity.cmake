@@ -1,0 +1,22 @@
+# Fails when a file under server/core includes a header that is neither the standard
+# library, GLM, nor the core's own ("gazecast/..." or a local "name.hpp").
+file(GLOB_RECURSE _files "${CORE_DIR}/*.hpp" "${CORE_DIR}/*.cpp")
+set(_bad "")
+foreach(_f IN LISTS _files)
+  file(STRINGS "${_f}" _includes REGEX "^[ \t]*#[ \t]*include")
+  foreach(_inc IN LISTS _includes)
+    string(REGEX REPLACE "^[ \t]*#[ \t]*include[ \t]*" "" _name "${_inc}")
+    if(_name MATCHES "^<glm/" OR _name MATCHES "^\"gazecast/" OR _name MATCHES "^\"[a-z_]+\\.hpp\"")
+      continue()
+    endif()
+    # Standard library headers have no directory and no extension: <vector>, <cmath>.
+    if(_name MATCHES "^<[a-z_]+>")
+      continue()
+    endif()
+    list(APPEND _bad "${_f}: ${_name}")
+  endforeach()
+endforeach()
+if(_bad)
+  list(JOIN _bad "\n  " _msg)
+  message(FATAL_ERROR "server/core may include only GLM and the standard library:\n  ${_msg}")
+endif()

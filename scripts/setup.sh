@@ -1,0 +1,27 @@
+#!/usr/bin/env bash
+# Installs everything gazecast needs to build and test, from Debian's packages only.
+# Unattended and idempotent: safe to run on a fresh Debian 12 machine or again on this one.
+set -euo pipefail
+
+packages=(
+  build-essential g++ cmake ninja-build pkg-config clang-format
+  libglm-dev             # core maths (the only dependency of server/core)
+  nlohmann-json3-dev     # scene files and JSON-lines output of the simulator
+  libcli11-dev           # command-line flags
+  libgtest-dev libgmock-dev
+  libbenchmark-dev
+)
+
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+
+if ((${#missing[@]})); then
+  sudo_cmd=()
+  [[ $(id -u) -eq 0 ]] || sudo_cmd=(sudo)
+  export DEBIAN_FRONTEND=noninteractive
+  "${sudo_cmd[@]}" apt-get update -q
+  "${sudo_cmd[@]}" apt-get install -y -q --no-install-recommends "${missing[@]}"
+fi
+echo "setup: all packages present"

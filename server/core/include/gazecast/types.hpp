@@ -1,0 +1,177 @@
+#pragma once
+/// Value types shared by the whole attention core: ids, targets, requests, outputs.
+/// Units are in the names (metres, seconds, degrees); world frame is right-handed, +Y up;
+/// a character's local frame is +Z forward, +Y up, +X to its left (attention-model.md).
+
+#include <glm/vec3.hpp>
+
+#include <cstdint>
+#include <limits>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <utility>
+#include <variant>
+#include <vector>
+
+namespace gazecast {
+
+using Vec3 = glm::dvec3;
+
+/// Shape of an object: a sphere or an axis-aligned box, centred on the object's position.
+struct Sphere {
+  double radius_m = 0.1;  ///< [Limit: > 0]
+};
+struct Box {
+  Vec3 half_extents_m{0.5, 0.5, 0.5};  ///< [Limit: each > 0]
+};
+using Shape = std::variant<Sphere, Box>;
+
+/// One object of the world snapshot. Between snapshots it moves by its velocity.
+struct ObjectState {
+  std::string id;                                      ///< unique in its world, not empty
+  Vec3 position_m{0.0};                                ///< centre of the shape
+  Vec3 velocity_m_s{0.0};                              ///< dead reckoning velocity
+  Shape shape = Sphere{};                              ///< extent, for occlusion and R11
+  bool occluder = false;                               ///< blocks lines of sight (R9)
+  double interest = 0.0;                               ///< [Limit: 0..1] undirected choice (R7)
+  std::vector<std::pair<std::string, double>> tags;    ///< name -> value in [0,1]
+};
+
+/// A character's body pose, owned by the client (the core never steers the body).
+struct BodyPose {
+  Vec3 position_m{0.0};      ///< root, on the ground
+  double heading_deg = 0.0;  ///< yaw of the body's forward (+Z) about +Y, positive to the left
+  Vec3 velocity_m_s{0.0};    ///< the body moves by it between pose updates
+  double eye_height_m = 1.65;  ///< [Limit: > 0] above the root
+  double ipd_m = 0.064;        ///< [Limit: 0..0.2] inter-pupillary distance
+};
+
+enum class TargetKind : std::uint8_t { kObject, kLocation, kLocal };
+
+/// What a request looks at.
+struct Target {
+  TargetKind kind = TargetKind::kLocation;
+  std::string object_id;  ///< for kObject
+  Vec3 point{0.0, 0.0, 1.0};  ///< world point (kLocation) or direction in the body frame (kLocal)
+
+  static Target object(std::string id) { return {TargetKind::kObject, std::move(id), Vec3(0.0)}; }
+  static Target location(Vec3 p) { return {TargetKind::kLocation, {}, p}; }
+  static Target local(Vec3 d) { return {TargetKind::kLocal, {}, d}; }
+  bool operator==(const Target&) const = default;
+};
+
+enum class Glance : std::uint8_t { kDontCare, kGlance, kGaze };
+
+/// An attention request from a behavioural controller (paper: Attention Requests).
+struct Request {
+  std::string id;         ///< chosen by the client; unique among the character's live requests
+  std::string requester;  ///< who hears every outcome of this request (R15)
+  Target target;
+  Glance glance = Glance::kDontCare;
+  double interval_s = 2.0;        ///< monitor only: approximate time between looks [Limit: >= 0]
+  double min_distance_m = 0.3;    ///< signed distance along the body's forward axis (R5, R9)
+  std::optional<int> max_times;   ///< monitor only: unlimited when empty [Limit: >= 1]
+  bool keep_head_still = false;   ///< head and shoulders must not move for this look (R9)
+};
+
+/// Which channel a look came from (R1).
+enum class Source : std::uint8_t { kImmediate, kMonitor, kUndirected, kPeripheral };
+enum class LookClass : std::uint8_t { kGlance, kGaze };
+enum class Phase : std::uint8_t { kShifting, kFixating };
+
+/// R15 event kinds.
+enum class EventKind : std::uint8_t {
+  kAccepted,
+  kLockBusy,
+  kRejected,
+  kStarted,
+  kArrived,
+  kEnded,
+  kSkipped,
+  kMonitorRemoved,
+  kCancelled,
+};
+
+/// Why a request was refused, skipped, removed or ended.
+enum class Reason : std::uint8_t {
+  kNone,
+  kTooClose,           ///< R9: nearer than min_distance_m along the forward axis
+  kOccluded,           ///< R9: an occluder meets the line of sight
+  kHeadMustStayStill,  ///< R9: keep_head_still and the target needs a head turn
+  kUnknownObject,      ///< R9: the object is not in the world
+  kMaxTimes,           ///< R5: looked at max_times
+  kPurged,             ///< R5: removed by a Purge
+  kObjectRemoved,      ///< R5: its object left the world
+  kDuplicateId,        ///< a live request of this character already has this id
+  kUnknownRequest,     ///< a Purge named a request id that is not in the monitor array
+  kInterrupted,        ///< ENDED: the look was cut short by a higher-priority request
+  kCharacterRemoved,   ///< CANCELLED: the character left the world
+  kShutdown,           ///< CANCELLED: the world ended
+};
+
+std::string_view toString(Source);
+std::string_view toString(LookClass);
+std::string_view toString(Phase);
+std::string_view toString(EventKind);
+std::string_view toString(Reason);
+std::string_view toString(TargetKind);
+std::string_view toString(Glance);
+
+/// One R15 event, addressed to the request's requester.
+struct Event {
+  std::int64_t tick = 0;
+  double t = 0.0;
+  std::string character;
+  std::string request;
+  std::string requester;
+  EventKind kind = EventKind::kAccepted;
+  Reason reason = Reason::kNone;
+  std::string holder;  ///< on LOCK_BUSY: the request holding the immediate lock
+};
+
+/// An object joined or left a character's awareness list (R19).
+struct AwarenessChange {
+  std::int64_t tick = 0;
+  double t = 0.0;
+  std::string character;
+  std::string object;
+  bool aware = true;
+};
+
+struct EyeAngles {
+  double yaw_deg = 0.0;    ///< relative to the head, positive to the character's left
+  double pitch_deg = 0.0;  ///< relative to the head, positive up
+};
+
+/// Where one character looks at one tick. Angles follow the conventions: eyes relative to
+/// the head, head relative to the shoulders, shoulders relative to the body's heading.
+struct Frame {
+  std::int64_t tick = 0;
+  double t = 0.0;
+  std::string character;
+  std::uint64_t look_seq = 0;  ///< increments at every new look, even at the same target
+  bool has_focus = false;
+  TargetKind focus_kind = TargetKind::kLocation;
+  std::string focus_object;  ///< when focus_kind is kObject
+  Vec3 focus_point{0.0};     ///< world point of the focus
+  Source source = Source::kUndirected;
+  LookClass look = LookClass::kGaze;
+  Phase phase = Phase::kShifting;
+  EyeAngles left_eye, right_eye;
+  double head_yaw_deg = 0.0, head_pitch_deg = 0.0;
+  double shoulder_yaw_deg = 0.0;
+  Vec3 gaze_dir{0.0, 0.0, 1.0};  ///< world-space unit direction of the cyclopean gaze
+  Vec3 fixation{0.0};            ///< world point the eyes converge on
+};
+
+/// Everything one World::step() produced, in a deterministic order.
+struct StepResult {
+  std::int64_t tick = 0;
+  double t = 0.0;
+  std::vector<Event> events;               ///< submissions first, then processing order
+  std::vector<AwarenessChange> awareness;  ///< in order of occurrence
+  std::vector<Frame> frames;               ///< one per character, in character order
+};
+
+}  // namespace gazecast

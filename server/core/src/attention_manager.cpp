@@ -1,0 +1,469 @@
+#include "attention_manager.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace gazecast {
+namespace {
+
+constexpr double kNoMinimumDistance = -std::numeric_limits<double>::infinity();
+// Undirected looks at objects refuse, like a default request, what is not in front.
+constexpr double kUndirectedMinDistanceM = 0.3;
+
+Vec3 bodyForward(const BodyPose& body) { return geom::directionOf(body.heading_deg, 0.0); }
+
+}  // namespace
+
+AttentionManager::AttentionManager(std::string id, const Profile& profile, const BodyPose& body,
+                                   std::uint64_t world_seed)
+    : id_(std::move(id)), profile_(profile), body_(body), rng_(world_seed, id_) {}
+
+std::vector<std::string> AttentionManager::awareness() const {
+  std::vector<std::string> ids;
+  ids.reserve(awareness_.size());
+  for (const auto& entry : awareness_) ids.push_back(entry.object_id);
+  return ids;
+}
+
+bool AttentionManager::isLive(const std::string& request_id) const {
+  if (pending_immediate_ && pending_immediate_->id == request_id) return true;
+  if (look_ && look_->from_request && look_->request_id == request_id) return true;
+  return std::any_of(monitors_.begin(), monitors_.end(),
+                     [&](const Monitor& m) { return m.request.id == request_id; });
+}
+
+// The point a target stands for this tick. R11: an object looked at with the preferred
+// pitch is fixated where that pitch meets its vertical extent at its horizontal distance,
+// or at the nearest point of the extent when the pitch cannot reach it.
+std::optional<Vec3> AttentionManager::resolvePoint(const Target& target, const WorldView& view,
+                                                   bool keep_preferred_pitch) const {
+  const Vec3 eye = GazeMotor::eyeCentre(body_);
+  switch (target.kind) {
+    case TargetKind::kLocation:
+      return target.point;
+    case TargetKind::kLocal: {
+      const auto frame = geom::Frame3::fromYawPitch(body_.heading_deg, 0.0);
+      return eye + frame.toWorld(glm::normalize(target.point)) * kLocalFocusDistanceM;
+    }
+    case TargetKind::kObject: {
+      const ObjectState* object = view.find(target.object_id);
+      if (object == nullptr) return std::nullopt;
+      Vec3 point = object->position_m;
+      if (keep_preferred_pitch) {
+        double low_y = 0.0, high_y = 0.0;
+        geom::verticalExtent(object->shape, object->position_m, low_y, high_y);
+        const double horizontal =
+            std::hypot(object->position_m.x - eye.x, object->position_m.z - eye.z);
+        const double wanted_y =
+            eye.y + horizontal * std::tan(geom::toRad(profile_.preferred_pitch_deg));
+        point.y = std::clamp(wanted_y, low_y, high_y);
+      }
+      return point;
+    }
+  }
+  return std::nullopt;
+}
+
+double AttentionManager::forwardDistance(const Vec3& point) const {
+  return glm::dot(point - GazeMotor::eyeCentre(body_), bodyForward(body_));
+}
+
+// R9: the reasons a request cannot be looked at now, in the rule's order.
+Reason AttentionManager::checkRequest(const Request& request, const WorldView& view) const {
+  const auto point = resolvePoint(request.target, view, false);
+  if (!point) return Reason::kUnknownObject;
+  if (forwardDistance(*point) < request.min_distance_m) return Reason::kTooClose;
+  const Vec3 eye = GazeMotor::eyeCentre(body_);
+  if (request.target.kind != TargetKind::kLocal &&
+      view.occluded(eye, *point, request.target.object_id)) {
+    return Reason::kOccluded;
+  }
+  if (request.keep_head_still) {
+    const double from_gaze = geom::angleBetweenDeg(motor_.gazeDirection(body_), *point - eye);
+    const auto from_head = motor_.targetRelativeToHead(body_, *point);
+    if (from_gaze > profile_.eye_only_range_deg ||
+        std::abs(from_head.yaw_deg) > profile_.eye_range_yaw_deg ||
+        std::abs(from_head.pitch_deg) > profile_.eye_range_pitch_deg) {
+      return Reason::kHeadMustStayStill;
+    }
+  }
+  return Reason::kNone;
+}
+
+// R10: the look class, from the request or, for DONT_CARE, from how far the target lies
+// from the preferred gaze direction.
+LookClass AttentionManager::chooseLookClass(Glance glance, const Vec3& point) {
+  if (glance == Glance::kGlance) return LookClass::kGlance;
+  if (glance == Glance::kGaze) return LookClass::kGaze;
+  const auto frame = geom::Frame3::fromYawPitch(body_.heading_deg, 0.0);
+  const Vec3 preferred = frame.toWorld(geom::directionOf(0.0, profile_.preferred_pitch_deg));
+  const Vec3 to_target = point - GazeMotor::eyeCentre(body_);
+  const bool near = glm::length(to_target) > 1e-9 &&
+                    geom::angleBetweenDeg(preferred, to_target) <= profile_.near_preferred_deg;
+  return rng_.bernoulli(near ? profile_.p_glance_near : profile_.p_glance_far) ? LookClass::kGlance
+                                                                                : LookClass::kGaze;
+}
+
+void AttentionManager::startLook(Source source, const Request& request, bool from_request,
+                                 const WorldView& view, const Emitter& emit) {
+  Look look;
+  look.source = source;
+  look.from_request = from_request;
+  look.request_id = request.id;
+  look.requester = request.requester;
+  look.target = request.target;
+  look.keep_head_still = request.keep_head_still;
+  // R11: keep the preferred pitch with its probability (object targets only).
+  look.keep_preferred_pitch = request.target.kind == TargetKind::kObject &&
+                              rng_.bernoulli(profile_.p_keep_preferred_pitch);
+  look.last_point = resolvePoint(look.target, view, look.keep_preferred_pitch).value();
+  look.look_class = chooseLookClass(request.glance, look.last_point);
+  look.length_s = look.look_class == LookClass::kGlance
+                      ? rng_.logNormalMeanSd(profile_.glance_mean_s, profile_.glance_sd_s)
+                      : rng_.logNormalMeanSd(profile_.gaze_mean_s, profile_.gaze_sd_s);
+  look.seq = ++look_seq_;
+  motor_.beginLook(body_, look.last_point, look.keep_head_still, profile_);
+  look_ = std::move(look);
+  if (from_request) emit.event(id_, request.id, request.requester, EventKind::kStarted);
+  if (request.target.kind == TargetKind::kObject) markAware(request.target.object_id, view.t, emit);
+}
+
+void AttentionManager::releaseLockIf(const std::string& request_id) {
+  if (lock_holder_ == request_id) {
+    lock_holder_.clear();
+    lock_requester_.clear();
+  }
+}
+
+// Ends the current look. A monitor that has now been looked at max_times leaves (R5).
+void AttentionManager::endLook(Reason reason, const Emitter& emit) {
+  if (!look_) return;
+  Look ended = std::move(*look_);
+  look_.reset();
+  if (!ended.from_request) return;
+  emit.event(id_, ended.request_id, ended.requester, EventKind::kEnded, reason);
+  if (ended.source == Source::kImmediate) {
+    releaseLockIf(ended.request_id);  // R3: a look cut short before arrival frees the channel
+    return;
+  }
+  for (std::size_t i = 0; i < monitors_.size(); ++i) {
+    const Monitor& m = monitors_[i];
+    if (m.request.id == ended.request_id && m.request.max_times &&
+        m.times_looked >= *m.request.max_times) {
+      removeMonitor(i, Reason::kMaxTimes, emit);
+      break;
+    }
+  }
+}
+
+// R15 ARRIVED: eyes and head on target. For an immediate request this releases the lock
+// (R3); a monitor counts one more look (R5 max_times).
+void AttentionManager::arrive(const WorldView& view, const Emitter& emit) {
+  look_->arrived = true;
+  look_->arrived_tick = view.tick;
+  if (!look_->from_request) return;
+  emit.event(id_, look_->request_id, look_->requester, EventKind::kArrived);
+  if (look_->source == Source::kImmediate) {
+    releaseLockIf(look_->request_id);
+  } else {
+    for (auto& m : monitors_) {
+      if (m.request.id == look_->request_id) ++m.times_looked;
+    }
+  }
+}
+
+void AttentionManager::removeMonitor(std::size_t index, Reason reason, const Emitter& emit) {
+  const Request request = monitors_[index].request;
+  monitors_.erase(monitors_.begin() + static_cast<std::ptrdiff_t>(index));
+  // A monitor removed while it is being looked at ends that look first.
+  if (look_ && look_->from_request && look_->source == Source::kMonitor &&
+      look_->request_id == request.id) {
+    Look ended = std::move(*look_);
+    look_.reset();
+    emit.event(id_, ended.request_id, ended.requester, EventKind::kEnded, reason);
+  }
+  emit.event(id_, request.id, request.requester, EventKind::kMonitorRemoved, reason);
+}
+
+void AttentionManager::markAware(const std::string& object_id, double t, const Emitter& emit) {
+  if (aware_ids_.insert(object_id).second) {
+    awareness_.push_back({object_id, t});
+    emit.aware(id_, object_id, true);
+    return;
+  }
+  for (auto& entry : awareness_) {
+    if (entry.object_id == object_id) entry.last_seen_t = t;
+  }
+}
+
+void AttentionManager::addAwareness(const std::string& object_id, double t, const Emitter& emit) {
+  markAware(object_id, t, emit);
+}
+
+SubmitOutcome AttentionManager::submitImmediate(const Request& request, const WorldView& view,
+                                                const Emitter& emit) {
+  SubmitOutcome outcome;
+  if (isLive(request.id)) {
+    outcome = {EventKind::kRejected, Reason::kDuplicateId, {}, {}};
+  } else if (!lock_holder_.empty()) {
+    // R3: refused at once, naming the holder; nothing else changes.
+    outcome = {EventKind::kLockBusy, Reason::kNone, lock_holder_, lock_requester_};
+  } else if (const Reason reason = checkRequest(request, view); reason != Reason::kNone) {
+    outcome = {EventKind::kRejected, reason, {}, {}};  // R9 at submission
+  } else {
+    outcome = {EventKind::kAccepted, Reason::kNone, {}, {}};
+    pending_immediate_ = request;
+    lock_holder_ = request.id;
+    lock_requester_ = request.requester;
+  }
+  emit.event(id_, request.id, request.requester, outcome.kind, outcome.reason, outcome.holder);
+  return outcome;
+}
+
+SubmitOutcome AttentionManager::submitMonitor(const Request& request, const WorldView& view,
+                                              const Emitter& emit) {
+  SubmitOutcome outcome;
+  const auto point = resolvePoint(request.target, view, false);
+  if (isLive(request.id)) {
+    outcome = {EventKind::kRejected, Reason::kDuplicateId, {}, {}};
+  } else if (!point) {
+    outcome = {EventKind::kRejected, Reason::kUnknownObject, {}, {}};
+  } else if (forwardDistance(*point) < request.min_distance_m) {
+    outcome = {EventKind::kRejected, Reason::kTooClose, {}, {}};  // R5 would remove it at once
+  } else {
+    outcome = {EventKind::kAccepted, Reason::kNone, {}, {}};
+    monitors_.push_back({request, std::nullopt, 0});  // R4: new, so due at once
+  }
+  emit.event(id_, request.id, request.requester, outcome.kind, outcome.reason);
+  return outcome;
+}
+
+// R5 Purge: one request id, all monitors of a requester, or all monitors of a target.
+int AttentionManager::purge(const PurgeFilter& filter, const Emitter& emit) {
+  int removed = 0;
+  for (std::size_t i = 0; i < monitors_.size();) {
+    const Request& r = monitors_[i].request;
+    const bool match = (filter.by == PurgeFilter::By::kRequest && r.id == filter.name) ||
+                       (filter.by == PurgeFilter::By::kRequester && r.requester == filter.name) ||
+                       (filter.by == PurgeFilter::By::kTarget && r.target == filter.target);
+    if (match) {
+      removeMonitor(i, Reason::kPurged, emit);
+      ++removed;
+    } else {
+      ++i;
+    }
+  }
+  if (removed == 0 && filter.by == PurgeFilter::By::kRequest) {
+    // Harmless, but the purger hears that nothing had that id.
+    emit.event(id_, filter.name, filter.purger, EventKind::kRejected, Reason::kUnknownRequest);
+  }
+  return removed;
+}
+
+void AttentionManager::onObjectRemoved(const std::string& object_id, const Emitter& emit) {
+  for (std::size_t i = 0; i < monitors_.size();) {
+    const Target& target = monitors_[i].request.target;
+    if (target.kind == TargetKind::kObject && target.object_id == object_id) {
+      removeMonitor(i, Reason::kObjectRemoved, emit);  // R5
+    } else {
+      ++i;
+    }
+  }
+  if (look_ && look_->target.kind == TargetKind::kObject && look_->target.object_id == object_id) {
+    endLook(Reason::kObjectRemoved, emit);
+  }
+  if (aware_ids_.erase(object_id) > 0) {  // R19: objects that leave the world leave the list
+    std::erase_if(awareness_, [&](const AwareEntry& e) { return e.object_id == object_id; });
+    emit.aware(id_, object_id, false);
+  }
+}
+
+void AttentionManager::cancelAll(Reason reason, const Emitter& emit) {
+  if (pending_immediate_) {
+    emit.event(id_, pending_immediate_->id, pending_immediate_->requester, EventKind::kCancelled,
+               reason);
+    pending_immediate_.reset();
+  }
+  if (look_ && look_->from_request && look_->source == Source::kImmediate) {
+    emit.event(id_, look_->request_id, look_->requester, EventKind::kCancelled, reason);
+  }
+  for (const auto& m : monitors_) {
+    emit.event(id_, m.request.id, m.request.requester, EventKind::kCancelled, reason);
+  }
+  monitors_.clear();
+  lock_holder_.clear();
+  lock_requester_.clear();
+  if (look_ && look_->from_request) look_.reset();
+}
+
+// R5: removal conditions checked every tick.
+void AttentionManager::checkMonitors(const WorldView& view, const Emitter& emit) {
+  for (std::size_t i = 0; i < monitors_.size();) {
+    const Request& r = monitors_[i].request;
+    const auto point = resolvePoint(r.target, view, false);
+    if (!point) {
+      removeMonitor(i, Reason::kObjectRemoved, emit);
+    } else if (forwardDistance(*point) < r.min_distance_m) {
+      removeMonitor(i, Reason::kTooClose, emit);
+    } else {
+      ++i;
+    }
+  }
+}
+
+// R2: an accepted immediate request shifts attention in this tick, cutting the current
+// look short. Refused now (the world changed since submission): REJECTED, lock released.
+void AttentionManager::processImmediate(const WorldView& view, const Emitter& emit) {
+  const Request request = std::move(*pending_immediate_);
+  pending_immediate_.reset();
+  if (const Reason reason = checkRequest(request, view); reason != Reason::kNone) {
+    emit.event(id_, request.id, request.requester, EventKind::kRejected, reason);
+    releaseLockIf(request.id);
+    return;
+  }
+  if (look_) endLook(Reason::kInterrupted, emit);
+  startLook(Source::kImmediate, request, true, view, emit);
+}
+
+// R4: of the monitors past their interval, the one furthest past it; a refused one is
+// SKIPPED and counts as chosen (so it waits an interval, not one tick, before retrying).
+bool AttentionManager::chooseMonitor(const WorldView& view, const Emitter& emit) {
+  for (;;) {
+    Monitor* best = nullptr;
+    double best_overdue = -1.0;
+    for (auto& m : monitors_) {
+      const double overdue = m.last_chosen_t ? (view.t - *m.last_chosen_t) - m.request.interval_s
+                                             : std::numeric_limits<double>::infinity();
+      if (overdue > 0.0 && overdue > best_overdue) {
+        best = &m;
+        best_overdue = overdue;
+      }
+    }
+    if (best == nullptr) return false;
+    best->last_chosen_t = view.t;
+    if (const Reason reason = checkRequest(best->request, view); reason != Reason::kNone) {
+      emit.event(id_, best->request.id, best->request.requester, EventKind::kSkipped, reason);
+      continue;
+    }
+    const Request request = best->request;
+    startLook(Source::kMonitor, request, true, view, emit);
+    return true;
+  }
+}
+
+// R6-R8: undirected attention, when nothing else asks for the eyes.
+void AttentionManager::undirected(const WorldView& view, const Emitter& emit) {
+  Request request;
+  request.glance = Glance::kDontCare;
+  request.min_distance_m = kNoMinimumDistance;
+  if (!rng_.bernoulli(profile_.p_look_around)) {
+    // R6: the default direction, forward and pitched by the preferred angle, no variation.
+    request.target = Target::local(geom::directionOf(0.0, profile_.preferred_pitch_deg));
+    startLook(Source::kUndirected, request, false, view, emit);
+    return;
+  }
+  if (!rng_.bernoulli(profile_.p_random_location) && !awareness_.empty()) {
+    // R7: a uniform pick from the awareness list, accepted with probability = interest.
+    const int tries = static_cast<int>(profile_.max_object_tries);
+    for (int attempt = 0; attempt < tries; ++attempt) {
+      const AwareEntry& pick = awareness_[rng_.index(awareness_.size())];
+      const ObjectState* object = view.find(pick.object_id);
+      if (object == nullptr || !rng_.bernoulli(object->interest)) continue;
+      Request candidate = request;
+      candidate.target = Target::object(object->id);
+      candidate.min_distance_m = kUndirectedMinDistanceM;
+      if (checkRequest(candidate, view) != Reason::kNone) continue;  // behind or hidden
+      startLook(Source::kUndirected, candidate, false, view, emit);
+      return;
+    }
+  }
+  // R8: a random direction in the front half, at the preferred pitch with its probability.
+  const double yaw = rng_.uniform(-90.0, 90.0);
+  const double pitch = rng_.bernoulli(profile_.p_keep_preferred_pitch)
+                           ? profile_.preferred_pitch_deg
+                           : rng_.uniform(profile_.random_pitch_min_deg, profile_.random_pitch_max_deg);
+  request.target = Target::local(geom::directionOf(yaw, pitch));
+  startLook(Source::kUndirected, request, false, view, emit);
+}
+
+// R1: immediate (handled before this) > monitor > undirected.
+void AttentionManager::chooseNext(const WorldView& view, const Emitter& emit) {
+  if (!chooseMonitor(view, emit)) undirected(view, emit);
+}
+
+// R17's interest controller (R16 periphery): objects of some interest that the character
+// can see join its awareness list; the sweep covers kInterestScanBudget objects a tick.
+void AttentionManager::sweepPeriphery(const WorldView& view, const Emitter& emit) {
+  const auto objects = view.objects();
+  if (objects.empty()) return;
+  const Vec3 eye = GazeMotor::eyeCentre(body_);
+  const Vec3 centre_of_vision = motor_.gazeDirection(body_);
+  const double range2 = profile_.perception_range_m * profile_.perception_range_m;
+  const double cos_half = std::cos(geom::toRad(profile_.peripheral_half_angle_deg));
+  const std::size_t budget = std::min(objects.size(), kInterestScanBudget);
+  for (std::size_t k = 0; k < budget; ++k) {
+    const ObjectState& object = objects[sweep_cursor_++ % objects.size()];
+    if (object.interest <= 0.0) continue;
+    const Vec3 to_object = object.position_m - eye;
+    const double dist2 = glm::dot(to_object, to_object);
+    if (dist2 > range2 || dist2 < 1e-12) continue;
+    if (glm::dot(to_object, centre_of_vision) < cos_half * std::sqrt(dist2)) continue;
+    if (view.occluded(eye, object.position_m, object.id)) continue;
+    markAware(object.id, view.t, emit);
+  }
+  sweep_cursor_ %= objects.size();
+}
+
+void AttentionManager::step(const WorldView& view, const Emitter& emit, Frame& frame) {
+  // Motion over the tick that just passed (tick 0 is the initial state: nothing moves).
+  if (look_ && view.tick > 0) {
+    if (const auto point = resolvePoint(look_->target, view, look_->keep_preferred_pitch)) {
+      look_->last_point = *point;
+    }
+    motor_.advance(body_, look_->last_point, profile_, view.dt);  // R13, R14
+    if (!look_->arrived && motor_.settled()) arrive(view, emit);
+    if (look_->target.kind == TargetKind::kObject) markAware(look_->target.object_id, view.t, emit);
+  }
+  checkMonitors(view, emit);
+  if (pending_immediate_) processImmediate(view, emit);
+  // R10: a look lasts its length from arrival, then the next request is chosen this tick.
+  if (look_ && look_->arrived &&
+      static_cast<double>(view.tick - look_->arrived_tick) * view.dt >= look_->length_s) {
+    endLook(Reason::kNone, emit);
+  }
+  if (!look_) chooseNext(view, emit);
+  sweepPeriphery(view, emit);
+  fillFrame(view, frame);
+}
+
+void AttentionManager::fillFrame(const WorldView& view, Frame& frame) const {
+  frame.tick = view.tick;
+  frame.t = view.t;
+  frame.character = id_;
+  frame.has_focus = look_.has_value();
+  const Vec3 eye = GazeMotor::eyeCentre(body_);
+  frame.gaze_dir = motor_.gazeDirection(body_);
+  if (look_) {
+    frame.look_seq = look_->seq;
+    frame.focus_kind = look_->target.kind;
+    frame.focus_object = look_->target.object_id;
+    frame.focus_point = look_->last_point;
+    frame.source = look_->source;
+    frame.look = look_->look_class;
+    frame.phase = look_->arrived ? Phase::kFixating : Phase::kShifting;
+    frame.fixation = eye + frame.gaze_dir * glm::length(look_->last_point - eye);
+  } else {
+    frame.look_seq = look_seq_;
+    frame.focus_object.clear();
+    frame.focus_point = eye + frame.gaze_dir;
+    frame.fixation = frame.focus_point;
+  }
+  frame.left_eye = motor_.leftEye();
+  frame.right_eye = motor_.rightEye();
+  frame.head_yaw_deg = motor_.headYawDeg();
+  frame.head_pitch_deg = motor_.headPitchDeg();
+  frame.shoulder_yaw_deg = motor_.shoulderYawDeg();
+}
+
+}  // namespace gazecast

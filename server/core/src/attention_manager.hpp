@@ -1,0 +1,119 @@
+#pragma once
+// AttentionManager: one character's attention (paper: The Attention Manager). Arbitrates
+// the immediate channel, the monitor array and undirected attention (R1-R8), processes the
+// chosen request (R9-R11), drives the GazeMotor (R12-R14), reports R15 events and keeps the
+// awareness list with the default interest controller (R17, R19).
+
+#include "gaze_motor.hpp"
+#include "gazecast/profile.hpp"
+#include "gazecast/types.hpp"
+#include "gazecast/world.hpp"
+#include "rng.hpp"
+#include "world_view.hpp"
+
+#include <optional>
+#include <string>
+#include <unordered_set>
+#include <vector>
+
+namespace gazecast {
+
+/// Distance at which a Local (direction) target is fixated: far enough that vergence is
+/// negligible, so only the direction matters.
+inline constexpr double kLocalFocusDistanceM = 10.0;
+/// Objects the interest controller examines per tick (a round-robin sweep), so the cost of
+/// a tick stays bounded however many objects the world holds.
+inline constexpr std::size_t kInterestScanBudget = 64;
+
+class AttentionManager {
+ public:
+  AttentionManager(std::string id, const Profile& profile, const BodyPose& body,
+                   std::uint64_t world_seed);
+
+  const std::string& id() const { return id_; }
+  const BodyPose& body() const { return body_; }
+  void setBody(const BodyPose& body) { body_ = body; }
+  /// Dead reckoning of the body between pose updates.
+  void moveBody(double dt_s) { body_.position_m += body_.velocity_m_s * dt_s; }
+  const Profile& profile() const { return profile_; }
+  void setProfile(const Profile& profile) { profile_ = profile; }
+  std::vector<std::string> awareness() const;
+
+  /// R19: objects the character knows of from the start.
+  void addAwareness(const std::string& object_id, double t, const Emitter& emit);
+
+  SubmitOutcome submitImmediate(const Request& request, const WorldView& view, const Emitter& emit);
+  SubmitOutcome submitMonitor(const Request& request, const WorldView& view, const Emitter& emit);
+  int purge(const PurgeFilter& filter, const Emitter& emit);
+  void onObjectRemoved(const std::string& object_id, const Emitter& emit);
+  /// Every live request gets CANCELLED with the reason (R15).
+  void cancelAll(Reason reason, const Emitter& emit);
+
+  /// One tick: motion, arrival, R5 checks, arbitration, awareness, and the frame.
+  void step(const WorldView& view, const Emitter& emit, Frame& frame);
+
+ private:
+  struct Look {
+    Source source = Source::kUndirected;
+    bool from_request = false;  // immediate or monitor: its requester hears of it
+    std::string request_id, requester;
+    Target target;
+    bool keep_preferred_pitch = false;  // R11, object targets
+    bool keep_head_still = false;
+    LookClass look_class = LookClass::kGaze;
+    double length_s = 0.0;  // R10: counted from arrival
+    bool arrived = false;
+    std::int64_t arrived_tick = 0;
+    std::uint64_t seq = 0;
+    Vec3 last_point{0.0};
+  };
+  struct Monitor {
+    Request request;
+    std::optional<double> last_chosen_t;  // empty: never chosen, due at once (R4)
+    int times_looked = 0;
+  };
+  struct AwareEntry {
+    std::string object_id;
+    double last_seen_t = 0.0;
+  };
+
+  bool isLive(const std::string& request_id) const;
+  std::optional<Vec3> resolvePoint(const Target& target, const WorldView& view,
+                                   bool keep_preferred_pitch) const;
+  double forwardDistance(const Vec3& point) const;
+  Reason checkRequest(const Request& request, const WorldView& view) const;
+  LookClass chooseLookClass(Glance glance, const Vec3& point);
+
+  void startLook(Source source, const Request& request, bool from_request, const WorldView& view,
+                 const Emitter& emit);
+  void endLook(Reason reason, const Emitter& emit);
+  void arrive(const WorldView& view, const Emitter& emit);
+  void removeMonitor(std::size_t index, Reason reason, const Emitter& emit);
+  void releaseLockIf(const std::string& request_id);
+
+  void checkMonitors(const WorldView& view, const Emitter& emit);
+  void processImmediate(const WorldView& view, const Emitter& emit);
+  void chooseNext(const WorldView& view, const Emitter& emit);
+  bool chooseMonitor(const WorldView& view, const Emitter& emit);
+  void undirected(const WorldView& view, const Emitter& emit);
+  void sweepPeriphery(const WorldView& view, const Emitter& emit);
+  void markAware(const std::string& object_id, double t, const Emitter& emit);
+  void fillFrame(const WorldView& view, Frame& frame) const;
+
+  std::string id_;
+  Profile profile_;
+  BodyPose body_;
+  Rng rng_;
+  GazeMotor motor_;
+
+  std::optional<Look> look_;
+  std::uint64_t look_seq_ = 0;
+  std::optional<Request> pending_immediate_;  // accepted, processed at the next step (R2)
+  std::string lock_holder_, lock_requester_;  // R3: empty when the channel is free
+  std::vector<Monitor> monitors_;             // R4: in order of submission
+  std::vector<AwareEntry> awareness_;         // R19: in order of joining
+  std::unordered_set<std::string> aware_ids_;
+  std::size_t sweep_cursor_ = 0;
+};
+
+}  // namespace gazecast

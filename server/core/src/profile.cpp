@@ -1,0 +1,143 @@
+#include "gazecast/profile.hpp"
+
+#include <array>
+#include <cmath>
+#include <sstream>
+
+namespace gazecast {
+namespace {
+
+constexpr double kHuge = 1e9;
+
+// The design table of attention-model.md, with the valid range of each parameter.
+constexpr std::array kParameters = {
+    ParameterInfo{"glance_mean_s", &Profile::glance_mean_s, 0.01, 60, false, "glance length mean (R10)"},
+    ParameterInfo{"glance_sd_s", &Profile::glance_sd_s, 0, 60, false, "glance length standard deviation (R10)"},
+    ParameterInfo{"gaze_mean_s", &Profile::gaze_mean_s, 0.01, 600, false, "gaze length mean (R10)"},
+    ParameterInfo{"gaze_sd_s", &Profile::gaze_sd_s, 0, 600, false, "gaze length standard deviation (R10)"},
+    ParameterInfo{"p_look_around", &Profile::p_look_around, 0, 1, false, "undirected: look around rather than ahead (R6)"},
+    ParameterInfo{"p_random_location", &Profile::p_random_location, 0, 1, false, "looking around: a random direction rather than an object (R7)"},
+    ParameterInfo{"max_object_tries", &Profile::max_object_tries, 1, 1000, true, "object picks before a random direction (R7)"},
+    ParameterInfo{"preferred_pitch_deg", &Profile::preferred_pitch_deg, -60, 60, false, "preferred vertical gaze angle (R8, R11)"},
+    ParameterInfo{"p_keep_preferred_pitch", &Profile::p_keep_preferred_pitch, 0, 1, false, "probability of keeping the preferred pitch (R8, R11)"},
+    ParameterInfo{"random_pitch_min_deg", &Profile::random_pitch_min_deg, -60, 60, false, "random direction pitch, lowest (R8)"},
+    ParameterInfo{"random_pitch_max_deg", &Profile::random_pitch_max_deg, -60, 60, false, "random direction pitch, highest (R8)"},
+    ParameterInfo{"near_preferred_deg", &Profile::near_preferred_deg, 0, 180, false, "near the preferred direction (R10)"},
+    ParameterInfo{"p_glance_near", &Profile::p_glance_near, 0, 1, false, "glance probability near the preferred direction (R10)"},
+    ParameterInfo{"p_glance_far", &Profile::p_glance_far, 0, 1, false, "glance probability away from it (R10)"},
+    ParameterInfo{"eye_only_range_deg", &Profile::eye_only_range_deg, 0, 90, false, "keep-head-still limit (R9)"},
+    ParameterInfo{"head_window_yaw_deg", &Profile::head_window_yaw_deg, 0, 90, false, "head window, yaw (R12)"},
+    ParameterInfo{"head_window_pitch_deg", &Profile::head_window_pitch_deg, 0, 90, false, "head window, pitch (R12)"},
+    ParameterInfo{"shoulder_threshold_yaw_deg", &Profile::shoulder_threshold_yaw_deg, 0, 180, false, "shoulder turn threshold (R12)"},
+    ParameterInfo{"eye_range_yaw_deg", &Profile::eye_range_yaw_deg, 1, 60, false, "ocular motor range, yaw (R12)"},
+    ParameterInfo{"eye_range_pitch_deg", &Profile::eye_range_pitch_deg, 1, 60, false, "ocular motor range, pitch (R12)"},
+    ParameterInfo{"max_vergence_deg", &Profile::max_vergence_deg, 0, 60, false, "convergence limit (R12)"},
+    ParameterInfo{"head_range_yaw_deg", &Profile::head_range_yaw_deg, 0, 120, false, "neck limit, yaw (R12)"},
+    ParameterInfo{"head_range_pitch_deg", &Profile::head_range_pitch_deg, 0, 90, false, "neck limit, pitch (R12)"},
+    ParameterInfo{"head_speed_deg_s", &Profile::head_speed_deg_s, 1, 1000, false, "head rotation speed (R13)"},
+    ParameterInfo{"shoulder_speed_deg_s", &Profile::shoulder_speed_deg_s, 1, 1000, false, "shoulder rotation speed (R13)"},
+    ParameterInfo{"peripheral_half_angle_deg", &Profile::peripheral_half_angle_deg, 0, 180, false, "periphery half angle (R16)"},
+    ParameterInfo{"perception_range_m", &Profile::perception_range_m, 0, 10000, false, "perception range (R16)"},
+    ParameterInfo{"imminent_ttc_s", &Profile::imminent_ttc_s, 0, 60, false, "time to contact that makes a capture immediate (R18)"},
+    ParameterInfo{"p_monitor_peripheral", &Profile::p_monitor_peripheral, 0, 1, false, "probability a capture becomes a monitor (R18)"},
+    ParameterInfo{"peripheral_monitor_interval_s", &Profile::peripheral_monitor_interval_s, 0, 3600, false, "interval of peripheral monitors (R18)"},
+    ParameterInfo{"moving_speed_threshold_m_s", &Profile::moving_speed_threshold_m_s, 0, 1000, false, "speed above which an object is moving (R17)"},
+    ParameterInfo{"path_half_width_m", &Profile::path_half_width_m, 0, 100, false, "half width of the path corridor (R17)"},
+    ParameterInfo{"path_length_m", &Profile::path_length_m, 0, kHuge, false, "length of the path corridor (R17)"},
+};
+
+struct Preset {
+  std::string_view name;
+  Profile (*make)();
+};
+
+Profile makeDefault() { return Profile{}; }
+
+// Figures 5-6: looks about, level.
+Profile makeLooksAround() {
+  Profile p;
+  p.p_look_around = 0.8;
+  p.preferred_pitch_deg = -3;
+  p.p_keep_preferred_pitch = 0.5;
+  p.p_glance_far = 0.5;
+  return p;
+}
+
+// Figure 7: gazes at the ground ahead, only glances aside.
+Profile makeLooksAhead() {
+  Profile p;
+  p.p_look_around = 0.15;
+  p.preferred_pitch_deg = -20;
+  p.p_keep_preferred_pitch = 0.9;
+  p.p_glance_far = 0.9;
+  return p;
+}
+
+constexpr std::array kPresets = {
+    Preset{"default", &makeDefault},
+    Preset{"looks-around", &makeLooksAround},
+    Preset{"looks-ahead", &makeLooksAhead},
+};
+
+constexpr std::array<std::string_view, kPresets.size()> kPresetNames = {
+    kPresets[0].name, kPresets[1].name, kPresets[2].name};
+
+}  // namespace
+
+std::span<const ParameterInfo> profileParameters() { return kParameters; }
+
+const ParameterInfo* findParameter(std::string_view name) {
+  for (const auto& p : kParameters) {
+    if (p.name == name) return &p;
+  }
+  return nullptr;
+}
+
+std::optional<std::string> setParameter(Profile& profile, std::string_view name, double value) {
+  const ParameterInfo* info = findParameter(name);
+  if (info == nullptr) return "unknown parameter '" + std::string(name) + "'";
+  std::ostringstream problem;
+  if (!std::isfinite(value)) {
+    problem << "parameter '" << name << "' must be a finite number";
+  } else if (value < info->min_value || value > info->max_value) {
+    problem << "parameter '" << name << "' = " << value << " is out of range [" << info->min_value
+            << ", " << info->max_value << "]";
+  } else if (info->integer && value != std::floor(value)) {
+    problem << "parameter '" << name << "' = " << value << " must be a whole number";
+  } else {
+    Profile candidate = profile;
+    candidate.*(info->field) = value;
+    if (auto relation = validateProfile(candidate)) return relation;
+    profile = candidate;
+    return std::nullopt;
+  }
+  return problem.str();
+}
+
+std::optional<std::string> validateProfile(const Profile& profile) {
+  for (const auto& p : kParameters) {
+    const double v = profile.*(p.field);
+    if (!std::isfinite(v) || v < p.min_value || v > p.max_value ||
+        (p.integer && v != std::floor(v))) {
+      std::ostringstream problem;
+      problem << "parameter '" << p.name << "' = " << v << " is out of range [" << p.min_value
+              << ", " << p.max_value << "]" << (p.integer ? " or not a whole number" : "");
+      return problem.str();
+    }
+  }
+  if (profile.random_pitch_min_deg > profile.random_pitch_max_deg) {
+    return "parameter 'random_pitch_min_deg' must not exceed 'random_pitch_max_deg'";
+  }
+  return std::nullopt;
+}
+
+std::optional<Profile> presetProfile(std::string_view name) {
+  for (const auto& preset : kPresets) {
+    if (preset.name == name) return preset.make();
+  }
+  return std::nullopt;
+}
+
+std::span<const std::string_view> presetNames() { return kPresetNames; }
+
+}  // namespace gazecast

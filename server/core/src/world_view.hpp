@@ -1,0 +1,54 @@
+#pragma once
+// What a character's attention manager may see of its world during a tick: the objects,
+// occlusion tests and the clock of the tick being computed. Owned by World.
+
+#include "gazecast/types.hpp"
+
+#include <span>
+#include <string>
+#include <unordered_map>
+#include <vector>
+
+namespace gazecast {
+
+class WorldView {
+ public:
+  const ObjectState* find(const std::string& id) const {
+    const auto it = index_.find(id);
+    return it == index_.end() ? nullptr : &objects_[it->second];
+  }
+  std::span<const ObjectState> objects() const { return objects_; }
+  /// R9, R16: true when the segment from `from` to `to` meets an occluder other than
+  /// `exclude_id` (the target itself). Occluders that contain `from` are ignored, so a
+  /// character standing inside a trigger volume still sees out of it.
+  bool occluded(const Vec3& from, const Vec3& to, const std::string& exclude_id) const;
+
+  std::int64_t tick = 0;
+  double t = 0.0;
+  double dt = 1.0 / 60.0;
+
+ private:
+  friend class World;
+  std::vector<ObjectState> objects_;
+  std::unordered_map<std::string, std::size_t> index_;
+  std::vector<std::size_t> occluders_;
+};
+
+/// Collects a tick's events and awareness changes, stamped with the tick and time.
+struct Emitter {
+  std::vector<Event>* events = nullptr;
+  std::vector<AwarenessChange>* awareness = nullptr;
+  std::int64_t tick = 0;
+  double t = 0.0;
+
+  void event(const std::string& character, const std::string& request,
+             const std::string& requester, EventKind kind, Reason reason = Reason::kNone,
+             const std::string& holder = {}) const {
+    events->push_back({tick, t, character, request, requester, kind, reason, holder});
+  }
+  void aware(const std::string& character, const std::string& object, bool is_aware) const {
+    awareness->push_back({tick, t, character, object, is_aware});
+  }
+};
+
+}  // namespace gazecast
