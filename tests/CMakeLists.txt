@@ -1,2 +1,11 @@
 find_package(GTest CONFIG REQUIRED)
 include(GoogleTest)
+
+# Unit tier: tests/unit mirrors server/core (internal headers are visible to it).
+add_executable(gazecast_unit_tests
+  unit/attention_manager_test.cpp
+  unit/gaze_motor_test.cpp
+  unit/profile_test.cpp)
+target_include_directories(gazecast_unit_tests PRIVATE support ${PROJECT_SOURCE_DIR}/server/core/src)
+target_link_libraries(gazecast_unit_tests PRIVATE gazecast::core GTest::gtest_main gazecast_options)
+gtest_discover_tests(gazecast_unit_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
