@@ -76,7 +76,7 @@ Reason AttentionManager::checkRequest(const Request& request, const WorldView& v
   if (forwardDistance(*point) < request.min_distance_m) return Reason::kTooClose;
   const Vec3 eye = GazeMotor::eyeCentre(body_);
   if (request.target.kind != TargetKind::kLocal &&
-      view.occluded(eye, *point, request.target.object_id)) {
+      view.occluded(eye, *point, view.find(request.target.object_id))) {
     return Reason::kOccluded;
   }
   if (request.keep_head_still) {
@@ -187,13 +187,12 @@ void AttentionManager::removeMonitor(std::size_t index, Reason reason, const Emi
 }
 
 void AttentionManager::markAware(const std::string& object_id, double t, const Emitter& emit) {
-  if (aware_ids_.insert(object_id).second) {
+  const auto [it, joined] = aware_index_.try_emplace(object_id, awareness_.size());
+  if (joined) {
     awareness_.push_back({object_id, t});
     emit.aware(id_, object_id, true);
-    return;
-  }
-  for (auto& entry : awareness_) {
-    if (entry.object_id == object_id) entry.last_seen_t = t;
+  } else {
+    awareness_[it->second].last_seen_t = t;
   }
 }
 
@@ -273,8 +272,11 @@ void AttentionManager::onObjectRemoved(const std::string& object_id, const Emitt
   if (look_ && look_->target.kind == TargetKind::kObject && look_->target.object_id == object_id) {
     endLook(Reason::kObjectRemoved, emit);
   }
-  if (aware_ids_.erase(object_id) > 0) {  // R19: objects that leave the world leave the list
-    std::erase_if(awareness_, [&](const AwareEntry& e) { return e.object_id == object_id; });
+  if (const auto it = aware_index_.find(object_id); it != aware_index_.end()) {
+    // R19: objects that leave the world leave the list (which keeps its joining order).
+    awareness_.erase(awareness_.begin() + static_cast<std::ptrdiff_t>(it->second));
+    aware_index_.clear();
+    for (std::size_t i = 0; i < awareness_.size(); ++i) aware_index_.emplace(awareness_[i].object_id, i);
     emit.aware(id_, object_id, false);
   }
 }
@@ -409,7 +411,7 @@ void AttentionManager::sweepPeriphery(const WorldView& view, const Emitter& emit
     const double dist2 = glm::dot(to_object, to_object);
     if (dist2 > range2 || dist2 < 1e-12) continue;
     if (glm::dot(to_object, centre_of_vision) < cos_half * std::sqrt(dist2)) continue;
-    if (view.occluded(eye, object.position_m, object.id)) continue;
+    if (view.occluded(eye, object.position_m, &object)) continue;
     markAware(object.id, view.t, emit);
   }
   sweep_cursor_ %= objects.size();

@@ -13,7 +13,7 @@
 
 #include <optional>
 #include <string>
-#include <unordered_set>
+#include <unordered_map>
 #include <vector>
 
 namespace gazecast {
@@ -112,7 +112,7 @@ class AttentionManager {
   std::string lock_holder_, lock_requester_;  // R3: empty when the channel is free
   std::vector<Monitor> monitors_;             // R4: in order of submission
   std::vector<AwareEntry> awareness_;         // R19: in order of joining
-  std::unordered_set<std::string> aware_ids_;
+  std::unordered_map<std::string, std::size_t> aware_index_;  // object id -> awareness_ index
   std::size_t sweep_cursor_ = 0;
 };
 

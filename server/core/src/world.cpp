@@ -10,12 +10,11 @@
 
 namespace gazecast {
 
-bool WorldView::occluded(const Vec3& from, const Vec3& to, const std::string& exclude_id) const {
+bool WorldView::occluded(const Vec3& from, const Vec3& to, const ObjectState* target) const {
   for (const std::size_t i : occluders_) {
     const ObjectState& o = objects_[i];
-    if (o.id == exclude_id) continue;
-    if (geom::containsPoint(o.shape, o.position_m, from)) continue;
-    if (geom::segmentHitsShape(from, to, o.shape, o.position_m)) return true;
+    if (&o == target || !geom::segmentHitsShape(from, to, o.shape, o.position_m)) continue;
+    if (!geom::containsPoint(o.shape, o.position_m, from)) return true;
   }
   return false;
 }

@@ -19,9 +19,9 @@ class WorldView {
   }
   std::span<const ObjectState> objects() const { return objects_; }
   /// R9, R16: true when the segment from `from` to `to` meets an occluder other than
-  /// `exclude_id` (the target itself). Occluders that contain `from` are ignored, so a
-  /// character standing inside a trigger volume still sees out of it.
-  bool occluded(const Vec3& from, const Vec3& to, const std::string& exclude_id) const;
+  /// `target` (the object looked at, or null). Occluders that contain `from` are ignored,
+  /// so a character standing inside a trigger volume still sees out of it.
+  bool occluded(const Vec3& from, const Vec3& to, const ObjectState* target) const;
 
   std::int64_t tick = 0;
   double t = 0.0;
