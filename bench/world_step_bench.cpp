@@ -64,8 +64,8 @@ void BM_WorldStep(benchmark::State& state) {
   state.counters["s_per_char_tick"] = benchmark::Counter(
       static_cast<double>(characters),
       benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
-  state.counters["char_ticks_per_s"] =
-      benchmark::Counter(static_cast<double>(characters), benchmark::Counter::kIsIterationInvariantRate);
+  state.counters["char_ticks_per_s"] = benchmark::Counter(
+      static_cast<double>(characters), benchmark::Counter::kIsIterationInvariantRate);
 }
 
 BENCHMARK(BM_WorldStep)

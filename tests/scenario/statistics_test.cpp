@@ -2,8 +2,8 @@
 // from the sample size (binomial standard errors, chi-square and Kolmogorov-Smirnov
 // critical values at alpha = 0.001).
 
-#include "geometry.hpp"
 #include "gazecast/world.hpp"
+#include "geometry.hpp"
 #include "looks.hpp"
 #include "world_fixture.hpp"
 
@@ -16,8 +16,8 @@ namespace gazecast {
 namespace {
 
 using testing::collectLooks;
-using testing::LookRecord;
 using testing::fraction;
+using testing::LookRecord;
 using testing::proportionTolerance;
 
 constexpr double kDt = 1.0 / 60.0;
@@ -109,8 +109,8 @@ TEST(StatisticsTest, LookLengthsAreTwoPeaked) {
   double d_max = 0.0;
   for (int k = 1; k < 60 * 8; ++k) {
     const double x = k * kDt;
-    const double model =
-        0.5 * logNormalCdf(x, p.glance_mean_s, p.glance_sd_s) + 0.5 * logNormalCdf(x, p.gaze_mean_s, p.gaze_sd_s);
+    const double model = 0.5 * logNormalCdf(x, p.glance_mean_s, p.glance_sd_s) +
+                         0.5 * logNormalCdf(x, p.gaze_mean_s, p.gaze_sd_s);
     std::size_t below = 0;
     for (double m : lengths) below += m <= x + 1e-9;
     d_max = std::max(d_max, std::abs(fraction(below, n) - model));
@@ -123,7 +123,8 @@ TEST(StatisticsTest, LookLengthsAreTwoPeaked) {
     for (double m : lengths) c += m >= lo && m < hi;
     return c;
   };
-  const double glance_peak = count(0.25, 0.375), trough = count(0.6, 0.9), gaze_peak = count(1.2, 1.8);
+  const double glance_peak = count(0.25, 0.375), trough = count(0.6, 0.9),
+               gaze_peak = count(1.2, 1.8);
   EXPECT_LT(trough + 4 * std::sqrt(trough), glance_peak - 4 * std::sqrt(glance_peak));
   EXPECT_LT(trough + 4 * std::sqrt(trough), gaze_peak - 4 * std::sqrt(gaze_peak));
 }

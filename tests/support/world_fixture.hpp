@@ -4,8 +4,8 @@
 
 #include "gazecast/world.hpp"
 
-#include <glm/geometric.hpp>
 #include <gtest/gtest.h>
+#include <glm/geometric.hpp>
 
 #include <functional>
 #include <string>
@@ -35,7 +35,8 @@ inline ObjectState boxAt(std::string id, Vec3 position, Vec3 half_extents, bool 
   return o;
 }
 
-inline Request objectRequest(std::string id, std::string object, Glance glance = Glance::kDontCare) {
+inline Request objectRequest(std::string id, std::string object,
+                             Glance glance = Glance::kDontCare) {
   Request r;
   r.id = std::move(id);
   r.requester = "test";
@@ -57,7 +58,8 @@ inline Request locationRequest(std::string id, Vec3 point, Glance glance = Glanc
 /// everything its steps produced.
 class WorldFixture : public ::testing::Test {
  protected:
-  explicit WorldFixture(Profile profile = Profile{}, std::uint64_t seed = 42) : world_({seed, 60.0}) {
+  explicit WorldFixture(Profile profile = Profile{}, std::uint64_t seed = 42)
+      : world_({seed, 60.0}) {
     CharacterDef def;
     def.id = "c";
     def.profile = profile;
@@ -131,15 +133,15 @@ class WorldFixture : public ::testing::Test {
 
 /// R15: for an accepted immediate exactly one of LOCK_BUSY, REJECTED, ENDED, CANCELLED; for
 /// a monitor exactly one of REJECTED, MONITOR_REMOVED, CANCELLED.
+inline bool terminalKind(EventKind kind, bool is_monitor) {
+  return kind == EventKind::kCancelled || kind == EventKind::kRejected ||
+         (!is_monitor && (kind == EventKind::kLockBusy || kind == EventKind::kEnded)) ||
+         (is_monitor && kind == EventKind::kMonitorRemoved);
+}
+
 inline int terminalCount(const std::vector<Event>& events, bool is_monitor) {
   int n = 0;
-  for (const auto& e : events) {
-    if (e.kind == EventKind::kCancelled || e.kind == EventKind::kRejected ||
-        (!is_monitor && (e.kind == EventKind::kLockBusy || e.kind == EventKind::kEnded)) ||
-        (is_monitor && e.kind == EventKind::kMonitorRemoved)) {
-      ++n;
-    }
-  }
+  for (const auto& e : events) n += terminalKind(e.kind, is_monitor);
   return n;
 }
 

@@ -159,7 +159,8 @@ TEST_F(AttentionManagerTest, MonitorRemovedWhenTooClose) {
   ASSERT_FALSE(world_.setBody("c", walk));
   ASSERT_TRUE(runUntilEvent("m1", EventKind::kMonitorRemoved, 300));
   EXPECT_EQ(eventsOf("m1").back().reason, Reason::kTooClose);
-  EXPECT_NEAR(world_.findBody("c")->position_m.z, 4.0, 2.0 / 60.0 + 1e-9);
+  // Removed in the first tick whose pose is nearer than 2 m (findBody shows the next tick).
+  EXPECT_NEAR(world_.findBody("c")->position_m.z - 2.0 / 60.0, 4.0, 2.0 / 60.0 + 1e-9);
 }
 
 // R5: Purge by request, by requester, by target; an unknown id is harmless and reported.
@@ -173,7 +174,9 @@ TEST_F(AttentionManagerTest, PurgeByRequestRequesterAndTarget) {
   step();
   EXPECT_EQ(std::get<int>(world_.purge("c", {PurgeFilter::By::kRequest, "m1", {}, "test"})), 1);
   EXPECT_EQ(std::get<int>(world_.purge("c", {PurgeFilter::By::kRequester, "nav", {}, ""})), 1);
-  EXPECT_EQ(std::get<int>(world_.purge("c", {PurgeFilter::By::kTarget, "", Target::object("ahead"), ""})), 2);
+  EXPECT_EQ(
+      std::get<int>(world_.purge("c", {PurgeFilter::By::kTarget, "", Target::object("ahead"), ""})),
+      2);
   EXPECT_EQ(std::get<int>(world_.purge("c", {PurgeFilter::By::kRequest, "nope", {}, "test"})), 0);
   step();
   for (const char* id : {"m1", "m2", "m3", "m4"}) {
@@ -229,7 +232,7 @@ TEST_F(AttentionManagerTest, RefusedMonitorLookIsSkippedAndStays) {
       EXPECT_EQ(e.reason, Reason::kOccluded);
     }
   }
-  EXPECT_GE(skipped, 2);  // retried when due at a look's end, not every tick
+  EXPECT_GE(skipped, 2);   // retried when due at a look's end, not every tick
   EXPECT_LE(skipped, 11);  // at most once per interval over 10 s
   EXPECT_EQ(terminalCount(eventsOf("m1"), true), 0);
 }
@@ -258,9 +261,9 @@ TEST_F(AttentionManagerTest, TracksMovingObject) {
   ASSERT_TRUE(runUntilEvent("i1", EventKind::kArrived, 120));
   int tracked = 0;
   while (!hasEvent("i1", EventKind::kEnded)) {
+    const Vec3 ball_now = world_.findObject("ball")->position_m;  // as the next tick sees it
     const Frame& f = step().frames[0];
     if (f.source != Source::kImmediate) break;
-    const Vec3 ball_now = world_.findObject("ball")->position_m;
     EXPECT_EQ(f.focus_object, "ball");
     EXPECT_NEAR(f.focus_point.x, ball_now.x, 1e-9);
     EXPECT_LT(glm::length(f.fixation - f.focus_point), 0.1);  // the eyes keep up
@@ -306,7 +309,7 @@ TEST_F(AttentionManagerTest, AwarenessJoinsAndLeaves) {
   step();
   list = world_.awareness("c");
   EXPECT_NE(std::find(list.begin(), list.end(), "statue"), list.end());
-  addObject(sphereAt("dull", {0.5, 1.6, 8}, 0.5, 0.0));  // interest 0: never added
+  addObject(sphereAt("dull", {0.5, 1.6, 8}, 0.5, 0.0));   // interest 0: never added
   addObject(sphereAt("behind", {0, 1.6, -8}, 0.5, 0.9));  // outside the periphery
   run(3);
   list = world_.awareness("c");
@@ -327,7 +330,8 @@ TEST_F(AttentionManagerTest, MalformedCallsAreRefusedAndChangeNothing) {
   auto r = world_.submitImmediate("c", bad);
   ASSERT_TRUE(std::holds_alternative<std::string>(r));
   EXPECT_NE(std::get<std::string>(r).find("'b'"), std::string::npos);
-  EXPECT_TRUE(std::holds_alternative<std::string>(world_.submitMonitor("nobody", objectRequest("m", "left"))));
+  EXPECT_TRUE(std::holds_alternative<std::string>(
+      world_.submitMonitor("nobody", objectRequest("m", "left"))));
   auto zero_local = locationRequest("z", {0, 0, 0});
   zero_local.target = Target::local({0, 0, 0});
   EXPECT_TRUE(std::holds_alternative<std::string>(world_.submitImmediate("c", zero_local)));

@@ -106,7 +106,7 @@ TEST(GazeMotorTest, VergenceAndOcularMotorLimits) {
 // R13: saccade duration follows the main sequence, 21 ms + 2.2 ms per degree.
 TEST(GazeMotorTest, SaccadeDurationFollowsMainSequence) {
   const Profile p;
-  const double dt = 0.0005;  // fine ticks to time the saccade
+  const double dt = 0.0005;                     // fine ticks to time the saccade
   for (const double amplitude : {5.0, 10.0}) {  // inside the centre window: eyes only
     GazeMotor motor;
     const Vec3 target = targetAt(amplitude, 0, 50);

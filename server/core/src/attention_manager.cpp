@@ -102,7 +102,7 @@ LookClass AttentionManager::chooseLookClass(Glance glance, const Vec3& point) {
   const bool near = glm::length(to_target) > 1e-9 &&
                     geom::angleBetweenDeg(preferred, to_target) <= profile_.near_preferred_deg;
   return rng_.bernoulli(near ? profile_.p_glance_near : profile_.p_glance_far) ? LookClass::kGlance
-                                                                                : LookClass::kGaze;
+                                                                               : LookClass::kGaze;
 }
 
 void AttentionManager::startLook(Source source, const Request& request, bool from_request,
@@ -115,8 +115,8 @@ void AttentionManager::startLook(Source source, const Request& request, bool fro
   look.target = request.target;
   look.keep_head_still = request.keep_head_still;
   // R11: keep the preferred pitch with its probability (object targets only).
-  look.keep_preferred_pitch = request.target.kind == TargetKind::kObject &&
-                              rng_.bernoulli(profile_.p_keep_preferred_pitch);
+  look.keep_preferred_pitch =
+      request.target.kind == TargetKind::kObject && rng_.bernoulli(profile_.p_keep_preferred_pitch);
   look.last_point = resolvePoint(look.target, view, look.keep_preferred_pitch).value();
   look.look_class = chooseLookClass(request.glance, look.last_point);
   look.length_s = look.look_class == LookClass::kGlance
@@ -276,7 +276,8 @@ void AttentionManager::onObjectRemoved(const std::string& object_id, const Emitt
     // R19: objects that leave the world leave the list (which keeps its joining order).
     awareness_.erase(awareness_.begin() + static_cast<std::ptrdiff_t>(it->second));
     aware_index_.clear();
-    for (std::size_t i = 0; i < awareness_.size(); ++i) aware_index_.emplace(awareness_[i].object_id, i);
+    for (std::size_t i = 0; i < awareness_.size(); ++i)
+      aware_index_.emplace(awareness_[i].object_id, i);
     emit.aware(id_, object_id, false);
   }
 }
@@ -382,9 +383,10 @@ void AttentionManager::undirected(const WorldView& view, const Emitter& emit) {
   }
   // R8: a random direction in the front half, at the preferred pitch with its probability.
   const double yaw = rng_.uniform(-90.0, 90.0);
-  const double pitch = rng_.bernoulli(profile_.p_keep_preferred_pitch)
-                           ? profile_.preferred_pitch_deg
-                           : rng_.uniform(profile_.random_pitch_min_deg, profile_.random_pitch_max_deg);
+  const double pitch =
+      rng_.bernoulli(profile_.p_keep_preferred_pitch)
+          ? profile_.preferred_pitch_deg
+          : rng_.uniform(profile_.random_pitch_min_deg, profile_.random_pitch_max_deg);
   request.target = Target::local(geom::directionOf(yaw, pitch));
   startLook(Source::kUndirected, request, false, view, emit);
 }

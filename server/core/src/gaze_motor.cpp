@@ -178,8 +178,8 @@ void GazeMotor::advance(const BodyPose& body, const Vec3& target, const Profile&
     const double neck_yaw_goal =
         std::clamp(geom::wrapDeg(head_goal_yaw_deg_ - shoulder_yaw_.angle_deg),
                    -profile.head_range_yaw_deg, profile.head_range_yaw_deg);
-    const double neck_pitch_goal =
-        std::clamp(head_goal_pitch_deg_, -profile.head_range_pitch_deg, profile.head_range_pitch_deg);
+    const double neck_pitch_goal = std::clamp(head_goal_pitch_deg_, -profile.head_range_pitch_deg,
+                                              profile.head_range_pitch_deg);
     neck_yaw_.moveToward(neck_yaw_goal, profile.head_speed_deg_s, dt_s);
     neck_pitch_.moveToward(neck_pitch_goal, profile.head_speed_deg_s, dt_s);
     neck_at_goal_ = std::abs(neck_yaw_goal - neck_yaw_.angle_deg) < kHeadOnTargetDeg &&
@@ -200,9 +200,12 @@ void GazeMotor::advance(const BodyPose& body, const Vec3& target, const Profile&
     } else {
       // Half-cosine velocity profile: peak speed pi/2 * amplitude / duration, which the
       // main sequence keeps under about 700 deg/s.
-      const double s = 0.5 * (1.0 - std::cos(std::numbers::pi * saccade_elapsed_s_ / saccade_duration_s_));
-      left_eye_yaw_deg_ = saccade_start_.left_yaw_deg + (goal.left_yaw_deg - saccade_start_.left_yaw_deg) * s;
-      right_eye_yaw_deg_ = saccade_start_.right_yaw_deg + (goal.right_yaw_deg - saccade_start_.right_yaw_deg) * s;
+      const double s =
+          0.5 * (1.0 - std::cos(std::numbers::pi * saccade_elapsed_s_ / saccade_duration_s_));
+      left_eye_yaw_deg_ =
+          saccade_start_.left_yaw_deg + (goal.left_yaw_deg - saccade_start_.left_yaw_deg) * s;
+      right_eye_yaw_deg_ =
+          saccade_start_.right_yaw_deg + (goal.right_yaw_deg - saccade_start_.right_yaw_deg) * s;
       eye_pitch_deg_ = saccade_start_.pitch_deg + (goal.pitch_deg - saccade_start_.pitch_deg) * s;
     }
   } else {
@@ -223,10 +226,10 @@ void GazeMotor::advance(const BodyPose& body, const Vec3& target, const Profile&
       eye_pitch_deg_ += d_pitch * fraction;
     }
   }
-  const bool eyes_on_goal =
-      !in_saccade_ && std::abs(goal.left_yaw_deg - left_eye_yaw_deg_) < kEyeOnTargetDeg &&
-      std::abs(goal.right_yaw_deg - right_eye_yaw_deg_) < kEyeOnTargetDeg &&
-      std::abs(goal.pitch_deg - eye_pitch_deg_) < kEyeOnTargetDeg;
+  const bool eyes_on_goal = !in_saccade_ &&
+                            std::abs(goal.left_yaw_deg - left_eye_yaw_deg_) < kEyeOnTargetDeg &&
+                            std::abs(goal.right_yaw_deg - right_eye_yaw_deg_) < kEyeOnTargetDeg &&
+                            std::abs(goal.pitch_deg - eye_pitch_deg_) < kEyeOnTargetDeg;
   settled_ = eyes_on_goal && neck_at_goal_;
 }
 

@@ -31,9 +31,8 @@ Frame3 Frame3::fromYawPitch(double yaw_deg, double pitch_deg) {
 }
 
 void verticalExtent(const Shape& shape, const Vec3& centre, double& low_y, double& high_y) {
-  const double half = std::holds_alternative<Sphere>(shape)
-                          ? std::get<Sphere>(shape).radius_m
-                          : std::get<Box>(shape).half_extents_m.y;
+  const double half = std::holds_alternative<Sphere>(shape) ? std::get<Sphere>(shape).radius_m
+                                                            : std::get<Box>(shape).half_extents_m.y;
   low_y = centre.y - half;
   high_y = centre.y + half;
 }
@@ -75,7 +74,8 @@ bool segmentHitsSphere(const Vec3& a, const Vec3& b, const Vec3& c, double r) {
 }  // namespace
 
 bool segmentHitsShape(const Vec3& a, const Vec3& b, const Shape& shape, const Vec3& centre) {
-  if (const auto* s = std::get_if<Sphere>(&shape)) return segmentHitsSphere(a, b, centre, s->radius_m);
+  if (const auto* s = std::get_if<Sphere>(&shape))
+    return segmentHitsSphere(a, b, centre, s->radius_m);
   const Vec3 h = std::get<Box>(shape).half_extents_m;
   return segmentHitsBox(a, b, centre - h, centre + h);
 }

@@ -35,7 +35,9 @@ struct Frame3 {
   Vec3 toLocal(const Vec3& world) const {
     return {glm::dot(world, left), glm::dot(world, up), glm::dot(world, forward)};
   }
-  Vec3 toWorld(const Vec3& local) const { return left * local.x + up * local.y + forward * local.z; }
+  Vec3 toWorld(const Vec3& local) const {
+    return left * local.x + up * local.y + forward * local.z;
+  }
 };
 
 /// Vertical extent (lowest, highest y) of a shape centred at `centre`.

@@ -4,10 +4,14 @@ namespace gazecast {
 
 std::string_view toString(Source s) {
   switch (s) {
-    case Source::kImmediate: return "immediate";
-    case Source::kMonitor: return "monitor";
-    case Source::kUndirected: return "undirected";
-    case Source::kPeripheral: return "peripheral";
+    case Source::kImmediate:
+      return "immediate";
+    case Source::kMonitor:
+      return "monitor";
+    case Source::kUndirected:
+      return "undirected";
+    case Source::kPeripheral:
+      return "peripheral";
   }
   return "?";
 }
@@ -18,52 +22,80 @@ std::string_view toString(Phase p) { return p == Phase::kShifting ? "shifting" :
 
 std::string_view toString(TargetKind k) {
   switch (k) {
-    case TargetKind::kObject: return "object";
-    case TargetKind::kLocation: return "location";
-    case TargetKind::kLocal: return "local";
+    case TargetKind::kObject:
+      return "object";
+    case TargetKind::kLocation:
+      return "location";
+    case TargetKind::kLocal:
+      return "local";
   }
   return "?";
 }
 
 std::string_view toString(Glance g) {
   switch (g) {
-    case Glance::kDontCare: return "DONT_CARE";
-    case Glance::kGlance: return "GLANCE";
-    case Glance::kGaze: return "GAZE";
+    case Glance::kDontCare:
+      return "DONT_CARE";
+    case Glance::kGlance:
+      return "GLANCE";
+    case Glance::kGaze:
+      return "GAZE";
   }
   return "?";
 }
 
 std::string_view toString(EventKind k) {
   switch (k) {
-    case EventKind::kAccepted: return "ACCEPTED";
-    case EventKind::kLockBusy: return "LOCK_BUSY";
-    case EventKind::kRejected: return "REJECTED";
-    case EventKind::kStarted: return "STARTED";
-    case EventKind::kArrived: return "ARRIVED";
-    case EventKind::kEnded: return "ENDED";
-    case EventKind::kSkipped: return "SKIPPED";
-    case EventKind::kMonitorRemoved: return "MONITOR_REMOVED";
-    case EventKind::kCancelled: return "CANCELLED";
+    case EventKind::kAccepted:
+      return "ACCEPTED";
+    case EventKind::kLockBusy:
+      return "LOCK_BUSY";
+    case EventKind::kRejected:
+      return "REJECTED";
+    case EventKind::kStarted:
+      return "STARTED";
+    case EventKind::kArrived:
+      return "ARRIVED";
+    case EventKind::kEnded:
+      return "ENDED";
+    case EventKind::kSkipped:
+      return "SKIPPED";
+    case EventKind::kMonitorRemoved:
+      return "MONITOR_REMOVED";
+    case EventKind::kCancelled:
+      return "CANCELLED";
   }
   return "?";
 }
 
 std::string_view toString(Reason r) {
   switch (r) {
-    case Reason::kNone: return "";
-    case Reason::kTooClose: return "TOO_CLOSE";
-    case Reason::kOccluded: return "OCCLUDED";
-    case Reason::kHeadMustStayStill: return "HEAD_MUST_STAY_STILL";
-    case Reason::kUnknownObject: return "UNKNOWN_OBJECT";
-    case Reason::kMaxTimes: return "MAX_TIMES";
-    case Reason::kPurged: return "PURGED";
-    case Reason::kObjectRemoved: return "OBJECT_REMOVED";
-    case Reason::kDuplicateId: return "DUPLICATE_ID";
-    case Reason::kUnknownRequest: return "UNKNOWN_REQUEST";
-    case Reason::kInterrupted: return "INTERRUPTED";
-    case Reason::kCharacterRemoved: return "CHARACTER_REMOVED";
-    case Reason::kShutdown: return "SHUTDOWN";
+    case Reason::kNone:
+      return "";
+    case Reason::kTooClose:
+      return "TOO_CLOSE";
+    case Reason::kOccluded:
+      return "OCCLUDED";
+    case Reason::kHeadMustStayStill:
+      return "HEAD_MUST_STAY_STILL";
+    case Reason::kUnknownObject:
+      return "UNKNOWN_OBJECT";
+    case Reason::kMaxTimes:
+      return "MAX_TIMES";
+    case Reason::kPurged:
+      return "PURGED";
+    case Reason::kObjectRemoved:
+      return "OBJECT_REMOVED";
+    case Reason::kDuplicateId:
+      return "DUPLICATE_ID";
+    case Reason::kUnknownRequest:
+      return "UNKNOWN_REQUEST";
+    case Reason::kInterrupted:
+      return "INTERRUPTED";
+    case Reason::kCharacterRemoved:
+      return "CHARACTER_REMOVED";
+    case Reason::kShutdown:
+      return "SHUTDOWN";
   }
   return "?";
 }

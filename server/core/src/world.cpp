@@ -21,7 +21,9 @@ bool WorldView::occluded(const Vec3& from, const Vec3& to, const ObjectState* ta
 
 namespace {
 
-bool finite(const Vec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
+bool finite(const Vec3& v) {
+  return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
+}
 
 std::string quoted(const std::string& id) { return "'" + id + "'"; }
 
@@ -31,7 +33,8 @@ Error validateObject(const ObjectState& o) {
   if (!finite(o.position_m)) return where + "position_m must be finite";
   if (!finite(o.velocity_m_s)) return where + "velocity_m_s must be finite";
   if (const auto* s = std::get_if<Sphere>(&o.shape)) {
-    if (!(std::isfinite(s->radius_m) && s->radius_m > 0.0)) return where + "sphere radius_m must be > 0";
+    if (!(std::isfinite(s->radius_m) && s->radius_m > 0.0))
+      return where + "sphere radius_m must be > 0";
   } else {
     const Vec3 h = std::get<Box>(o.shape).half_extents_m;
     if (!finite(h) || h.x <= 0.0 || h.y <= 0.0 || h.z <= 0.0) {
@@ -41,7 +44,8 @@ Error validateObject(const ObjectState& o) {
   if (!(o.interest >= 0.0 && o.interest <= 1.0)) return where + "interest must be in [0, 1]";
   for (const auto& [name, value] : o.tags) {
     if (name.empty()) return where + "tag names must not be empty";
-    if (!(value >= 0.0 && value <= 1.0)) return where + "tag " + quoted(name) + " must be in [0, 1]";
+    if (!(value >= 0.0 && value <= 1.0))
+      return where + "tag " + quoted(name) + " must be in [0, 1]";
   }
   return std::nullopt;
 }
@@ -79,7 +83,8 @@ Error validateRequest(const Request& r) {
   const std::string where = "request " + quoted(r.id) + ": ";
   if (r.id.empty()) return "request: id must not be empty";
   if (auto e = validateTarget(r.target, where)) return e;
-  if (!(std::isfinite(r.interval_s) && r.interval_s >= 0.0)) return where + "interval_s must be >= 0";
+  if (!(std::isfinite(r.interval_s) && r.interval_s >= 0.0))
+    return where + "interval_s must be >= 0";
   if (std::isnan(r.min_distance_m)) return where + "min_distance_m must be a number";
   if (r.max_times && *r.max_times < 1) return where + "max_times must be >= 1";
   return std::nullopt;
@@ -120,7 +125,8 @@ struct World::Impl {
 };
 
 World::World(WorldDef def) : impl_(std::make_unique<Impl>()) {
-  if (!(std::isfinite(def.tick_hz) && def.tick_hz >= 1.0 && def.tick_hz <= 1000.0)) def.tick_hz = 60.0;
+  if (!(std::isfinite(def.tick_hz) && def.tick_hz >= 1.0 && def.tick_hz <= 1000.0))
+    def.tick_hz = 60.0;
   impl_->def = def;
   impl_->view.dt = impl_->tickSeconds();
 }
@@ -163,7 +169,8 @@ std::size_t World::objectCount() const { return impl_->view.objects_.size(); }
 
 Error World::addCharacter(const CharacterDef& def) {
   if (def.id.empty()) return "character: id must not be empty";
-  if (impl_->character_index.contains(def.id)) return "character " + quoted(def.id) + ": already exists";
+  if (impl_->character_index.contains(def.id))
+    return "character " + quoted(def.id) + ": already exists";
   if (auto e = validateBody(def.body, def.id)) return e;
   if (auto e = validateProfile(def.profile)) return "character " + quoted(def.id) + ": " + *e;
   impl_->characters.emplace_back(def.id, def.profile, def.body, impl_->def.seed);
@@ -232,7 +239,8 @@ std::variant<SubmitOutcome, std::string> World::submitMonitor(const std::string&
   return c->submitMonitor(request, impl_->view, impl_->betweenSteps());
 }
 
-std::variant<int, std::string> World::purge(const std::string& character, const PurgeFilter& filter) {
+std::variant<int, std::string> World::purge(const std::string& character,
+                                            const PurgeFilter& filter) {
   AttentionManager* c = impl_->find(character);
   if (c == nullptr) return "character " + quoted(character) + ": not found";
   if (filter.by == PurgeFilter::By::kTarget) {
@@ -249,11 +257,6 @@ const StepResult& World::step() {
   const double t = w.timeOf(tick);
   w.view.tick = tick;
   w.view.t = t;
-  if (tick > 0) {
-    // Dead reckoning of objects and bodies over the tick that just passed.
-    for (auto& o : w.view.objects_) o.position_m += o.velocity_m_s * w.view.dt;
-    for (auto& c : w.characters) c.moveBody(w.view.dt);
-  }
   StepResult& r = w.result;
   r.tick = tick;
   r.t = t;
@@ -266,6 +269,10 @@ const StepResult& World::step() {
   for (std::size_t i = 0; i < w.characters.size(); ++i) {
     w.characters[i].step(w.view, emit, r.frames[i]);
   }
+  // Dead reckoning to the next tick, so that what a client sets before a tick (a snapshot
+  // or a pose stamped with that tick's time) is exactly what that tick computes with.
+  for (auto& o : w.view.objects_) o.position_m += o.velocity_m_s * w.view.dt;
+  for (auto& c : w.characters) c.moveBody(w.view.dt);
   ++w.next_tick;
   return r;
 }

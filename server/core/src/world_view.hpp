@@ -41,9 +41,8 @@ struct Emitter {
   std::int64_t tick = 0;
   double t = 0.0;
 
-  void event(const std::string& character, const std::string& request,
-             const std::string& requester, EventKind kind, Reason reason = Reason::kNone,
-             const std::string& holder = {}) const {
+  void event(const std::string& character, const std::string& request, const std::string& requester,
+             EventKind kind, Reason reason = Reason::kNone, const std::string& holder = {}) const {
     events->push_back({tick, t, character, request, requester, kind, reason, holder});
   }
   void aware(const std::string& character, const std::string& object, bool is_aware) const {

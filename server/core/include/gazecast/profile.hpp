@@ -10,35 +10,35 @@
 namespace gazecast {
 
 struct Profile {
-  double glance_mean_s = 0.35;  ///< glance length mean (log-normal, R10) [Limit: > 0]
-  double glance_sd_s = 0.15;    ///< glance length standard deviation [Limit: >= 0]
-  double gaze_mean_s = 1.8;     ///< gaze length mean (log-normal, R10) [Limit: > 0]
-  double gaze_sd_s = 0.8;       ///< gaze length standard deviation [Limit: >= 0]
-  double p_look_around = 0.5;      ///< undirected: look around vs default direction (R6)
-  double p_random_location = 0.2;  ///< looking around: random direction vs object (R7)
-  double max_object_tries = 15;    ///< R7 [Limit: integer 1..1000]
-  double preferred_pitch_deg = -10;    ///< preferred vertical gaze angle (R8, R11) [-60..60]
-  double p_keep_preferred_pitch = 0.7;  ///< R8, R11
-  double random_pitch_min_deg = -30;    ///< R8 [-60..60]
-  double random_pitch_max_deg = 20;     ///< R8 [-60..60], >= random_pitch_min_deg
-  double near_preferred_deg = 20;       ///< R10 [0..180]
-  double p_glance_near = 0.3;           ///< R10
-  double p_glance_far = 0.7;            ///< R10
-  double eye_only_range_deg = 30;       ///< keep-head-still limit (R9) [0..90]
-  double head_window_yaw_deg = 15;      ///< R12 [0..90]
-  double head_window_pitch_deg = 10;    ///< R12 [0..90]
-  double shoulder_threshold_yaw_deg = 60;  ///< R12 [0..180]
-  double eye_range_yaw_deg = 40;        ///< ocular motor range, yaw [1..60]
-  double eye_range_pitch_deg = 35;      ///< ocular motor range, pitch [1..60]
-  double max_vergence_deg = 20;         ///< convergence limit [0..60]
-  double head_range_yaw_deg = 80;       ///< neck limit, yaw [0..120]
-  double head_range_pitch_deg = 50;     ///< neck limit, pitch [0..90]
-  double head_speed_deg_s = 180;        ///< R13 [1..1000]
-  double shoulder_speed_deg_s = 60;     ///< R13 [1..1000]
-  double peripheral_half_angle_deg = 90;  ///< R16 [0..180]
-  double perception_range_m = 30;         ///< R16 [0..10000]
-  double imminent_ttc_s = 1.5;            ///< R18 [0..60]
-  double p_monitor_peripheral = 0.5;      ///< R18
+  double glance_mean_s = 0.35;               ///< glance length mean (log-normal, R10) [Limit: > 0]
+  double glance_sd_s = 0.15;                 ///< glance length standard deviation [Limit: >= 0]
+  double gaze_mean_s = 1.8;                  ///< gaze length mean (log-normal, R10) [Limit: > 0]
+  double gaze_sd_s = 0.8;                    ///< gaze length standard deviation [Limit: >= 0]
+  double p_look_around = 0.5;                ///< undirected: look around vs default direction (R6)
+  double p_random_location = 0.2;            ///< looking around: random direction vs object (R7)
+  double max_object_tries = 15;              ///< R7 [Limit: integer 1..1000]
+  double preferred_pitch_deg = -10;          ///< preferred vertical gaze angle (R8, R11) [-60..60]
+  double p_keep_preferred_pitch = 0.7;       ///< R8, R11
+  double random_pitch_min_deg = -30;         ///< R8 [-60..60]
+  double random_pitch_max_deg = 20;          ///< R8 [-60..60], >= random_pitch_min_deg
+  double near_preferred_deg = 20;            ///< R10 [0..180]
+  double p_glance_near = 0.3;                ///< R10
+  double p_glance_far = 0.7;                 ///< R10
+  double eye_only_range_deg = 30;            ///< keep-head-still limit (R9) [0..90]
+  double head_window_yaw_deg = 15;           ///< R12 [0..90]
+  double head_window_pitch_deg = 10;         ///< R12 [0..90]
+  double shoulder_threshold_yaw_deg = 60;    ///< R12 [0..180]
+  double eye_range_yaw_deg = 40;             ///< ocular motor range, yaw [1..60]
+  double eye_range_pitch_deg = 35;           ///< ocular motor range, pitch [1..60]
+  double max_vergence_deg = 20;              ///< convergence limit [0..60]
+  double head_range_yaw_deg = 80;            ///< neck limit, yaw [0..120]
+  double head_range_pitch_deg = 50;          ///< neck limit, pitch [0..90]
+  double head_speed_deg_s = 180;             ///< R13 [1..1000]
+  double shoulder_speed_deg_s = 60;          ///< R13 [1..1000]
+  double peripheral_half_angle_deg = 90;     ///< R16 [0..180]
+  double perception_range_m = 30;            ///< R16 [0..10000]
+  double imminent_ttc_s = 1.5;               ///< R18 [0..60]
+  double p_monitor_peripheral = 0.5;         ///< R18
   double peripheral_monitor_interval_s = 3;  ///< R18 [0..3600]
   double moving_speed_threshold_m_s = 0.2;   ///< R17 [0..1000]
   double path_half_width_m = 0.6;            ///< R17 [0..100]

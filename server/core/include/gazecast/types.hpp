@@ -29,20 +29,20 @@ using Shape = std::variant<Sphere, Box>;
 
 /// One object of the world snapshot. Between snapshots it moves by its velocity.
 struct ObjectState {
-  std::string id;                                      ///< unique in its world, not empty
-  Vec3 position_m{0.0};                                ///< centre of the shape
-  Vec3 velocity_m_s{0.0};                              ///< dead reckoning velocity
-  Shape shape = Sphere{};                              ///< extent, for occlusion and R11
-  bool occluder = false;                               ///< blocks lines of sight (R9)
-  double interest = 0.0;                               ///< [Limit: 0..1] undirected choice (R7)
-  std::vector<std::pair<std::string, double>> tags;    ///< name -> value in [0,1]
+  std::string id;                                    ///< unique in its world, not empty
+  Vec3 position_m{0.0};                              ///< centre of the shape
+  Vec3 velocity_m_s{0.0};                            ///< dead reckoning velocity
+  Shape shape = Sphere{};                            ///< extent, for occlusion and R11
+  bool occluder = false;                             ///< blocks lines of sight (R9)
+  double interest = 0.0;                             ///< [Limit: 0..1] undirected choice (R7)
+  std::vector<std::pair<std::string, double>> tags;  ///< name -> value in [0,1]
 };
 
 /// A character's body pose, owned by the client (the core never steers the body).
 struct BodyPose {
-  Vec3 position_m{0.0};      ///< root, on the ground
-  double heading_deg = 0.0;  ///< yaw of the body's forward (+Z) about +Y, positive to the left
-  Vec3 velocity_m_s{0.0};    ///< the body moves by it between pose updates
+  Vec3 position_m{0.0};        ///< root, on the ground
+  double heading_deg = 0.0;    ///< yaw of the body's forward (+Z) about +Y, positive to the left
+  Vec3 velocity_m_s{0.0};      ///< the body moves by it between pose updates
   double eye_height_m = 1.65;  ///< [Limit: > 0] above the root
   double ipd_m = 0.064;        ///< [Limit: 0..0.2] inter-pupillary distance
 };
@@ -52,7 +52,7 @@ enum class TargetKind : std::uint8_t { kObject, kLocation, kLocal };
 /// What a request looks at.
 struct Target {
   TargetKind kind = TargetKind::kLocation;
-  std::string object_id;  ///< for kObject
+  std::string object_id;      ///< for kObject
   Vec3 point{0.0, 0.0, 1.0};  ///< world point (kLocation) or direction in the body frame (kLocal)
 
   static Target object(std::string id) { return {TargetKind::kObject, std::move(id), Vec3(0.0)}; }
@@ -69,10 +69,10 @@ struct Request {
   std::string requester;  ///< who hears every outcome of this request (R15)
   Target target;
   Glance glance = Glance::kDontCare;
-  double interval_s = 2.0;        ///< monitor only: approximate time between looks [Limit: >= 0]
-  double min_distance_m = 0.3;    ///< signed distance along the body's forward axis (R5, R9)
-  std::optional<int> max_times;   ///< monitor only: unlimited when empty [Limit: >= 1]
-  bool keep_head_still = false;   ///< head and shoulders must not move for this look (R9)
+  double interval_s = 2.0;       ///< monitor only: approximate time between looks [Limit: >= 0]
+  double min_distance_m = 0.3;   ///< signed distance along the body's forward axis (R5, R9)
+  std::optional<int> max_times;  ///< monitor only: unlimited when empty [Limit: >= 1]
+  bool keep_head_still = false;  ///< head and shoulders must not move for this look (R9)
 };
 
 /// Which channel a look came from (R1).

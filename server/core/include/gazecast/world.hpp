@@ -39,8 +39,8 @@ struct SubmitOutcome {
 /// What a Purge removes (R5): one request, all monitors of a requester or of a target.
 struct PurgeFilter {
   enum class By { kRequest, kRequester, kTarget } by = By::kRequest;
-  std::string name;  ///< request id or requester, for kRequest / kRequester
-  Target target;     ///< for kTarget
+  std::string name;    ///< request id or requester, for kRequest / kRequester
+  Target target;       ///< for kTarget
   std::string purger;  ///< who asked, told of an unknown request id (may be empty)
 };
 
@@ -89,8 +89,10 @@ class World {
   /// Returns how many monitors were removed, or an error for a malformed call.
   std::variant<int, std::string> purge(const std::string& character, const PurgeFilter& filter);
 
-  /// Advances one tick (tick 0 is the initial state, nothing moves before it) and returns
-  /// the tick's events, awareness changes and one frame per character.
+  /// Computes tick nextTick() (tick 0 is the initial state) and returns its events,
+  /// awareness changes and one frame per character; then moves objects and bodies by their
+  /// velocities to the next tick (dead reckoning), so state set between steps is the state
+  /// of the tick computed next, and findObject/findBody between steps show that state.
   const StepResult& step();
 
   /// Ends the world: every live request gets CANCELLED (reason SHUTDOWN), stamped with the

@@ -1,0 +1,16 @@
+# The offline simulator: scene files in, JSON lines or a summary out.
+
+# Scene parsing, the runner, JSON-lines output and the run summary: shared by gazecast-sim
+# and the scenario tests.
+add_library(gazecast_scene
+  scene.cpp
+  runner.cpp
+  output.cpp
+  summary.cpp)
+target_include_directories(gazecast_scene PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(gazecast_scene
+  PUBLIC gazecast::core nlohmann_json::nlohmann_json
+  PRIVATE gazecast_options)
+
+add_executable(gazecast-sim main.cpp)
+target_link_libraries(gazecast-sim PRIVATE gazecast_scene CLI11::CLI11 gazecast_options)

@@ -1,0 +1,145 @@
+// gazecast-sim: runs a scene file offline and writes its events, awareness changes and
+// frames as JSON lines, or a readable summary of the run.
+//
+// Exit codes: 0 success, 1 I/O error (scene unreadable, output unwritable), 2 malformed
+// scene or bad flags.
+
+#include "output.hpp"
+#include "runner.hpp"
+#include "scene.hpp"
+#include "summary.hpp"
+
+#include <CLI/CLI.hpp>
+
+#include <cerrno>
+#include <charconv>
+#include <cmath>
+#include <cstdint>
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <sstream>
+#include <string>
+#include <variant>
+
+namespace {
+
+constexpr int kExitIo = 1;
+constexpr int kExitUsage = 2;
+
+void printError(const std::string& message) { std::cerr << "gazecast-sim: " << message << '\n'; }
+
+// CLI11's own checks would accept "-1" for an unsigned seed (it wraps) and print the
+// largest double in full for an infinite duration; these say plainly what is wrong.
+CLI::Validator nonNegativeInteger() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        std::uint64_t value = 0;
+        const char* end = text.data() + text.size();
+        const auto [stop, error] = std::from_chars(text.data(), end, value);
+        if (!text.empty() && text[0] != '-' && error == std::errc() && stop == end) return "";
+        return "must be an integer in [0, 2^64 - 1], got " + text;
+      },
+      "UINT");
+}
+
+CLI::Validator numberIn(double min_value, bool min_inclusive, double max_value) {
+  return CLI::Validator(
+      [=](std::string& text) -> std::string {
+        char* end = nullptr;
+        const double v = std::strtod(text.c_str(), &end);
+        const bool parsed = !text.empty() && end == text.c_str() + text.size();
+        const bool above = min_inclusive ? v >= min_value : v > min_value;
+        if (parsed && std::isfinite(v) && above && v <= max_value) return "";
+        std::ostringstream problem;
+        problem << std::setprecision(10) << "must be a number in " << (min_inclusive ? "[" : "(")
+                << min_value << ", " << max_value << "], got " << text;
+        return problem.str();
+      },
+      "NUMBER");
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::ios::sync_with_stdio(false);
+
+  CLI::App app{"Runs a gazecast scene offline and writes its frames and events as JSON lines."};
+  std::string scene_path;
+  std::uint64_t seed = 0;
+  double duration_s = 0.0;
+  double tick_hz = 0.0;
+  std::string out_path;
+  bool summary_only = false;
+  app.add_option("scene", scene_path, "Scene file (JSON, see scenes/README.md)")->required();
+  CLI::Option* seed_option = app.add_option("--seed", seed, "World seed (overrides the scene's)")
+                                 ->check(nonNegativeInteger());
+  CLI::Option* duration_option =
+      app.add_option("--duration", duration_s, "Seconds to simulate (overrides the scene's)")
+          ->check(numberIn(0.0, false, gazecast::kSceneMaxDurationS));
+  CLI::Option* tick_option =
+      app.add_option("--tick-hz", tick_hz, "Ticks per second (overrides the scene's)")
+          ->check(numberIn(gazecast::kSceneMinTickHz, true, gazecast::kSceneMaxTickHz));
+  app.add_option("--out", out_path, "Write to FILE instead of standard output");
+  app.add_flag("--summary", summary_only, "Print a readable summary instead of JSON lines");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : kExitUsage;
+  }
+
+  std::variant<gazecast::Scene, gazecast::SceneFileError> loaded =
+      gazecast::loadSceneFile(scene_path);
+  if (const auto* error = std::get_if<gazecast::SceneFileError>(&loaded)) {
+    printError(error->message);
+    return error->kind == gazecast::SceneFileError::Kind::kIo ? kExitIo : kExitUsage;
+  }
+  const gazecast::Scene& scene = std::get<gazecast::Scene>(loaded);
+
+  gazecast::RunOptions options;
+  if (seed_option->count() > 0) options.seed = seed;
+  if (duration_option->count() > 0) options.duration_s = duration_s;
+  if (tick_option->count() > 0) options.tick_hz = tick_hz;
+  options.warn = [](const std::string& message) { printError("warning: " + message); };
+  std::variant<gazecast::RunSettings, std::string> settings =
+      gazecast::resolveRunSettings(scene, options);
+  if (const auto* error = std::get_if<std::string>(&settings)) {
+    printError(*error);
+    return kExitUsage;
+  }
+  const double run_tick_hz = std::get<gazecast::RunSettings>(settings).world.tick_hz;
+
+  std::ofstream file;
+  if (!out_path.empty()) {
+    file.open(out_path, std::ios::binary | std::ios::trunc);
+    if (!file) {
+      printError(out_path + ": cannot write: " + std::strerror(errno));
+      return kExitIo;
+    }
+  }
+  std::ostream& out = out_path.empty() ? std::cout : file;
+
+  gazecast::JsonLinesWriter writer(out, run_tick_hz);
+  gazecast::Summary summary(run_tick_hz);
+  const gazecast::StepSink sink = [&](const gazecast::StepResult& result) {
+    if (summary_only) {
+      summary.add(result);
+    } else {
+      writer.write(result);
+    }
+  };
+  if (std::optional<std::string> error = gazecast::runScene(scene, options, sink)) {
+    printError(*error);
+    return kExitUsage;
+  }
+  if (summary_only) summary.print(out);
+
+  out.flush();
+  if (!out) {
+    printError((out_path.empty() ? std::string("standard output") : out_path) + ": write failed");
+    return kExitIo;
+  }
+  return 0;
+}

@@ -1,0 +1,98 @@
+#include "output.hpp"
+
+#include <cstdint>
+#include <string>
+
+namespace gazecast {
+namespace {
+
+using OrderedJson = nlohmann::ordered_json;
+
+OrderedJson vec3Json(const Vec3& v) { return OrderedJson::array({v.x, v.y, v.z}); }
+
+// Computed from the tick rather than taken from the core's t, so that every consumer can
+// reproduce it exactly from the tick.
+double tickTime(std::int64_t tick, double tick_hz) { return static_cast<double>(tick) / tick_hz; }
+
+// The keys every line starts with: {"type", "tick", "t", "character"}.
+OrderedJson lineHead(const char* type, std::int64_t tick, double tick_hz,
+                     const std::string& character) {
+  OrderedJson j;
+  j["type"] = type;
+  j["tick"] = tick;
+  j["t"] = tickTime(tick, tick_hz);
+  j["character"] = character;
+  return j;
+}
+
+OrderedJson eyeJson(const EyeAngles& eye) {
+  OrderedJson j;
+  j["yaw_deg"] = eye.yaw_deg;
+  j["pitch_deg"] = eye.pitch_deg;
+  return j;
+}
+
+}  // namespace
+
+OrderedJson frameToJson(const Frame& frame, double tick_hz) {
+  OrderedJson j = lineHead("frame", frame.tick, tick_hz, frame.character);
+  j["look_seq"] = frame.look_seq;
+  OrderedJson focus;
+  if (frame.has_focus) {
+    focus["kind"] = std::string(toString(frame.focus_kind));
+    if (frame.focus_kind == TargetKind::kObject) focus["object"] = frame.focus_object;
+    focus["point"] = vec3Json(frame.focus_point);
+  } else {
+    focus["kind"] = "none";  // no point: the frame's fixation says where the eyes are
+  }
+  j["focus"] = std::move(focus);
+  j["source"] = std::string(toString(frame.source));
+  j["look"] = std::string(toString(frame.look));
+  j["phase"] = std::string(toString(frame.phase));
+  OrderedJson eyes;
+  eyes["left"] = eyeJson(frame.left_eye);
+  eyes["right"] = eyeJson(frame.right_eye);
+  j["eyes"] = std::move(eyes);
+  OrderedJson head;
+  head["yaw_deg"] = frame.head_yaw_deg;
+  head["pitch_deg"] = frame.head_pitch_deg;
+  j["head"] = std::move(head);
+  OrderedJson shoulders;
+  shoulders["yaw_deg"] = frame.shoulder_yaw_deg;
+  j["shoulders"] = std::move(shoulders);
+  j["gaze_dir"] = vec3Json(frame.gaze_dir);
+  j["fixation"] = vec3Json(frame.fixation);
+  return j;
+}
+
+OrderedJson eventToJson(const Event& event, double tick_hz) {
+  OrderedJson j = lineHead("event", event.tick, tick_hz, event.character);
+  j["request"] = event.request;
+  j["requester"] = event.requester;
+  j["event"] = std::string(toString(event.kind));
+  if (event.reason != Reason::kNone) j["reason"] = std::string(toString(event.reason));
+  if (event.kind == EventKind::kLockBusy) j["holder"] = event.holder;
+  return j;
+}
+
+OrderedJson awarenessToJson(const AwarenessChange& change, double tick_hz) {
+  OrderedJson j = lineHead("aware", change.tick, tick_hz, change.character);
+  j["object"] = change.object;
+  j["aware"] = change.aware;
+  return j;
+}
+
+void JsonLinesWriter::write(const StepResult& result) {
+  for (const Event& event : result.events) line(eventToJson(event, tick_hz_));
+  for (const AwarenessChange& change : result.awareness) line(awarenessToJson(change, tick_hz_));
+  for (const Frame& frame : result.frames) line(frameToJson(frame, tick_hz_));
+}
+
+void JsonLinesWriter::line(const OrderedJson& value) {
+  // Doubles come out as nlohmann's shortest round-trip form: exact and deterministic.
+  // Invalid UTF-8 in ids (only possible from API callers, not from parsed scenes) is
+  // replaced rather than aborting the run.
+  out_ << value.dump(-1, ' ', false, OrderedJson::error_handler_t::replace) << '\n';
+}
+
+}  // namespace gazecast

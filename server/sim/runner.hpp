@@ -1,0 +1,48 @@
+#pragma once
+/// Runs a scene offline: builds a World from it, applies the script at its times and hands
+/// every tick's StepResult to a sink.
+
+#include "scene.hpp"
+
+#include "gazecast/types.hpp"
+
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <string>
+#include <variant>
+
+namespace gazecast {
+
+/// Overrides of the scene's own settings (e.g. from the command line).
+struct RunOptions {
+  std::optional<std::uint64_t> seed;
+  std::optional<double> duration_s;  ///< [Limit: > 0]
+  std::optional<double> tick_hz;     ///< [Limit: 1..1000]
+  /// Receives warnings about script steps the world refused (the message names the step);
+  /// they go to std::cerr when this is empty.
+  std::function<void(const std::string&)> warn;
+};
+
+/// The settings a run actually uses: the scene's, with the overrides applied.
+struct RunSettings {
+  WorldDef world;
+  double duration_s = 0.0;
+  std::int64_t last_tick = 0;  ///< ticks 0..last_tick inclusive are computed
+};
+
+/// The scene's settings with `options` applied, or an error naming the bad override.
+std::variant<RunSettings, std::string> resolveRunSettings(const Scene& scene,
+                                                          const RunOptions& options);
+
+using StepSink = std::function<void(const StepResult&)>;
+
+/// Runs ticks 0..floor(duration_s * tick_hz). Before tick n it applies every script step
+/// with at_s <= n / tick_hz. After the last tick it ends the world (World::cancelAll) and
+/// hands those CANCELLED events to the sink as one more StepResult of the last tick, with
+/// no frames. Returns an error, having run nothing, when the options are invalid or the
+/// world refuses the scene's objects or characters.
+std::optional<std::string> runScene(const Scene& scene, const RunOptions& options,
+                                    const StepSink& sink);
+
+}  // namespace gazecast

@@ -1,0 +1,449 @@
+// The scene file parser of the offline simulator: values, defaults, ordering, and errors
+// that name the place of the problem.
+
+#include "scene.hpp"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <string>
+#include <variant>
+
+namespace gazecast {
+namespace {
+
+Scene parseOk(std::string_view text) {
+  std::variant<Scene, std::string> parsed = parseScene(text, "x.json");
+  if (const auto* error = std::get_if<std::string>(&parsed)) {
+    ADD_FAILURE() << "unexpected error: " << *error;
+    return {};
+  }
+  return std::get<Scene>(std::move(parsed));
+}
+
+std::string parseError(std::string_view text) {
+  std::variant<Scene, std::string> parsed = parseScene(text, "x.json");
+  if (std::holds_alternative<Scene>(parsed)) {
+    ADD_FAILURE() << "parsed although it should not: " << text;
+    return {};
+  }
+  return std::get<std::string>(parsed);
+}
+
+bool startsWith(const std::string& s, std::string_view prefix) {
+  return s.compare(0, prefix.size(), prefix) == 0;
+}
+
+#define EXPECT_ERROR_STARTS(text, prefix)                           \
+  do {                                                              \
+    const std::string error_ = parseError(text);                    \
+    EXPECT_TRUE(startsWith(error_, prefix)) << "error: " << error_; \
+  } while (false)
+
+// The example of the format's description, verbatim.
+constexpr std::string_view kExample = R"({ "seed": 7, "tick_hz": 60, "duration_s": 30,
+  "objects": [ { "id": "col-1", "position": [2, 0, 5], "velocity": [0, 0, 0],
+                 "shape": { "box": { "half_extents": [0.3, 1.5, 0.3] } },
+                 "occluder": true, "interest": 0.8, "tags": { "shiny": 0.7 } } ],
+  "characters": [ { "id": "walker", "preset": "looks-around",
+                    "profile": { "p_look_around": 0.9 },
+                    "position": [0, 0, 0], "heading_deg": 0, "velocity": [0, 0, 1.2],
+                    "eye_height_m": 1.65, "ipd_m": 0.064, "aware_of": ["col-1"] } ],
+  "script": [
+    { "at_s": 1.0, "character": "walker", "immediate": { "id": "i1", "requester": "nav",
+        "target": { "object": "col-1" }, "glance": "GLANCE", "keep_head_still": false } },
+    { "at_s": 2.0, "character": "walker", "monitor": { "id": "m1", "requester": "nav",
+        "target": { "location": [0, 1.6, 10] }, "interval_s": 2, "max_times": 3,
+        "min_distance_m": 0.3 } },
+    { "at_s": 9.0, "character": "walker", "purge": { "request": "m1" } },
+    { "at_s": 3.0, "set_object": { "id": "ball", "position": [5, 1, 5], "velocity": [-3, 0, 0],
+        "shape": { "sphere": { "radius": 0.1 } }, "interest": 0.5 } },
+    { "at_s": 4.0, "remove_object": "ball" },
+    { "at_s": 5.0, "set_body": { "character": "walker", "position": [0, 0, 6],
+        "heading_deg": 30, "velocity": [0, 0, 0] } } ] })";
+
+TEST(ParseSceneTest, ShouldReadEveryFieldOfTheExample) {
+  const Scene scene = parseOk(kExample);
+  EXPECT_EQ(scene.source, "x.json");
+  EXPECT_EQ(scene.world.seed, 7u);
+  EXPECT_EQ(scene.world.tick_hz, 60.0);
+  EXPECT_EQ(scene.duration_s, 30.0);
+
+  ASSERT_EQ(scene.objects.size(), 1u);
+  const ObjectState& column = scene.objects[0];
+  EXPECT_EQ(column.id, "col-1");
+  EXPECT_EQ(column.position_m, Vec3(2, 0, 5));
+  ASSERT_TRUE(std::holds_alternative<Box>(column.shape));
+  EXPECT_EQ(std::get<Box>(column.shape).half_extents_m, Vec3(0.3, 1.5, 0.3));
+  EXPECT_TRUE(column.occluder);
+  EXPECT_EQ(column.interest, 0.8);
+  ASSERT_EQ(column.tags.size(), 1u);
+  EXPECT_EQ(column.tags[0].first, "shiny");
+  EXPECT_EQ(column.tags[0].second, 0.7);
+
+  ASSERT_EQ(scene.characters.size(), 1u);
+  const CharacterDef& walker = scene.characters[0];
+  EXPECT_EQ(walker.id, "walker");
+  // The profile's keys apply over the preset; the preset's other values stay.
+  const Profile preset = *presetProfile("looks-around");
+  EXPECT_EQ(walker.profile.p_look_around, 0.9);
+  EXPECT_EQ(walker.profile.preferred_pitch_deg, preset.preferred_pitch_deg);
+  EXPECT_EQ(walker.profile.p_glance_far, preset.p_glance_far);
+  EXPECT_EQ(walker.body.velocity_m_s, Vec3(0, 0, 1.2));
+  EXPECT_EQ(walker.body.eye_height_m, 1.65);
+  EXPECT_EQ(walker.body.ipd_m, 0.064);
+  EXPECT_EQ(walker.aware_of, std::vector<std::string>{"col-1"});
+  ASSERT_EQ(scene.controllers.size(), 1u);
+  EXPECT_FALSE(scene.controllers[0].has_value());
+
+  ASSERT_EQ(scene.script.size(), 6u);
+  const auto& immediate = std::get<ScriptStep::Immediate>(scene.script[0].action);
+  EXPECT_EQ(immediate.character, "walker");
+  EXPECT_EQ(immediate.request.id, "i1");
+  EXPECT_EQ(immediate.request.requester, "nav");
+  EXPECT_EQ(immediate.request.target, Target::object("col-1"));
+  EXPECT_EQ(immediate.request.glance, Glance::kGlance);
+  EXPECT_FALSE(immediate.request.keep_head_still);
+
+  const auto& monitor = std::get<ScriptStep::Monitor>(scene.script[1].action);
+  EXPECT_EQ(monitor.request.target, Target::location(Vec3(0, 1.6, 10)));
+  EXPECT_EQ(monitor.request.interval_s, 2.0);
+  EXPECT_EQ(monitor.request.max_times, 3);
+  EXPECT_EQ(monitor.request.min_distance_m, 0.3);
+  EXPECT_EQ(monitor.request.glance, Glance::kDontCare);
+
+  const auto& set_object = std::get<ScriptStep::SetObject>(scene.script[2].action);
+  EXPECT_EQ(set_object.object.id, "ball");
+  EXPECT_EQ(set_object.object.velocity_m_s, Vec3(-3, 0, 0));
+  EXPECT_EQ(std::get<Sphere>(set_object.object.shape).radius_m, 0.1);
+
+  EXPECT_EQ(std::get<ScriptStep::RemoveObject>(scene.script[3].action).id, "ball");
+
+  const auto& set_body = std::get<ScriptStep::SetBody>(scene.script[4].action);
+  EXPECT_EQ(set_body.character, "walker");
+  EXPECT_EQ(set_body.position_m, Vec3(0, 0, 6));
+  EXPECT_EQ(set_body.heading_deg, 30.0);
+  EXPECT_EQ(set_body.velocity_m_s, Vec3(0.0));
+  EXPECT_FALSE(set_body.eye_height_m.has_value());
+
+  // The purge is third in the file but last in time.
+  const auto& purge = std::get<ScriptStep::Purge>(scene.script[5].action);
+  EXPECT_EQ(scene.script[5].file_index, 2u);
+  EXPECT_EQ(purge.filter.by, PurgeFilter::By::kRequest);
+  EXPECT_EQ(purge.filter.name, "m1");
+  EXPECT_EQ(purge.filter.purger, "");
+}
+
+TEST(ParseSceneTest, ShouldFillDefaultsForAbsentKeys) {
+  const Scene scene = parseOk(R"({
+    "objects": [ { "id": "o", "position": [1, 2, 3] } ],
+    "characters": [ { "id": "c", "position": [0, 0, 0] } ],
+    "script": [ { "at_s": 0, "character": "c",
+                  "monitor": { "id": "m", "requester": "r", "target": { "local": [0, 0, 1] } } } ]
+  })");
+  EXPECT_EQ(scene.world.seed, 1u);
+  EXPECT_EQ(scene.world.tick_hz, 60.0);
+  EXPECT_EQ(scene.duration_s, 30.0);
+  ASSERT_EQ(scene.objects.size(), 1u);
+  EXPECT_EQ(scene.objects[0].velocity_m_s, Vec3(0.0));
+  EXPECT_FALSE(scene.objects[0].occluder);
+  EXPECT_EQ(scene.objects[0].interest, 0.0);
+  EXPECT_EQ(std::get<Sphere>(scene.objects[0].shape).radius_m, 0.1);
+  ASSERT_EQ(scene.characters.size(), 1u);
+  EXPECT_EQ(scene.characters[0].body.heading_deg, 0.0);
+  EXPECT_EQ(scene.characters[0].body.eye_height_m, 1.65);
+  EXPECT_EQ(scene.characters[0].body.ipd_m, 0.064);
+  EXPECT_EQ(scene.characters[0].profile.p_look_around, presetProfile("default")->p_look_around);
+  ASSERT_EQ(scene.script.size(), 1u);
+  const Request& r = std::get<ScriptStep::Monitor>(scene.script[0].action).request;
+  EXPECT_EQ(r.glance, Glance::kDontCare);
+  EXPECT_EQ(r.interval_s, 2.0);
+  EXPECT_EQ(r.min_distance_m, 0.3);
+  EXPECT_FALSE(r.max_times.has_value());
+  EXPECT_FALSE(r.keep_head_still);
+  EXPECT_EQ(r.target, Target::local(Vec3(0, 0, 1)));
+}
+
+TEST(ParseSceneTest, ShouldOrderStepsByTimeAndKeepFileOrderForTies) {
+  const Scene scene = parseOk(R"({
+    "characters": [ { "id": "c", "position": [0, 0, 0] } ],
+    "script": [
+      { "at_s": 2, "remove_object": "a" },
+      { "at_s": 1, "remove_object": "b" },
+      { "at_s": 2, "remove_object": "c" },
+      { "at_s": 0.5, "remove_object": "d" },
+      { "at_s": 1, "remove_object": "e" } ] })");
+  std::string order;
+  for (const ScriptStep& step : scene.script) {
+    order += std::get<ScriptStep::RemoveObject>(step.action).id;
+  }
+  EXPECT_EQ(order, "dbeac");
+  EXPECT_EQ(scene.script[0].file_index, 3u);
+  EXPECT_EQ(stepPlace(scene, scene.script[0]), "x.json: /script/3");
+}
+
+TEST(ParseSceneTest, ShouldLeaveUnknownRequestObjectsToTheWorld) {
+  // UNKNOWN_OBJECT is the world's answer at run time (R9), not a malformed scene.
+  const Scene scene = parseOk(R"({
+    "characters": [ { "id": "c", "position": [0, 0, 0] } ],
+    "script": [ { "at_s": 1, "character": "c", "immediate": { "id": "i", "requester": "r",
+                  "target": { "object": "ghost" } } } ] })");
+  EXPECT_EQ(std::get<ScriptStep::Immediate>(scene.script[0].action).request.target.object_id,
+            "ghost");
+}
+
+TEST(ParseSceneTest, ShouldReadEveryPurgeFilter) {
+  const Scene scene = parseOk(R"({
+    "characters": [ { "id": "c", "position": [0, 0, 0] } ],
+    "script": [
+      { "at_s": 1, "character": "c", "purge": { "requester": "nav", "by": "boss" } },
+      { "at_s": 2, "character": "c", "purge": { "target": { "object": "ball" } } } ] })");
+  const PurgeFilter& by_requester = std::get<ScriptStep::Purge>(scene.script[0].action).filter;
+  EXPECT_EQ(by_requester.by, PurgeFilter::By::kRequester);
+  EXPECT_EQ(by_requester.name, "nav");
+  EXPECT_EQ(by_requester.purger, "boss");
+  const PurgeFilter& by_target = std::get<ScriptStep::Purge>(scene.script[1].action).filter;
+  EXPECT_EQ(by_target.by, PurgeFilter::By::kTarget);
+  EXPECT_EQ(by_target.target, Target::object("ball"));
+}
+
+TEST(ParseSceneTest, ShouldApplyOnlyTheGivenBodyFields) {
+  const Scene scene = parseOk(R"({
+    "characters": [ { "id": "c", "position": [0, 0, 0] } ],
+    "script": [ { "at_s": 1, "set_body": { "character": "c", "heading_deg": 90 } } ] })");
+  const auto& set_body = std::get<ScriptStep::SetBody>(scene.script[0].action);
+  BodyPose current;
+  current.position_m = Vec3(1, 0, 2);
+  current.velocity_m_s = Vec3(0, 0, 1);
+  current.eye_height_m = 1.5;
+  current.ipd_m = 0.06;
+  const BodyPose next = set_body.applyTo(current);
+  EXPECT_EQ(next.heading_deg, 90.0);
+  EXPECT_EQ(next.position_m, current.position_m);
+  EXPECT_EQ(next.velocity_m_s, current.velocity_m_s);
+  EXPECT_EQ(next.eye_height_m, 1.5);
+  EXPECT_EQ(next.ipd_m, 0.06);
+}
+
+TEST(ParseSceneTest, ShouldKeepControllerLists) {
+  const Scene scene = parseOk(R"({
+    "characters": [
+      { "id": "c", "position": [0, 0, 0], "controllers": [
+          { "interest": {} }, { "moving": { "moving_speed_threshold_m_s": 0.5 } },
+          { "tag": { "name": "ball" } }, { "tag": { "name": "shiny", "imminent_ttc_s": 2 } } ] },
+      { "id": "d", "position": [1, 0, 0], "controllers": [] } ],
+    "script": [ { "at_s": 1, "set_controllers": { "character": "d",
+                  "controllers": [ { "path": { "path_length_m": 4 } } ] } } ] })");
+  ASSERT_EQ(scene.controllers.size(), 2u);
+  ASSERT_TRUE(scene.controllers[0].has_value());
+  const std::vector<ControllerSpec>& list = *scene.controllers[0];
+  ASSERT_EQ(list.size(), 4u);
+  EXPECT_EQ(list[0], (ControllerSpec{"interest", "", {}}));
+  EXPECT_EQ(list[1], (ControllerSpec{"moving", "", {{"moving_speed_threshold_m_s", 0.5}}}));
+  EXPECT_EQ(list[2], (ControllerSpec{"tag", "ball", {}}));
+  EXPECT_EQ(list[3], (ControllerSpec{"tag", "shiny", {{"imminent_ttc_s", 2.0}}}));
+  // An empty list is kept as given: it means "no controllers", not "the default set".
+  ASSERT_TRUE(scene.controllers[1].has_value());
+  EXPECT_TRUE(scene.controllers[1]->empty());
+  const auto& step = std::get<ScriptStep::SetControllers>(scene.script[0].action);
+  EXPECT_EQ(step.character, "d");
+  ASSERT_EQ(step.controllers.size(), 1u);
+  EXPECT_EQ(step.controllers[0], (ControllerSpec{"path", "", {{"path_length_m", 4.0}}}));
+}
+
+TEST(ParseSceneTest, ShouldReportBadJsonWithLineAndColumn) {
+  // The third line's value is missing: the parser stops at the comma, column 14.
+  EXPECT_ERROR_STARTS("{\n  \"seed\": 7,\n  \"tick_hz\": ,\n}", "x.json:3:14: invalid JSON: ");
+  EXPECT_ERROR_STARTS("", "x.json:1:1: invalid JSON: ");
+  EXPECT_ERROR_STARTS("{\"seed\": 1} }", "x.json:1:13: invalid JSON: ");
+  EXPECT_ERROR_STARTS("{\"duration_s\": 1e999}", "x.json:1:");
+}
+
+TEST(ParseSceneTest, ShouldDefaultTheRequesterToScene) {
+  const Scene scene = parseOk(R"({"characters": [ {"id": "c", "position": [0, 0, 0]} ],
+      "script": [ {"at_s": 0, "character": "c", "immediate": {"id": "i",
+                   "target": {"object": "o"}}} ]})");
+  EXPECT_EQ(std::get<ScriptStep::Immediate>(scene.script[0].action).request.requester, "scene");
+}
+
+TEST(ParseSceneTest, ShouldRefuseDuplicateKeys) {
+  EXPECT_EQ(parseError(R"({"objects": [ {"id": "a", "position": [0, 0, 0], "id": "b"} ]})"),
+            "x.json: /objects/0/id: duplicate key");
+}
+
+TEST(ParseSceneTest, ShouldNameTheUnknownKey) {
+  EXPECT_ERROR_STARTS(R"({"objects": [ {"id": "a", "position": [0, 0, 0], "colour": 1} ]})",
+                      "x.json: /objects/0/colour: unknown key (allowed: id, position,");
+  EXPECT_ERROR_STARTS(R"({"seeds": 3})", "x.json: /seeds: unknown key");
+  EXPECT_ERROR_STARTS(R"({"characters": [ {"id": "c", "position": [0, 0, 0]} ],
+      "script": [ {"at_s": 0, "character": "c", "immediate": {"id": "i", "requester": "r",
+                   "target": {"object": "o"}, "max_time": 2}} ]})",
+                      "x.json: /script/0/immediate/max_time: unknown key");
+  // The character of set_body goes inside it.
+  EXPECT_ERROR_STARTS(R"({"characters": [ {"id": "c", "position": [0, 0, 0]} ],
+      "script": [ {"at_s": 0, "character": "c", "set_body": {"character": "c"}} ]})",
+                      "x.json: /script/0/character: unknown key for a set_body step");
+}
+
+TEST(ParseSceneTest, ShouldNameWrongTypes) {
+  EXPECT_EQ(parseError(R"({"tick_hz": "60"})"),
+            "x.json: /tick_hz: expected a number, got string \"60\"");
+  EXPECT_EQ(parseError(R"({"objects": {}})"), "x.json: /objects: expected an array, got an object");
+  EXPECT_EQ(parseError(R"([1, 2])"), "x.json: /: expected an object, got an array");
+  EXPECT_ERROR_STARTS(R"({"objects": [ {"id": "a", "position": [0, 0]} ]})",
+                      "x.json: /objects/0/position: expected an array of 3 numbers");
+  EXPECT_ERROR_STARTS(R"({"objects": [ {"id": "a", "position": [0, 0, 0], "occluder": 1} ]})",
+                      "x.json: /objects/0/occluder: expected true or false");
+  EXPECT_ERROR_STARTS(R"({"seed": 1.5})", "x.json: /seed: expected a non-negative integer");
+  EXPECT_ERROR_STARTS(R"({"characters": [ {"id": "c", "position": [0, 0, 0]} ],
+      "script": [ {"at_s": 0, "character": "c", "monitor": {"id": "m", "requester": "r",
+                   "target": {"object": "o"}, "max_times": 1.5}} ]})",
+                      "x.json: /script/0/monitor/max_times: expected an integer");
+  EXPECT_ERROR_STARTS(R"({"characters": [ {"id": "c", "position": [0, 0, 0]} ],
+      "script": [ {"at_s": 0, "character": "c", "immediate": {"id": "i", "requester": "r",
+                   "target": {"object": "o"}, "glance": "LOOK"}} ]})",
+                      "x.json: /script/0/immediate/glance: expected \"GLANCE\", \"GAZE\" or");
+}
+
+TEST(ParseSceneTest, ShouldNameMissingKeys) {
+  EXPECT_EQ(parseError(R"({"objects": [ {"id": "a"} ]})"),
+            "x.json: /objects/0: missing key \"position\"");
+  EXPECT_EQ(parseError(R"({"characters": [ {"id": "c", "position": [0, 0, 0]} ],
+      "script": [ {"character": "c", "remove_object": "o"} ]})"),
+            "x.json: /script/0: missing key \"at_s\"");
+  EXPECT_ERROR_STARTS(R"({"characters": [ {"id": "c", "position": [0, 0, 0]} ],
+      "script": [ {"at_s": 1} ]})",
+                      "x.json: /script/0: needs one of immediate, monitor, purge");
+}
+
+TEST(ParseSceneTest, ShouldRefuseUnknownPresets) {
+  EXPECT_ERROR_STARTS(
+      R"({"characters": [ {"id": "c", "preset": "sleepy", "position": [0, 0, 0]} ]})",
+      "x.json: /characters/0/preset: unknown preset \"sleepy\" (known: ");
+}
+
+TEST(ParseSceneTest, ShouldRefuseNonPositiveDurationAndTickRate) {
+  EXPECT_EQ(parseError(R"({"duration_s": -1})"), "x.json: /duration_s: must be > 0");
+  EXPECT_EQ(parseError(R"({"duration_s": 0})"), "x.json: /duration_s: must be > 0");
+  EXPECT_EQ(parseError(R"({"tick_hz": 0})"), "x.json: /tick_hz: must be > 0");
+  EXPECT_ERROR_STARTS(R"({"tick_hz": 5000})", "x.json: /tick_hz: must be in [");
+  EXPECT_ERROR_STARTS(R"({"characters": [ {"id": "c", "position": [0, 0, 0]} ],
+      "script": [ {"at_s": -0.5, "remove_object": "o"} ]})",
+                      "x.json: /script/0/at_s: must be >= 0");
+}
+
+TEST(ParseSceneTest, ShouldReportProfileErrorsAtTheParameter) {
+  EXPECT_EQ(parseError(R"({"characters": [ {"id": "c", "position": [0, 0, 0],
+                                            "profile": {"p_look_arond": 0.9}} ]})"),
+            "x.json: /characters/0/profile/p_look_arond: unknown parameter");
+  // setParameter's own message, at the parameter's place.
+  EXPECT_ERROR_STARTS(R"({"characters": [ {"id": "c", "position": [0, 0, 0],
+                                          "profile": {"p_look_around": 1.5}} ]})",
+                      "x.json: /characters/0/profile/p_look_around: ");
+  EXPECT_ERROR_STARTS(R"({"characters": [ {"id": "c", "position": [0, 0, 0],
+                                          "profile": {"p_look_around": "high"}} ]})",
+                      "x.json: /characters/0/profile/p_look_around: expected a number");
+  // Relations between parameters hold for the whole set, whatever the order of the keys:
+  // the maximum below the default minimum is fine together with a lower minimum...
+  const Scene scene = parseOk(R"({"characters": [ {"id": "c", "position": [0, 0, 0],
+      "profile": {"random_pitch_min_deg": -50, "random_pitch_max_deg": -40}} ]})");
+  ASSERT_EQ(scene.characters.size(), 1u);
+  EXPECT_EQ(scene.characters[0].profile.random_pitch_min_deg, -50.0);
+  EXPECT_EQ(scene.characters[0].profile.random_pitch_max_deg, -40.0);
+  // ...and a set that breaks them is refused at one of its parameters.
+  EXPECT_ERROR_STARTS(R"({"characters": [ {"id": "c", "position": [0, 0, 0],
+      "profile": {"random_pitch_min_deg": 10, "random_pitch_max_deg": -10}} ]})",
+                      "x.json: /characters/0/profile/random_pitch_m");
+}
+
+TEST(ParseSceneTest, ShouldRefuseOutOfRangeNumbers) {
+  EXPECT_ERROR_STARTS(R"({"objects": [ {"id": "a", "position": [0, 0, 0], "interest": 1.2} ]})",
+                      "x.json: /objects/0/interest: must be in [");
+  EXPECT_ERROR_STARTS(R"({"objects": [ {"id": "a", "position": [0, 0, 0],
+                                        "tags": {"shiny": -0.1}} ]})",
+                      "x.json: /objects/0/tags/shiny: must be in [");
+  EXPECT_ERROR_STARTS(R"({"objects": [ {"id": "a", "position": [0, 0, 0],
+                                        "shape": {"sphere": {"radius": 0}}} ]})",
+                      "x.json: /objects/0/shape/sphere/radius: must be > 0");
+  EXPECT_ERROR_STARTS(R"({"objects": [ {"id": "a", "position": [0, 0, 0],
+                            "shape": {"box": {"half_extents": [1, -1, 1]}}} ]})",
+                      "x.json: /objects/0/shape/box/half_extents/1: must be > 0");
+  EXPECT_ERROR_STARTS(R"({"characters": [ {"id": "c", "position": [0, 0, 0], "ipd_m": 0.5} ]})",
+                      "x.json: /characters/0/ipd_m: must be in [");
+  EXPECT_ERROR_STARTS(R"({"characters": [ {"id": "c", "position": [0, 0, 0]} ],
+      "script": [ {"at_s": 0, "character": "c", "monitor": {"id": "m", "requester": "r",
+                   "target": {"object": "o"}, "max_times": 0}} ]})",
+                      "x.json: /script/0/monitor/max_times: must be >= 1");
+  EXPECT_ERROR_STARTS(R"({"characters": [ {"id": "c", "position": [0, 0, 0]} ],
+      "script": [ {"at_s": 0, "character": "c", "monitor": {"id": "m", "requester": "r",
+                   "target": {"object": "o"}, "interval_s": -1}} ]})",
+                      "x.json: /script/0/monitor/interval_s: must be >= 0");
+  EXPECT_ERROR_STARTS(R"({"characters": [ {"id": "c", "position": [0, 0, 0]} ],
+      "script": [ {"at_s": 0, "character": "c", "immediate": {"id": "i", "requester": "r",
+                   "target": {"local": [0, 0, 0]}}} ]})",
+                      "x.json: /script/0/immediate/target/local: a local target needs a");
+}
+
+TEST(ParseSceneTest, ShouldRefuseDanglingAndDuplicateIds) {
+  EXPECT_EQ(parseError(R"({"characters": [ {"id": "c", "position": [0, 0, 0]} ],
+      "script": [ {"at_s": 1, "character": "nobody", "purge": {"request": "m"}} ]})"),
+            "x.json: /script/0/character: unknown character \"nobody\"");
+  EXPECT_EQ(parseError(R"({"characters": [ {"id": "c", "position": [0, 0, 0]} ],
+      "script": [ {"at_s": 1, "set_body": {"character": "d", "heading_deg": 3}} ]})"),
+            "x.json: /script/0/set_body/character: unknown character \"d\"");
+  EXPECT_EQ(parseError(R"({"objects": [ {"id": "a", "position": [0, 0, 0]},
+                                      {"id": "a", "position": [1, 0, 0]} ]})"),
+            "x.json: /objects/1/id: duplicate object id \"a\"");
+  EXPECT_EQ(parseError(R"({"characters": [ {"id": "c", "position": [0, 0, 0]},
+                                         {"id": "c", "position": [1, 0, 0]} ]})"),
+            "x.json: /characters/1/id: duplicate character id \"c\"");
+  EXPECT_EQ(parseError(R"({"characters": [ {"id": "c", "position": [0, 0, 0],
+                                          "aware_of": ["ghost"]} ]})"),
+            "x.json: /characters/0/aware_of/0: unknown object \"ghost\"");
+}
+
+TEST(ParseSceneTest, ShouldRefuseMalformedControllers) {
+  EXPECT_ERROR_STARTS(R"({"characters": [ {"id": "c", "position": [0, 0, 0],
+                                          "controllers": [ {"sonar": {}} ]} ]})",
+                      "x.json: /characters/0/controllers/0/sonar: unknown key");
+  EXPECT_EQ(parseError(R"({"characters": [ {"id": "c", "position": [0, 0, 0],
+                                          "controllers": [ {"tag": {}} ]} ]})"),
+            "x.json: /characters/0/controllers/0/tag: missing key \"name\"");
+  EXPECT_EQ(parseError(R"({"characters": [ {"id": "c", "position": [0, 0, 0],
+                                          "controllers": [ {"path": {"width": 2}} ]} ]})"),
+            "x.json: /characters/0/controllers/0/path/width: unknown parameter");
+  EXPECT_ERROR_STARTS(R"({"characters": [ {"id": "c", "position": [0, 0, 0],
+                            "controllers": [ {"moving": {}, "path": {}} ]} ]})",
+                      "x.json: /characters/0/controllers/0: expected an object with one key");
+  EXPECT_EQ(parseError(R"({"characters": [ {"id": "c", "position": [0, 0, 0],
+                            "controllers": [ {"moving": {}}, {"moving": {}} ]} ]})"),
+            "x.json: /characters/0/controllers/1: duplicate controller \"moving\"");
+}
+
+TEST(ParseSceneTest, ShouldEscapeKeysInPointers) {
+  EXPECT_ERROR_STARTS(R"({"objects": [ {"id": "a", "position": [0, 0, 0], "a/b~c": 1} ]})",
+                      "x.json: /objects/0/a~1b~0c: unknown key");
+}
+
+#ifdef GAZECAST_SOURCE_DIR
+TEST(LoadSceneFileTest, ShouldParseEveryShippedScene) {
+  int count = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(GAZECAST_SOURCE_DIR "/scenes")) {
+    if (entry.path().extension() != ".json") continue;
+    ++count;
+    std::variant<Scene, SceneFileError> loaded = loadSceneFile(entry.path().string());
+    if (const auto* error = std::get_if<SceneFileError>(&loaded)) ADD_FAILURE() << error->message;
+  }
+  EXPECT_GT(count, 0);
+}
+#endif
+
+TEST(LoadSceneFileTest, ShouldTellAnUnreadableFileFromABadScene) {
+  std::variant<Scene, SceneFileError> loaded = loadSceneFile("/nonexistent/scene.json");
+  ASSERT_TRUE(std::holds_alternative<SceneFileError>(loaded));
+  EXPECT_EQ(std::get<SceneFileError>(loaded).kind, SceneFileError::Kind::kIo);
+  EXPECT_TRUE(startsWith(std::get<SceneFileError>(loaded).message, "/nonexistent/scene.json: "));
+}
+
+}  // namespace
+}  // namespace gazecast
