@@ -78,7 +78,7 @@ TEST_F(AttentionManagerTest, ImmediateRejectedAtProcessingReleasesLock) {
   EXPECT_EQ(immediate(objectRequest("i2", "right")).kind, EventKind::kAccepted);
 }
 
-// R4 edge case: a monitor due while an immediate is active waits for that look to end.
+// R1, R4 edge case: a monitor due while an immediate is active waits for that look to end.
 TEST_F(AttentionManagerTest, MonitorDueDuringImmediateWaits) {
   immediate(objectRequest("i1", "left", Glance::kGaze));
   step();
@@ -346,6 +346,36 @@ TEST_F(AttentionManagerTest, MalformedCallsAreRefusedAndChangeNothing) {
   step();
   EXPECT_TRUE(eventsOf("b").empty());
   EXPECT_EQ(immediate(objectRequest("ok", "left")).kind, EventKind::kAccepted);
+}
+
+Profile alwaysDefaultDirection() {
+  Profile p;
+  p.p_look_around = 0.0;
+  return p;
+}
+
+class DefaultDirectionTest : public testing::WorldFixture {
+ protected:
+  DefaultDirectionTest() : WorldFixture(alwaysDefaultDirection()) {}
+};
+
+// R6: without requests, undirected attention; with p_look_around = 0 every look is a Local
+// request in the default direction (forward, pitched by the preferred angle), no variation.
+TEST_F(DefaultDirectionTest, UndirectedDefaultDirectionHasNoVariation) {
+  addObject(sphereAt("statue", {0, 1.6, 8}, 0.5, 1.0));
+  run(60 * 30);
+  const Vec3 expected = glm::normalize(Vec3(0.0, std::sin(-10.0 * std::acos(-1.0) / 180.0),
+                                            std::cos(-10.0 * std::acos(-1.0) / 180.0)));
+  const Vec3 eye(0.0, 1.65, 0.0);
+  std::uint64_t looks = 0;
+  for (const auto& f : frames_) {
+    ASSERT_EQ(f.source, Source::kUndirected);
+    ASSERT_EQ(f.focus_kind, TargetKind::kLocal);
+    ASSERT_NEAR(glm::length(glm::normalize(f.focus_point - eye) - expected), 0.0, 1e-12);
+    looks = f.look_seq;
+  }
+  EXPECT_GT(looks, 10u);         // many looks, all alike
+  EXPECT_TRUE(events_.empty());  // requests made inside the model need no events (R15)
 }
 
 }  // namespace
