@@ -5,8 +5,10 @@ include(GoogleTest)
 add_executable(gazecast_unit_tests
   unit/attention_manager_test.cpp
   unit/gaze_motor_test.cpp
+  unit/perception_test.cpp
   unit/profile_test.cpp
-  unit/scene_test.cpp)
+  unit/scene_test.cpp
+  unit/spatial_index_test.cpp)
 target_include_directories(gazecast_unit_tests PRIVATE support ${PROJECT_SOURCE_DIR}/server/core/src)
 target_compile_definitions(gazecast_unit_tests PRIVATE GAZECAST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(gazecast_unit_tests
@@ -16,6 +18,7 @@ gtest_discover_tests(gazecast_unit_tests PROPERTIES LABELS unit DISCOVERY_TIMEOU
 # Scenario tier: whole runs, statistics, the paper's figures and determinism.
 add_executable(gazecast_scenario_tests
   scenario/columns_test.cpp
+  scenario/perception_test.cpp
   scenario/statistics_test.cpp)
 target_include_directories(gazecast_scenario_tests PRIVATE support ${PROJECT_SOURCE_DIR}/server/core/src)
 target_compile_definitions(gazecast_scenario_tests PRIVATE GAZECAST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -5,6 +5,10 @@ add_library(gazecast_core
   src/geometry.cpp
   src/gaze_motor.cpp
   src/attention_manager.cpp
+  src/controllers.cpp
+  src/peripheral_controllers.cpp
+  src/perception.cpp
+  src/spatial_index.cpp
   src/world.cpp)
 add_library(gazecast::core ALIAS gazecast_core)
 target_include_directories(gazecast_core PUBLIC include PRIVATE src)

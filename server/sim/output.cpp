@@ -62,6 +62,14 @@ OrderedJson frameToJson(const Frame& frame, double tick_hz) {
   j["shoulders"] = std::move(shoulders);
   j["gaze_dir"] = vec3Json(frame.gaze_dir);
   j["fixation"] = vec3Json(frame.fixation);
+  OrderedJson collisions = OrderedJson::array();
+  for (const CollisionCourse& c : frame.collisions) {
+    OrderedJson entry;
+    entry["object"] = c.object;
+    entry["ttc_s"] = c.ttc_s;
+    collisions.push_back(std::move(entry));
+  }
+  j["collision"] = std::move(collisions);
   return j;
 }
 

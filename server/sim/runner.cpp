@@ -44,7 +44,6 @@ class SceneRun {
   }
 
   void run(const StepSink& sink) {
-    warnAboutControllers();
     const double tick_hz = settings_.world.tick_hz;
     std::size_t next_step = 0;
     for (std::int64_t n = 0; n <= settings_.last_tick; ++n) {
@@ -64,21 +63,6 @@ class SceneRun {
   }
 
  private:
-  // The core takes no controllers yet (R17): say once that the scene's lists are ignored
-  // rather than let the run look as if they applied.
-  void warnAboutControllers() {
-    bool any = false;
-    for (const auto& list : scene_.controllers) any = any || list.has_value();
-    for (const ScriptStep& step : scene_.script) {
-      any = any || std::holds_alternative<ScriptStep::SetControllers>(step.action);
-    }
-    if (any) {
-      warn_(scene_.source +
-            ": controllers are parsed but not applied yet (the core has no "
-            "controller API); every character keeps the default set");
-    }
-  }
-
   void apply(const ScriptStep& step) {
     const auto warnIf = [&](const std::string* error) {
       if (error != nullptr) warn_(stepPlace(scene_, step) + ": " + *error);
@@ -106,7 +90,8 @@ class SceneRun {
             setBody(action, step);
           } else {
             static_assert(std::is_same_v<T, ScriptStep::SetControllers>);
-            // Not applied yet: see warnAboutControllers().
+            const Error error = world_.setControllers(action.character, action.controllers);
+            warnIf(error ? &*error : nullptr);
           }
         },
         step.action);

@@ -429,23 +429,26 @@ std::vector<ControllerSpec> parseControllers(const Node& node) {
       entry.failType("an object with one key (" + joined(kKinds) + ")");
     }
     entry.requireObject(kKinds);
+    const std::string kind = entry.json().begin().key();
     ControllerSpec spec;
-    spec.name = entry.json().begin().key();
-    const Node body = entry.get(spec.name);
+    spec.kind = *controllerKindNamed(kind);
+    const Node body = entry.get(kind);
     if (!body.json().is_object()) body.failType("an object");
     for (const auto& [key, value] : body.json().items()) {
       const Node field = *body.find(key);
-      if (key == "name" && spec.name == "tag") {
+      if (key == "name" && spec.kind == ControllerKind::kTag) {
         spec.tag_name = field.nonEmptyString();
       } else {
         spec.overrides.emplace_back(key, parseOverride(field, key));
       }
     }
-    if (spec.name == "tag" && spec.tag_name.empty()) body.fail("missing key \"name\"");
+    if (spec.kind == ControllerKind::kTag && spec.tag_name.empty())
+      body.fail("missing key \"name\"");
     for (const ControllerSpec& earlier : out) {
-      if (earlier.name == spec.name && earlier.tag_name == spec.tag_name) {
-        entry.fail(spec.name == "tag" ? "duplicate tag controller " + inQuotes(spec.tag_name)
-                                      : "duplicate controller " + inQuotes(spec.name));
+      if (earlier.name() == spec.name()) {
+        entry.fail(spec.kind == ControllerKind::kTag
+                       ? "duplicate tag controller " + inQuotes(spec.tag_name)
+                       : "duplicate controller " + inQuotes(kind));
       }
     }
     out.push_back(std::move(spec));
@@ -495,16 +498,10 @@ Profile parseProfile(const Node& character) {
   return profile;
 }
 
-struct ParsedCharacter {
-  CharacterDef def;
-  std::optional<std::vector<ControllerSpec>> controllers;
-};
-
-ParsedCharacter parseCharacter(const Node& node, const std::set<std::string>& object_ids) {
+CharacterDef parseCharacter(const Node& node, const std::set<std::string>& object_ids) {
   node.requireObject({"id", "preset", "profile", "position", "heading_deg", "velocity",
                       "eye_height_m", "ipd_m", "aware_of", "controllers"});
-  ParsedCharacter out;
-  CharacterDef& def = out.def;
+  CharacterDef def;
   def.id = node.get("id").nonEmptyString();
   def.profile = parseProfile(node);
   def.body.position_m = node.get("position").vec3();
@@ -524,9 +521,9 @@ ParsedCharacter parseCharacter(const Node& node, const std::set<std::string>& ob
     }
   }
   if (std::optional<Node> controllers = node.find("controllers")) {
-    out.controllers = parseControllers(*controllers);
+    def.controllers = parseControllers(*controllers);
   }
-  return out;
+  return def;
 }
 
 std::string knownCharacter(const Node& node, const std::set<std::string>& characters) {
@@ -616,12 +613,11 @@ Scene parseRoot(const Node& root) {
   std::set<std::string> character_ids;
   if (std::optional<Node> characters = root.find("characters")) {
     for (const Node& node : characters->elements()) {
-      ParsedCharacter c = parseCharacter(node, object_ids);
-      if (!character_ids.insert(c.def.id).second) {
-        node.get("id").fail("duplicate character id " + inQuotes(c.def.id));
+      CharacterDef c = parseCharacter(node, object_ids);
+      if (!character_ids.insert(c.id).second) {
+        node.get("id").fail("duplicate character id " + inQuotes(c.id));
       }
-      scene.characters.push_back(std::move(c.def));
-      scene.controllers.push_back(std::move(c.controllers));
+      scene.characters.push_back(std::move(c));
     }
   }
 

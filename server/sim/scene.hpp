@@ -26,17 +26,6 @@ inline constexpr double kSceneMaxDurationS = 1e6;  ///< keeps the tick count far
 /// tick 6 of 60 Hz although 6 / 60.0 is not exactly 0.1.
 inline constexpr double kSceneTimeEpsilonS = 1e-9;
 
-/// A peripheral controller as written in a scene (R17): `interest`, `moving`, `path` or
-/// `tag`. Parsed and validated only; the core does not take controllers yet.
-struct ControllerSpec {
-  std::string name;      ///< "interest", "moving", "path" or "tag"
-  std::string tag_name;  ///< for "tag": the tag it selects objects by, not empty
-  /// Profile parameters overridden for this controller (canonical names, validated ranges),
-  /// in name order.
-  std::vector<std::pair<std::string, double>> overrides;
-  bool operator==(const ControllerSpec&) const = default;
-};
-
 /// One timed step of a scene's script. Steps apply before the first tick n with
 /// n / tick_hz >= at_s, in (at_s, file_index) order.
 struct ScriptStep {
@@ -69,7 +58,7 @@ struct ScriptStep {
     /// `current` with the given fields replaced.
     BodyPose applyTo(BodyPose current) const;
   };
-  /// Replaces a character's controllers (R17). Parsed only, for now.
+  /// Replaces a character's controllers (R17).
   struct SetControllers {
     std::string character;
     std::vector<ControllerSpec> controllers;
@@ -88,9 +77,6 @@ struct Scene {
   double duration_s = 30.0;  ///< [Limit: > 0]
   std::vector<ObjectState> objects;
   std::vector<CharacterDef> characters;
-  /// Parallel to `characters`: the controllers a character's entry lists, or empty when
-  /// the entry has no "controllers" key (the core's default set, R17).
-  std::vector<std::optional<std::vector<ControllerSpec>>> controllers;
   std::vector<ScriptStep> script;  ///< sorted by (at_s, file_index)
 };
 

@@ -187,7 +187,9 @@ TEST(ShippedScenesTest, EveryRequestGetsExactlyOneTerminalEvent) {
     }
     for (const auto& [key, events] : by_request) {
       if (events.front().reason == Reason::kUnknownRequest) continue;  // a purge's answer
-      const bool is_monitor = monitors.contains(key);
+      // Peripheral controllers name their requests CONTROLLER:OBJECT:monitor|immediate:N.
+      const bool is_monitor =
+          monitors.contains(key) || key.second.find(":monitor:") != std::string::npos;
       // Walk the request's lives (an id may be reused once its request has ended): a life
       // opens with ACCEPTED and closes with its one terminal event; LOCK_BUSY and refusals
       // at submission are lives of one event. A DUPLICATE_ID refusal never touches the
@@ -249,9 +251,9 @@ TEST(DeterminismTest, GoldenHashOfLongColumnsRun) {
   RunOptions other_seed = long_run;
   other_seed.seed = scene.world.seed + 1;
   EXPECT_NE(first, jsonLines(scene, other_seed));
-  EXPECT_EQ(fnv1a(first), 0xd495034537da1421ULL)
+  EXPECT_EQ(fnv1a(first), 0xb36c3d9786830346ULL)
       << std::hex << "0x" << fnv1a(first) << " over "
-      << std::count(first.begin(), first.end(), '\n') << " lines";
+      << std::count(first.begin(), first.end(), '\n') << std::dec << " lines";
 }
 
 }  // namespace

@@ -1,6 +1,7 @@
 // Rule tests for the attention manager, through the public World API. Each test cites the
 // rule of attention-model.md it checks.
 
+#include "spatial_index.hpp"
 #include "world_fixture.hpp"
 
 #include <cmath>
@@ -306,7 +307,7 @@ TEST_F(AttentionManagerTest, AwarenessJoinsAndLeaves) {
   auto list = world_.awareness("c");
   EXPECT_NE(std::find(list.begin(), list.end(), "left"), list.end());
   addObject(sphereAt("statue", {0, 1.6, 8}, 0.5, 0.9));  // interesting, ahead, in view
-  step();
+  run(kSweepPhases);  // the periphery sweep covers everything in kSweepPhases ticks
   list = world_.awareness("c");
   EXPECT_NE(std::find(list.begin(), list.end(), "statue"), list.end());
   addObject(sphereAt("dull", {0.5, 1.6, 8}, 0.5, 0.0));   // interest 0: never added

@@ -18,7 +18,7 @@ TEST(ProfileTest, DefaultsMatchTheDesignTable) {
   EXPECT_EQ(p.preferred_pitch_deg, -10);
   EXPECT_EQ(p.head_speed_deg_s, 180);
   EXPECT_EQ(p.peripheral_monitor_interval_s, 3);
-  EXPECT_EQ(profileParameters().size(), 33u);
+  EXPECT_EQ(profileParameters().size(), 35u);  // the table plus two extensions
   for (const auto& info : profileParameters()) {
     EXPECT_EQ(findParameter(info.name), &info);
     const double v = p.*(info.field);

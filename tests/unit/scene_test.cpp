@@ -93,8 +93,7 @@ TEST(ParseSceneTest, ShouldReadEveryFieldOfTheExample) {
   EXPECT_EQ(walker.body.eye_height_m, 1.65);
   EXPECT_EQ(walker.body.ipd_m, 0.064);
   EXPECT_EQ(walker.aware_of, std::vector<std::string>{"col-1"});
-  ASSERT_EQ(scene.controllers.size(), 1u);
-  EXPECT_FALSE(scene.controllers[0].has_value());
+  EXPECT_FALSE(walker.controllers.has_value());  // the default set
 
   ASSERT_EQ(scene.script.size(), 6u);
   const auto& immediate = std::get<ScriptStep::Immediate>(scene.script[0].action);
@@ -234,21 +233,23 @@ TEST(ParseSceneTest, ShouldKeepControllerLists) {
       { "id": "d", "position": [1, 0, 0], "controllers": [] } ],
     "script": [ { "at_s": 1, "set_controllers": { "character": "d",
                   "controllers": [ { "path": { "path_length_m": 4 } } ] } } ] })");
-  ASSERT_EQ(scene.controllers.size(), 2u);
-  ASSERT_TRUE(scene.controllers[0].has_value());
-  const std::vector<ControllerSpec>& list = *scene.controllers[0];
+  ASSERT_EQ(scene.characters.size(), 2u);
+  ASSERT_TRUE(scene.characters[0].controllers.has_value());
+  const std::vector<ControllerSpec>& list = *scene.characters[0].controllers;
   ASSERT_EQ(list.size(), 4u);
-  EXPECT_EQ(list[0], (ControllerSpec{"interest", "", {}}));
-  EXPECT_EQ(list[1], (ControllerSpec{"moving", "", {{"moving_speed_threshold_m_s", 0.5}}}));
-  EXPECT_EQ(list[2], (ControllerSpec{"tag", "ball", {}}));
-  EXPECT_EQ(list[3], (ControllerSpec{"tag", "shiny", {{"imminent_ttc_s", 2.0}}}));
+  EXPECT_EQ(list[0], (ControllerSpec{ControllerKind::kInterest, "", {}}));
+  EXPECT_EQ(list[1],
+            (ControllerSpec{ControllerKind::kMoving, "", {{"moving_speed_threshold_m_s", 0.5}}}));
+  EXPECT_EQ(list[2], (ControllerSpec{ControllerKind::kTag, "ball", {}}));
+  EXPECT_EQ(list[3], (ControllerSpec{ControllerKind::kTag, "shiny", {{"imminent_ttc_s", 2.0}}}));
   // An empty list is kept as given: it means "no controllers", not "the default set".
-  ASSERT_TRUE(scene.controllers[1].has_value());
-  EXPECT_TRUE(scene.controllers[1]->empty());
+  ASSERT_TRUE(scene.characters[1].controllers.has_value());
+  EXPECT_TRUE(scene.characters[1].controllers->empty());
   const auto& step = std::get<ScriptStep::SetControllers>(scene.script[0].action);
   EXPECT_EQ(step.character, "d");
   ASSERT_EQ(step.controllers.size(), 1u);
-  EXPECT_EQ(step.controllers[0], (ControllerSpec{"path", "", {{"path_length_m", 4.0}}}));
+  EXPECT_EQ(step.controllers[0],
+            (ControllerSpec{ControllerKind::kPath, "", {{"path_length_m", 4.0}}}));
 }
 
 TEST(ParseSceneTest, ShouldReportBadJsonWithLineAndColumn) {

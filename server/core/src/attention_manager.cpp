@@ -13,11 +13,33 @@ constexpr double kUndirectedMinDistanceM = 0.3;
 
 Vec3 bodyForward(const BodyPose& body) { return geom::directionOf(body.heading_deg, 0.0); }
 
+// The immediate channel (R2, R3) carries clients' immediate requests and the peripheral
+// controllers' captures (R18).
+bool isImmediateChannel(Source source) {
+  return source == Source::kImmediate || source == Source::kPeripheral;
+}
+
 }  // namespace
 
 AttentionManager::AttentionManager(std::string id, const Profile& profile, const BodyPose& body,
                                    std::uint64_t world_seed)
     : id_(std::move(id)), profile_(profile), body_(body), rng_(world_seed, id_) {}
+
+void AttentionManager::setProfile(const Profile& profile) {
+  profile_ = profile;
+  std::vector<ControllerSpec> specs;
+  for (const auto& c : controllers_) specs.push_back(c.spec);
+  setControllers(specs);
+}
+
+void AttentionManager::setControllers(const std::vector<ControllerSpec>& controllers) {
+  controllers_.clear();
+  for (const auto& spec : controllers) {
+    Controller c{spec, spec.name(), profile_};
+    for (const auto& [name, value] : spec.overrides) (void)setParameter(c.params, name, value);
+    controllers_.push_back(std::move(c));
+  }
+}
 
 std::vector<std::string> AttentionManager::awareness() const {
   std::vector<std::string> ids;
@@ -143,7 +165,7 @@ void AttentionManager::endLook(Reason reason, const Emitter& emit) {
   look_.reset();
   if (!ended.from_request) return;
   emit.event(id_, ended.request_id, ended.requester, EventKind::kEnded, reason);
-  if (ended.source == Source::kImmediate) {
+  if (isImmediateChannel(ended.source)) {
     releaseLockIf(ended.request_id);  // R3: a look cut short before arrival frees the channel
     return;
   }
@@ -164,7 +186,7 @@ void AttentionManager::arrive(const WorldView& view, const Emitter& emit) {
   look_->arrived_tick = view.tick;
   if (!look_->from_request) return;
   emit.event(id_, look_->request_id, look_->requester, EventKind::kArrived);
-  if (look_->source == Source::kImmediate) {
+  if (isImmediateChannel(look_->source)) {
     releaseLockIf(look_->request_id);
   } else {
     for (auto& m : monitors_) {
@@ -202,6 +224,11 @@ void AttentionManager::addAwareness(const std::string& object_id, double t, cons
 
 SubmitOutcome AttentionManager::submitImmediate(const Request& request, const WorldView& view,
                                                 const Emitter& emit) {
+  return acceptImmediate(request, Source::kImmediate, view, emit);
+}
+
+SubmitOutcome AttentionManager::acceptImmediate(const Request& request, Source source,
+                                                const WorldView& view, const Emitter& emit) {
   SubmitOutcome outcome;
   if (isLive(request.id)) {
     outcome = {EventKind::kRejected, Reason::kDuplicateId, {}, {}};
@@ -213,6 +240,7 @@ SubmitOutcome AttentionManager::submitImmediate(const Request& request, const Wo
   } else {
     outcome = {EventKind::kAccepted, Reason::kNone, {}, {}};
     pending_immediate_ = request;
+    pending_source_ = source;
     lock_holder_ = request.id;
     lock_requester_ = request.requester;
   }
@@ -272,6 +300,7 @@ void AttentionManager::onObjectRemoved(const std::string& object_id, const Emitt
   if (look_ && look_->target.kind == TargetKind::kObject && look_->target.object_id == object_id) {
     endLook(Reason::kObjectRemoved, emit);
   }
+  captured_.erase(object_id);
   if (const auto it = aware_index_.find(object_id); it != aware_index_.end()) {
     // R19: objects that leave the world leave the list (which keeps its joining order).
     awareness_.erase(awareness_.begin() + static_cast<std::ptrdiff_t>(it->second));
@@ -288,7 +317,7 @@ void AttentionManager::cancelAll(Reason reason, const Emitter& emit) {
                reason);
     pending_immediate_.reset();
   }
-  if (look_ && look_->from_request && look_->source == Source::kImmediate) {
+  if (look_ && look_->from_request && isImmediateChannel(look_->source)) {
     emit.event(id_, look_->request_id, look_->requester, EventKind::kCancelled, reason);
   }
   for (const auto& m : monitors_) {
@@ -326,7 +355,7 @@ void AttentionManager::processImmediate(const WorldView& view, const Emitter& em
     return;
   }
   if (look_) endLook(Reason::kInterrupted, emit);
-  startLook(Source::kImmediate, request, true, view, emit);
+  startLook(pending_source_, request, true, view, emit);
 }
 
 // R4: of the monitors past their interval, the one furthest past it; a refused one is
@@ -396,29 +425,6 @@ void AttentionManager::chooseNext(const WorldView& view, const Emitter& emit) {
   if (!chooseMonitor(view, emit)) undirected(view, emit);
 }
 
-// R17's interest controller (R16 periphery): objects of some interest that the character
-// can see join its awareness list; the sweep covers kInterestScanBudget objects a tick.
-void AttentionManager::sweepPeriphery(const WorldView& view, const Emitter& emit) {
-  const auto objects = view.objects();
-  if (objects.empty()) return;
-  const Vec3 eye = GazeMotor::eyeCentre(body_);
-  const Vec3 centre_of_vision = motor_.gazeDirection(body_);
-  const double range2 = profile_.perception_range_m * profile_.perception_range_m;
-  const double cos_half = std::cos(geom::toRad(profile_.peripheral_half_angle_deg));
-  const std::size_t budget = std::min(objects.size(), kInterestScanBudget);
-  for (std::size_t k = 0; k < budget; ++k) {
-    const ObjectState& object = objects[sweep_cursor_++ % objects.size()];
-    if (object.interest <= 0.0) continue;
-    const Vec3 to_object = object.position_m - eye;
-    const double dist2 = glm::dot(to_object, to_object);
-    if (dist2 > range2 || dist2 < 1e-12) continue;
-    if (glm::dot(to_object, centre_of_vision) < cos_half * std::sqrt(dist2)) continue;
-    if (view.occluded(eye, object.position_m, &object)) continue;
-    markAware(object.id, view.t, emit);
-  }
-  sweep_cursor_ %= objects.size();
-}
-
 void AttentionManager::step(const WorldView& view, const Emitter& emit, Frame& frame) {
   // Motion over the tick that just passed (tick 0 is the initial state: nothing moves).
   if (look_ && view.tick > 0) {
@@ -430,6 +436,7 @@ void AttentionManager::step(const WorldView& view, const Emitter& emit, Frame& f
     if (look_->target.kind == TargetKind::kObject) markAware(look_->target.object_id, view.t, emit);
   }
   checkMonitors(view, emit);
+  perceive(view, emit);  // R16-R18: may take the immediate channel for an imminent object
   if (pending_immediate_) processImmediate(view, emit);
   // R10: a look lasts its length from arrival, then the next request is chosen this tick.
   if (look_ && look_->arrived &&
@@ -437,8 +444,8 @@ void AttentionManager::step(const WorldView& view, const Emitter& emit, Frame& f
     endLook(Reason::kNone, emit);
   }
   if (!look_) chooseNext(view, emit);
-  sweepPeriphery(view, emit);
   fillFrame(view, frame);
+  findCollisions(view, frame);
 }
 
 void AttentionManager::fillFrame(const WorldView& view, Frame& frame) const {

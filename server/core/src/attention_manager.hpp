@@ -5,6 +5,7 @@
 // awareness list with the default interest controller (R17, R19).
 
 #include "gaze_motor.hpp"
+#include "gazecast/controllers.hpp"
 #include "gazecast/profile.hpp"
 #include "gazecast/types.hpp"
 #include "gazecast/world.hpp"
@@ -21,9 +22,6 @@ namespace gazecast {
 /// Distance at which a Local (direction) target is fixated: far enough that vergence is
 /// negligible, so only the direction matters.
 inline constexpr double kLocalFocusDistanceM = 10.0;
-/// Objects the interest controller examines per tick (a round-robin sweep), so the cost of
-/// a tick stays bounded however many objects the world holds.
-inline constexpr std::size_t kInterestScanBudget = 64;
 
 class AttentionManager {
  public:
@@ -36,7 +34,9 @@ class AttentionManager {
   /// Dead reckoning of the body between pose updates.
   void moveBody(double dt_s) { body_.position_m += body_.velocity_m_s * dt_s; }
   const Profile& profile() const { return profile_; }
-  void setProfile(const Profile& profile) { profile_ = profile; }
+  void setProfile(const Profile& profile);
+  /// R17: the peripheral controllers, each with its own view of the parameters.
+  void setControllers(const std::vector<ControllerSpec>& controllers);
   std::vector<std::string> awareness() const;
 
   /// R19: objects the character knows of from the start.
@@ -49,7 +49,8 @@ class AttentionManager {
   /// Every live request gets CANCELLED with the reason (R15).
   void cancelAll(Reason reason, const Emitter& emit);
 
-  /// One tick: motion, arrival, R5 checks, arbitration, awareness, and the frame.
+  /// One tick: motion, arrival, R5 checks, perception (R16-R18), arbitration, awareness,
+  /// collision courses, and the frame.
   void step(const WorldView& view, const Emitter& emit, Frame& frame);
 
  private:
@@ -76,6 +77,17 @@ class AttentionManager {
     std::string object_id;
     double last_seen_t = 0.0;
   };
+  struct Controller {
+    ControllerSpec spec;
+    std::string name;  // the requester of its requests
+    Profile params;    // the character's profile with the controller's overrides
+  };
+  // The most imminent object of a tick's scan, to become an immediate request (R18).
+  struct Imminent {
+    const ObjectState* object = nullptr;
+    double ttc_s = 0.0;
+    const Controller* controller = nullptr;
+  };
 
   bool isLive(const std::string& request_id) const;
   std::optional<Vec3> resolvePoint(const Target& target, const WorldView& view,
@@ -86,6 +98,8 @@ class AttentionManager {
 
   void startLook(Source source, const Request& request, bool from_request, const WorldView& view,
                  const Emitter& emit);
+  SubmitOutcome acceptImmediate(const Request& request, Source source, const WorldView& view,
+                                const Emitter& emit);
   void endLook(Reason reason, const Emitter& emit);
   void arrive(const WorldView& view, const Emitter& emit);
   void removeMonitor(std::size_t index, Reason reason, const Emitter& emit);
@@ -96,7 +110,14 @@ class AttentionManager {
   void chooseNext(const WorldView& view, const Emitter& emit);
   bool chooseMonitor(const WorldView& view, const Emitter& emit);
   void undirected(const WorldView& view, const Emitter& emit);
-  void sweepPeriphery(const WorldView& view, const Emitter& emit);
+  void perceive(const WorldView& view, const Emitter& emit);
+  bool selects(const Controller& c, const ObjectState& object) const;
+  bool busyWith(const std::string& object_id) const;
+  void submitPeripheralMonitor(const Controller& c, const ObjectState& object,
+                               const WorldView& view, const Emitter& emit);
+  void submitPeripheralImmediate(const Imminent& imminent, const WorldView& view,
+                                 const Emitter& emit);
+  void findCollisions(const WorldView& view, Frame& frame) const;
   void markAware(const std::string& object_id, double t, const Emitter& emit);
   void fillFrame(const WorldView& view, Frame& frame) const;
 
@@ -108,12 +129,17 @@ class AttentionManager {
 
   std::optional<Look> look_;
   std::uint64_t look_seq_ = 0;
-  std::optional<Request> pending_immediate_;  // accepted, processed at the next step (R2)
-  std::string lock_holder_, lock_requester_;  // R3: empty when the channel is free
-  std::vector<Monitor> monitors_;             // R4: in order of submission
-  std::vector<AwareEntry> awareness_;         // R19: in order of joining
+  std::optional<Request> pending_immediate_;    // accepted, processed at the next step (R2)
+  Source pending_source_ = Source::kImmediate;  // kPeripheral for captures (R18)
+  std::string lock_holder_, lock_requester_;    // R3: empty when the channel is free
+  std::vector<Monitor> monitors_;               // R4: in order of submission
+  std::vector<AwareEntry> awareness_;           // R19: in order of joining
   std::unordered_map<std::string, std::size_t> aware_index_;  // object id -> awareness_ index
-  std::size_t sweep_cursor_ = 0;
+  std::vector<Controller> controllers_;
+  std::unordered_map<std::string, bool> captured_;  // R18: objects a controller already took up
+  // Numbers the controllers' request ids, "CONTROLLER:OBJECT:monitor|immediate:N".
+  std::uint64_t peripheral_requests_ = 0;
+  std::vector<std::uint32_t> candidates_;  // scratch: this tick's perceived objects
 };
 
 }  // namespace gazecast

@@ -7,8 +7,6 @@
 namespace gazecast {
 namespace {
 
-constexpr double kHuge = 1e9;
-
 // The design table of attention-model.md, with the valid range of each parameter.
 constexpr std::array kParameters = {
     ParameterInfo{"glance_mean_s", &Profile::glance_mean_s, 0.01, 60, false,
@@ -74,8 +72,12 @@ constexpr std::array kParameters = {
                   false, "speed above which an object is moving (R17)"},
     ParameterInfo{"path_half_width_m", &Profile::path_half_width_m, 0, 100, false,
                   "half width of the path corridor (R17)"},
-    ParameterInfo{"path_length_m", &Profile::path_length_m, 0, kHuge, false,
+    ParameterInfo{"path_length_m", &Profile::path_length_m, 0, 1000, false,
                   "length of the path corridor (R17)"},
+    ParameterInfo{"collision_horizon_s", &Profile::collision_horizon_s, 0, 60, false,
+                  "look-ahead of the collision-course test"},
+    ParameterInfo{"body_radius_m", &Profile::body_radius_m, 0, 5, false,
+                  "radius of the body for the collision-course test"},
 };
 
 struct Preset {

@@ -11,12 +11,7 @@
 namespace gazecast {
 
 bool WorldView::occluded(const Vec3& from, const Vec3& to, const ObjectState* target) const {
-  for (const std::size_t i : occluders_) {
-    const ObjectState& o = objects_[i];
-    if (&o == target || !geom::segmentHitsShape(from, to, o.shape, o.position_m)) continue;
-    if (!geom::containsPoint(o.shape, o.position_m, from)) return true;
-  }
-  return false;
+  return index_occluders_->segmentBlocked(from, to, target);
 }
 
 namespace {
@@ -96,7 +91,7 @@ struct World::Impl {
   WorldDef def;
   std::int64_t next_tick = 0;
   WorldView view;
-  bool occluders_dirty = true;
+  bool spatial_dirty = true;  // objects changed since the spatial indices were built
   std::vector<AttentionManager> characters;
   std::unordered_map<std::string, std::size_t> character_index;
   // Events and awareness changes of calls made between steps, stamped with next_tick.
@@ -114,13 +109,21 @@ struct World::Impl {
     const auto it = character_index.find(id);
     return it == character_index.end() ? nullptr : &characters[it->second];
   }
-  void rebuildIndices() {
+  void rebuildIdIndex() {
     view.index_.clear();
-    view.occluders_.clear();
-    for (std::size_t i = 0; i < view.objects_.size(); ++i) {
+    for (std::size_t i = 0; i < view.objects_.size(); ++i)
       view.index_.emplace(view.objects_[i].id, i);
-      if (view.objects_[i].occluder) view.occluders_.push_back(i);
+  }
+  // The spatial indices see the objects as they stand; rebuilt (O(n)) when they changed.
+  void refreshSpatial() {
+    if (!spatial_dirty) return;
+    view.index_all_->rebuild(view.objects_, false);
+    view.index_occluders_->rebuild(view.objects_, true);
+    view.max_object_speed_ = 0.0;
+    for (const auto& o : view.objects_) {
+      view.max_object_speed_ = std::max(view.max_object_speed_, glm::length(o.velocity_m_s));
     }
+    spatial_dirty = false;
   }
 };
 
@@ -129,6 +132,8 @@ World::World(WorldDef def) : impl_(std::make_unique<Impl>()) {
     def.tick_hz = 60.0;
   impl_->def = def;
   impl_->view.dt = impl_->tickSeconds();
+  impl_->view.index_all_ = makeSpatialIndex(def.spatial_index);
+  impl_->view.index_occluders_ = makeSpatialIndex(def.spatial_index);
 }
 World::~World() = default;
 World::World(World&&) noexcept = default;
@@ -142,14 +147,12 @@ Error World::upsertObject(const ObjectState& object) {
   if (auto e = validateObject(object)) return e;
   auto& view = impl_->view;
   if (const auto it = view.index_.find(object.id); it != view.index_.end()) {
-    const bool was_occluder = view.objects_[it->second].occluder;
     view.objects_[it->second] = object;
-    if (was_occluder != object.occluder) impl_->rebuildIndices();
   } else {
     view.objects_.push_back(object);
     view.index_.emplace(object.id, view.objects_.size() - 1);
-    if (object.occluder) view.occluders_.push_back(view.objects_.size() - 1);
   }
+  impl_->spatial_dirty = true;
   return std::nullopt;
 }
 
@@ -158,7 +161,9 @@ bool World::removeObject(const std::string& id) {
   const auto it = view.index_.find(id);
   if (it == view.index_.end()) return false;
   view.objects_.erase(view.objects_.begin() + static_cast<std::ptrdiff_t>(it->second));
-  impl_->rebuildIndices();
+  impl_->rebuildIdIndex();
+  impl_->spatial_dirty = true;
+  impl_->refreshSpatial();
   const Emitter emit = impl_->betweenSteps();
   for (auto& c : impl_->characters) c.onObjectRemoved(id, emit);
   return true;
@@ -173,7 +178,10 @@ Error World::addCharacter(const CharacterDef& def) {
     return "character " + quoted(def.id) + ": already exists";
   if (auto e = validateBody(def.body, def.id)) return e;
   if (auto e = validateProfile(def.profile)) return "character " + quoted(def.id) + ": " + *e;
+  const auto controllers = def.controllers.value_or(defaultControllers());
+  if (auto e = validateControllers(controllers)) return "character " + quoted(def.id) + ": " + *e;
   impl_->characters.emplace_back(def.id, def.profile, def.body, impl_->def.seed);
+  impl_->characters.back().setControllers(controllers);
   impl_->character_index.emplace(def.id, impl_->characters.size() - 1);
   const Emitter emit = impl_->betweenSteps();
   for (const auto& object_id : def.aware_of) {
@@ -195,6 +203,16 @@ Error World::setProfile(const std::string& character, const Profile& profile) {
   if (c == nullptr) return "character " + quoted(character) + ": not found";
   if (auto e = validateProfile(profile)) return "character " + quoted(character) + ": " + *e;
   c->setProfile(profile);
+  return std::nullopt;
+}
+
+Error World::setControllers(const std::string& character,
+                            const std::vector<ControllerSpec>& controllers) {
+  AttentionManager* c = impl_->find(character);
+  if (c == nullptr) return "character " + quoted(character) + ": not found";
+  if (auto e = validateControllers(controllers))
+    return "character " + quoted(character) + ": " + *e;
+  c->setControllers(controllers);
   return std::nullopt;
 }
 
@@ -228,6 +246,7 @@ std::variant<SubmitOutcome, std::string> World::submitImmediate(const std::strin
   AttentionManager* c = impl_->find(character);
   if (c == nullptr) return "character " + quoted(character) + ": not found";
   if (auto e = validateRequest(request)) return *e;
+  impl_->refreshSpatial();
   return c->submitImmediate(request, impl_->view, impl_->betweenSteps());
 }
 
@@ -236,6 +255,7 @@ std::variant<SubmitOutcome, std::string> World::submitMonitor(const std::string&
   AttentionManager* c = impl_->find(character);
   if (c == nullptr) return "character " + quoted(character) + ": not found";
   if (auto e = validateRequest(request)) return *e;
+  impl_->refreshSpatial();
   return c->submitMonitor(request, impl_->view, impl_->betweenSteps());
 }
 
@@ -257,6 +277,7 @@ const StepResult& World::step() {
   const double t = w.timeOf(tick);
   w.view.tick = tick;
   w.view.t = t;
+  w.refreshSpatial();
   StepResult& r = w.result;
   r.tick = tick;
   r.t = t;
@@ -273,6 +294,7 @@ const StepResult& World::step() {
   // or a pose stamped with that tick's time) is exactly what that tick computes with.
   for (auto& o : w.view.objects_) o.position_m += o.velocity_m_s * w.view.dt;
   for (auto& c : w.characters) c.moveBody(w.view.dt);
+  w.spatial_dirty = w.spatial_dirty || w.view.max_object_speed_ > 0.0;
   ++w.next_tick;
   return r;
 }

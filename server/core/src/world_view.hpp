@@ -3,7 +3,9 @@
 // occlusion tests and the clock of the tick being computed. Owned by World.
 
 #include "gazecast/types.hpp"
+#include "spatial_index.hpp"
 
+#include <memory>
 #include <span>
 #include <string>
 #include <unordered_map>
@@ -18,6 +20,15 @@ class WorldView {
     return it == index_.end() ? nullptr : &objects_[it->second];
   }
   std::span<const ObjectState> objects() const { return objects_; }
+  /// Appends matching object indices (ascending, no repeats) through the world's index.
+  void query(const DiskQuery& q, std::vector<std::uint32_t>& out) const {
+    index_all_->query(q, out);
+  }
+  void query(const CorridorQuery& q, std::vector<std::uint32_t>& out) const {
+    index_all_->query(q, out);
+  }
+  /// The highest object speed in the world, so threat queries know how far to reach.
+  double maxObjectSpeed() const { return max_object_speed_; }
   /// R9, R16: true when the segment from `from` to `to` meets an occluder other than
   /// `target` (the object looked at, or null). Occluders that contain `from` are ignored,
   /// so a character standing inside a trigger volume still sees out of it.
@@ -31,7 +42,8 @@ class WorldView {
   friend class World;
   std::vector<ObjectState> objects_;
   std::unordered_map<std::string, std::size_t> index_;
-  std::vector<std::size_t> occluders_;
+  std::unique_ptr<SpatialIndex> index_all_, index_occluders_;
+  double max_object_speed_ = 0.0;
 };
 
 /// Collects a tick's events and awareness changes, stamped with the tick and time.

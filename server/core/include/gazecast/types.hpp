@@ -144,6 +144,13 @@ struct EyeAngles {
   double pitch_deg = 0.0;  ///< relative to the head, positive up
 };
 
+/// An aware object whose closest approach comes within the sum of the radii of it and the
+/// body inside collision_horizon_s.
+struct CollisionCourse {
+  std::string object;
+  double ttc_s = 0.0;  ///< time until first contact, seconds
+};
+
 /// Where one character looks at one tick. Angles follow the conventions: eyes relative to
 /// the head, head relative to the shoulders, shoulders relative to the body's heading.
 struct Frame {
@@ -163,6 +170,8 @@ struct Frame {
   double shoulder_yaw_deg = 0.0;
   Vec3 gaze_dir{0.0, 0.0, 1.0};  ///< world-space unit direction of the cyclopean gaze
   Vec3 fixation{0.0};            ///< world point the eyes converge on
+  /// Aware objects on a collision course (R19 output for navigation), soonest first.
+  std::vector<CollisionCourse> collisions;
 };
 
 /// Everything one World::step() produced, in a deterministic order.

@@ -3,6 +3,7 @@
 /// ticks. Pure and deterministic: no clock, no threads, no I/O, no global state. The same
 /// definition, seed and sequence of calls give the same StepResults, bit for bit.
 
+#include "gazecast/controllers.hpp"
 #include "gazecast/profile.hpp"
 #include "gazecast/types.hpp"
 
@@ -14,9 +15,15 @@
 
 namespace gazecast {
 
+/// How spatial queries find objects: a uniform grid (the default), or by testing every
+/// object (the reference implementation, for tests and benchmarks). Both give identical
+/// results.
+enum class SpatialIndexKind : std::uint8_t { kGrid, kBruteForce };
+
 struct WorldDef {
   std::uint64_t seed = 1;  ///< world seed; each character's generator mixes it with its id
   double tick_hz = 60.0;   ///< [Limit: 1..1000]
+  SpatialIndexKind spatial_index = SpatialIndexKind::kGrid;
 };
 
 inline WorldDef defaultWorldDef() { return {}; }
@@ -26,6 +33,8 @@ struct CharacterDef {
   Profile profile;
   BodyPose body;
   std::vector<std::string> aware_of;  ///< objects known from the start (R17, R19)
+  /// Peripheral controllers (R17); empty optional: the walking task's interest, moving, path.
+  std::optional<std::vector<ControllerSpec>> controllers;
 };
 
 /// The answer to a submission (R3, R9): exactly one of these, at once.
@@ -75,6 +84,9 @@ class World {
   Error setProfile(const std::string& character, const Profile& profile);
   /// Removes a character; its live requests get CANCELLED (reason CHARACTER_REMOVED).
   bool removeCharacter(const std::string& character);
+  /// R17: replaces a character's peripheral controllers (at any time).
+  Error setControllers(const std::string& character,
+                       const std::vector<ControllerSpec>& controllers);
   std::size_t characterCount() const;
   const BodyPose* findBody(const std::string& character) const;
   /// The character's awareness list (R19), in the order objects joined it.

@@ -1,0 +1,45 @@
+#pragma once
+/// Peripheral controllers (R17): what in the periphery of vision matters to a character's
+/// task. Each has a kind, for `tag` the tag it looks for, and optional overrides of the
+/// profile's parameters that apply to it alone (e.g. its own imminent_ttc_s).
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <utility>
+#include <vector>
+
+namespace gazecast {
+
+enum class ControllerKind : std::uint8_t {
+  kInterest,  ///< objects of interest > 0 join the awareness list, no request (R17)
+  kMoving,    ///< objects faster than moving_speed_threshold_m_s
+  kPath,      ///< objects in the corridor along the body's velocity
+  kTag,       ///< objects carrying the tag `tag_name`; its value scales p_monitor_peripheral
+};
+
+struct ControllerSpec {
+  ControllerKind kind = ControllerKind::kInterest;
+  std::string tag_name;  ///< for kTag: not empty
+  /// Profile parameters overridden for this controller, by canonical name.
+  std::vector<std::pair<std::string, double>> overrides;
+
+  /// The requester name of the controller's requests: "interest", "moving", "path",
+  /// or "tag:NAME".
+  std::string name() const;
+  bool operator==(const ControllerSpec&) const = default;
+};
+
+/// "interest", "moving", "path", "tag" -> the kind.
+std::optional<ControllerKind> controllerKindNamed(std::string_view name);
+std::string_view toString(ControllerKind kind);
+
+/// The walking task's controllers, which every character starts with: interest, moving, path.
+std::vector<ControllerSpec> defaultControllers();
+
+/// Checks a controller list: tag names present, no kind twice (tags: no name twice), every
+/// override a known parameter in range. The message names the controller and the problem.
+std::optional<std::string> validateControllers(const std::vector<ControllerSpec>& controllers);
+
+}  // namespace gazecast

@@ -1,0 +1,31 @@
+#pragma once
+// Perception geometry (R16, R18, R19): the periphery test, time to contact, and the
+// collision-course test. Pure functions of body and object states.
+
+#include "gazecast/types.hpp"
+
+#include <optional>
+
+namespace gazecast {
+
+/// R18: distance from the body (a vertical segment from the feet to the eyes) to the
+/// object's surface, the speed at which it shrinks, and their ratio.
+struct Contact {
+  double distance_m = 0.0;         ///< <= 0 when touching
+  double closing_speed_m_s = 0.0;  ///< > 0 when approaching (from relative velocities)
+  double ttc_s = 0.0;              ///< distance / closing speed; infinity when not closing
+};
+Contact timeToContact(const BodyPose& body, const ObjectState& object);
+
+/// R16: the object's centre lies within half_angle_deg of the centre of vision and within
+/// range_m of the eyes.
+bool inPeriphery(const Vec3& eye, const Vec3& centre_of_vision, double half_angle_deg,
+                 double range_m, const Vec3& point);
+
+/// Closest-approach test in the horizontal plane: the time of first contact between the
+/// body (a cylinder of body_radius_m) and the object's horizontal bounding circle, if
+/// their vertical extents overlap and contact comes within horizon_s.
+std::optional<double> collisionTime(const BodyPose& body, double body_radius_m,
+                                    const ObjectState& object, double horizon_s);
+
+}  // namespace gazecast

@@ -1,0 +1,175 @@
+// AttentionManager, part two: perception. Peripheral controllers (R17) scan what the
+// character can see (R16), capture what matters by time to contact (R18), keep the awareness
+// list (R19), and report aware objects on a collision course.
+
+#include "attention_manager.hpp"
+#include "perception.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace gazecast {
+namespace {
+
+constexpr double kNoMinimumDistance = -std::numeric_limits<double>::infinity();
+
+double tagValue(const ObjectState& object, const std::string& tag) {
+  for (const auto& [name, value] : object.tags) {
+    if (name == tag) return value;
+  }
+  return -1.0;  // absent
+}
+
+std::optional<CorridorQuery> pathCorridor(const BodyPose& body, const Profile& params) {
+  const double speed = std::hypot(body.velocity_m_s.x, body.velocity_m_s.z);
+  if (speed < 1e-6) return std::nullopt;  // standing still: no path
+  return CorridorQuery{body.position_m,
+                       Vec3(body.velocity_m_s.x / speed, 0.0, body.velocity_m_s.z / speed),
+                       params.path_length_m, params.path_half_width_m};
+}
+
+}  // namespace
+
+// R17: which objects each controller finds relevant.
+bool AttentionManager::selects(const Controller& c, const ObjectState& object) const {
+  switch (c.spec.kind) {
+    case ControllerKind::kInterest:
+      return object.interest > 0.0;
+    case ControllerKind::kMoving:
+      return glm::length(object.velocity_m_s) > c.params.moving_speed_threshold_m_s;
+    case ControllerKind::kPath: {
+      const auto corridor = pathCorridor(body_, c.params);
+      return corridor && corridor->matches(object);
+    }
+    case ControllerKind::kTag:
+      return tagValue(object, c.spec.tag_name) >= 0.0;
+  }
+  return false;
+}
+
+// R18: no new request for an object that is the focus or has an immediate request pending.
+// A monitored object is not "dealt with" until it is looked at: when it grows imminent it
+// still becomes an immediate request.
+bool AttentionManager::busyWith(const std::string& object_id) const {
+  const auto aims = [&](const Target& t) {
+    return t.kind == TargetKind::kObject && t.object_id == object_id;
+  };
+  return (look_ && aims(look_->target)) || (pending_immediate_ && aims(pending_immediate_->target));
+}
+
+void AttentionManager::submitPeripheralMonitor(const Controller& c, const ObjectState& object,
+                                               const WorldView& view, const Emitter& emit) {
+  Request request;
+  request.id = c.name + ":" + object.id + ":monitor:" + std::to_string(++peripheral_requests_);
+  request.requester = c.name;
+  request.target = Target::object(object.id);
+  request.interval_s = c.params.peripheral_monitor_interval_s;
+  request.min_distance_m = 0.0;  // stop monitoring once it is behind
+  submitMonitor(request, view, emit);
+}
+
+void AttentionManager::submitPeripheralImmediate(const Imminent& imminent, const WorldView& view,
+                                                 const Emitter& emit) {
+  Request request;
+  request.id = imminent.controller->name + ":" + imminent.object->id +
+               ":immediate:" + std::to_string(++peripheral_requests_);
+  request.requester = imminent.controller->name;
+  request.target = Target::object(imminent.object->id);
+  request.min_distance_m = kNoMinimumDistance;  // whatever is about to hit, wherever it is
+  acceptImmediate(request, Source::kPeripheral, view, emit);
+}
+
+void AttentionManager::perceive(const WorldView& view, const Emitter& emit) {
+  candidates_.clear();
+  if (controllers_.empty()) return;
+  const Vec3 eye = GazeMotor::eyeCentre(body_);
+  const Vec3 vision = motor_.gazeDirection(body_);  // R16: the current centre of vision
+  const double body_speed = glm::length(body_.velocity_m_s);
+
+  // Threat lane, every tick: all that could be imminent or meet the body within the
+  // collision horizon, so an imminent object never waits for the sweep (R18).
+  double horizon_s = profile_.collision_horizon_s;
+  for (const auto& c : controllers_) horizon_s = std::max(horizon_s, c.params.imminent_ttc_s);
+  view.query(
+      DiskQuery{eye, (view.maxObjectSpeed() + body_speed) * horizon_s + profile_.body_radius_m, -1},
+      candidates_);
+  // Path lane, every tick: the corridor along the body's velocity (R17).
+  for (const auto& c : controllers_) {
+    if (c.spec.kind != ControllerKind::kPath) continue;
+    if (const auto corridor = pathCorridor(body_, c.params)) view.query(*corridor, candidates_);
+  }
+  // Sweep lane: one phase of the whole periphery a tick, all of it every kSweepPhases ticks.
+  view.query(
+      DiskQuery{eye, profile_.perception_range_m, static_cast<int>(view.tick % kSweepPhases)},
+      candidates_);
+  std::sort(candidates_.begin(), candidates_.end());
+  candidates_.erase(std::unique(candidates_.begin(), candidates_.end()), candidates_.end());
+
+  Imminent best;
+  for (const std::uint32_t index : candidates_) {
+    const ObjectState& object = view.objects()[index];
+    if (!inPeriphery(eye, vision, profile_.peripheral_half_angle_deg, profile_.perception_range_m,
+                     object.position_m)) {
+      continue;  // R16: outside the periphery nothing captures attention
+    }
+    bool selected = false;
+    const Controller* requesting = nullptr;  // the first controller that may ask for a look
+    const Controller* imminent_by = nullptr;
+    double ttc_s = std::numeric_limits<double>::infinity();
+    bool contact_known = false;
+    for (const auto& c : controllers_) {
+      if (!selects(c, object)) continue;
+      selected = true;
+      if (c.spec.kind == ControllerKind::kInterest) continue;  // awareness only
+      if (requesting == nullptr) requesting = &c;
+      if (!contact_known) {
+        ttc_s = timeToContact(body_, object).ttc_s;
+        contact_known = true;
+      }
+      if (imminent_by == nullptr && ttc_s < c.params.imminent_ttc_s) imminent_by = &c;
+    }
+    if (!selected) continue;
+    const bool busy = busyWith(object.id);
+    const bool imminent = imminent_by != nullptr && !busy;
+    const bool capture = requesting != nullptr && !busy && !captured_.contains(object.id);
+    const bool unaware = !aware_index_.contains(object.id);
+    if (!imminent && !capture && !unaware) continue;  // nothing new: spare the ray test
+    if (view.occluded(eye, object.position_m, &object)) continue;  // R16: only what is seen
+    markAware(object.id, view.t, emit);                            // R19
+    if (requesting != nullptr) captured_.emplace(object.id, true);
+    if (imminent) {
+      // R18: the most imminent of the tick becomes an immediate request.
+      if (best.object == nullptr || ttc_s < best.ttc_s) best = {&object, ttc_s, imminent_by};
+    } else if (capture) {
+      // R18: a monitor with its probability (a tag's value scales it), else awareness only.
+      const double tag = requesting->spec.kind == ControllerKind::kTag
+                             ? tagValue(object, requesting->spec.tag_name)
+                             : 1.0;
+      if (rng_.bernoulli(requesting->params.p_monitor_peripheral * tag)) {
+        submitPeripheralMonitor(*requesting, object, view, emit);
+      }
+    }
+  }
+  // LOCK_BUSY is handled by asking again next tick: the object is still found then.
+  if (best.object != nullptr && lock_holder_.empty()) submitPeripheralImmediate(best, view, emit);
+}
+
+// R19 output for navigation: aware objects among this tick's candidates (the threat lane
+// holds every object that can meet the body within the horizon) on a collision course.
+void AttentionManager::findCollisions(const WorldView& view, Frame& frame) const {
+  frame.collisions.clear();
+  for (const std::uint32_t index : candidates_) {
+    const ObjectState& object = view.objects()[index];
+    if (!aware_index_.contains(object.id)) continue;
+    if (const auto t =
+            collisionTime(body_, profile_.body_radius_m, object, profile_.collision_horizon_s)) {
+      frame.collisions.push_back({object.id, *t});
+    }
+  }
+  std::stable_sort(
+      frame.collisions.begin(), frame.collisions.end(),
+      [](const CollisionCourse& a, const CollisionCourse& b) { return a.ttc_s < b.ttc_s; });
+}
+
+}  // namespace gazecast

@@ -1,0 +1,225 @@
+#include "spatial_index.hpp"
+
+#include "geometry.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <variant>
+
+namespace gazecast {
+
+double horizontalRadius(const Shape& shape) {
+  if (const auto* s = std::get_if<Sphere>(&shape)) return s->radius_m;
+  const Vec3 h = std::get<Box>(shape).half_extents_m;
+  return std::hypot(h.x, h.z);
+}
+
+namespace {
+
+std::int64_t cellOf(double coordinate) {
+  return static_cast<std::int64_t>(std::floor(coordinate / kCellSizeM));
+}
+
+int phaseOfCell(std::int64_t cx, std::int64_t cz) {
+  return static_cast<int>((cx & 3) + 4 * (cz & 3));  // two's complement: & 3 is mod 4
+}
+
+double horizontalDistance(const Vec3& a, const Vec3& b) { return std::hypot(a.x - b.x, a.z - b.z); }
+
+// Horizontal distance from point p to the segment a-b.
+double distanceToSegmentXZ(double px, double pz, const Vec3& a, const Vec3& b) {
+  const double dx = b.x - a.x, dz = b.z - a.z;
+  const double len2 = dx * dx + dz * dz;
+  double s = len2 > 0.0 ? ((px - a.x) * dx + (pz - a.z) * dz) / len2 : 0.0;
+  s = std::clamp(s, 0.0, 1.0);
+  return std::hypot(px - (a.x + s * dx), pz - (a.z + s * dz));
+}
+
+// The exact occlusion predicate, shared by both indices.
+bool blocks(const ObjectState& o, const Vec3& a, const Vec3& b, const ObjectState* target) {
+  return &o != target && geom::segmentHitsShape(a, b, o.shape, o.position_m) &&
+         !geom::containsPoint(o.shape, o.position_m, a);
+}
+
+class BruteForceIndex final : public SpatialIndex {
+ public:
+  void rebuild(std::span<const ObjectState> objects, bool occluders_only) override {
+    objects_ = objects;
+    selected_.clear();
+    for (std::uint32_t i = 0; i < objects.size(); ++i) {
+      if (!occluders_only || objects[i].occluder) selected_.push_back(i);
+    }
+  }
+  void query(const DiskQuery& q, std::vector<std::uint32_t>& out) const override {
+    for (const std::uint32_t i : selected_) {
+      if (q.matches(objects_[i])) out.push_back(i);
+    }
+  }
+  void query(const CorridorQuery& q, std::vector<std::uint32_t>& out) const override {
+    for (const std::uint32_t i : selected_) {
+      if (q.matches(objects_[i])) out.push_back(i);
+    }
+  }
+  bool segmentBlocked(const Vec3& a, const Vec3& b, const ObjectState* target) const override {
+    for (const std::uint32_t i : selected_) {
+      if (blocks(objects_[i], a, b, target)) return true;
+    }
+    return false;
+  }
+
+ private:
+  std::span<const ObjectState> objects_;
+  std::vector<std::uint32_t> selected_;
+};
+
+// A compact spatial hash: objects sorted by the hash slot of their centre's cell (a counting
+// sort, so a rebuild is O(n) with no allocation once warm). Cells that share a slot only
+// cost extra predicate tests; results are sorted and deduplicated.
+class GridIndex final : public SpatialIndex {
+ public:
+  void rebuild(std::span<const ObjectState> objects, bool occluders_only) override {
+    objects_ = objects;
+    std::size_t count = 0;
+    max_radius_ = 0.0;
+    for (const auto& o : objects) {
+      if (occluders_only && !o.occluder) continue;
+      ++count;
+      max_radius_ = std::max(max_radius_, horizontalRadius(o.shape));
+    }
+    std::size_t slots = 64;
+    while (slots < 2 * count) slots *= 2;
+    mask_ = slots - 1;
+    slot_start_.assign(slots + 1, 0);
+    slot_of_.resize(objects.size());
+    for (std::uint32_t i = 0; i < objects.size(); ++i) {
+      if (occluders_only && !objects[i].occluder) {
+        slot_of_[i] = kNotIndexed;
+        continue;
+      }
+      slot_of_[i] = slotOf(cellOf(objects[i].position_m.x), cellOf(objects[i].position_m.z));
+      ++slot_start_[slot_of_[i] + 1];
+    }
+    for (std::size_t s = 0; s < slots; ++s) slot_start_[s + 1] += slot_start_[s];
+    entries_.resize(count);
+    fill_.assign(slot_start_.begin(), slot_start_.end() - 1);
+    for (std::uint32_t i = 0; i < objects.size(); ++i) {
+      if (slot_of_[i] != kNotIndexed) entries_[fill_[slot_of_[i]]++] = i;
+    }
+  }
+
+  void query(const DiskQuery& q, std::vector<std::uint32_t>& out) const override {
+    const double reach = q.radius_m + max_radius_;
+    const std::size_t first = out.size();
+    visitCells(q.centre.x - reach, q.centre.x + reach, q.centre.z - reach, q.centre.z + reach,
+               q.phase, [&](std::uint32_t i) {
+                 if (q.matches(objects_[i])) out.push_back(i);
+               });
+    sortUnique(out, first);
+  }
+
+  void query(const CorridorQuery& q, std::vector<std::uint32_t>& out) const override {
+    const Vec3 end = q.origin + q.direction * q.length_m;
+    const double reach = q.half_width_m + max_radius_;
+    const std::size_t first = out.size();
+    visitCells(std::min(q.origin.x, end.x) - reach, std::max(q.origin.x, end.x) + reach,
+               std::min(q.origin.z, end.z) - reach, std::max(q.origin.z, end.z) + reach, -1,
+               [&](std::uint32_t i) {
+                 if (q.matches(objects_[i])) out.push_back(i);
+               });
+    sortUnique(out, first);
+  }
+
+  bool segmentBlocked(const Vec3& a, const Vec3& b, const ObjectState* target) const override {
+    if (entries_.empty()) return false;
+    // Cells whose square lies within max_radius_ of the segment (horizontally) can hold a
+    // centre of a blocking object.
+    const double reach = max_radius_;
+    const double cell_half_diagonal = kCellSizeM * 0.70710678118654757;
+    const std::int64_t x0 = cellOf(std::min(a.x, b.x) - reach),
+                       x1 = cellOf(std::max(a.x, b.x) + reach);
+    const std::int64_t z0 = cellOf(std::min(a.z, b.z) - reach),
+                       z1 = cellOf(std::max(a.z, b.z) + reach);
+    for (std::int64_t cx = x0; cx <= x1; ++cx) {
+      for (std::int64_t cz = z0; cz <= z1; ++cz) {
+        const double mid_x = (static_cast<double>(cx) + 0.5) * kCellSizeM;
+        const double mid_z = (static_cast<double>(cz) + 0.5) * kCellSizeM;
+        if (distanceToSegmentXZ(mid_x, mid_z, a, b) > reach + cell_half_diagonal) continue;
+        const std::size_t s = slotOf(cx, cz);
+        for (std::uint32_t k = slot_start_[s]; k < slot_start_[s + 1]; ++k) {
+          if (blocks(objects_[entries_[k]], a, b, target)) return true;
+        }
+      }
+    }
+    return false;
+  }
+
+ private:
+  static constexpr std::uint32_t kNotIndexed = 0xFFFFFFFFu;
+
+  std::uint32_t slotOf(std::int64_t cx, std::int64_t cz) const {
+    const auto h = static_cast<std::uint64_t>(cx) * 0x9E3779B97F4A7C15ULL ^
+                   static_cast<std::uint64_t>(cz) * 0xC2B2AE3D27D4EB4FULL;
+    return static_cast<std::uint32_t>((h ^ (h >> 29)) & mask_);
+  }
+
+  template <typename Visit>
+  void visitCells(double min_x, double max_x, double min_z, double max_z, int phase,
+                  Visit&& visit) const {
+    if (entries_.empty()) return;
+    const std::int64_t x0 = cellOf(min_x), x1 = cellOf(max_x);
+    const std::int64_t z0 = cellOf(min_z), z1 = cellOf(max_z);
+    // With a phase, only cells of that phase: every fourth column and row.
+    const std::int64_t step = phase < 0 ? 1 : 4;
+    const std::int64_t start_x = phase < 0 ? x0 : x0 + (((phase & 3) - (x0 & 3)) & 3);
+    const std::int64_t start_z = phase < 0 ? z0 : z0 + (((phase >> 2) - (z0 & 3)) & 3);
+    // A huge query would visit more cells than there are slots: walk the slots instead.
+    const auto columns = static_cast<std::size_t>((x1 - start_x) / step + 1);
+    const auto rows = static_cast<std::size_t>((z1 - start_z) / step + 1);
+    if (columns * rows > slot_start_.size()) {
+      for (const std::uint32_t i : entries_) visit(i);
+      return;
+    }
+    for (std::int64_t cx = start_x; cx <= x1; cx += step) {
+      for (std::int64_t cz = start_z; cz <= z1; cz += step) {
+        const std::size_t s = slotOf(cx, cz);
+        for (std::uint32_t k = slot_start_[s]; k < slot_start_[s + 1]; ++k) visit(entries_[k]);
+      }
+    }
+  }
+
+  static void sortUnique(std::vector<std::uint32_t>& out, std::size_t first) {
+    const auto begin = out.begin() + static_cast<std::ptrdiff_t>(first);
+    std::sort(begin, out.end());
+    out.erase(std::unique(begin, out.end()), out.end());
+  }
+
+  std::span<const ObjectState> objects_;
+  std::vector<std::uint32_t> slot_start_, fill_, entries_, slot_of_;
+  std::size_t mask_ = 63;
+  double max_radius_ = 0.0;
+};
+
+}  // namespace
+
+int sweepPhase(const Vec3& position) { return phaseOfCell(cellOf(position.x), cellOf(position.z)); }
+
+bool DiskQuery::matches(const ObjectState& o) const {
+  if (phase >= 0 && sweepPhase(o.position_m) != phase) return false;
+  return horizontalDistance(o.position_m, centre) <= radius_m + horizontalRadius(o.shape);
+}
+
+bool CorridorQuery::matches(const ObjectState& o) const {
+  const double rx = o.position_m.x - origin.x, rz = o.position_m.z - origin.z;
+  const double along = rx * direction.x + rz * direction.z;
+  const double across = rx * direction.z - rz * direction.x;
+  const double da = along - std::clamp(along, 0.0, length_m);
+  const double dc = across - std::clamp(across, -half_width_m, half_width_m);
+  return std::hypot(da, dc) <= horizontalRadius(o.shape);
+}
+
+std::unique_ptr<SpatialIndex> makeSpatialIndex(SpatialIndexKind kind) {
+  if (kind == SpatialIndexKind::kBruteForce) return std::make_unique<BruteForceIndex>();
+  return std::make_unique<GridIndex>();
+}
+
+}  // namespace gazecast

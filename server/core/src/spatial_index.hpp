@@ -1,0 +1,61 @@
+#pragma once
+// Spatial queries of the world (issue: perception at crowd scale). Every query is an exact
+// predicate on objects; an index only narrows down which objects it tests. GridIndex hashes
+// objects by the horizontal cell of their centre; BruteForceIndex tests every object and is
+// the reference the property tests compare the grid against. Both return object indices in
+// ascending order, so a world behaves the same, bit for bit, with either.
+
+#include "gazecast/types.hpp"
+#include "gazecast/world.hpp"
+
+#include <cstdint>
+#include <memory>
+#include <span>
+#include <vector>
+
+namespace gazecast {
+
+/// Horizontal cell size of the grid and of the periphery sweep's phases.
+inline constexpr double kCellSizeM = 8.0;
+/// The slow periphery sweep visits one phase of 16 (a 4 x 4 pattern of cells) per tick.
+inline constexpr int kSweepPhases = 16;
+
+/// Radius of the vertical cylinder around an object's centre that holds its shape,
+/// measured in the horizontal plane.
+double horizontalRadius(const Shape& shape);
+/// The sweep phase of a horizontal position: which tick of kSweepPhases examines it.
+int sweepPhase(const Vec3& position);
+
+/// A horizontal disk, optionally restricted to objects whose centre is in one sweep phase.
+struct DiskQuery {
+  Vec3 centre{0.0};
+  double radius_m = 0.0;
+  int phase = -1;  ///< -1: every object; else only objects with sweepPhase(centre) == phase
+  bool matches(const ObjectState& o) const;
+};
+
+/// A horizontal rectangle from `origin` along unit `direction` (the path corridor, R17).
+struct CorridorQuery {
+  Vec3 origin{0.0};
+  Vec3 direction{0.0, 0.0, 1.0};  ///< horizontal unit vector
+  double length_m = 0.0;
+  double half_width_m = 0.0;
+  bool matches(const ObjectState& o) const;
+};
+
+class SpatialIndex {
+ public:
+  virtual ~SpatialIndex() = default;
+  /// Indexes `objects` (the world's array; indices refer to it), keeping those selected.
+  virtual void rebuild(std::span<const ObjectState> objects, bool occluders_only) = 0;
+  /// Appends the indices of matching objects, ascending and without repeats.
+  virtual void query(const DiskQuery& q, std::vector<std::uint32_t>& out) const = 0;
+  virtual void query(const CorridorQuery& q, std::vector<std::uint32_t>& out) const = 0;
+  /// R9, R16: true when the segment a-b passes through an indexed object other than
+  /// `target`, ignoring objects that contain `a` (see WorldView::occluded).
+  virtual bool segmentBlocked(const Vec3& a, const Vec3& b, const ObjectState* target) const = 0;
+};
+
+std::unique_ptr<SpatialIndex> makeSpatialIndex(SpatialIndexKind kind);
+
+}  // namespace gazecast

@@ -1,0 +1,83 @@
+// Property test: the grid index answers every query exactly as the brute-force reference,
+// on random worlds (negative coordinates, large and small shapes, occluders).
+
+#include "spatial_index.hpp"
+
+#include "rng.hpp"
+
+#include <gtest/gtest.h>
+
+#include <vector>
+
+namespace gazecast {
+namespace {
+
+std::vector<ObjectState> randomWorld(Rng& rng, int count) {
+  std::vector<ObjectState> objects;
+  for (int i = 0; i < count; ++i) {
+    ObjectState o;
+    o.id = "o" + std::to_string(i);
+    o.position_m = {rng.uniform(-70, 70), rng.uniform(0, 4), rng.uniform(-70, 70)};
+    const bool large = rng.bernoulli(0.05);
+    if (rng.bernoulli(0.5)) {
+      o.shape = Sphere{large ? rng.uniform(2, 9) : rng.uniform(0.05, 1)};
+    } else {
+      o.shape = Box{{large ? rng.uniform(2, 9) : rng.uniform(0.05, 1), rng.uniform(0.1, 2),
+                     rng.uniform(0.05, 1)}};
+    }
+    o.occluder = rng.bernoulli(0.3);
+    objects.push_back(o);
+  }
+  return objects;
+}
+
+Vec3 randomPoint(Rng& rng) {
+  return {rng.uniform(-80, 80), rng.uniform(0, 3), rng.uniform(-80, 80)};
+}
+
+TEST(SpatialIndexTest, GridAgreesWithBruteForceOnRandomWorlds) {
+  Rng rng(7, "spatial-index-property");
+  int non_empty = 0, blocked = 0;
+  for (int world = 0; world < 20; ++world) {
+    const auto objects = randomWorld(rng, 50 + static_cast<int>(rng.index(400)));
+    auto grid = makeSpatialIndex(SpatialIndexKind::kGrid);
+    auto brute = makeSpatialIndex(SpatialIndexKind::kBruteForce);
+    auto grid_occ = makeSpatialIndex(SpatialIndexKind::kGrid);
+    auto brute_occ = makeSpatialIndex(SpatialIndexKind::kBruteForce);
+    grid->rebuild(objects, false);
+    brute->rebuild(objects, false);
+    grid_occ->rebuild(objects, true);
+    brute_occ->rebuild(objects, true);
+    for (int q = 0; q < 200; ++q) {
+      std::vector<std::uint32_t> a, b;
+      const DiskQuery disk{randomPoint(rng), rng.uniform(0, 40),
+                           rng.bernoulli(0.5) ? static_cast<int>(rng.index(kSweepPhases)) : -1};
+      grid->query(disk, a);
+      brute->query(disk, b);
+      ASSERT_EQ(a, b) << "disk query " << q << " in world " << world;
+      non_empty += !a.empty();
+
+      a.clear();
+      b.clear();
+      const double heading = rng.uniform(-3.2, 3.2);
+      const CorridorQuery corridor{randomPoint(rng), Vec3(std::sin(heading), 0, std::cos(heading)),
+                                   rng.uniform(0, 30), rng.uniform(0, 3)};
+      grid->query(corridor, a);
+      brute->query(corridor, b);
+      ASSERT_EQ(a, b) << "corridor query " << q << " in world " << world;
+
+      const Vec3 from = randomPoint(rng), to = randomPoint(rng);
+      const ObjectState* target = &objects[rng.index(objects.size())];
+      const bool g = grid_occ->segmentBlocked(from, to, target);
+      ASSERT_EQ(g, brute_occ->segmentBlocked(from, to, target)) << "segment " << q;
+      blocked += g;
+    }
+  }
+  // The queries exercised both outcomes, so agreement means something.
+  EXPECT_GT(non_empty, 1000);
+  EXPECT_GT(blocked, 200);
+  EXPECT_LT(blocked, 3800);
+}
+
+}  // namespace
+}  // namespace gazecast
