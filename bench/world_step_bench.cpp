@@ -10,22 +10,37 @@
 
 #include <benchmark/benchmark.h>
 
+#include <malloc.h>
+
 #include <cmath>
 #include <string>
 
 namespace gazecast {
 namespace {
 
+// Heap in use: small chunks plus the large ones malloc maps directly.
+std::size_t heapInUse() {
+  const struct mallinfo2 info = mallinfo2();
+  return info.uordblks + info.hblkhd;
+}
+
+struct Layout {
+  double side_m = 100.0;  // objects and characters spread over a square this wide
+  int moving_every = 5;   // every n-th object moves (0: none)
+  SpatialIndexKind index = SpatialIndexKind::kGrid;
+};
+
 // A deterministic street-like world: objects scattered over a square, a tenth of them box
-// occluders, a fifth moving; characters walking in random directions among them.
-World makeWorld(int characters, int objects, std::uint64_t seed = 11) {
-  World world({seed, 60.0});
+// occluders, some moving; characters walking in random directions among them.
+World makeWorld(int characters, int objects, const Layout& layout = {}, std::uint64_t seed = 11,
+                std::size_t* heap_after_objects = nullptr) {
+  World world({seed, 60.0, layout.index});
   std::uint64_t state = seed;
   const auto next = [&state] {  // LCG in [0, 1): the bench needs no statistical quality
     state = state * 6364136223846793005ULL + 1442695040888963407ULL;
     return static_cast<double>(state >> 11) * 0x1.0p-53;
   };
-  const double side = 100.0;
+  const double side = layout.side_m;
   for (int i = 0; i < objects; ++i) {
     ObjectState o;
     o.id = "obj-" + std::to_string(i);
@@ -36,9 +51,15 @@ World makeWorld(int characters, int objects, std::uint64_t seed = 11) {
     } else {
       o.shape = Sphere{0.2};
     }
-    if (i % 5 == 0) o.velocity_m_s = {next() * 2 - 1, 0, next() * 2 - 1};
+    if (layout.moving_every > 0 && i % layout.moving_every == 0) {
+      o.velocity_m_s = {next() * 2 - 1, 0, next() * 2 - 1};
+    }
     o.interest = next();
     (void)world.upsertObject(o);
+  }
+  if (heap_after_objects != nullptr) {
+    world.step();  // builds the spatial indices, which belong to the objects' cost
+    *heap_after_objects = heapInUse();
   }
   for (int i = 0; i < characters; ++i) {
     CharacterDef def;
@@ -74,6 +95,54 @@ BENCHMARK(BM_WorldStep)
     ->Args({100, 1000})
     ->Args({1000, 1000})
     ->Unit(benchmark::kMicrosecond);
+
+}  // namespace
+}  // namespace gazecast
+
+namespace gazecast {
+namespace {
+
+// Crowds: characters among 10,000 objects on a 500 m square (0.04 objects per square metre,
+// about 110 within the 30 m perception range), all still or one in five moving, with the
+// grid index and with the brute-force reference, so their ratio comes from one run.
+// Steady state after two full periphery sweeps. Also the heap held per object and per
+// character then.
+void BM_Crowd(benchmark::State& state) {
+  const int characters = static_cast<int>(state.range(0));
+  const int objects = static_cast<int>(state.range(1));
+  Layout layout;
+  layout.side_m = 500.0;
+  layout.moving_every = state.range(2) != 0 ? 5 : 0;
+  layout.index = state.range(3) != 0 ? SpatialIndexKind::kBruteForce : SpatialIndexKind::kGrid;
+  const std::size_t heap_before = heapInUse();
+  std::size_t heap_objects = 0;
+  World world = makeWorld(characters, objects, layout, 11, &heap_objects);
+  for (int i = 0; i < 32; ++i) world.step();
+  const std::size_t heap_steady = heapInUse();
+  for (auto _ : state) {
+    const StepResult& r = world.step();
+    benchmark::DoNotOptimize(r.frames.data());
+  }
+  state.counters["s_per_char_tick"] = benchmark::Counter(
+      static_cast<double>(characters),
+      benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+  state.counters["bytes_per_object"] =
+      static_cast<double>(heap_objects - heap_before) / static_cast<double>(objects);
+  state.counters["bytes_per_character"] =
+      static_cast<double>(heap_steady - heap_objects) / static_cast<double>(characters);
+}
+
+void crowdArgs(benchmark::internal::Benchmark* b) {
+  b->ArgNames({"characters", "objects", "moving", "brute_force"});
+  for (const int characters : {1000, 10000}) {
+    for (const int moving : {0, 1}) {
+      b->Args({characters, 10000, moving, 0});
+      b->Args({characters, 10000, moving, 1});
+    }
+  }
+}
+
+BENCHMARK(BM_Crowd)->Apply(crowdArgs)->Unit(benchmark::kMillisecond)->Iterations(5);
 
 }  // namespace
 }  // namespace gazecast

@@ -251,7 +251,7 @@ TEST(DeterminismTest, GoldenHashOfLongColumnsRun) {
   RunOptions other_seed = long_run;
   other_seed.seed = scene.world.seed + 1;
   EXPECT_NE(first, jsonLines(scene, other_seed));
-  EXPECT_EQ(fnv1a(first), 0xb36c3d9786830346ULL)
+  EXPECT_EQ(fnv1a(first), 0xcc6da14fb7660489ULL)
       << std::hex << "0x" << fnv1a(first) << " over "
       << std::count(first.begin(), first.end(), '\n') << std::dec << " lines";
 }

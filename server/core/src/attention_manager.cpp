@@ -35,7 +35,7 @@ void AttentionManager::setProfile(const Profile& profile) {
 void AttentionManager::setControllers(const std::vector<ControllerSpec>& controllers) {
   controllers_.clear();
   for (const auto& spec : controllers) {
-    Controller c{spec, spec.name(), profile_};
+    Controller c{spec, spec.name(), profile_, std::nullopt};
     for (const auto& [name, value] : spec.overrides) (void)setParameter(c.params, name, value);
     controllers_.push_back(std::move(c));
   }
@@ -148,7 +148,7 @@ void AttentionManager::startLook(Source source, const Request& request, bool fro
   motor_.beginLook(body_, look.last_point, look.keep_head_still, profile_);
   look_ = std::move(look);
   if (from_request) emit.event(id_, request.id, request.requester, EventKind::kStarted);
-  if (request.target.kind == TargetKind::kObject) markAware(request.target.object_id, view.t, emit);
+  if (request.target.kind == TargetKind::kObject) markAware(request.target.object_id, view, emit);
 }
 
 void AttentionManager::releaseLockIf(const std::string& request_id) {
@@ -208,18 +208,26 @@ void AttentionManager::removeMonitor(std::size_t index, Reason reason, const Emi
   emit.event(id_, request.id, request.requester, EventKind::kMonitorRemoved, reason);
 }
 
-void AttentionManager::markAware(const std::string& object_id, double t, const Emitter& emit) {
-  const auto [it, joined] = aware_index_.try_emplace(object_id, awareness_.size());
+void AttentionManager::markAware(const ObjectState& object, const WorldView& view,
+                                 const Emitter& emit) {
+  const std::uint32_t serial = view.serialOf(object);
+  const auto [it, joined] = aware_index_.try_emplace(serial, awareness_.size());
   if (joined) {
-    awareness_.push_back({object_id, t});
-    emit.aware(id_, object_id, true);
+    awareness_.push_back({object.id, serial, emit.t});
+    emit.aware(id_, object.id, true);
   } else {
-    awareness_[it->second].last_seen_t = t;
+    awareness_[it->second].last_seen_t = emit.t;
   }
 }
 
-void AttentionManager::addAwareness(const std::string& object_id, double t, const Emitter& emit) {
-  markAware(object_id, t, emit);
+void AttentionManager::markAware(const std::string& object_id, const WorldView& view,
+                                 const Emitter& emit) {
+  if (const ObjectState* object = view.find(object_id)) markAware(*object, view, emit);
+}
+
+void AttentionManager::addAwareness(const ObjectState& object, const WorldView& view,
+                                    const Emitter& emit) {
+  markAware(object, view, emit);
 }
 
 SubmitOutcome AttentionManager::submitImmediate(const Request& request, const WorldView& view,
@@ -288,7 +296,8 @@ int AttentionManager::purge(const PurgeFilter& filter, const Emitter& emit) {
   return removed;
 }
 
-void AttentionManager::onObjectRemoved(const std::string& object_id, const Emitter& emit) {
+void AttentionManager::onObjectRemoved(const std::string& object_id, std::uint32_t serial,
+                                       const Emitter& emit) {
   for (std::size_t i = 0; i < monitors_.size();) {
     const Target& target = monitors_[i].request.target;
     if (target.kind == TargetKind::kObject && target.object_id == object_id) {
@@ -300,13 +309,13 @@ void AttentionManager::onObjectRemoved(const std::string& object_id, const Emitt
   if (look_ && look_->target.kind == TargetKind::kObject && look_->target.object_id == object_id) {
     endLook(Reason::kObjectRemoved, emit);
   }
-  captured_.erase(object_id);
-  if (const auto it = aware_index_.find(object_id); it != aware_index_.end()) {
+  captured_.erase(serial);
+  if (const auto it = aware_index_.find(serial); it != aware_index_.end()) {
     // R19: objects that leave the world leave the list (which keeps its joining order).
     awareness_.erase(awareness_.begin() + static_cast<std::ptrdiff_t>(it->second));
     aware_index_.clear();
     for (std::size_t i = 0; i < awareness_.size(); ++i)
-      aware_index_.emplace(awareness_[i].object_id, i);
+      aware_index_.emplace(awareness_[i].serial, i);
     emit.aware(id_, object_id, false);
   }
 }
@@ -433,7 +442,7 @@ void AttentionManager::step(const WorldView& view, const Emitter& emit, Frame& f
     }
     motor_.advance(body_, look_->last_point, profile_, view.dt);  // R13, R14
     if (!look_->arrived && motor_.settled()) arrive(view, emit);
-    if (look_->target.kind == TargetKind::kObject) markAware(look_->target.object_id, view.t, emit);
+    if (look_->target.kind == TargetKind::kObject) markAware(look_->target.object_id, view, emit);
   }
   checkMonitors(view, emit);
   perceive(view, emit);  // R16-R18: may take the immediate channel for an imminent object

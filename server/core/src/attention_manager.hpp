@@ -10,11 +10,13 @@
 #include "gazecast/types.hpp"
 #include "gazecast/world.hpp"
 #include "rng.hpp"
+#include "spatial_index.hpp"
 #include "world_view.hpp"
 
 #include <optional>
 #include <string>
 #include <unordered_map>
+#include <unordered_set>
 #include <vector>
 
 namespace gazecast {
@@ -40,12 +42,12 @@ class AttentionManager {
   std::vector<std::string> awareness() const;
 
   /// R19: objects the character knows of from the start.
-  void addAwareness(const std::string& object_id, double t, const Emitter& emit);
+  void addAwareness(const ObjectState& object, const WorldView& view, const Emitter& emit);
 
   SubmitOutcome submitImmediate(const Request& request, const WorldView& view, const Emitter& emit);
   SubmitOutcome submitMonitor(const Request& request, const WorldView& view, const Emitter& emit);
   int purge(const PurgeFilter& filter, const Emitter& emit);
-  void onObjectRemoved(const std::string& object_id, const Emitter& emit);
+  void onObjectRemoved(const std::string& object_id, std::uint32_t serial, const Emitter& emit);
   /// Every live request gets CANCELLED with the reason (R15).
   void cancelAll(Reason reason, const Emitter& emit);
 
@@ -75,12 +77,14 @@ class AttentionManager {
   };
   struct AwareEntry {
     std::string object_id;
+    std::uint32_t serial = 0;
     double last_seen_t = 0.0;
   };
   struct Controller {
     ControllerSpec spec;
     std::string name;  // the requester of its requests
     Profile params;    // the character's profile with the controller's overrides
+    std::optional<CorridorQuery> corridor;  // kPath: this tick's corridor, if walking
   };
   // The most imminent object of a tick's scan, to become an immediate request (R18).
   struct Imminent {
@@ -118,7 +122,11 @@ class AttentionManager {
   void submitPeripheralImmediate(const Imminent& imminent, const WorldView& view,
                                  const Emitter& emit);
   void findCollisions(const WorldView& view, Frame& frame) const;
-  void markAware(const std::string& object_id, double t, const Emitter& emit);
+  void markAware(const ObjectState& object, const WorldView& view, const Emitter& emit);
+  void markAware(const std::string& object_id, const WorldView& view, const Emitter& emit);
+  bool isAware(const ObjectState& object, const WorldView& view) const {
+    return aware_index_.contains(view.serialOf(object));
+  }
   void fillFrame(const WorldView& view, Frame& frame) const;
 
   std::string id_;
@@ -134,9 +142,9 @@ class AttentionManager {
   std::string lock_holder_, lock_requester_;    // R3: empty when the channel is free
   std::vector<Monitor> monitors_;               // R4: in order of submission
   std::vector<AwareEntry> awareness_;           // R19: in order of joining
-  std::unordered_map<std::string, std::size_t> aware_index_;  // object id -> awareness_ index
+  std::unordered_map<std::uint32_t, std::size_t> aware_index_;  // serial -> awareness_ index
   std::vector<Controller> controllers_;
-  std::unordered_map<std::string, bool> captured_;  // R18: objects a controller already took up
+  std::unordered_set<std::uint32_t> captured_;  // R18: objects a controller already took up
   // Numbers the controllers' request ids, "CONTROLLER:OBJECT:monitor|immediate:N".
   std::uint64_t peripheral_requests_ = 0;
   std::vector<std::uint32_t> candidates_;  // scratch: this tick's perceived objects

@@ -42,14 +42,19 @@ Contact timeToContact(const BodyPose& body, const ObjectState& object) {
   return contact;
 }
 
-bool inPeriphery(const Vec3& eye, const Vec3& centre_of_vision, double half_angle_deg,
-                 double range_m, const Vec3& point) {
-  const Vec3 to_point = point - eye;
+Periphery::Periphery(const Vec3& eye, const Vec3& centre_of_vision, double half_angle_deg,
+                     double range_m)
+    : eye_(eye),
+      vision_(glm::normalize(centre_of_vision)),
+      cos_half_angle_(std::cos(geom::toRad(half_angle_deg))),
+      range2_(range_m * range_m) {}
+
+bool Periphery::contains(const Vec3& point) const {
+  const Vec3 to_point = point - eye_;
   const double dist2 = glm::dot(to_point, to_point);
-  if (dist2 > range_m * range_m) return false;
+  if (dist2 > range2_) return false;
   if (dist2 < 1e-12) return true;
-  return glm::dot(to_point, centre_of_vision) >=
-         std::cos(geom::toRad(half_angle_deg)) * std::sqrt(dist2) * glm::length(centre_of_vision);
+  return glm::dot(to_point, vision_) >= cos_half_angle_ * std::sqrt(dist2);
 }
 
 std::optional<double> collisionTime(const BodyPose& body, double body_radius_m,

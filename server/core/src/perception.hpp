@@ -17,10 +17,22 @@ struct Contact {
 };
 Contact timeToContact(const BodyPose& body, const ObjectState& object);
 
-/// R16: the object's centre lies within half_angle_deg of the centre of vision and within
-/// range_m of the eyes.
-bool inPeriphery(const Vec3& eye, const Vec3& centre_of_vision, double half_angle_deg,
-                 double range_m, const Vec3& point);
+/// R16: the periphery of vision, from the eyes around the centre of vision.
+class Periphery {
+ public:
+  Periphery(const Vec3& eye, const Vec3& centre_of_vision, double half_angle_deg, double range_m);
+  /// The point lies within half_angle_deg of the centre of vision and range_m of the eyes.
+  bool contains(const Vec3& point) const;
+
+ private:
+  Vec3 eye_, vision_;  // vision_ is a unit vector
+  double cos_half_angle_, range2_;
+};
+
+inline bool inPeriphery(const Vec3& eye, const Vec3& centre_of_vision, double half_angle_deg,
+                        double range_m, const Vec3& point) {
+  return Periphery(eye, centre_of_vision, half_angle_deg, range_m).contains(point);
+}
 
 /// Closest-approach test in the horizontal plane: the time of first contact between the
 /// body (a cylinder of body_radius_m) and the object's horizontal bounding circle, if

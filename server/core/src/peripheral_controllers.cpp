@@ -38,10 +38,8 @@ bool AttentionManager::selects(const Controller& c, const ObjectState& object) c
       return object.interest > 0.0;
     case ControllerKind::kMoving:
       return glm::length(object.velocity_m_s) > c.params.moving_speed_threshold_m_s;
-    case ControllerKind::kPath: {
-      const auto corridor = pathCorridor(body_, c.params);
-      return corridor && corridor->matches(object);
-    }
+    case ControllerKind::kPath:
+      return c.corridor && c.corridor->matches(object);
     case ControllerKind::kTag:
       return tagValue(object, c.spec.tag_name) >= 0.0;
   }
@@ -86,6 +84,12 @@ void AttentionManager::perceive(const WorldView& view, const Emitter& emit) {
   const Vec3 eye = GazeMotor::eyeCentre(body_);
   const Vec3 vision = motor_.gazeDirection(body_);  // R16: the current centre of vision
   const double body_speed = glm::length(body_.velocity_m_s);
+  const Periphery periphery(eye, vision, profile_.peripheral_half_angle_deg,
+                            profile_.perception_range_m);
+  for (auto& c : controllers_) {
+    c.corridor =
+        c.spec.kind == ControllerKind::kPath ? pathCorridor(body_, c.params) : std::nullopt;
+  }
 
   // Threat lane, every tick: all that could be imminent or meet the body within the
   // collision horizon, so an imminent object never waits for the sweep (R18).
@@ -96,8 +100,7 @@ void AttentionManager::perceive(const WorldView& view, const Emitter& emit) {
       candidates_);
   // Path lane, every tick: the corridor along the body's velocity (R17).
   for (const auto& c : controllers_) {
-    if (c.spec.kind != ControllerKind::kPath) continue;
-    if (const auto corridor = pathCorridor(body_, c.params)) view.query(*corridor, candidates_);
+    if (c.corridor) view.query(*c.corridor, candidates_);
   }
   // Sweep lane: one phase of the whole periphery a tick, all of it every kSweepPhases ticks.
   view.query(
@@ -109,10 +112,7 @@ void AttentionManager::perceive(const WorldView& view, const Emitter& emit) {
   Imminent best;
   for (const std::uint32_t index : candidates_) {
     const ObjectState& object = view.objects()[index];
-    if (!inPeriphery(eye, vision, profile_.peripheral_half_angle_deg, profile_.perception_range_m,
-                     object.position_m)) {
-      continue;  // R16: outside the periphery nothing captures attention
-    }
+    if (!periphery.contains(object.position_m)) continue;  // R16: outside, nothing captures
     bool selected = false;
     const Controller* requesting = nullptr;  // the first controller that may ask for a look
     const Controller* imminent_by = nullptr;
@@ -132,12 +132,13 @@ void AttentionManager::perceive(const WorldView& view, const Emitter& emit) {
     if (!selected) continue;
     const bool busy = busyWith(object.id);
     const bool imminent = imminent_by != nullptr && !busy;
-    const bool capture = requesting != nullptr && !busy && !captured_.contains(object.id);
-    const bool unaware = !aware_index_.contains(object.id);
+    const std::uint32_t serial = view.serialOf(object);
+    const bool capture = requesting != nullptr && !busy && !captured_.contains(serial);
+    const bool unaware = !aware_index_.contains(serial);
     if (!imminent && !capture && !unaware) continue;  // nothing new: spare the ray test
     if (view.occluded(eye, object.position_m, &object)) continue;  // R16: only what is seen
-    markAware(object.id, view.t, emit);                            // R19
-    if (requesting != nullptr) captured_.emplace(object.id, true);
+    markAware(object, view, emit);                                 // R19
+    if (requesting != nullptr) captured_.insert(serial);
     if (imminent) {
       // R18: the most imminent of the tick becomes an immediate request.
       if (best.object == nullptr || ttc_s < best.ttc_s) best = {&object, ttc_s, imminent_by};
@@ -161,7 +162,7 @@ void AttentionManager::findCollisions(const WorldView& view, Frame& frame) const
   frame.collisions.clear();
   for (const std::uint32_t index : candidates_) {
     const ObjectState& object = view.objects()[index];
-    if (!aware_index_.contains(object.id)) continue;
+    if (!isAware(object, view)) continue;
     if (const auto t =
             collisionTime(body_, profile_.body_radius_m, object, profile_.collision_horizon_s)) {
       frame.collisions.push_back({object.id, *t});

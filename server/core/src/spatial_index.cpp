@@ -11,7 +11,7 @@ namespace gazecast {
 double horizontalRadius(const Shape& shape) {
   if (const auto* s = std::get_if<Sphere>(&shape)) return s->radius_m;
   const Vec3 h = std::get<Box>(shape).half_extents_m;
-  return std::hypot(h.x, h.z);
+  return std::sqrt(h.x * h.x + h.z * h.z);  // not hypot: these predicates are the hot path
 }
 
 namespace {
@@ -24,15 +24,14 @@ int phaseOfCell(std::int64_t cx, std::int64_t cz) {
   return static_cast<int>((cx & 3) + 4 * (cz & 3));  // two's complement: & 3 is mod 4
 }
 
-double horizontalDistance(const Vec3& a, const Vec3& b) { return std::hypot(a.x - b.x, a.z - b.z); }
-
 // Horizontal distance from point p to the segment a-b.
 double distanceToSegmentXZ(double px, double pz, const Vec3& a, const Vec3& b) {
   const double dx = b.x - a.x, dz = b.z - a.z;
   const double len2 = dx * dx + dz * dz;
   double s = len2 > 0.0 ? ((px - a.x) * dx + (pz - a.z) * dz) / len2 : 0.0;
   s = std::clamp(s, 0.0, 1.0);
-  return std::hypot(px - (a.x + s * dx), pz - (a.z + s * dz));
+  const double ex = px - (a.x + s * dx), ez = pz - (a.z + s * dz);
+  return std::sqrt(ex * ex + ez * ez);
 }
 
 // The exact occlusion predicate, shared by both indices.
@@ -205,7 +204,9 @@ int sweepPhase(const Vec3& position) { return phaseOfCell(cellOf(position.x), ce
 
 bool DiskQuery::matches(const ObjectState& o) const {
   if (phase >= 0 && sweepPhase(o.position_m) != phase) return false;
-  return horizontalDistance(o.position_m, centre) <= radius_m + horizontalRadius(o.shape);
+  const double dx = o.position_m.x - centre.x, dz = o.position_m.z - centre.z;
+  const double reach = radius_m + horizontalRadius(o.shape);
+  return dx * dx + dz * dz <= reach * reach;
 }
 
 bool CorridorQuery::matches(const ObjectState& o) const {
@@ -214,7 +215,8 @@ bool CorridorQuery::matches(const ObjectState& o) const {
   const double across = rx * direction.z - rz * direction.x;
   const double da = along - std::clamp(along, 0.0, length_m);
   const double dc = across - std::clamp(across, -half_width_m, half_width_m);
-  return std::hypot(da, dc) <= horizontalRadius(o.shape);
+  const double r = horizontalRadius(o.shape);
+  return da * da + dc * dc <= r * r;
 }
 
 std::unique_ptr<SpatialIndex> makeSpatialIndex(SpatialIndexKind kind) {

@@ -150,6 +150,7 @@ Error World::upsertObject(const ObjectState& object) {
     view.objects_[it->second] = object;
   } else {
     view.objects_.push_back(object);
+    view.serials_.push_back(view.next_serial_++);
     view.index_.emplace(object.id, view.objects_.size() - 1);
   }
   impl_->spatial_dirty = true;
@@ -160,12 +161,14 @@ bool World::removeObject(const std::string& id) {
   auto& view = impl_->view;
   const auto it = view.index_.find(id);
   if (it == view.index_.end()) return false;
+  const std::uint32_t serial = view.serials_[it->second];
   view.objects_.erase(view.objects_.begin() + static_cast<std::ptrdiff_t>(it->second));
+  view.serials_.erase(view.serials_.begin() + static_cast<std::ptrdiff_t>(it->second));
   impl_->rebuildIdIndex();
   impl_->spatial_dirty = true;
   impl_->refreshSpatial();
   const Emitter emit = impl_->betweenSteps();
-  for (auto& c : impl_->characters) c.onObjectRemoved(id, emit);
+  for (auto& c : impl_->characters) c.onObjectRemoved(id, serial, emit);
   return true;
 }
 
@@ -180,12 +183,17 @@ Error World::addCharacter(const CharacterDef& def) {
   if (auto e = validateProfile(def.profile)) return "character " + quoted(def.id) + ": " + *e;
   const auto controllers = def.controllers.value_or(defaultControllers());
   if (auto e = validateControllers(controllers)) return "character " + quoted(def.id) + ": " + *e;
+  for (const auto& object_id : def.aware_of) {
+    if (impl_->view.find(object_id) == nullptr) {
+      return "character " + quoted(def.id) + ": aware_of names unknown object " + quoted(object_id);
+    }
+  }
   impl_->characters.emplace_back(def.id, def.profile, def.body, impl_->def.seed);
   impl_->characters.back().setControllers(controllers);
   impl_->character_index.emplace(def.id, impl_->characters.size() - 1);
   const Emitter emit = impl_->betweenSteps();
   for (const auto& object_id : def.aware_of) {
-    impl_->characters.back().addAwareness(object_id, emit.t, emit);
+    impl_->characters.back().addAwareness(*impl_->view.find(object_id), impl_->view, emit);
   }
   return std::nullopt;
 }

@@ -20,6 +20,11 @@ class WorldView {
     return it == index_.end() ? nullptr : &objects_[it->second];
   }
   std::span<const ObjectState> objects() const { return objects_; }
+  /// A number that names an object for as long as it is in the world (ids are strings;
+  /// per-character bookkeeping keys on this instead, which is cheaper to hash).
+  std::uint32_t serialOf(const ObjectState& object) const {
+    return serials_[static_cast<std::size_t>(&object - objects_.data())];
+  }
   /// Appends matching object indices (ascending, no repeats) through the world's index.
   void query(const DiskQuery& q, std::vector<std::uint32_t>& out) const {
     index_all_->query(q, out);
@@ -41,6 +46,8 @@ class WorldView {
  private:
   friend class World;
   std::vector<ObjectState> objects_;
+  std::vector<std::uint32_t> serials_;  // parallel to objects_
+  std::uint32_t next_serial_ = 0;
   std::unordered_map<std::string, std::size_t> index_;
   std::unique_ptr<SpatialIndex> index_all_, index_occluders_;
   double max_object_speed_ = 0.0;

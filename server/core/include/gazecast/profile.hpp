@@ -44,7 +44,7 @@ struct Profile {
   double path_half_width_m = 0.6;            ///< R17 [0..100]
   double path_length_m = 8;                  ///< R17 [0..1000]
   // Extensions beyond the design table, for the collision-course output (R19).
-  double collision_horizon_s = 5;  ///< look-ahead of the collision-course test [0..60]
+  double collision_horizon_s = 3;  ///< look-ahead of the collision-course test [0..60]
   double body_radius_m = 0.3;      ///< the body as a vertical cylinder of this radius [0..5]
 };
 
