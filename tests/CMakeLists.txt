@@ -4,6 +4,7 @@ include(GoogleTest)
 # Unit tier: tests/unit mirrors server/core (internal headers are visible to it).
 add_executable(gazecast_unit_tests
   unit/attention_manager_test.cpp
+  unit/controllers_test.cpp
   unit/gaze_motor_test.cpp
   unit/perception_test.cpp
   unit/profile_test.cpp

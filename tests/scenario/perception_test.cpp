@@ -151,6 +151,40 @@ TEST_F(StandingStillTest, MoreImminentBallFirst) {
   EXPECT_EQ(frameAt(fast).focus_object, "fast");
 }
 
+Profile neverMonitors() {
+  Profile p = looksAhead();
+  p.p_monitor_peripheral = 0.0;  // captures only note objects
+  return p;
+}
+
+class NoteOnlyTest : public PerceptionTest {
+ protected:
+  NoteOnlyTest() : PerceptionTest(neverMonitors()) {}
+};
+
+// R18: an object that is only noted and keeps approaching becomes an immediate request in
+// time, once its time to contact falls under imminent_ttc_s.
+TEST_F(NoteOnlyTest, UnattendedApproachingObjectBecomesImmediate) {
+  ObjectState cart = boxAt("cart", {1.0, 0.6, 24}, {0.4, 0.6, 0.6}, false);
+  cart.velocity_m_s = {0, 0, -2.0};
+  addObject(cart);
+  std::int64_t imminent_tick = -1;
+  for (int i = 0; i < 12 * 60 && firstStart("cart") < 0; ++i) {
+    const double ttc = timeToContact(*world_.findBody("c"), *world_.findObject("cart")).ttc_s;
+    if (imminent_tick < 0 && ttc < Profile{}.imminent_ttc_s) imminent_tick = world_.nextTick();
+    step();
+  }
+  std::int64_t noticed = -1;
+  for (const auto& a : awareness_) {
+    if (a.object == "cart" && noticed < 0) noticed = a.tick;
+  }
+  ASSERT_GE(noticed, 0);
+  ASSERT_GE(imminent_tick, 0);
+  EXPECT_LT(noticed + 60 * 5, imminent_tick);    // noted long before it was imminent
+  EXPECT_EQ(firstStart("cart"), imminent_tick);  // and looked at the tick it became so
+  for (const auto& e : events_) EXPECT_EQ(e.request.find(":monitor:"), std::string::npos);
+}
+
 class WalkingTest : public PerceptionTest {
  protected:
   WalkingTest() : PerceptionTest(looksAhead()) {}

@@ -27,9 +27,13 @@ AttentionManager::AttentionManager(std::string id, const Profile& profile, const
 
 void AttentionManager::setProfile(const Profile& profile) {
   profile_ = profile;
+  setControllers(controllers());  // their parameters derive from the profile
+}
+
+std::vector<ControllerSpec> AttentionManager::controllers() const {
   std::vector<ControllerSpec> specs;
   for (const auto& c : controllers_) specs.push_back(c.spec);
-  setControllers(specs);
+  return specs;
 }
 
 void AttentionManager::setControllers(const std::vector<ControllerSpec>& controllers) {

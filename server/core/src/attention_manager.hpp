@@ -39,6 +39,7 @@ class AttentionManager {
   void setProfile(const Profile& profile);
   /// R17: the peripheral controllers, each with its own view of the parameters.
   void setControllers(const std::vector<ControllerSpec>& controllers);
+  std::vector<ControllerSpec> controllers() const;
   std::vector<std::string> awareness() const;
 
   /// R19: objects the character knows of from the start.

@@ -224,6 +224,29 @@ Error World::setControllers(const std::string& character,
   return std::nullopt;
 }
 
+Error World::addController(const std::string& character, const ControllerSpec& controller) {
+  const AttentionManager* c = impl_->find(character);
+  if (c == nullptr) return "character " + quoted(character) + ": not found";
+  auto list = c->controllers();
+  list.push_back(controller);
+  return setControllers(character, list);
+}
+
+Error World::removeController(const std::string& character, const std::string& name) {
+  const AttentionManager* c = impl_->find(character);
+  if (c == nullptr) return "character " + quoted(character) + ": not found";
+  auto list = c->controllers();
+  const auto erased =
+      std::erase_if(list, [&](const ControllerSpec& s) { return s.name() == name; });
+  if (erased == 0) return "character " + quoted(character) + ": no controller " + quoted(name);
+  return setControllers(character, list);
+}
+
+std::vector<ControllerSpec> World::controllers(const std::string& character) const {
+  const AttentionManager* c = impl_->find(character);
+  return c == nullptr ? std::vector<ControllerSpec>{} : c->controllers();
+}
+
 bool World::removeCharacter(const std::string& character) {
   const auto it = impl_->character_index.find(character);
   if (it == impl_->character_index.end()) return false;

@@ -87,6 +87,12 @@ class World {
   /// R17: replaces a character's peripheral controllers (at any time).
   Error setControllers(const std::string& character,
                        const std::vector<ControllerSpec>& controllers);
+  /// R17: adds one controller (an error if one of that name is there already).
+  Error addController(const std::string& character, const ControllerSpec& controller);
+  /// R17: removes the controller of that name ("moving", "tag:ball", ...).
+  Error removeController(const std::string& character, const std::string& name);
+  /// The character's controllers, in the order they scan.
+  std::vector<ControllerSpec> controllers(const std::string& character) const;
   std::size_t characterCount() const;
   const BodyPose* findBody(const std::string& character) const;
   /// The character's awareness list (R19), in the order objects joined it.

@@ -1,0 +1,65 @@
+// R17: controller lists, their validation, and changing them at run time.
+
+#include "gazecast/controllers.hpp"
+#include "gazecast/world.hpp"
+
+#include <gtest/gtest.h>
+
+namespace gazecast {
+namespace {
+
+TEST(ControllersTest, DefaultsAreTheWalkingTask) {
+  const auto defaults = defaultControllers();
+  ASSERT_EQ(defaults.size(), 3u);
+  EXPECT_EQ(defaults[0].name(), "interest");
+  EXPECT_EQ(defaults[1].name(), "moving");
+  EXPECT_EQ(defaults[2].name(), "path");
+  EXPECT_EQ((ControllerSpec{ControllerKind::kTag, "ball", {}}).name(), "tag:ball");
+  EXPECT_EQ(controllerKindNamed("tag"), ControllerKind::kTag);
+  EXPECT_FALSE(controllerKindNamed("smell"));
+}
+
+TEST(ControllersTest, ValidationNamesTheControllerAndTheProblem) {
+  EXPECT_FALSE(validateControllers(defaultControllers()));
+  auto e = validateControllers({{ControllerKind::kTag, "", {}}});
+  ASSERT_TRUE(e);
+  EXPECT_NE(e->find("tag name"), std::string::npos);
+  e = validateControllers({{ControllerKind::kMoving, {}, {}}, {ControllerKind::kMoving, {}, {}}});
+  ASSERT_TRUE(e);
+  EXPECT_NE(e->find("'moving' is listed twice"), std::string::npos);
+  e = validateControllers({{ControllerKind::kPath, {}, {{"path_lenght_m", 3}}}});
+  ASSERT_TRUE(e);
+  EXPECT_NE(e->find("path_lenght_m"), std::string::npos);
+  e = validateControllers({{ControllerKind::kTag, "ball", {{"imminent_ttc_s", -1}}}});
+  ASSERT_TRUE(e);
+  EXPECT_NE(e->find("'tag:ball'"), std::string::npos);
+  EXPECT_FALSE(
+      validateControllers({{ControllerKind::kTag, "ball", {}}, {ControllerKind::kTag, "cup", {}}}));
+}
+
+// R17: controllers can be added and removed at any time; bad lists change nothing.
+TEST(ControllersTest, ChangedAtRunTime) {
+  World world;
+  CharacterDef def;
+  def.id = "c";
+  def.controllers = std::vector<ControllerSpec>{};  // perceives nothing
+  ASSERT_FALSE(world.addCharacter(def));
+  ObjectState ball;
+  ball.id = "ball";
+  ball.position_m = {0, 1.5, 6};
+  ball.tags = {{"ball", 1.0}};
+  ASSERT_FALSE(world.upsertObject(ball));
+  for (int i = 0; i < 20; ++i) world.step();
+  EXPECT_TRUE(world.awareness("c").empty());
+  EXPECT_TRUE(world.setControllers("c", {{ControllerKind::kTag, "", {}}}).has_value());
+  EXPECT_TRUE(world.setControllers("nobody", defaultControllers()).has_value());
+  ASSERT_FALSE(world.addController("c", {ControllerKind::kTag, "ball", {}}));
+  EXPECT_TRUE(world.addController("c", {ControllerKind::kTag, "ball", {}}).has_value());  // twice
+  for (int i = 0; i < 20; ++i) world.step();
+  EXPECT_EQ(world.awareness("c"), std::vector<std::string>{"ball"});
+  EXPECT_FALSE(world.removeController("c", "tag:ball"));
+  EXPECT_TRUE(world.removeController("c", "tag:ball").has_value());  // no longer there
+}
+
+}  // namespace
+}  // namespace gazecast
