@@ -149,6 +149,11 @@ void AttentionManager::startLook(Source source, const Request& request, bool fro
                       ? rng_.logNormalMeanSd(profile_.glance_mean_s, profile_.glance_sd_s)
                       : rng_.logNormalMeanSd(profile_.gaze_mean_s, profile_.gaze_sd_s);
   look.seq = ++look_seq_;
+  if (const ObjectState* object = request.target.kind == TargetKind::kObject
+                                      ? view.find(request.target.object_id)
+                                      : nullptr) {
+    look.object_serial = view.serialOf(*object);
+  }
   motor_.beginLook(body_, look.last_point, look.keep_head_still, profile_);
   look_ = std::move(look);
   if (from_request) emit.event(id_, request.id, request.requester, EventKind::kStarted);

@@ -70,6 +70,7 @@ class AttentionManager {
     std::int64_t arrived_tick = 0;
     std::uint64_t seq = 0;
     Vec3 last_point{0.0};
+    std::uint32_t object_serial = 0xFFFFFFFFu;  // for object targets: the object's serial
   };
   struct Monitor {
     Request request;
@@ -117,7 +118,7 @@ class AttentionManager {
   void undirected(const WorldView& view, const Emitter& emit);
   void perceive(const WorldView& view, const Emitter& emit);
   bool selects(const Controller& c, const ObjectState& object) const;
-  bool busyWith(const std::string& object_id) const;
+  bool busyWith(const ObjectState& object, const WorldView& view) const;
   void submitPeripheralMonitor(const Controller& c, const ObjectState& object,
                                const WorldView& view, const Emitter& emit);
   void submitPeripheralImmediate(const Imminent& imminent, const WorldView& view,
@@ -149,6 +150,7 @@ class AttentionManager {
   // Numbers the controllers' request ids, "CONTROLLER:OBJECT:monitor|immediate:N".
   std::uint64_t peripheral_requests_ = 0;
   std::vector<std::uint32_t> candidates_;  // scratch: this tick's perceived objects
+  double threat_radius_m_ = 0.0;           // this tick's threat lane, around the eyes
 };
 
 }  // namespace gazecast

@@ -48,12 +48,15 @@ bool AttentionManager::selects(const Controller& c, const ObjectState& object) c
 
 // R18: no new request for an object that is the focus or has an immediate request pending.
 // A monitored object is not "dealt with" until it is looked at: when it grows imminent it
-// still becomes an immediate request.
-bool AttentionManager::busyWith(const std::string& object_id) const {
+// still becomes an immediate request. Compared by id only when the serial matches, so the
+// common case costs an integer comparison.
+bool AttentionManager::busyWith(const ObjectState& object, const WorldView& view) const {
   const auto aims = [&](const Target& t) {
-    return t.kind == TargetKind::kObject && t.object_id == object_id;
+    return t.kind == TargetKind::kObject && t.object_id == object.id;
   };
-  return (look_ && aims(look_->target)) || (pending_immediate_ && aims(pending_immediate_->target));
+  const std::uint32_t serial = view.serialOf(object);
+  return (look_ && look_->object_serial == serial && aims(look_->target)) ||
+         (pending_immediate_ && aims(pending_immediate_->target));
 }
 
 void AttentionManager::submitPeripheralMonitor(const Controller& c, const ObjectState& object,
@@ -95,9 +98,8 @@ void AttentionManager::perceive(const WorldView& view, const Emitter& emit) {
   // collision horizon, so an imminent object never waits for the sweep (R18).
   double horizon_s = profile_.collision_horizon_s;
   for (const auto& c : controllers_) horizon_s = std::max(horizon_s, c.params.imminent_ttc_s);
-  view.query(
-      DiskQuery{eye, (view.maxObjectSpeed() + body_speed) * horizon_s + profile_.body_radius_m, -1},
-      candidates_);
+  threat_radius_m_ = (view.maxObjectSpeed() + body_speed) * horizon_s + profile_.body_radius_m;
+  view.query(DiskQuery{eye, threat_radius_m_, -1}, candidates_);
   // Path lane, every tick: the corridor along the body's velocity (R17).
   for (const auto& c : controllers_) {
     if (c.corridor) view.query(*c.corridor, candidates_);
@@ -130,7 +132,7 @@ void AttentionManager::perceive(const WorldView& view, const Emitter& emit) {
       if (imminent_by == nullptr && ttc_s < c.params.imminent_ttc_s) imminent_by = &c;
     }
     if (!selected) continue;
-    const bool busy = busyWith(object.id);
+    const bool busy = busyWith(object, view);
     const bool imminent = imminent_by != nullptr && !busy;
     const std::uint32_t serial = view.serialOf(object);
     const bool capture = requesting != nullptr && !busy && !captured_.contains(serial);
@@ -160,8 +162,13 @@ void AttentionManager::perceive(const WorldView& view, const Emitter& emit) {
 // holds every object that can meet the body within the horizon) on a collision course.
 void AttentionManager::findCollisions(const WorldView& view, Frame& frame) const {
   frame.collisions.clear();
+  const double reach = threat_radius_m_;
   for (const std::uint32_t index : candidates_) {
     const ObjectState& object = view.objects()[index];
+    const double dx = object.position_m.x - body_.position_m.x;
+    const double dz = object.position_m.z - body_.position_m.z;
+    const double r = reach + horizontalRadius(object.shape);
+    if (dx * dx + dz * dz > r * r) continue;  // a sweep-lane object, too far to meet in time
     if (!isAware(object, view)) continue;
     if (const auto t =
             collisionTime(body_, profile_.body_radius_m, object, profile_.collision_horizon_s)) {
