@@ -10,6 +10,9 @@ packages=(
   libcli11-dev           # command-line flags
   libgtest-dev libgmock-dev
   libbenchmark-dev
+  # The gRPC service (server/service, server/app) and its clients.
+  libgrpc++-dev protobuf-compiler-grpc libprotobuf-dev protobuf-compiler grpc-proto
+  libboost-dev libboost-system-dev
 )
 
 missing=()

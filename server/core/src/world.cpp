@@ -330,12 +330,12 @@ const StepResult& World::step() {
   return r;
 }
 
-std::vector<Event> World::cancelAll() {
+std::vector<Event> World::cancelAll(Reason reason) {
   std::vector<Event> events;
   std::vector<AwarenessChange> unused;
   const std::int64_t last = std::max<std::int64_t>(0, impl_->next_tick - 1);
   const Emitter emit{&events, &unused, last, impl_->timeOf(last)};
-  for (auto& c : impl_->characters) c.cancelAll(Reason::kShutdown, emit);
+  for (auto& c : impl_->characters) c.cancelAll(reason, emit);
   return events;
 }
 

@@ -108,6 +108,7 @@ enum class Reason : std::uint8_t {
   kInterrupted,        ///< ENDED: the look was cut short by a higher-priority request
   kCharacterRemoved,   ///< CANCELLED: the character left the world
   kShutdown,           ///< CANCELLED: the world ended
+  kWorldDeleted,       ///< CANCELLED: the world was deleted
 };
 
 std::string_view toString(Source);

@@ -113,9 +113,10 @@ class World {
   /// of the tick computed next, and findObject/findBody between steps show that state.
   const StepResult& step();
 
-  /// Ends the world: every live request gets CANCELLED (reason SHUTDOWN), stamped with the
-  /// last computed tick. Returns those events; the world stays usable.
-  std::vector<Event> cancelAll();
+  /// Ends the world: every live request gets CANCELLED with the reason (SHUTDOWN, or
+  /// WORLD_DELETED), stamped with the last computed tick. Returns those events; the world
+  /// stays usable.
+  std::vector<Event> cancelAll(Reason reason = Reason::kShutdown);
 
  private:
   struct Impl;
