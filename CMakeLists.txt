@@ -5,6 +5,7 @@ option(GAZECAST_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(GAZECAST_BUILD_BENCH "Build the Google Benchmark programs in bench/" OFF)
 option(GAZECAST_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(GAZECAST_WERROR "Treat warnings in gazecast's own code as errors" ON)
+option(GAZECAST_BUILD_SERVICE "Build the gRPC service, server and clients" ON)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -33,6 +34,15 @@ endif()
 
 add_subdirectory(server/core)
 add_subdirectory(server/sim)
+if(GAZECAST_BUILD_SERVICE)
+  # Debian ships no protobuf CMake config: the module must come before gRPC's config.
+  find_package(Protobuf REQUIRED)
+  find_package(gRPC CONFIG REQUIRED)
+  find_package(Boost REQUIRED COMPONENTS system)
+  add_subdirectory(proto)
+  add_subdirectory(server/service)
+  add_subdirectory(server/app)
+endif()
 
 if(GAZECAST_BUILD_TESTS)
   enable_testing()

@@ -140,6 +140,11 @@ World::World(World&&) noexcept = default;
 World& World::operator=(World&&) noexcept = default;
 
 const WorldDef& World::def() const { return impl_->def; }
+
+Error World::checkObject(const ObjectState& object) { return validateObject(object); }
+Error World::checkBody(const BodyPose& body, const std::string& character) {
+  return validateBody(body, character);
+}
 std::int64_t World::nextTick() const { return impl_->next_tick; }
 double World::tickSeconds() const { return impl_->tickSeconds(); }
 
@@ -174,6 +179,25 @@ bool World::removeObject(const std::string& id) {
 
 const ObjectState* World::findObject(const std::string& id) const { return impl_->view.find(id); }
 std::size_t World::objectCount() const { return impl_->view.objects_.size(); }
+
+std::vector<std::string> World::objectIds() const {
+  std::vector<std::string> ids;
+  ids.reserve(impl_->view.objects_.size());
+  for (const auto& o : impl_->view.objects_) ids.push_back(o.id);
+  return ids;
+}
+
+std::vector<std::string> World::characterIds() const {
+  std::vector<std::string> ids;
+  ids.reserve(impl_->characters.size());
+  for (const auto& c : impl_->characters) ids.push_back(c.id());
+  return ids;
+}
+
+const Profile* World::findProfile(const std::string& character) const {
+  const AttentionManager* c = impl_->find(character);
+  return c == nullptr ? nullptr : &c->profile();
+}
 
 Error World::addCharacter(const CharacterDef& def) {
   if (def.id.empty()) return "character: id must not be empty";

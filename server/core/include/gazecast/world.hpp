@@ -71,11 +71,18 @@ class World {
   std::int64_t nextTick() const;
   double tickSeconds() const;
 
+  /// The checks upsertObject and setBody make, without changing anything: a snapshot can
+  /// be checked whole before any of it applies.
+  static Error checkObject(const ObjectState& object);
+  static Error checkBody(const BodyPose& body, const std::string& character);
+
   // Objects (world snapshot). An upsert replaces the whole state of an existing id.
   Error upsertObject(const ObjectState& object);
   /// Removes an object: monitors on it go (R5 OBJECT_REMOVED), awareness lists drop it (R19).
   bool removeObject(const std::string& id);
   const ObjectState* findObject(const std::string& id) const;
+  /// Every object id, in the order the objects were added.
+  std::vector<std::string> objectIds() const;
   std::size_t objectCount() const;
 
   // Characters.
@@ -95,6 +102,9 @@ class World {
   std::vector<ControllerSpec> controllers(const std::string& character) const;
   std::size_t characterCount() const;
   const BodyPose* findBody(const std::string& character) const;
+  const Profile* findProfile(const std::string& character) const;
+  /// Every character id, in the order the characters were added (the order of frames).
+  std::vector<std::string> characterIds() const;
   /// The character's awareness list (R19), in the order objects joined it.
   std::vector<std::string> awareness(const std::string& character) const;
 

@@ -1,0 +1,17 @@
+# gazecast-server: flags, profile files, the start-up world, signals.
+
+# The columns scene is embedded so the demo needs nothing else.
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/scenes/columns.json)
+file(READ ${PROJECT_SOURCE_DIR}/scenes/columns.json GAZECAST_DEFAULT_SCENE_JSON)
+configure_file(default_scene.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/default_scene.cpp @ONLY)
+
+add_library(gazecast_app
+  app.cpp
+  ${CMAKE_CURRENT_BINARY_DIR}/default_scene.cpp)
+target_include_directories(gazecast_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(gazecast_app
+  PUBLIC gazecast_service gazecast_scene
+  PRIVATE CLI11::CLI11 gazecast_options)
+
+add_executable(gazecast-server main.cpp)
+target_link_libraries(gazecast-server PRIVATE gazecast_app CLI11::CLI11 gazecast_options)

@@ -1,0 +1,72 @@
+#include "app.hpp"
+
+#include "convert.hpp"
+
+#include <google/protobuf/util/json_util.h>
+
+#include <filesystem>
+#include <fstream>
+#include <future>
+#include <sstream>
+
+namespace gazecast::app {
+
+std::optional<std::string> loadPresets(const std::string& directory,
+                                       std::map<std::string, Profile>& presets) {
+  std::error_code error;
+  std::vector<std::filesystem::path> files;
+  for (const auto& entry : std::filesystem::directory_iterator(directory, error)) {
+    if (entry.path().extension() == ".json") files.push_back(entry.path());
+  }
+  if (error) return "profiles directory '" + directory + "': " + error.message();
+  std::sort(files.begin(), files.end());
+  for (const auto& path : files) {
+    std::ifstream in(path);
+    std::ostringstream text;
+    text << in.rdbuf();
+    v1::Profile message;
+    const auto status = google::protobuf::util::JsonStringToMessage(text.str(), &message);
+    if (!status.ok()) return path.string() + ": " + std::string(status.message());
+    Profile profile;
+    if (auto problem = convert::applyProfile(message, profile, path.string())) return *problem;
+    presets[path.stem().string()] = profile;
+  }
+  return std::nullopt;
+}
+
+std::variant<std::string, std::string> createWorldFromScene(service::GazecastService& service,
+                                                            const Scene& scene,
+                                                            const std::string& world_id,
+                                                            bool stepped,
+                                                            const std::string& token) {
+  v1::CreateWorldRequest request;
+  request.set_world_id(world_id);
+  request.set_seed(scene.world.seed);
+  request.set_tick_hz(scene.world.tick_hz);
+  request.set_clock(stepped ? v1::CLOCK_MODE_STEPPED : v1::CLOCK_MODE_REALTIME);
+  auto created = service.createWorld(request, token);
+  if (created.index() == 1) return created;
+  auto host = service.findWorld(world_id);
+  std::promise<std::optional<std::string>> done;
+  host->post([&] {
+    World& world = host->world();
+    for (const auto& o : scene.objects) {
+      if (auto e = world.upsertObject(o)) {
+        done.set_value(*e);
+        return;
+      }
+    }
+    for (const auto& c : scene.characters) {
+      if (auto e = world.addCharacter(c)) {
+        done.set_value(*e);
+        return;
+      }
+    }
+    done.set_value(std::nullopt);
+  });
+  if (auto e = done.get_future().get())
+    return std::variant<std::string, std::string>(std::in_place_index<1>, *e);
+  return created;
+}
+
+}  // namespace gazecast::app

@@ -1,0 +1,99 @@
+// gazecast-server: serves gazecast.v1 until SIGTERM or SIGINT, then shuts down gracefully
+// (every open request CANCELLED, every stream a status, within --shutdown-deadline-ms).
+
+#include "app.hpp"
+
+#include <CLI/CLI.hpp>
+
+#include <csignal>
+#include <iostream>
+
+int main(int argc, char** argv) {
+  using gazecast::service::ServerOptions;
+  ServerOptions options;
+  std::string profiles_dir, world_id = "columns", world_scene, world_token;
+  bool no_world = false, stepped = false;
+  int shutdown_deadline_ms = 2000;
+
+  CLI::App cli{"gazecast-server: the attention model of Gillies & Dodgson over gRPC"};
+  cli.add_option("--listen", options.listen, "HOST:PORT to serve on (port 0: any free port)")
+      ->capture_default_str();
+  cli.add_option("--threads", options.threads, "threads running the worlds")
+      ->check(CLI::Range(1, 256));
+  cli.add_option("--tls-cert", options.tls_cert_file, "PEM certificate (with --tls-key: TLS)");
+  cli.add_option("--tls-key", options.tls_key_file, "PEM private key");
+  cli.add_option("--admin-token", options.service.admin_token, "token that CreateWorld requires");
+  cli.add_option("--max-worlds", options.service.max_worlds, "limit on worlds")
+      ->check(CLI::PositiveNumber);
+  cli.add_option("--max-characters", options.service.host.max_characters, "limit per world")
+      ->check(CLI::PositiveNumber);
+  cli.add_option("--max-objects", options.service.host.max_objects, "limit per world")
+      ->check(CLI::PositiveNumber);
+  cli.add_option("--max-watchers", options.service.host.max_watchers, "limit per world")
+      ->check(CLI::PositiveNumber);
+  cli.add_option("--max-message-bytes", options.max_message_bytes,
+                 "largest message accepted or sent")
+      ->check(CLI::Range(std::size_t{1024}, std::size_t{1} << 30));
+  cli.add_option("--profiles-dir", profiles_dir,
+                 "directory of profile JSON files, loaded as presets");
+  cli.add_option("--world-id", world_id, "id of the start-up world")->capture_default_str();
+  cli.add_option("--world-scene", world_scene,
+                 "scene file of the start-up world (default: the columns scene)");
+  cli.add_option("--world-token", world_token,
+                 "fixed access token of the start-up world (default: random)");
+  cli.add_flag("--world-stepped", stepped, "make the start-up world STEPPED");
+  cli.add_flag("--no-world", no_world, "create no start-up world");
+  cli.add_option("--shutdown-deadline-ms", shutdown_deadline_ms, "grace period at shutdown")
+      ->check(CLI::Range(0, 600000));
+  CLI11_PARSE(cli, argc, argv);
+
+  if (!profiles_dir.empty()) {
+    if (auto e = gazecast::app::loadPresets(profiles_dir, options.service.presets)) {
+      std::cerr << "gazecast-server: " << *e << "\n";
+      return 2;
+    }
+  }
+
+  // Signals are taken by sigwait below, so block them before any thread starts.
+  sigset_t signals;
+  sigemptyset(&signals);
+  sigaddset(&signals, SIGTERM);
+  sigaddset(&signals, SIGINT);
+  pthread_sigmask(SIG_BLOCK, &signals, nullptr);
+
+  gazecast::service::Server server(options);
+  if (auto e = server.start()) {
+    std::cerr << "gazecast-server: " << *e << "\n";
+    return 1;
+  }
+  if (!no_world) {
+    auto scene = world_scene.empty() ? gazecast::parseScene(gazecast::app::defaultSceneJson(),
+                                                            "columns.json (embedded)")
+                                     : [&]() -> std::variant<gazecast::Scene, std::string> {
+      auto loaded = gazecast::loadSceneFile(world_scene);
+      if (auto* e = std::get_if<gazecast::SceneFileError>(&loaded)) return e->message;
+      return std::get<gazecast::Scene>(std::move(loaded));
+    }();
+    if (auto* e = std::get_if<std::string>(&scene)) {
+      std::cerr << "gazecast-server: " << *e << "\n";
+      return 2;
+    }
+    auto created = gazecast::app::createWorldFromScene(
+        server.service(), std::get<gazecast::Scene>(scene), world_id, stepped, world_token);
+    if (created.index() == 1) {
+      std::cerr << "gazecast-server: start-up world: " << std::get<1>(created) << "\n";
+      return 2;
+    }
+    std::cout << "{\"event\":\"world_created\",\"world_id\":\"" << world_id
+              << "\",\"access_token\":\"" << std::get<0>(created) << "\"}" << std::endl;
+  }
+  std::cout << "{\"event\":\"listening\",\"address\":\"" << options.listen
+            << "\",\"port\":" << server.port() << "}" << std::endl;
+
+  int signal_number = 0;
+  sigwait(&signals, &signal_number);
+  std::cout << "{\"event\":\"shutting_down\",\"signal\":" << signal_number << "}" << std::endl;
+  server.shutdown(std::chrono::milliseconds(shutdown_deadline_ms));
+  std::cout << "{\"event\":\"stopped\"}" << std::endl;
+  return 0;
+}

@@ -1,0 +1,80 @@
+#include "server.hpp"
+
+#include <grpcpp/ext/proto_server_reflection_plugin.h>
+#include <grpcpp/health_check_service_interface.h>
+#include <grpcpp/security/server_credentials.h>
+#include <grpcpp/server_builder.h>
+#include <boost/asio/executor_work_guard.hpp>
+
+#include <fstream>
+#include <sstream>
+
+namespace gazecast::service {
+namespace {
+
+std::optional<std::string> readFile(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) return std::nullopt;
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+}  // namespace
+
+Server::Server(ServerOptions options) : options_(std::move(options)) {}
+
+Server::~Server() { shutdown(std::chrono::milliseconds(500)); }
+
+std::optional<std::string> Server::start() {
+  std::shared_ptr<grpc::ServerCredentials> credentials = grpc::InsecureServerCredentials();
+  if (!options_.tls_cert_file.empty() || !options_.tls_key_file.empty()) {
+    const auto cert = readFile(options_.tls_cert_file);
+    const auto key = readFile(options_.tls_key_file);
+    if (!cert) return "cannot read TLS certificate '" + options_.tls_cert_file + "'";
+    if (!key) return "cannot read TLS key '" + options_.tls_key_file + "'";
+    grpc::SslServerCredentialsOptions ssl;
+    ssl.pem_key_cert_pairs.push_back({*key, *cert});
+    credentials = grpc::SslServerCredentials(ssl);
+  }
+  work_.emplace(boost::asio::make_work_guard(io_));
+  for (int i = 0; i < std::max(1, options_.threads); ++i) {
+    threads_.emplace_back([this] { io_.run(); });
+  }
+  service_ = std::make_unique<GazecastService>(io_, options_.service);
+
+  grpc::EnableDefaultHealthCheckService(true);
+  grpc::reflection::InitProtoReflectionServerBuilderPlugin();
+  grpc::ServerBuilder builder;
+  builder.AddListeningPort(options_.listen, credentials, &port_);
+  builder.SetMaxReceiveMessageSize(static_cast<int>(options_.max_message_bytes));
+  builder.SetMaxSendMessageSize(static_cast<int>(options_.max_message_bytes));
+  builder.RegisterService(service_.get());
+  server_ = builder.BuildAndStart();
+  if (!server_ || port_ == 0) {
+    shutdown();
+    return "cannot listen on '" + options_.listen + "'";
+  }
+  server_->GetHealthCheckService()->SetServingStatus(true);
+  return std::nullopt;
+}
+
+void Server::shutdown(std::chrono::milliseconds deadline) {
+  if (stopped_) return;
+  stopped_ = true;
+  if (server_) {
+    server_->GetHealthCheckService()->SetServingStatus(false);  // draining
+    service_->closeAll();
+    server_->Shutdown(std::chrono::system_clock::now() + deadline);
+  }
+  work_.reset();
+  io_.stop();
+  for (auto& t : threads_) t.join();
+  threads_.clear();
+}
+
+void Server::wait() {
+  if (server_) server_->Wait();
+}
+
+}  // namespace gazecast::service

@@ -1,0 +1,51 @@
+#pragma once
+// Server: the gRPC server, its thread pool and io_context, the service, health and
+// reflection. `main` only parses flags and runs one; the service tests run one in-process.
+
+#include "service.hpp"
+
+#include <grpcpp/server.h>
+
+#include <chrono>
+#include <memory>
+#include <string>
+#include <thread>
+#include <vector>
+
+namespace gazecast::service {
+
+struct ServerOptions {
+  std::string listen = "0.0.0.0:50051";     ///< HOST:PORT; port 0 picks a free port
+  int threads = 2;                          ///< io_context threads running the worlds
+  std::string tls_cert_file, tls_key_file;  ///< both empty: plaintext
+  std::size_t max_message_bytes = 16 << 20;
+  ServiceOptions service;
+};
+
+class Server {
+ public:
+  explicit Server(ServerOptions options);
+  ~Server();
+
+  /// Binds and starts serving; an error message when it cannot.
+  std::optional<std::string> start();
+  int port() const { return port_; }
+  GazecastService& service() { return *service_; }
+
+  /// Graceful shutdown: health NOT_SERVING, every world closed (every live request
+  /// CANCELLED, every watcher a status), then the gRPC server within `deadline`.
+  void shutdown(std::chrono::milliseconds deadline = std::chrono::milliseconds(2000));
+  void wait();
+
+ private:
+  ServerOptions options_;
+  boost::asio::io_context io_;
+  std::optional<boost::asio::executor_work_guard<boost::asio::io_context::executor_type>> work_;
+  std::vector<std::thread> threads_;
+  std::unique_ptr<GazecastService> service_;
+  std::unique_ptr<grpc::Server> server_;
+  int port_ = 0;
+  bool stopped_ = false;
+};
+
+}  // namespace gazecast::service

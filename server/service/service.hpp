@@ -1,0 +1,93 @@
+#pragma once
+// GazecastService: the gazecast.v1.Gazecast callback service. A thin adapter: it checks
+// tokens and shapes, hands the work to the world's strand, and answers from there.
+
+#include "gazecast/v1/service.grpc.pb.h"
+#include "world_host.hpp"
+
+#include <boost/asio/io_context.hpp>
+
+#include <map>
+#include <memory>
+#include <mutex>
+#include <string>
+
+namespace gazecast::service {
+
+struct ServiceOptions {
+  std::string admin_token;  ///< empty: anyone may create worlds
+  std::size_t max_worlds = 100;
+  HostLimits host;
+  std::size_t max_event_backlog = 10000;   ///< per watcher, before RESOURCE_EXHAUSTED
+  std::map<std::string, Profile> presets;  ///< extra presets by name (from profile files)
+};
+
+class GazecastService final : public pb::Gazecast::CallbackService {
+ public:
+  GazecastService(boost::asio::io_context& io, ServiceOptions options);
+
+  /// Creates a world directly (the start-up world); returns its token (`fixed_token`, or a
+  /// random one when that is empty), or an error.
+  std::variant<std::string, std::string> createWorld(const pb::CreateWorldRequest& request,
+                                                     const std::string& fixed_token = {});
+  std::shared_ptr<WorldHost> findWorld(const std::string& id) const;
+  /// Closes every world: CANCELLED for every live request, a status for every watcher.
+  /// Blocks until each world's strand has done it.
+  void closeAll();
+
+  grpc::ServerUnaryReactor* CreateWorld(grpc::CallbackServerContext*, const pb::CreateWorldRequest*,
+                                        pb::CreateWorldResponse*) override;
+  grpc::ServerUnaryReactor* DeleteWorld(grpc::CallbackServerContext*, const pb::DeleteWorldRequest*,
+                                        pb::DeleteWorldResponse*) override;
+  grpc::ServerUnaryReactor* GetWorld(grpc::CallbackServerContext*, const pb::GetWorldRequest*,
+                                     pb::GetWorldResponse*) override;
+  grpc::ServerUnaryReactor* ListWorlds(grpc::CallbackServerContext*, const pb::ListWorldsRequest*,
+                                       pb::ListWorldsResponse*) override;
+  grpc::ServerUnaryReactor* AddCharacter(grpc::CallbackServerContext*,
+                                         const pb::AddCharacterRequest*,
+                                         pb::AddCharacterResponse*) override;
+  grpc::ServerUnaryReactor* UpdateProfile(grpc::CallbackServerContext*,
+                                          const pb::UpdateProfileRequest*,
+                                          pb::UpdateProfileResponse*) override;
+  grpc::ServerUnaryReactor* SetControllers(grpc::CallbackServerContext*,
+                                           const pb::SetControllersRequest*,
+                                           pb::SetControllersResponse*) override;
+  grpc::ServerUnaryReactor* RemoveCharacter(grpc::CallbackServerContext*,
+                                            const pb::RemoveCharacterRequest*,
+                                            pb::RemoveCharacterResponse*) override;
+  grpc::ServerUnaryReactor* PushSnapshot(grpc::CallbackServerContext*,
+                                         const pb::PushSnapshotRequest*,
+                                         pb::PushSnapshotResponse*) override;
+  grpc::ServerReadReactor<pb::StreamSnapshotsRequest>* StreamSnapshots(
+      grpc::CallbackServerContext*, pb::StreamSnapshotsResponse*) override;
+  grpc::ServerUnaryReactor* Immediate(grpc::CallbackServerContext*, const pb::ImmediateRequest*,
+                                      pb::ImmediateResponse*) override;
+  grpc::ServerUnaryReactor* Monitor(grpc::CallbackServerContext*, const pb::MonitorRequest*,
+                                    pb::MonitorResponse*) override;
+  grpc::ServerUnaryReactor* Purge(grpc::CallbackServerContext*, const pb::PurgeRequest*,
+                                  pb::PurgeResponse*) override;
+  grpc::ServerUnaryReactor* Step(grpc::CallbackServerContext*, const pb::StepRequest*,
+                                 pb::StepResponse*) override;
+  grpc::ServerWriteReactor<pb::WatchResponse>* Watch(grpc::CallbackServerContext*,
+                                                     const pb::WatchRequest*) override;
+
+ private:
+  /// The world a call names, if its token opens it; else the status to answer with.
+  std::variant<std::shared_ptr<WorldHost>, grpc::Status> authorize(
+      const grpc::CallbackServerContext* context, const std::string& world_id) const;
+  bool isAdmin(const grpc::CallbackServerContext* context) const;
+  std::optional<Profile> preset(const std::string& name) const;
+
+  /// The shape of most handlers: authorize, then run `work` on the world's strand and
+  /// finish the call with the status it returns.
+  template <typename Work>
+  grpc::ServerUnaryReactor* onWorld(grpc::CallbackServerContext* context,
+                                    const std::string& world_id, Work work);
+
+  boost::asio::io_context& io_;
+  ServiceOptions options_;
+  mutable std::mutex mutex_;
+  std::map<std::string, std::shared_ptr<WorldHost>> worlds_;
+};
+
+}  // namespace gazecast::service

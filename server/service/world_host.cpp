@@ -1,0 +1,144 @@
+#include "world_host.hpp"
+
+#include "convert.hpp"
+
+namespace gazecast::service {
+namespace {
+
+// A REALTIME world that falls behind runs at most this many ticks at once to catch up, so
+// one slow moment cannot starve the other worlds of the thread pool.
+constexpr int kMaxCatchUpTicks = 4;
+
+WorldDef worldDefOf(const pb::WorldInfo& info) {
+  WorldDef def;
+  def.seed = info.seed();
+  def.tick_hz = info.tick_hz();
+  return def;
+}
+
+}  // namespace
+
+WorldHost::WorldHost(boost::asio::io_context& io, pb::WorldInfo info, std::string token,
+                     HostLimits limits)
+    : id_(info.world_id()),
+      token_(std::move(token)),
+      clock_(info.clock() == pb::CLOCK_MODE_STEPPED ? pb::CLOCK_MODE_STEPPED
+                                                    : pb::CLOCK_MODE_REALTIME),
+      limits_(limits),
+      strand_(boost::asio::make_strand(io)),
+      timer_(strand_),
+      period_(std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+          std::chrono::duration<double>(1.0 / info.tick_hz()))),
+      world_(worldDefOf(info)) {}
+
+void WorldHost::start() {
+  if (clock_ != pb::CLOCK_MODE_REALTIME) return;
+  post([self = shared_from_this()] {
+    self->next_deadline_ = std::chrono::steady_clock::now() + self->period_;
+    self->scheduleTick();
+  });
+}
+
+void WorldHost::scheduleTick() {
+  timer_.expires_at(next_deadline_);
+  timer_.async_wait([self = shared_from_this()](const boost::system::error_code& error) {
+    if (!error) self->onTimer();
+  });
+}
+
+// Ticks at fixed deadlines (next = previous + period, so no drift accumulates); a late
+// timer catches up in bounded steps and counts the ticks that ran late.
+void WorldHost::onTimer() {
+  if (closed_) return;
+  const auto now = std::chrono::steady_clock::now();
+  int ran = 0;
+  while (next_deadline_ <= now && ran < kMaxCatchUpTicks) {
+    runTicks(1, nullptr);
+    next_deadline_ += period_;
+    ++ran;
+  }
+  if (ran > 1) late_ticks_ += static_cast<std::uint64_t>(ran - 1);
+  if (next_deadline_ <= now) {
+    // Still behind after the bounded catch-up: drop the backlog rather than spiral.
+    const auto behind = (now - next_deadline_) / period_ + 1;
+    late_ticks_ += static_cast<std::uint64_t>(behind);
+    next_deadline_ += period_ * behind;
+  }
+  scheduleTick();
+}
+
+pb::WorldInfo WorldHost::info() const {
+  pb::WorldInfo info;
+  info.set_world_id(id_);
+  info.set_seed(world_.def().seed);
+  info.set_tick_hz(world_.def().tick_hz);
+  info.set_clock(clock_);
+  info.set_next_tick(world_.nextTick());
+  info.set_character_count(static_cast<std::uint32_t>(world_.characterCount()));
+  info.set_object_count(static_cast<std::uint32_t>(world_.objectCount()));
+  info.set_watcher_count(static_cast<std::uint32_t>(watchers_.size()));
+  info.set_late_ticks(late_ticks_);
+  return info;
+}
+
+TickPtr WorldHost::convert(const StepResult& result) const {
+  auto data = std::make_shared<TickData>();
+  data->tick = result.tick;
+  data->t_s = result.t;
+  data->frames.resize(result.frames.size());
+  for (std::size_t i = 0; i < result.frames.size(); ++i) {
+    convert::toProto(result.frames[i], &data->frames[i]);
+  }
+  data->events.resize(result.events.size());
+  for (std::size_t i = 0; i < result.events.size(); ++i) {
+    convert::toProto(result.events[i], &data->events[i]);
+  }
+  data->awareness.resize(result.awareness.size());
+  for (std::size_t i = 0; i < result.awareness.size(); ++i) {
+    convert::toProto(result.awareness[i], &data->awareness[i]);
+  }
+  return data;
+}
+
+void WorldHost::publish(const TickPtr& tick) {
+  for (const auto& watcher : watchers_) watcher->deliver(tick);
+}
+
+void WorldHost::runTicks(std::uint32_t ticks, std::vector<TickPtr>* out) {
+  for (std::uint32_t i = 0; i < ticks && !closed_; ++i) {
+    last_tick_ = convert(world_.step());
+    publish(last_tick_);
+    if (out != nullptr) out->push_back(last_tick_);
+  }
+}
+
+bool WorldHost::addWatcher(const std::shared_ptr<WatchSink>& sink) {
+  if (closed_ || watchers_.size() >= limits_.max_watchers) return false;
+  watchers_.push_back(sink);
+  if (last_tick_) sink->deliver(last_tick_);  // a late joiner starts from the current state
+  return true;
+}
+
+void WorldHost::removeWatcher(const WatchSink* sink) {
+  std::erase_if(watchers_, [&](const auto& w) { return w.get() == sink; });
+}
+
+void WorldHost::close(Reason reason, const grpc::Status& status) {
+  if (closed_) return;
+  closed_ = true;
+  timer_.cancel();
+  // R15: every live request gets its terminal event, delivered as a last tick.
+  auto last = std::make_shared<TickData>();
+  const std::vector<Event> cancelled = world_.cancelAll(reason);
+  last->tick = std::max<std::int64_t>(0, world_.nextTick() - 1);
+  last->t_s = static_cast<double>(last->tick) / world_.def().tick_hz;
+  last->frames = last_tick_ ? last_tick_->frames : std::vector<pb::CharacterFrame>{};
+  last->events.resize(cancelled.size());
+  for (std::size_t i = 0; i < cancelled.size(); ++i)
+    convert::toProto(cancelled[i], &last->events[i]);
+  publish(last);
+  for (const auto& watcher : watchers_) watcher->end(status);
+  watchers_.clear();
+}
+
+}  // namespace gazecast::service
