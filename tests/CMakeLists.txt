@@ -26,3 +26,12 @@ target_compile_definitions(gazecast_scenario_tests PRIVATE GAZECAST_SOURCE_DIR="
 target_link_libraries(gazecast_scenario_tests
   PRIVATE gazecast::core gazecast_scene GTest::gtest_main gazecast_options)
 gtest_discover_tests(gazecast_scenario_tests PROPERTIES LABELS scenario DISCOVERY_TIMEOUT 60)
+
+# Service tier: a real server in-process on port 0 and real stubs.
+if(GAZECAST_BUILD_SERVICE)
+  add_executable(gazecast_service_tests service/service_test.cpp)
+  target_compile_definitions(gazecast_service_tests PRIVATE GAZECAST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  target_link_libraries(gazecast_service_tests
+    PRIVATE gazecast_service gazecast_scene GTest::gtest_main gazecast_options)
+  gtest_discover_tests(gazecast_service_tests PROPERTIES LABELS service DISCOVERY_TIMEOUT 60)
+endif()

@@ -1,0 +1,562 @@
+// Service tests: a real server in-process on port 0, real stubs over loopback.
+
+#include "convert.hpp"
+#include "runner.hpp"
+#include "scene.hpp"
+#include "server.hpp"
+
+#include <grpcpp/grpcpp.h>
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cmath>
+#include <future>
+#include <thread>
+
+namespace gazecast {
+namespace {
+
+namespace pb = ::gazecast::v1;
+using grpc::StatusCode;
+
+class ServiceTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    service::ServerOptions options;
+    options.listen = "127.0.0.1:0";
+    options.service.max_event_backlog = 200;
+    server_ = std::make_unique<service::Server>(options);
+    ASSERT_FALSE(server_->start());
+    channel_ = grpc::CreateChannel("127.0.0.1:" + std::to_string(server_->port()),
+                                   grpc::InsecureChannelCredentials());
+    stub_ = pb::Gazecast::NewStub(channel_);
+  }
+  void TearDown() override { server_->shutdown(); }
+
+  static std::unique_ptr<grpc::ClientContext> with(const std::string& token) {
+    auto context = std::make_unique<grpc::ClientContext>();
+    if (!token.empty()) context->AddMetadata("authorization", "Bearer " + token);
+    context->set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(10));
+    return context;
+  }
+
+  std::string createWorld(const std::string& id, pb::ClockMode clock = pb::CLOCK_MODE_STEPPED,
+                          std::uint64_t seed = 7) {
+    pb::CreateWorldRequest request;
+    request.set_world_id(id);
+    request.set_seed(seed);
+    request.set_clock(clock);
+    pb::CreateWorldResponse response;
+    const auto status = stub_->CreateWorld(with("").get(), request, &response);
+    EXPECT_TRUE(status.ok()) << status.error_message();
+    return response.access_token();
+  }
+
+  grpc::Status addCharacter(const std::string& world, const std::string& token,
+                            const std::string& id, const std::string& preset = "") {
+    pb::AddCharacterRequest request;
+    request.set_world_id(world);
+    request.set_character_id(id);
+    request.set_preset(preset);
+    pb::AddCharacterResponse response;
+    return stub_->AddCharacter(with(token).get(), request, &response);
+  }
+
+  grpc::Status pushObjects(const std::string& world, const std::string& token,
+                           const std::vector<ObjectState>& objects) {
+    pb::PushSnapshotRequest request;
+    request.set_world_id(world);
+    request.set_kind(pb::SNAPSHOT_KIND_DELTA);
+    for (const auto& o : objects) {
+      auto* out = request.add_objects();
+      out->set_id(o.id);
+      convert::toProto(o.position_m, out->mutable_position_m());
+      convert::toProto(o.velocity_m_s, out->mutable_velocity_m_s());
+      if (const auto* s = std::get_if<Sphere>(&o.shape)) {
+        out->mutable_shape()->mutable_sphere()->set_radius_m(s->radius_m);
+      } else {
+        convert::toProto(std::get<Box>(o.shape).half_extents_m,
+                         out->mutable_shape()->mutable_box()->mutable_half_extents_m());
+      }
+      out->set_occluder(o.occluder);
+      out->set_interest(o.interest);
+      for (const auto& [k, v] : o.tags) (*out->mutable_tags())[k] = v;
+    }
+    pb::PushSnapshotResponse response;
+    return stub_->PushSnapshot(with(token).get(), request, &response);
+  }
+
+  pb::RequestOutcome immediate(const std::string& world, const std::string& token,
+                               const std::string& character, const std::string& id,
+                               const pb::Target& target, const std::string& requester = "test",
+                               bool keep_head_still = false, grpc::Status* status_out = nullptr) {
+    pb::ImmediateRequest request;
+    request.set_world_id(world);
+    request.set_character_id(character);
+    request.set_request_id(id);
+    request.set_requester(requester);
+    *request.mutable_target() = target;
+    request.set_keep_head_still(keep_head_still);
+    pb::ImmediateResponse response;
+    const auto status = stub_->Immediate(with(token).get(), request, &response);
+    if (status_out != nullptr) *status_out = status;
+    return response.outcome();
+  }
+
+  pb::StepResponse step(const std::string& world, const std::string& token, std::uint32_t ticks,
+                        bool frames = true) {
+    pb::StepRequest request;
+    request.set_world_id(world);
+    request.set_ticks(ticks);
+    request.set_return_frames(frames);
+    pb::StepResponse response;
+    const auto status = stub_->Step(with(token).get(), request, &response);
+    EXPECT_TRUE(status.ok()) << status.error_message();
+    return response;
+  }
+
+  static pb::Target objectTarget(const std::string& id) {
+    pb::Target t;
+    t.set_object_id(id);
+    return t;
+  }
+  static pb::Target locationTarget(double x, double y, double z) {
+    pb::Target t;
+    t.mutable_location_m()->set_x(x);
+    t.mutable_location_m()->set_y(y);
+    t.mutable_location_m()->set_z(z);
+    return t;
+  }
+
+  std::unique_ptr<service::Server> server_;
+  std::shared_ptr<grpc::Channel> channel_;
+  std::unique_ptr<pb::Gazecast::Stub> stub_;
+};
+
+ObjectState sphere(std::string id, Vec3 p, double r = 0.2) {
+  ObjectState o;
+  o.id = std::move(id);
+  o.position_m = p;
+  o.shape = Sphere{r};
+  return o;
+}
+
+TEST_F(ServiceTest, WorldsAndTokenIsolation) {
+  const std::string a = createWorld("a"), b = createWorld("b");
+  ASSERT_FALSE(a.empty());
+  ASSERT_NE(a, b);
+  pb::GetWorldRequest get;
+  get.set_world_id("a");
+  pb::GetWorldResponse got;
+  EXPECT_TRUE(stub_->GetWorld(with(a).get(), get, &got).ok());
+  EXPECT_EQ(got.world().world_id(), "a");
+  EXPECT_EQ(got.world().clock(), pb::CLOCK_MODE_STEPPED);
+  EXPECT_EQ(stub_->GetWorld(with(b).get(), get, &got).error_code(), StatusCode::PERMISSION_DENIED);
+  EXPECT_EQ(stub_->GetWorld(with("").get(), get, &got).error_code(), StatusCode::UNAUTHENTICATED);
+  EXPECT_EQ(addCharacter("a", b, "intruder").error_code(), StatusCode::PERMISSION_DENIED);
+  get.set_world_id("nowhere");
+  EXPECT_EQ(stub_->GetWorld(with(a).get(), get, &got).error_code(), StatusCode::NOT_FOUND);
+
+  pb::ListWorldsResponse list;
+  ASSERT_TRUE(stub_->ListWorlds(with(a).get(), pb::ListWorldsRequest(), &list).ok());
+  ASSERT_EQ(list.worlds_size(), 1);
+  EXPECT_EQ(list.worlds(0).world_id(), "a");
+
+  pb::CreateWorldRequest again;
+  again.set_world_id("a");
+  pb::CreateWorldResponse created;
+  EXPECT_EQ(stub_->CreateWorld(with("").get(), again, &created).error_code(),
+            StatusCode::ALREADY_EXISTS);
+  again.set_world_id("bad id!");
+  EXPECT_EQ(stub_->CreateWorld(with("").get(), again, &created).error_code(),
+            StatusCode::INVALID_ARGUMENT);
+  again.set_world_id("fast");
+  again.set_tick_hz(5000);
+  EXPECT_EQ(stub_->CreateWorld(with("").get(), again, &created).error_code(),
+            StatusCode::INVALID_ARGUMENT);
+
+  pb::DeleteWorldRequest del;
+  del.set_world_id("a");
+  pb::DeleteWorldResponse deleted;
+  EXPECT_EQ(stub_->DeleteWorld(with(b).get(), del, &deleted).error_code(),
+            StatusCode::PERMISSION_DENIED);
+  EXPECT_TRUE(stub_->DeleteWorld(with(a).get(), del, &deleted).ok());
+  get.set_world_id("a");
+  EXPECT_EQ(stub_->GetWorld(with(a).get(), get, &got).error_code(), StatusCode::NOT_FOUND);
+}
+
+TEST_F(ServiceTest, CharactersAreValidated) {
+  const std::string t = createWorld("w");
+  EXPECT_TRUE(addCharacter("w", t, "c", "looks-ahead").ok());
+  EXPECT_EQ(addCharacter("w", t, "c").error_code(), StatusCode::ALREADY_EXISTS);
+  const auto bad_preset = addCharacter("w", t, "d", "looks-sideways");
+  EXPECT_EQ(bad_preset.error_code(), StatusCode::INVALID_ARGUMENT);
+  EXPECT_NE(bad_preset.error_message().find("looks-sideways"), std::string::npos);
+
+  pb::AddCharacterRequest request;
+  request.set_world_id("w");
+  request.set_character_id("e");
+  request.mutable_profile()->set_p_look_around(2.0);
+  pb::AddCharacterResponse response;
+  auto status = stub_->AddCharacter(with(t).get(), request, &response);
+  EXPECT_EQ(status.error_code(), StatusCode::INVALID_ARGUMENT);
+  EXPECT_NE(status.error_message().find("p_look_around"), std::string::npos);
+  request.clear_profile();
+  request.mutable_body()->set_heading_deg(std::nan(""));
+  status = stub_->AddCharacter(with(t).get(), request, &response);
+  EXPECT_EQ(status.error_code(), StatusCode::INVALID_ARGUMENT);
+  EXPECT_NE(status.error_message().find("heading_deg"), std::string::npos);
+
+  pb::UpdateProfileRequest update;
+  update.set_world_id("w");
+  update.set_character_id("c");
+  update.mutable_profile()->set_gaze_mean_s(2.5);
+  pb::UpdateProfileResponse updated;
+  ASSERT_TRUE(stub_->UpdateProfile(with(t).get(), update, &updated).ok());
+  EXPECT_EQ(updated.profile().gaze_mean_s(), 2.5);
+  EXPECT_EQ(updated.profile().p_look_around(), 0.15);  // still looks-ahead otherwise
+
+  pb::RemoveCharacterRequest remove;
+  remove.set_world_id("w");
+  remove.set_character_id("nobody");
+  pb::RemoveCharacterResponse removed;
+  EXPECT_EQ(stub_->RemoveCharacter(with(t).get(), remove, &removed).error_code(),
+            StatusCode::NOT_FOUND);
+}
+
+// R3 and R9 through the service: the reply says at once what happened.
+TEST_F(ServiceTest, ImmediateOutcomes) {
+  const std::string t = createWorld("w");
+  ObjectState wall;
+  wall.id = "wall";
+  wall.position_m = {0, 1.5, 3};
+  wall.shape = Box{{2, 2, 0.1}};
+  wall.occluder = true;
+  ASSERT_TRUE(
+      pushObjects("w", t, {sphere("ball", {3.5, 1.6, 5}), sphere("hidden", {0, 1.5, 6}), wall})
+          .ok());
+  for (const char* c : {"c1", "c2", "c3", "c4", "c5"}) ASSERT_TRUE(addCharacter("w", t, c).ok());
+  step("w", t, 1, false);
+
+  auto accepted = immediate("w", t, "c1", "i1", objectTarget("ball"), "alice");
+  EXPECT_EQ(accepted.outcome(), pb::OUTCOME_ACCEPTED);
+  EXPECT_EQ(accepted.request_id(), "i1");
+  auto busy = immediate("w", t, "c1", "i2", objectTarget("ball"), "bob");
+  EXPECT_EQ(busy.outcome(), pb::OUTCOME_LOCK_BUSY);
+  EXPECT_EQ(busy.holder_request_id(), "i1");
+  EXPECT_EQ(busy.holder_requester(), "alice");
+
+  EXPECT_EQ(immediate("w", t, "c2", "r", objectTarget("ghost")).reason(),
+            pb::REASON_UNKNOWN_OBJECT);
+  EXPECT_EQ(immediate("w", t, "c3", "r", locationTarget(0, 1.6, -4)).reason(),
+            pb::REASON_TOO_CLOSE);
+  EXPECT_EQ(immediate("w", t, "c4", "r", objectTarget("hidden")).reason(), pb::REASON_OCCLUDED);
+  EXPECT_EQ(immediate("w", t, "c5", "r", locationTarget(6, 1.6, 0.5), "test", true).reason(),
+            pb::REASON_HEAD_MUST_STAY_STILL);
+
+  grpc::Status status;
+  immediate("w", t, "nobody", "r", objectTarget("ball"), "test", false, &status);
+  EXPECT_EQ(status.error_code(), StatusCode::NOT_FOUND);
+  immediate("w", t, "c2", "r", pb::Target(), "test", false, &status);
+  EXPECT_EQ(status.error_code(), StatusCode::INVALID_ARGUMENT);
+  immediate("w", t, "c2", "r", locationTarget(0, std::nan(""), 3), "test", false, &status);
+  EXPECT_EQ(status.error_code(), StatusCode::INVALID_ARGUMENT);
+  immediate("w", t, "c2", "", objectTarget("ball"), "test", false, &status);
+  EXPECT_EQ(status.error_code(), StatusCode::INVALID_ARGUMENT);
+}
+
+// R3: two clients racing for the same character's immediate channel: one wins, the other
+// hears LOCK_BUSY naming the winner.
+TEST_F(ServiceTest, LockBusyBetweenRacingClients) {
+  const std::string t = createWorld("w");
+  ASSERT_TRUE(pushObjects("w", t, {sphere("ball", {1, 1.6, 5})}).ok());
+  ASSERT_TRUE(addCharacter("w", t, "c").ok());
+  for (int round = 0; round < 5; ++round) {
+    const std::string a = "a" + std::to_string(round), b = "b" + std::to_string(round);
+    auto channel2 = grpc::CreateCustomChannel(
+        "127.0.0.1:" + std::to_string(server_->port()), grpc::InsecureChannelCredentials(), [] {
+          grpc::ChannelArguments args;
+          args.SetInt("gazecast.test.channel", 2);  // own connection
+          return args;
+        }());
+    auto stub2 = pb::Gazecast::NewStub(channel2);
+    std::promise<void> go;
+    auto start = go.get_future().share();
+    auto first = std::async(std::launch::async, [&] {
+      start.wait();
+      return immediate("w", t, "c", a, objectTarget("ball"), "alice");
+    });
+    auto second = std::async(std::launch::async, [&] {
+      start.wait();
+      pb::ImmediateRequest request;
+      request.set_world_id("w");
+      request.set_character_id("c");
+      request.set_request_id(b);
+      request.set_requester("bob");
+      *request.mutable_target() = objectTarget("ball");
+      pb::ImmediateResponse response;
+      EXPECT_TRUE(stub2->Immediate(with(t).get(), request, &response).ok());
+      return response.outcome();
+    });
+    go.set_value();
+    const auto x = first.get(), y = second.get();
+    const int accepted =
+        (x.outcome() == pb::OUTCOME_ACCEPTED) + (y.outcome() == pb::OUTCOME_ACCEPTED);
+    ASSERT_EQ(accepted, 1) << "round " << round;
+    const auto& loser = x.outcome() == pb::OUTCOME_ACCEPTED ? y : x;
+    const auto& winner = x.outcome() == pb::OUTCOME_ACCEPTED ? x : y;
+    EXPECT_EQ(loser.outcome(), pb::OUTCOME_LOCK_BUSY);
+    EXPECT_EQ(loser.holder_request_id(), winner.request_id());
+    step("w", t, 120, false);  // arrive and end, freeing the channel for the next round
+  }
+}
+
+// Watch: the initial state first, then one message per tick with the events of the
+// watched requesters only.
+TEST_F(ServiceTest, WatchDeliversFramesAndOnlyItsRequestersEvents) {
+  const std::string t = createWorld("w");
+  ASSERT_TRUE(pushObjects("w", t, {sphere("ball", {1, 1.6, 5}), sphere("cup", {-1, 1.2, 4})}).ok());
+  ASSERT_TRUE(addCharacter("w", t, "c").ok());
+  ASSERT_TRUE(addCharacter("w", t, "d").ok());
+  step("w", t, 1, false);
+
+  pb::WatchRequest request;
+  request.set_world_id("w");
+  request.add_character_ids("c");
+  request.add_requesters("alice");
+  auto context = with(t);
+  auto reader = stub_->Watch(context.get(), request);
+  pb::WatchResponse message;
+  ASSERT_TRUE(reader->Read(&message));
+  EXPECT_TRUE(message.initial_state());
+  ASSERT_EQ(message.tick().frames_size(), 1);
+  EXPECT_EQ(message.tick().frames(0).character_id(), "c");
+
+  immediate("w", t, "c", "mine", objectTarget("ball"), "alice");
+  immediate("w", t, "d", "theirs", objectTarget("cup"), "bob");
+  step("w", t, 30, false);
+  // Step runs the 30 ticks at once: frames are latest-wins, so the watcher may skip some
+  // (and says how many), but every event of its requesters arrives.
+  bool saw_started = false, saw_accepted = false;
+  std::int64_t last_tick = message.tick().tick();
+  while (last_tick < 30) {
+    ASSERT_TRUE(reader->Read(&message));
+    EXPECT_GT(message.tick().tick(), last_tick);
+    EXPECT_EQ(message.skipped_ticks(), message.tick().tick() - last_tick - 1);
+    last_tick = message.tick().tick();
+    ASSERT_EQ(message.tick().frames_size(), 1);
+    for (const auto& e : message.tick().events()) {
+      EXPECT_EQ(e.requester(), "alice");
+      saw_accepted =
+          saw_accepted || (e.request_id() == "mine" && e.event() == pb::EVENT_KIND_ACCEPTED);
+      saw_started =
+          saw_started || (e.request_id() == "mine" && e.event() == pb::EVENT_KIND_STARTED);
+    }
+  }
+  EXPECT_TRUE(saw_accepted);
+  EXPECT_TRUE(saw_started);
+  context->TryCancel();
+}
+
+// A Watch client that goes away is cleaned up on the server.
+TEST_F(ServiceTest, VanishedWatcherIsRemoved) {
+  const std::string t = createWorld("w");
+  ASSERT_TRUE(addCharacter("w", t, "c").ok());
+  step("w", t, 1, false);
+  {
+    pb::WatchRequest request;
+    request.set_world_id("w");
+    auto context = with(t);
+    auto reader = stub_->Watch(context.get(), request);
+    pb::WatchResponse message;
+    ASSERT_TRUE(reader->Read(&message));
+    context->TryCancel();
+    while (reader->Read(&message)) {
+    }
+  }
+  pb::GetWorldRequest get;
+  get.set_world_id("w");
+  pb::GetWorldResponse got;
+  const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(5);
+  do {
+    ASSERT_TRUE(stub_->GetWorld(with(t).get(), get, &got).ok());
+    if (got.world().watcher_count() == 0) break;
+    std::this_thread::yield();
+  } while (std::chrono::steady_clock::now() < until);
+  EXPECT_EQ(got.world().watcher_count(), 0u);
+}
+
+// Shutdown: every open request gets CANCELLED, every stream a status.
+TEST_F(ServiceTest, ShutdownCancelsRequestsAndEndsStreams) {
+  const std::string t = createWorld("w");
+  ASSERT_TRUE(pushObjects("w", t, {sphere("ball", {1, 1.6, 5})}).ok());
+  ASSERT_TRUE(addCharacter("w", t, "c").ok());
+  step("w", t, 1, false);
+  pb::MonitorRequest monitor;
+  monitor.set_world_id("w");
+  monitor.set_character_id("c");
+  monitor.set_request_id("m1");
+  monitor.set_requester("alice");
+  *monitor.mutable_target() = objectTarget("ball");
+  pb::MonitorResponse monitored;
+  ASSERT_TRUE(stub_->Monitor(with(t).get(), monitor, &monitored).ok());
+  EXPECT_EQ(monitored.outcome().outcome(), pb::OUTCOME_ACCEPTED);
+
+  pb::WatchRequest request;
+  request.set_world_id("w");
+  request.add_requesters("alice");
+  auto context = with(t);
+  auto reader = stub_->Watch(context.get(), request);
+  pb::WatchResponse message;
+  ASSERT_TRUE(reader->Read(&message));  // registered
+
+  auto stopping = std::async(std::launch::async, [&] { server_->shutdown(); });
+  bool cancelled = false;
+  while (reader->Read(&message)) {
+    for (const auto& e : message.tick().events()) {
+      if (e.request_id() == "m1" && e.event() == pb::EVENT_KIND_CANCELLED) {
+        cancelled = true;
+        EXPECT_EQ(e.reason(), pb::REASON_SHUTDOWN);
+      }
+    }
+  }
+  const grpc::Status status = reader->Finish();
+  stopping.get();
+  EXPECT_TRUE(cancelled);
+  EXPECT_EQ(status.error_code(), StatusCode::UNAVAILABLE);
+}
+
+// STEPPED worlds are reproducible: a shipped scene pushed through the service gives the
+// same frames and events as gazecast-sim, tick for tick.
+TEST_F(ServiceTest, SteppedWorldMatchesTheSimulator) {
+  for (const char* name : {"immediate.json", "monitor.json"}) {
+    SCOPED_TRACE(name);
+    auto loaded = loadSceneFile(std::string(GAZECAST_SOURCE_DIR) + "/scenes/" + name);
+    ASSERT_TRUE(std::holds_alternative<Scene>(loaded));
+    const Scene scene = std::get<Scene>(loaded);
+    std::vector<StepResult> expected;
+    RunOptions options;
+    options.warn = [](const std::string&) {};
+    ASSERT_FALSE(runScene(scene, options, [&](const StepResult& r) { expected.push_back(r); }));
+    expected.pop_back();  // the simulator's closing CANCELLED events (no frames)
+
+    const std::string world = std::string("sim-") + std::to_string(expected.size());
+    pb::CreateWorldRequest create;
+    create.set_world_id(world);
+    create.set_seed(scene.world.seed);
+    create.set_tick_hz(scene.world.tick_hz);
+    create.set_clock(pb::CLOCK_MODE_STEPPED);
+    pb::CreateWorldResponse created;
+    ASSERT_TRUE(stub_->CreateWorld(with("").get(), create, &created).ok());
+    const std::string t = created.access_token();
+    ASSERT_TRUE(pushObjects(world, t, scene.objects).ok());
+    for (const auto& c : scene.characters) {
+      pb::AddCharacterRequest add;
+      add.set_world_id(world);
+      add.set_character_id(c.id);
+      convert::toProto(c.profile, add.mutable_profile());
+      convert::toProto(c.body.position_m, add.mutable_body()->mutable_position_m());
+      add.mutable_body()->set_heading_deg(c.body.heading_deg);
+      convert::toProto(c.body.velocity_m_s, add.mutable_body()->mutable_velocity_m_s());
+      add.mutable_body()->set_eye_height_m(c.body.eye_height_m);
+      add.mutable_body()->set_ipd_m(c.body.ipd_m);
+      for (const auto& id : c.aware_of) add.add_aware_of(id);
+      pb::AddCharacterResponse added;
+      ASSERT_TRUE(stub_->AddCharacter(with(t).get(), add, &added).ok());
+    }
+    std::size_t next_step = 0;
+    for (std::size_t n = 0; n < expected.size(); ++n) {
+      const double time = static_cast<double>(n) / scene.world.tick_hz;
+      while (next_step < scene.script.size() &&
+             scene.script[next_step].at_s <= time + kSceneTimeEpsilonS) {
+        const ScriptStep& s = scene.script[next_step++];
+        if (const auto* i = std::get_if<ScriptStep::Immediate>(&s.action)) {
+          pb::ImmediateRequest r;
+          r.set_world_id(world);
+          r.set_character_id(i->character);
+          r.set_request_id(i->request.id);
+          r.set_requester(i->request.requester);
+          r.set_glance(static_cast<pb::Glance>(i->request.glance == Glance::kGlance ? 1
+                                               : i->request.glance == Glance::kGaze ? 2
+                                                                                    : 3));
+          r.set_min_distance_m(i->request.min_distance_m);
+          r.set_keep_head_still(i->request.keep_head_still);
+          if (i->request.target.kind == TargetKind::kObject)
+            *r.mutable_target() = objectTarget(i->request.target.object_id);
+          else
+            *r.mutable_target() = locationTarget(
+                i->request.target.point.x, i->request.target.point.y, i->request.target.point.z);
+          pb::ImmediateResponse out;
+          ASSERT_TRUE(stub_->Immediate(with(t).get(), r, &out).ok());
+        } else if (const auto* m = std::get_if<ScriptStep::Monitor>(&s.action)) {
+          pb::MonitorRequest r;
+          r.set_world_id(world);
+          r.set_character_id(m->character);
+          r.set_request_id(m->request.id);
+          r.set_requester(m->request.requester);
+          r.set_glance(static_cast<pb::Glance>(m->request.glance == Glance::kGlance ? 1
+                                               : m->request.glance == Glance::kGaze ? 2
+                                                                                    : 3));
+          r.set_min_distance_m(m->request.min_distance_m);
+          r.set_interval_s(m->request.interval_s);
+          if (m->request.max_times)
+            r.set_max_times(static_cast<std::uint32_t>(*m->request.max_times));
+          if (m->request.target.kind == TargetKind::kObject)
+            *r.mutable_target() = objectTarget(m->request.target.object_id);
+          else
+            *r.mutable_target() = locationTarget(
+                m->request.target.point.x, m->request.target.point.y, m->request.target.point.z);
+          pb::MonitorResponse out;
+          ASSERT_TRUE(stub_->Monitor(with(t).get(), r, &out).ok());
+        } else if (const auto* p = std::get_if<ScriptStep::Purge>(&s.action)) {
+          pb::PurgeRequest r;
+          r.set_world_id(world);
+          r.set_character_id(p->character);
+          r.set_purger(p->filter.purger);
+          if (p->filter.by == PurgeFilter::By::kRequest)
+            r.set_request_id(p->filter.name);
+          else if (p->filter.by == PurgeFilter::By::kRequester)
+            r.set_requester(p->filter.name);
+          else if (p->filter.target.kind == TargetKind::kObject)
+            *r.mutable_target() = objectTarget(p->filter.target.object_id);
+          else
+            *r.mutable_target() = locationTarget(p->filter.target.point.x, p->filter.target.point.y,
+                                                 p->filter.target.point.z);
+          pb::PurgeResponse out;
+          ASSERT_TRUE(stub_->Purge(with(t).get(), r, &out).ok());
+        } else if (const auto* o = std::get_if<ScriptStep::SetObject>(&s.action)) {
+          ASSERT_TRUE(pushObjects(world, t, {o->object}).ok());
+        } else if (const auto* rm = std::get_if<ScriptStep::RemoveObject>(&s.action)) {
+          pb::PushSnapshotRequest r;
+          r.set_world_id(world);
+          r.add_removed_object_ids(rm->id);
+          pb::PushSnapshotResponse out;
+          ASSERT_TRUE(stub_->PushSnapshot(with(t).get(), r, &out).ok());
+        } else {
+          FAIL() << "scene step not driven by this test";
+        }
+      }
+      const pb::StepResponse stepped = step(world, t, 1);
+      ASSERT_EQ(stepped.ticks_size(), 1);
+      const pb::WorldTick& got = stepped.ticks(0);
+      const StepResult& want = expected[n];
+      ASSERT_EQ(got.tick(), want.tick);
+      ASSERT_EQ(got.frames_size(), static_cast<int>(want.frames.size()));
+      for (std::size_t i = 0; i < want.frames.size(); ++i) {
+        pb::CharacterFrame frame;
+        convert::toProto(want.frames[i], &frame);
+        ASSERT_EQ(got.frames(static_cast<int>(i)).SerializeAsString(), frame.SerializeAsString())
+            << "frame of tick " << n;
+      }
+      ASSERT_EQ(got.events_size(), static_cast<int>(want.events.size())) << "tick " << n;
+      for (std::size_t i = 0; i < want.events.size(); ++i) {
+        pb::RequestEvent event;
+        convert::toProto(want.events[i], &event);
+        ASSERT_EQ(got.events(static_cast<int>(i)).SerializeAsString(), event.SerializeAsString());
+      }
+    }
+  }
+}
+
+}  // namespace
+}  // namespace gazecast
