@@ -29,9 +29,26 @@ gtest_discover_tests(gazecast_scenario_tests PROPERTIES LABELS scenario DISCOVER
 
 # Service tier: a real server in-process on port 0 and real stubs.
 if(GAZECAST_BUILD_SERVICE)
+  # grpc.health.v1 client stubs, from Debian's grpc-proto package (outside the source tree,
+  # so protoc is run directly to keep the grpc/health/v1/ include layout).
+  set(_health_dir ${CMAKE_CURRENT_BINARY_DIR}/health_gen)
+  set(_health_out ${_health_dir}/grpc/health/v1)
+  file(MAKE_DIRECTORY ${_health_dir})
+  add_custom_command(
+    OUTPUT ${_health_out}/health.pb.cc ${_health_out}/health.pb.h
+           ${_health_out}/health.grpc.pb.cc ${_health_out}/health.grpc.pb.h
+    COMMAND protobuf::protoc -I /usr/share/grpc-proto --cpp_out=${_health_dir}
+            --grpc_out=${_health_dir} --plugin=protoc-gen-grpc=$<TARGET_FILE:gRPC::grpc_cpp_plugin>
+            grpc/health/v1/health.proto
+    DEPENDS /usr/share/grpc-proto/grpc/health/v1/health.proto
+    COMMENT "Generating grpc.health.v1 stubs")
+  add_library(gazecast_health_proto ${_health_out}/health.pb.cc ${_health_out}/health.grpc.pb.cc)
+  target_link_libraries(gazecast_health_proto PUBLIC protobuf::libprotobuf gRPC::grpc++)
+  target_include_directories(gazecast_health_proto SYSTEM PUBLIC ${_health_dir})
+
   add_executable(gazecast_service_tests service/service_test.cpp)
   target_compile_definitions(gazecast_service_tests PRIVATE GAZECAST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   target_link_libraries(gazecast_service_tests
-    PRIVATE gazecast_service gazecast_scene GTest::gtest_main gazecast_options)
+    PRIVATE gazecast_service gazecast_scene gazecast_health_proto GTest::gtest_main gazecast_options)
   gtest_discover_tests(gazecast_service_tests PROPERTIES LABELS service DISCOVERY_TIMEOUT 60)
 endif()

@@ -16,8 +16,12 @@ int main(int argc, char** argv) {
   int shutdown_deadline_ms = 2000;
 
   CLI::App cli{"gazecast-server: the attention model of Gillies & Dodgson over gRPC"};
+  // Every flag can also come from a config file (TOML or INI: `listen = "0.0.0.0:50051"`).
+  cli.set_config("--config", "", "config file of flag values, by their long names");
   cli.add_option("--listen", options.listen, "HOST:PORT to serve on (port 0: any free port)")
       ->capture_default_str();
+  cli.add_option("--metrics-listen", options.metrics_listen,
+                 "HOST:PORT serving Prometheus text at /metrics");
   cli.add_option("--threads", options.threads, "threads running the worlds")
       ->check(CLI::Range(1, 256));
   cli.add_option("--tls-cert", options.tls_cert_file, "PEM certificate (with --tls-key: TLS)");

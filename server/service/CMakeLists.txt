@@ -3,6 +3,7 @@
 
 add_library(gazecast_service
   convert.cpp
+  metrics.cpp
   world_host.cpp
   service.cpp
   server.cpp)

@@ -55,6 +55,13 @@ std::optional<std::string> Server::start() {
     shutdown();
     return "cannot listen on '" + options_.listen + "'";
   }
+  if (!options_.metrics_listen.empty()) {
+    metrics_ = std::make_unique<MetricsHttpServer>(options_.service.metrics);
+    if (auto e = metrics_->start(options_.metrics_listen)) {
+      shutdown();
+      return e;
+    }
+  }
   server_->GetHealthCheckService()->SetServingStatus(true);
   return std::nullopt;
 }
@@ -63,14 +70,21 @@ void Server::shutdown(std::chrono::milliseconds deadline) {
   if (stopped_) return;
   stopped_ = true;
   if (server_) {
-    server_->GetHealthCheckService()->SetServingStatus(false);  // draining
-    service_->closeAll();
+    drain();
     server_->Shutdown(std::chrono::system_clock::now() + deadline);
   }
+  if (metrics_) metrics_->stop();
   work_.reset();
   io_.stop();
   for (auto& t : threads_) t.join();
   threads_.clear();
+}
+
+void Server::drain() {
+  if (drained_ || !server_) return;
+  drained_ = true;
+  server_->GetHealthCheckService()->SetServingStatus(false);
+  service_->closeAll();
 }
 
 void Server::wait() {

@@ -51,19 +51,22 @@ Status characterNotFound(const World& world, const std::string& id) {
 }
 
 void fillOutcome(const SubmitOutcome& outcome, const std::string& request_id, std::int64_t tick,
-                 pb::RequestOutcome* out) {
+                 Metrics& metrics, pb::RequestOutcome* out) {
   out->set_request_id(request_id);
   out->set_tick(tick);
   switch (outcome.kind) {
     case EventKind::kAccepted:
       out->set_outcome(pb::OUTCOME_ACCEPTED);
+      metrics.requests_accepted += 1;
       break;
     case EventKind::kLockBusy:
+      metrics.requests_lock_busy += 1;
       out->set_outcome(pb::OUTCOME_LOCK_BUSY);
       out->set_holder_request_id(outcome.holder);
       out->set_holder_requester(outcome.holder_requester);
       break;
     default:
+      metrics.requests_rejected += 1;
       out->set_outcome(pb::OUTCOME_REJECTED);
       out->set_reason(convert::toProto(outcome.reason));
       break;
@@ -201,6 +204,8 @@ class WatchStream final : public grpc::ServerWriteReactor<pb::WatchResponse>,
                                     ? 0
                                     : static_cast<std::uint32_t>(std::max<std::int64_t>(
                                           0, latest_->tick - last_sent_tick_ - 1)));
+    host_->metrics().frames_sent += static_cast<std::uint64_t>(out->frames_size());
+    host_->metrics().frames_skipped += response_.skipped_ticks();
     last_sent_tick_ = latest_->tick;
     in_flight_ = true;
     StartWrite(&response_);
@@ -367,7 +372,8 @@ std::shared_ptr<WorldHost> GazecastService::findWorld(const std::string& id) con
 
 template <typename Work>
 grpc::ServerUnaryReactor* GazecastService::onWorld(grpc::CallbackServerContext* context,
-                                                   const std::string& world_id, Work work) {
+                                                   const std::string& world_id, Work work,
+                                                   bool is_request) {
   grpc::ServerUnaryReactor* reactor = context->DefaultReactor();
   auto found = authorize(context, world_id);
   if (auto* status = std::get_if<Status>(&found)) {
@@ -375,7 +381,11 @@ grpc::ServerUnaryReactor* GazecastService::onWorld(grpc::CallbackServerContext* 
     return reactor;
   }
   auto host = std::get<std::shared_ptr<WorldHost>>(std::move(found));
-  host->post([host, reactor, work = std::move(work)]() mutable { reactor->Finish(work(*host)); });
+  host->post([host, reactor, is_request, work = std::move(work)]() mutable {
+    Status status = work(*host);
+    if (is_request && !status.ok()) host->metrics().requests_invalid += 1;
+    reactor->Finish(std::move(status));
+  });
   return reactor;
 }
 
@@ -410,8 +420,9 @@ std::variant<std::string, std::string> GazecastService::createWorld(
           std::in_place_index<1>,
           "the server holds its limit of " + std::to_string(options_.max_worlds) + " worlds");
     }
-    host = std::make_shared<WorldHost>(io_, info, token, options_.host);
+    host = std::make_shared<WorldHost>(io_, info, token, options_.host, options_.metrics);
     worlds_.emplace(request.world_id(), host);
+    options_.metrics->worlds += 1;
   }
   host->start();
   return std::variant<std::string, std::string>(std::in_place_index<0>, token);
@@ -471,7 +482,7 @@ grpc::ServerUnaryReactor* GazecastService::DeleteWorld(grpc::CallbackServerConte
     host.close(Reason::kWorldDeleted,
                Status(StatusCode::NOT_FOUND, "world '" + id + "' was deleted"));
     std::lock_guard lock(mutex_);
-    worlds_.erase(id);
+    options_.metrics->worlds -= static_cast<std::int64_t>(worlds_.erase(id));
     return Status::OK;
   });
 }
@@ -638,53 +649,68 @@ grpc::ServerReadReactor<pb::StreamSnapshotsRequest>* GazecastService::StreamSnap
   return new SnapshotStream(std::get<std::shared_ptr<WorldHost>>(found), response);
 }
 
+namespace {
+
+// The fields Immediate and Monitor share, into a core request.
+template <typename Message>
+Status requestFrom(const World& world, const Message& m, Request& r) {
+  if (auto s = characterNotFound(world, m.character_id()); !s.ok()) return s;
+  if (auto s = buildRequest(m.request_id(), m.requester(), m.target(), m.glance(),
+                            m.keep_head_still(), r);
+      !s.ok()) {
+    return s;
+  }
+  if (m.has_min_distance_m()) r.min_distance_m = m.min_distance_m();
+  return Status::OK;
+}
+
+// Submits on the world's strand and answers with the outcome at once (R3, R9).
+template <typename Submit>
+Status answer(WorldHost& host, const Request& r, Submit submit, pb::RequestOutcome* out) {
+  const std::int64_t tick = host.world().nextTick();
+  auto outcome = submit();
+  if (auto* error = std::get_if<std::string>(&outcome)) return invalid(*error);
+  fillOutcome(std::get<SubmitOutcome>(outcome), r.id, tick, host.metrics(), out);
+  return Status::OK;
+}
+
+}  // namespace
+
 grpc::ServerUnaryReactor* GazecastService::Immediate(grpc::CallbackServerContext* context,
                                                      const pb::ImmediateRequest* request,
                                                      pb::ImmediateResponse* response) {
-  return onWorld(context, request->world_id(), [request, response](WorldHost& host) {
-    World& world = host.world();
-    if (auto s = characterNotFound(world, request->character_id()); !s.ok()) return s;
-    Request r;
-    if (auto s = buildRequest(request->request_id(), request->requester(), request->target(),
-                              request->glance(), request->keep_head_still(), r);
-        !s.ok()) {
-      return s;
-    }
-    if (request->has_min_distance_m()) r.min_distance_m = request->min_distance_m();
-    const std::int64_t tick = world.nextTick();
-    auto outcome = world.submitImmediate(request->character_id(), r);
-    if (auto* error = std::get_if<std::string>(&outcome)) return invalid(*error);
-    fillOutcome(std::get<SubmitOutcome>(outcome), r.id, tick, response->mutable_outcome());
-    return Status::OK;
-  });
+  return onWorld(
+      context, request->world_id(),
+      [request, response](WorldHost& host) {
+        Request r;
+        if (auto s = requestFrom(host.world(), *request, r); !s.ok()) return s;
+        return answer(
+            host, r, [&] { return host.world().submitImmediate(request->character_id(), r); },
+            response->mutable_outcome());
+      },
+      /*is_request=*/true);
 }
 
 grpc::ServerUnaryReactor* GazecastService::Monitor(grpc::CallbackServerContext* context,
                                                    const pb::MonitorRequest* request,
                                                    pb::MonitorResponse* response) {
-  return onWorld(context, request->world_id(), [request, response](WorldHost& host) {
-    World& world = host.world();
-    if (auto s = characterNotFound(world, request->character_id()); !s.ok()) return s;
-    Request r;
-    if (auto s = buildRequest(request->request_id(), request->requester(), request->target(),
-                              request->glance(), request->keep_head_still(), r);
-        !s.ok()) {
-      return s;
-    }
-    if (request->has_min_distance_m()) r.min_distance_m = request->min_distance_m();
-    if (request->has_interval_s()) r.interval_s = request->interval_s();
-    if (request->has_max_times()) {
-      if (request->max_times() == 0 || request->max_times() > 1000000) {
-        return invalid("max_times must be in [1, 1000000]");
-      }
-      r.max_times = static_cast<int>(request->max_times());
-    }
-    const std::int64_t tick = world.nextTick();
-    auto outcome = world.submitMonitor(request->character_id(), r);
-    if (auto* error = std::get_if<std::string>(&outcome)) return invalid(*error);
-    fillOutcome(std::get<SubmitOutcome>(outcome), r.id, tick, response->mutable_outcome());
-    return Status::OK;
-  });
+  return onWorld(
+      context, request->world_id(),
+      [request, response](WorldHost& host) {
+        Request r;
+        if (auto s = requestFrom(host.world(), *request, r); !s.ok()) return s;
+        if (request->has_interval_s()) r.interval_s = request->interval_s();
+        if (request->has_max_times()) {
+          if (request->max_times() == 0 || request->max_times() > 1000000) {
+            return invalid("max_times must be in [1, 1000000]");
+          }
+          r.max_times = static_cast<int>(request->max_times());
+        }
+        return answer(
+            host, r, [&] { return host.world().submitMonitor(request->character_id(), r); },
+            response->mutable_outcome());
+      },
+      /*is_request=*/true);
 }
 
 grpc::ServerUnaryReactor* GazecastService::Purge(grpc::CallbackServerContext* context,

@@ -20,6 +20,7 @@ struct ServiceOptions {
   HostLimits host;
   std::size_t max_event_backlog = 10000;   ///< per watcher, before RESOURCE_EXHAUSTED
   std::map<std::string, Profile> presets;  ///< extra presets by name (from profile files)
+  std::shared_ptr<Metrics> metrics = std::make_shared<Metrics>();
 };
 
 class GazecastService final : public pb::Gazecast::CallbackService {
@@ -82,7 +83,8 @@ class GazecastService final : public pb::Gazecast::CallbackService {
   /// finish the call with the status it returns.
   template <typename Work>
   grpc::ServerUnaryReactor* onWorld(grpc::CallbackServerContext* context,
-                                    const std::string& world_id, Work work);
+                                    const std::string& world_id, Work work,
+                                    bool is_request = false);
 
   boost::asio::io_context& io_;
   ServiceOptions options_;

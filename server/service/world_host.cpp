@@ -19,12 +19,13 @@ WorldDef worldDefOf(const pb::WorldInfo& info) {
 }  // namespace
 
 WorldHost::WorldHost(boost::asio::io_context& io, pb::WorldInfo info, std::string token,
-                     HostLimits limits)
+                     HostLimits limits, std::shared_ptr<Metrics> metrics)
     : id_(info.world_id()),
       token_(std::move(token)),
       clock_(info.clock() == pb::CLOCK_MODE_STEPPED ? pb::CLOCK_MODE_STEPPED
                                                     : pb::CLOCK_MODE_REALTIME),
       limits_(limits),
+      metrics_(std::move(metrics)),
       strand_(boost::asio::make_strand(io)),
       timer_(strand_),
       period_(std::chrono::duration_cast<std::chrono::steady_clock::duration>(
@@ -57,13 +58,15 @@ void WorldHost::onTimer() {
     next_deadline_ += period_;
     ++ran;
   }
-  if (ran > 1) late_ticks_ += static_cast<std::uint64_t>(ran - 1);
+  std::uint64_t late = ran > 1 ? static_cast<std::uint64_t>(ran - 1) : 0;
   if (next_deadline_ <= now) {
     // Still behind after the bounded catch-up: drop the backlog rather than spiral.
     const auto behind = (now - next_deadline_) / period_ + 1;
-    late_ticks_ += static_cast<std::uint64_t>(behind);
+    late += static_cast<std::uint64_t>(behind);
     next_deadline_ += period_ * behind;
   }
+  late_ticks_ += late;
+  metrics_->late_ticks += late;
   scheduleTick();
 }
 
@@ -106,8 +109,14 @@ void WorldHost::publish(const TickPtr& tick) {
 
 void WorldHost::runTicks(std::uint32_t ticks, std::vector<TickPtr>* out) {
   for (std::uint32_t i = 0; i < ticks && !closed_; ++i) {
+    const auto started = std::chrono::steady_clock::now();
     last_tick_ = convert(world_.step());
     publish(last_tick_);
+    metrics_->ticks += 1;
+    metrics_->tick_nanoseconds +=
+        static_cast<std::uint64_t>(std::chrono::duration_cast<std::chrono::nanoseconds>(
+                                       std::chrono::steady_clock::now() - started)
+                                       .count());
     if (out != nullptr) out->push_back(last_tick_);
   }
 }
@@ -115,12 +124,14 @@ void WorldHost::runTicks(std::uint32_t ticks, std::vector<TickPtr>* out) {
 bool WorldHost::addWatcher(const std::shared_ptr<WatchSink>& sink) {
   if (closed_ || watchers_.size() >= limits_.max_watchers) return false;
   watchers_.push_back(sink);
+  metrics_->watchers += 1;
   if (last_tick_) sink->deliver(last_tick_);  // a late joiner starts from the current state
   return true;
 }
 
 void WorldHost::removeWatcher(const WatchSink* sink) {
-  std::erase_if(watchers_, [&](const auto& w) { return w.get() == sink; });
+  metrics_->watchers -= static_cast<std::int64_t>(
+      std::erase_if(watchers_, [&](const auto& w) { return w.get() == sink; }));
 }
 
 void WorldHost::close(Reason reason, const grpc::Status& status) {
@@ -138,6 +149,7 @@ void WorldHost::close(Reason reason, const grpc::Status& status) {
     convert::toProto(cancelled[i], &last->events[i]);
   publish(last);
   for (const auto& watcher : watchers_) watcher->end(status);
+  metrics_->watchers -= static_cast<std::int64_t>(watchers_.size());
   watchers_.clear();
 }
 

@@ -4,6 +4,7 @@
 
 #include "gazecast/v1/service.pb.h"
 #include "gazecast/world.hpp"
+#include "metrics.hpp"
 
 #include <grpcpp/support/status.h>
 
@@ -52,11 +53,13 @@ struct HostLimits {
 
 class WorldHost : public std::enable_shared_from_this<WorldHost> {
  public:
-  WorldHost(boost::asio::io_context& io, pb::WorldInfo info, std::string token, HostLimits limits);
+  WorldHost(boost::asio::io_context& io, pb::WorldInfo info, std::string token, HostLimits limits,
+            std::shared_ptr<Metrics> metrics);
 
   const std::string& id() const { return id_; }
   const std::string& token() const { return token_; }
   pb::ClockMode clock() const { return clock_; }
+  Metrics& metrics() const { return *metrics_; }
 
   template <typename F>
   void post(F&& work) {
@@ -89,6 +92,7 @@ class WorldHost : public std::enable_shared_from_this<WorldHost> {
   std::string id_, token_;
   pb::ClockMode clock_;
   HostLimits limits_;
+  std::shared_ptr<Metrics> metrics_;
   boost::asio::strand<boost::asio::io_context::executor_type> strand_;
   boost::asio::steady_timer timer_;
   std::chrono::steady_clock::duration period_;

@@ -5,8 +5,14 @@
 #include "scene.hpp"
 #include "server.hpp"
 
+#include "grpc/health/v1/health.grpc.pb.h"
+
 #include <grpcpp/grpcpp.h>
 #include <gtest/gtest.h>
+#include <boost/asio/connect.hpp>
+#include <boost/asio/ip/tcp.hpp>
+#include <boost/asio/read.hpp>
+#include <boost/asio/write.hpp>
 
 #include <chrono>
 #include <cmath>
@@ -24,6 +30,7 @@ class ServiceTest : public ::testing::Test {
   void SetUp() override {
     service::ServerOptions options;
     options.listen = "127.0.0.1:0";
+    options.metrics_listen = "127.0.0.1:0";
     options.service.max_event_backlog = 200;
     server_ = std::make_unique<service::Server>(options);
     ASSERT_FALSE(server_->start());
@@ -424,6 +431,58 @@ TEST_F(ServiceTest, ShutdownCancelsRequestsAndEndsStreams) {
   stopping.get();
   EXPECT_TRUE(cancelled);
   EXPECT_EQ(status.error_code(), StatusCode::UNAVAILABLE);
+}
+
+std::string httpGet(int port, const std::string& path) {
+  boost::asio::io_context io;
+  boost::asio::ip::tcp::socket socket(io);
+  socket.connect({boost::asio::ip::make_address("127.0.0.1"), static_cast<unsigned short>(port)});
+  const std::string request = "GET " + path + " HTTP/1.1\r\nHost: localhost\r\n\r\n";
+  boost::asio::write(socket, boost::asio::buffer(request));
+  std::string response;
+  boost::system::error_code error;
+  char buffer[4096];
+  for (;;) {
+    const std::size_t n = socket.read_some(boost::asio::buffer(buffer), error);
+    response.append(buffer, n);
+    if (error) break;
+  }
+  return response;
+}
+
+// Prometheus text metrics over HTTP count ticks, watchers and requests by outcome.
+TEST_F(ServiceTest, MetricsCountRequestsAndTicks) {
+  const std::string t = createWorld("w");
+  ASSERT_TRUE(pushObjects("w", t, {sphere("ball", {1, 1.6, 5})}).ok());
+  ASSERT_TRUE(addCharacter("w", t, "c").ok());
+  step("w", t, 3, false);
+  immediate("w", t, "c", "i1", objectTarget("ball"));
+  immediate("w", t, "c", "i2", objectTarget("ball"));
+  immediate("w", t, "c", "i3", objectTarget("ghost"));  // lock still held: LOCK_BUSY first
+  grpc::Status status;
+  immediate("w", t, "c", "", objectTarget("ball"), "test", false, &status);
+  ASSERT_GT(server_->metricsPort(), 0);
+  const std::string page = httpGet(server_->metricsPort(), "/metrics");
+  EXPECT_NE(page.find("HTTP/1.1 200 OK"), std::string::npos);
+  EXPECT_NE(page.find("gazecast_ticks_total 3\n"), std::string::npos) << page;
+  EXPECT_NE(page.find("gazecast_requests_total{outcome=\"accepted\"} 1\n"), std::string::npos);
+  EXPECT_NE(page.find("gazecast_requests_total{outcome=\"lock_busy\"} 2\n"), std::string::npos);
+  EXPECT_NE(page.find("gazecast_requests_total{outcome=\"rejected\"} 0\n"), std::string::npos);
+  EXPECT_NE(page.find("gazecast_requests_total{outcome=\"invalid\"} 1\n"), std::string::npos);
+  EXPECT_NE(page.find("gazecast_worlds 1\n"), std::string::npos);
+  EXPECT_NE(httpGet(server_->metricsPort(), "/other").find("404"), std::string::npos);
+}
+
+// grpc.health.v1: SERVING while up, NOT_SERVING once draining.
+TEST_F(ServiceTest, HealthServingThenNotServingWhileDraining) {
+  auto health = grpc::health::v1::Health::NewStub(channel_);
+  grpc::health::v1::HealthCheckRequest request;
+  grpc::health::v1::HealthCheckResponse response;
+  ASSERT_TRUE(health->Check(with("").get(), request, &response).ok());
+  EXPECT_EQ(response.status(), grpc::health::v1::HealthCheckResponse::SERVING);
+  server_->drain();
+  ASSERT_TRUE(health->Check(with("").get(), request, &response).ok());
+  EXPECT_EQ(response.status(), grpc::health::v1::HealthCheckResponse::NOT_SERVING);
 }
 
 // STEPPED worlds are reproducible: a shipped scene pushed through the service gives the
