@@ -42,6 +42,7 @@ if(GAZECAST_BUILD_SERVICE)
   add_subdirectory(proto)
   add_subdirectory(server/service)
   add_subdirectory(server/app)
+  add_subdirectory(client_examples/cpp)
 endif()
 
 if(GAZECAST_BUILD_TESTS)

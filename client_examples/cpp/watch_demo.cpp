@@ -1,0 +1,112 @@
+// watch_demo: a small gazecast client. It adds a second character to a world (by default
+// the server's start-up "columns" world), then watches both for a few seconds and prints
+// where each one looks, a few lines a second.
+//
+//   watch_demo --server 127.0.0.1:50051 --world columns --token TOKEN --seconds 5
+
+#include "gazecast/v1/service.grpc.pb.h"
+
+#include <grpcpp/grpcpp.h>
+#include <CLI/CLI.hpp>
+
+#include <chrono>
+#include <cstdio>
+#include <iostream>
+
+namespace pb = gazecast::v1;
+
+namespace {
+
+const char* sourceName(pb::Source s) {
+  switch (s) {
+    case pb::SOURCE_IMMEDIATE:
+      return "immediate";
+    case pb::SOURCE_MONITOR:
+      return "monitor";
+    case pb::SOURCE_UNDIRECTED:
+      return "undirected";
+    case pb::SOURCE_PERIPHERAL:
+      return "peripheral";
+    default:
+      return "?";
+  }
+}
+
+std::string focusName(const pb::Focus& f) {
+  switch (f.kind()) {
+    case pb::FOCUS_KIND_OBJECT:
+      return f.object_id();
+    case pb::FOCUS_KIND_LOCATION:
+      return "a location";
+    case pb::FOCUS_KIND_LOCAL:
+      return "a direction";
+    default:
+      return "nothing";
+  }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::string server = "127.0.0.1:50051", world = "columns", token, visitor = "visitor";
+  double seconds = 5.0, rate_hz = 4.0;
+  CLI::App cli{"watch_demo: print a few seconds of live gaze from a gazecast server"};
+  cli.add_option("--server", server, "HOST:PORT of gazecast-server")->capture_default_str();
+  cli.add_option("--world", world, "world to watch")->capture_default_str();
+  cli.add_option("--token", token, "the world's access token")->required();
+  cli.add_option("--add-character", visitor, "id of a character to add first (\"\": none)")
+      ->capture_default_str();
+  cli.add_option("--seconds", seconds, "how long to watch")->check(CLI::Range(0.1, 3600.0));
+  cli.add_option("--rate-hz", rate_hz, "messages per second")->check(CLI::Range(0.1, 1000.0));
+  CLI11_PARSE(cli, argc, argv);
+
+  auto stub =
+      pb::Gazecast::NewStub(grpc::CreateChannel(server, grpc::InsecureChannelCredentials()));
+  const auto authorized = [&](std::chrono::seconds timeout) {
+    auto context = std::make_unique<grpc::ClientContext>();
+    context->AddMetadata("authorization", "Bearer " + token);
+    context->set_deadline(std::chrono::system_clock::now() + timeout);
+    return context;
+  };
+
+  if (!visitor.empty()) {
+    pb::AddCharacterRequest add;
+    add.set_world_id(world);
+    add.set_character_id(visitor);
+    add.set_preset("looks-ahead");
+    add.mutable_body()->mutable_position_m()->set_x(0.6);
+    add.mutable_body()->mutable_velocity_m_s()->set_z(1.0);
+    pb::AddCharacterResponse added;
+    const grpc::Status status =
+        stub->AddCharacter(authorized(std::chrono::seconds(5)).get(), add, &added);
+    if (!status.ok() && status.error_code() != grpc::StatusCode::ALREADY_EXISTS) {
+      std::cerr << "watch_demo: AddCharacter: " << status.error_message() << "\n";
+      return 1;
+    }
+  }
+
+  pb::WatchRequest request;
+  request.set_world_id(world);
+  request.set_rate_hz(rate_hz);
+  auto context = authorized(std::chrono::seconds(static_cast<long>(seconds) + 5));
+  auto reader = stub->Watch(context.get(), request);
+  const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+  pb::WatchResponse message;
+  std::printf("%8s  %-10s %-14s %-10s %-6s %8s %8s %9s\n", "t (s)", "character", "looks at",
+              "source", "look", "head yaw", "eyes yaw", "shoulders");
+  while (std::chrono::steady_clock::now() < until && reader->Read(&message)) {
+    for (const auto& f : message.tick().frames()) {
+      std::printf("%8.2f  %-10s %-14s %-10s %-6s %8.1f %8.1f %9.1f\n", message.tick().t_s(),
+                  f.character_id().c_str(), focusName(f.focus()).c_str(), sourceName(f.source()),
+                  f.look() == pb::LOOK_CLASS_GLANCE ? "glance" : "gaze", f.head().yaw_deg(),
+                  0.5 * (f.left_eye().yaw_deg() + f.right_eye().yaw_deg()), f.shoulder_yaw_deg());
+    }
+  }
+  context->TryCancel();
+  const grpc::Status status = reader->Finish();
+  if (!status.ok() && status.error_code() != grpc::StatusCode::CANCELLED) {
+    std::cerr << "watch_demo: Watch: " << status.error_message() << "\n";
+    return 1;
+  }
+  return 0;
+}
