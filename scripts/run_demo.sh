@@ -6,7 +6,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
-bash scripts/build.sh build -DCMAKE_BUILD_TYPE=RelWithDebInfo -DGAZECAST_BUILD_TESTS=OFF
+bash scripts/build.sh build -DCMAKE_BUILD_TYPE=RelWithDebInfo
 
 echo "== gazecast-sim scenes/columns.json --summary"
 ./build/server/sim/gazecast-sim scenes/columns.json --summary

@@ -35,6 +35,9 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber);
   cli.add_option("--max-watchers", options.service.host.max_watchers, "limit per world")
       ->check(CLI::PositiveNumber);
+  cli.add_option("--max-requests-per-s", options.service.host.max_requests_per_s,
+                 "calls per second on one world (0: no limit)")
+      ->check(CLI::Range(0.0, 1e9));
   cli.add_option("--max-message-bytes", options.max_message_bytes,
                  "largest message accepted or sent")
       ->check(CLI::Range(std::size_t{1024}, std::size_t{1} << 30));

@@ -382,6 +382,14 @@ grpc::ServerUnaryReactor* GazecastService::onWorld(grpc::CallbackServerContext* 
   }
   auto host = std::get<std::shared_ptr<WorldHost>>(std::move(found));
   host->post([host, reactor, is_request, work = std::move(work)]() mutable {
+    if (!host->admitRequest()) {
+      reactor->Finish(
+          Status(StatusCode::RESOURCE_EXHAUSTED,
+                 "world '" + host->id() + "' is over its limit of " +
+                     std::to_string(static_cast<long>(host->limits().max_requests_per_s)) +
+                     " calls per second"));
+      return;
+    }
     Status status = work(*host);
     if (is_request && !status.ok()) host->metrics().requests_invalid += 1;
     reactor->Finish(std::move(status));

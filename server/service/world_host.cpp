@@ -70,6 +70,20 @@ void WorldHost::onTimer() {
   scheduleTick();
 }
 
+bool WorldHost::admitRequest() {
+  const double rate = limits_.max_requests_per_s;
+  if (rate <= 0.0) return true;
+  const auto now = std::chrono::steady_clock::now();
+  if (tokens_at_ == std::chrono::steady_clock::time_point{})
+    request_tokens_ = rate;  // full at first
+  request_tokens_ = std::min(
+      rate, request_tokens_ + rate * std::chrono::duration<double>(now - tokens_at_).count());
+  tokens_at_ = now;
+  if (request_tokens_ < 1.0) return false;
+  request_tokens_ -= 1.0;
+  return true;
+}
+
 pb::WorldInfo WorldHost::info() const {
   pb::WorldInfo info;
   info.set_world_id(id_);

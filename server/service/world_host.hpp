@@ -49,6 +49,7 @@ struct HostLimits {
   std::size_t max_characters = 10000;
   std::size_t max_objects = 100000;
   std::size_t max_watchers = 1000;
+  double max_requests_per_s = 20000;  ///< calls on the world per second (a 1 s burst); 0: no limit
 };
 
 class WorldHost : public std::enable_shared_from_this<WorldHost> {
@@ -73,6 +74,8 @@ class WorldHost : public std::enable_shared_from_this<WorldHost> {
   World& world() { return world_; }
   const HostLimits& limits() const { return limits_; }
   pb::WorldInfo info() const;
+  /// Takes one call from the world's request budget (a token bucket); false when empty.
+  bool admitRequest();
   /// Computes `ticks` ticks now, handing each to the watchers; appends them to `out`.
   void runTicks(std::uint32_t ticks, std::vector<TickPtr>* out);
   /// Adds a watcher (false at the watcher limit); it first gets the last tick, if any, as
@@ -99,6 +102,8 @@ class WorldHost : public std::enable_shared_from_this<WorldHost> {
   std::chrono::steady_clock::time_point next_deadline_;
   World world_;
   std::uint64_t late_ticks_ = 0;
+  double request_tokens_ = 0.0;
+  std::chrono::steady_clock::time_point tokens_at_{};
   bool closed_ = false;
   TickPtr last_tick_;
   std::vector<std::shared_ptr<WatchSink>> watchers_;

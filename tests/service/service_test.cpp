@@ -495,6 +495,44 @@ TEST_F(ServiceTest, SlowWatcherKeepsMemoryFlatWhileFastOneKeepsUp) {
   fast_context->TryCancel();
 }
 
+// Limits: a world's call rate, and its characters.
+TEST(ServiceLimitsTest, RequestRateAndCharacterLimits) {
+  service::ServerOptions options;
+  options.listen = "127.0.0.1:0";
+  options.service.host.max_requests_per_s = 4;
+  options.service.host.max_characters = 2;
+  service::Server server(options);
+  ASSERT_FALSE(server.start());
+  auto stub = pb::Gazecast::NewStub(grpc::CreateChannel(
+      "127.0.0.1:" + std::to_string(server.port()), grpc::InsecureChannelCredentials()));
+  pb::CreateWorldRequest create;
+  create.set_world_id("w");
+  create.set_clock(pb::CLOCK_MODE_STEPPED);
+  pb::CreateWorldResponse created;
+  grpc::ClientContext create_context;
+  ASSERT_TRUE(stub->CreateWorld(&create_context, create, &created).ok());
+  int exhausted = 0, characters_refused = 0;
+  for (int i = 0; i < 12; ++i) {
+    grpc::ClientContext context;
+    context.AddMetadata("authorization", "Bearer " + created.access_token());
+    pb::AddCharacterRequest add;
+    add.set_world_id("w");
+    add.set_character_id("c" + std::to_string(i));
+    pb::AddCharacterResponse added;
+    const grpc::Status status = stub->AddCharacter(&context, add, &added);
+    if (status.error_code() == StatusCode::RESOURCE_EXHAUSTED) {
+      (status.error_message().find("calls per second") != std::string::npos ? exhausted
+                                                                            : characters_refused) +=
+          1;
+    }
+  }
+  // 12 calls against a burst of 4 and 4 more a second: unless the calls took over a second,
+  // at least 4 are refused for rate; of the first 4 admitted, 2 pass the character limit.
+  EXPECT_GE(exhausted, 4);
+  EXPECT_GE(characters_refused, 1);
+  server.shutdown();
+}
+
 // Prometheus text metrics over HTTP count ticks, watchers and requests by outcome.
 TEST_F(ServiceTest, MetricsCountRequestsAndTicks) {
   const std::string t = createWorld("w");
