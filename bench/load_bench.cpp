@@ -1,0 +1,291 @@
+// load_bench: the service under load, measured from real clients over loopback.
+//
+// Creates a REALTIME world of N characters in an in-process gazecast server, attaches W
+// watchers (all characters, every tick) and, for D seconds, reports delivered character
+// frames per second, skipped ticks, and the latency from an Immediate call to the first
+// Watch message that shows it (its STARTED event). In the same run it measures the raw
+// limit: a plain gRPC server stream of messages of the same size, one write in flight.
+// Prints one JSON object per configuration.
+//
+//   load_bench [--characters 1000] [--watchers 1,10,100] [--seconds 5]
+
+#include "gazecast_bench/raw.grpc.pb.h"
+#include "server.hpp"
+
+#include <grpcpp/grpcpp.h>
+#include <CLI/CLI.hpp>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <map>
+#include <cstdio>
+#include <mutex>
+#include <thread>
+
+namespace {
+
+namespace pb = gazecast::v1;
+using Clock = std::chrono::steady_clock;
+
+// The raw limit's server side: writes the same payload until the deadline.
+class RawService final : public gazecast_bench::RawStream::CallbackService {
+  grpc::ServerWriteReactor<gazecast_bench::RawChunk>* Stream(
+      grpc::CallbackServerContext*, const gazecast_bench::RawRequest* request) override {
+    class Writer final : public grpc::ServerWriteReactor<gazecast_bench::RawChunk> {
+     public:
+      explicit Writer(const gazecast_bench::RawRequest& r)
+          : until_(Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                                      std::chrono::duration<double>(r.seconds()))) {
+        chunk_.set_payload(std::string(r.payload_bytes(), 'x'));
+        next();
+      }
+      void OnWriteDone(bool ok) override {
+        if (ok)
+          next();
+        else
+          Finish(grpc::Status::CANCELLED);
+      }
+      void OnDone() override { delete this; }
+
+     private:
+      void next() {
+        if (Clock::now() >= until_) {
+          Finish(grpc::Status::OK);
+          return;
+        }
+        StartWrite(&chunk_);
+      }
+      Clock::time_point until_;
+      gazecast_bench::RawChunk chunk_;
+    };
+    return new Writer(*request);
+  }
+};
+
+std::unique_ptr<grpc::ClientContext> authorized(const std::string& token) {
+  auto context = std::make_unique<grpc::ClientContext>();
+  context->AddMetadata("authorization", "Bearer " + token);
+  return context;
+}
+
+// One watcher, read with the callback API (no thread per stream on the client either).
+class Watcher final : public grpc::ClientReadReactor<pb::WatchResponse> {
+ public:
+  Watcher(pb::Gazecast::Stub* stub, const std::string& token, const std::string& world,
+          const std::string& requester)
+      : context_(authorized(token)) {
+    request_.set_world_id(world);
+    if (!requester.empty()) request_.add_requesters(requester);
+    stub->async()->Watch(context_.get(), &request_, this);
+    StartRead(&message_);
+    StartCall();
+  }
+  void OnReadDone(bool ok) override {
+    if (!ok) return;
+    const auto now = Clock::now();
+    frames_ += static_cast<std::uint64_t>(message_.tick().frames_size());
+    skipped_ += message_.skipped_ticks();
+    ++messages_;
+    bytes_ += message_.ByteSizeLong();
+    if (on_message_) on_message_(message_, now);
+    StartRead(&message_);
+  }
+  void OnDone(const grpc::Status&) override {
+    std::lock_guard lock(done_mutex_);
+    done_ = true;
+    done_cv_.notify_all();
+  }
+  void stop() {
+    context_->TryCancel();
+    std::unique_lock lock(done_mutex_);
+    done_cv_.wait(lock, [&] { return done_; });
+  }
+  std::atomic<std::uint64_t> frames_{0}, skipped_{0}, messages_{0}, bytes_{0};
+  std::function<void(const pb::WatchResponse&, Clock::time_point)> on_message_;
+
+ private:
+  std::unique_ptr<grpc::ClientContext> context_;
+  pb::WatchRequest request_;
+  pb::WatchResponse message_;
+  std::mutex done_mutex_;
+  std::condition_variable done_cv_;
+  bool done_ = false;
+};
+
+double percentile(std::vector<double> v, double p) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  return v[static_cast<std::size_t>(p * static_cast<double>(v.size() - 1) + 0.5)];
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  int characters = 1000;
+  std::vector<int> watcher_counts{1, 10, 100};
+  double seconds = 5.0;
+  CLI::App cli{"load_bench: gazecast Watch throughput and Immediate-to-frame latency"};
+  cli.add_option("--characters", characters)->check(CLI::Range(1, 100000));
+  cli.add_option("--watchers", watcher_counts)->delimiter(',');
+  cli.add_option("--seconds", seconds)->check(CLI::Range(0.5, 600.0));
+  CLI11_PARSE(cli, argc, argv);
+
+  gazecast::service::ServerOptions options;
+  options.listen = "127.0.0.1:0";
+  options.service.host.max_watchers = 100000;
+  options.service.host.max_characters = 1000000;
+  options.service.host.max_requests_per_s = 0;
+  gazecast::service::Server server(options);
+  if (auto e = server.start()) {
+    std::fprintf(stderr, "load_bench: %s\n", e->c_str());
+    return 1;
+  }
+  const std::string target = "127.0.0.1:" + std::to_string(server.port());
+  auto channel = grpc::CreateChannel(target, grpc::InsecureChannelCredentials());
+  auto stub = pb::Gazecast::NewStub(channel);
+
+  // Raw limit server on its own port.
+  RawService raw_service;
+  int raw_port = 0;
+  grpc::ServerBuilder raw_builder;
+  raw_builder.AddListeningPort("127.0.0.1:0", grpc::InsecureServerCredentials(), &raw_port);
+  raw_builder.RegisterService(&raw_service);
+  auto raw_server = raw_builder.BuildAndStart();
+
+  for (const int watchers : watcher_counts) {
+    const std::string world = "load-" + std::to_string(watchers);
+    pb::CreateWorldRequest create;
+    create.set_world_id(world);
+    create.set_seed(1);
+    pb::CreateWorldResponse created;
+    grpc::ClientContext create_context;
+    if (!stub->CreateWorld(&create_context, create, &created).ok()) return 1;
+    const std::string token = created.access_token();
+    pb::PushSnapshotRequest snapshot;
+    snapshot.set_world_id(world);
+    for (int i = 0; i < 200; ++i) {
+      auto* o = snapshot.add_objects();
+      o->set_id("o" + std::to_string(i));
+      o->mutable_position_m()->set_x((i % 20) * 5.0);
+      o->mutable_position_m()->set_y(1.0);
+      o->mutable_position_m()->set_z((i / 20) * 5.0 + 3.0);
+      o->set_interest(0.5);
+    }
+    pb::PushSnapshotResponse pushed;
+    if (!stub->PushSnapshot(authorized(token).get(), snapshot, &pushed).ok()) return 1;
+    for (int i = 0; i < characters; ++i) {
+      pb::AddCharacterRequest add;
+      add.set_world_id(world);
+      add.set_character_id("c" + std::to_string(i));
+      add.mutable_body()->mutable_position_m()->set_x((i % 50) * 2.0);
+      add.mutable_body()->mutable_position_m()->set_z((i / 50) * 2.0);
+      pb::AddCharacterResponse added;
+      if (!stub->AddCharacter(authorized(token).get(), add, &added).ok()) return 1;
+    }
+
+    // Latency probe: its own watcher, watching the requester "probe".
+    std::mutex probe_mutex;
+    std::map<std::string, Clock::time_point> sent;
+    std::vector<double> latencies_ms;
+    std::vector<std::unique_ptr<Watcher>> all;
+    for (int w = 0; w < watchers; ++w) {
+      all.push_back(std::make_unique<Watcher>(stub.get(), token, world, w == 0 ? "probe" : ""));
+    }
+    all[0]->on_message_ = [&](const pb::WatchResponse& m, Clock::time_point at) {
+      std::lock_guard lock(probe_mutex);
+      for (const auto& e : m.tick().events()) {
+        if (e.event() != pb::EVENT_KIND_STARTED) continue;
+        if (auto it = sent.find(e.request_id()); it != sent.end()) {
+          latencies_ms.push_back(
+              std::chrono::duration<double, std::milli>(at - it->second).count());
+          sent.erase(it);
+        }
+      }
+    };
+    std::this_thread::sleep_for(std::chrono::milliseconds(300));  // let the watchers join
+    for (auto& w : all) {
+      w->frames_ = 0;
+      w->skipped_ = 0;
+      w->messages_ = 0;
+      w->bytes_ = 0;
+    }
+    const auto start = Clock::now();
+    int probe = 0;
+    while (Clock::now() - start < std::chrono::duration<double>(seconds)) {
+      pb::ImmediateRequest request;
+      request.set_world_id(world);
+      request.set_character_id("c" + std::to_string(probe % characters));
+      request.set_request_id("probe-" + std::to_string(probe));
+      request.set_requester("probe");
+      request.mutable_target()->set_object_id("o" + std::to_string(probe % 200));
+      request.mutable_target()->Clear();
+      request.mutable_target()->mutable_location_m()->set_z(10.0);
+      request.mutable_target()->mutable_location_m()->set_y(1.6);
+      pb::ImmediateResponse response;
+      {
+        std::lock_guard lock(probe_mutex);
+        sent[request.request_id()] = Clock::now();
+      }
+      stub->Immediate(authorized(token).get(), request, &response);
+      if (response.outcome().outcome() != pb::OUTCOME_ACCEPTED) {
+        std::lock_guard lock(probe_mutex);
+        sent.erase(request.request_id());
+      }
+      ++probe;
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    }
+    const double elapsed = std::chrono::duration<double>(Clock::now() - start).count();
+    std::uint64_t frames = 0, skipped = 0, messages = 0, bytes = 0;
+    for (auto& w : all) {
+      frames += w->frames_;
+      skipped += w->skipped_;
+      messages += w->messages_;
+      bytes += w->bytes_;
+    }
+    for (auto& w : all) w->stop();
+    pb::DeleteWorldRequest del;
+    del.set_world_id(world);
+    pb::DeleteWorldResponse deleted;
+    stub->DeleteWorld(authorized(token).get(), del, &deleted);
+
+    // The raw limit with messages of the same mean size, W streams at once.
+    const std::uint32_t size = messages > 0 ? static_cast<std::uint32_t>(bytes / messages) : 1000;
+    auto raw_stub = gazecast_bench::RawStream::NewStub(grpc::CreateChannel(
+        "127.0.0.1:" + std::to_string(raw_port), grpc::InsecureChannelCredentials()));
+    std::atomic<std::uint64_t> raw_messages{0};
+    std::vector<std::thread> readers;
+    const double raw_seconds = std::min(seconds, 3.0);
+    for (int w = 0; w < std::min(watchers, 10); ++w) {
+      readers.emplace_back([&] {
+        grpc::ClientContext context;
+        gazecast_bench::RawRequest r;
+        r.set_payload_bytes(size);
+        r.set_seconds(raw_seconds);
+        auto reader = raw_stub->Stream(&context, r);
+        gazecast_bench::RawChunk chunk;
+        while (reader->Read(&chunk)) ++raw_messages;
+        reader->Finish();
+      });
+    }
+    for (auto& t : readers) t.join();
+    const double raw_per_s = static_cast<double>(raw_messages.load()) / raw_seconds;
+    const double offered = 60.0 * watchers;  // messages a second the watchers ask for
+    const double delivered = static_cast<double>(messages) / elapsed;
+    std::printf(
+        "{\"characters\":%d,\"watchers\":%d,\"seconds\":%.2f,\"message_bytes\":%u,"
+        "\"delivered_messages_per_s\":%.1f,\"delivered_character_frames_per_s\":%.0f,"
+        "\"skipped_ticks\":%llu,\"offered_messages_per_s\":%.0f,"
+        "\"raw_limit_messages_per_s\":%.1f,\"delivered_over_min_offered_raw\":%.3f,"
+        "\"immediate_to_frame_ms_p50\":%.2f,\"immediate_to_frame_ms_p99\":%.2f,\"probes\":%zu}\n",
+        characters, watchers, elapsed, size, delivered, static_cast<double>(frames) / elapsed,
+        static_cast<unsigned long long>(skipped), offered, raw_per_s,
+        delivered / std::min(offered, raw_per_s), percentile(latencies_ms, 0.5),
+        percentile(latencies_ms, 0.99), latencies_ms.size());
+    std::fflush(stdout);
+  }
+  raw_server->Shutdown();
+  server.shutdown();
+  return 0;
+}
