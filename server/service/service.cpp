@@ -85,7 +85,23 @@ void fillTick(const TickData& data, pb::WorldTick* out) {
 
 // One Watch stream. The host delivers ticks on its strand; gRPC calls OnWriteDone on its own
 // threads; a recursive mutex orders both (a reaction may run inline in StartWrite).
-class WatchStream final : public grpc::ServerWriteReactor<pb::WatchResponse>,
+// Protobuf wire helpers for assembling a WatchResponse from shared parts.
+void appendVarint(std::string& out, std::uint64_t value) {
+  while (value >= 0x80) {
+    out.push_back(static_cast<char>((value & 0x7F) | 0x80));
+    value >>= 7;
+  }
+  out.push_back(static_cast<char>(value));
+}
+
+grpc::Slice sharedSlice(const std::shared_ptr<const std::string>& bytes) {
+  auto* keep = new std::shared_ptr<const std::string>(bytes);
+  return grpc::Slice(
+      const_cast<char*>((*keep)->data()), (*keep)->size(),
+      [](void* user) { delete static_cast<std::shared_ptr<const std::string>*>(user); }, keep);
+}
+
+class WatchStream final : public grpc::ServerWriteReactor<grpc::ByteBuffer>,
                           public WatchSink,
                           public std::enable_shared_from_this<WatchStream> {
  public:
@@ -188,27 +204,46 @@ class WatchStream final : public grpc::ServerWriteReactor<pb::WatchResponse>,
       if (end_status_) finishLocked(*end_status_);
       return;
     }
-    response_.Clear();
-    pb::WorldTick* out = response_.mutable_tick();
-    out->set_tick(latest_->tick);
-    out->set_t_s(latest_->t_s);
-    for (const auto& f : latest_->frames) {
-      if (watches(f.character_id())) *out->add_frames() = f;
+    // WatchResponse { tick = WorldTick { frames, tick, t_s, awareness, events }, skipped,
+    // initial }: the frames of a watcher of every character are the tick's shared bytes.
+    std::shared_ptr<const std::string> frames;
+    std::size_t frame_count = 0;
+    if (characters_.empty()) {
+      frames = latest_->frames_wire;
+      frame_count = latest_->frames.size();
+    } else {
+      pb::WorldTick own;
+      for (const auto& f : latest_->frames) {
+        if (watches(f.character_id())) *own.add_frames() = f;
+      }
+      frame_count = static_cast<std::size_t>(own.frames_size());
+      frames = std::make_shared<const std::string>(own.SerializeAsString());
     }
-    for (auto& a : pending_awareness_) *out->add_awareness() = std::move(a);
-    for (auto& e : pending_events_) *out->add_events() = std::move(e);
+    pb::WorldTick rest;
+    rest.set_tick(latest_->tick);
+    rest.set_t_s(latest_->t_s);
+    for (auto& a : pending_awareness_) *rest.add_awareness() = std::move(a);
+    for (auto& e : pending_events_) *rest.add_events() = std::move(e);
     pending_awareness_.clear();
     pending_events_.clear();
-    response_.set_initial_state(last_sent_tick_ < 0);
-    response_.set_skipped_ticks(last_sent_tick_ < 0
-                                    ? 0
-                                    : static_cast<std::uint32_t>(std::max<std::int64_t>(
-                                          0, latest_->tick - last_sent_tick_ - 1)));
-    host_->metrics().frames_sent += static_cast<std::uint64_t>(out->frames_size());
-    host_->metrics().frames_skipped += response_.skipped_ticks();
+    const std::string rest_wire = rest.SerializeAsString();
+    pb::WatchResponse trailer;
+    const auto skipped = last_sent_tick_ < 0 ? 0
+                                             : static_cast<std::uint32_t>(std::max<std::int64_t>(
+                                                   0, latest_->tick - last_sent_tick_ - 1));
+    trailer.set_skipped_ticks(skipped);
+    trailer.set_initial_state(last_sent_tick_ < 0);
+    std::string head;
+    appendVarint(head, (1u << 3) | 2u);  // field 1, length-delimited
+    appendVarint(head, frames->size() + rest_wire.size());
+    std::string tail = rest_wire + trailer.SerializeAsString();
+    grpc::Slice slices[3] = {grpc::Slice(head), sharedSlice(frames), grpc::Slice(tail)};
+    buffer_ = grpc::ByteBuffer(slices, 3);
+    host_->metrics().frames_sent += frame_count;
+    host_->metrics().frames_skipped += skipped;
     last_sent_tick_ = latest_->tick;
     in_flight_ = true;
-    StartWrite(&response_);
+    StartWrite(&buffer_);
   }
 
   std::shared_ptr<WorldHost> host_;
@@ -222,7 +257,7 @@ class WatchStream final : public grpc::ServerWriteReactor<pb::WatchResponse>,
   std::vector<pb::RequestEvent> pending_events_;
   std::vector<pb::AwarenessChange> pending_awareness_;
   std::int64_t last_sent_tick_ = -1;
-  pb::WatchResponse response_;
+  grpc::ByteBuffer buffer_;  // the write in flight
   std::optional<Status> end_status_;
   bool in_flight_ = false, finishing_ = false, done_ = false;
 };
@@ -772,21 +807,31 @@ grpc::ServerUnaryReactor* GazecastService::Step(grpc::CallbackServerContext* con
   });
 }
 
-grpc::ServerWriteReactor<pb::WatchResponse>* GazecastService::Watch(
-    grpc::CallbackServerContext* context, const pb::WatchRequest* request) {
-  struct Refused final : grpc::ServerWriteReactor<pb::WatchResponse> {
+grpc::ServerWriteReactor<grpc::ByteBuffer>* GazecastService::Watch(
+    grpc::CallbackServerContext* context, const grpc::ByteBuffer* raw) {
+  struct Refused final : grpc::ServerWriteReactor<grpc::ByteBuffer> {
     explicit Refused(const Status& s) { Finish(s); }
     void OnDone() override { delete this; }
   };
-  auto found = authorize(context, request->world_id());
+  pb::WatchRequest request;
+  {
+    std::vector<grpc::Slice> slices;
+    std::string bytes;
+    if (raw->Dump(&slices).ok()) {
+      for (const auto& slice : slices)
+        bytes.append(reinterpret_cast<const char*>(slice.begin()), slice.size());
+    }
+    if (!request.ParseFromString(bytes)) return new Refused(invalid("malformed WatchRequest"));
+  }
+  auto found = authorize(context, request.world_id());
   if (auto* status = std::get_if<Status>(&found)) return new Refused(*status);
-  if (!(request->rate_hz() >= 0.0 && request->rate_hz() <= 1000.0)) {
+  if (!(request.rate_hz() >= 0.0 && request.rate_hz() <= 1000.0)) {
     return new Refused(invalid("rate_hz must be in [0, 1000]"));
   }
   auto host = std::get<std::shared_ptr<WorldHost>>(found);
-  auto stream = std::make_shared<WatchStream>(host, *request, options_.max_event_backlog);
+  auto stream = std::make_shared<WatchStream>(host, request, options_.max_event_backlog);
   stream->hold(stream);
-  const double rate_hz = request->rate_hz();
+  const double rate_hz = request.rate_hz();
   host->post([host, stream, rate_hz] {
     stream->setTickHz(host->world().def().tick_hz, rate_hz);
     if (!host->addWatcher(stream)) {

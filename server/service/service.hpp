@@ -23,7 +23,9 @@ struct ServiceOptions {
   std::shared_ptr<Metrics> metrics = std::make_shared<Metrics>();
 };
 
-class GazecastService final : public pb::Gazecast::CallbackService {
+// Watch is a raw method: its messages are assembled from bytes shared by all watchers.
+class GazecastService final
+    : public pb::Gazecast::WithRawCallbackMethod_Watch<pb::Gazecast::CallbackService> {
  public:
   GazecastService(boost::asio::io_context& io, ServiceOptions options);
 
@@ -69,8 +71,8 @@ class GazecastService final : public pb::Gazecast::CallbackService {
                                   pb::PurgeResponse*) override;
   grpc::ServerUnaryReactor* Step(grpc::CallbackServerContext*, const pb::StepRequest*,
                                  pb::StepResponse*) override;
-  grpc::ServerWriteReactor<pb::WatchResponse>* Watch(grpc::CallbackServerContext*,
-                                                     const pb::WatchRequest*) override;
+  grpc::ServerWriteReactor<grpc::ByteBuffer>* Watch(grpc::CallbackServerContext*,
+                                                    const grpc::ByteBuffer*) override;
 
  private:
   /// The world a call names, if its token opens it; else the status to answer with.

@@ -106,6 +106,11 @@ TickPtr WorldHost::convert(const StepResult& result) const {
   for (std::size_t i = 0; i < result.frames.size(); ++i) {
     convert::toProto(result.frames[i], &data->frames[i]);
   }
+  {
+    pb::WorldTick frames_only;
+    for (const auto& f : data->frames) *frames_only.add_frames() = f;
+    data->frames_wire = std::make_shared<const std::string>(frames_only.SerializeAsString());
+  }
   data->events.resize(result.events.size());
   for (std::size_t i = 0; i < result.events.size(); ++i) {
     convert::toProto(result.events[i], &data->events[i]);
@@ -158,6 +163,7 @@ void WorldHost::close(Reason reason, const grpc::Status& status) {
   last->tick = std::max<std::int64_t>(0, world_.nextTick() - 1);
   last->t_s = static_cast<double>(last->tick) / world_.def().tick_hz;
   last->frames = last_tick_ ? last_tick_->frames : std::vector<pb::CharacterFrame>{};
+  last->frames_wire = last_tick_ ? last_tick_->frames_wire : std::make_shared<const std::string>();
   last->events.resize(cancelled.size());
   for (std::size_t i = 0; i < cancelled.size(); ++i)
     convert::toProto(cancelled[i], &last->events[i]);

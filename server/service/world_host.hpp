@@ -31,6 +31,9 @@ struct TickData {
   std::int64_t tick = 0;
   double t_s = 0.0;
   std::vector<pb::CharacterFrame> frames;  // every character, in character order
+  /// `frames` on the wire, as repeated WorldTick field 3: serialised once per tick and shared
+  /// by every watcher that watches all characters.
+  std::shared_ptr<const std::string> frames_wire;
   std::vector<pb::RequestEvent> events;
   std::vector<pb::AwarenessChange> awareness;
 };
