@@ -51,4 +51,12 @@ if(GAZECAST_BUILD_SERVICE)
   target_link_libraries(gazecast_service_tests
     PRIVATE gazecast_service gazecast_scene gazecast_health_proto GTest::gtest_main gazecast_options)
   gtest_discover_tests(gazecast_service_tests PROPERTIES LABELS service DISCOVERY_TIMEOUT 60)
+
+  # The server as a process: flags, profile files, SIGTERM.
+  add_executable(gazecast_process_tests service/process_test.cpp)
+  target_compile_definitions(gazecast_process_tests
+    PRIVATE GAZECAST_SERVER_BINARY="$<TARGET_FILE:gazecast-server>")
+  target_link_libraries(gazecast_process_tests PRIVATE gazecast_proto GTest::gtest_main gazecast_options)
+  add_dependencies(gazecast_process_tests gazecast-server)
+  gtest_discover_tests(gazecast_process_tests PROPERTIES LABELS service DISCOVERY_TIMEOUT 60)
 endif()
