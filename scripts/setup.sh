@@ -13,6 +13,7 @@ packages=(
   # The gRPC service (server/service, server/app) and its clients.
   libgrpc++-dev protobuf-compiler-grpc libprotobuf-dev protobuf-compiler grpc-proto
   libboost-dev libboost-system-dev
+  libspdlog-dev          # structured logs of the server
 )
 
 missing=()

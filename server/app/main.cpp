@@ -2,6 +2,7 @@
 // (every open request CANCELLED, every stream a status, within --shutdown-deadline-ms).
 
 #include "app.hpp"
+#include "log.hpp"
 
 #include <CLI/CLI.hpp>
 
@@ -52,7 +53,14 @@ int main(int argc, char** argv) {
   cli.add_flag("--no-world", no_world, "create no start-up world");
   cli.add_option("--shutdown-deadline-ms", shutdown_deadline_ms, "grace period at shutdown")
       ->check(CLI::Range(0, 600000));
+  std::string log_level = "info";
+  cli.add_option("--log-level", log_level, "trace, debug, info, warn, error or off")
+      ->capture_default_str();
   CLI11_PARSE(cli, argc, argv);
+  if (!gazecast::service::log::configure(log_level)) {
+    std::cerr << "gazecast-server: --log-level '" << log_level << "' is unknown\n";
+    return 2;
+  }
 
   if (!profiles_dir.empty()) {
     if (auto e = gazecast::app::loadPresets(profiles_dir, options.service.presets)) {

@@ -1,5 +1,7 @@
 #include "server.hpp"
 
+#include "log.hpp"
+
 #include <grpcpp/ext/proto_server_reflection_plugin.h>
 #include <grpcpp/health_check_service_interface.h>
 #include <grpcpp/security/server_credentials.h>
@@ -83,6 +85,7 @@ void Server::shutdown(std::chrono::milliseconds deadline) {
 void Server::drain() {
   if (drained_ || !server_) return;
   drained_ = true;
+  log::info("draining", {{"port", std::to_string(port_)}});
   server_->GetHealthCheckService()->SetServingStatus(false);
   service_->closeAll();
 }

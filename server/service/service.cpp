@@ -1,6 +1,7 @@
 #include "service.hpp"
 
 #include "convert.hpp"
+#include "log.hpp"
 
 #include <future>
 #include <random>
@@ -185,6 +186,9 @@ class WatchStream final : public grpc::ServerWriteReactor<grpc::ByteBuffer>,
   void finishLocked(Status status) {
     if (finishing_) return;
     finishing_ = true;
+    if (status.error_code() == StatusCode::RESOURCE_EXHAUSTED) {
+      log::warn("watcher ended", {{"world", host_->id()}, {"status", status.error_message()}});
+    }
     Finish(std::move(status));
   }
 
@@ -468,6 +472,10 @@ std::variant<std::string, std::string> GazecastService::createWorld(
     options_.metrics->worlds += 1;
   }
   host->start();
+  log::info("world created",
+            {{"world", request.world_id()},
+             {"clock", info.clock() == pb::CLOCK_MODE_STEPPED ? "STEPPED" : "REALTIME"},
+             {"tick_hz", std::to_string(tick_hz)}});
   return std::variant<std::string, std::string>(std::in_place_index<0>, token);
 }
 
@@ -526,6 +534,7 @@ grpc::ServerUnaryReactor* GazecastService::DeleteWorld(grpc::CallbackServerConte
                Status(StatusCode::NOT_FOUND, "world '" + id + "' was deleted"));
     std::lock_guard lock(mutex_);
     options_.metrics->worlds -= static_cast<std::int64_t>(worlds_.erase(id));
+    log::info("world deleted", {{"world", id}});
     return Status::OK;
   });
 }
