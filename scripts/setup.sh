@@ -14,6 +14,7 @@ packages=(
   libgrpc++-dev protobuf-compiler-grpc libprotobuf-dev protobuf-compiler grpc-proto
   libboost-dev libboost-system-dev
   libspdlog-dev          # structured logs of the server
+  openssl                # test certificates for the TLS test
 )
 
 missing=()
