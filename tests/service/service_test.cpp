@@ -562,11 +562,16 @@ TEST(ServiceTlsTest, ServesOverTlsWithTheGivenCertificate) {
   options.tls_key_file = key;
   service::Server server(options);
   ASSERT_FALSE(server.start());
-  const std::string target = "localhost:" + std::to_string(server.port());
+  // An address, not a name: no resolver runs (c-ares leaks a little under LeakSanitizer);
+  // the certificate's name is checked through the target-name override.
+  const std::string target = "127.0.0.1:" + std::to_string(server.port());
+  grpc::ChannelArguments names;
+  names.SetSslTargetNameOverride("localhost");
 
   grpc::SslCredentialsOptions trust;
   trust.pem_root_certs = readAll(cert);
-  auto secure = pb::Gazecast::NewStub(grpc::CreateChannel(target, grpc::SslCredentials(trust)));
+  auto secure =
+      pb::Gazecast::NewStub(grpc::CreateCustomChannel(target, grpc::SslCredentials(trust), names));
   pb::CreateWorldRequest create;
   create.set_world_id("tls");
   pb::CreateWorldResponse created;
