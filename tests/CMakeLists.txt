@@ -29,22 +29,28 @@ gtest_discover_tests(gazecast_scenario_tests PROPERTIES LABELS scenario DISCOVER
 
 # Service tier: a real server in-process on port 0 and real stubs.
 if(GAZECAST_BUILD_SERVICE)
-  # grpc.health.v1 client stubs, from Debian's grpc-proto package (outside the source tree,
-  # so protoc is run directly to keep the grpc/health/v1/ include layout).
-  set(_health_dir ${CMAKE_CURRENT_BINARY_DIR}/health_gen)
-  set(_health_out ${_health_dir}/grpc/health/v1)
-  file(MAKE_DIRECTORY ${_health_dir})
-  add_custom_command(
-    OUTPUT ${_health_out}/health.pb.cc ${_health_out}/health.pb.h
-           ${_health_out}/health.grpc.pb.cc ${_health_out}/health.grpc.pb.h
-    COMMAND protobuf::protoc -I /usr/share/grpc-proto --cpp_out=${_health_dir}
-            --grpc_out=${_health_dir} --plugin=protoc-gen-grpc=$<TARGET_FILE:gRPC::grpc_cpp_plugin>
-            grpc/health/v1/health.proto
-    DEPENDS /usr/share/grpc-proto/grpc/health/v1/health.proto
-    COMMENT "Generating grpc.health.v1 stubs")
-  add_library(gazecast_health_proto ${_health_out}/health.pb.cc ${_health_out}/health.grpc.pb.cc)
-  target_link_libraries(gazecast_health_proto PUBLIC protobuf::libprotobuf gRPC::grpc++)
-  target_include_directories(gazecast_health_proto SYSTEM PUBLIC ${_health_dir})
+  # Client stubs for protos of Debian's grpc-proto package (outside the source tree, so
+  # protoc is run directly to keep their grpc/... include layout).
+  set(_grpc_proto_gen ${CMAKE_CURRENT_BINARY_DIR}/grpc_proto_gen)
+  file(MAKE_DIRECTORY ${_grpc_proto_gen})
+  function(gazecast_grpc_proto_stubs target proto)  # proto: path under /usr/share/grpc-proto
+    string(REGEX REPLACE "\\.proto$" "" _stem ${proto})
+    set(_out ${_grpc_proto_gen}/${_stem})
+    add_custom_command(
+      OUTPUT ${_out}.pb.cc ${_out}.pb.h ${_out}.grpc.pb.cc ${_out}.grpc.pb.h
+      COMMAND protobuf::protoc -I /usr/share/grpc-proto --cpp_out=${_grpc_proto_gen}
+              --grpc_out=${_grpc_proto_gen} --plugin=protoc-gen-grpc=$<TARGET_FILE:gRPC::grpc_cpp_plugin>
+              ${proto}
+      DEPENDS /usr/share/grpc-proto/${proto}
+      COMMENT "Generating stubs for ${proto}")
+    add_library(${target} ${_out}.pb.cc ${_out}.grpc.pb.cc)
+    target_link_libraries(${target} PUBLIC protobuf::libprotobuf gRPC::grpc++)
+    target_include_directories(${target} SYSTEM PUBLIC ${_grpc_proto_gen})
+  endfunction()
+  gazecast_grpc_proto_stubs(gazecast_health_proto grpc/health/v1/health.proto)
+  # Reflection stubs go only into the process test: a binary that also links
+  # libgrpc++_reflection (as the service does) aborts at start-up (toolchain.md).
+  gazecast_grpc_proto_stubs(gazecast_reflection_proto grpc/reflection/v1alpha/reflection.proto)
 
   add_executable(gazecast_service_tests service/service_test.cpp)
   target_compile_definitions(gazecast_service_tests PRIVATE GAZECAST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -56,7 +62,8 @@ if(GAZECAST_BUILD_SERVICE)
   add_executable(gazecast_process_tests service/process_test.cpp)
   target_compile_definitions(gazecast_process_tests
     PRIVATE GAZECAST_SERVER_BINARY="$<TARGET_FILE:gazecast-server>")
-  target_link_libraries(gazecast_process_tests PRIVATE gazecast_proto GTest::gtest_main gazecast_options)
+  target_link_libraries(gazecast_process_tests
+    PRIVATE gazecast_proto gazecast_reflection_proto GTest::gtest_main gazecast_options)
   add_dependencies(gazecast_process_tests gazecast-server)
   gtest_discover_tests(gazecast_process_tests PROPERTIES LABELS service DISCOVERY_TIMEOUT 60)
 endif()

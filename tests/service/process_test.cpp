@@ -2,6 +2,7 @@
 // requests and streams (each ends with its terminal event and a status; the process exits 0).
 
 #include "gazecast/v1/service.grpc.pb.h"
+#include "grpc/reflection/v1alpha/reflection.grpc.pb.h"
 
 #include <grpcpp/grpcpp.h>
 #include <gtest/gtest.h>
@@ -156,6 +157,33 @@ TEST(ServerProcessTest, SigtermEndsRequestsAndStreamsThenExitsCleanly) {
   EXPECT_EQ(status.error_code(), grpc::StatusCode::UNAVAILABLE);
   EXPECT_EQ(exit_code, 0);
   std::filesystem::remove_all(dir);
+}
+
+// Server reflection lists the service, so generic gRPC tools can call it.
+TEST(ServerProcessTest, ReflectionListsTheService) {
+  ServerProcess server({"--listen", "127.0.0.1:0", "--no-world"});
+  const int port = portOf(server.waitFor("listening"));
+  ASSERT_GT(port, 0);
+  auto reflection = grpc::reflection::v1alpha::ServerReflection::NewStub(
+      grpc::CreateChannel("127.0.0.1:" + std::to_string(port), grpc::InsecureChannelCredentials()));
+  grpc::ClientContext context;
+  context.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(10));
+  auto stream = reflection->ServerReflectionInfo(&context);
+  grpc::reflection::v1alpha::ServerReflectionRequest request;
+  request.set_list_services("");
+  ASSERT_TRUE(stream->Write(request));
+  stream->WritesDone();
+  grpc::reflection::v1alpha::ServerReflectionResponse response;
+  ASSERT_TRUE(stream->Read(&response));
+  std::vector<std::string> names;
+  for (const auto& service : response.list_services_response().service())
+    names.push_back(service.name());
+  EXPECT_NE(std::find(names.begin(), names.end(), "gazecast.v1.Gazecast"), names.end());
+  EXPECT_NE(std::find(names.begin(), names.end(), "grpc.health.v1.Health"), names.end());
+  while (stream->Read(&response)) {
+  }
+  EXPECT_TRUE(stream->Finish().ok());
+  EXPECT_EQ(server.terminate(), 0);
 }
 
 TEST(ServerProcessTest, BadFlagsAndFilesAreRefused) {
