@@ -34,18 +34,18 @@ std::optional<std::string> loadPresets(const std::string& directory,
   return std::nullopt;
 }
 
-std::variant<std::string, std::string> createWorldFromScene(service::GazecastService& service,
-                                                            const Scene& scene,
-                                                            const std::string& world_id,
-                                                            bool stepped,
-                                                            const std::string& token) {
+std::variant<std::string, grpc::Status> createWorldFromScene(service::GazecastService& service,
+                                                             const Scene& scene,
+                                                             const std::string& world_id,
+                                                             bool stepped,
+                                                             const std::string& token) {
   v1::CreateWorldRequest request;
   request.set_world_id(world_id);
   request.set_seed(scene.world.seed);
   request.set_tick_hz(scene.world.tick_hz);
   request.set_clock(stepped ? v1::CLOCK_MODE_STEPPED : v1::CLOCK_MODE_REALTIME);
   auto created = service.createWorld(request, token);
-  if (created.index() == 1) return created;
+  if (std::holds_alternative<grpc::Status>(created)) return created;
   auto host = service.findWorld(world_id);
   std::promise<std::optional<std::string>> done;
   host->post([&] {
@@ -64,8 +64,7 @@ std::variant<std::string, std::string> createWorldFromScene(service::GazecastSer
     }
     done.set_value(std::nullopt);
   });
-  if (auto e = done.get_future().get())
-    return std::variant<std::string, std::string>(std::in_place_index<1>, *e);
+  if (auto e = done.get_future().get()) return grpc::Status(grpc::StatusCode::INVALID_ARGUMENT, *e);
   return created;
 }
 

@@ -20,11 +20,11 @@ std::optional<std::string> loadPresets(const std::string& directory,
                                        std::map<std::string, Profile>& presets);
 
 /// Creates a world from a scene (objects, characters and their controllers; the script is
-/// not played) and returns its access token (`token` if given).
-std::variant<std::string, std::string> createWorldFromScene(service::GazecastService& service,
-                                                            const Scene& scene,
-                                                            const std::string& world_id,
-                                                            bool stepped,
-                                                            const std::string& token = {});
+/// not played) and returns its access token (`token` if given), or why it could not.
+std::variant<std::string, grpc::Status> createWorldFromScene(service::GazecastService& service,
+                                                             const Scene& scene,
+                                                             const std::string& world_id,
+                                                             bool stepped,
+                                                             const std::string& token = {});
 
 }  // namespace gazecast::app

@@ -95,12 +95,12 @@ int main(int argc, char** argv) {
     }
     auto created = gazecast::app::createWorldFromScene(
         server.service(), std::get<gazecast::Scene>(scene), world_id, stepped, world_token);
-    if (created.index() == 1) {
-      std::cerr << "gazecast-server: start-up world: " << std::get<1>(created) << "\n";
+    if (const auto* refused = std::get_if<grpc::Status>(&created)) {
+      std::cerr << "gazecast-server: start-up world: " << refused->error_message() << "\n";
       return 2;
     }
     std::cout << "{\"event\":\"world_created\",\"world_id\":\"" << world_id
-              << "\",\"access_token\":\"" << std::get<0>(created) << "\"}" << std::endl;
+              << "\",\"access_token\":\"" << std::get<std::string>(created) << "\"}" << std::endl;
   }
   std::cout << "{\"event\":\"listening\",\"address\":\"" << options.listen
             << "\",\"port\":" << server.port() << "}" << std::endl;

@@ -27,7 +27,7 @@ void toProto(const Vec3& v, pb::Vec3* out) {
   out->set_z(v.z);
 }
 
-Problem toCore(const pb::ObjectState& in, ObjectState& out, const std::string& where) {
+void toCore(const pb::ObjectState& in, ObjectState& out) {
   out = ObjectState{};
   out.id = in.id();
   out.position_m = toCore(in.position_m());
@@ -48,17 +48,29 @@ Problem toCore(const pb::ObjectState& in, ObjectState& out, const std::string& w
   // Tags in name order: map iteration order is unspecified, the core's must be stable.
   for (const auto& [name, value] : in.tags()) out.tags.emplace_back(name, value);
   std::sort(out.tags.begin(), out.tags.end());
-  (void)where;
-  return std::nullopt;
 }
 
-Problem toCore(const pb::BodyPose& in, BodyPose& out) {
+void toProto(const ObjectState& in, pb::ObjectState* out) {
+  out->set_id(in.id);
+  toProto(in.position_m, out->mutable_position_m());
+  toProto(in.velocity_m_s, out->mutable_velocity_m_s());
+  if (const auto* sphere = std::get_if<Sphere>(&in.shape)) {
+    out->mutable_shape()->mutable_sphere()->set_radius_m(sphere->radius_m);
+  } else {
+    toProto(std::get<Box>(in.shape).half_extents_m,
+            out->mutable_shape()->mutable_box()->mutable_half_extents_m());
+  }
+  out->set_occluder(in.occluder);
+  out->set_interest(in.interest);
+  for (const auto& [name, value] : in.tags) (*out->mutable_tags())[name] = value;
+}
+
+void toCore(const pb::BodyPose& in, BodyPose& out) {
   out.position_m = toCore(in.position_m());
   out.heading_deg = in.heading_deg();
   out.velocity_m_s = toCore(in.velocity_m_s());
   if (in.has_eye_height_m()) out.eye_height_m = in.eye_height_m();
   if (in.has_ipd_m()) out.ipd_m = in.ipd_m();
-  return std::nullopt;
 }
 
 Problem toCore(const pb::Target& in, Target& out, const std::string& where) {
@@ -87,6 +99,32 @@ Glance toCore(pb::Glance glance) {
     default:
       return Glance::kDontCare;
   }
+}
+
+void toProto(const Target& in, pb::Target* out) {
+  switch (in.kind) {
+    case TargetKind::kObject:
+      out->set_object_id(in.object_id);
+      break;
+    case TargetKind::kLocation:
+      toProto(in.point, out->mutable_location_m());
+      break;
+    case TargetKind::kLocal:
+      toProto(in.point, out->mutable_local_direction());
+      break;
+  }
+}
+
+pb::Glance toProto(Glance glance) {
+  switch (glance) {
+    case Glance::kGlance:
+      return pb::GLANCE_GLANCE;
+    case Glance::kGaze:
+      return pb::GLANCE_GAZE;
+    case Glance::kDontCare:
+      break;
+  }
+  return pb::GLANCE_DONT_CARE;
 }
 
 Problem toCore(const pb::ControllerSpec& in, ControllerSpec& out, const std::string& where) {

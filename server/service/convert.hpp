@@ -19,10 +19,16 @@ using Problem = std::optional<std::string>;  // an error message, or nothing
 Vec3 toCore(const pb::Vec3& v);
 void toProto(const Vec3& v, pb::Vec3* out);
 
-Problem toCore(const pb::ObjectState& in, ObjectState& out, const std::string& where);
-Problem toCore(const pb::BodyPose& in, BodyPose& out);
+/// Shapes, tags and poses have no structure the core cannot check: its own validation
+/// (World::checkObject, World::checkBody) judges the values.
+void toCore(const pb::ObjectState& in, ObjectState& out);
+void toProto(const ObjectState& in, pb::ObjectState* out);
+/// Overrides the fields of `out` that `in` carries (eye height and ipd only when set).
+void toCore(const pb::BodyPose& in, BodyPose& out);
 Problem toCore(const pb::Target& in, Target& out, const std::string& where);
 Glance toCore(pb::Glance glance);
+void toProto(const Target& in, pb::Target* out);
+pb::Glance toProto(Glance glance);
 Problem toCore(const pb::ControllerSpec& in, ControllerSpec& out, const std::string& where);
 
 /// Applies every field that is set in `in` over `profile`, by canonical name; names the

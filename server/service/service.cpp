@@ -77,7 +77,7 @@ void fillOutcome(const SubmitOutcome& outcome, const std::string& request_id, st
 void fillTick(const TickData& data, pb::WorldTick* out) {
   out->set_tick(data.tick);
   out->set_t_s(data.t_s);
-  for (const auto& f : data.frames) *out->add_frames() = f;
+  *out->mutable_frames() = data.frames.frames();
   for (const auto& a : data.awareness) *out->add_awareness() = a;
   for (const auto& e : data.events) *out->add_events() = e;
 }
@@ -114,14 +114,7 @@ class WatchStream final : public grpc::ServerWriteReactor<grpc::ByteBuffer>,
         max_backlog_(max_backlog) {
     if (request.rate_hz() > 0.0) {
       ticks_per_message_ = std::max<std::int64_t>(
-          1, static_cast<std::int64_t>(std::ceil(60.0 / request.rate_hz() - 1e-9)));
-    }
-  }
-
-  void setTickHz(double tick_hz, double rate_hz) {
-    if (rate_hz > 0.0) {
-      ticks_per_message_ =
-          std::max<std::int64_t>(1, static_cast<std::int64_t>(std::ceil(tick_hz / rate_hz - 1e-9)));
+          1, static_cast<std::int64_t>(std::ceil(host_->tickHz() / request.rate_hz() - 1e-9)));
     }
   }
 
@@ -214,10 +207,10 @@ class WatchStream final : public grpc::ServerWriteReactor<grpc::ByteBuffer>,
     std::size_t frame_count = 0;
     if (characters_.empty()) {
       frames = latest_->frames_wire;
-      frame_count = latest_->frames.size();
+      frame_count = static_cast<std::size_t>(latest_->frames.frames_size());
     } else {
       pb::WorldTick own;
-      for (const auto& f : latest_->frames) {
+      for (const auto& f : latest_->frames.frames()) {
         if (watches(f.character_id())) *own.add_frames() = f;
       }
       frame_count = static_cast<std::size_t>(own.frames_size());
@@ -315,7 +308,7 @@ Status applySnapshot(WorldHost& host, const pb::PushSnapshotRequest& request,
   std::set<std::string> listed;
   for (int i = 0; i < request.objects_size(); ++i) {
     const std::string where = "objects[" + std::to_string(i) + "]";
-    convert::toCore(request.objects(i), objects[static_cast<std::size_t>(i)], where);
+    convert::toCore(request.objects(i), objects[static_cast<std::size_t>(i)]);
     if (auto e = World::checkObject(objects[static_cast<std::size_t>(i)]))
       return invalid(where + ": " + *e);
     if (!listed.insert(request.objects(i).id()).second) {
@@ -436,18 +429,14 @@ grpc::ServerUnaryReactor* GazecastService::onWorld(grpc::CallbackServerContext* 
   return reactor;
 }
 
-std::variant<std::string, std::string> GazecastService::createWorld(
+std::variant<std::string, grpc::Status> GazecastService::createWorld(
     const pb::CreateWorldRequest& request, const std::string& fixed_token) {
   static const std::regex kId("[A-Za-z0-9._-]{1,64}");
   if (!std::regex_match(request.world_id(), kId)) {
-    return std::variant<std::string, std::string>(std::in_place_index<1>,
-                                                  "world_id must match [A-Za-z0-9._-]{1,64}");
+    return invalid("world_id must match [A-Za-z0-9._-]{1,64}");
   }
   const double tick_hz = request.tick_hz() == 0.0 ? 60.0 : request.tick_hz();
-  if (!(tick_hz >= 1.0 && tick_hz <= 1000.0)) {
-    return std::variant<std::string, std::string>(std::in_place_index<1>,
-                                                  "tick_hz must be in [1, 1000]");
-  }
+  if (!(tick_hz >= 1.0 && tick_hz <= 1000.0)) return invalid("tick_hz must be in [1, 1000]");
   pb::WorldInfo info;
   info.set_world_id(request.world_id());
   info.set_seed(request.seed());
@@ -459,12 +448,12 @@ std::variant<std::string, std::string> GazecastService::createWorld(
   {
     std::lock_guard lock(mutex_);
     if (worlds_.contains(request.world_id())) {
-      return std::variant<std::string, std::string>(
-          std::in_place_index<1>, "world '" + request.world_id() + "' already exists");
+      return Status(StatusCode::ALREADY_EXISTS,
+                    "world '" + request.world_id() + "' already exists");
     }
     if (worlds_.size() >= options_.max_worlds) {
-      return std::variant<std::string, std::string>(
-          std::in_place_index<1>,
+      return Status(
+          StatusCode::RESOURCE_EXHAUSTED,
           "the server holds its limit of " + std::to_string(options_.max_worlds) + " worlds");
     }
     host = std::make_shared<WorldHost>(io_, info, token, options_.host, options_.metrics);
@@ -476,7 +465,7 @@ std::variant<std::string, std::string> GazecastService::createWorld(
             {{"world", request.world_id()},
              {"clock", info.clock() == pb::CLOCK_MODE_STEPPED ? "STEPPED" : "REALTIME"},
              {"tick_hz", std::to_string(tick_hz)}});
-  return std::variant<std::string, std::string>(std::in_place_index<0>, token);
+  return token;
 }
 
 void GazecastService::closeAll() {
@@ -508,16 +497,11 @@ grpc::ServerUnaryReactor* GazecastService::CreateWorld(grpc::CallbackServerConte
     return reactor;
   }
   auto created = createWorld(*request);
-  if (created.index() == 1) {
-    const std::string& message = std::get<1>(created);
-    const auto code = message.find("already exists") != std::string::npos
-                          ? StatusCode::ALREADY_EXISTS
-                      : message.find("limit") != std::string::npos ? StatusCode::RESOURCE_EXHAUSTED
-                                                                   : StatusCode::INVALID_ARGUMENT;
-    reactor->Finish(Status(code, message));
+  if (auto* refused = std::get_if<Status>(&created)) {
+    reactor->Finish(*refused);
     return reactor;
   }
-  response->set_access_token(std::get<0>(created));
+  response->set_access_token(std::get<std::string>(created));
   auto host = findWorld(request->world_id());
   host->post([host, reactor, response] {
     *response->mutable_world() = host->info();
@@ -616,10 +600,10 @@ grpc::ServerUnaryReactor* GazecastService::AddCharacter(grpc::CallbackServerCont
       }
     }
     def.aware_of.assign(request->aware_of().begin(), request->aware_of().end());
-    if (auto e = world.addCharacter(def)) {
-      return e->find("already exists") != std::string::npos ? Status(StatusCode::ALREADY_EXISTS, *e)
-                                                            : invalid(*e);
+    if (world.findBody(def.id) != nullptr) {
+      return Status(StatusCode::ALREADY_EXISTS, "character '" + def.id + "' already exists");
     }
+    if (auto e = world.addCharacter(def)) return invalid(*e);
     return Status::OK;
   });
 }
@@ -840,9 +824,7 @@ grpc::ServerWriteReactor<grpc::ByteBuffer>* GazecastService::Watch(
   auto host = std::get<std::shared_ptr<WorldHost>>(found);
   auto stream = std::make_shared<WatchStream>(host, request, options_.max_event_backlog);
   stream->hold(stream);
-  const double rate_hz = request.rate_hz();
-  host->post([host, stream, rate_hz] {
-    stream->setTickHz(host->world().def().tick_hz, rate_hz);
+  host->post([host, stream] {
     if (!host->addWatcher(stream)) {
       stream->end(Status(StatusCode::RESOURCE_EXHAUSTED, "the world has its limit of watchers"));
     }

@@ -31,8 +31,8 @@ class GazecastService final
 
   /// Creates a world directly (the start-up world); returns its token (`fixed_token`, or a
   /// random one when that is empty), or an error.
-  std::variant<std::string, std::string> createWorld(const pb::CreateWorldRequest& request,
-                                                     const std::string& fixed_token = {});
+  std::variant<std::string, grpc::Status> createWorld(const pb::CreateWorldRequest& request,
+                                                      const std::string& fixed_token = {});
   std::shared_ptr<WorldHost> findWorld(const std::string& id) const;
   /// Closes every world: CANCELLED for every live request, a status for every watcher.
   /// Blocks until each world's strand has done it.

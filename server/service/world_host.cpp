@@ -24,6 +24,7 @@ WorldHost::WorldHost(boost::asio::io_context& io, pb::WorldInfo info, std::strin
       token_(std::move(token)),
       clock_(info.clock() == pb::CLOCK_MODE_STEPPED ? pb::CLOCK_MODE_STEPPED
                                                     : pb::CLOCK_MODE_REALTIME),
+      tick_hz_(info.tick_hz()),
       limits_(limits),
       metrics_(std::move(metrics)),
       strand_(boost::asio::make_strand(io)),
@@ -102,15 +103,8 @@ TickPtr WorldHost::convert(const StepResult& result) const {
   auto data = std::make_shared<TickData>();
   data->tick = result.tick;
   data->t_s = result.t;
-  data->frames.resize(result.frames.size());
-  for (std::size_t i = 0; i < result.frames.size(); ++i) {
-    convert::toProto(result.frames[i], &data->frames[i]);
-  }
-  {
-    pb::WorldTick frames_only;
-    for (const auto& f : data->frames) *frames_only.add_frames() = f;
-    data->frames_wire = std::make_shared<const std::string>(frames_only.SerializeAsString());
-  }
+  for (const Frame& frame : result.frames) convert::toProto(frame, data->frames.add_frames());
+  data->frames_wire = std::make_shared<const std::string>(data->frames.SerializeAsString());
   data->events.resize(result.events.size());
   for (std::size_t i = 0; i < result.events.size(); ++i) {
     convert::toProto(result.events[i], &data->events[i]);
@@ -162,7 +156,7 @@ void WorldHost::close(Reason reason, const grpc::Status& status) {
   const std::vector<Event> cancelled = world_.cancelAll(reason);
   last->tick = std::max<std::int64_t>(0, world_.nextTick() - 1);
   last->t_s = static_cast<double>(last->tick) / world_.def().tick_hz;
-  last->frames = last_tick_ ? last_tick_->frames : std::vector<pb::CharacterFrame>{};
+  if (last_tick_) last->frames = last_tick_->frames;
   last->frames_wire = last_tick_ ? last_tick_->frames_wire : std::make_shared<const std::string>();
   last->events.resize(cancelled.size());
   for (std::size_t i = 0; i < cancelled.size(); ++i)

@@ -30,8 +30,9 @@ namespace pb = ::gazecast::v1;
 struct TickData {
   std::int64_t tick = 0;
   double t_s = 0.0;
-  std::vector<pb::CharacterFrame> frames;  // every character, in character order
-  /// `frames` on the wire, as repeated WorldTick field 3: serialised once per tick and shared
+  /// Every character's frame, in character order (only WorldTick.frames is set).
+  pb::WorldTick frames;
+  /// `frames` on the wire (repeated WorldTick field 3): serialised once per tick and shared
   /// by every watcher that watches all characters.
   std::shared_ptr<const std::string> frames_wire;
   std::vector<pb::RequestEvent> events;
@@ -63,6 +64,7 @@ class WorldHost : public std::enable_shared_from_this<WorldHost> {
   const std::string& id() const { return id_; }
   const std::string& token() const { return token_; }
   pb::ClockMode clock() const { return clock_; }
+  double tickHz() const { return tick_hz_; }  // fixed at creation, readable from any thread
   Metrics& metrics() const { return *metrics_; }
 
   template <typename F>
@@ -97,6 +99,7 @@ class WorldHost : public std::enable_shared_from_this<WorldHost> {
 
   std::string id_, token_;
   pb::ClockMode clock_;
+  double tick_hz_;
   HostLimits limits_;
   std::shared_ptr<Metrics> metrics_;
   boost::asio::strand<boost::asio::io_context::executor_type> strand_;

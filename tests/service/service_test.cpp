@@ -81,21 +81,7 @@ class ServiceTest : public ::testing::Test {
     pb::PushSnapshotRequest request;
     request.set_world_id(world);
     request.set_kind(pb::SNAPSHOT_KIND_DELTA);
-    for (const auto& o : objects) {
-      auto* out = request.add_objects();
-      out->set_id(o.id);
-      convert::toProto(o.position_m, out->mutable_position_m());
-      convert::toProto(o.velocity_m_s, out->mutable_velocity_m_s());
-      if (const auto* s = std::get_if<Sphere>(&o.shape)) {
-        out->mutable_shape()->mutable_sphere()->set_radius_m(s->radius_m);
-      } else {
-        convert::toProto(std::get<Box>(o.shape).half_extents_m,
-                         out->mutable_shape()->mutable_box()->mutable_half_extents_m());
-      }
-      out->set_occluder(o.occluder);
-      out->set_interest(o.interest);
-      for (const auto& [k, v] : o.tags) (*out->mutable_tags())[k] = v;
-    }
+    for (const auto& o : objects) convert::toProto(o, request.add_objects());
     pb::PushSnapshotResponse response;
     return stub_->PushSnapshot(with(token).get(), request, &response);
   }
@@ -624,6 +610,20 @@ TEST_F(ServiceTest, HealthServingThenNotServingWhileDraining) {
   EXPECT_EQ(response.status(), grpc::health::v1::HealthCheckResponse::NOT_SERVING);
 }
 
+// The fields Immediate and Monitor share, from a scene's request.
+template <typename Message>
+void fillRequest(const std::string& world, const std::string& character, const Request& request,
+                 Message& out) {
+  out.set_world_id(world);
+  out.set_character_id(character);
+  out.set_request_id(request.id);
+  out.set_requester(request.requester);
+  out.set_glance(convert::toProto(request.glance));
+  out.set_min_distance_m(request.min_distance_m);
+  out.set_keep_head_still(request.keep_head_still);
+  convert::toProto(request.target, out.mutable_target());
+}
+
 // STEPPED worlds are reproducible: a shipped scene pushed through the service gives the
 // same frames and events as gazecast-sim, tick for tick.
 TEST_F(ServiceTest, SteppedWorldMatchesTheSimulator) {
@@ -670,40 +670,15 @@ TEST_F(ServiceTest, SteppedWorldMatchesTheSimulator) {
         const ScriptStep& s = scene.script[next_step++];
         if (const auto* i = std::get_if<ScriptStep::Immediate>(&s.action)) {
           pb::ImmediateRequest r;
-          r.set_world_id(world);
-          r.set_character_id(i->character);
-          r.set_request_id(i->request.id);
-          r.set_requester(i->request.requester);
-          r.set_glance(static_cast<pb::Glance>(i->request.glance == Glance::kGlance ? 1
-                                               : i->request.glance == Glance::kGaze ? 2
-                                                                                    : 3));
-          r.set_min_distance_m(i->request.min_distance_m);
-          r.set_keep_head_still(i->request.keep_head_still);
-          if (i->request.target.kind == TargetKind::kObject)
-            *r.mutable_target() = objectTarget(i->request.target.object_id);
-          else
-            *r.mutable_target() = locationTarget(
-                i->request.target.point.x, i->request.target.point.y, i->request.target.point.z);
+          fillRequest(world, i->character, i->request, r);
           pb::ImmediateResponse out;
           ASSERT_TRUE(stub_->Immediate(with(t).get(), r, &out).ok());
         } else if (const auto* m = std::get_if<ScriptStep::Monitor>(&s.action)) {
           pb::MonitorRequest r;
-          r.set_world_id(world);
-          r.set_character_id(m->character);
-          r.set_request_id(m->request.id);
-          r.set_requester(m->request.requester);
-          r.set_glance(static_cast<pb::Glance>(m->request.glance == Glance::kGlance ? 1
-                                               : m->request.glance == Glance::kGaze ? 2
-                                                                                    : 3));
-          r.set_min_distance_m(m->request.min_distance_m);
+          fillRequest(world, m->character, m->request, r);
           r.set_interval_s(m->request.interval_s);
           if (m->request.max_times)
             r.set_max_times(static_cast<std::uint32_t>(*m->request.max_times));
-          if (m->request.target.kind == TargetKind::kObject)
-            *r.mutable_target() = objectTarget(m->request.target.object_id);
-          else
-            *r.mutable_target() = locationTarget(
-                m->request.target.point.x, m->request.target.point.y, m->request.target.point.z);
           pb::MonitorResponse out;
           ASSERT_TRUE(stub_->Monitor(with(t).get(), r, &out).ok());
         } else if (const auto* p = std::get_if<ScriptStep::Purge>(&s.action)) {
@@ -715,11 +690,8 @@ TEST_F(ServiceTest, SteppedWorldMatchesTheSimulator) {
             r.set_request_id(p->filter.name);
           else if (p->filter.by == PurgeFilter::By::kRequester)
             r.set_requester(p->filter.name);
-          else if (p->filter.target.kind == TargetKind::kObject)
-            *r.mutable_target() = objectTarget(p->filter.target.object_id);
           else
-            *r.mutable_target() = locationTarget(p->filter.target.point.x, p->filter.target.point.y,
-                                                 p->filter.target.point.z);
+            convert::toProto(p->filter.target, r.mutable_target());
           pb::PurgeResponse out;
           ASSERT_TRUE(stub_->Purge(with(t).get(), r, &out).ok());
         } else if (const auto* o = std::get_if<ScriptStep::SetObject>(&s.action)) {
