@@ -19,6 +19,19 @@ namespace gazecast {
 namespace {
 
 // Heap in use: small chunks plus the large ones malloc maps directly.
+// Steps `world` once per benchmark iteration and reports the time per character-tick.
+void stepAndReport(benchmark::State& state, World& world, int characters) {
+  for (auto _ : state) {
+    const StepResult& r = world.step();
+    benchmark::DoNotOptimize(r.frames.data());
+  }
+  state.counters["s_per_char_tick"] = benchmark::Counter(
+      static_cast<double>(characters),
+      benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+  state.counters["char_ticks_per_s"] = benchmark::Counter(
+      static_cast<double>(characters), benchmark::Counter::kIsIterationInvariantRate);
+}
+
 std::size_t heapInUse() {
   const struct mallinfo2 info = mallinfo2();
   return info.uordblks + info.hblkhd;
@@ -78,15 +91,7 @@ void BM_WorldStep(benchmark::State& state) {
   const int objects = static_cast<int>(state.range(1));
   World world = makeWorld(characters, objects);
   for (int i = 0; i < 120; ++i) world.step();  // steady state: awareness lists filled
-  for (auto _ : state) {
-    const StepResult& r = world.step();
-    benchmark::DoNotOptimize(r.frames.data());
-  }
-  state.counters["s_per_char_tick"] = benchmark::Counter(
-      static_cast<double>(characters),
-      benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
-  state.counters["char_ticks_per_s"] = benchmark::Counter(
-      static_cast<double>(characters), benchmark::Counter::kIsIterationInvariantRate);
+  stepAndReport(state, world, characters);
 }
 
 BENCHMARK(BM_WorldStep)
@@ -119,13 +124,7 @@ void BM_Crowd(benchmark::State& state) {
   World world = makeWorld(characters, objects, layout, 11, &heap_objects);
   for (int i = 0; i < 32; ++i) world.step();
   const std::size_t heap_steady = heapInUse();
-  for (auto _ : state) {
-    const StepResult& r = world.step();
-    benchmark::DoNotOptimize(r.frames.data());
-  }
-  state.counters["s_per_char_tick"] = benchmark::Counter(
-      static_cast<double>(characters),
-      benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+  stepAndReport(state, world, characters);
   state.counters["bytes_per_object"] =
       static_cast<double>(heap_objects - heap_before) / static_cast<double>(objects);
   state.counters["bytes_per_character"] =

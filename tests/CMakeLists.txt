@@ -1,8 +1,18 @@
 find_package(GTest CONFIG REQUIRED)
 include(GoogleTest)
 
-# Unit tier: tests/unit mirrors server/core (internal headers are visible to it).
-add_executable(gazecast_unit_tests
+# One GoogleTest binary per tier, labelled by tier; the core's internal headers are
+# visible to the tests (they mirror server/core).
+function(gazecast_test_tier name label)
+  add_executable(${name} ${ARGN})
+  target_include_directories(${name} PRIVATE support ${PROJECT_SOURCE_DIR}/server/core/src)
+  target_compile_definitions(${name} PRIVATE GAZECAST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  target_link_libraries(${name} PRIVATE gazecast::core gazecast_scene GTest::gtest_main gazecast_options)
+  gtest_discover_tests(${name} PROPERTIES LABELS ${label} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+# Unit tier: rules, motor, perception geometry, profiles, controllers, scene parser.
+gazecast_test_tier(gazecast_unit_tests unit
   unit/attention_manager_test.cpp
   unit/controllers_test.cpp
   unit/gaze_motor_test.cpp
@@ -10,22 +20,12 @@ add_executable(gazecast_unit_tests
   unit/profile_test.cpp
   unit/scene_test.cpp
   unit/spatial_index_test.cpp)
-target_include_directories(gazecast_unit_tests PRIVATE support ${PROJECT_SOURCE_DIR}/server/core/src)
-target_compile_definitions(gazecast_unit_tests PRIVATE GAZECAST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-target_link_libraries(gazecast_unit_tests
-  PRIVATE gazecast::core gazecast_scene GTest::gtest_main gazecast_options)
-gtest_discover_tests(gazecast_unit_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 
 # Scenario tier: whole runs, statistics, the paper's figures and determinism.
-add_executable(gazecast_scenario_tests
+gazecast_test_tier(gazecast_scenario_tests scenario
   scenario/columns_test.cpp
   scenario/perception_test.cpp
   scenario/statistics_test.cpp)
-target_include_directories(gazecast_scenario_tests PRIVATE support ${PROJECT_SOURCE_DIR}/server/core/src)
-target_compile_definitions(gazecast_scenario_tests PRIVATE GAZECAST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-target_link_libraries(gazecast_scenario_tests
-  PRIVATE gazecast::core gazecast_scene GTest::gtest_main gazecast_options)
-gtest_discover_tests(gazecast_scenario_tests PROPERTIES LABELS scenario DISCOVERY_TIMEOUT 60)
 
 # Service tier: a real server in-process on port 0 and real stubs.
 if(GAZECAST_BUILD_SERVICE)
@@ -52,18 +52,13 @@ if(GAZECAST_BUILD_SERVICE)
   # libgrpc++_reflection (as the service does) aborts at start-up (toolchain.md).
   gazecast_grpc_proto_stubs(gazecast_reflection_proto grpc/reflection/v1alpha/reflection.proto)
 
-  add_executable(gazecast_service_tests service/service_test.cpp)
-  target_compile_definitions(gazecast_service_tests PRIVATE GAZECAST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  target_link_libraries(gazecast_service_tests
-    PRIVATE gazecast_service gazecast_scene gazecast_health_proto GTest::gtest_main gazecast_options)
-  gtest_discover_tests(gazecast_service_tests PROPERTIES LABELS service DISCOVERY_TIMEOUT 60)
+  gazecast_test_tier(gazecast_service_tests service service/service_test.cpp)
+  target_link_libraries(gazecast_service_tests PRIVATE gazecast_service gazecast_health_proto)
 
-  # The server as a process: flags, profile files, SIGTERM.
-  add_executable(gazecast_process_tests service/process_test.cpp)
+  # The server as a process: flags, profile files, SIGTERM, reflection.
+  gazecast_test_tier(gazecast_process_tests service service/process_test.cpp)
   target_compile_definitions(gazecast_process_tests
     PRIVATE GAZECAST_SERVER_BINARY="$<TARGET_FILE:gazecast-server>")
-  target_link_libraries(gazecast_process_tests
-    PRIVATE gazecast_proto gazecast_reflection_proto GTest::gtest_main gazecast_options)
+  target_link_libraries(gazecast_process_tests PRIVATE gazecast_proto gazecast_reflection_proto)
   add_dependencies(gazecast_process_tests gazecast-server)
-  gtest_discover_tests(gazecast_process_tests PROPERTIES LABELS service DISCOVERY_TIMEOUT 60)
 endif()

@@ -234,11 +234,6 @@ void AttentionManager::markAware(const std::string& object_id, const WorldView& 
   if (const ObjectState* object = view.find(object_id)) markAware(*object, view, emit);
 }
 
-void AttentionManager::addAwareness(const ObjectState& object, const WorldView& view,
-                                    const Emitter& emit) {
-  markAware(object, view, emit);
-}
-
 SubmitOutcome AttentionManager::submitImmediate(const Request& request, const WorldView& view,
                                                 const Emitter& emit) {
   return acceptImmediate(request, Source::kImmediate, view, emit);

@@ -42,8 +42,8 @@ class AttentionManager {
   std::vector<ControllerSpec> controllers() const;
   std::vector<std::string> awareness() const;
 
-  /// R19: objects the character knows of from the start.
-  void addAwareness(const ObjectState& object, const WorldView& view, const Emitter& emit);
+  /// R19: the object joins the awareness list (an AwarenessChange), or is seen again now.
+  void markAware(const ObjectState& object, const WorldView& view, const Emitter& emit);
 
   SubmitOutcome submitImmediate(const Request& request, const WorldView& view, const Emitter& emit);
   SubmitOutcome submitMonitor(const Request& request, const WorldView& view, const Emitter& emit);
@@ -124,7 +124,6 @@ class AttentionManager {
   void submitPeripheralImmediate(const Imminent& imminent, const WorldView& view,
                                  const Emitter& emit);
   void findCollisions(const WorldView& view, Frame& frame) const;
-  void markAware(const ObjectState& object, const WorldView& view, const Emitter& emit);
   void markAware(const std::string& object_id, const WorldView& view, const Emitter& emit);
   bool isAware(const ObjectState& object, const WorldView& view) const {
     return aware_index_.contains(view.serialOf(object));

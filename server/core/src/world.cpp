@@ -217,7 +217,7 @@ Error World::addCharacter(const CharacterDef& def) {
   impl_->character_index.emplace(def.id, impl_->characters.size() - 1);
   const Emitter emit = impl_->betweenSteps();
   for (const auto& object_id : def.aware_of) {
-    impl_->characters.back().addAwareness(*impl_->view.find(object_id), impl_->view, emit);
+    impl_->characters.back().markAware(*impl_->view.find(object_id), impl_->view, emit);
   }
   return std::nullopt;
 }
