@@ -9,6 +9,7 @@
 #include <grpcpp/grpcpp.h>
 #include <CLI/CLI.hpp>
 
+#include <cctype>
 #include <chrono>
 #include <cstdio>
 #include <iostream>
@@ -17,19 +18,11 @@ namespace pb = gazecast::v1;
 
 namespace {
 
-const char* sourceName(pb::Source s) {
-  switch (s) {
-    case pb::SOURCE_IMMEDIATE:
-      return "immediate";
-    case pb::SOURCE_MONITOR:
-      return "monitor";
-    case pb::SOURCE_UNDIRECTED:
-      return "undirected";
-    case pb::SOURCE_PERIPHERAL:
-      return "peripheral";
-    default:
-      return "?";
-  }
+// "SOURCE_UNDIRECTED" -> "undirected": the generated enum names, without their prefix.
+std::string sourceName(pb::Source s) {
+  std::string name = pb::Source_Name(s).substr(std::string_view("SOURCE_").size());
+  for (char& c : name) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return name;
 }
 
 std::string focusName(const pb::Focus& f) {
@@ -97,7 +90,8 @@ int main(int argc, char** argv) {
   while (std::chrono::steady_clock::now() < until && reader->Read(&message)) {
     for (const auto& f : message.tick().frames()) {
       std::printf("%8.2f  %-10s %-14s %-10s %-6s %8.1f %8.1f %9.1f\n", message.tick().t_s(),
-                  f.character_id().c_str(), focusName(f.focus()).c_str(), sourceName(f.source()),
+                  f.character_id().c_str(), focusName(f.focus()).c_str(),
+                  sourceName(f.source()).c_str(),
                   f.look() == pb::LOOK_CLASS_GLANCE ? "glance" : "gaze", f.head().yaw_deg(),
                   0.5 * (f.left_eye().yaw_deg() + f.right_eye().yaw_deg()), f.shoulder_yaw_deg());
     }
