@@ -1,6 +1,7 @@
 #include "app.hpp"
 
 #include "convert.hpp"
+#include "runner.hpp"
 
 #include <google/protobuf/util/json_util.h>
 
@@ -48,22 +49,7 @@ std::variant<std::string, grpc::Status> createWorldFromScene(service::GazecastSe
   if (std::holds_alternative<grpc::Status>(created)) return created;
   auto host = service.findWorld(world_id);
   std::promise<std::optional<std::string>> done;
-  host->post([&] {
-    World& world = host->world();
-    for (const auto& o : scene.objects) {
-      if (auto e = world.upsertObject(o)) {
-        done.set_value(*e);
-        return;
-      }
-    }
-    for (const auto& c : scene.characters) {
-      if (auto e = world.addCharacter(c)) {
-        done.set_value(*e);
-        return;
-      }
-    }
-    done.set_value(std::nullopt);
-  });
+  host->post([&] { done.set_value(populateWorld(host->world(), scene)); });
   if (auto e = done.get_future().get()) return grpc::Status(grpc::StatusCode::INVALID_ARGUMENT, *e);
   return created;
 }

@@ -19,6 +19,24 @@ std::string shortNumber(double v) {
   return s;
 }
 
+}  // namespace
+
+std::optional<std::string> populateWorld(World& world, const Scene& scene) {
+  for (std::size_t i = 0; i < scene.objects.size(); ++i) {
+    if (Error error = world.upsertObject(scene.objects[i])) {
+      return scene.source + ": /objects/" + std::to_string(i) + ": " + *error;
+    }
+  }
+  for (std::size_t i = 0; i < scene.characters.size(); ++i) {
+    if (Error error = world.addCharacter(scene.characters[i])) {
+      return scene.source + ": /characters/" + std::to_string(i) + ": " + *error;
+    }
+  }
+  return std::nullopt;
+}
+
+namespace {
+
 class SceneRun {
  public:
   SceneRun(const Scene& scene, const RunSettings& settings, const RunOptions& options)
@@ -28,20 +46,7 @@ class SceneRun {
     };
   }
 
-  std::optional<std::string> build() {
-    for (std::size_t i = 0; i < scene_.objects.size(); ++i) {
-      if (Error error = world_.upsertObject(scene_.objects[i])) {
-        return scene_.source + ": /objects/" + std::to_string(i) + ": " + *error;
-      }
-    }
-    for (std::size_t i = 0; i < scene_.characters.size(); ++i) {
-      const CharacterDef& def = scene_.characters[i];
-      if (Error error = world_.addCharacter(def)) {
-        return scene_.source + ": /characters/" + std::to_string(i) + ": " + *error;
-      }
-    }
-    return std::nullopt;
-  }
+  std::optional<std::string> build() { return populateWorld(world_, scene_); }
 
   void run(const StepSink& sink) {
     const double tick_hz = settings_.world.tick_hz;

@@ -35,6 +35,10 @@ struct RunSettings {
 std::variant<RunSettings, std::string> resolveRunSettings(const Scene& scene,
                                                           const RunOptions& options);
 
+/// Adds the scene's objects and characters (with their controllers and awareness) to
+/// `world`; the script is not played. An error names the scene entry the world refused.
+std::optional<std::string> populateWorld(World& world, const Scene& scene);
+
 using StepSink = std::function<void(const StepResult&)>;
 
 /// Runs ticks 0..floor(duration_s * tick_hz). Before tick n it applies every script step
