@@ -14,6 +14,9 @@
 namespace gazecast::service {
 namespace {
 
+// Time given to gRPC to send the last replies once none of our calls is open.
+constexpr std::chrono::milliseconds kFlushGrace{100};
+
 std::optional<std::string> readFile(const std::string& path) {
   std::ifstream in(path);
   if (!in) return std::nullopt;
@@ -72,8 +75,16 @@ void Server::shutdown(std::chrono::milliseconds deadline) {
   if (stopped_) return;
   stopped_ = true;
   if (server_) {
+    // Our calls end at once in drain (R15 terminal events, stream statuses); what is left
+    // of the deadline then only waits for clients to hang up, so hand gRPC a short grace to
+    // flush the last replies and let it close idle connections itself.
+    const auto until = std::chrono::steady_clock::now() + deadline;
     drain();
-    server_->Shutdown(std::chrono::system_clock::now() + deadline);
+    service_->waitForOpenCalls(until);
+    using Duration = std::chrono::steady_clock::duration;
+    const Duration left = std::max(Duration::zero(), until - std::chrono::steady_clock::now());
+    const Duration grace = std::min<Duration>(kFlushGrace, left);
+    server_->Shutdown(std::chrono::system_clock::now() + grace);
   }
   if (metrics_) metrics_->stop();
   work_.reset();

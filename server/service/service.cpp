@@ -107,11 +107,13 @@ class WatchStream final : public grpc::ServerWriteReactor<grpc::ByteBuffer>,
                           public std::enable_shared_from_this<WatchStream> {
  public:
   WatchStream(std::shared_ptr<WorldHost> host, const pb::WatchRequest& request,
-              std::size_t max_backlog)
-      : host_(std::move(host)),
+              std::size_t max_backlog, OpenCalls& open_calls)
+      : open_calls_(open_calls),
+        host_(std::move(host)),
         characters_(request.character_ids().begin(), request.character_ids().end()),
         requesters_(request.requesters().begin(), request.requesters().end()),
         max_backlog_(max_backlog) {
+    open_calls_.enter();
     if (request.rate_hz() > 0.0) {
       ticks_per_message_ = std::max<std::int64_t>(
           1, static_cast<std::int64_t>(std::ceil(host_->tickHz() / request.rate_hz() - 1e-9)));
@@ -168,6 +170,7 @@ class WatchStream final : public grpc::ServerWriteReactor<grpc::ByteBuffer>,
       done_ = true;
     }
     host_->post([host = host_, self = shared_from_this()] { host->removeWatcher(self.get()); });
+    open_calls_.leave();
     self_.reset();
   }
 
@@ -243,6 +246,7 @@ class WatchStream final : public grpc::ServerWriteReactor<grpc::ByteBuffer>,
     StartWrite(&buffer_);
   }
 
+  OpenCalls& open_calls_;
   std::shared_ptr<WorldHost> host_;
   std::unordered_set<std::string> characters_, requesters_;
   std::size_t max_backlog_;
@@ -266,8 +270,10 @@ Status applySnapshot(WorldHost& host, const pb::PushSnapshotRequest& request,
 
 class SnapshotStream final : public grpc::ServerReadReactor<pb::StreamSnapshotsRequest> {
  public:
-  SnapshotStream(std::shared_ptr<WorldHost> host, pb::StreamSnapshotsResponse* response)
-      : host_(std::move(host)), response_(response) {
+  SnapshotStream(std::shared_ptr<WorldHost> host, pb::StreamSnapshotsResponse* response,
+                 OpenCalls& open_calls)
+      : open_calls_(open_calls), host_(std::move(host)), response_(response) {
+    open_calls_.enter();
     StartRead(&request_);
   }
   void OnReadDone(bool ok) override {
@@ -276,6 +282,10 @@ class SnapshotStream final : public grpc::ServerReadReactor<pb::StreamSnapshotsR
       return;
     }
     host_->post([this] {
+      if (host_->closed()) {
+        Finish(Status(StatusCode::UNAVAILABLE, "world '" + host_->id() + "' is closed"));
+        return;
+      }
       pb::PushSnapshotResponse one;
       const Status status = applySnapshot(*host_, request_.snapshot(), &one);
       if (!status.ok()) {
@@ -288,9 +298,13 @@ class SnapshotStream final : public grpc::ServerReadReactor<pb::StreamSnapshotsR
       StartRead(&request_);
     });
   }
-  void OnDone() override { delete this; }
+  void OnDone() override {
+    open_calls_.leave();
+    delete this;
+  }
 
  private:
+  OpenCalls& open_calls_;
   std::shared_ptr<WorldHost> host_;
   pb::StreamSnapshotsResponse* response_;
   pb::StreamSnapshotsRequest request_;
@@ -413,18 +427,20 @@ grpc::ServerUnaryReactor* GazecastService::onWorld(grpc::CallbackServerContext* 
     return reactor;
   }
   auto host = std::get<std::shared_ptr<WorldHost>>(std::move(found));
-  host->post([host, reactor, is_request, work = std::move(work)]() mutable {
+  open_calls_.enter();
+  host->post([host, reactor, is_request, work = std::move(work), calls = &open_calls_]() mutable {
     if (!host->admitRequest()) {
       reactor->Finish(
           Status(StatusCode::RESOURCE_EXHAUSTED,
                  "world '" + host->id() + "' is over its limit of " +
                      std::to_string(static_cast<long>(host->limits().max_requests_per_s)) +
                      " calls per second"));
-      return;
+    } else {
+      Status status = work(*host);
+      if (is_request && !status.ok()) host->metrics().requests_invalid += 1;
+      reactor->Finish(std::move(status));
     }
-    Status status = work(*host);
-    if (is_request && !status.ok()) host->metrics().requests_invalid += 1;
-    reactor->Finish(std::move(status));
+    calls->leave();
   });
   return reactor;
 }
@@ -682,7 +698,7 @@ grpc::ServerReadReactor<pb::StreamSnapshotsRequest>* GazecastService::StreamSnap
     return new Refused(
         world_id.empty() ? invalid("StreamSnapshots needs 'x-gazecast-world' metadata") : *status);
   }
-  return new SnapshotStream(std::get<std::shared_ptr<WorldHost>>(found), response);
+  return new SnapshotStream(std::get<std::shared_ptr<WorldHost>>(found), response, open_calls_);
 }
 
 namespace {
@@ -822,10 +838,13 @@ grpc::ServerWriteReactor<grpc::ByteBuffer>* GazecastService::Watch(
     return new Refused(invalid("rate_hz must be in [0, 1000]"));
   }
   auto host = std::get<std::shared_ptr<WorldHost>>(found);
-  auto stream = std::make_shared<WatchStream>(host, request, options_.max_event_backlog);
+  auto stream =
+      std::make_shared<WatchStream>(host, request, options_.max_event_backlog, open_calls_);
   stream->hold(stream);
   host->post([host, stream] {
-    if (!host->addWatcher(stream)) {
+    if (host->closed()) {
+      stream->end(Status(StatusCode::UNAVAILABLE, "world '" + host->id() + "' is closed"));
+    } else if (!host->addWatcher(stream)) {
       stream->end(Status(StatusCode::RESOURCE_EXHAUSTED, "the world has its limit of watchers"));
     }
   });

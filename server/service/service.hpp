@@ -7,6 +7,8 @@
 
 #include <boost/asio/io_context.hpp>
 
+#include <chrono>
+#include <condition_variable>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -23,6 +25,31 @@ struct ServiceOptions {
   std::shared_ptr<Metrics> metrics = std::make_shared<Metrics>();
 };
 
+// Counts this service's open calls, so shutdown can tell when they are all answered.
+// gRPC's own Shutdown waits for idle client connections to close until its deadline; the
+// server uses the count to hand over with a short one once nothing of ours is open.
+class OpenCalls {
+ public:
+  void enter() {
+    std::lock_guard lock(mutex_);
+    ++open_;
+  }
+  void leave() {
+    std::lock_guard lock(mutex_);
+    if (--open_ == 0) idle_.notify_all();
+  }
+  /// True when no call was open by `deadline`.
+  bool waitIdle(std::chrono::steady_clock::time_point deadline) {
+    std::unique_lock lock(mutex_);
+    return idle_.wait_until(lock, deadline, [this] { return open_ == 0; });
+  }
+
+ private:
+  std::mutex mutex_;
+  std::condition_variable idle_;
+  int open_ = 0;
+};
+
 // Watch is a raw method: its messages are assembled from bytes shared by all watchers.
 class GazecastService final
     : public pb::Gazecast::WithRawCallbackMethod_Watch<pb::Gazecast::CallbackService> {
@@ -37,6 +64,10 @@ class GazecastService final
   /// Closes every world: CANCELLED for every live request, a status for every watcher.
   /// Blocks until each world's strand has done it.
   void closeAll();
+  /// Waits until every call this service started has been answered, or `deadline`.
+  bool waitForOpenCalls(std::chrono::steady_clock::time_point deadline) {
+    return open_calls_.waitIdle(deadline);
+  }
 
   grpc::ServerUnaryReactor* CreateWorld(grpc::CallbackServerContext*, const pb::CreateWorldRequest*,
                                         pb::CreateWorldResponse*) override;
@@ -92,6 +123,7 @@ class GazecastService final
   ServiceOptions options_;
   mutable std::mutex mutex_;
   std::map<std::string, std::shared_ptr<WorldHost>> worlds_;
+  OpenCalls open_calls_;
 };
 
 }  // namespace gazecast::service

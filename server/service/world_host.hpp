@@ -81,6 +81,8 @@ class WorldHost : public std::enable_shared_from_this<WorldHost> {
   pb::WorldInfo info() const;
   /// Takes one call from the world's request budget (a token bucket); false when empty.
   bool admitRequest();
+  /// True once close() has run: no more ticks, watchers or snapshots.
+  bool closed() const { return closed_; }
   /// Computes `ticks` ticks now, handing each to the watchers; appends them to `out`.
   void runTicks(std::uint32_t ticks, std::vector<TickPtr>* out);
   /// Adds a watcher (false at the watcher limit); it first gets the last tick, if any, as

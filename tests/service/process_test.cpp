@@ -97,8 +97,10 @@ TEST(ServerProcessTest, SigtermEndsRequestsAndStreamsThenExitsCleanly) {
   std::filesystem::create_directories(dir);
   std::ofstream(dir / "starer.json") << R"({"gaze_mean_s": 4.5, "p_look_around": 0.05})";
 
+  // A deadline far longer than the test: the server must not wait it out once every call
+  // is answered, even though this client's connection stays open.
   ServerProcess server({"--listen", "127.0.0.1:0", "--world-token", "tok", "--world-stepped",
-                        "--profiles-dir", dir.string()});
+                        "--profiles-dir", dir.string(), "--shutdown-deadline-ms", "600000"});
   const std::string created = server.waitFor("world_created");
   ASSERT_NE(created.find("\"access_token\":\"tok\""), std::string::npos) << created;
   const int port = portOf(server.waitFor("listening"));
@@ -144,7 +146,10 @@ TEST(ServerProcessTest, SigtermEndsRequestsAndStreamsThenExitsCleanly) {
   pb::WatchResponse message;
   ASSERT_TRUE(reader->Read(&message));  // the current state: registered
 
+  const auto sigterm_at = std::chrono::steady_clock::now();
   const int exit_code = server.terminate();
+  EXPECT_LT(std::chrono::steady_clock::now() - sigterm_at, std::chrono::seconds(60))
+      << "the server waited out its shutdown deadline";
   bool cancelled = false;
   while (reader->Read(&message)) {
     for (const auto& e : message.tick().events()) {
