@@ -4,7 +4,8 @@
 // watchers (all characters, every tick) and, for D seconds, reports delivered character
 // frames per second, skipped ticks, and the latency from an Immediate call to the first
 // Watch message that shows it (its STARTED event). In the same run it measures the raw
-// limit: a plain gRPC server stream of messages of the same size, one write in flight.
+// limit: plain gRPC server streams of messages of the same size, one write in flight, over
+// as many connections as the watchers use (at most 10).
 // Prints one JSON object per configuration.
 //
 //   load_bench [--characters 1000] [--watchers 1,10,100] [--seconds 5]
@@ -12,7 +13,10 @@
 #include "gazecast_bench/raw.grpc.pb.h"
 #include "server.hpp"
 
+#include <google/protobuf/io/coded_stream.h>
+#include <google/protobuf/wire_format_lite.h>
 #include <grpcpp/grpcpp.h>
+#include <grpcpp/support/proto_buffer_reader.h>
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
@@ -28,6 +32,10 @@ namespace {
 
 namespace pb = gazecast::v1;
 using Clock = std::chrono::steady_clock;
+
+// Client connections per side: the watchers share them round-robin, the raw limit runs one
+// stream on each, so both move their bytes through the same number of transports.
+constexpr int kMaxConnections = 10;
 
 // The raw limit's server side: writes the same payload until the deadline.
 class RawService final : public gazecast_bench::RawStream::CallbackService {
@@ -70,26 +78,67 @@ std::unique_ptr<grpc::ClientContext> authorized(const std::string& token) {
   return context;
 }
 
+// Counts the frames of a serialised WatchResponse by walking its wire format, without
+// building messages: WatchResponse.tick (1) is a WorldTick whose field 1 repeats frames.
+std::uint64_t countFrames(const grpc::ByteBuffer& buffer, std::uint32_t* skipped) {
+  grpc::Slice slice;
+  if (!buffer.DumpToSingleSlice(&slice).ok()) return 0;
+  google::protobuf::io::CodedInputStream in(slice.begin(), static_cast<int>(slice.size()));
+  std::uint64_t frames = 0;
+  for (std::uint32_t tag = in.ReadTag(); tag != 0; tag = in.ReadTag()) {
+    if (tag == ((1u << 3) | 2u)) {
+      std::uint32_t length = 0;
+      if (!in.ReadVarint32(&length)) return frames;
+      const auto limit = in.PushLimit(static_cast<int>(length));
+      for (std::uint32_t inner = in.ReadTag(); inner != 0; inner = in.ReadTag()) {
+        if (inner == ((3u << 3) | 2u)) ++frames;
+        if (!google::protobuf::internal::WireFormatLite::SkipField(&in, inner)) return frames;
+      }
+      in.PopLimit(limit);
+    } else if (tag == (2u << 3)) {
+      in.ReadVarint32(skipped);
+    } else if (!google::protobuf::internal::WireFormatLite::SkipField(&in, tag)) {
+      return frames;
+    }
+  }
+  return frames;
+}
+
 // One watcher, read with the callback API (no thread per stream on the client either).
-class Watcher final : public grpc::ClientReadReactor<pb::WatchResponse> {
+// Counting watchers take each message as bytes and only walk its wire format, as the raw
+// limit's readers do; the latency probe parses its messages whole, as an avatar client would.
+class Watcher final : public grpc::ClientReadReactor<grpc::ByteBuffer> {
  public:
-  Watcher(pb::Gazecast::Stub* stub, const std::string& token, const std::string& world,
-          const std::string& requester)
+  Watcher(const std::shared_ptr<grpc::Channel>& channel, const std::string& token,
+          const std::string& world, const std::string& requester)
       : context_(authorized(token)) {
     request_.set_world_id(world);
     if (!requester.empty()) request_.add_requesters(requester);
-    stub->async()->Watch(context_.get(), &request_, this);
+    static const grpc::internal::RpcMethod kWatch("/gazecast.v1.Gazecast/Watch",
+                                                  grpc::internal::RpcMethod::SERVER_STREAMING);
+    grpc::internal::ClientCallbackReaderFactory<grpc::ByteBuffer>::Create(
+        channel.get(), kWatch, context_.get(), &request_, this);
     StartRead(&message_);
     StartCall();
   }
   void OnReadDone(bool ok) override {
     if (!ok) return;
     const auto now = Clock::now();
-    frames_ += static_cast<std::uint64_t>(message_.tick().frames_size());
-    skipped_ += message_.skipped_ticks();
     ++messages_;
-    bytes_ += message_.ByteSizeLong();
-    if (on_message_) on_message_(message_, now);
+    bytes_ += message_.Length();
+    if (on_message_) {
+      pb::WatchResponse parsed;
+      grpc::ProtoBufferReader reader(&message_);
+      if (parsed.ParseFromZeroCopyStream(&reader)) {
+        frames_ += static_cast<std::uint64_t>(parsed.tick().frames_size());
+        skipped_ += parsed.skipped_ticks();
+        on_message_(parsed, now);
+      }
+    } else {
+      std::uint32_t skipped = 0;
+      frames_ += countFrames(message_, &skipped);
+      skipped_ += skipped;
+    }
     StartRead(&message_);
   }
   void OnDone(const grpc::Status&) override {
@@ -108,11 +157,22 @@ class Watcher final : public grpc::ClientReadReactor<pb::WatchResponse> {
  private:
   std::unique_ptr<grpc::ClientContext> context_;
   pb::WatchRequest request_;
-  pb::WatchResponse message_;
+  grpc::ByteBuffer message_;
   std::mutex done_mutex_;
   std::condition_variable done_cv_;
   bool done_ = false;
 };
+
+// `count` separate connections to `target` (a channel arg keeps gRPC from sharing one).
+std::vector<std::shared_ptr<grpc::Channel>> connections(const std::string& target, int count) {
+  std::vector<std::shared_ptr<grpc::Channel>> channels;
+  for (int i = 0; i < count; ++i) {
+    grpc::ChannelArguments args;
+    args.SetInt("gazecast.bench.connection", i);
+    channels.push_back(grpc::CreateCustomChannel(target, grpc::InsecureChannelCredentials(), args));
+  }
+  return channels;
+}
 
 double percentile(std::vector<double> v, double p) {
   if (v.empty()) return 0.0;
@@ -190,8 +250,10 @@ int main(int argc, char** argv) {
     std::map<std::string, Clock::time_point> sent;
     std::vector<double> latencies_ms;
     std::vector<std::unique_ptr<Watcher>> all;
+    const auto watch_channels = connections(target, std::min(watchers, kMaxConnections));
     for (int w = 0; w < watchers; ++w) {
-      all.push_back(std::make_unique<Watcher>(stub.get(), token, world, w == 0 ? "probe" : ""));
+      all.push_back(std::make_unique<Watcher>(watch_channels[w % watch_channels.size()], token,
+                                              world, w == 0 ? "probe" : ""));
     }
     all[0]->on_message_ = [&](const pb::WatchResponse& m, Clock::time_point at) {
       std::lock_guard lock(probe_mutex);
@@ -252,13 +314,13 @@ int main(int argc, char** argv) {
 
     // The raw limit with messages of the same mean size, W streams at once.
     const std::uint32_t size = messages > 0 ? static_cast<std::uint32_t>(bytes / messages) : 1000;
-    auto raw_stub = gazecast_bench::RawStream::NewStub(grpc::CreateChannel(
-        "127.0.0.1:" + std::to_string(raw_port), grpc::InsecureChannelCredentials()));
+    const auto raw_channels =
+        connections("127.0.0.1:" + std::to_string(raw_port), std::min(watchers, kMaxConnections));
     std::atomic<std::uint64_t> raw_messages{0};
     std::vector<std::thread> readers;
     const double raw_seconds = std::min(seconds, 3.0);
-    for (int w = 0; w < std::min(watchers, 10); ++w) {
-      readers.emplace_back([&] {
+    for (const auto& raw_channel : raw_channels) {
+      readers.emplace_back([&, raw_stub = gazecast_bench::RawStream::NewStub(raw_channel)] {
         grpc::ClientContext context;
         gazecast_bench::RawRequest r;
         r.set_payload_bytes(size);
