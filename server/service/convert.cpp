@@ -65,6 +65,14 @@ void toProto(const ObjectState& in, pb::ObjectState* out) {
   for (const auto& [name, value] : in.tags) (*out->mutable_tags())[name] = value;
 }
 
+void toProto(const BodyPose& in, pb::BodyPose* out) {
+  toProto(in.position_m, out->mutable_position_m());
+  out->set_heading_deg(in.heading_deg);
+  toProto(in.velocity_m_s, out->mutable_velocity_m_s());
+  out->set_eye_height_m(in.eye_height_m);
+  out->set_ipd_m(in.ipd_m);
+}
+
 void toCore(const pb::BodyPose& in, BodyPose& out) {
   out.position_m = toCore(in.position_m());
   out.heading_deg = in.heading_deg();

@@ -25,6 +25,7 @@ void toCore(const pb::ObjectState& in, ObjectState& out);
 void toProto(const ObjectState& in, pb::ObjectState* out);
 /// Overrides the fields of `out` that `in` carries (eye height and ipd only when set).
 void toCore(const pb::BodyPose& in, BodyPose& out);
+void toProto(const BodyPose& in, pb::BodyPose* out);
 Problem toCore(const pb::Target& in, Target& out, const std::string& where);
 Glance toCore(pb::Glance glance);
 void toProto(const Target& in, pb::Target* out);

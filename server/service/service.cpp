@@ -542,9 +542,21 @@ grpc::ServerUnaryReactor* GazecastService::DeleteWorld(grpc::CallbackServerConte
 grpc::ServerUnaryReactor* GazecastService::GetWorld(grpc::CallbackServerContext* context,
                                                     const pb::GetWorldRequest* request,
                                                     pb::GetWorldResponse* response) {
-  return onWorld(context, request->world_id(), [response](WorldHost& host) {
+  return onWorld(context, request->world_id(), [request, response](WorldHost& host) {
     *response->mutable_world() = host.info();
-    for (const auto& id : host.world().characterIds()) response->add_character_ids(id);
+    const World& world = host.world();
+    for (const auto& id : world.characterIds()) response->add_character_ids(id);
+    if (!request->include_state()) return Status::OK;
+    for (const auto& id : world.objectIds()) {
+      convert::toProto(*world.findObject(id), response->add_objects());
+    }
+    for (const auto& id : world.characterIds()) {
+      auto* c = response->add_characters();
+      c->set_character_id(id);
+      convert::toProto(*world.findBody(id), c->mutable_body());
+      convert::toProto(*world.findProfile(id), c->mutable_profile());
+      for (const auto& object : world.awareness(id)) c->add_aware_of(object);
+    }
     return Status::OK;
   });
 }

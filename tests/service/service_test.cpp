@@ -224,6 +224,42 @@ TEST_F(ServiceTest, CharactersAreValidated) {
             StatusCode::NOT_FOUND);
 }
 
+// GetWorld with include_state: what a viewer draws, objects and characters as they are now.
+TEST_F(ServiceTest, GetWorldReturnsStateOnRequest) {
+  const std::string t = createWorld("w");
+  ASSERT_TRUE(pushObjects("w", t, {sphere("ball", {0.0, 1.5, 4.0}, 0.3)}).ok());
+  pb::AddCharacterRequest add;
+  add.set_world_id("w");
+  add.set_character_id("c");
+  add.set_preset("looks-ahead");
+  add.mutable_body()->mutable_position_m()->set_x(1.0);
+  add.mutable_body()->set_heading_deg(30.0);
+  add.add_aware_of("ball");
+  pb::AddCharacterResponse added;
+  ASSERT_TRUE(stub_->AddCharacter(with(t).get(), add, &added).ok());
+
+  pb::GetWorldRequest get;
+  get.set_world_id("w");
+  pb::GetWorldResponse got;
+  ASSERT_TRUE(stub_->GetWorld(with(t).get(), get, &got).ok());
+  EXPECT_EQ(got.objects_size(), 0);  // not asked for
+  EXPECT_EQ(got.characters_size(), 0);
+  get.set_include_state(true);
+  ASSERT_TRUE(stub_->GetWorld(with(t).get(), get, &got).ok());
+  ASSERT_EQ(got.objects_size(), 1);
+  EXPECT_EQ(got.objects(0).id(), "ball");
+  EXPECT_EQ(got.objects(0).position_m().z(), 4.0);
+  EXPECT_EQ(got.objects(0).shape().sphere().radius_m(), 0.3);
+  ASSERT_EQ(got.characters_size(), 1);
+  const auto& c = got.characters(0);
+  EXPECT_EQ(c.character_id(), "c");
+  EXPECT_EQ(c.body().position_m().x(), 1.0);
+  EXPECT_EQ(c.body().heading_deg(), 30.0);
+  EXPECT_EQ(c.profile().p_look_around(), 0.15);  // the looks-ahead preset
+  ASSERT_EQ(c.aware_of_size(), 1);
+  EXPECT_EQ(c.aware_of(0), "ball");
+}
+
 // R3 and R9 through the service: the reply says at once what happened.
 TEST_F(ServiceTest, ImmediateOutcomes) {
   const std::string t = createWorld("w");
