@@ -61,4 +61,10 @@ if(GAZECAST_BUILD_SERVICE)
     PRIVATE GAZECAST_SERVER_BINARY="$<TARGET_FILE:gazecast-server>")
   target_link_libraries(gazecast_process_tests PRIVATE gazecast_proto gazecast_reflection_proto)
   add_dependencies(gazecast_process_tests gazecast-server)
+
+  # Clients tier: each client example run against a real gazecast-server process.
+  add_test(NAME clients.cpp
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/clients/cpp_clients.sh
+      $<TARGET_FILE:gazecast-server> $<TARGET_FILE_DIR:navigate>)
+  set_tests_properties(clients.cpp PROPERTIES LABELS clients TIMEOUT 120)
 endif()

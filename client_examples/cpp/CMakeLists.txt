@@ -1,2 +1,6 @@
-add_executable(watch_demo watch_demo.cpp)
-target_link_libraries(watch_demo PRIVATE gazecast_proto CLI11::CLI11 gazecast_options)
+#The C++ client examples : each is a plain gRPC client of gazecast.v1, linked only against
+#the generated stubs.
+foreach (example watch_demo columns_walk navigate)
+add_executable(${example} ${example}.cpp)
+    target_link_libraries(${example} PRIVATE gazecast_proto CLI11::CLI11 gazecast_options)
+        endforeach()

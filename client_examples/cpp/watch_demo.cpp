@@ -4,41 +4,17 @@
 //
 //   watch_demo --server 127.0.0.1:50051 --world columns --token TOKEN --seconds 5
 
-#include "gazecast/v1/service.grpc.pb.h"
+#include "client.hpp"
 
-#include <grpcpp/grpcpp.h>
 #include <CLI/CLI.hpp>
 
-#include <cctype>
 #include <chrono>
 #include <cstdio>
 #include <iostream>
 
 namespace pb = gazecast::v1;
-
-namespace {
-
-// "SOURCE_UNDIRECTED" -> "undirected": the generated enum names, without their prefix.
-std::string sourceName(pb::Source s) {
-  std::string name = pb::Source_Name(s).substr(std::string_view("SOURCE_").size());
-  for (char& c : name) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return name;
-}
-
-std::string focusName(const pb::Focus& f) {
-  switch (f.kind()) {
-    case pb::FOCUS_KIND_OBJECT:
-      return f.object_id();
-    case pb::FOCUS_KIND_LOCATION:
-      return "a location";
-    case pb::FOCUS_KIND_LOCAL:
-      return "a direction";
-    default:
-      return "nothing";
-  }
-}
-
-}  // namespace
+using gazecast::examples::focusName;
+using gazecast::examples::sourceName;
 
 int main(int argc, char** argv) {
   std::string server = "127.0.0.1:50051", world = "columns", token, visitor = "visitor";

@@ -1,0 +1,170 @@
+// columns_walk: the paper's walk between two rows of columns (its Figures 5 and 6), driven
+// the way a game client drives gazecast. It creates a REALTIME world with the columns, adds
+// two walkers side by side, one per preset ("looks-around" and "looks-ahead"), pushes their
+// body poses every tick over StreamSnapshots as they walk, watches the stream, and prints
+// one line a second of what each looked at during that second.
+//
+//   columns_walk --server 127.0.0.1:50051 [--seconds 20] [--admin-token T]
+
+#include "client.hpp"
+
+#include <CLI/CLI.hpp>
+
+#include <atomic>
+#include <cstdio>
+#include <iostream>
+#include <map>
+#include <thread>
+
+namespace ex = gazecast::examples;
+namespace pb = gazecast::v1;
+
+namespace {
+
+constexpr double kWalkSpeed_m_s = 1.2;
+constexpr double kRowLength_m = 25.0;
+const char* const kPresets[] = {"looks-around", "looks-ahead"};
+
+// Two rows of eight columns, 4 m apart, one gold column with a gold sphere on top.
+pb::PushSnapshotRequest columns(const std::string& world) {
+  pb::PushSnapshotRequest snapshot;
+  snapshot.set_world_id(world);
+  snapshot.set_kind(pb::SNAPSHOT_KIND_FULL);
+  for (const double x : {2.0, -2.0}) {
+    for (int i = 1; i <= 8; ++i) {
+      auto* o = snapshot.add_objects();
+      const bool gold = x > 0 && i == 5;
+      o->set_id(gold ? "gold-column"
+                     : std::string(x > 0 ? "col-left-" : "col-right-") + std::to_string(i));
+      *o->mutable_position_m() = ex::vec(x, 1.5, 3.0 * i);
+      *o->mutable_shape()->mutable_box()->mutable_half_extents_m() = ex::vec(0.25, 1.5, 0.25);
+      o->set_occluder(true);
+      o->set_interest(gold ? 0.9 : 0.3);
+    }
+  }
+  auto* sphere = snapshot.add_objects();
+  sphere->set_id("gold-sphere");
+  *sphere->mutable_position_m() = ex::vec(2.0, 3.3, 15.0);
+  sphere->mutable_shape()->mutable_sphere()->set_radius_m(0.25);
+  sphere->set_interest(1.0);
+  (*sphere->mutable_tags())["shiny"] = 1.0;
+  return snapshot;
+}
+
+double walkerX(int i) { return i == 0 ? -0.4 : 0.4; }
+
+pb::BodyPose walkingPose(int i, double t_s) {
+  pb::BodyPose body;
+  *body.mutable_position_m() =
+      ex::vec(walkerX(i), 0.0, std::min(kRowLength_m, kWalkSpeed_m_s * t_s));
+  *body.mutable_velocity_m_s() = ex::vec(0.0, 0.0, kWalkSpeed_m_s);
+  return body;
+}
+
+// Seconds each character spent on each focus within the current second.
+using Tally = std::map<std::string, std::map<std::string, int>>;
+
+void printSecond(int second, const Tally& tally, double tick_hz) {
+  std::printf("t=%3ds", second);
+  for (const auto& [character, foci] : tally) {
+    std::printf(" | %s:", character.c_str());
+    for (const auto& [focus, ticks] : foci)
+      std::printf(" %s %.1fs", focus.c_str(), ticks / tick_hz);
+  }
+  std::printf("\n");
+  std::fflush(stdout);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::string server = "127.0.0.1:50051", world = "columns-walk", admin_token;
+  double seconds = kRowLength_m / kWalkSpeed_m_s;
+  CLI::App cli{"columns_walk: two walkers between the columns, one line a second"};
+  cli.add_option("--server", server, "HOST:PORT of gazecast-server")->capture_default_str();
+  cli.add_option("--world", world, "id of the world to create")->capture_default_str();
+  cli.add_option("--seconds", seconds, "how long to walk")->check(CLI::Range(1.0, 600.0));
+  cli.add_option("--admin-token", admin_token, "the server's admin token, if it has one");
+  CLI11_PARSE(cli, argc, argv);
+
+  ex::Client client(server);
+  try {
+    const double tick_hz =
+        client.createWorld(world, 7, pb::CLOCK_MODE_REALTIME, admin_token).tick_hz();
+    client.call("PushSnapshot", &pb::Gazecast::Stub::PushSnapshot, columns(world));
+    for (int i = 0; i < 2; ++i) {
+      pb::AddCharacterRequest add;
+      add.set_world_id(world);
+      add.set_character_id(kPresets[i]);
+      add.set_preset(kPresets[i]);
+      *add.mutable_body() = walkingPose(i, 0.0);
+      client.call("AddCharacter", &pb::Gazecast::Stub::AddCharacter, add);
+    }
+
+    // The game loop's side: a body pose for each walker every tick, on one open stream.
+    std::atomic<bool> walking{true};
+    std::thread poses([&] {
+      auto context = client.context(std::chrono::seconds(static_cast<long>(seconds) + 30));
+      context->AddMetadata("x-gazecast-world", world);
+      pb::StreamSnapshotsResponse summary;
+      auto writer = client.stub().StreamSnapshots(context.get(), &summary);
+      const auto start = std::chrono::steady_clock::now();
+      const auto period = std::chrono::duration<double>(1.0 / tick_hz);
+      for (long n = 1; walking; ++n) {
+        std::this_thread::sleep_until(
+            start + std::chrono::duration_cast<std::chrono::steady_clock::duration>(n * period));
+        pb::StreamSnapshotsRequest message;
+        auto* snapshot = message.mutable_snapshot();
+        snapshot->set_world_id(world);
+        const double t_s =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        for (int i = 0; i < 2; ++i) {
+          auto* pose = snapshot->add_bodies();
+          pose->set_character_id(kPresets[i]);
+          *pose->mutable_body() = walkingPose(i, t_s);
+        }
+        if (!writer->Write(message)) break;
+      }
+      writer->WritesDone();
+      const grpc::Status status = writer->Finish();
+      if (!status.ok())
+        std::cerr << "columns_walk: StreamSnapshots: " << status.error_message() << "\n";
+    });
+
+    // The viewer's side: every tick's frames, tallied into one line a second.
+    pb::WatchRequest watch;
+    watch.set_world_id(world);
+    auto context = client.context(std::chrono::seconds(static_cast<long>(seconds) + 30));
+    auto reader = client.stub().Watch(context.get(), watch);
+    pb::WatchResponse message;
+    Tally tally;
+    int second = -1;
+    double first_t_s = -1.0;
+    while (reader->Read(&message)) {
+      const double t_s = message.tick().t_s();
+      if (first_t_s < 0.0) first_t_s = t_s;
+      const int now = static_cast<int>(t_s - first_t_s);
+      if (now != second) {
+        if (second >= 0) printSecond(second, tally, tick_hz);
+        tally.clear();
+        second = now;
+        if (now >= seconds) break;
+      }
+      for (const auto& f : message.tick().frames()) {
+        tally[f.character_id()][ex::focusName(f.focus())] +=
+            1 + static_cast<int>(message.skipped_ticks());
+      }
+    }
+    walking = false;
+    context->TryCancel();
+    reader->Finish();
+    poses.join();
+    pb::DeleteWorldRequest remove;
+    remove.set_world_id(world);
+    client.call("DeleteWorld", &pb::Gazecast::Stub::DeleteWorld, remove);
+  } catch (const std::exception& e) {
+    std::cerr << "columns_walk: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,31 @@
+#!/usr/bin/env bash
+# The C++ client examples against a real gazecast-server:
+#   cpp_clients.sh GAZECAST_SERVER_BIN EXAMPLES_DIR
+GAZECAST_SERVER_BIN=$1
+examples=$2
+source "$(dirname "$0")/lib.sh"
+start_server --no-world
+address=127.0.0.1:$SERVER_PORT
+
+# columns_walk: both presets walk; a line a second naming each, and the looks-around walker
+# looks at columns while the looks-ahead one mostly keeps its default direction.
+out=$("$examples/columns_walk" --server "$address" --seconds 4)
+echo "$out"
+expect "a line a second" "$out" '^t=  3s'
+expect "both walkers on each line" "$out" '^t=  1s \| looks-ahead: .* \| looks-around: '
+expect "looks-around looks at columns" "$out" 'looks-around:.* col-'
+[[ $(grep -c '^t=' <<<"$out") -ge 4 ]] || { echo "FAILED: fewer than 4 seconds printed" >&2; exit 1; }
+
+# navigate: Immediate on the collision course, the look happens, the body steps round.
+out=$("$examples/navigate" --server "$address")
+echo "$out"
+expect "Immediate on the collision course" "$out" 'collision course with barrel in [0-9.]+ s: Immediate accepted'
+expect "the look starts" "$out" 'event started for look-barrel'
+expect "the eyes arrive" "$out" 'event arrived for look-barrel'
+expect "looked at it" "$out" '^looked at barrel from'
+expect "stepped round it" "$out" '^closest approach: [0-9.]+ m clear'
+expect "reached the goal" "$out" 'reached the goal'
+
+# Running an example again on the same server works (it deletes its world at the end).
+"$examples/navigate" --server "$address" >/dev/null
+echo "cpp clients: all passed"

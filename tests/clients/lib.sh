@@ -1,0 +1,43 @@
+# Shared by the client-example tests: start a gazecast-server on a free loopback port, check
+# a program's output. Source it; it needs GAZECAST_SERVER_BIN.
+set -euo pipefail
+
+server_pids=()
+server_logs=()
+cleanup_servers() {
+  for pid in "${server_pids[@]}"; do kill -TERM "$pid" 2>/dev/null || true; done
+  for pid in "${server_pids[@]}"; do wait "$pid" 2>/dev/null || true; done
+  rm -f "${server_logs[@]}"
+}
+trap cleanup_servers EXIT
+
+# start_server [gazecast-server flags...]: sets SERVER_PORT and SERVER_PID.
+start_server() {
+  local log
+  log=$(mktemp)
+  "$GAZECAST_SERVER_BIN" --listen 127.0.0.1:0 "$@" >"$log" 2>&1 &
+  SERVER_PID=$!
+  server_pids+=("$SERVER_PID")
+  server_logs+=("$log")
+  SERVER_PORT=""
+  for _ in $(seq 200); do
+    SERVER_PORT=$(sed -n 's/.*"event":"listening".*"port":\([0-9]*\).*/\1/p' "$log")
+    [[ -n $SERVER_PORT ]] && return 0
+    kill -0 "$SERVER_PID" 2>/dev/null || break
+    sleep 0.05
+  done
+  echo "gazecast-server did not start:" >&2
+  cat "$log" >&2
+  return 1
+}
+
+# expect NAME TEXT REGEX: fails the test unless TEXT has a line matching REGEX.
+expect() {
+  if grep -Eq -- "$3" <<<"$2"; then
+    echo "ok: $1"
+  else
+    echo "FAILED: $1: no line matches /$3/ in:" >&2
+    echo "$2" >&2
+    exit 1
+  fi
+}
