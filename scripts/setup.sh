@@ -15,6 +15,8 @@ packages=(
   libboost-dev libboost-system-dev
   libspdlog-dev          # structured logs of the server
   openssl                # test certificates for the TLS test
+  # The Python client examples (stubs generated at build time by grpc_python_plugin).
+  python3 python3-grpcio python3-protobuf
 )
 
 missing=()

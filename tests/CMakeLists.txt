@@ -67,4 +67,9 @@ if(GAZECAST_BUILD_SERVICE)
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/clients/cpp_clients.sh
       $<TARGET_FILE:gazecast-server> $<TARGET_FILE_DIR:navigate>)
   set_tests_properties(clients.cpp PROPERTIES LABELS clients TIMEOUT 120)
+  add_test(NAME clients.python
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/clients/python_clients.sh
+      $<TARGET_FILE:gazecast-server> $<TARGET_FILE:gazecast-sim>
+      ${PROJECT_BINARY_DIR}/client_examples/python/gen)
+  set_tests_properties(clients.python PROPERTIES LABELS clients TIMEOUT 180)
 endif()

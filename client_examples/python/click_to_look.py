@@ -1,0 +1,221 @@
+#!/usr/bin/python3
+"""click_to_look: the paper's user menu, in a terminal.
+
+Lists the objects of a world and lets you make a character glance at, gaze at, monitor or
+purge one of them, and shows what happens: the reply at once (accepted, lock busy, rejected
+and why), then the request's events as the character carries it out.
+
+  click_to_look.py --server 127.0.0.1:50051 --world columns --token demo [--character walker]
+
+Commands (an object is its number in the list or its id):
+  list                 the objects, numbered, with their distance from the character
+  glance OBJ           an Immediate request: a short look now
+  gaze OBJ             an Immediate request: a long look now
+  monitor OBJ [SEC]    a Monitor request: look at it every SEC seconds (default 2)
+  purge OBJ            remove every request of this character aimed at OBJ
+  now                  where the character looks at this moment
+  character ID         select another character
+  wait SEC             pause (for scripted use)
+  help, quit
+"""
+import argparse
+import math
+import sys
+import threading
+import time
+
+import grpc
+
+from gazecast_client import Client, describe_error, pb, short_name, types
+
+
+class Menu:
+    def __init__(self, client, world, character, requester):
+        self.client = client
+        self.world = world
+        self.requester = requester
+        self.count = 0
+        self.latest = None  # the newest CharacterFrame of the selected character
+        self.lock = threading.Lock()
+        self.stream = None
+        self.select(character)
+
+    # ---- the world -----------------------------------------------------------------------
+    def state(self):
+        return self.client.call("GetWorld", pb.GetWorldRequest(world_id=self.world,
+                                                               include_state=True))
+
+    def objects(self):
+        return list(self.state().objects)
+
+    def resolve(self, name):
+        """An object id from a list number or an id; None (and a message) if neither."""
+        objects = self.objects()
+        if name.isdigit() and 1 <= int(name) <= len(objects):
+            return objects[int(name) - 1].id
+        if any(o.id == name for o in objects):
+            return name
+        print(f"no object '{name}' (try: list)")
+        return None
+
+    # ---- the selected character's stream -------------------------------------------------
+    def select(self, character):
+        world = self.state()
+        ids = list(world.character_ids)
+        if not ids:
+            raise SystemExit(f"world '{self.world}' has no characters")
+        if character and character not in ids:
+            raise SystemExit(f"no character '{character}' in world '{self.world}' "
+                             f"(it has {', '.join(ids)})")
+        self.character = character or ids[0]
+        if self.stream is not None:
+            self.stream.cancel()
+        self.stream = self.client.watch(pb.WatchRequest(
+            world_id=self.world, character_ids=[self.character], requesters=[self.requester],
+            rate_hz=10.0))
+        threading.Thread(target=self.follow, args=(self.stream,), daemon=True).start()
+        print(f"character: {self.character} in world {self.world}")
+
+    def follow(self, stream):
+        try:
+            for message in stream:
+                for event in message.tick.events:
+                    reason = (" " + short_name(types.Reason, event.reason, "REASON_")
+                              if event.reason else "")
+                    print(f"  [{message.tick.t_s:7.2f}s] {event.request_id}: "
+                          f"{short_name(types.EventKind, event.event, 'EVENT_KIND_')}{reason}",
+                          flush=True)
+                for frame in message.tick.frames:
+                    with self.lock:
+                        self.latest = frame
+        except grpc.RpcError as error:
+            if error.code() != grpc.StatusCode.CANCELLED:
+                print(f"watch ended: {describe_error(error)}", flush=True)
+
+    # ---- the menu ------------------------------------------------------------------------
+    def list(self):
+        world = self.state()
+        me = next(c for c in world.characters if c.character_id == self.character)
+        here = me.body.position_m
+        aware = set(me.aware_of)
+        for n, o in enumerate(world.objects, 1):
+            p = o.position_m
+            distance = math.dist((p.x, p.y, p.z), (here.x, here.y, here.z))
+            print(f"{n:3d}  {o.id:<16} {distance:6.1f} m  interest {o.interest:.2f}"
+                  f"{'  (aware)' if o.id in aware else ''}")
+
+    def next_id(self, verb):
+        self.count += 1
+        return f"menu-{verb}-{self.count}"
+
+    def outcome(self, what, reply):
+        o = reply.outcome
+        kind = short_name(pb.Outcome, o.outcome, "OUTCOME_")
+        if o.outcome == pb.OUTCOME_LOCK_BUSY:
+            detail = f": held by {o.holder_request_id} of {o.holder_requester}"
+        elif o.outcome == pb.OUTCOME_REJECTED:
+            detail = ": " + short_name(types.Reason, o.reason, "REASON_")
+        else:
+            detail = ""
+        print(f"{what}: {kind}{detail} ({o.request_id}, tick {o.tick})")
+
+    def look(self, glance, name):
+        target = self.resolve(name)
+        if target is None:
+            return
+        verb = "glance" if glance == types.GLANCE_GLANCE else "gaze"
+        reply = self.client.call("Immediate", pb.ImmediateRequest(
+            world_id=self.world, character_id=self.character, request_id=self.next_id(verb),
+            requester=self.requester, target=types.Target(object_id=target), glance=glance))
+        self.outcome(f"{verb} {target}", reply)
+
+    def monitor(self, name, interval="2"):
+        target = self.resolve(name)
+        if target is None:
+            return
+        reply = self.client.call("Monitor", pb.MonitorRequest(
+            world_id=self.world, character_id=self.character,
+            request_id=self.next_id("monitor"), requester=self.requester,
+            target=types.Target(object_id=target), interval_s=float(interval)))
+        self.outcome(f"monitor {target}", reply)
+
+    def purge(self, name):
+        target = self.resolve(name)
+        if target is None:
+            return
+        reply = self.client.call("Purge", pb.PurgeRequest(
+            world_id=self.world, character_id=self.character,
+            target=types.Target(object_id=target), purger=self.requester))
+        print(f"purge {target}: removed {reply.removed}")
+
+    def now(self):
+        with self.lock:
+            f = self.latest
+        if f is None:
+            print("no frame yet")
+            return
+        focus = f.focus.object_id or short_name(types.FocusKind, f.focus.kind, "FOCUS_KIND_")
+        print(f"{self.character} looks at {focus}: "
+              f"{short_name(types.Source, f.source, 'SOURCE_')}, "
+              f"{short_name(types.LookClass, f.look, 'LOOK_CLASS_')}, "
+              f"{short_name(types.Phase, f.phase, 'PHASE_')}; head yaw {f.head.yaw_deg:.1f} deg")
+
+    def run_command(self, line):
+        words = line.split()
+        if not words:
+            return True
+        verb, args = words[0].lower(), words[1:]
+        commands = {
+            "list": (0, self.list),
+            "glance": (1, lambda name: self.look(types.GLANCE_GLANCE, name)),
+            "gaze": (1, lambda name: self.look(types.GLANCE_GAZE, name)),
+            "monitor": (1, self.monitor),
+            "purge": (1, self.purge),
+            "now": (0, self.now),
+            "character": (1, self.select),
+            "wait": (1, lambda seconds: time.sleep(float(seconds))),
+        }
+        if verb in ("quit", "exit"):
+            return False
+        if verb == "help" or verb not in commands:
+            print("Commands" + __doc__.split("Commands", 1)[1].rstrip())
+            return True
+        needed, command = commands[verb]
+        if len(args) < needed:
+            print(f"{verb} needs {needed} argument{'s' if needed > 1 else ''} (try: help)")
+            return True
+        try:
+            command(*args)
+        except grpc.RpcError as error:
+            print(f"{verb}: {describe_error(error)}")
+        except ValueError as error:
+            print(f"{verb}: {error}")
+        return True
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.split("\n")[1])
+    parser.add_argument("--server", default="127.0.0.1:50051")
+    parser.add_argument("--world", default="columns")
+    parser.add_argument("--token", required=True, help="the world's access token")
+    parser.add_argument("--character", default="", help="default: the world's first")
+    parser.add_argument("--requester", default="menu", help="who the requests come from")
+    args = parser.parse_args()
+    try:
+        menu = Menu(Client(args.server, args.token), args.world, args.character, args.requester)
+        menu.list()
+    except grpc.RpcError as error:
+        raise SystemExit(f"click_to_look: {describe_error(error)}")
+    prompt = "> " if sys.stdin.isatty() else ""
+    while True:
+        try:
+            line = input(prompt)
+        except EOFError:
+            break
+        if not menu.run_command(line):
+            break
+    menu.stream.cancel()
+
+
+if __name__ == "__main__":
+    main()

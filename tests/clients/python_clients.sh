@@ -1,0 +1,51 @@
+#!/usr/bin/env bash
+# The Python client examples against a real gazecast-server, with Debian's python3:
+#   python_clients.sh GAZECAST_SERVER_BIN GAZECAST_SIM_BIN PYTHON_STUBS_DIR
+GAZECAST_SERVER_BIN=$1
+sim=$2
+export GAZECAST_PYTHON_STUBS=$3
+here=$(cd "$(dirname "$0")" && pwd)
+examples=$here/../../client_examples/python
+scenes=$here/../../scenes
+source "$here/lib.sh"
+python=/usr/bin/python3
+work=$(mktemp -d)
+trap 'cleanup_servers; rm -rf "$work"' EXIT
+
+# record_stepped: a scene recorded through the service equals the simulator's run of it,
+# record for record, for scenes with requests, purges, object changes and tag controllers.
+start_server --no-world
+for scene in monitor immediate catch; do
+  "$python" "$examples/record_stepped.py" --server "127.0.0.1:$SERVER_PORT" \
+    --scene "$scenes/$scene.json" --world "rec-$scene" --out "$work/$scene.jsonl"
+  "$sim" "$scenes/$scene.json" --out "$work/$scene-sim.jsonl"
+  "$python" "$here/same_records.py" "$work/$scene.jsonl" "$work/$scene-sim.jsonl"
+done
+# A scene step the service cannot replay is refused with what and where.
+printf '{"characters":[{"id":"a","position":[0,0,0]}],"script":[{"at_s":1,"set_body":{"character":"a","heading_deg":10}}]}' >"$work/bad.json"
+if err=$("$python" "$examples/record_stepped.py" --server "127.0.0.1:$SERVER_PORT" --scene "$work/bad.json" 2>&1); then
+  echo "FAILED: a set_body step was recorded" >&2; exit 1
+fi
+expect "set_body refused" "$err" 'bad.json: script step at 1 s: only immediate, monitor, purge'
+
+# click_to_look: the menu on the server's start-up columns world.
+start_server --world-token demo
+out=$(printf '%s\n' "gaze gold-sphere" "wait 2" "glance 3" "monitor gold-column 1" "wait 2.5" \
+  "purge gold-column" "glance nothing-here" "now" "quit" |
+  timeout 60 "$python" "$examples/click_to_look.py" --server "127.0.0.1:$SERVER_PORT" --token demo)
+echo "$out"
+expect "objects listed" "$out" '^ +17  gold-sphere +[0-9.]+ m  interest 1.00'
+expect "gaze accepted" "$out" '^gaze gold-sphere: accepted \(menu-gaze-1, tick [0-9]+\)'
+expect "gaze carried out" "$out" 'menu-gaze-1: arrived'
+expect "glance by number" "$out" '^glance col-left-3: accepted'
+expect "monitor accepted" "$out" '^monitor gold-column: accepted'
+expect "monitor looks" "$out" 'menu-monitor-3: started'
+expect "purge removes it" "$out" '^purge gold-column: removed 1'
+expect "unknown object named" "$out" "no object 'nothing-here'"
+expect "current look" "$out" '^walker looks at '
+# A wrong token is told plainly.
+if err=$(timeout 20 "$python" "$examples/click_to_look.py" --server "127.0.0.1:$SERVER_PORT" --token wrong </dev/null 2>&1); then
+  echo "FAILED: a wrong token was accepted" >&2; exit 1
+fi
+expect "wrong token refused" "$err" 'PERMISSION_DENIED'
+echo "python clients: all passed"
