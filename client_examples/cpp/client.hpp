@@ -49,6 +49,8 @@ class Client {
             grpc::CreateChannel(address, grpc::InsecureChannelCredentials()))) {}
 
   pb::Gazecast::Stub& stub() { return *stub_; }
+  /// Uses an existing world's token for the calls that follow.
+  void useToken(std::string token) { token_ = std::move(token); }
 
   /// A context with the token and a deadline, for one call.
   std::unique_ptr<grpc::ClientContext> context(

@@ -2,15 +2,20 @@
 // the way a game client drives gazecast. It creates a REALTIME world with the columns, adds
 // two walkers side by side, one per preset ("looks-around" and "looks-ahead"), pushes their
 // body poses every tick over StreamSnapshots as they walk, watches the stream, and prints
-// one line a second of what each looked at during that second.
+// one line a second of what each looked at during that second. They walk up and down the
+// rows, turning at each end. With --token it joins an existing world instead (such as the
+// server's start-up columns world) and only adds its walkers, which is how the demo drives
+// the viewer.
 //
 //   columns_walk --server 127.0.0.1:50051 [--seconds 20] [--admin-token T]
+//   columns_walk --world columns --token demo --seconds 3600
 
 #include "client.hpp"
 
 #include <CLI/CLI.hpp>
 
 #include <atomic>
+#include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <map>
@@ -78,20 +83,28 @@ void printSecond(int second, const Tally& tally, double tick_hz) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::string server = "127.0.0.1:50051", world = "columns-walk", admin_token;
+  std::string server = "127.0.0.1:50051", world = "columns-walk", admin_token, token;
   double seconds = kRowLength_m / kWalkSpeed_m_s;
   CLI::App cli{"columns_walk: two walkers between the columns, one line a second"};
   cli.add_option("--server", server, "HOST:PORT of gazecast-server")->capture_default_str();
   cli.add_option("--world", world, "id of the world to create")->capture_default_str();
-  cli.add_option("--seconds", seconds, "how long to walk")->check(CLI::Range(1.0, 600.0));
+  cli.add_option("--seconds", seconds, "how long to walk")->check(CLI::Range(1.0, 86400.0));
   cli.add_option("--admin-token", admin_token, "the server's admin token, if it has one");
+  cli.add_option("--token", token, "join the existing --world with this token instead");
   CLI11_PARSE(cli, argc, argv);
 
   ex::Client client(server);
   try {
-    const double tick_hz =
-        client.createWorld(world, 7, pb::CLOCK_MODE_REALTIME, admin_token).tick_hz();
-    client.call("PushSnapshot", &pb::Gazecast::Stub::PushSnapshot, columns(world));
+    double tick_hz = 0.0;
+    if (token.empty()) {
+      tick_hz = client.createWorld(world, 7, pb::CLOCK_MODE_REALTIME, admin_token).tick_hz();
+      client.call("PushSnapshot", &pb::Gazecast::Stub::PushSnapshot, columns(world));
+    } else {
+      client.useToken(token);
+      pb::GetWorldRequest get;
+      get.set_world_id(world);
+      tick_hz = client.call("GetWorld", &pb::Gazecast::Stub::GetWorld, get).world().tick_hz();
+    }
     for (int i = 0; i < 2; ++i) {
       pb::AddCharacterRequest add;
       add.set_world_id(world);
@@ -159,9 +172,18 @@ int main(int argc, char** argv) {
     context->TryCancel();
     reader->Finish();
     poses.join();
-    pb::DeleteWorldRequest remove;
-    remove.set_world_id(world);
-    client.call("DeleteWorld", &pb::Gazecast::Stub::DeleteWorld, remove);
+    if (token.empty()) {
+      pb::DeleteWorldRequest remove;
+      remove.set_world_id(world);
+      client.call("DeleteWorld", &pb::Gazecast::Stub::DeleteWorld, remove);
+    } else {
+      for (const char* walker : kPresets) {
+        pb::RemoveCharacterRequest remove;
+        remove.set_world_id(world);
+        remove.set_character_id(walker);
+        client.call("RemoveCharacter", &pb::Gazecast::Stub::RemoveCharacter, remove);
+      }
+    }
   } catch (const std::exception& e) {
     std::cerr << "columns_walk: " << e.what() << "\n";
     return 1;

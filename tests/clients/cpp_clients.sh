@@ -16,6 +16,11 @@ expect "both walkers on each line" "$out" '^t=  1s \| looks-ahead: .* \| looks-a
 expect "looks-around looks at columns" "$out" 'looks-around:.* col-'
 [[ $(grep -c '^t=' <<<"$out") -ge 4 ]] || { echo "FAILED: fewer than 4 seconds printed" >&2; exit 1; }
 
+# Joining the server's start-up world (as the demo does): the walkers are added, then removed.
+start_server --world-token demo
+out=$("$examples/columns_walk" --server "127.0.0.1:$SERVER_PORT" --world columns --token demo --seconds 2)
+expect "joined the columns world" "$out" '^t=  1s \| looks-ahead: .* \| looks-around: .* \| walker: '
+
 # navigate: Immediate on the collision course, the look happens, the body steps round.
 out=$("$examples/navigate" --server "$address")
 echo "$out"

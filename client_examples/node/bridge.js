@@ -1,0 +1,239 @@
+#!/usr/bin/env node
+// gazecast bridge: watches one gazecast world over gRPC and re-publishes it to browsers
+// over WebSocket, the way a web-based multi-user world would consume gazecast. It also
+// serves the viewer (client_examples/viewer) and three.js from the viewer's node_modules.
+//
+//   node bridge.js --server 127.0.0.1:50051 --world columns --token demo --listen 127.0.0.1:8080
+//
+// One upstream Watch is shared by every browser; a browser that cannot keep up misses
+// ticks (latest wins), never the events. Browser -> bridge messages ask for requests and
+// profile changes, which the bridge makes as gRPC calls with the world's token:
+//   {"type":"request","id":N,"kind":"glance|gaze|monitor|purge","character":C,"object":O}
+//   {"type":"profile","id":N,"character":C,"profile":{"gaze_mean_s":2.5,...}}
+// Bridge -> browser: "hello" (world, objects, characters), "state" (objects and bodies, a
+// few times a second), "tick" (frames, events, awareness), "reply" (to a request), "status".
+
+import { createServer } from 'node:http';
+import { readFile, stat } from 'node:fs/promises';
+import { dirname, extname, join, normalize, resolve } from 'node:path';
+import { fileURLToPath } from 'node:url';
+import { parseArgs } from 'node:util';
+import { WebSocketServer } from 'ws';
+
+import { connect } from './gazecast.js';
+
+const here = dirname(fileURLToPath(import.meta.url));
+
+const { values: options } = parseArgs({
+  options: {
+    server: { type: 'string', default: '127.0.0.1:50051' },
+    world: { type: 'string', default: 'columns' },
+    token: { type: 'string', default: '' },
+    listen: { type: 'string', default: '127.0.0.1:8080' },
+    viewer: { type: 'string', default: join(here, '..', 'viewer') },
+    'rate-hz': { type: 'string', default: '30' },
+    'state-hz': { type: 'string', default: '5' },
+    requesters: { type: 'string', default: 'viewer,menu,scene,navigation,interest,moving,path' },
+  },
+});
+
+const rateHz = Number(options['rate-hz']);
+const stateHz = Number(options['state-hz']);
+if (!(rateHz > 0 && rateHz <= 1000) || !(stateHz > 0 && stateHz <= 60)) {
+  console.error('bridge: --rate-hz must be in (0, 1000] and --state-hz in (0, 60]');
+  process.exit(2);
+}
+const [listenHost, listenPort] = splitHostPort(options.listen);
+const gazecast = connect(options.server, options.token);
+const world = options.world;
+
+function splitHostPort(address) {
+  const at = address.lastIndexOf(':');
+  if (at < 0) {
+    console.error(`bridge: --listen must be HOST:PORT, got '${address}'`);
+    process.exit(2);
+  }
+  return [address.slice(0, at), Number(address.slice(at + 1))];
+}
+
+// ---- upstream: the world's state and its Watch stream -------------------------------------
+
+let hello = null; // the last "hello" message, sent first to every browser
+let upstream = 'connecting';
+
+async function readState() {
+  const got = await gazecast.call('GetWorld', { world_id: world, include_state: true });
+  return { world: got.world, objects: got.objects, characters: got.characters };
+}
+
+function watch() {
+  // Whose events to show (tag controllers are 'tag:NAME': add them with --requesters).
+  const requesters = options.requesters.split(',').filter(Boolean);
+  readState()
+    .then((state) => {
+      hello = { type: 'hello', server: options.server, ...state };
+      broadcast(hello);
+      const stream = gazecast.watch({ world_id: world, requesters, rate_hz: rateHz });
+      setStatus('watching');
+      stream.on('data', (message) => {
+        broadcastTick({ type: 'tick', skipped: message.skipped_ticks, ...message.tick });
+      });
+      stream.on('error', (error) => {
+        setStatus(`watch ended: ${error.details || error.message}`);
+        setTimeout(watch, 1000);
+      });
+      stream.on('end', () => {
+        setStatus('watch ended');
+        setTimeout(watch, 1000);
+      });
+    })
+    .catch((error) => {
+      setStatus(`cannot read world '${world}': ${error.details || error.message}`);
+      setTimeout(watch, 1000);
+    });
+}
+
+function setStatus(text) {
+  upstream = text;
+  console.log(JSON.stringify({ event: 'upstream', status: text }));
+  broadcast({ type: 'status', upstream });
+}
+
+async function pollState() {
+  if (upstream === 'watching' && browsers.size > 0) {
+    try {
+      const state = await readState();
+      hello = { ...hello, ...state };
+      broadcast({ type: 'state', ...state });
+    } catch {
+      // The Watch stream reports the failure and reconnects.
+    }
+  }
+  setTimeout(pollState, 1000 / stateHz);
+}
+
+// ---- downstream: browsers ------------------------------------------------------------------
+
+const browsers = new Set();
+
+function broadcast(message) {
+  const text = JSON.stringify(message);
+  for (const ws of browsers) ws.send(text);
+}
+
+// Ticks are latest-wins per browser: while its socket has a backlog, newer ticks replace the
+// waiting one, and the events of skipped ticks ride on the next tick sent.
+function broadcastTick(tick) {
+  for (const ws of browsers) {
+    if (ws.pendingTick) {
+      tick.events = [...ws.pendingTick.events, ...tick.events];
+      tick.awareness = [...ws.pendingTick.awareness, ...tick.awareness];
+    }
+    ws.pendingTick = tick;
+    if (ws.bufferedAmount < 256 * 1024) {
+      ws.send(JSON.stringify(ws.pendingTick));
+      ws.pendingTick = null;
+    }
+  }
+}
+
+const requestCalls = {
+  glance: (m) => ['Immediate', { ...lookFields(m, 'glance'), glance: 'GLANCE_GLANCE' }],
+  gaze: (m) => ['Immediate', { ...lookFields(m, 'gaze'), glance: 'GLANCE_GAZE' }],
+  monitor: (m) => ['Monitor', { ...lookFields(m, 'monitor'), interval_s: m.interval_s ?? 2 }],
+  purge: (m) => [
+    'Purge',
+    { world_id: world, character_id: m.character, target: { object_id: m.object }, purger: 'viewer' },
+  ],
+};
+
+let requestCount = 0;
+function lookFields(m, verb) {
+  requestCount += 1;
+  return {
+    world_id: world,
+    character_id: m.character,
+    request_id: `viewer-${verb}-${requestCount}`,
+    requester: 'viewer',
+    target: { object_id: m.object },
+  };
+}
+
+async function onBrowserMessage(ws, text) {
+  let m;
+  try {
+    m = JSON.parse(text);
+  } catch {
+    ws.send(JSON.stringify({ type: 'reply', ok: false, error: 'not JSON' }));
+    return;
+  }
+  const reply = (fields) => ws.send(JSON.stringify({ type: 'reply', id: m.id, ...fields }));
+  try {
+    if (m.type === 'request' && requestCalls[m.kind]) {
+      const [method, request] = requestCalls[m.kind](m);
+      reply({ ok: true, kind: m.kind, result: await gazecast.call(method, request) });
+    } else if (m.type === 'profile') {
+      const result = await gazecast.call('UpdateProfile', {
+        world_id: world,
+        character_id: m.character,
+        profile: m.profile,
+      });
+      reply({ ok: true, kind: 'profile', result });
+    } else {
+      reply({ ok: false, error: `unknown message type '${m.type}' or kind '${m.kind}'` });
+    }
+  } catch (error) {
+    reply({ ok: false, error: error.details || error.message, code: error.code });
+  }
+}
+
+// ---- HTTP: the viewer's files and three.js ------------------------------------------------
+
+const viewerRoot = resolve(options.viewer);
+const routes = {
+  '/vendor/three.module.js': join(viewerRoot, 'node_modules/three/build/three.module.js'),
+  '/vendor/three.core.js': join(viewerRoot, 'node_modules/three/build/three.core.js'),
+};
+const types = { '.html': 'text/html', '.js': 'text/javascript', '.css': 'text/css', '.png': 'image/png' };
+
+async function serveFile(request, response) {
+  const path = new URL(request.url, 'http://localhost').pathname;
+  const file = routes[path] ?? normalize(join(viewerRoot, path === '/' ? 'index.html' : path));
+  const inside = file.startsWith(viewerRoot + '/') && !file.includes('/node_modules/');
+  try {
+    if (!routes[path] && !inside) throw new Error('outside the viewer');
+    if (!(await stat(file)).isFile()) throw new Error('not a file');
+    response.writeHead(200, { 'content-type': types[extname(file)] ?? 'application/octet-stream' });
+    response.end(await readFile(file));
+  } catch {
+    response.writeHead(404, { 'content-type': 'text/plain' });
+    response.end(`not found: ${path}\n`);
+  }
+}
+
+const http = createServer((request, response) => {
+  serveFile(request, response);
+});
+const sockets = new WebSocketServer({ server: http, path: '/ws' });
+sockets.on('connection', (ws) => {
+  browsers.add(ws);
+  ws.send(JSON.stringify({ type: 'status', upstream }));
+  if (hello) ws.send(JSON.stringify(hello));
+  ws.on('message', (data) => onBrowserMessage(ws, data.toString()));
+  ws.on('close', () => browsers.delete(ws));
+});
+
+http.listen(listenPort, listenHost, () => {
+  const { port } = http.address();
+  console.log(JSON.stringify({ event: 'listening', url: `http://${listenHost}:${port}/`, port }));
+  watch();
+  pollState();
+});
+
+for (const signal of ['SIGINT', 'SIGTERM']) {
+  process.on(signal, () => {
+    for (const ws of browsers) ws.close(1001, 'bridge shutting down');
+    http.close();
+    process.exit(0);
+  });
+}
