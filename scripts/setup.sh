@@ -17,7 +17,11 @@ packages=(
   openssl                # test certificates for the TLS test
   # The Python client examples (stubs generated at build time by grpc_python_plugin).
   python3 python3-grpcio python3-protobuf
+  # The viewer's browser test (headless, driven by playwright-core from npm).
+  chromium
 )
+# Node.js for the bridge and the viewer: the machine's own if it has one, else Debian's.
+command -v node >/dev/null 2>&1 || packages+=(nodejs npm)
 
 missing=()
 for p in "${packages[@]}"; do
@@ -31,4 +35,12 @@ if ((${#missing[@]})); then
   "${sudo_cmd[@]}" apt-get update -q
   "${sudo_cmd[@]}" apt-get install -y -q --no-install-recommends "${missing[@]}"
 fi
+# The JavaScript clients' packages, exactly as their lock files say.
+for dir in client_examples/node client_examples/viewer; do
+  lock="$(dirname "$0")/../$dir/package-lock.json"
+  modules="$(dirname "$0")/../$dir/node_modules"
+  if [[ ! -d $modules || $lock -nt $modules ]]; then
+    (cd "$(dirname "$lock")" && npm ci --no-audit --no-fund --loglevel=error)
+  fi
+done
 echo "setup: all packages present"

@@ -72,4 +72,9 @@ if(GAZECAST_BUILD_SERVICE)
       $<TARGET_FILE:gazecast-server> $<TARGET_FILE:gazecast-sim>
       ${PROJECT_BINARY_DIR}/client_examples/python/gen)
   set_tests_properties(clients.python PROPERTIES LABELS clients TIMEOUT 180)
+  add_test(NAME clients.browser
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/clients/browser_clients.sh
+      $<TARGET_FILE:gazecast-server> $<TARGET_FILE_DIR:columns_walk>
+      ${PROJECT_BINARY_DIR}/screenshots)
+  set_tests_properties(clients.browser PROPERTIES LABELS clients TIMEOUT 240)
 endif()

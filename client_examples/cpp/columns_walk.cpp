@@ -58,11 +58,14 @@ pb::PushSnapshotRequest columns(const std::string& world) {
 
 double walkerX(int i) { return i == 0 ? -0.4 : 0.4; }
 
+// Up the row along +Z, then back down, and again.
 pb::BodyPose walkingPose(int i, double t_s) {
+  const double along = std::fmod(kWalkSpeed_m_s * t_s, 2.0 * kRowLength_m);
+  const bool back = along > kRowLength_m;
   pb::BodyPose body;
-  *body.mutable_position_m() =
-      ex::vec(walkerX(i), 0.0, std::min(kRowLength_m, kWalkSpeed_m_s * t_s));
-  *body.mutable_velocity_m_s() = ex::vec(0.0, 0.0, kWalkSpeed_m_s);
+  *body.mutable_position_m() = ex::vec(walkerX(i), 0.0, back ? 2.0 * kRowLength_m - along : along);
+  body.set_heading_deg(back ? 180.0 : 0.0);
+  *body.mutable_velocity_m_s() = ex::vec(0.0, 0.0, back ? -kWalkSpeed_m_s : kWalkSpeed_m_s);
   return body;
 }
 
@@ -111,7 +114,13 @@ int main(int argc, char** argv) {
       add.set_character_id(kPresets[i]);
       add.set_preset(kPresets[i]);
       *add.mutable_body() = walkingPose(i, 0.0);
-      client.call("AddCharacter", &pb::Gazecast::Stub::AddCharacter, add);
+      pb::AddCharacterResponse added;
+      const grpc::Status status = client.stub().AddCharacter(client.context().get(), add, &added);
+      // Joining a world an earlier run left its walkers in: take them over.
+      const bool taken_over = !token.empty() && status.error_code() == grpc::ALREADY_EXISTS;
+      if (!status.ok() && !taken_over) {
+        throw std::runtime_error("AddCharacter: " + status.error_message());
+      }
     }
 
     // The game loop's side: a body pose for each walker every tick, on one open stream.

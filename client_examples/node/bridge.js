@@ -198,6 +198,11 @@ const types = { '.html': 'text/html', '.js': 'text/javascript', '.css': 'text/cs
 
 async function serveFile(request, response) {
   const path = new URL(request.url, 'http://localhost').pathname;
+  if (path === '/favicon.ico') {
+    response.writeHead(204);
+    response.end();
+    return;
+  }
   const file = routes[path] ?? normalize(join(viewerRoot, path === '/' ? 'index.html' : path));
   const inside = file.startsWith(viewerRoot + '/') && !file.includes('/node_modules/');
   try {

@@ -1,0 +1,115 @@
+// The viewer in headless Chromium against a running bridge and server: the page draws the
+// world, and a character's head turns when an Immediate request is sent from the page's
+// menu. Needs GAZECAST_VIEWER_URL (the bridge's address); writes screenshots to
+// GAZECAST_SCREENSHOTS (default: the system's temp directory).
+import { test } from 'node:test';
+import assert from 'node:assert/strict';
+import { mkdirSync } from 'node:fs';
+import { tmpdir } from 'node:os';
+import { join } from 'node:path';
+import { chromium } from 'playwright-core';
+
+const url = process.env.GAZECAST_VIEWER_URL;
+const shots = process.env.GAZECAST_SCREENSHOTS ?? tmpdir();
+const character = process.env.GAZECAST_VIEWER_CHARACTER ?? 'walker';
+
+// Distinct colours in a PNG's raw pixels, as a cheap "is anything drawn" measure.
+async function distinctColours(page, path) {
+  const png = await page.screenshot({ path });
+  return page.evaluate(async (b64) => {
+    const image = new Image();
+    image.src = `data:image/png;base64,${b64}`;
+    await image.decode();
+    const canvas = Object.assign(document.createElement('canvas'), { width: image.width, height: image.height });
+    const context = canvas.getContext('2d');
+    context.drawImage(image, 0, 0);
+    const data = context.getImageData(0, 0, image.width, image.height).data;
+    const colours = new Set();
+    for (let i = 0; i < data.length; i += 4 * 7) colours.add((data[i] << 16) | (data[i + 1] << 8) | data[i + 2]);
+    return colours.size;
+  }, png.toString('base64'));
+}
+
+test('a character turns its head to an object glanced at from the menu', { timeout: 90000 }, async () => {
+  assert.ok(url, 'GAZECAST_VIEWER_URL must name the bridge');
+  mkdirSync(shots, { recursive: true });
+  const browser = await chromium.launch({
+    executablePath: process.env.CHROMIUM ?? '/usr/bin/chromium',
+    args: ['--no-sandbox', '--use-angle=swiftshader', '--enable-unsafe-swiftshader', '--ignore-gpu-blocklist'],
+  });
+  try {
+    const page = await browser.newPage({ viewport: { width: 1400, height: 720 } });
+    const errors = [];
+    page.on('pageerror', (e) => errors.push(e.message));
+    await page.goto(url);
+    await page.waitForFunction((c) => window.gazecast?.ticks > 20 && window.gazecast.frames[c], character, { timeout: 30000 });
+    await page.selectOption('#character', character);
+    assert.deepEqual(errors, []);
+    assert.ok(Object.keys(await page.evaluate(() => window.gazecast.objects)).length > 0, 'objects drawn');
+
+    const coloursBefore = await distinctColours(page, join(shots, 'viewer-before.png'));
+    assert.ok(coloursBefore > 50, `the page draws something (${coloursBefore} colours)`);
+
+    // An object well to one side of the character: the head must turn to look at it.
+    const findTarget = (c) => {
+      const s = window.gazecast;
+      const pose = s.bodies[c].pose;
+      // Not about to turn at a row end (the columns run from z = 0 to 25 m).
+      const forward = Math.cos((pose.heading_deg * Math.PI) / 180);
+      if ((forward > 0 && pose.position_m.z > 20) || (forward < 0 && pose.position_m.z < 5)) return null;
+      let best = null;
+      for (const [id, o] of Object.entries(s.objects)) {
+        const dx = o.state.position_m.x - pose.position_m.x;
+        const dz = o.state.position_m.z - pose.position_m.z;
+        const bearing = (Math.atan2(dx, dz) * 180) / Math.PI - pose.heading_deg;
+        const b = ((bearing + 540) % 360) - 180;
+        // Ahead by at least 1.5 m, so it stays in front (R9 refuses what is too close).
+        const ahead = Math.hypot(dx, dz) * Math.cos((b * Math.PI) / 180);
+        if (Math.abs(b) > 30 && Math.abs(b) < 75 && ahead > 1.5 && (!best || Math.hypot(dx, dz) < best.distance)) {
+          best = { id, bearing: b, distance: Math.hypot(dx, dz) };
+        }
+      }
+      return best;
+    };
+    // Walkers pass objects all the time; wait (bounded) until one is well to a side.
+    const handle = await page.waitForFunction(findTarget, character, { timeout: 20000 });
+    const target = await handle.jsonValue();
+    const before = await page.evaluate((c) => window.gazecast.frames[c].head.yaw_deg, character);
+
+    // Open the menu by clicking the object in the top view, then choose Gaze.
+    const at = await page.evaluate((id) => window.gazecast.screenPositionOf(id, 'top'), target.id);
+    await page.mouse.click(at.x, at.y);
+    await page.waitForSelector('#menu:not([hidden])', { timeout: 5000 });
+    assert.match(await page.textContent('#menu-title'), new RegExp(`${character} → ${target.id}`));
+    await page.click('#menu button[data-kind="gaze"]');
+    await page.waitForFunction(() => window.gazecast.lastReply, null, { timeout: 5000 });
+    const reply = await page.evaluate(() => window.gazecast.lastReply);
+    assert.equal(reply.ok, true, JSON.stringify(reply));
+    const poseNow = await page.evaluate((c) => window.gazecast.bodies[c].pose, character);
+    assert.equal(reply.result.outcome.outcome, 'OUTCOME_ACCEPTED', JSON.stringify({ reply, target, poseNow }));
+    const requestId = reply.result.outcome.request_id;
+
+    // The stream shows it: STARTED, then the head turned toward the object's side.
+    await page.waitForFunction((id) => window.gazecast.events.some((e) => e.event?.request_id === id && e.event.event === 'EVENT_KIND_ARRIVED'), requestId, { timeout: 10000 });
+    const after = await page.evaluate((c) => window.gazecast.frames[c], character);
+    assert.equal(after.focus.object_id, target.id);
+    assert.equal(after.source, 'SOURCE_IMMEDIATE');
+    assert.ok(Math.sign(after.head.yaw_deg) === Math.sign(target.bearing) && Math.abs(after.head.yaw_deg - before) > 10,
+      `head yaw ${before.toFixed(1)} -> ${after.head.yaw_deg.toFixed(1)} toward a bearing of ${target.bearing.toFixed(1)}`);
+    assert.equal(await page.textContent('#source'), 'immediate');
+    assert.equal(await page.textContent('#focus'), target.id);
+    const coloursAfter = await distinctColours(page, join(shots, 'viewer-after.png'));
+    assert.ok(coloursAfter > 50, `the page draws something (${coloursAfter} colours)`);
+
+    // A profile slider updates the character live.
+    await page.evaluate(() => { window.gazecast.lastReply = null; });
+    await page.locator('input[name="gaze_mean_s"]').fill('3.5');
+    await page.waitForFunction(() => window.gazecast.lastReply?.kind === 'profile', null, { timeout: 5000 });
+    const profile = await page.evaluate(() => window.gazecast.lastReply);
+    assert.equal(profile.ok, true, JSON.stringify(profile));
+    assert.equal(profile.result.profile.gaze_mean_s, 3.5);
+    assert.deepEqual(errors, []);
+  } finally {
+    await browser.close();
+  }
+});

@@ -1,0 +1,549 @@
+// gazecast viewer: one world drawn from above and in perspective, from the bridge's
+// WebSocket (client_examples/node/bridge.js). Each character is a body, shoulders, a head
+// and two eyes, rotated by the streamed angles down the chain (shoulders relative to the
+// heading, head relative to the shoulders, eyes relative to the head), with a gaze ray to
+// its fixation point. Conventions (attention-model.md): right-handed, +Y up, a character's
+// +Z forward and +X to its left; yaw about +Y positive to the left, pitch positive up. In
+// three.js that is rotation.y = yaw and rotation.x = -pitch, in 'YXZ' order.
+import * as THREE from 'three';
+
+const DEG = Math.PI / 180;
+const SOURCE_COLORS = {
+  immediate: 0xff5a4e,
+  monitor: 0xffb347,
+  undirected: 0x6fb7ff,
+  peripheral: 0x7ee08a,
+  unspecified: 0x8a93a3,
+};
+// The designer parameters of the paper's interface, with slider ranges inside the
+// service's limits.
+const SLIDERS = [
+  ['glance_mean_s', 0.05, 3, 0.05],
+  ['gaze_mean_s', 0.2, 8, 0.1],
+  ['p_look_around', 0, 1, 0.05],
+  ['p_random_location', 0, 1, 0.05],
+  ['preferred_pitch_deg', -45, 20, 1],
+  ['p_keep_preferred_pitch', 0, 1, 0.05],
+  ['p_glance_near', 0, 1, 0.05],
+  ['p_glance_far', 0, 1, 0.05],
+  ['head_window_yaw_deg', 0, 60, 1],
+  ['head_speed_deg_s', 20, 720, 10],
+  ['shoulder_speed_deg_s', 10, 360, 5],
+  ['peripheral_half_angle_deg', 10, 120, 1],
+];
+
+const short = (name, prefix) => (name ?? '').replace(prefix, '').toLowerCase();
+const $ = (id) => document.getElementById(id);
+
+// ---- page state, readable by tests and the console as window.gazecast ---------------------
+
+const state = {
+  connected: false,
+  upstream: 'connecting',
+  world: null,
+  ticks: 0,
+  lastTick: null,
+  selected: null,
+  frames: {}, // character id -> newest CharacterFrame
+  bodies: {}, // character id -> { pose, at }
+  profiles: {},
+  awareness: {}, // character id -> Set of object ids
+  objects: {}, // object id -> { state, at }
+  events: [],
+  lastReply: null,
+};
+window.gazecast = state;
+
+// ---- the scene ---------------------------------------------------------------------------
+
+const scene = new THREE.Scene();
+scene.background = new THREE.Color(0x15181d);
+scene.fog = new THREE.Fog(0x15181d, 25, 90);
+scene.add(new THREE.HemisphereLight(0xdde6ff, 0x30281c, 1.6));
+const sun = new THREE.DirectionalLight(0xffffff, 1.6);
+sun.position.set(6, 12, -4);
+scene.add(sun);
+const ground = new THREE.Mesh(
+  new THREE.PlaneGeometry(400, 400),
+  new THREE.MeshStandardMaterial({ color: 0x22272f, roughness: 1 }),
+);
+ground.rotation.x = -Math.PI / 2;
+scene.add(ground);
+const grid = new THREE.GridHelper(400, 400, 0x39414d, 0x2a3038);
+grid.position.y = 0.001;
+scene.add(grid);
+
+function makeView(containerId, camera) {
+  const container = $(containerId);
+  const renderer = new THREE.WebGLRenderer({ antialias: true, preserveDrawingBuffer: true });
+  renderer.setPixelRatio(window.devicePixelRatio);
+  container.appendChild(renderer.domElement);
+  const view = { container, renderer, camera, zoom: 1 };
+  const resize = () => {
+    const { clientWidth: w, clientHeight: h } = container;
+    renderer.setSize(w, h, false);
+    if (camera.isPerspectiveCamera) camera.aspect = w / h;
+    view.aspect = w / h;
+    camera.updateProjectionMatrix();
+  };
+  new ResizeObserver(resize).observe(container);
+  resize();
+  return view;
+}
+
+// Top view: looking down, +Z up the screen, so a character's left (+X) is screen left.
+const topCamera = new THREE.OrthographicCamera(-10, 10, 10, -10, 0.1, 200);
+topCamera.up.set(0, 0, 1);
+const topView = makeView('view-top', topCamera);
+topView.zoom = 9; // half-height in metres
+const perspectiveView = makeView('view-perspective', new THREE.PerspectiveCamera(50, 1, 0.05, 400));
+// The perspective camera orbits the selected character; yaw 0 is straight behind it.
+const orbit = { yaw: 25 * DEG, pitch: 20 * DEG, distance: 6.5 };
+
+const objectMeshes = new Map(); // id -> mesh
+const characterRigs = new Map(); // id -> rig
+
+function objectMaterial(o) {
+  const gold = o.interest >= 0.9 || (o.tags && Object.keys(o.tags).length > 0);
+  return new THREE.MeshStandardMaterial({
+    color: gold ? 0xd9a520 : o.occluder ? 0x8d8f94 : 0x6d8fb3,
+    metalness: gold ? 0.6 : 0.05,
+    roughness: gold ? 0.35 : 0.8,
+    transparent: true,
+  });
+}
+
+function upsertObject(o, at) {
+  state.objects[o.id] = { state: o, at };
+  let mesh = objectMeshes.get(o.id);
+  const key = JSON.stringify(o.shape);
+  if (!mesh || mesh.userData.shapeKey !== key) {
+    if (mesh) scene.remove(mesh);
+    const box = o.shape?.box;
+    const geometry = box
+      ? new THREE.BoxGeometry(2 * box.half_extents_m.x, 2 * box.half_extents_m.y, 2 * box.half_extents_m.z)
+      : new THREE.SphereGeometry(o.shape?.sphere?.radius_m || 0.1, 32, 16);
+    mesh = new THREE.Mesh(geometry, objectMaterial(o));
+    mesh.userData = { objectId: o.id, shapeKey: key };
+    objectMeshes.set(o.id, mesh);
+    scene.add(mesh);
+  }
+}
+
+function setObjects(objects, at) {
+  const seen = new Set(objects.map((o) => o.id));
+  for (const [id, mesh] of objectMeshes) {
+    if (!seen.has(id)) {
+      scene.remove(mesh);
+      objectMeshes.delete(id);
+      delete state.objects[id];
+    }
+  }
+  for (const o of objects) upsertObject(o, at);
+}
+
+function part(geometry, color, parent, position = [0, 0, 0]) {
+  const mesh = new THREE.Mesh(geometry, new THREE.MeshStandardMaterial({ color, roughness: 0.7 }));
+  mesh.position.set(...position);
+  parent.add(mesh);
+  return mesh;
+}
+
+// Root (position, heading) > shoulders (yaw) > head (yaw, pitch) > eyes (yaw, pitch).
+function makeRig(id, body) {
+  const root = new THREE.Group();
+  const eyeHeight = body.eye_height_m || 1.65;
+  const ipd = body.ipd_m || 0.064;
+  part(new THREE.CapsuleGeometry(0.2, eyeHeight - 0.75, 6, 16), 0x4f6d8f, root, [0, (eyeHeight - 0.35) / 2 + 0.05, 0]);
+  const shoulders = new THREE.Group();
+  shoulders.position.y = eyeHeight - 0.27;
+  root.add(shoulders);
+  part(new THREE.BoxGeometry(0.5, 0.1, 0.18), 0x6a8bb0, shoulders);
+  part(new THREE.BoxGeometry(0.08, 0.06, 0.08), 0xf0b080, shoulders, [0, 0.02, 0.1]); // chest mark
+  const head = new THREE.Group();
+  head.rotation.order = 'YXZ';
+  head.position.y = 0.27;
+  shoulders.add(head);
+  part(new THREE.SphereGeometry(0.11, 24, 16), 0xe8c4a0, head);
+  part(new THREE.ConeGeometry(0.025, 0.06, 12), 0xd9a988, head, [0, -0.02, 0.115]).rotation.x = Math.PI / 2;
+  const eyes = [+1, -1].map((side) => {
+    const eye = new THREE.Group();
+    eye.rotation.order = 'YXZ';
+    eye.position.set((side * ipd) / 2, 0.01, 0.085);
+    head.add(eye);
+    part(new THREE.SphereGeometry(0.022, 16, 12), 0xffffff, eye);
+    part(new THREE.SphereGeometry(0.011, 12, 8), 0x15181d, eye, [0, 0, 0.016]);
+    return eye;
+  });
+  const rayMaterial = new THREE.LineBasicMaterial({ color: SOURCE_COLORS.undirected });
+  const ray = new THREE.Line(new THREE.BufferGeometry().setFromPoints([new THREE.Vector3(), new THREE.Vector3()]), rayMaterial);
+  ray.frustumCulled = false;
+  scene.add(ray);
+  const fixation = new THREE.Mesh(new THREE.SphereGeometry(0.05, 12, 8), new THREE.MeshBasicMaterial({ color: SOURCE_COLORS.undirected }));
+  scene.add(fixation);
+  const awareLines = new THREE.LineSegments(
+    new THREE.BufferGeometry(),
+    new THREE.LineBasicMaterial({ color: 0x9fb4cc, transparent: true, opacity: 0.16 }),
+  );
+  awareLines.frustumCulled = false;
+  scene.add(awareLines);
+  const halo = new THREE.Mesh(
+    new THREE.RingGeometry(0.32, 0.38, 40),
+    new THREE.MeshBasicMaterial({ color: 0xffffff, transparent: true, opacity: 0.6, side: THREE.DoubleSide }),
+  );
+  halo.rotation.x = -Math.PI / 2;
+  halo.position.y = 0.01;
+  root.add(halo);
+  scene.add(root);
+  const rig = { id, root, shoulders, head, eyes, ray, fixation, awareLines, halo };
+  characterRigs.set(id, rig);
+  return rig;
+}
+
+function setCharacters(characters, at) {
+  const seen = new Set(characters.map((c) => c.character_id));
+  for (const [id, rig] of characterRigs) {
+    if (seen.has(id)) continue;
+    for (const o of [rig.root, rig.ray, rig.fixation, rig.awareLines]) scene.remove(o);
+    characterRigs.delete(id);
+    delete state.bodies[id];
+    delete state.frames[id];
+  }
+  for (const c of characters) {
+    state.bodies[c.character_id] = { pose: c.body, at };
+    state.profiles[c.character_id] = c.profile;
+    state.awareness[c.character_id] = new Set(c.aware_of);
+    if (!characterRigs.has(c.character_id)) makeRig(c.character_id, c.body);
+  }
+  refreshCharacterList();
+}
+
+// Dead reckoning between state messages: position + velocity * elapsed.
+function reckon(position, velocity, at, now) {
+  const dt = Math.min(2, (now - at) / 1000);
+  return new THREE.Vector3(
+    position.x + (velocity?.x ?? 0) * dt,
+    position.y + (velocity?.y ?? 0) * dt,
+    position.z + (velocity?.z ?? 0) * dt,
+  );
+}
+
+function updateRig(rig, now) {
+  const body = state.bodies[rig.id];
+  if (!body) return;
+  rig.root.position.copy(reckon(body.pose.position_m, body.pose.velocity_m_s, body.at, now));
+  rig.root.rotation.y = body.pose.heading_deg * DEG;
+  rig.halo.visible = rig.id === state.selected;
+  const f = state.frames[rig.id];
+  if (!f) return;
+  rig.shoulders.rotation.y = f.shoulder_yaw_deg * DEG;
+  rig.head.rotation.set(-f.head.pitch_deg * DEG, f.head.yaw_deg * DEG, 0);
+  const eyeAngles = [f.left_eye, f.right_eye];
+  rig.eyes.forEach((eye, i) => eye.rotation.set(-eyeAngles[i].pitch_deg * DEG, eyeAngles[i].yaw_deg * DEG, 0));
+  const color = SOURCE_COLORS[short(f.source, 'SOURCE_')] ?? SOURCE_COLORS.unspecified;
+  const from = new THREE.Vector3();
+  rig.eyes[0].getWorldPosition(from);
+  from.add(rig.eyes[1].getWorldPosition(new THREE.Vector3())).multiplyScalar(0.5);
+  const to = new THREE.Vector3(f.fixation_m.x, f.fixation_m.y, f.fixation_m.z);
+  rig.ray.geometry.setFromPoints([from, to]);
+  rig.ray.material.color.setHex(color);
+  rig.fixation.position.copy(to);
+  rig.fixation.material.color.setHex(color);
+  // The selected character's awareness list, faintly: a line to each object it knows of.
+  const aware = rig.id === state.selected ? [...(state.awareness[rig.id] ?? [])] : [];
+  const points = [];
+  for (const id of aware) {
+    const mesh = objectMeshes.get(id);
+    if (mesh) points.push(from, mesh.position);
+  }
+  rig.awareLines.geometry.setFromPoints(points);
+}
+
+function updateObjects(now) {
+  const focus = state.frames[state.selected];
+  const focusId = focus?.focus?.kind === 'FOCUS_KIND_OBJECT' ? focus.focus.object_id : null;
+  const aware = state.awareness[state.selected] ?? new Set();
+  const focusColor = SOURCE_COLORS[short(focus?.source, 'SOURCE_')] ?? 0;
+  for (const [id, mesh] of objectMeshes) {
+    const o = state.objects[id];
+    mesh.position.copy(reckon(o.state.position_m, o.state.velocity_m_s, o.at, now));
+    mesh.material.emissive.setHex(id === focusId ? focusColor : 0x000000);
+    mesh.material.emissiveIntensity = id === focusId ? 0.8 : 0;
+    mesh.material.opacity = aware.has(id) || id === focusId ? 1 : 0.55;
+  }
+}
+
+function placeCameras() {
+  const rig = characterRigs.get(state.selected);
+  const centre = rig ? rig.root.position.clone() : new THREE.Vector3(0, 0, 10);
+  const h = topView.zoom;
+  Object.assign(topCamera, { left: -h * topView.aspect, right: h * topView.aspect, top: h, bottom: -h });
+  topCamera.updateProjectionMatrix();
+  // Centred a little ahead of the character, so more of where it walks is in view.
+  const heading = rig ? rig.root.rotation.y : 0;
+  const ahead = { x: centre.x + Math.sin(heading) * h * 0.35, z: centre.z + Math.cos(heading) * h * 0.35 };
+  topCamera.position.set(ahead.x, 60, ahead.z);
+  topCamera.lookAt(ahead.x, 0, ahead.z);
+  const target = centre.clone().setY(1.2);
+  const camera = perspectiveView.camera;
+  const yaw = (rig ? rig.root.rotation.y : 0) + Math.PI + orbit.yaw;
+  camera.position.set(
+    target.x + orbit.distance * Math.cos(orbit.pitch) * Math.sin(yaw),
+    target.y + orbit.distance * Math.sin(orbit.pitch),
+    target.z + orbit.distance * Math.cos(orbit.pitch) * Math.cos(yaw),
+  );
+  camera.lookAt(target);
+}
+
+function render() {
+  const now = performance.now();
+  for (const rig of characterRigs.values()) updateRig(rig, now);
+  updateObjects(now);
+  placeCameras();
+  topView.renderer.render(scene, topCamera);
+  perspectiveView.renderer.render(scene, perspectiveView.camera);
+  requestAnimationFrame(render);
+}
+
+// ---- the side panel ------------------------------------------------------------------------
+
+function refreshCharacterList() {
+  const select = $('character');
+  const ids = [...characterRigs.keys()];
+  if (select.options.length !== ids.length || ids.some((id, i) => select.options[i].value !== id)) {
+    select.replaceChildren(...ids.map((id) => new Option(id, id)));
+  }
+  if (!ids.includes(state.selected)) {
+    const wanted = new URLSearchParams(location.search).get('character');
+    selectCharacter(ids.includes(wanted) ? wanted : (ids[0] ?? null));
+  }
+  select.value = state.selected ?? '';
+}
+
+function selectCharacter(id) {
+  state.selected = id;
+  $('character').value = id ?? '';
+  buildSliders();
+  renderEvents();
+}
+
+const fmt = (v) => (v ?? 0).toFixed(1);
+
+function renderPanel() {
+  const f = state.frames[state.selected];
+  if (!f) return;
+  const source = short(f.source, 'SOURCE_');
+  const focus = f.focus.kind === 'FOCUS_KIND_OBJECT' ? f.focus.object_id : short(f.focus.kind, 'FOCUS_KIND_');
+  $('focus').textContent = focus;
+  $('source').textContent = source;
+  $('source').className = `chip ${source}`;
+  $('lookclass').textContent = short(f.look, 'LOOK_CLASS_');
+  $('phase').textContent = short(f.phase, 'PHASE_');
+  $('eyes').textContent = `${fmt((f.left_eye.yaw_deg + f.right_eye.yaw_deg) / 2)}° / ${fmt(f.left_eye.pitch_deg)}°`;
+  $('head').textContent = `${fmt(f.head.yaw_deg)}° / ${fmt(f.head.pitch_deg)}°`;
+  $('shoulders').textContent = `${fmt(f.shoulder_yaw_deg)}°`;
+  $('collisions').textContent = f.collisions.length
+    ? f.collisions.map((c) => `${c.object_id} in ${c.ttc_s.toFixed(1)} s`).join(', ')
+    : 'none';
+}
+
+function buildSliders() {
+  const profile = state.profiles[state.selected] ?? {};
+  $('profile').replaceChildren(
+    ...SLIDERS.map(([name, min, max, step]) => {
+      const row = document.createElement('label');
+      row.className = 'slider';
+      const input = Object.assign(document.createElement('input'), { type: 'range', min, max, step, name });
+      input.value = profile[name] ?? min;
+      const output = document.createElement('output');
+      output.textContent = Number(input.value).toFixed(2);
+      let timer = null;
+      input.addEventListener('input', () => {
+        output.textContent = Number(input.value).toFixed(2);
+        clearTimeout(timer);
+        timer = setTimeout(() => setProfile(state.selected, { [name]: Number(input.value) }), 120);
+      });
+      row.append(Object.assign(document.createElement('span'), { textContent: name }), output, input);
+      return row;
+    }),
+  );
+}
+
+function logEvent(text, tick) {
+  state.events.unshift({ text, tick });
+  state.events.length = Math.min(state.events.length, 200);
+  renderEvents();
+}
+
+function renderEvents() {
+  const list = state.events
+    .filter((e) => !e.character || e.character === state.selected)
+    .slice(0, 60)
+    .map((e) => {
+      const li = document.createElement('li');
+      li.innerHTML = `${e.t != null ? `${e.t.toFixed(2)}s ` : ''}<b></b>`;
+      li.querySelector('b').textContent = e.text;
+      return li;
+    });
+  $('events').replaceChildren(...list);
+}
+
+// ---- talking to the bridge -----------------------------------------------------------------
+
+let socket = null;
+let nextId = 1;
+const pending = new Map();
+
+function send(message) {
+  const id = nextId++;
+  return new Promise((resolve) => {
+    pending.set(id, resolve);
+    socket.send(JSON.stringify({ ...message, id }));
+  });
+}
+
+// A request from the menu (glance, gaze, monitor, purge) for a character and an object.
+async function request(kind, character, object) {
+  const reply = await send({ type: 'request', kind, character, object });
+  state.lastReply = reply;
+  let text;
+  if (!reply.ok) text = `${kind} ${object}: ${reply.error}`;
+  else if (kind === 'purge') text = `purge ${object}: removed ${reply.result.removed}`;
+  else {
+    const o = reply.result.outcome;
+    text = `${kind} ${object}: ${short(o.outcome, 'OUTCOME_')}`;
+    if (o.outcome === 'OUTCOME_REJECTED') text += ` (${short(o.reason, 'REASON_')})`;
+    if (o.outcome === 'OUTCOME_LOCK_BUSY') text += ` (held by ${o.holder_request_id})`;
+  }
+  state.events.unshift({ text, character, t: state.lastTick?.t_s });
+  renderEvents();
+  return reply;
+}
+state.request = request;
+
+async function setProfile(character, profile) {
+  const reply = await send({ type: 'profile', character, profile });
+  state.lastReply = reply;
+  if (reply.ok) state.profiles[character] = reply.result.profile;
+  else logEvent(`profile: ${reply.error}`);
+  return reply;
+}
+state.setProfile = setProfile;
+state.select = selectCharacter;
+
+function onMessage(m) {
+  const now = performance.now();
+  if (m.type === 'status') {
+    state.upstream = m.upstream;
+  } else if (m.type === 'hello' || m.type === 'state') {
+    state.world = m.world;
+    setObjects(m.objects, now);
+    setCharacters(m.characters, now);
+  } else if (m.type === 'tick') {
+    state.ticks += 1;
+    state.lastTick = m;
+    for (const f of m.frames) state.frames[f.character_id] = f;
+    for (const a of m.awareness) {
+      const set = (state.awareness[a.character_id] ??= new Set());
+      if (a.aware) set.add(a.object_id);
+      else set.delete(a.object_id);
+    }
+    for (const e of m.events) {
+      const reason = e.reason !== 'REASON_UNSPECIFIED' ? ` ${short(e.reason, 'REASON_')}` : '';
+      state.events.unshift({
+        text: `${e.request_id} ${short(e.event, 'EVENT_KIND_')}${reason}`,
+        character: e.character_id,
+        t: e.tick / (state.world?.tick_hz || 60),
+        event: e,
+      });
+    }
+    state.events.length = Math.min(state.events.length, 200);
+    if (m.events.length) renderEvents();
+    renderPanel();
+  } else if (m.type === 'reply') {
+    pending.get(m.id)?.(m);
+    pending.delete(m.id);
+  }
+  const world = state.world ? `${state.world.world_id} · tick ${state.lastTick?.tick ?? '–'}` : '';
+  $('status').textContent = `${state.connected ? 'connected' : 'disconnected'} · ${state.upstream} ${world ? '· ' + world : ''}`;
+}
+
+function connectSocket() {
+  socket = new WebSocket(`${location.protocol === 'https:' ? 'wss' : 'ws'}://${location.host}/ws`);
+  socket.onopen = () => (state.connected = true);
+  socket.onmessage = (event) => onMessage(JSON.parse(event.data));
+  socket.onclose = () => {
+    state.connected = false;
+    $('status').textContent = 'disconnected from the bridge; retrying…';
+    setTimeout(connectSocket, 1000);
+  };
+}
+
+// ---- clicking objects: the paper's menu ----------------------------------------------------
+
+const raycaster = new THREE.Raycaster();
+function objectAt(view, event) {
+  const rect = view.renderer.domElement.getBoundingClientRect();
+  const pointer = new THREE.Vector2(
+    ((event.clientX - rect.left) / rect.width) * 2 - 1,
+    -((event.clientY - rect.top) / rect.height) * 2 + 1,
+  );
+  raycaster.setFromCamera(pointer, view.camera);
+  const hit = raycaster.intersectObjects([...objectMeshes.values()], false)[0];
+  return hit?.object.userData.objectId ?? null;
+}
+
+// Where an object is drawn in a view, in page pixels (for tests and tools).
+state.screenPositionOf = (objectId, which = 'top') => {
+  const view = which === 'top' ? topView : perspectiveView;
+  const mesh = objectMeshes.get(objectId);
+  if (!mesh) return null;
+  const p = mesh.position.clone().project(view.camera);
+  const rect = view.renderer.domElement.getBoundingClientRect();
+  return { x: rect.left + ((p.x + 1) / 2) * rect.width, y: rect.top + ((1 - p.y) / 2) * rect.height };
+};
+
+function openMenu(objectId, x, y) {
+  const menu = $('menu');
+  menu.dataset.object = objectId;
+  $('menu-title').textContent = `${state.selected} → ${objectId}`;
+  menu.style.left = `${x}px`;
+  menu.style.top = `${y}px`;
+  menu.hidden = false;
+}
+
+for (const view of [topView, perspectiveView]) {
+  const canvas = view.renderer.domElement;
+  let down = null;
+  canvas.addEventListener('pointerdown', (e) => (down = { x: e.clientX, y: e.clientY, yaw: orbit.yaw, pitch: orbit.pitch }));
+  canvas.addEventListener('pointermove', (e) => {
+    if (!down || view !== perspectiveView || !(e.buttons & 1)) return;
+    orbit.yaw = down.yaw - (e.clientX - down.x) * 0.008;
+    orbit.pitch = Math.max(-0.1, Math.min(1.45, down.pitch + (e.clientY - down.y) * 0.006));
+  });
+  canvas.addEventListener('pointerup', (e) => {
+    const moved = down && Math.hypot(e.clientX - down.x, e.clientY - down.y) > 4;
+    down = null;
+    if (moved) return;
+    const id = objectAt(view, e);
+    if (id && state.selected) openMenu(id, e.clientX, e.clientY);
+    else $('menu').hidden = true;
+  });
+  canvas.addEventListener('wheel', (e) => {
+    e.preventDefault();
+    const factor = Math.exp(e.deltaY * 0.001);
+    if (view === topView) topView.zoom = Math.max(2, Math.min(80, topView.zoom * factor));
+    else orbit.distance = Math.max(1.5, Math.min(60, orbit.distance * factor));
+  }, { passive: false });
+}
+
+$('menu').addEventListener('click', (e) => {
+  const kind = e.target.dataset?.kind;
+  if (!kind) return;
+  $('menu').hidden = true;
+  request(kind, state.selected, $('menu').dataset.object);
+});
+$('character').addEventListener('change', (e) => selectCharacter(e.target.value));
+
+connectSocket();
+requestAnimationFrame(render);

@@ -1,0 +1,47 @@
+#!/usr/bin/env bash
+# The Node bridge and the viewer against a real gazecast-server:
+#   browser_clients.sh GAZECAST_SERVER_BIN EXAMPLES_BIN_DIR [SCREENSHOT_DIR]
+# The bridge test talks WebSocket to the bridge; the viewer test loads the page in headless
+# Chromium (Debian's /usr/bin/chromium, driven by playwright-core).
+GAZECAST_SERVER_BIN=$1
+examples=$2
+here=$(cd "$(dirname "$0")" && pwd)
+root=$here/../..
+source "$here/lib.sh"
+node_pids=()
+trap 'for p in "${node_pids[@]}"; do kill "$p" 2>/dev/null || true; done; cleanup_servers' EXIT
+for dir in node viewer; do
+  [[ -d $root/client_examples/$dir/node_modules ]] || { echo "run scripts/setup.sh first (npm packages of client_examples/$dir)" >&2; exit 1; }
+done
+
+# start_bridge TOKEN: a bridge on a free port; sets BRIDGE_PORT.
+start_bridge() {
+  local log
+  log=$(mktemp)
+  server_logs+=("$log")
+  node "$root/client_examples/node/bridge.js" --server "127.0.0.1:$SERVER_PORT" --token "$1" \
+    --listen 127.0.0.1:0 >"$log" 2>&1 &
+  node_pids+=($!)
+  BRIDGE_PORT=""
+  for _ in $(seq 200); do
+    BRIDGE_PORT=$(sed -n 's/.*"event":"listening".*"port":\([0-9]*\).*/\1/p' "$log")
+    [[ -n $BRIDGE_PORT ]] && grep -q '"status":"watching"' "$log" && return 0
+    sleep 0.05
+  done
+  echo "the bridge did not start:" >&2
+  cat "$log" >&2
+  return 1
+}
+
+start_server --world-token demo
+start_bridge demo
+(cd "$root/client_examples/node" && GAZECAST_BRIDGE_URL="ws://127.0.0.1:$BRIDGE_PORT/ws" node --test test/)
+
+# The viewer, with the demo's two walkers walking up and down the columns.
+"$examples/columns_walk" --server "127.0.0.1:$SERVER_PORT" --world columns --token demo \
+  --seconds 600 >/dev/null &
+node_pids+=($!)
+(cd "$root/client_examples/viewer" &&
+  GAZECAST_VIEWER_URL="http://127.0.0.1:$BRIDGE_PORT/?character=looks-ahead" \
+  GAZECAST_VIEWER_CHARACTER=looks-ahead GAZECAST_SCREENSHOTS="${3:-$(mktemp -d)}" node --test test/)
+echo "browser clients: all passed"
