@@ -19,6 +19,7 @@ packages=(
   python3 python3-grpcio python3-protobuf
   # The viewer's browser test (headless, driven by playwright-core from npm).
   chromium
+  nginx-light            # the gRPC router of the rig and of its loopback test
 )
 # Node.js for the bridge and the viewer: the machine's own if it has one, else Debian's.
 command -v node >/dev/null 2>&1 || packages+=(nodejs npm)

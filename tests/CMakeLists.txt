@@ -77,4 +77,9 @@ if(GAZECAST_BUILD_SERVICE)
       $<TARGET_FILE:gazecast-server> $<TARGET_FILE_DIR:columns_walk>
       ${PROJECT_BINARY_DIR}/screenshots)
   set_tests_properties(clients.browser PROPERTIES LABELS clients TIMEOUT 240)
+  # The containerized rig's topology on loopback: nginx routing to three replicas.
+  add_test(NAME clients.router
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/clients/router.sh
+      $<TARGET_FILE:gazecast-server> ${PROJECT_BINARY_DIR}/client_examples/python/gen)
+  set_tests_properties(clients.router PROPERTIES LABELS clients TIMEOUT 120)
 endif()

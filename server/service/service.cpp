@@ -396,8 +396,30 @@ bool GazecastService::isAdmin(const grpc::CallbackServerContext* context) const 
   return !options_.admin_token.empty() && token && sameToken(*token, options_.admin_token);
 }
 
+namespace {
+
+// The routing key: `x-gazecast-world` metadata, which a router hashes on to keep every
+// call for one world on one replica (docker/, the router test). Empty when absent.
+std::string routedWorld(const grpc::CallbackServerContext* context) {
+  const auto& metadata = context->client_metadata();
+  const auto it = metadata.find(kRoutingKey);
+  return it == metadata.end() ? std::string() : std::string(it->second.data(), it->second.size());
+}
+
+// A call routed by one world id but naming another would reach the wrong replica.
+std::optional<Status> misrouted(const grpc::CallbackServerContext* context,
+                                const std::string& world_id) {
+  const std::string routed = routedWorld(context);
+  if (routed.empty() || routed == world_id) return std::nullopt;
+  return invalid(std::string(kRoutingKey) + " metadata '" + routed +
+                 "' names another world than world_id '" + world_id + "'");
+}
+
+}  // namespace
+
 std::variant<std::shared_ptr<WorldHost>, grpc::Status> GazecastService::authorize(
     const grpc::CallbackServerContext* context, const std::string& world_id) const {
+  if (auto status = misrouted(context, world_id)) return *status;
   const auto token = bearerToken(context);
   if (!token)
     return Status(StatusCode::UNAUTHENTICATED, "missing 'authorization: Bearer TOKEN' metadata");
@@ -510,6 +532,10 @@ grpc::ServerUnaryReactor* GazecastService::CreateWorld(grpc::CallbackServerConte
   if (!options_.admin_token.empty() && !isAdmin(context)) {
     reactor->Finish(
         Status(StatusCode::PERMISSION_DENIED, "creating a world needs the admin token"));
+    return reactor;
+  }
+  if (auto status = misrouted(context, request->world_id())) {
+    reactor->Finish(*status);
     return reactor;
   }
   auto created = createWorld(*request);
@@ -697,10 +723,7 @@ grpc::ServerUnaryReactor* GazecastService::PushSnapshot(grpc::CallbackServerCont
 grpc::ServerReadReactor<pb::StreamSnapshotsRequest>* GazecastService::StreamSnapshots(
     grpc::CallbackServerContext* context, pb::StreamSnapshotsResponse* response) {
   // The world comes from metadata here, as the stream's messages may not be read yet.
-  const auto& metadata = context->client_metadata();
-  const auto it = metadata.find("x-gazecast-world");
-  const std::string world_id =
-      it == metadata.end() ? "" : std::string(it->second.data(), it->second.size());
+  const std::string world_id = routedWorld(context);
   auto found = authorize(context, world_id);
   if (auto* status = std::get_if<Status>(&found)) {
     struct Refused final : grpc::ServerReadReactor<pb::StreamSnapshotsRequest> {

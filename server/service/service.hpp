@@ -16,6 +16,10 @@
 
 namespace gazecast::service {
 
+/// Metadata naming the world a call is for. Routers hash on it; StreamSnapshots needs it;
+/// on any other call it must agree with the request's world_id.
+inline constexpr char kRoutingKey[] = "x-gazecast-world";
+
 struct ServiceOptions {
   std::string admin_token;  ///< empty: anyone may create worlds
   std::size_t max_worlds = 100;

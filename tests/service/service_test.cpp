@@ -224,6 +224,32 @@ TEST_F(ServiceTest, CharactersAreValidated) {
             StatusCode::NOT_FOUND);
 }
 
+// The routing key, when sent, must name the world of the call: else a router hashing on it
+// would have sent the call to another world's replica.
+TEST_F(ServiceTest, RoutingKeyMustMatchTheWorld) {
+  const std::string t = createWorld("w");
+  pb::GetWorldRequest get;
+  get.set_world_id("w");
+  pb::GetWorldResponse got;
+  auto routed = with(t);
+  routed->AddMetadata("x-gazecast-world", "w");
+  EXPECT_TRUE(stub_->GetWorld(routed.get(), get, &got).ok());
+  auto misrouted = with(t);
+  misrouted->AddMetadata("x-gazecast-world", "v");
+  const auto status = stub_->GetWorld(misrouted.get(), get, &got);
+  EXPECT_EQ(status.error_code(), StatusCode::INVALID_ARGUMENT);
+  EXPECT_NE(status.error_message().find("'v' names another world than world_id 'w'"),
+            std::string::npos)
+      << status.error_message();
+  pb::CreateWorldRequest create;
+  create.set_world_id("x");
+  pb::CreateWorldResponse created;
+  auto create_context = with("");
+  create_context->AddMetadata("x-gazecast-world", "y");
+  EXPECT_EQ(stub_->CreateWorld(create_context.get(), create, &created).error_code(),
+            StatusCode::INVALID_ARGUMENT);
+}
+
 // GetWorld with include_state: what a viewer draws, objects and characters as they are now.
 TEST_F(ServiceTest, GetWorldReturnsStateOnRequest) {
   const std::string t = createWorld("w");

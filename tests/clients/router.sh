@@ -1,0 +1,57 @@
+#!/usr/bin/env bash
+# The containerized rig's topology without containers: nginx as the gRPC router (the same
+# docker/router template) in front of three gazecast-server replicas, all on loopback.
+#   router.sh GAZECAST_SERVER_BIN PYTHON_STUBS_DIR
+GAZECAST_SERVER_BIN=$1
+export GAZECAST_PYTHON_STUBS=$2
+here=$(cd "$(dirname "$0")" && pwd)
+root=$here/../..
+source "$here/lib.sh"
+work=$(mktemp -d)
+nginx_pid=""
+trap '[[ -n $nginx_pid ]] && kill "$nginx_pid" 2>/dev/null; cleanup_servers; rm -rf "$work"' EXIT
+
+replicas=()
+pids=()
+for _ in 1 2 3; do
+  start_server --no-world --admin-token admin
+  replicas+=("127.0.0.1:$SERVER_PORT")
+  pids+=("$SERVER_PID")
+done
+
+# A free port for the router: bind to 0 and read it back, then let nginx take it.
+router_port=$(/usr/bin/python3 -c 'import socket; s = socket.socket(); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1])')
+servers=""
+for r in "${replicas[@]}"; do servers+="server $r max_fails=1 fail_timeout=60s; "; done
+mkdir -p "$work/temp"
+sed -e "s|\${GAZECAST_REPLICAS}|$servers|" -e "s|\${GAZECAST_ROUTER_LISTEN}|127.0.0.1:$router_port|" \
+  -e "s|\${GAZECAST_ROUTER_ACCESS_LOG}|$work/access.log|" \
+  "$root/docker/router/gazecast.conf.template" >"$work/gazecast.conf"
+{
+  [[ $(id -u) -eq 0 ]] && echo "user root;"
+  cat <<CONF
+worker_processes 1;
+daemon off;
+pid $work/nginx.pid;
+error_log $work/error.log warn;
+events {}
+http {
+  client_body_temp_path $work/temp/body;
+  proxy_temp_path $work/temp/proxy;
+  fastcgi_temp_path $work/temp/fastcgi;
+  uwsgi_temp_path $work/temp/uwsgi;
+  scgi_temp_path $work/temp/scgi;
+  include $work/gazecast.conf;
+}
+CONF
+} >"$work/nginx.conf"
+/usr/sbin/nginx -p "$work" -c "$work/nginx.conf" &
+nginx_pid=$!
+for _ in $(seq 100); do
+  (exec 3<>"/dev/tcp/127.0.0.1/$router_port") 2>/dev/null && break
+  sleep 0.05
+done
+
+/usr/bin/python3 "$here/router_test.py" --router "127.0.0.1:$router_port" \
+  --replicas "$(IFS=,; echo "${replicas[*]}")" --pids "$(IFS=,; echo "${pids[*]}")" \
+  --access-log "$work/access.log"

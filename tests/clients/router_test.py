@@ -1,0 +1,134 @@
+#!/usr/bin/python3
+"""The router topology: every call for one world lands on one replica, worlds spread over
+the replicas, and a client whose replica dies gets a clear UNAVAILABLE, then succeeds once
+it creates its world again. Run by router.sh, which starts nginx and the replicas."""
+import argparse
+import collections
+import os
+import signal
+import sys
+import time
+
+sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "..", "client_examples", "python"))
+import grpc  # noqa: E402
+from gazecast_client import describe_error, pb, service_pb2_grpc, types  # noqa: E402
+
+WORLDS = [f"room-{n}" for n in range(12)]
+
+
+def check(condition, message):
+    if not condition:
+        sys.exit(f"FAILED: {message}")
+    print(f"ok: {message}")
+
+
+class RoutedClient:
+    """Calls through the router, each with the world id as routing metadata."""
+
+    def __init__(self, router):
+        self.stub = service_pb2_grpc.GazecastStub(grpc.insecure_channel(router))
+        self.tokens = {}
+
+    def call(self, name, world, request, token=None):
+        metadata = [("x-gazecast-world", world)]
+        token = token if token is not None else self.tokens.get(world)
+        if token:
+            metadata.append(("authorization", "Bearer " + token))
+        return getattr(self.stub, name)(request, metadata=metadata, timeout=10)
+
+    def create(self, world):
+        reply = self.call("CreateWorld", world, pb.CreateWorldRequest(
+            world_id=world, seed=3, clock=pb.CLOCK_MODE_STEPPED), token="admin")
+        self.tokens[world] = reply.access_token
+
+    def use(self, world):
+        """A few calls of every kind a client makes on its world."""
+        self.call("PushSnapshot", world, pb.PushSnapshotRequest(world_id=world, objects=[
+            types.ObjectState(id="lamp", position_m=types.Vec3(x=1, y=1.6, z=4),
+                              shape=types.Shape(sphere=types.Sphere(radius_m=0.2)), interest=0.8)]))
+        self.call("AddCharacter", world, pb.AddCharacterRequest(world_id=world, character_id="ann"))
+        self.call("Step", world, pb.StepRequest(world_id=world, ticks=5))
+        outcome = self.call("Immediate", world, pb.ImmediateRequest(
+            world_id=world, character_id="ann", request_id="look", requester="test",
+            target=types.Target(object_id="lamp"))).outcome
+        check(outcome.outcome == pb.OUTCOME_ACCEPTED, f"{world}: Immediate accepted through the router")
+        self.call("Step", world, pb.StepRequest(world_id=world, ticks=5, return_frames=True))
+        return self.call("GetWorld", world, pb.GetWorldRequest(world_id=world))
+
+
+def where_worlds_live(replicas):
+    """world id -> the replicas that have it, asked of each replica directly."""
+    found = collections.defaultdict(list)
+    for address in replicas:
+        stub = service_pb2_grpc.GazecastStub(grpc.insecure_channel(address))
+        listed = stub.ListWorlds(pb.ListWorldsRequest(),
+                                 metadata=[("authorization", "Bearer admin")], timeout=10)
+        for w in listed.worlds:
+            found[w.world_id].append(address)
+    return found
+
+
+def routed_calls(path):
+    """world id -> the set of replicas nginx sent its calls to."""
+    served = collections.defaultdict(set)
+    with open(path) as log:
+        for line in log:
+            world, upstream, _status, _uri = line.split(" ", 3)
+            if world != "-":
+                served[world].add(upstream)
+    return served
+
+
+def main():
+    parser = argparse.ArgumentParser()
+    parser.add_argument("--router", required=True)
+    parser.add_argument("--replicas", required=True)
+    parser.add_argument("--pids", required=True)
+    parser.add_argument("--access-log", required=True)
+    args = parser.parse_args()
+    replicas = args.replicas.split(",")
+    pids = dict(zip(replicas, map(int, args.pids.split(","))))
+
+    client = RoutedClient(args.router)
+    for world in WORLDS:
+        client.create(world)
+        client.use(world)
+
+    placed = where_worlds_live(replicas)
+    check(all(len(placed[w]) == 1 for w in WORLDS), "each world exists on exactly one replica")
+    spread = collections.Counter(placed[w][0] for w in WORLDS)
+    check(len(spread) >= 2, f"worlds spread across replicas: {dict(spread)}")
+    time.sleep(0.2)  # nginx writes its access log line as each call ends
+    served = routed_calls(args.access_log)
+    for world in WORLDS:
+        check(served[world] == {placed[world][0]},
+              f"every call for {world} went to {placed[world][0]} ({len(served[world])} replica)")
+
+    # Kill the replica of room-0: its client sees UNAVAILABLE, with what to do.
+    victim = placed[WORLDS[0]][0]
+    os.kill(pids[victim], signal.SIGKILL)
+    time.sleep(0.3)
+    try:
+        client.call("GetWorld", WORLDS[0], pb.GetWorldRequest(world_id=WORLDS[0]))
+        check(False, "a call to a dead replica failed")
+    except grpc.RpcError as error:
+        check(error.code() == grpc.StatusCode.UNAVAILABLE,
+              f"a call to the dead replica is UNAVAILABLE: {describe_error(error)}")
+        check("create the world again" in error.details(), "the message says what to do")
+    # Worlds on the other replicas are untouched.
+    others = [w for w in WORLDS if placed[w][0] != victim]
+    for world in others:
+        client.call("GetWorld", world, pb.GetWorldRequest(world_id=world))
+    check(bool(others), f"{len(others)} worlds on the live replicas still answer")
+    # The client creates its world again: it lands on a live replica and works.
+    client.create(WORLDS[0])
+    got = client.use(WORLDS[0])
+    check(got.world.world_id == WORLDS[0], "after re-creating its world the client succeeds")
+    live = [r for r in replicas if r != victim]
+    now = where_worlds_live(live)
+    check(len(now[WORLDS[0]]) == 1, f"{WORLDS[0]} now lives on {now[WORLDS[0]][0]}")
+    print("router: all passed")
+
+
+if __name__ == "__main__":
+    main()
