@@ -41,7 +41,8 @@ inline std::string focusName(const pb::Focus& f) {
   }
 }
 
-// A connection to gazecast-server holding one world's token.
+// A connection to gazecast-server for one world: every call carries its token and its id
+// as routing metadata.
 class Client {
  public:
   explicit Client(const std::string& address)
@@ -49,14 +50,19 @@ class Client {
             grpc::CreateChannel(address, grpc::InsecureChannelCredentials()))) {}
 
   pb::Gazecast::Stub& stub() { return *stub_; }
-  /// Uses an existing world's token for the calls that follow.
-  void useToken(std::string token) { token_ = std::move(token); }
+  /// Uses an existing world and its token for the calls that follow.
+  void useWorld(std::string world, std::string token) {
+    world_ = std::move(world);
+    token_ = std::move(token);
+  }
 
   /// A context with the token and a deadline, for one call.
   std::unique_ptr<grpc::ClientContext> context(
       std::chrono::milliseconds timeout = std::chrono::seconds(10)) const {
     auto c = std::make_unique<grpc::ClientContext>();
     if (!token_.empty()) c->AddMetadata("authorization", "Bearer " + token_);
+    // The routing key: a router in front of several replicas hashes on it (docker/).
+    if (!world_.empty()) c->AddMetadata("x-gazecast-world", world_);
     c->set_deadline(std::chrono::system_clock::now() + timeout);
     return c;
   }
@@ -84,6 +90,7 @@ class Client {
     request.set_world_id(world);
     request.set_seed(seed);
     request.set_clock(clock);
+    world_ = world;
     token_ = admin_token;
     auto response = call("CreateWorld", &pb::Gazecast::Stub::CreateWorld, request);
     token_ = response.access_token();
@@ -92,7 +99,7 @@ class Client {
 
  private:
   std::unique_ptr<pb::Gazecast::Stub> stub_;
-  std::string token_;
+  std::string world_, token_;
 };
 
 inline pb::Vec3 vec(double x, double y, double z) {

@@ -103,7 +103,7 @@ int main(int argc, char** argv) {
       tick_hz = client.createWorld(world, 7, pb::CLOCK_MODE_REALTIME, admin_token).tick_hz();
       client.call("PushSnapshot", &pb::Gazecast::Stub::PushSnapshot, columns(world));
     } else {
-      client.useToken(token);
+      client.useWorld(world, token);
       pb::GetWorldRequest get;
       get.set_world_id(world);
       tick_hz = client.call("GetWorld", &pb::Gazecast::Stub::GetWorld, get).world().tick_hz();
@@ -127,7 +127,6 @@ int main(int argc, char** argv) {
     std::atomic<bool> walking{true};
     std::thread poses([&] {
       auto context = client.context(std::chrono::seconds(static_cast<long>(seconds) + 30));
-      context->AddMetadata("x-gazecast-world", world);
       pb::StreamSnapshotsResponse summary;
       auto writer = client.stub().StreamSnapshots(context.get(), &summary);
       const auto start = std::chrono::steady_clock::now();

@@ -29,14 +29,8 @@ int main(int argc, char** argv) {
   cli.add_option("--rate-hz", rate_hz, "messages per second")->check(CLI::Range(0.1, 1000.0));
   CLI11_PARSE(cli, argc, argv);
 
-  auto stub =
-      pb::Gazecast::NewStub(grpc::CreateChannel(server, grpc::InsecureChannelCredentials()));
-  const auto authorized = [&](std::chrono::seconds timeout) {
-    auto context = std::make_unique<grpc::ClientContext>();
-    context->AddMetadata("authorization", "Bearer " + token);
-    context->set_deadline(std::chrono::system_clock::now() + timeout);
-    return context;
-  };
+  gazecast::examples::Client client(server);
+  client.useWorld(world, token);
 
   if (!visitor.empty()) {
     pb::AddCharacterRequest add;
@@ -47,7 +41,7 @@ int main(int argc, char** argv) {
     add.mutable_body()->mutable_velocity_m_s()->set_z(1.0);
     pb::AddCharacterResponse added;
     const grpc::Status status =
-        stub->AddCharacter(authorized(std::chrono::seconds(5)).get(), add, &added);
+        client.stub().AddCharacter(client.context(std::chrono::seconds(5)).get(), add, &added);
     if (!status.ok() && status.error_code() != grpc::StatusCode::ALREADY_EXISTS) {
       std::cerr << "watch_demo: AddCharacter: " << status.error_message() << "\n";
       return 1;
@@ -57,8 +51,8 @@ int main(int argc, char** argv) {
   pb::WatchRequest request;
   request.set_world_id(world);
   request.set_rate_hz(rate_hz);
-  auto context = authorized(std::chrono::seconds(static_cast<long>(seconds) + 5));
-  auto reader = stub->Watch(context.get(), request);
+  auto context = client.context(std::chrono::seconds(static_cast<long>(seconds) + 5));
+  auto reader = client.stub().Watch(context.get(), request);
   const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
   pb::WatchResponse message;
   std::printf("%8s  %-10s %-14s %-10s %-6s %8s %8s %9s\n", "t (s)", "character", "looks at",

@@ -44,8 +44,8 @@ if (!(rateHz > 0 && rateHz <= 1000) || !(stateHz > 0 && stateHz <= 60)) {
   process.exit(2);
 }
 const [listenHost, listenPort] = splitHostPort(options.listen);
-const gazecast = connect(options.server, options.token);
 const world = options.world;
+const gazecast = connect(options.server, options.token, world);
 
 function splitHostPort(address) {
   const at = address.lastIndexOf(':');

@@ -1,6 +1,6 @@
 // A gazecast.v1 client for Node: the contract loaded from proto/ at run time with
 // @grpc/proto-loader (field names as in the .proto, enums as their names, int64 as numbers),
-// and every call carrying the world's token.
+// and every call carrying the world's token and its id (the routing key a router hashes on).
 import grpc from '@grpc/grpc-js';
 import protoLoader from '@grpc/proto-loader';
 import { dirname, join } from 'node:path';
@@ -18,11 +18,12 @@ const definition = protoLoader.loadSync('gazecast/v1/service.proto', {
 });
 const { Gazecast } = grpc.loadPackageDefinition(definition).gazecast.v1;
 
-export function connect(address, token, { timeoutMs = 10000 } = {}) {
+export function connect(address, token, world, { timeoutMs = 10000 } = {}) {
   const stub = new Gazecast(address, grpc.credentials.createInsecure());
   const metadata = () => {
     const m = new grpc.Metadata();
     if (token) m.set('authorization', `Bearer ${token}`);
+    if (world) m.set('x-gazecast-world', world);
     return m;
   };
   return {

@@ -202,7 +202,7 @@ def main():
     parser.add_argument("--requester", default="menu", help="who the requests come from")
     args = parser.parse_args()
     try:
-        menu = Menu(Client(args.server, args.token), args.world, args.character, args.requester)
+        menu = Menu(Client(args.server, args.token, args.world), args.world, args.character, args.requester)
         menu.list()
     except grpc.RpcError as error:
         raise SystemExit(f"click_to_look: {describe_error(error)}")

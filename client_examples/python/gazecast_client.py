@@ -23,15 +23,19 @@ from gazecast.v1 import types_pb2 as types  # noqa: E402,F401
 
 
 class Client:
-    """A stub whose calls carry one world's token (`authorization: Bearer TOKEN`)."""
+    """A stub whose calls carry one world's token (`authorization: Bearer TOKEN`) and its
+    id as the routing key (`x-gazecast-world`) that a router hashes on."""
 
-    def __init__(self, address, token=""):
+    def __init__(self, address, token="", world=""):
         self.channel = grpc.insecure_channel(address)
         self.stub = service_pb2_grpc.GazecastStub(self.channel)
         self.token = token
+        self.world = world
 
     def metadata(self, *extra):
         base = (("authorization", "Bearer " + self.token),) if self.token else ()
+        if self.world:
+            base += (("x-gazecast-world", self.world),)
         return base + tuple(extra)
 
     def call(self, name, request, timeout=10.0):

@@ -205,7 +205,7 @@ def main():
     duration_s = args.duration_s or scene.get("duration_s", 30.0)
     out = sys.stdout if args.out == "-" else open(args.out, "w")
     try:
-        ticks, lines = record(Client(args.server), scene, args.world, duration_s, out,
+        ticks, lines = record(Client(args.server, world=args.world), scene, args.world, duration_s, out,
                               args.admin_token)
     except grpc.RpcError as error:
         sys.exit(f"record_stepped: {describe_error(error)}")

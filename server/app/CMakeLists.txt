@@ -15,3 +15,7 @@ target_link_libraries(gazecast_app
 
 add_executable(gazecast-server main.cpp)
 target_link_libraries(gazecast-server PRIVATE gazecast_app CLI11::CLI11 gazecast_options)
+
+# The container health check: a grpc.health.v1 Check, exit 0 when SERVING.
+add_executable(gazecast-health-probe health_probe.cpp)
+target_link_libraries(gazecast-health-probe PRIVATE gazecast_health_proto CLI11::CLI11 gazecast_options)

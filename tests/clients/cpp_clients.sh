@@ -31,6 +31,13 @@ expect "looked at it" "$out" '^looked at barrel from'
 expect "stepped round it" "$out" '^closest approach: [0-9.]+ m clear'
 expect "reached the goal" "$out" 'reached the goal'
 
+# The container health check's probe: SERVING from a live server, 2 when nothing listens.
+probe=$(dirname "$GAZECAST_SERVER_BIN")/gazecast-health-probe
+expect "health probe: serving" "$("$probe" --address "$address")" ': SERVING$'
+if "$probe" --address 127.0.0.1:1 --timeout-ms 500 >/dev/null; then
+  echo "FAILED: the probe passed with no server" >&2; exit 1
+fi
+
 # Running an example again on the same server works (it deletes its world at the end).
 "$examples/navigate" --server "$address" >/dev/null
 echo "cpp clients: all passed"
