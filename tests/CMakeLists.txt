@@ -59,4 +59,7 @@ if(GAZECAST_BUILD_SERVICE)
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/clients/router.sh
       $<TARGET_FILE:gazecast-server> ${PROJECT_BINARY_DIR}/client_examples/python/gen)
   set_tests_properties(clients.router PROPERTIES LABELS clients TIMEOUT 120)
+  add_test(NAME clients.docker_recipe
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/clients/docker_recipe.sh ${PROJECT_BINARY_DIR})
+  set_tests_properties(clients.docker_recipe PROPERTIES LABELS clients TIMEOUT 60)
 endif()
