@@ -1,8 +1,11 @@
 #!/usr/bin/env bash
 # The main job: install, build, then
 #   1. the offline simulator on the paper's columns scene (Figures 5-6), as a summary;
-#   2. gazecast-server with its embedded columns world, and a small client that adds a
-#      second character and prints a few seconds of both characters' live gaze.
+#   2. gazecast-server with its embedded columns world, a client that walks two more
+#      characters up and down the columns, and a few seconds of their live gaze;
+#   3. the viewer: the Node bridge serving it, at the address printed; open it in a browser.
+# Runs until Ctrl-C. GAZECAST_DEMO_SECONDS=N stops it after N seconds of serving the viewer;
+# GAZECAST_DEMO_PORT picks the viewer's port (default 8080).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
@@ -11,19 +14,44 @@ bash scripts/build.sh build -DCMAKE_BUILD_TYPE=RelWithDebInfo
 echo "== gazecast-sim scenes/columns.json --summary"
 ./build/server/sim/gazecast-sim scenes/columns.json --summary
 
-echo "== gazecast-server (columns world) and watch_demo"
-log=$(mktemp)
-./build/server/app/gazecast-server --listen 127.0.0.1:0 --world-token demo >"$log" 2>&1 &
-server=$!
-trap 'kill -TERM $server 2>/dev/null || true; rm -f "$log"' EXIT
-port=""
-for _ in $(seq 100); do  # up to 10 s for the server to say where it listens
-  port=$(sed -n 's/.*"event":"listening".*"port":\([0-9]*\).*/\1/p' "$log")
-  [[ -n $port ]] && break
-  kill -0 $server 2>/dev/null || { cat "$log"; exit 1; }
-  sleep 0.1
-done
-[[ -n $port ]] || { echo "gazecast-server did not start"; cat "$log"; exit 1; }
-./build/client_examples/cpp/watch_demo --server "127.0.0.1:$port" --token demo --seconds "${DEMO_SECONDS:-4}"
-kill -TERM $server
-wait $server
+# wait_for_port LOG: the port a process printed in its {"event":"listening",...} line.
+wait_for_port() {
+  local port=""
+  for _ in $(seq 200); do  # up to 10 s
+    port=$(sed -n 's/.*"event":"listening".*"port":\([0-9]*\).*/\1/p' "$1")
+    [[ -n $port ]] && { echo "$port"; return 0; }
+    sleep 0.05
+  done
+  echo "did not start:" >&2
+  cat "$1" >&2
+  return 1
+}
+
+logs=$(mktemp -d)
+pids=()
+trap 'for p in "${pids[@]}"; do kill -TERM "$p" 2>/dev/null || true; done; wait; rm -rf "$logs"' EXIT
+
+echo "== gazecast-server (columns world), columns_walk and watch_demo"
+./build/server/app/gazecast-server --listen 127.0.0.1:0 --world-token demo >"$logs/server" 2>&1 &
+pids+=($!)
+port=$(wait_for_port "$logs/server")
+server=127.0.0.1:$port
+./build/client_examples/cpp/columns_walk --server "$server" --world columns --token demo \
+  --seconds 86400 >"$logs/walk" 2>&1 &
+pids+=($!)
+./build/client_examples/cpp/watch_demo --server "$server" --token demo --add-character "" \
+  --seconds "${DEMO_SECONDS:-4}"
+
+echo "== viewer"
+node client_examples/node/bridge.js --server "$server" --world columns --token demo \
+  --listen "127.0.0.1:${GAZECAST_DEMO_PORT:-8080}" >"$logs/bridge" 2>&1 &
+pids+=($!)
+viewer_port=$(wait_for_port "$logs/bridge")
+echo "gazecast-server: $server (world 'columns', token 'demo')"
+echo "viewer: open http://127.0.0.1:$viewer_port/?character=looks-ahead"
+if [[ -n ${GAZECAST_DEMO_SECONDS:-} ]]; then
+  sleep "$GAZECAST_DEMO_SECONDS"
+else
+  echo "(Ctrl-C stops the demo)"
+  wait "${pids[0]}"
+fi

@@ -55,11 +55,11 @@ int main(int argc, char** argv) {
   auto reader = client.stub().Watch(context.get(), request);
   const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
   pb::WatchResponse message;
-  std::printf("%8s  %-10s %-14s %-10s %-6s %8s %8s %9s\n", "t (s)", "character", "looks at",
+  std::printf("%8s  %-13s %-14s %-10s %-6s %8s %8s %9s\n", "t (s)", "character", "looks at",
               "source", "look", "head yaw", "eyes yaw", "shoulders");
   while (std::chrono::steady_clock::now() < until && reader->Read(&message)) {
     for (const auto& f : message.tick().frames()) {
-      std::printf("%8.2f  %-10s %-14s %-10s %-6s %8.1f %8.1f %9.1f\n", message.tick().t_s(),
+      std::printf("%8.2f  %-13s %-14s %-10s %-6s %8.1f %8.1f %9.1f\n", message.tick().t_s(),
                   f.character_id().c_str(), focusName(f.focus()).c_str(),
                   sourceName(f.source()).c_str(),
                   f.look() == pb::LOOK_CLASS_GLANCE ? "glance" : "gaze", f.head().yaw_deg(),

@@ -97,8 +97,9 @@ topCamera.up.set(0, 0, 1);
 const topView = makeView('view-top', topCamera);
 topView.zoom = 9; // half-height in metres
 const perspectiveView = makeView('view-perspective', new THREE.PerspectiveCamera(50, 1, 0.05, 400));
-// The perspective camera orbits the selected character; yaw 0 is straight behind it.
-const orbit = { yaw: 25 * DEG, pitch: 20 * DEG, distance: 6.5 };
+// The perspective camera orbits the selected character; yaw 0 is straight behind it, and
+// it starts in front and to one side, where an animator sees the face and the eyes.
+const orbit = { yaw: 145 * DEG, pitch: 20 * DEG, distance: 5.5 };
 
 const objectMeshes = new Map(); // id -> mesh
 const characterRigs = new Map(); // id -> rig
@@ -165,14 +166,14 @@ function makeRig(id, body) {
   head.position.y = 0.27;
   shoulders.add(head);
   part(new THREE.SphereGeometry(0.11, 24, 16), 0xe8c4a0, head);
-  part(new THREE.ConeGeometry(0.025, 0.06, 12), 0xd9a988, head, [0, -0.02, 0.115]).rotation.x = Math.PI / 2;
+  part(new THREE.ConeGeometry(0.028, 0.07, 12), 0xd9a988, head, [0, -0.025, 0.12]).rotation.x = Math.PI / 2;
   const eyes = [+1, -1].map((side) => {
     const eye = new THREE.Group();
     eye.rotation.order = 'YXZ';
     eye.position.set((side * ipd) / 2, 0.01, 0.085);
     head.add(eye);
-    part(new THREE.SphereGeometry(0.022, 16, 12), 0xffffff, eye);
-    part(new THREE.SphereGeometry(0.011, 12, 8), 0x15181d, eye, [0, 0, 0.016]);
+    part(new THREE.SphereGeometry(0.026, 16, 12), 0xffffff, eye);
+    part(new THREE.SphereGeometry(0.013, 12, 8), 0x1b3a5c, eye, [0, 0, 0.019]);
     return eye;
   });
   const rayMaterial = new THREE.LineBasicMaterial({ color: SOURCE_COLORS.undirected });
@@ -270,6 +271,16 @@ function updateObjects(now) {
     mesh.material.emissive.setHex(id === focusId ? focusColor : 0x000000);
     mesh.material.emissiveIntensity = id === focusId ? 0.8 : 0;
     mesh.material.opacity = aware.has(id) || id === focusId ? 1 : 0.55;
+  }
+  // What stands between the perspective camera and the selected character is see-through.
+  const rig = characterRigs.get(state.selected);
+  if (!rig) return;
+  const camera = perspectiveView.camera.position;
+  const head = rig.root.position.clone().setY(1.4);
+  const toHead = head.clone().sub(camera);
+  const blocker = new THREE.Raycaster(camera, toHead.clone().normalize(), 0, toHead.length());
+  for (const hit of blocker.intersectObjects([...objectMeshes.values()], false)) {
+    hit.object.material.opacity = 0.18;
   }
 }
 
