@@ -111,6 +111,7 @@ class WatchStream final : public grpc::ServerWriteReactor<grpc::ByteBuffer>,
       : open_calls_(open_calls),
         host_(std::move(host)),
         characters_(request.character_ids().begin(), request.character_ids().end()),
+        characters_key_(framesKey(characters_)),
         requesters_(request.requesters().begin(), request.requesters().end()),
         max_backlog_(max_backlog) {
     open_calls_.enter();
@@ -212,12 +213,9 @@ class WatchStream final : public grpc::ServerWriteReactor<grpc::ByteBuffer>,
       frames = latest_->frames_wire;
       frame_count = static_cast<std::size_t>(latest_->frames.frames_size());
     } else {
-      pb::WorldTick own;
-      for (const auto& f : latest_->frames.frames()) {
-        if (watches(f.character_id())) *own.add_frames() = f;
-      }
-      frame_count = static_cast<std::size_t>(own.frames_size());
-      frames = std::make_shared<const std::string>(own.SerializeAsString());
+      const auto subset = latest_->framesOf(characters_key_, characters_);
+      frames = subset.wire;
+      frame_count = subset.count;
     }
     pb::WorldTick rest;
     rest.set_tick(latest_->tick);
@@ -248,7 +246,9 @@ class WatchStream final : public grpc::ServerWriteReactor<grpc::ByteBuffer>,
 
   OpenCalls& open_calls_;
   std::shared_ptr<WorldHost> host_;
-  std::unordered_set<std::string> characters_, requesters_;
+  std::set<std::string> characters_;
+  std::string characters_key_;
+  std::unordered_set<std::string> requesters_;
   std::size_t max_backlog_;
   std::int64_t ticks_per_message_ = 1;
 

@@ -99,6 +99,27 @@ pb::WorldInfo WorldHost::info() const {
   return info;
 }
 
+TickData::Subset TickData::framesOf(const std::string& key,
+                                    const std::set<std::string>& characters) const {
+  std::lock_guard lock(subsets_mutex_);
+  auto [it, fresh] = subsets_.try_emplace(key);
+  if (fresh) {
+    pb::WorldTick subset;
+    for (const auto& f : frames.frames()) {
+      if (characters.contains(f.character_id())) *subset.add_frames() = f;
+    }
+    it->second.count = static_cast<std::size_t>(subset.frames_size());
+    it->second.wire = std::make_shared<const std::string>(subset.SerializeAsString());
+  }
+  return it->second;
+}
+
+std::string framesKey(const std::set<std::string>& characters) {
+  std::string key;
+  for (const auto& c : characters) key.append(c).push_back('\0');  // ids hold no NUL
+  return key;
+}
+
 TickPtr WorldHost::convert(const StepResult& result) const {
   auto data = std::make_shared<TickData>();
   data->tick = result.tick;

@@ -16,6 +16,7 @@
 #include <atomic>
 #include <chrono>
 #include <functional>
+#include <map>
 #include <memory>
 #include <mutex>
 #include <set>
@@ -37,7 +38,23 @@ struct TickData {
   std::shared_ptr<const std::string> frames_wire;
   std::vector<pb::RequestEvent> events;
   std::vector<pb::AwarenessChange> awareness;
+
+  /// The frames of some characters only, on the wire like `frames_wire`, with their count.
+  /// The first watcher of a set of characters to send this tick serialises them; every
+  /// other watcher of the same set (the same `key`, see framesKey) shares those bytes.
+  struct Subset {
+    std::shared_ptr<const std::string> wire;
+    std::size_t count = 0;
+  };
+  Subset framesOf(const std::string& key, const std::set<std::string>& characters) const;
+
+ private:
+  mutable std::mutex subsets_mutex_;
+  mutable std::map<std::string, Subset> subsets_;
 };
+
+/// The key of a set of characters for TickData::framesOf.
+std::string framesKey(const std::set<std::string>& characters);
 using TickPtr = std::shared_ptr<const TickData>;
 
 /// The host's side of a Watch stream. deliver() and end() are called on the world's strand.

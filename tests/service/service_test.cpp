@@ -250,6 +250,27 @@ TEST_F(ServiceTest, RoutingKeyMustMatchTheWorld) {
             StatusCode::INVALID_ARGUMENT);
 }
 
+// Watchers of the same characters share one serialisation of a tick's frames for them.
+TEST(TickDataTest, FramesOfASetAreSerialisedOnceAndShared) {
+  service::TickData tick;
+  for (const char* id : {"ann", "bob", "cy"}) tick.frames.add_frames()->set_character_id(id);
+  const std::set<std::string> pair{"cy", "ann"};
+  const auto first = tick.framesOf(service::framesKey(pair), pair);
+  const auto again = tick.framesOf(service::framesKey({"ann", "cy"}), {"ann", "cy"});
+  EXPECT_EQ(first.wire.get(), again.wire.get());  // the same bytes, not a copy
+  EXPECT_EQ(first.count, 2u);
+  pb::WorldTick decoded;
+  ASSERT_TRUE(decoded.ParseFromString(*first.wire));
+  ASSERT_EQ(decoded.frames_size(), 2);
+  EXPECT_EQ(decoded.frames(0).character_id(), "ann");  // in character order
+  EXPECT_EQ(decoded.frames(1).character_id(), "cy");
+  const auto other = tick.framesOf(service::framesKey({"bob"}), {"bob"});
+  EXPECT_NE(other.wire.get(), first.wire.get());
+  EXPECT_EQ(other.count, 1u);
+  // Ids that would run together without a separator are different sets.
+  EXPECT_NE(service::framesKey({"a", "bc"}), service::framesKey({"ab", "c"}));
+}
+
 // GetWorld with include_state: what a viewer draws, objects and characters as they are now.
 TEST_F(ServiceTest, GetWorldReturnsStateOnRequest) {
   const std::string t = createWorld("w");
