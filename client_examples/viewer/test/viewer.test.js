@@ -13,10 +13,13 @@ const url = process.env.GAZECAST_VIEWER_URL;
 const shots = process.env.GAZECAST_SCREENSHOTS ?? tmpdir();
 const character = process.env.GAZECAST_VIEWER_CHARACTER ?? 'walker';
 
-// Distinct colours in a PNG's raw pixels, as a cheap "is anything drawn" measure.
-async function distinctColours(page, path) {
+// Takes a screenshot and measures it: how many distinct colours it has (is anything drawn),
+// and how many pixels of the two views (left of the side panel) have the colour the viewer
+// gives the immediate channel (#ff5a4e: the gaze ray and the focus glow of an Immediate).
+async function measure(page, path) {
   const png = await page.screenshot({ path });
-  return page.evaluate(async (b64) => {
+  const panelLeft = await page.evaluate(() => document.getElementById('panel').getBoundingClientRect().left);
+  return page.evaluate(async ({ b64, panelLeft }) => {
     const image = new Image();
     image.src = `data:image/png;base64,${b64}`;
     await image.decode();
@@ -25,9 +28,15 @@ async function distinctColours(page, path) {
     context.drawImage(image, 0, 0);
     const data = context.getImageData(0, 0, image.width, image.height).data;
     const colours = new Set();
-    for (let i = 0; i < data.length; i += 4 * 7) colours.add((data[i] << 16) | (data[i + 1] << 8) | data[i + 2]);
-    return colours.size;
-  }, png.toString('base64'));
+    let immediate = 0;
+    for (let i = 0; i < data.length; i += 4) {
+      const [r, g, b] = [data[i], data[i + 1], data[i + 2]];
+      if (i % 28 === 0) colours.add((r << 16) | (g << 8) | b);
+      const x = (i / 4) % image.width;
+      if (x < panelLeft && Math.abs(r - 255) < 30 && Math.abs(g - 90) < 30 && Math.abs(b - 78) < 30) immediate += 1;
+    }
+    return { colours: colours.size, immediate };
+  }, { b64: png.toString('base64'), panelLeft });
 }
 
 test('a character turns its head to an object glanced at from the menu', { timeout: 90000 }, async () => {
@@ -47,8 +56,8 @@ test('a character turns its head to an object glanced at from the menu', { timeo
     assert.deepEqual(errors, []);
     assert.ok(Object.keys(await page.evaluate(() => window.gazecast.objects)).length > 0, 'objects drawn');
 
-    const coloursBefore = await distinctColours(page, join(shots, 'viewer-before.png'));
-    assert.ok(coloursBefore > 50, `the page draws something (${coloursBefore} colours)`);
+    const before = await measure(page, join(shots, 'viewer-before.png'));
+    assert.ok(before.colours > 50, `the page draws something (${before.colours} colours)`);
 
     // An object well to one side of the character: the head must turn to look at it.
     const findTarget = (c) => {
@@ -74,7 +83,7 @@ test('a character turns its head to an object glanced at from the menu', { timeo
     // Walkers pass objects all the time; wait (bounded) until one is well to a side.
     const handle = await page.waitForFunction(findTarget, character, { timeout: 20000 });
     const target = await handle.jsonValue();
-    const before = await page.evaluate((c) => window.gazecast.frames[c].head.yaw_deg, character);
+    const yawBefore = await page.evaluate((c) => window.gazecast.frames[c].head.yaw_deg, character);
 
     // Open the menu by clicking the object in the top view, then choose Gaze.
     const at = await page.evaluate((id) => window.gazecast.screenPositionOf(id, 'top'), target.id);
@@ -94,12 +103,17 @@ test('a character turns its head to an object glanced at from the menu', { timeo
     const after = await page.evaluate((c) => window.gazecast.frames[c], character);
     assert.equal(after.focus.object_id, target.id);
     assert.equal(after.source, 'SOURCE_IMMEDIATE');
-    assert.ok(Math.sign(after.head.yaw_deg) === Math.sign(target.bearing) && Math.abs(after.head.yaw_deg - before) > 10,
-      `head yaw ${before.toFixed(1)} -> ${after.head.yaw_deg.toFixed(1)} toward a bearing of ${target.bearing.toFixed(1)}`);
+    assert.ok(Math.sign(after.head.yaw_deg) === Math.sign(target.bearing) && Math.abs(after.head.yaw_deg - yawBefore) > 10,
+      `head yaw ${yawBefore.toFixed(1)} -> ${after.head.yaw_deg.toFixed(1)} toward a bearing of ${target.bearing.toFixed(1)}`);
     assert.equal(await page.textContent('#source'), 'immediate');
     assert.equal(await page.textContent('#focus'), target.id);
-    const coloursAfter = await distinctColours(page, join(shots, 'viewer-after.png'));
-    assert.ok(coloursAfter > 50, `the page draws something (${coloursAfter} colours)`);
+    // The screenshot shows it too: the immediate channel's colour appears in the views.
+    console.log(`screenshots: ${before.colours} colours, ${before.immediate} immediate-coloured pixels before`);
+    const shown = await measure(page, join(shots, 'viewer-after.png'));
+    console.log(`screenshots: ${shown.colours} colours, ${shown.immediate} immediate-coloured pixels after`);
+    assert.ok(shown.colours > 50, `the page draws something (${shown.colours} colours)`);
+    assert.ok(shown.immediate > 100 && shown.immediate > 3 * before.immediate,
+      `immediate-coloured pixels in the views: ${before.immediate} before, ${shown.immediate} after`);
 
     // A profile slider updates the character live.
     await page.evaluate(() => { window.gazecast.lastReply = null; });
