@@ -51,8 +51,7 @@ if(GAZECAST_BUILD_SERVICE)
   set_tests_properties(clients.python PROPERTIES LABELS clients TIMEOUT 180)
   add_test(NAME clients.browser
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/clients/browser_clients.sh
-      $<TARGET_FILE:gazecast-server> $<TARGET_FILE_DIR:columns_walk>
-      ${PROJECT_BINARY_DIR}/screenshots)
+      $<TARGET_FILE:gazecast-server> ${PROJECT_BINARY_DIR}/screenshots)
   set_tests_properties(clients.browser PROPERTIES LABELS clients TIMEOUT 240)
   # The containerized rig's topology on loopback: nginx routing to three replicas.
   add_test(NAME clients.router

@@ -1,10 +1,9 @@
 #!/usr/bin/env bash
 # The Node bridge and the viewer against a real gazecast-server:
-#   browser_clients.sh GAZECAST_SERVER_BIN EXAMPLES_BIN_DIR [SCREENSHOT_DIR]
+#   browser_clients.sh GAZECAST_SERVER_BIN [SCREENSHOT_DIR]
 # The bridge test talks WebSocket to the bridge; the viewer test loads the page in headless
 # Chromium (Debian's /usr/bin/chromium, driven by playwright-core).
 GAZECAST_SERVER_BIN=$1
-examples=$2
 here=$(cd "$(dirname "$0")" && pwd)
 root=$here/../..
 source "$here/lib.sh"
@@ -14,13 +13,13 @@ for dir in node viewer; do
   [[ -d $root/client_examples/$dir/node_modules ]] || { echo "run scripts/setup.sh first (npm packages of client_examples/$dir)" >&2; exit 1; }
 done
 
-# start_bridge TOKEN: a bridge on a free port; sets BRIDGE_PORT.
+# start_bridge TOKEN [WORLD]: a bridge on a free port; sets BRIDGE_PORT.
 start_bridge() {
   local log
   log=$(mktemp)
   server_logs+=("$log")
   node "$root/client_examples/node/bridge.js" --server "127.0.0.1:$SERVER_PORT" --token "$1" \
-    --listen 127.0.0.1:0 >"$log" 2>&1 &
+    --world "${2:-columns}" --listen 127.0.0.1:0 >"$log" 2>&1 &
   node_pids+=($!)
   BRIDGE_PORT=""
   for _ in $(seq 200); do
@@ -37,11 +36,11 @@ start_server --world-token demo
 start_bridge demo
 (cd "$root/client_examples/node" && GAZECAST_BRIDGE_URL="ws://127.0.0.1:$BRIDGE_PORT/ws" node --test test/)
 
-# The viewer, with the demo's two walkers walking up and down the columns.
-"$examples/columns_walk" --server "127.0.0.1:$SERVER_PORT" --world columns --token demo \
-  --seconds 600 >/dev/null &
-node_pids+=($!)
+# The viewer, on a room where a character stands among objects (nothing moves, so what the
+# test aims at stays where it was when the test chose it).
+start_server --world-scene "$here/viewer_room.json" --world-id room --world-token demo
+start_bridge demo room
 (cd "$root/client_examples/viewer" &&
-  GAZECAST_VIEWER_URL="http://127.0.0.1:$BRIDGE_PORT/?character=looks-ahead" \
-  GAZECAST_VIEWER_CHARACTER=looks-ahead GAZECAST_SCREENSHOTS="${3:-$(mktemp -d)}" node --test test/)
+  GAZECAST_VIEWER_URL="http://127.0.0.1:$BRIDGE_PORT/?character=ann" \
+  GAZECAST_VIEWER_CHARACTER=ann GAZECAST_SCREENSHOTS="${2:-$(mktemp -d)}" node --test test/)
 echo "browser clients: all passed"

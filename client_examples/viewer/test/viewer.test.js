@@ -11,10 +11,10 @@ import { chromium } from 'playwright-core';
 
 const url = process.env.GAZECAST_VIEWER_URL;
 const shots = process.env.GAZECAST_SCREENSHOTS ?? tmpdir();
-const character = process.env.GAZECAST_VIEWER_CHARACTER ?? 'walker';
+const character = process.env.GAZECAST_VIEWER_CHARACTER ?? 'ann';
 
 // Takes a screenshot and measures it: how many distinct colours it has (is anything drawn),
-// and how many pixels of the two views (left of the side panel) have the colour the viewer
+// and how many pixels of the two views (left of the side panel) are the red the viewer
 // gives the immediate channel (#ff5a4e: the gaze ray and the focus glow of an Immediate).
 async function measure(page, path) {
   const png = await page.screenshot({ path });
@@ -33,7 +33,9 @@ async function measure(page, path) {
       const [r, g, b] = [data[i], data[i + 1], data[i + 2]];
       if (i % 28 === 0) colours.add((r << 16) | (g << 8) | b);
       const x = (i / 4) % image.width;
-      if (x < panelLeft && Math.abs(r - 255) < 30 && Math.abs(g - 90) < 30 && Math.abs(b - 78) < 30) immediate += 1;
+      // Red, as the immediate channel is drawn (lit, blended): not the orange of monitors,
+      // the gold of objects or the skin of heads, which all have far more green.
+      if (x < panelLeft && r > 150 && g < 140 && r > g + 70 && r > b + 70) immediate += 1;
     }
     return { colours: colours.size, immediate };
   }, { b64: png.toString('base64'), panelLeft });
@@ -59,13 +61,11 @@ test('a character turns its head to an object glanced at from the menu', { timeo
     const before = await measure(page, join(shots, 'viewer-before.png'));
     assert.ok(before.colours > 50, `the page draws something (${before.colours} colours)`);
 
-    // An object well to one side of the character: the head must turn to look at it.
+    // An object well to one side of the character, away from where it looks now: the head
+    // must turn to look at it.
     const findTarget = (c) => {
       const s = window.gazecast;
       const pose = s.bodies[c].pose;
-      // Not about to turn at a row end (the columns run from z = 0 to 25 m).
-      const forward = Math.cos((pose.heading_deg * Math.PI) / 180);
-      if ((forward > 0 && pose.position_m.z > 20) || (forward < 0 && pose.position_m.z < 5)) return null;
       let best = null;
       for (const [id, o] of Object.entries(s.objects)) {
         const dx = o.state.position_m.x - pose.position_m.x;
@@ -74,13 +74,15 @@ test('a character turns its head to an object glanced at from the menu', { timeo
         const b = ((bearing + 540) % 360) - 180;
         // Ahead by at least 1.5 m, so it stays in front (R9 refuses what is too close).
         const ahead = Math.hypot(dx, dz) * Math.cos((b * Math.PI) / 180);
-        if (Math.abs(b) > 30 && Math.abs(b) < 75 && ahead > 1.5 && (!best || Math.hypot(dx, dz) < best.distance)) {
+        // Away from where the head points now, so the turn is the request's doing.
+        const away = Math.abs(b - s.frames[c].head.yaw_deg) > 25;
+        if (Math.abs(b) > 30 && Math.abs(b) < 75 && ahead > 1.5 && away && (!best || Math.hypot(dx, dz) < best.distance)) {
           best = { id, bearing: b, distance: Math.hypot(dx, dz) };
         }
       }
       return best;
     };
-    // Walkers pass objects all the time; wait (bounded) until one is well to a side.
+    // If the character walks, wait (bounded) until an object is well to a side.
     const handle = await page.waitForFunction(findTarget, character, { timeout: 20000 });
     const target = await handle.jsonValue();
     const yawBefore = await page.evaluate((c) => window.gazecast.frames[c].head.yaw_deg, character);
