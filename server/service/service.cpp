@@ -268,46 +268,74 @@ class WatchStream final : public grpc::ServerWriteReactor<grpc::ByteBuffer>,
 Status applySnapshot(WorldHost& host, const pb::PushSnapshotRequest& request,
                      pb::PushSnapshotResponse* response);
 
-class SnapshotStream final : public grpc::ServerReadReactor<pb::StreamSnapshotsRequest> {
+// Owned by itself and by whatever is about to touch it (a posted apply, the registry of
+// client streams) through shared_ptr, so a Finish from closeAll can never leave a posted
+// apply with a deleted stream. Finish happens once, whoever gets there first.
+class SnapshotStream final : public grpc::ServerReadReactor<pb::StreamSnapshotsRequest>,
+                             public ClientStreams::Stream,
+                             public std::enable_shared_from_this<SnapshotStream> {
  public:
   SnapshotStream(std::shared_ptr<WorldHost> host, pb::StreamSnapshotsResponse* response,
-                 OpenCalls& open_calls)
-      : open_calls_(open_calls), host_(std::move(host)), response_(response) {
+                 OpenCalls& open_calls, ClientStreams& registry)
+      : open_calls_(open_calls), registry_(registry), host_(std::move(host)), response_(response) {
     open_calls_.enter();
+  }
+  // After construction, as shared_from_this needs an owner.
+  void start() {
+    self_ = shared_from_this();
+    registry_.add(self_);
+    std::lock_guard lock(mutex_);
     StartRead(&request_);
   }
   void OnReadDone(bool ok) override {
     if (!ok) {
-      Finish(Status::OK);  // the client finished its stream
+      end(Status::OK);  // the client finished its stream (or it was ended)
       return;
     }
-    host_->post([this] {
-      if (host_->closed()) {
-        Finish(Status(StatusCode::UNAVAILABLE, "world '" + host_->id() + "' is closed"));
-        return;
-      }
-      pb::PushSnapshotResponse one;
-      const Status status = applySnapshot(*host_, request_.snapshot(), &one);
-      if (!status.ok()) {
-        Finish(Status(status.error_code(), "snapshot " + std::to_string(response_->applied()) +
-                                               ": " + status.error_message()));
-        return;
-      }
-      response_->set_applied(response_->applied() + 1);
-      response_->set_last_applies_at_tick(one.applies_at_tick());
-      StartRead(&request_);
-    });
+    host_->post([self = shared_from_this()] { self->apply(); });
+  }
+  void end(const Status& status) override {
+    std::lock_guard lock(mutex_);
+    if (finished_) return;
+    finished_ = true;
+    Finish(status);
   }
   void OnDone() override {
+    registry_.remove(this);
     open_calls_.leave();
-    delete this;
+    self_.reset();  // the last owner, unless an apply is still queued
   }
 
  private:
+  // On the world's strand: one message, then the next read.
+  void apply() {
+    if (host_->closed()) {
+      end(Status(StatusCode::UNAVAILABLE, "world '" + host_->id() + "' is closed"));
+      return;
+    }
+    std::lock_guard lock(mutex_);
+    if (finished_) return;
+    pb::PushSnapshotResponse one;
+    const Status status = applySnapshot(*host_, request_.snapshot(), &one);
+    if (!status.ok()) {
+      finished_ = true;
+      Finish(Status(status.error_code(), "snapshot " + std::to_string(response_->applied()) + ": " +
+                                             status.error_message()));
+      return;
+    }
+    response_->set_applied(response_->applied() + 1);
+    response_->set_last_applies_at_tick(one.applies_at_tick());
+    StartRead(&request_);
+  }
+
   OpenCalls& open_calls_;
+  ClientStreams& registry_;
   std::shared_ptr<WorldHost> host_;
   pb::StreamSnapshotsResponse* response_;
   pb::StreamSnapshotsRequest request_;
+  std::recursive_mutex mutex_;  // Finish and StartRead, from gRPC's threads and the strand
+  bool finished_ = false;
+  std::shared_ptr<SnapshotStream> self_;
 };
 
 // A snapshot applies whole or not at all: everything is checked before anything changes.
@@ -523,6 +551,7 @@ void GazecastService::closeAll() {
     });
   }
   for (auto& f : done) f.wait();
+  client_streams_.endAll(Status(StatusCode::UNAVAILABLE, "the server is shutting down"));
 }
 
 grpc::ServerUnaryReactor* GazecastService::CreateWorld(grpc::CallbackServerContext* context,
@@ -733,7 +762,10 @@ grpc::ServerReadReactor<pb::StreamSnapshotsRequest>* GazecastService::StreamSnap
     return new Refused(
         world_id.empty() ? invalid("StreamSnapshots needs 'x-gazecast-world' metadata") : *status);
   }
-  return new SnapshotStream(std::get<std::shared_ptr<WorldHost>>(found), response, open_calls_);
+  auto stream = std::make_shared<SnapshotStream>(std::get<std::shared_ptr<WorldHost>>(found),
+                                                 response, open_calls_, client_streams_);
+  stream->start();
+  return stream.get();
 }
 
 namespace {

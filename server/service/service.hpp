@@ -12,6 +12,7 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <set>
 #include <string>
 
 namespace gazecast::service {
@@ -54,6 +55,38 @@ class OpenCalls {
   int open_ = 0;
 };
 
+// Streams that wait on their client rather than on a world (StreamSnapshots between two
+// messages), so closing the worlds does not end them: closeAll ends them through here.
+class ClientStreams {
+ public:
+  class Stream {
+   public:
+    virtual ~Stream() = default;
+    virtual void end(const grpc::Status& status) = 0;
+  };
+  void add(const std::shared_ptr<Stream>& stream) {
+    std::lock_guard lock(mutex_);
+    open_.insert(stream);
+  }
+  void remove(const Stream* stream) {
+    std::lock_guard lock(mutex_);
+    std::erase_if(open_, [stream](const auto& s) { return s.get() == stream; });
+  }
+  /// Ends every open stream with `status` (outside the lock: end() may call remove()).
+  void endAll(const grpc::Status& status) {
+    std::set<std::shared_ptr<Stream>> open;
+    {
+      std::lock_guard lock(mutex_);
+      open = open_;
+    }
+    for (const auto& s : open) s->end(status);
+  }
+
+ private:
+  std::mutex mutex_;
+  std::set<std::shared_ptr<Stream>> open_;
+};
+
 // Watch is a raw method: its messages are assembled from bytes shared by all watchers.
 class GazecastService final
     : public pb::Gazecast::WithRawCallbackMethod_Watch<pb::Gazecast::CallbackService> {
@@ -65,8 +98,9 @@ class GazecastService final
   std::variant<std::string, grpc::Status> createWorld(const pb::CreateWorldRequest& request,
                                                       const std::string& fixed_token = {});
   std::shared_ptr<WorldHost> findWorld(const std::string& id) const;
-  /// Closes every world: CANCELLED for every live request, a status for every watcher.
-  /// Blocks until each world's strand has done it.
+  /// Closes every world: CANCELLED for every live request, a status for every watcher;
+  /// then ends every open StreamSnapshots with UNAVAILABLE. Blocks until each world's
+  /// strand has done it.
   void closeAll();
   /// Waits until every call this service started has been answered, or `deadline`.
   bool waitForOpenCalls(std::chrono::steady_clock::time_point deadline) {
@@ -128,6 +162,7 @@ class GazecastService final
   mutable std::mutex mutex_;
   std::map<std::string, std::shared_ptr<WorldHost>> worlds_;
   OpenCalls open_calls_;
+  ClientStreams client_streams_;
 };
 
 }  // namespace gazecast::service

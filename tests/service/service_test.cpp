@@ -493,7 +493,19 @@ TEST_F(ServiceTest, ShutdownCancelsRequestsAndEndsStreams) {
   pb::WatchResponse message;
   ASSERT_TRUE(reader->Read(&message));  // registered
 
-  auto stopping = std::async(std::launch::async, [&] { server_->shutdown(); });
+  // A snapshot stream that waits on its client (one message sent, then idle).
+  auto snapshots_context = with(t);
+  snapshots_context->AddMetadata("x-gazecast-world", "w");
+  pb::StreamSnapshotsResponse summary;
+  auto writer = stub_->StreamSnapshots(snapshots_context.get(), &summary);
+  pb::StreamSnapshotsRequest one;
+  one.mutable_snapshot()->set_world_id("w");
+  ASSERT_TRUE(writer->Write(one));
+
+  // A deadline far beyond the test: shutdown must not wait it out once all is answered.
+  const auto started = std::chrono::steady_clock::now();
+  auto stopping =
+      std::async(std::launch::async, [&] { server_->shutdown(std::chrono::seconds(600)); });
   bool cancelled = false;
   while (reader->Read(&message)) {
     for (const auto& e : message.tick().events()) {
@@ -504,9 +516,13 @@ TEST_F(ServiceTest, ShutdownCancelsRequestsAndEndsStreams) {
     }
   }
   const grpc::Status status = reader->Finish();
+  const grpc::Status snapshots_status = writer->Finish();
   stopping.get();
+  EXPECT_LT(std::chrono::steady_clock::now() - started, std::chrono::seconds(60));
   EXPECT_TRUE(cancelled);
   EXPECT_EQ(status.error_code(), StatusCode::UNAVAILABLE);
+  EXPECT_EQ(snapshots_status.error_code(), StatusCode::UNAVAILABLE)
+      << snapshots_status.error_message();
 }
 
 std::string httpGet(int port, const std::string& path) {
