@@ -79,25 +79,33 @@ std::unique_ptr<grpc::ClientContext> authorized(const std::string& token) {
 }
 
 // Counts the frames of a serialised WatchResponse by walking its wire format, without
-// building messages: WatchResponse.tick (1) is a WorldTick whose field 1 repeats frames.
+// building messages: its `tick` is a WorldTick whose `frames` repeat.
 std::uint64_t countFrames(const grpc::ByteBuffer& buffer, std::uint32_t* skipped) {
+  using google::protobuf::internal::WireFormatLite;
+  constexpr auto kLengthDelimited = WireFormatLite::WIRETYPE_LENGTH_DELIMITED;
+  static const std::uint32_t kTick =
+      WireFormatLite::MakeTag(pb::WatchResponse::kTickFieldNumber, kLengthDelimited);
+  static const std::uint32_t kSkipped = WireFormatLite::MakeTag(
+      pb::WatchResponse::kSkippedTicksFieldNumber, WireFormatLite::WIRETYPE_VARINT);
+  static const std::uint32_t kFrame =
+      WireFormatLite::MakeTag(pb::WorldTick::kFramesFieldNumber, kLengthDelimited);
   grpc::Slice slice;
   if (!buffer.DumpToSingleSlice(&slice).ok()) return 0;
   google::protobuf::io::CodedInputStream in(slice.begin(), static_cast<int>(slice.size()));
   std::uint64_t frames = 0;
   for (std::uint32_t tag = in.ReadTag(); tag != 0; tag = in.ReadTag()) {
-    if (tag == ((1u << 3) | 2u)) {
+    if (tag == kTick) {
       std::uint32_t length = 0;
       if (!in.ReadVarint32(&length)) return frames;
       const auto limit = in.PushLimit(static_cast<int>(length));
       for (std::uint32_t inner = in.ReadTag(); inner != 0; inner = in.ReadTag()) {
-        if (inner == ((3u << 3) | 2u)) ++frames;
-        if (!google::protobuf::internal::WireFormatLite::SkipField(&in, inner)) return frames;
+        if (inner == kFrame) ++frames;
+        if (!WireFormatLite::SkipField(&in, inner)) return frames;
       }
       in.PopLimit(limit);
-    } else if (tag == (2u << 3)) {
+    } else if (tag == kSkipped) {
       in.ReadVarint32(skipped);
-    } else if (!google::protobuf::internal::WireFormatLite::SkipField(&in, tag)) {
+    } else if (!WireFormatLite::SkipField(&in, tag)) {
       return frames;
     }
   }

@@ -111,7 +111,6 @@ class WatchStream final : public grpc::ServerWriteReactor<grpc::ByteBuffer>,
       : open_calls_(open_calls),
         host_(std::move(host)),
         characters_(request.character_ids().begin(), request.character_ids().end()),
-        characters_key_(framesKey(characters_)),
         requesters_(request.requesters().begin(), request.requesters().end()),
         max_backlog_(max_backlog) {
     open_calls_.enter();
@@ -213,7 +212,7 @@ class WatchStream final : public grpc::ServerWriteReactor<grpc::ByteBuffer>,
       frames = latest_->frames_wire;
       frame_count = static_cast<std::size_t>(latest_->frames.frames_size());
     } else {
-      const auto subset = latest_->framesOf(characters_key_, characters_);
+      const auto subset = latest_->framesOf(characters_);
       frames = subset.wire;
       frame_count = subset.count;
     }
@@ -247,7 +246,6 @@ class WatchStream final : public grpc::ServerWriteReactor<grpc::ByteBuffer>,
   OpenCalls& open_calls_;
   std::shared_ptr<WorldHost> host_;
   std::set<std::string> characters_;
-  std::string characters_key_;
   std::unordered_set<std::string> requesters_;
   std::size_t max_backlog_;
   std::int64_t ticks_per_message_ = 1;
@@ -268,9 +266,9 @@ class WatchStream final : public grpc::ServerWriteReactor<grpc::ByteBuffer>,
 Status applySnapshot(WorldHost& host, const pb::PushSnapshotRequest& request,
                      pb::PushSnapshotResponse* response);
 
-// Owned by itself and by whatever is about to touch it (a posted apply, the registry of
-// client streams) through shared_ptr, so a Finish from closeAll can never leave a posted
-// apply with a deleted stream. Finish happens once, whoever gets there first.
+// Owned through shared_ptr by the registry of client streams until OnDone, and by any
+// posted apply, so a Finish from closeAll can never leave an apply with a deleted stream.
+// Finish happens once (end()), whoever gets there first.
 class SnapshotStream final : public grpc::ServerReadReactor<pb::StreamSnapshotsRequest>,
                              public ClientStreams::Stream,
                              public std::enable_shared_from_this<SnapshotStream> {
@@ -282,8 +280,7 @@ class SnapshotStream final : public grpc::ServerReadReactor<pb::StreamSnapshotsR
   }
   // After construction, as shared_from_this needs an owner.
   void start() {
-    self_ = shared_from_this();
-    registry_.add(self_);
+    registry_.add(shared_from_this());
     std::lock_guard lock(mutex_);
     StartRead(&request_);
   }
@@ -301,26 +298,25 @@ class SnapshotStream final : public grpc::ServerReadReactor<pb::StreamSnapshotsR
     Finish(status);
   }
   void OnDone() override {
+    OpenCalls& calls = open_calls_;  // the registry may hold the last owner of `this`
     registry_.remove(this);
-    open_calls_.leave();
-    self_.reset();  // the last owner, unless an apply is still queued
+    calls.leave();
   }
 
  private:
   // On the world's strand: one message, then the next read.
   void apply() {
+    std::lock_guard lock(mutex_);
+    if (finished_) return;
     if (host_->closed()) {
       end(Status(StatusCode::UNAVAILABLE, "world '" + host_->id() + "' is closed"));
       return;
     }
-    std::lock_guard lock(mutex_);
-    if (finished_) return;
     pb::PushSnapshotResponse one;
     const Status status = applySnapshot(*host_, request_.snapshot(), &one);
     if (!status.ok()) {
-      finished_ = true;
-      Finish(Status(status.error_code(), "snapshot " + std::to_string(response_->applied()) + ": " +
-                                             status.error_message()));
+      end(Status(status.error_code(), "snapshot " + std::to_string(response_->applied()) + ": " +
+                                          status.error_message()));
       return;
     }
     response_->set_applied(response_->applied() + 1);
@@ -333,9 +329,8 @@ class SnapshotStream final : public grpc::ServerReadReactor<pb::StreamSnapshotsR
   std::shared_ptr<WorldHost> host_;
   pb::StreamSnapshotsResponse* response_;
   pb::StreamSnapshotsRequest request_;
-  std::recursive_mutex mutex_;  // Finish and StartRead, from gRPC's threads and the strand
+  std::recursive_mutex mutex_;  // end() within apply(); gRPC's threads and the strand
   bool finished_ = false;
-  std::shared_ptr<SnapshotStream> self_;
 };
 
 // A snapshot applies whole or not at all: everything is checked before anything changes.
@@ -909,11 +904,7 @@ grpc::ServerWriteReactor<grpc::ByteBuffer>* GazecastService::Watch(
       std::make_shared<WatchStream>(host, request, options_.max_event_backlog, open_calls_);
   stream->hold(stream);
   host->post([host, stream] {
-    if (host->closed()) {
-      stream->end(Status(StatusCode::UNAVAILABLE, "world '" + host->id() + "' is closed"));
-    } else if (!host->addWatcher(stream)) {
-      stream->end(Status(StatusCode::RESOURCE_EXHAUSTED, "the world has its limit of watchers"));
-    }
+    if (Status refused = host->addWatcher(stream); !refused.ok()) stream->end(refused);
   });
   return stream.get();
 }

@@ -99,10 +99,9 @@ pb::WorldInfo WorldHost::info() const {
   return info;
 }
 
-TickData::Subset TickData::framesOf(const std::string& key,
-                                    const std::set<std::string>& characters) const {
+TickData::Subset TickData::framesOf(const std::set<std::string>& characters) const {
   std::lock_guard lock(subsets_mutex_);
-  auto [it, fresh] = subsets_.try_emplace(key);
+  auto [it, fresh] = subsets_.try_emplace(characters);
   if (fresh) {
     pb::WorldTick subset;
     for (const auto& f : frames.frames()) {
@@ -112,12 +111,6 @@ TickData::Subset TickData::framesOf(const std::string& key,
     it->second.wire = std::make_shared<const std::string>(subset.SerializeAsString());
   }
   return it->second;
-}
-
-std::string framesKey(const std::set<std::string>& characters) {
-  std::string key;
-  for (const auto& c : characters) key.append(c).push_back('\0');  // ids hold no NUL
-  return key;
 }
 
 TickPtr WorldHost::convert(const StepResult& result) const {
@@ -155,12 +148,15 @@ void WorldHost::runTicks(std::uint32_t ticks, std::vector<TickPtr>* out) {
   }
 }
 
-bool WorldHost::addWatcher(const std::shared_ptr<WatchSink>& sink) {
-  if (closed_ || watchers_.size() >= limits_.max_watchers) return false;
+grpc::Status WorldHost::addWatcher(const std::shared_ptr<WatchSink>& sink) {
+  if (closed_) return {grpc::StatusCode::UNAVAILABLE, "world '" + id() + "' is closed"};
+  if (watchers_.size() >= limits_.max_watchers) {
+    return {grpc::StatusCode::RESOURCE_EXHAUSTED, "the world has its limit of watchers"};
+  }
   watchers_.push_back(sink);
   metrics_->watchers += 1;
   if (last_tick_) sink->deliver(last_tick_);  // a late joiner starts from the current state
-  return true;
+  return grpc::Status::OK;
 }
 
 void WorldHost::removeWatcher(const WatchSink* sink) {

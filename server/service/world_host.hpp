@@ -41,20 +41,17 @@ struct TickData {
 
   /// The frames of some characters only, on the wire like `frames_wire`, with their count.
   /// The first watcher of a set of characters to send this tick serialises them; every
-  /// other watcher of the same set (the same `key`, see framesKey) shares those bytes.
+  /// other watcher of the same set shares those bytes.
   struct Subset {
     std::shared_ptr<const std::string> wire;
     std::size_t count = 0;
   };
-  Subset framesOf(const std::string& key, const std::set<std::string>& characters) const;
+  Subset framesOf(const std::set<std::string>& characters) const;
 
  private:
   mutable std::mutex subsets_mutex_;
-  mutable std::map<std::string, Subset> subsets_;
+  mutable std::map<std::set<std::string>, Subset> subsets_;
 };
-
-/// The key of a set of characters for TickData::framesOf.
-std::string framesKey(const std::set<std::string>& characters);
 using TickPtr = std::shared_ptr<const TickData>;
 
 /// The host's side of a Watch stream. deliver() and end() are called on the world's strand.
@@ -98,13 +95,13 @@ class WorldHost : public std::enable_shared_from_this<WorldHost> {
   pb::WorldInfo info() const;
   /// Takes one call from the world's request budget (a token bucket); false when empty.
   bool admitRequest();
-  /// True once close() has run: no more ticks, watchers or snapshots.
+  /// True once close() has run: no more ticks, watchers or snapshots. On the strand.
   bool closed() const { return closed_; }
   /// Computes `ticks` ticks now, handing each to the watchers; appends them to `out`.
   void runTicks(std::uint32_t ticks, std::vector<TickPtr>* out);
-  /// Adds a watcher (false at the watcher limit); it first gets the last tick, if any, as
-  /// the current state.
-  bool addWatcher(const std::shared_ptr<WatchSink>& sink);
+  /// Adds a watcher, which first gets the last tick, if any, as the current state; else
+  /// why not (UNAVAILABLE once closed, RESOURCE_EXHAUSTED at the watcher limit).
+  grpc::Status addWatcher(const std::shared_ptr<WatchSink>& sink);
   void removeWatcher(const WatchSink* sink);
   /// Cancels every live request (R15 CANCELLED with the reason), delivers those events,
   /// ends every watcher with `status` and stops the timer.

@@ -255,8 +255,8 @@ TEST(TickDataTest, FramesOfASetAreSerialisedOnceAndShared) {
   service::TickData tick;
   for (const char* id : {"ann", "bob", "cy"}) tick.frames.add_frames()->set_character_id(id);
   const std::set<std::string> pair{"cy", "ann"};
-  const auto first = tick.framesOf(service::framesKey(pair), pair);
-  const auto again = tick.framesOf(service::framesKey({"ann", "cy"}), {"ann", "cy"});
+  const auto first = tick.framesOf(pair);
+  const auto again = tick.framesOf({"ann", "cy"});
   EXPECT_EQ(first.wire.get(), again.wire.get());  // the same bytes, not a copy
   EXPECT_EQ(first.count, 2u);
   pb::WorldTick decoded;
@@ -264,11 +264,13 @@ TEST(TickDataTest, FramesOfASetAreSerialisedOnceAndShared) {
   ASSERT_EQ(decoded.frames_size(), 2);
   EXPECT_EQ(decoded.frames(0).character_id(), "ann");  // in character order
   EXPECT_EQ(decoded.frames(1).character_id(), "cy");
-  const auto other = tick.framesOf(service::framesKey({"bob"}), {"bob"});
+  const auto other = tick.framesOf({"bob"});
   EXPECT_NE(other.wire.get(), first.wire.get());
   EXPECT_EQ(other.count, 1u);
   // Ids that would run together without a separator are different sets.
-  EXPECT_NE(service::framesKey({"a", "bc"}), service::framesKey({"ab", "c"}));
+  tick.frames.add_frames()->set_character_id("a");
+  tick.frames.add_frames()->set_character_id("bc");
+  EXPECT_NE(tick.framesOf({"a", "bc"}).wire.get(), tick.framesOf({"ab", "c"}).wire.get());
 }
 
 // GetWorld with include_state: what a viewer draws, objects and characters as they are now.
