@@ -20,6 +20,7 @@ import { fileURLToPath } from 'node:url';
 import { parseArgs } from 'node:util';
 import { WebSocketServer } from 'ws';
 
+import { fanOut } from './fanout.js';
 import { connect } from './gazecast.js';
 
 const here = dirname(fileURLToPath(import.meta.url));
@@ -76,7 +77,7 @@ function watch() {
       const stream = gazecast.watch({ world_id: world, requesters, rate_hz: rateHz });
       setStatus('watching');
       stream.on('data', (message) => {
-        broadcastTick({ type: 'tick', skipped: message.skipped_ticks, ...message.tick });
+        fanOut(browsers, { type: 'tick', skipped: message.skipped_ticks, ...message.tick });
       });
       stream.on('error', (error) => {
         setStatus(`watch ended: ${error.details || error.message}`);
@@ -119,22 +120,6 @@ const browsers = new Set();
 function broadcast(message) {
   const text = JSON.stringify(message);
   for (const ws of browsers) ws.send(text);
-}
-
-// Ticks are latest-wins per browser: while its socket has a backlog, newer ticks replace the
-// waiting one, and the events of skipped ticks ride on the next tick sent.
-function broadcastTick(tick) {
-  for (const ws of browsers) {
-    if (ws.pendingTick) {
-      tick.events = [...ws.pendingTick.events, ...tick.events];
-      tick.awareness = [...ws.pendingTick.awareness, ...tick.awareness];
-    }
-    ws.pendingTick = tick;
-    if (ws.bufferedAmount < 256 * 1024) {
-      ws.send(JSON.stringify(ws.pendingTick));
-      ws.pendingTick = null;
-    }
-  }
 }
 
 const requestCalls = {
