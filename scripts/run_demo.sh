@@ -14,18 +14,7 @@ bash scripts/build.sh build -DCMAKE_BUILD_TYPE=RelWithDebInfo
 echo "== gazecast-sim scenes/columns.json --summary"
 ./build/server/sim/gazecast-sim scenes/columns.json --summary
 
-# wait_for_port LOG: the port a process printed in its {"event":"listening",...} line.
-wait_for_port() {
-  local port=""
-  for _ in $(seq 200); do  # up to 10 s
-    port=$(sed -n 's/.*"event":"listening".*"port":\([0-9]*\).*/\1/p' "$1")
-    [[ -n $port ]] && { echo "$port"; return 0; }
-    sleep 0.05
-  done
-  echo "did not start:" >&2
-  cat "$1" >&2
-  return 1
-}
+source scripts/listening.sh
 
 logs=$(mktemp -d)
 pids=()
@@ -34,7 +23,7 @@ trap 'for p in "${pids[@]}"; do kill -TERM "$p" 2>/dev/null || true; done; wait;
 echo "== gazecast-server (columns world), columns_walk and watch_demo"
 ./build/server/app/gazecast-server --listen 127.0.0.1:0 --world-token demo >"$logs/server" 2>&1 &
 pids+=($!)
-port=$(wait_for_port "$logs/server")
+port=$(wait_for_listening "$logs/server" "${pids[-1]}")
 server=127.0.0.1:$port
 ./build/client_examples/cpp/columns_walk --server "$server" --world columns --token demo \
   --seconds 86400 >"$logs/walk" 2>&1 &
@@ -46,7 +35,7 @@ echo "== viewer"
 node client_examples/node/bridge.js --server "$server" --world columns --token demo \
   --listen "127.0.0.1:${GAZECAST_DEMO_PORT:-8080}" >"$logs/bridge" 2>&1 &
 pids+=($!)
-viewer_port=$(wait_for_port "$logs/bridge")
+viewer_port=$(wait_for_listening "$logs/bridge" "${pids[-1]}")
 echo "gazecast-server: $server (world 'columns', token 'demo')"
 echo "viewer: open http://127.0.0.1:$viewer_port/?character=looks-ahead"
 if [[ -n ${GAZECAST_DEMO_SECONDS:-} ]]; then

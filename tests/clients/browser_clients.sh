@@ -21,13 +21,12 @@ start_bridge() {
   node "$root/client_examples/node/bridge.js" --server "127.0.0.1:$SERVER_PORT" --token "$1" \
     --world "${2:-columns}" --listen 127.0.0.1:0 >"$log" 2>&1 &
   node_pids+=($!)
-  BRIDGE_PORT=""
+  BRIDGE_PORT=$(wait_for_listening "$log" "${node_pids[-1]}")
   for _ in $(seq 200); do
-    BRIDGE_PORT=$(sed -n 's/.*"event":"listening".*"port":\([0-9]*\).*/\1/p' "$log")
-    [[ -n $BRIDGE_PORT ]] && grep -q '"status":"watching"' "$log" && return 0
+    grep -q '"status":"watching"' "$log" && return 0
     sleep 0.05
   done
-  echo "the bridge did not start:" >&2
+  echo "the bridge did not reach its world:" >&2
   cat "$log" >&2
   return 1
 }

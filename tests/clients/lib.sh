@@ -1,6 +1,7 @@
 # Shared by the client-example tests: start a gazecast-server on a free loopback port, check
 # a program's output. Source it; it needs GAZECAST_SERVER_BIN.
 set -euo pipefail
+source "$(dirname "${BASH_SOURCE[0]}")/../../scripts/listening.sh"
 
 server_pids=()
 server_logs=()
@@ -19,16 +20,7 @@ start_server() {
   SERVER_PID=$!
   server_pids+=("$SERVER_PID")
   server_logs+=("$log")
-  SERVER_PORT=""
-  for _ in $(seq 200); do
-    SERVER_PORT=$(sed -n 's/.*"event":"listening".*"port":\([0-9]*\).*/\1/p' "$log")
-    [[ -n $SERVER_PORT ]] && return 0
-    kill -0 "$SERVER_PID" 2>/dev/null || break
-    sleep 0.05
-  done
-  echo "gazecast-server did not start:" >&2
-  cat "$log" >&2
-  return 1
+  SERVER_PORT=$(wait_for_listening "$log" "$SERVER_PID")
 }
 
 # expect NAME TEXT REGEX: fails the test unless TEXT has a line matching REGEX.
