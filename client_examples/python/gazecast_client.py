@@ -32,11 +32,11 @@ class Client:
         self.token = token
         self.world = world
 
-    def metadata(self, *extra):
+    def metadata(self):
         base = (("authorization", "Bearer " + self.token),) if self.token else ()
         if self.world:
             base += (("x-gazecast-world", self.world),)
-        return base + tuple(extra)
+        return base
 
     def call(self, name, request, timeout=10.0):
         """Calls the unary RPC `name`; a failure raises grpc.RpcError with its status."""

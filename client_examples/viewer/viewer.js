@@ -380,8 +380,10 @@ function buildSliders() {
   );
 }
 
-function logEvent(text, tick) {
-  state.events.unshift({ text, tick });
+// The event log, newest first: { text, character (absent: every character's), t, event }.
+function logEvents(...entries) {
+  if (entries.length === 0) return;
+  for (const entry of entries) state.events.unshift(entry);
   state.events.length = Math.min(state.events.length, 200);
   renderEvents();
 }
@@ -426,8 +428,7 @@ async function request(kind, character, object) {
     if (o.outcome === 'OUTCOME_REJECTED') text += ` (${short(o.reason, 'REASON_')})`;
     if (o.outcome === 'OUTCOME_LOCK_BUSY') text += ` (held by ${o.holder_request_id})`;
   }
-  state.events.unshift({ text, character, t: state.lastTick?.t_s });
-  renderEvents();
+  logEvents({ text, character, t: state.lastTick?.t_s });
   return reply;
 }
 state.request = request;
@@ -436,7 +437,7 @@ async function setProfile(character, profile) {
   const reply = await send({ type: 'profile', character, profile });
   state.lastReply = reply;
   if (reply.ok) state.profiles[character] = reply.result.profile;
-  else logEvent(`profile: ${reply.error}`);
+  else logEvents({ text: `profile: ${reply.error}`, character });
   return reply;
 }
 state.setProfile = setProfile;
@@ -459,17 +460,17 @@ function onMessage(m) {
       if (a.aware) set.add(a.object_id);
       else set.delete(a.object_id);
     }
-    for (const e of m.events) {
-      const reason = e.reason !== 'REASON_UNSPECIFIED' ? ` ${short(e.reason, 'REASON_')}` : '';
-      state.events.unshift({
-        text: `${e.request_id} ${short(e.event, 'EVENT_KIND_')}${reason}`,
-        character: e.character_id,
-        t: e.tick / (state.world?.tick_hz || 60),
-        event: e,
-      });
-    }
-    state.events.length = Math.min(state.events.length, 200);
-    if (m.events.length) renderEvents();
+    logEvents(
+      ...m.events.map((e) => {
+        const reason = e.reason !== 'REASON_UNSPECIFIED' ? ` ${short(e.reason, 'REASON_')}` : '';
+        return {
+          text: `${e.request_id} ${short(e.event, 'EVENT_KIND_')}${reason}`,
+          character: e.character_id,
+          t: e.tick / (state.world?.tick_hz || 60),
+          event: e,
+        };
+      }),
+    );
     renderPanel();
   } else if (m.type === 'reply') {
     pending.get(m.id)?.(m);
