@@ -68,7 +68,7 @@ World makeWorld(int characters, int objects, const Layout& layout = {}, std::uin
       o.velocity_m_s = {next() * 2 - 1, 0, next() * 2 - 1};
     }
     o.interest = next();
-    (void)world.upsertObject(o);
+    (void)world.apply(gazecast::cmd::Snapshot::upserting(o));
   }
   if (heap_after_objects != nullptr) {
     world.step();  // builds the spatial indices, which belong to the objects' cost
@@ -81,7 +81,7 @@ World makeWorld(int characters, int objects, const Layout& layout = {}, std::uin
     def.body.heading_deg = next() * 360.0 - 180.0;
     const double h = def.body.heading_deg * 3.14159265358979 / 180.0;
     def.body.velocity_m_s = {1.2 * std::sin(h), 0.0, 1.2 * std::cos(h)};
-    (void)world.addCharacter(def);
+    (void)world.apply(gazecast::cmd::AddCharacter{def, {}});
   }
   return world;
 }

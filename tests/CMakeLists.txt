@@ -29,8 +29,18 @@ gazecast_test_tier(gazecast_scenario_tests scenario
 
 # Service tier: a real server in-process on port 0 and real stubs.
 if(GAZECAST_BUILD_SERVICE)
-  gazecast_test_tier(gazecast_service_tests service service/service_test.cpp)
-  target_link_libraries(gazecast_service_tests PRIVATE gazecast_service gazecast_health_proto)
+  gazecast_test_tier(gazecast_service_tests service
+    service/memory_test.cpp
+    service/operations_test.cpp
+    service/replay_test.cpp
+    service/requests_test.cpp
+    service/shutdown_test.cpp
+    service/tick_wire_test.cpp
+    service/tls_test.cpp
+    service/watch_test.cpp
+    service/worlds_test.cpp)
+  target_link_libraries(gazecast_service_tests
+    PRIVATE gazecast_service gazecast_scene_calls gazecast_health_proto)
 
   # The server as a process: flags, profile files, SIGTERM, reflection.
   gazecast_test_tier(gazecast_process_tests service service/process_test.cpp)

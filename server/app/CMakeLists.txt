@@ -13,6 +13,14 @@ target_link_libraries(gazecast_app
   PUBLIC gazecast_service gazecast_scene
   PRIVATE CLI11::CLI11 gazecast_options)
 
+# A scene as the gRPC calls that replay it (the service tests, record_stepped.py).
+add_library(gazecast_scene_calls scene_calls.cpp)
+target_include_directories(gazecast_scene_calls PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(gazecast_scene_calls
+  PUBLIC gazecast_service gazecast_scene PRIVATE gazecast_options)
+add_executable(gazecast-scene-calls scene_calls_main.cpp)
+target_link_libraries(gazecast-scene-calls PRIVATE gazecast_scene_calls CLI11::CLI11 gazecast_options)
+
 add_executable(gazecast-server main.cpp)
 target_link_libraries(gazecast-server PRIVATE gazecast_app CLI11::CLI11 gazecast_options)
 

@@ -29,7 +29,9 @@ std::optional<std::string> loadPresets(const std::string& directory,
     const auto status = google::protobuf::util::JsonStringToMessage(text.str(), &message);
     if (!status.ok()) return path.string() + ": " + std::string(status.message());
     Profile profile;
-    if (auto problem = convert::applyProfile(message, profile, path.string())) return *problem;
+    if (auto problem = applyParameters(profile, convert::setParameters(message))) {
+      return path.string() + ": " + *problem;
+    }
     presets[path.stem().string()] = profile;
   }
   return std::nullopt;
@@ -46,12 +48,12 @@ std::variant<std::string, grpc::Status> createWorldFromScene(service::GazecastSe
   request.set_tick_hz(scene.world.tick_hz);
   request.set_clock(stepped ? v1::CLOCK_MODE_STEPPED : v1::CLOCK_MODE_REALTIME);
   auto created = service.createWorld(request, token);
-  if (std::holds_alternative<grpc::Status>(created)) return created;
-  auto host = service.findWorld(world_id);
+  if (auto* refused = std::get_if<grpc::Status>(&created)) return *refused;
+  auto& [access_token, world] = std::get<0>(created);
   std::promise<std::optional<std::string>> done;
-  host->post([&] { done.set_value(populateWorld(host->world(), scene)); });
+  world.host->post([&, host = world.host] { done.set_value(populateWorld(host->world(), scene)); });
   if (auto e = done.get_future().get()) return grpc::Status(grpc::StatusCode::INVALID_ARGUMENT, *e);
-  return created;
+  return access_token;
 }
 
 }  // namespace gazecast::app

@@ -9,7 +9,9 @@ add_library(gazecast_core
   src/peripheral_controllers.cpp
   src/perception.cpp
   src/spatial_index.cpp
-  src/world.cpp)
+  src/world.cpp
+  src/world_commands.cpp
+  src/state_hash.cpp)
 add_library(gazecast::core ALIAS gazecast_core)
 target_include_directories(gazecast_core PUBLIC include PRIVATE src)
 target_link_libraries(gazecast_core PUBLIC glm::glm PRIVATE gazecast_options)

@@ -1,13 +1,20 @@
-# The gRPC adapter: proto <-> core conversion, world hosts, the service, the server.
-
-
+# The gRPC adapter, a file per job: auth (tokens, routing key), convert (proto <-> core),
+# world_host (a core world on its strand), tick_wire and tick_fanout (ticks to watchers),
+# world_registry, the two streaming reactors, the thin handlers (service), the server.
 add_library(gazecast_service
+  auth.cpp
   convert.cpp
   log.cpp
   metrics.cpp
-  world_host.cpp
+  open_calls.cpp
+  server.cpp
   service.cpp
-  server.cpp)
+  snapshot_stream.cpp
+  tick_fanout.cpp
+  tick_wire.cpp
+  watch_stream.cpp
+  world_host.cpp
+  world_registry.cpp)
 target_include_directories(gazecast_service PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(gazecast_service
   PUBLIC gazecast::core gazecast_proto gRPC::grpc++ Boost::system spdlog::spdlog

@@ -73,29 +73,21 @@ void toProto(const BodyPose& in, pb::BodyPose* out) {
   out->set_ipd_m(in.ipd_m);
 }
 
-void toCore(const pb::BodyPose& in, BodyPose& out) {
-  out.position_m = toCore(in.position_m());
-  out.heading_deg = in.heading_deg();
-  out.velocity_m_s = toCore(in.velocity_m_s());
-  if (in.has_eye_height_m()) out.eye_height_m = in.eye_height_m();
-  if (in.has_ipd_m()) out.ipd_m = in.ipd_m();
-}
-
-Problem toCore(const pb::Target& in, Target& out, const std::string& where) {
+Status toCore(const pb::Target& in, Target& out, const std::string& where) {
   switch (in.kind_case()) {
     case pb::Target::kObjectId:
       out = Target::object(in.object_id());
-      return std::nullopt;
+      return {};
     case pb::Target::kLocationM:
       out = Target::location(toCore(in.location_m()));
-      return std::nullopt;
+      return {};
     case pb::Target::kLocalDirection:
       out = Target::local(toCore(in.local_direction()));
-      return std::nullopt;
+      return {};
     case pb::Target::KIND_NOT_SET:
       break;
   }
-  return where + ": target must set one of object_id, location_m, local_direction";
+  return Status::invalid(where + ": target must set one of object_id, location_m, local_direction");
 }
 
 Glance toCore(pb::Glance glance) {
@@ -135,7 +127,7 @@ pb::Glance toProto(Glance glance) {
   return pb::GLANCE_DONT_CARE;
 }
 
-Problem toCore(const pb::ControllerSpec& in, ControllerSpec& out, const std::string& where) {
+Status toCore(const pb::ControllerSpec& in, ControllerSpec& out, const std::string& where) {
   switch (in.kind()) {
     case pb::CONTROLLER_KIND_INTEREST:
       out.kind = ControllerKind::kInterest;
@@ -150,25 +142,11 @@ Problem toCore(const pb::ControllerSpec& in, ControllerSpec& out, const std::str
       out.kind = ControllerKind::kTag;
       break;
     default:
-      return where + ": kind must be INTEREST, MOVING, PATH or TAG";
+      return Status::invalid(where + ": kind must be INTEREST, MOVING, PATH or TAG");
   }
   out.tag_name = in.tag_name();
   out.overrides = setParameters(in.overrides());
-  return std::nullopt;
-}
-
-Problem applyProfile(const pb::Profile& in, Profile& profile, const std::string& where) {
-  Profile candidate = profile;
-  const auto* reflection = pb::Profile::GetReflection();
-  for (const auto& info : profileParameters()) {
-    const FieldDescriptor* field = profileField(info.name);
-    if (field == nullptr || !reflection->HasField(in, field)) continue;
-    candidate.*(info.field) = reflection->GetDouble(in, field);
-  }
-  // Checked as a whole, so that a pair like random_pitch_min/max may move together.
-  if (auto error = validateProfile(candidate)) return where + ": " + *error;
-  profile = candidate;
-  return std::nullopt;
+  return {};
 }
 
 void toProto(const Profile& profile, pb::Profile* out) {
@@ -180,8 +158,8 @@ void toProto(const Profile& profile, pb::Profile* out) {
   }
 }
 
-std::vector<std::pair<std::string, double>> setParameters(const pb::Profile& in) {
-  std::vector<std::pair<std::string, double>> out;
+ParameterList setParameters(const pb::Profile& in) {
+  ParameterList out;
   const auto* reflection = pb::Profile::GetReflection();
   for (const auto& info : profileParameters()) {
     const FieldDescriptor* field = profileField(info.name);
@@ -318,6 +296,311 @@ void toProto(const AwarenessChange& a, pb::AwarenessChange* out) {
   out->set_character_id(a.character);
   out->set_object_id(a.object);
   out->set_aware(a.aware);
+}
+
+}  // namespace gazecast::convert
+
+namespace gazecast::convert {
+namespace {
+
+// The overloads below would hide those of the enclosing namespace.
+using convert::toCore;
+using convert::toProto;
+
+Status invalid(std::string message) { return Status::invalid(std::move(message)); }
+
+// The fields Immediate and Monitor share, into a core request.
+template <typename Message>
+Status requestOf(const Message& m, Request& r) {
+  r.id = m.request_id();
+  r.requester = m.requester();
+  if (Status s = toCore(m.target(), r.target, "target"); !s.ok()) return s;
+  r.glance = toCore(m.glance());
+  r.keep_head_still = m.keep_head_still();
+  if (m.has_min_distance_m()) r.min_distance_m = m.min_distance_m();
+  return {};
+}
+
+template <typename Message>
+void requestToProto(const std::string& world_id, const std::string& character, const Request& r,
+                    Message& m) {
+  m.set_world_id(world_id);
+  m.set_character_id(character);
+  m.set_request_id(r.id);
+  m.set_requester(r.requester);
+  toProto(r.target, m.mutable_target());
+  m.set_glance(toProto(r.glance));
+  m.set_keep_head_still(r.keep_head_still);
+  m.set_min_distance_m(r.min_distance_m);
+}
+
+Converted<std::vector<ControllerSpec>> controllersOf(
+    const google::protobuf::RepeatedPtrField<pb::ControllerSpec>& in) {
+  std::vector<ControllerSpec> out(static_cast<std::size_t>(in.size()));
+  for (int i = 0; i < in.size(); ++i) {
+    const std::string where = "controllers[" + std::to_string(i) + "]";
+    if (Status s = toCore(in[i], out[static_cast<std::size_t>(i)], where); !s.ok()) return s;
+  }
+  return out;
+}
+
+// Parameters by canonical name into the Profile fields of the same names.
+void toProto(const ParameterList& parameters, pb::Profile* out) {
+  for (const auto& [name, value] : parameters) {
+    if (const FieldDescriptor* field = profileField(name)) {
+      pb::Profile::GetReflection()->SetDouble(out, field, value);
+    }
+  }
+}
+
+void toProto(const ControllerSpec& in, pb::ControllerSpec* out) {
+  switch (in.kind) {
+    case ControllerKind::kInterest:
+      out->set_kind(pb::CONTROLLER_KIND_INTEREST);
+      break;
+    case ControllerKind::kMoving:
+      out->set_kind(pb::CONTROLLER_KIND_MOVING);
+      break;
+    case ControllerKind::kPath:
+      out->set_kind(pb::CONTROLLER_KIND_PATH);
+      break;
+    case ControllerKind::kTag:
+      out->set_kind(pb::CONTROLLER_KIND_TAG);
+      break;
+  }
+  out->set_tag_name(in.tag_name);
+  toProto(in.overrides, out->mutable_overrides());
+}
+
+void toProto(const PosePatch& in, pb::BodyPose* out) {
+  if (in.position_m) toProto(*in.position_m, out->mutable_position_m());
+  if (in.heading_deg) out->set_heading_deg(*in.heading_deg);
+  if (in.velocity_m_s) toProto(*in.velocity_m_s, out->mutable_velocity_m_s());
+  if (in.eye_height_m) out->set_eye_height_m(*in.eye_height_m);
+  if (in.ipd_m) out->set_ipd_m(*in.ipd_m);
+}
+
+template <typename Message>
+Call call(std::string rpc, Message message) {
+  return {std::move(rpc), std::make_shared<Message>(std::move(message))};
+}
+
+}  // namespace
+
+grpc::Status toGrpc(const Status& status) {
+  switch (status.code()) {
+    case StatusCode::kOk:
+      return grpc::Status::OK;
+    case StatusCode::kInvalid:
+      return {grpc::StatusCode::INVALID_ARGUMENT, status.message()};
+    case StatusCode::kNotFound:
+      return {grpc::StatusCode::NOT_FOUND, status.message()};
+    case StatusCode::kAlreadyExists:
+      return {grpc::StatusCode::ALREADY_EXISTS, status.message()};
+    case StatusCode::kExhausted:
+      return {grpc::StatusCode::RESOURCE_EXHAUSTED, status.message()};
+  }
+  return {grpc::StatusCode::INTERNAL, status.message()};
+}
+
+PosePatch toCore(const pb::BodyPose& in, const std::string& character) {
+  PosePatch patch;
+  patch.character = character;
+  if (in.has_position_m()) patch.position_m = toCore(in.position_m());
+  if (in.has_heading_deg()) patch.heading_deg = in.heading_deg();
+  if (in.has_velocity_m_s()) patch.velocity_m_s = toCore(in.velocity_m_s());
+  if (in.has_eye_height_m()) patch.eye_height_m = in.eye_height_m();
+  if (in.has_ipd_m()) patch.ipd_m = in.ipd_m();
+  return patch;
+}
+
+Converted<cmd::AddCharacter> toCommand(const pb::AddCharacterRequest& in, const Profile& base) {
+  cmd::AddCharacter c;
+  c.def.id = in.character_id();
+  c.def.profile = base;
+  c.profile_overrides = setParameters(in.profile());
+  c.def.body = toCore(in.body(), in.character_id()).applyTo(BodyPose{});
+  if (in.has_controllers()) {
+    auto list = controllersOf(in.controllers().controllers());
+    if (auto* s = std::get_if<Status>(&list)) return *s;
+    c.def.controllers = std::get<std::vector<ControllerSpec>>(std::move(list));
+  }
+  c.def.aware_of.assign(in.aware_of().begin(), in.aware_of().end());
+  return c;
+}
+
+Converted<cmd::SetProfile> toCommand(const pb::UpdateProfileRequest& in,
+                                     std::optional<Profile> base) {
+  return cmd::SetProfile{in.character_id(), std::move(base), setParameters(in.profile())};
+}
+
+Converted<cmd::SetControllers> toCommand(const pb::SetControllersRequest& in) {
+  auto list = controllersOf(in.controllers());
+  if (auto* s = std::get_if<Status>(&list)) return *s;
+  return cmd::SetControllers{in.character_id(), std::get<std::vector<ControllerSpec>>(list)};
+}
+
+Converted<cmd::RemoveCharacter> toCommand(const pb::RemoveCharacterRequest& in) {
+  return cmd::RemoveCharacter{in.character_id()};
+}
+
+Converted<cmd::Snapshot> toCommand(const pb::PushSnapshotRequest& in) {
+  cmd::Snapshot c;
+  c.full = in.kind() == pb::SNAPSHOT_KIND_FULL;
+  c.objects.resize(static_cast<std::size_t>(in.objects_size()));
+  for (int i = 0; i < in.objects_size(); ++i) {
+    toCore(in.objects(i), c.objects[static_cast<std::size_t>(i)]);
+  }
+  c.removed_ids.assign(in.removed_object_ids().begin(), in.removed_object_ids().end());
+  for (const auto& pose : in.bodies()) c.bodies.push_back(toCore(pose.body(), pose.character_id()));
+  return c;
+}
+
+Converted<cmd::Immediate> toCommand(const pb::ImmediateRequest& in) {
+  cmd::Immediate c{in.character_id(), {}};
+  if (Status s = requestOf(in, c.request); !s.ok()) return s;
+  return c;
+}
+
+Converted<cmd::Monitor> toCommand(const pb::MonitorRequest& in) {
+  cmd::Monitor c{in.character_id(), {}};
+  if (Status s = requestOf(in, c.request); !s.ok()) return s;
+  if (in.has_interval_s()) c.request.interval_s = in.interval_s();
+  // Past int's range is out of the core's range too; the core names the limit.
+  if (in.has_max_times())
+    c.request.max_times = static_cast<int>(std::min<std::uint32_t>(in.max_times(), INT32_MAX));
+  return c;
+}
+
+Converted<cmd::Purge> toCommand(const pb::PurgeRequest& in) {
+  cmd::Purge c{in.character_id(), {}};
+  c.filter.purger = in.purger();
+  switch (in.by_case()) {
+    case pb::PurgeRequest::kRequestId:
+      c.filter.by = PurgeFilter::By::kRequest;
+      c.filter.name = in.request_id();
+      break;
+    case pb::PurgeRequest::kRequester:
+      c.filter.by = PurgeFilter::By::kRequester;
+      c.filter.name = in.requester();
+      break;
+    case pb::PurgeRequest::kTarget:
+      c.filter.by = PurgeFilter::By::kTarget;
+      if (Status s = toCore(in.target(), c.filter.target, "target"); !s.ok()) return s;
+      break;
+    case pb::PurgeRequest::BY_NOT_SET:
+      return invalid("purge must set one of request_id, requester, target");
+  }
+  return c;
+}
+
+Call toCall(const Command& command, const std::string& world_id) {
+  return std::visit(
+      [&](const auto& c) -> Call {
+        using T = std::decay_t<decltype(c)>;
+        if constexpr (std::is_same_v<T, cmd::AddCharacter>) {
+          // The whole profile travels, over the default preset; so do its overrides.
+          pb::AddCharacterRequest m;
+          m.set_world_id(world_id);
+          m.set_character_id(c.def.id);
+          Profile profile = c.def.profile;
+          (void)applyParameters(profile, c.profile_overrides);
+          toProto(profile, m.mutable_profile());
+          toProto(c.def.body, m.mutable_body());
+          if (c.def.controllers) {
+            for (const auto& spec : *c.def.controllers)
+              toProto(spec, m.mutable_controllers()->add_controllers());
+          }
+          for (const auto& id : c.def.aware_of) m.add_aware_of(id);
+          return call("AddCharacter", std::move(m));
+        } else if constexpr (std::is_same_v<T, cmd::RemoveCharacter>) {
+          pb::RemoveCharacterRequest m;
+          m.set_world_id(world_id);
+          m.set_character_id(c.character);
+          return call("RemoveCharacter", std::move(m));
+        } else if constexpr (std::is_same_v<T, cmd::SetProfile>) {
+          pb::UpdateProfileRequest m;
+          m.set_world_id(world_id);
+          m.set_character_id(c.character);
+          if (c.base) {
+            // A base profile travels whole, with its overrides applied.
+            Profile profile = *c.base;
+            (void)applyParameters(profile, c.overrides);
+            toProto(profile, m.mutable_profile());
+          } else {
+            toProto(c.overrides, m.mutable_profile());
+          }
+          return call("UpdateProfile", std::move(m));
+        } else if constexpr (std::is_same_v<T, cmd::SetControllers>) {
+          pb::SetControllersRequest m;
+          m.set_world_id(world_id);
+          m.set_character_id(c.character);
+          for (const auto& spec : c.controllers) toProto(spec, m.add_controllers());
+          return call("SetControllers", std::move(m));
+        } else if constexpr (std::is_same_v<T, cmd::Snapshot>) {
+          pb::PushSnapshotRequest m;
+          m.set_world_id(world_id);
+          m.set_kind(c.full ? pb::SNAPSHOT_KIND_FULL : pb::SNAPSHOT_KIND_DELTA);
+          for (const auto& o : c.objects) toProto(o, m.add_objects());
+          for (const auto& id : c.removed_ids) m.add_removed_object_ids(id);
+          for (const auto& body : c.bodies) {
+            auto* pose = m.add_bodies();
+            pose->set_character_id(body.character);
+            toProto(body, pose->mutable_body());
+          }
+          return call("PushSnapshot", std::move(m));
+        } else if constexpr (std::is_same_v<T, cmd::Immediate>) {
+          pb::ImmediateRequest m;
+          requestToProto(world_id, c.character, c.request, m);
+          return call("Immediate", std::move(m));
+        } else if constexpr (std::is_same_v<T, cmd::Monitor>) {
+          pb::MonitorRequest m;
+          requestToProto(world_id, c.character, c.request, m);
+          m.set_interval_s(c.request.interval_s);
+          if (c.request.max_times)
+            m.set_max_times(static_cast<std::uint32_t>(*c.request.max_times));
+          return call("Monitor", std::move(m));
+        } else {
+          static_assert(std::is_same_v<T, cmd::Purge>);
+          pb::PurgeRequest m;
+          m.set_world_id(world_id);
+          m.set_character_id(c.character);
+          m.set_purger(c.filter.purger);
+          switch (c.filter.by) {
+            case PurgeFilter::By::kRequest:
+              m.set_request_id(c.filter.name);
+              break;
+            case PurgeFilter::By::kRequester:
+              m.set_requester(c.filter.name);
+              break;
+            case PurgeFilter::By::kTarget:
+              toProto(c.filter.target, m.mutable_target());
+              break;
+          }
+          return call("Purge", std::move(m));
+        }
+      },
+      command);
+}
+
+void toProto(const SubmitOutcome& outcome, const std::string& request_id, std::int64_t tick,
+             pb::RequestOutcome* out) {
+  out->set_request_id(request_id);
+  out->set_tick(tick);
+  switch (outcome.kind) {
+    case EventKind::kAccepted:
+      out->set_outcome(pb::OUTCOME_ACCEPTED);
+      break;
+    case EventKind::kLockBusy:
+      out->set_outcome(pb::OUTCOME_LOCK_BUSY);
+      out->set_holder_request_id(outcome.holder);
+      out->set_holder_requester(outcome.holder_requester);
+      break;
+    default:
+      out->set_outcome(pb::OUTCOME_REJECTED);
+      out->set_reason(toProto(outcome.reason));
+      break;
+  }
 }
 
 }  // namespace gazecast::convert

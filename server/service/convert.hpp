@@ -1,46 +1,63 @@
 #pragma once
 // Conversion between the wire contract (gazecast.v1) and the core's types: the one file
-// that includes both. Conversions from the network check what the core cannot (missing
-// oneofs, unspecified enums) and leave ranges and finiteness to the core's own validation;
-// every error names the field.
+// that includes both. Requests become core Commands; what the wire alone can get wrong
+// (a missing oneof, an unspecified enum) is refused here, every id, number and range is
+// left to World::apply. Core Commands also convert back to calls, so a scene's script
+// replays over gRPC (scene_calls).
 
-#include "gazecast/v1/types.pb.h"
+#include "gazecast/v1/service.pb.h"
 #include "gazecast/world.hpp"
 
+#include <grpcpp/support/status.h>
+
+#include <memory>
 #include <optional>
 #include <string>
+#include <variant>
 
 namespace gazecast::convert {
 
 namespace pb = ::gazecast::v1;
 
-using Problem = std::optional<std::string>;  // an error message, or nothing
+/// A command, or why the message cannot be one (INVALID_ARGUMENT naming the field).
+template <typename C>
+using Converted = std::variant<C, Status>;
+
+grpc::Status toGrpc(const Status& status);
 
 Vec3 toCore(const pb::Vec3& v);
 void toProto(const Vec3& v, pb::Vec3* out);
 
-/// Shapes, tags and poses have no structure the core cannot check: its own validation
-/// (World::checkObject, World::checkBody) judges the values.
 void toCore(const pb::ObjectState& in, ObjectState& out);
 void toProto(const ObjectState& in, pb::ObjectState* out);
-/// Overrides the fields of `out` that `in` carries (eye height and ipd only when set).
-void toCore(const pb::BodyPose& in, BodyPose& out);
+/// The fields the pose carries.
+PosePatch toCore(const pb::BodyPose& in, const std::string& character);
 void toProto(const BodyPose& in, pb::BodyPose* out);
-Problem toCore(const pb::Target& in, Target& out, const std::string& where);
-Glance toCore(pb::Glance glance);
-void toProto(const Target& in, pb::Target* out);
-pb::Glance toProto(Glance glance);
-Problem toCore(const pb::ControllerSpec& in, ControllerSpec& out, const std::string& where);
-
-/// Applies every field that is set in `in` over `profile`, by canonical name; names the
-/// first parameter refused.
-Problem applyProfile(const pb::Profile& in, Profile& profile, const std::string& where);
 void toProto(const Profile& profile, pb::Profile* out);
-/// The fields set in `in`, as (canonical name, value) pairs, for controller overrides.
-std::vector<std::pair<std::string, double>> setParameters(const pb::Profile& in);
+/// The parameters set in `in`, as (canonical name, value) pairs.
+ParameterList setParameters(const pb::Profile& in);
 
-pb::Reason toProto(Reason reason);
-pb::EventKind toProto(EventKind kind);
+// Requests into commands. `base` is the profile a preset names (the service knows them).
+Converted<cmd::AddCharacter> toCommand(const pb::AddCharacterRequest& in, const Profile& base);
+Converted<cmd::SetProfile> toCommand(const pb::UpdateProfileRequest& in,
+                                     std::optional<Profile> base);
+Converted<cmd::SetControllers> toCommand(const pb::SetControllersRequest& in);
+Converted<cmd::RemoveCharacter> toCommand(const pb::RemoveCharacterRequest& in);
+Converted<cmd::Snapshot> toCommand(const pb::PushSnapshotRequest& in);
+Converted<cmd::Immediate> toCommand(const pb::ImmediateRequest& in);
+Converted<cmd::Monitor> toCommand(const pb::MonitorRequest& in);
+Converted<cmd::Purge> toCommand(const pb::PurgeRequest& in);
+
+/// A command as the call that applies it (ImmediateRequest for cmd::Immediate, ...): its
+/// RPC's name and request message.
+struct Call {
+  std::string rpc;
+  std::shared_ptr<google::protobuf::Message> request;
+};
+Call toCall(const Command& command, const std::string& world_id);
+
+void toProto(const SubmitOutcome& outcome, const std::string& request_id, std::int64_t tick,
+             pb::RequestOutcome* out);
 void toProto(const Frame& frame, pb::CharacterFrame* out);
 void toProto(const Event& event, pb::RequestEvent* out);
 void toProto(const AwarenessChange& change, pb::AwarenessChange* out);

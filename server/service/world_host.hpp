@@ -1,124 +1,105 @@
 #pragma once
-// WorldHost: one core World on its own strand, its REALTIME tick timer, and its watchers.
-// Every access to the World happens on the strand; RPC handlers post work to it.
+// WorldHost: one core World on its own strand, with its REALTIME tick timer and its request
+// budget. Every access to the World happens on the strand (checked in debug builds); RPC
+// handlers post work to it. The host knows nothing of the wire: it hands each tick, and
+// the end of the world, to a TickListener (the fan-out to watchers, tick_fanout.hpp).
 
-#include "gazecast/v1/service.pb.h"
 #include "gazecast/world.hpp"
 #include "metrics.hpp"
-
-#include <grpcpp/support/status.h>
 
 #include <boost/asio/io_context.hpp>
 #include <boost/asio/post.hpp>
 #include <boost/asio/steady_timer.hpp>
 #include <boost/asio/strand.hpp>
 
-#include <atomic>
+#include <cassert>
 #include <chrono>
+#include <cstdint>
 #include <functional>
-#include <map>
 #include <memory>
-#include <mutex>
-#include <set>
 #include <string>
 #include <vector>
 
 namespace gazecast::service {
 
-namespace pb = ::gazecast::v1;
+using Strand = boost::asio::strand<boost::asio::io_context::executor_type>;
 
-/// What one tick produced, converted once and shared (read-only) by every watcher.
-struct TickData {
-  std::int64_t tick = 0;
-  double t_s = 0.0;
-  /// Every character's frame, in character order (only WorldTick.frames is set).
-  pb::WorldTick frames;
-  /// `frames` on the wire (repeated WorldTick field 3): serialised once per tick and shared
-  /// by every watcher that watches all characters.
-  std::shared_ptr<const std::string> frames_wire;
-  std::vector<pb::RequestEvent> events;
-  std::vector<pb::AwarenessChange> awareness;
+/// Code that may only run on its world's strand says so; debug builds check it.
+inline void assertOnStrand([[maybe_unused]] const Strand& strand) {
+  assert(strand.running_in_this_thread() && "world state touched off its strand");
+}
 
-  /// The frames of some characters only, on the wire like `frames_wire`, with their count.
-  /// The first watcher of a set of characters to send this tick serialises them; every
-  /// other watcher of the same set shares those bytes.
-  struct Subset {
-    std::shared_ptr<const std::string> wire;
-    std::size_t count = 0;
-  };
-  Subset framesOf(const std::set<std::string>& characters) const;
-
- private:
-  mutable std::mutex subsets_mutex_;
-  mutable std::map<std::set<std::string>, Subset> subsets_;
+enum class ClockMode : std::uint8_t {
+  kRealtime,  ///< the host ticks the world at its tick rate
+  kStepped,   ///< the world advances only when told (Step)
 };
-using TickPtr = std::shared_ptr<const TickData>;
 
-/// The host's side of a Watch stream. deliver() and end() are called on the world's strand.
-class WatchSink {
+/// What a host tells its listener, on the strand.
+class TickListener {
  public:
-  virtual ~WatchSink() = default;
-  virtual void deliver(const TickPtr& tick) = 0;
-  /// The world is going away (deleted, shutdown): send what is queued, then this status.
-  virtual void end(grpc::Status status) = 0;
+  virtual ~TickListener() = default;
+  virtual void onTick(const StepResult& result) = 0;
+  /// The world ended (deleted, or the server shuts down): `cancelled` are the CANCELLED
+  /// events of its live requests, stamped with its last tick.
+  virtual void onClose(const std::vector<Event>& cancelled, Reason reason) = 0;
 };
 
-struct HostLimits {
-  std::size_t max_characters = 10000;
-  std::size_t max_objects = 100000;
-  std::size_t max_watchers = 1000;
-  double max_requests_per_s = 20000;  ///< calls on the world per second (a 1 s burst); 0: no limit
+struct HostDef {
+  std::string id;
+  std::string token;  ///< opens the world (with the admin token)
+  WorldDef world;     ///< seed, tick rate, and the limits on characters and objects
+  ClockMode clock = ClockMode::kRealtime;
+  double max_requests_per_s = 20000;  ///< calls per second (a 1 s burst); 0: no limit
+};
+
+/// A snapshot of the host's counters, for GetWorld and ListWorlds.
+struct HostInfo {
+  std::int64_t next_tick = 0;
+  std::size_t characters = 0, objects = 0;
+  std::uint64_t late_ticks = 0;
 };
 
 class WorldHost : public std::enable_shared_from_this<WorldHost> {
  public:
-  WorldHost(boost::asio::io_context& io, pb::WorldInfo info, std::string token, HostLimits limits,
-            std::shared_ptr<Metrics> metrics);
+  WorldHost(Strand strand, HostDef def, std::shared_ptr<Metrics> metrics,
+            std::shared_ptr<TickListener> listener);
 
-  const std::string& id() const { return id_; }
-  const std::string& token() const { return token_; }
-  pb::ClockMode clock() const { return clock_; }
-  double tickHz() const { return tick_hz_; }  // fixed at creation, readable from any thread
+  // Fixed at creation: readable from any thread.
+  const std::string& id() const { return def_.id; }
+  const std::string& token() const { return def_.token; }
+  ClockMode clock() const { return def_.clock; }
+  const WorldDef& worldDef() const { return def_.world; }
   Metrics& metrics() const { return *metrics_; }
 
   template <typename F>
   void post(F&& work) {
     boost::asio::post(strand_, std::forward<F>(work));
   }
-
   /// Starts ticking (REALTIME worlds).
   void start();
 
   // The rest runs on the strand only.
-  World& world() { return world_; }
-  const HostLimits& limits() const { return limits_; }
-  pb::WorldInfo info() const;
+  World& world();
+  HostInfo info() const;
   /// Takes one call from the world's request budget (a token bucket); false when empty.
   bool admitRequest();
-  /// True once close() has run: no more ticks, watchers or snapshots. On the strand.
-  bool closed() const { return closed_; }
-  /// Computes `ticks` ticks now, handing each to the watchers; appends them to `out`.
-  void runTicks(std::uint32_t ticks, std::vector<TickPtr>* out);
-  /// Adds a watcher, which first gets the last tick, if any, as the current state; else
-  /// why not (UNAVAILABLE once closed, RESOURCE_EXHAUSTED at the watcher limit).
-  grpc::Status addWatcher(const std::shared_ptr<WatchSink>& sink);
-  void removeWatcher(const WatchSink* sink);
-  /// Cancels every live request (R15 CANCELLED with the reason), delivers those events,
-  /// ends every watcher with `status` and stops the timer.
-  void close(Reason reason, const grpc::Status& status);
+  /// True once close() has run: no more ticks, commands or watchers.
+  bool closed() const;
+  /// Computes up to `ticks` ticks now (none once closed); each goes to the listener, then
+  /// to `each` when given.
+  void runTicks(std::uint32_t ticks, const std::function<void(const StepResult&)>& each = {});
+  /// Cancels every live request (R15 CANCELLED with the reason), tells the listener, and
+  /// stops the timer.
+  void close(Reason reason);
 
  private:
   void scheduleTick();
   void onTimer();
-  TickPtr convert(const StepResult& result) const;
-  void publish(const TickPtr& tick);
 
-  std::string id_, token_;
-  pb::ClockMode clock_;
-  double tick_hz_;
-  HostLimits limits_;
+  HostDef def_;
   std::shared_ptr<Metrics> metrics_;
-  boost::asio::strand<boost::asio::io_context::executor_type> strand_;
+  std::shared_ptr<TickListener> listener_;
+  Strand strand_;
   boost::asio::steady_timer timer_;
   std::chrono::steady_clock::duration period_;
   std::chrono::steady_clock::time_point next_deadline_;
@@ -127,8 +108,6 @@ class WorldHost : public std::enable_shared_from_this<WorldHost> {
   double request_tokens_ = 0.0;
   std::chrono::steady_clock::time_point tokens_at_{};
   bool closed_ = false;
-  TickPtr last_tick_;
-  std::vector<std::shared_ptr<WatchSink>> watchers_;
 };
 
 }  // namespace gazecast::service

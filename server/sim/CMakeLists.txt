@@ -5,6 +5,7 @@
 add_library(gazecast_scene
   scene.cpp
   runner.cpp
+  script_player.cpp
   output.cpp
   summary.cpp)
 target_include_directories(gazecast_scene PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

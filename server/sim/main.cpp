@@ -81,7 +81,7 @@ int main(int argc, char** argv) {
           ->check(numberIn(0.0, false, gazecast::kSceneMaxDurationS));
   CLI::Option* tick_option =
       app.add_option("--tick-hz", tick_hz, "Ticks per second (overrides the scene's)")
-          ->check(numberIn(gazecast::kSceneMinTickHz, true, gazecast::kSceneMaxTickHz));
+          ->check(numberIn(gazecast::kMinTickHz, true, gazecast::kMaxTickHz));
   app.add_option("--out", out_path, "Write to FILE instead of standard output");
   app.add_flag("--summary", summary_only, "Print a readable summary instead of JSON lines");
   try {

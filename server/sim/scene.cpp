@@ -18,8 +18,6 @@ namespace {
 
 using Json = nlohmann::json;
 
-constexpr double kMaxIpdM = 0.2;  // BodyPose::ipd_m
-
 // Thrown inside the parser only, so that deep helpers can give up at once; parseScene
 // turns it into the error value.
 struct Failure {
@@ -532,9 +530,9 @@ std::string knownCharacter(const Node& node, const std::set<std::string>& charac
   return id;
 }
 
-ScriptStep::SetBody parseSetBody(const Node& node, const std::set<std::string>& characters) {
+PosePatch parseSetBody(const Node& node, const std::set<std::string>& characters) {
   node.requireObject({"character", "position", "heading_deg", "velocity", "eye_height_m", "ipd_m"});
-  ScriptStep::SetBody body;
+  PosePatch body;
   body.character = knownCharacter(node.get("character"), characters);
   if (std::optional<Node> n = node.find("position")) body.position_m = n->vec3();
   if (std::optional<Node> n = node.find("heading_deg")) body.heading_deg = n->number();
@@ -567,21 +565,21 @@ ScriptStep parseStep(const Node& node, std::size_t index, const std::set<std::st
   }
 
   if (action == "immediate") {
-    step.action = ScriptStep::Immediate{character, parseRequest(body)};
+    step.command = cmd::Immediate{character, parseRequest(body)};
   } else if (action == "monitor") {
-    step.action = ScriptStep::Monitor{character, parseRequest(body)};
+    step.command = cmd::Monitor{character, parseRequest(body)};
   } else if (action == "purge") {
-    step.action = ScriptStep::Purge{character, parsePurge(body)};
+    step.command = cmd::Purge{character, parsePurge(body)};
   } else if (action == "set_object") {
-    step.action = ScriptStep::SetObject{parseObject(body)};
+    step.command = cmd::Snapshot::upserting(parseObject(body));
   } else if (action == "remove_object") {
-    step.action = ScriptStep::RemoveObject{body.nonEmptyString()};
+    step.command = cmd::Snapshot::removing(body.nonEmptyString());
   } else if (action == "set_body") {
-    step.action = parseSetBody(body, characters);
+    step.command = cmd::Snapshot::posing(parseSetBody(body, characters));
   } else {
     body.requireObject({"character", "controllers"});
-    step.action = ScriptStep::SetControllers{knownCharacter(body.get("character"), characters),
-                                             parseControllers(body.get("controllers"))};
+    step.command = cmd::SetControllers{knownCharacter(body.get("character"), characters),
+                                       parseControllers(body.get("controllers"))};
   }
   return step;
 }
@@ -592,7 +590,7 @@ Scene parseRoot(const Node& root) {
   if (std::optional<Node> seed = root.find("seed")) scene.world.seed = seed->unsignedInteger();
   if (std::optional<Node> hz = root.find("tick_hz")) {
     if (hz->number() <= 0.0) hz->fail("must be > 0");
-    scene.world.tick_hz = hz->numberIn(kSceneMinTickHz, kSceneMaxTickHz);
+    scene.world.tick_hz = hz->numberIn(kMinTickHz, kMaxTickHz);
   }
   if (std::optional<Node> duration = root.find("duration_s")) {
     if (duration->number() <= 0.0) duration->fail("must be > 0");
@@ -634,15 +632,6 @@ Scene parseRoot(const Node& root) {
 }
 
 }  // namespace
-
-BodyPose ScriptStep::SetBody::applyTo(BodyPose current) const {
-  if (position_m) current.position_m = *position_m;
-  if (heading_deg) current.heading_deg = *heading_deg;
-  if (velocity_m_s) current.velocity_m_s = *velocity_m_s;
-  if (eye_height_m) current.eye_height_m = *eye_height_m;
-  if (ipd_m) current.ipd_m = *ipd_m;
-  return current;
-}
 
 std::variant<Scene, std::string> parseScene(std::string_view json_text,
                                             std::string_view source_name) {
@@ -690,6 +679,19 @@ std::variant<Scene, SceneFileError> loadSceneFile(const std::string& path) {
 
 std::string stepPlace(const Scene& scene, const ScriptStep& step) {
   return scene.source + ": /script/" + std::to_string(step.file_index);
+}
+
+std::vector<PlacedCommand> setupCommands(const Scene& scene) {
+  std::vector<PlacedCommand> out;
+  for (std::size_t i = 0; i < scene.objects.size(); ++i) {
+    out.push_back({scene.source + ": /objects/" + std::to_string(i),
+                   cmd::Snapshot::upserting(scene.objects[i])});
+  }
+  for (std::size_t i = 0; i < scene.characters.size(); ++i) {
+    out.push_back({scene.source + ": /characters/" + std::to_string(i),
+                   cmd::AddCharacter{scene.characters[i], {}}});
+  }
+  return out;
 }
 
 }  // namespace gazecast

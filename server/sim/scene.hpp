@@ -4,6 +4,7 @@
 /// scenes/README.md; the parser is strict (unknown keys, wrong types, out-of-range numbers
 /// and dangling references are errors that name the JSON pointer of the offending value).
 
+#include "gazecast/command.hpp"
 #include "gazecast/profile.hpp"
 #include "gazecast/types.hpp"
 #include "gazecast/world.hpp"
@@ -19,56 +20,19 @@
 namespace gazecast {
 
 /// Limits the scene format adds to the core's own.
-inline constexpr double kSceneMinTickHz = 1.0;
-inline constexpr double kSceneMaxTickHz = 1000.0;
 inline constexpr double kSceneMaxDurationS = 1e6;  ///< keeps the tick count far from overflow
 /// Slack when comparing a step's at_s with a tick's time, so that at_s = 0.1 applies at
 /// tick 6 of 60 Hz although 6 / 60.0 is not exactly 0.1.
 inline constexpr double kSceneTimeEpsilonS = 1e-9;
 
-/// One timed step of a scene's script. Steps apply before the first tick n with
-/// n / tick_hz >= at_s, in (at_s, file_index) order.
+/// One timed step of a scene's script: a core command. Steps apply before the first tick
+/// n with n / tick_hz >= at_s, in (at_s, file_index) order (ScriptPlayer). The scene's
+/// actions map to commands: immediate, monitor and purge to their own; set_object,
+/// remove_object and set_body to a delta Snapshot; set_controllers to SetControllers.
 struct ScriptStep {
-  struct Immediate {
-    std::string character;
-    Request request;
-  };
-  struct Monitor {
-    std::string character;
-    Request request;
-  };
-  struct Purge {
-    std::string character;
-    PurgeFilter filter;
-  };
-  struct SetObject {
-    ObjectState object;  ///< the whole new state (an upsert)
-  };
-  struct RemoveObject {
-    std::string id;
-  };
-  /// A partial body pose: only the fields given replace the current pose.
-  struct SetBody {
-    std::string character;
-    std::optional<Vec3> position_m;  ///< when absent: the dead-reckoned current position
-    std::optional<double> heading_deg;
-    std::optional<Vec3> velocity_m_s;
-    std::optional<double> eye_height_m;
-    std::optional<double> ipd_m;
-    /// `current` with the given fields replaced.
-    BodyPose applyTo(BodyPose current) const;
-  };
-  /// Replaces a character's controllers (R17).
-  struct SetControllers {
-    std::string character;
-    std::vector<ControllerSpec> controllers;
-  };
-  using Action =
-      std::variant<Immediate, Monitor, Purge, SetObject, RemoveObject, SetBody, SetControllers>;
-
   double at_s = 0.0;           ///< [Limit: >= 0]
   std::size_t file_index = 0;  ///< index in the file's "script" array
-  Action action;
+  Command command;
 };
 
 struct Scene {
@@ -96,5 +60,15 @@ std::variant<Scene, SceneFileError> loadSceneFile(const std::string& path);
 
 /// The place a script step came from, for messages: "SOURCE: /script/N".
 std::string stepPlace(const Scene& scene, const ScriptStep& step);
+
+/// A command that builds a scene's world, with the place in the scene it came from.
+struct PlacedCommand {
+  std::string place;  ///< "SOURCE: /objects/N" or "SOURCE: /characters/N"
+  Command command;
+};
+
+/// The commands that build the scene's world before its first tick: one delta Snapshot per
+/// object, then one AddCharacter per character, in file order.
+std::vector<PlacedCommand> setupCommands(const Scene& scene);
 
 }  // namespace gazecast

@@ -177,7 +177,7 @@ TEST(ShippedScenesTest, EveryRequestGetsExactlyOneTerminalEvent) {
     EXPECT_TRUE(r.warnings.empty()) << r.warnings.front();
     std::set<std::pair<std::string, std::string>> monitors;  // (character, request id)
     for (const auto& step : scene.script) {
-      if (const auto* m = std::get_if<ScriptStep::Monitor>(&step.action)) {
+      if (const auto* m = std::get_if<cmd::Monitor>(&step.command)) {
         monitors.insert({m->character, m->request.id});
       }
     }

@@ -18,6 +18,8 @@
 namespace gazecast {
 namespace {
 
+using namespace gazecast::testing;  // NOLINT: the test helpers
+
 using testing::boxAt;
 using testing::sphereAt;
 
@@ -196,7 +198,7 @@ TEST_F(WalkingTest, ObstacleOnThePathIsNoticedBeforeReachingIt) {
   addObject(boxAt("suitcase", {0.3, 0.3, 8}, {0.3, 0.3, 0.2}, false));
   BodyPose walk;
   walk.velocity_m_s = {0, 0, 1.2};
-  ASSERT_FALSE(world_.setBody("c", walk));
+  ASSERT_TRUE(setBody(world_, "c", walk).ok());
   std::int64_t reached = -1;
   for (int i = 0; i < 10 * 60 && reached < 0; ++i) {
     if (world_.findBody("c")->position_m.z + 0.3 >= 8 - 0.2) reached = i;
@@ -272,7 +274,7 @@ TEST(SpatialIndexEquivalenceTest, SameFramesWithGridAndBruteForce) {
                                        scene.uniform());
         if (scene.bernoulli(0.3)) o.velocity_m_s = {scene.uniform(-3, 3), 0, scene.uniform(-3, 3)};
         if (scene.bernoulli(0.2)) o.tags = {{"ball", scene.uniform()}};
-        ASSERT_FALSE(world.upsertObject(o));
+        ASSERT_TRUE(putObject(world, o).ok());
       }
       for (int i = 0; i < 20; ++i) {
         CharacterDef def;
@@ -284,7 +286,7 @@ TEST(SpatialIndexEquivalenceTest, SameFramesWithGridAndBruteForce) {
           def.controllers = defaultControllers();
           def.controllers->push_back({ControllerKind::kTag, "ball", {}});
         }
-        ASSERT_FALSE(world.addCharacter(def));
+        ASSERT_TRUE(addCharacter(world, def).ok());
       }
       std::ostringstream out;
       JsonLinesWriter writer(out, 60.0);

@@ -15,6 +15,8 @@
 namespace gazecast {
 namespace {
 
+using namespace gazecast::testing;  // NOLINT: the test helpers
+
 using testing::collectLooks;
 using testing::fraction;
 using testing::LookRecord;
@@ -31,10 +33,10 @@ std::vector<LookRecord> runLooks(const Profile& profile, const std::vector<Objec
   def.id = "subject";
   def.profile = profile;
   for (const auto& o : objects) {
-    EXPECT_FALSE(world.upsertObject(o));
+    EXPECT_TRUE(putObject(world, o).ok());
     def.aware_of.push_back(o.id);
   }
-  EXPECT_FALSE(world.addCharacter(def));
+  EXPECT_TRUE(addCharacter(world, def).ok());
   std::vector<Frame> frames;
   frames.reserve(static_cast<std::size_t>(ticks));
   for (int i = 0; i < ticks; ++i) frames.push_back(world.step().frames.at(0));

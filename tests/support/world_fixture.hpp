@@ -2,6 +2,7 @@
 // Helpers shared by the core's tests: build small worlds, run them, and pick events and
 // frames out of the results.
 
+#include "commands.hpp"
 #include "gazecast/world.hpp"
 
 #include <gtest/gtest.h>
@@ -63,20 +64,20 @@ class WorldFixture : public ::testing::Test {
     CharacterDef def;
     def.id = "c";
     def.profile = profile;
-    EXPECT_FALSE(world_.addCharacter(def));
+    EXPECT_TRUE(addCharacter(world_, def).ok());
   }
 
-  void addObject(const ObjectState& o) { ASSERT_FALSE(world_.upsertObject(o)); }
+  void addObject(const ObjectState& o) { ASSERT_TRUE(putObject(world_, o).ok()); }
 
   SubmitOutcome immediate(const Request& r) {
-    auto outcome = world_.submitImmediate("c", r);
-    EXPECT_TRUE(std::holds_alternative<SubmitOutcome>(outcome));
-    return std::get<SubmitOutcome>(outcome);
+    const CommandResult outcome = submitImmediate(world_, "c", r);
+    EXPECT_TRUE(outcome.status.ok()) << outcome.status.message();
+    return outcome.status.ok() ? std::get<SubmitOutcome>(outcome.value) : SubmitOutcome{};
   }
   SubmitOutcome monitor(const Request& r) {
-    auto outcome = world_.submitMonitor("c", r);
-    EXPECT_TRUE(std::holds_alternative<SubmitOutcome>(outcome));
-    return std::get<SubmitOutcome>(outcome);
+    const CommandResult outcome = submitMonitor(world_, "c", r);
+    EXPECT_TRUE(outcome.status.ok()) << outcome.status.message();
+    return outcome.status.ok() ? std::get<SubmitOutcome>(outcome.value) : SubmitOutcome{};
   }
 
   /// Steps once and records the result.

@@ -9,6 +9,8 @@
 namespace gazecast {
 namespace {
 
+using namespace gazecast::testing;  // NOLINT: the test helpers
+
 using testing::boxAt;
 using testing::locationRequest;
 using testing::objectRequest;
@@ -70,7 +72,7 @@ TEST_F(AttentionManagerTest, LockReleasedOnArrival) {
 // lock and tells the requester.
 TEST_F(AttentionManagerTest, ImmediateRejectedAtProcessingReleasesLock) {
   EXPECT_EQ(immediate(objectRequest("i1", "left")).kind, EventKind::kAccepted);
-  ASSERT_TRUE(world_.removeObject("left"));  // gone before the tick processes it
+  ASSERT_TRUE(removeObject(world_, "left"));  // gone before the tick processes it
   step();
   const auto e = eventsOf("i1");
   ASSERT_EQ(e.size(), 2u);
@@ -140,7 +142,7 @@ TEST_F(AttentionManagerTest, MonitorRemovedAfterMaxTimes) {
 TEST_F(AttentionManagerTest, MonitorRemovedWhenObjectLeaves) {
   monitor(objectRequest("m1", "right"));
   step();
-  ASSERT_TRUE(world_.removeObject("right"));
+  ASSERT_TRUE(removeObject(world_, "right"));
   step();
   const auto e = eventsOf("m1");
   EXPECT_EQ(e.back().kind, EventKind::kMonitorRemoved);
@@ -157,7 +159,7 @@ TEST_F(AttentionManagerTest, MonitorRemovedWhenTooClose) {
   step();
   BodyPose walk;
   walk.velocity_m_s = {0, 0, 2.0};  // reaches z = 4 (2 m before the object) after 2 s
-  ASSERT_FALSE(world_.setBody("c", walk));
+  ASSERT_TRUE(setBody(world_, "c", walk).ok());
   ASSERT_TRUE(runUntilEvent("m1", EventKind::kMonitorRemoved, 300));
   EXPECT_EQ(eventsOf("m1").back().reason, Reason::kTooClose);
   // Removed in the first tick whose pose is nearer than 2 m (findBody shows the next tick).
@@ -173,12 +175,10 @@ TEST_F(AttentionManagerTest, PurgeByRequestRequesterAndTarget) {
   auto m4 = objectRequest("m4", "ahead");
   for (const auto& m : {m1, m2, m3, m4}) monitor(m);
   step();
-  EXPECT_EQ(std::get<int>(world_.purge("c", {PurgeFilter::By::kRequest, "m1", {}, "test"})), 1);
-  EXPECT_EQ(std::get<int>(world_.purge("c", {PurgeFilter::By::kRequester, "nav", {}, ""})), 1);
-  EXPECT_EQ(
-      std::get<int>(world_.purge("c", {PurgeFilter::By::kTarget, "", Target::object("ahead"), ""})),
-      2);
-  EXPECT_EQ(std::get<int>(world_.purge("c", {PurgeFilter::By::kRequest, "nope", {}, "test"})), 0);
+  EXPECT_EQ(purge(world_, "c", {PurgeFilter::By::kRequest, "m1", {}, "test"}), 1);
+  EXPECT_EQ(purge(world_, "c", {PurgeFilter::By::kRequester, "nav", {}, ""}), 1);
+  EXPECT_EQ(purge(world_, "c", {PurgeFilter::By::kTarget, "", Target::object("ahead"), ""}), 2);
+  EXPECT_EQ(purge(world_, "c", {PurgeFilter::By::kRequest, "nope", {}, "test"}), 0);
   step();
   for (const char* id : {"m1", "m2", "m3", "m4"}) {
     EXPECT_EQ(eventsOf(id).back().kind, EventKind::kMonitorRemoved) << id;
@@ -224,7 +224,7 @@ TEST_F(AttentionManagerTest, RefusedMonitorLookIsSkippedAndStays) {
   monitor(m);
   ObjectState screen = *world_.findObject("screen");
   screen.occluder = true;  // hides "ahead" from now on
-  ASSERT_FALSE(world_.upsertObject(screen));
+  ASSERT_TRUE(putObject(world_, screen).ok());
   run(600);
   int skipped = 0;
   for (const auto& e : eventsOf("m1")) {
@@ -277,7 +277,7 @@ TEST_F(AttentionManagerTest, TracksMovingObject) {
 TEST_F(AttentionManagerTest, BodyMovesByDeadReckoning) {
   BodyPose walk;
   walk.velocity_m_s = {0, 0, 1.2};
-  ASSERT_FALSE(world_.setBody("c", walk));
+  ASSERT_TRUE(setBody(world_, "c", walk).ok());
   run(60);
   EXPECT_NEAR(world_.findBody("c")->position_m.z, 1.2, 1e-9);
 }
@@ -316,7 +316,7 @@ TEST_F(AttentionManagerTest, AwarenessJoinsAndLeaves) {
   list = world_.awareness("c");
   EXPECT_EQ(std::find(list.begin(), list.end(), "dull"), list.end());
   EXPECT_EQ(std::find(list.begin(), list.end(), "behind"), list.end());
-  world_.removeObject("statue");
+  removeObject(world_, "statue");
   step();
   list = world_.awareness("c");
   EXPECT_EQ(std::find(list.begin(), list.end(), "statue"), list.end());
@@ -328,21 +328,21 @@ TEST_F(AttentionManagerTest, AwarenessJoinsAndLeaves) {
 // Bad input is refused with a message and changes nothing.
 TEST_F(AttentionManagerTest, MalformedCallsAreRefusedAndChangeNothing) {
   auto bad = locationRequest("b", {0, std::nan(""), 1});
-  auto r = world_.submitImmediate("c", bad);
-  ASSERT_TRUE(std::holds_alternative<std::string>(r));
-  EXPECT_NE(std::get<std::string>(r).find("'b'"), std::string::npos);
-  EXPECT_TRUE(std::holds_alternative<std::string>(
-      world_.submitMonitor("nobody", objectRequest("m", "left"))));
+  const CommandResult r = submitImmediate(world_, "c", bad);
+  ASSERT_EQ(r.status.code(), StatusCode::kInvalid);
+  EXPECT_NE(r.status.message().find("'b'"), std::string::npos);
+  EXPECT_EQ(submitMonitor(world_, "nobody", objectRequest("m", "left")).status.code(),
+            StatusCode::kNotFound);
   auto zero_local = locationRequest("z", {0, 0, 0});
   zero_local.target = Target::local({0, 0, 0});
-  EXPECT_TRUE(std::holds_alternative<std::string>(world_.submitImmediate("c", zero_local)));
+  EXPECT_EQ(submitImmediate(world_, "c", zero_local).status.code(), StatusCode::kInvalid);
   ObjectState nan_object = sphereAt("n", {0, 0, 0});
   nan_object.interest = 2.0;
-  EXPECT_TRUE(world_.upsertObject(nan_object).has_value());
+  EXPECT_EQ(putObject(world_, nan_object).code(), StatusCode::kInvalid);
   EXPECT_EQ(world_.findObject("n"), nullptr);
   BodyPose bad_body;
   bad_body.heading_deg = std::numeric_limits<double>::infinity();
-  EXPECT_TRUE(world_.setBody("c", bad_body).has_value());
+  EXPECT_EQ(setBody(world_, "c", bad_body).code(), StatusCode::kInvalid);
   EXPECT_EQ(world_.findBody("c")->heading_deg, 0.0);
   step();
   EXPECT_TRUE(eventsOf("b").empty());

@@ -1,12 +1,15 @@
 // R17: controller lists, their validation, and changing them at run time.
 
 #include "gazecast/controllers.hpp"
+#include "commands.hpp"
 #include "gazecast/world.hpp"
 
 #include <gtest/gtest.h>
 
 namespace gazecast {
 namespace {
+
+using namespace gazecast::testing;  // NOLINT: the test helpers
 
 TEST(ControllersTest, DefaultsAreTheWalkingTask) {
   const auto defaults = defaultControllers();
@@ -37,28 +40,32 @@ TEST(ControllersTest, ValidationNamesTheControllerAndTheProblem) {
       validateControllers({{ControllerKind::kTag, "ball", {}}, {ControllerKind::kTag, "cup", {}}}));
 }
 
-// R17: controllers can be added and removed at any time; bad lists change nothing.
+// R17: controllers can be replaced at any time; bad lists change nothing.
 TEST(ControllersTest, ChangedAtRunTime) {
   World world;
   CharacterDef def;
   def.id = "c";
   def.controllers = std::vector<ControllerSpec>{};  // perceives nothing
-  ASSERT_FALSE(world.addCharacter(def));
+  ASSERT_TRUE(addCharacter(world, def).ok());
   ObjectState ball;
   ball.id = "ball";
   ball.position_m = {0, 1.5, 6};
   ball.tags = {{"ball", 1.0}};
-  ASSERT_FALSE(world.upsertObject(ball));
+  ASSERT_TRUE(putObject(world, ball).ok());
   for (int i = 0; i < 20; ++i) world.step();
   EXPECT_TRUE(world.awareness("c").empty());
-  EXPECT_TRUE(world.setControllers("c", {{ControllerKind::kTag, "", {}}}).has_value());
-  EXPECT_TRUE(world.setControllers("nobody", defaultControllers()).has_value());
-  ASSERT_FALSE(world.addController("c", {ControllerKind::kTag, "ball", {}}));
-  EXPECT_TRUE(world.addController("c", {ControllerKind::kTag, "ball", {}}).has_value());  // twice
+  const auto apply = [&](const Command& c) { return world.apply(c).status.code(); };
+  EXPECT_EQ(apply(cmd::SetControllers{"c", {{ControllerKind::kTag, "", {}}}}),
+            StatusCode::kInvalid);
+  EXPECT_EQ(apply(cmd::SetControllers{"nobody", defaultControllers()}), StatusCode::kNotFound);
+  const std::vector<ControllerSpec> with_tag{{ControllerKind::kTag, "ball", {}}};
+  ASSERT_EQ(apply(cmd::SetControllers{"c", with_tag}), StatusCode::kOk);
+  auto twice = with_tag;
+  twice.push_back({ControllerKind::kTag, "ball", {}});
+  EXPECT_EQ(apply(cmd::SetControllers{"c", twice}), StatusCode::kInvalid);
   for (int i = 0; i < 20; ++i) world.step();
   EXPECT_EQ(world.awareness("c"), std::vector<std::string>{"ball"});
-  EXPECT_FALSE(world.removeController("c", "tag:ball"));
-  EXPECT_TRUE(world.removeController("c", "tag:ball").has_value());  // no longer there
+  EXPECT_EQ(apply(cmd::SetControllers{"c", defaultControllers()}), StatusCode::kOk);
 }
 
 }  // namespace

@@ -96,7 +96,7 @@ TEST(ParseSceneTest, ShouldReadEveryFieldOfTheExample) {
   EXPECT_FALSE(walker.controllers.has_value());  // the default set
 
   ASSERT_EQ(scene.script.size(), 6u);
-  const auto& immediate = std::get<ScriptStep::Immediate>(scene.script[0].action);
+  const auto& immediate = std::get<cmd::Immediate>(scene.script[0].command);
   EXPECT_EQ(immediate.character, "walker");
   EXPECT_EQ(immediate.request.id, "i1");
   EXPECT_EQ(immediate.request.requester, "nav");
@@ -104,21 +104,24 @@ TEST(ParseSceneTest, ShouldReadEveryFieldOfTheExample) {
   EXPECT_EQ(immediate.request.glance, Glance::kGlance);
   EXPECT_FALSE(immediate.request.keep_head_still);
 
-  const auto& monitor = std::get<ScriptStep::Monitor>(scene.script[1].action);
+  const auto& monitor = std::get<cmd::Monitor>(scene.script[1].command);
   EXPECT_EQ(monitor.request.target, Target::location(Vec3(0, 1.6, 10)));
   EXPECT_EQ(monitor.request.interval_s, 2.0);
   EXPECT_EQ(monitor.request.max_times, 3);
   EXPECT_EQ(monitor.request.min_distance_m, 0.3);
   EXPECT_EQ(monitor.request.glance, Glance::kDontCare);
 
-  const auto& set_object = std::get<ScriptStep::SetObject>(scene.script[2].action);
-  EXPECT_EQ(set_object.object.id, "ball");
-  EXPECT_EQ(set_object.object.velocity_m_s, Vec3(-3, 0, 0));
-  EXPECT_EQ(std::get<Sphere>(set_object.object.shape).radius_m, 0.1);
+  const auto& set_object = std::get<cmd::Snapshot>(scene.script[2].command);
+  ASSERT_EQ(set_object.objects.size(), 1u);
+  EXPECT_FALSE(set_object.full);
+  EXPECT_EQ(set_object.objects[0].id, "ball");
+  EXPECT_EQ(set_object.objects[0].velocity_m_s, Vec3(-3, 0, 0));
+  EXPECT_EQ(std::get<Sphere>(set_object.objects[0].shape).radius_m, 0.1);
 
-  EXPECT_EQ(std::get<ScriptStep::RemoveObject>(scene.script[3].action).id, "ball");
+  EXPECT_EQ(std::get<cmd::Snapshot>(scene.script[3].command).removed_ids,
+            std::vector<std::string>{"ball"});
 
-  const auto& set_body = std::get<ScriptStep::SetBody>(scene.script[4].action);
+  const auto& set_body = std::get<cmd::Snapshot>(scene.script[4].command).bodies.at(0);
   EXPECT_EQ(set_body.character, "walker");
   EXPECT_EQ(set_body.position_m, Vec3(0, 0, 6));
   EXPECT_EQ(set_body.heading_deg, 30.0);
@@ -126,7 +129,7 @@ TEST(ParseSceneTest, ShouldReadEveryFieldOfTheExample) {
   EXPECT_FALSE(set_body.eye_height_m.has_value());
 
   // The purge is third in the file but last in time.
-  const auto& purge = std::get<ScriptStep::Purge>(scene.script[5].action);
+  const auto& purge = std::get<cmd::Purge>(scene.script[5].command);
   EXPECT_EQ(scene.script[5].file_index, 2u);
   EXPECT_EQ(purge.filter.by, PurgeFilter::By::kRequest);
   EXPECT_EQ(purge.filter.name, "m1");
@@ -154,7 +157,7 @@ TEST(ParseSceneTest, ShouldFillDefaultsForAbsentKeys) {
   EXPECT_EQ(scene.characters[0].body.ipd_m, 0.064);
   EXPECT_EQ(scene.characters[0].profile.p_look_around, presetProfile("default")->p_look_around);
   ASSERT_EQ(scene.script.size(), 1u);
-  const Request& r = std::get<ScriptStep::Monitor>(scene.script[0].action).request;
+  const Request& r = std::get<cmd::Monitor>(scene.script[0].command).request;
   EXPECT_EQ(r.glance, Glance::kDontCare);
   EXPECT_EQ(r.interval_s, 2.0);
   EXPECT_EQ(r.min_distance_m, 0.3);
@@ -174,7 +177,7 @@ TEST(ParseSceneTest, ShouldOrderStepsByTimeAndKeepFileOrderForTies) {
       { "at_s": 1, "remove_object": "e" } ] })");
   std::string order;
   for (const ScriptStep& step : scene.script) {
-    order += std::get<ScriptStep::RemoveObject>(step.action).id;
+    order += std::get<cmd::Snapshot>(step.command).removed_ids.at(0);
   }
   EXPECT_EQ(order, "dbeac");
   EXPECT_EQ(scene.script[0].file_index, 3u);
@@ -187,8 +190,7 @@ TEST(ParseSceneTest, ShouldLeaveUnknownRequestObjectsToTheWorld) {
     "characters": [ { "id": "c", "position": [0, 0, 0] } ],
     "script": [ { "at_s": 1, "character": "c", "immediate": { "id": "i", "requester": "r",
                   "target": { "object": "ghost" } } } ] })");
-  EXPECT_EQ(std::get<ScriptStep::Immediate>(scene.script[0].action).request.target.object_id,
-            "ghost");
+  EXPECT_EQ(std::get<cmd::Immediate>(scene.script[0].command).request.target.object_id, "ghost");
 }
 
 TEST(ParseSceneTest, ShouldReadEveryPurgeFilter) {
@@ -197,11 +199,11 @@ TEST(ParseSceneTest, ShouldReadEveryPurgeFilter) {
     "script": [
       { "at_s": 1, "character": "c", "purge": { "requester": "nav", "by": "boss" } },
       { "at_s": 2, "character": "c", "purge": { "target": { "object": "ball" } } } ] })");
-  const PurgeFilter& by_requester = std::get<ScriptStep::Purge>(scene.script[0].action).filter;
+  const PurgeFilter& by_requester = std::get<cmd::Purge>(scene.script[0].command).filter;
   EXPECT_EQ(by_requester.by, PurgeFilter::By::kRequester);
   EXPECT_EQ(by_requester.name, "nav");
   EXPECT_EQ(by_requester.purger, "boss");
-  const PurgeFilter& by_target = std::get<ScriptStep::Purge>(scene.script[1].action).filter;
+  const PurgeFilter& by_target = std::get<cmd::Purge>(scene.script[1].command).filter;
   EXPECT_EQ(by_target.by, PurgeFilter::By::kTarget);
   EXPECT_EQ(by_target.target, Target::object("ball"));
 }
@@ -210,7 +212,7 @@ TEST(ParseSceneTest, ShouldApplyOnlyTheGivenBodyFields) {
   const Scene scene = parseOk(R"({
     "characters": [ { "id": "c", "position": [0, 0, 0] } ],
     "script": [ { "at_s": 1, "set_body": { "character": "c", "heading_deg": 90 } } ] })");
-  const auto& set_body = std::get<ScriptStep::SetBody>(scene.script[0].action);
+  const auto& set_body = std::get<cmd::Snapshot>(scene.script[0].command).bodies.at(0);
   BodyPose current;
   current.position_m = Vec3(1, 0, 2);
   current.velocity_m_s = Vec3(0, 0, 1);
@@ -245,7 +247,7 @@ TEST(ParseSceneTest, ShouldKeepControllerLists) {
   // An empty list is kept as given: it means "no controllers", not "the default set".
   ASSERT_TRUE(scene.characters[1].controllers.has_value());
   EXPECT_TRUE(scene.characters[1].controllers->empty());
-  const auto& step = std::get<ScriptStep::SetControllers>(scene.script[0].action);
+  const auto& step = std::get<cmd::SetControllers>(scene.script[0].command);
   EXPECT_EQ(step.character, "d");
   ASSERT_EQ(step.controllers.size(), 1u);
   EXPECT_EQ(step.controllers[0],
@@ -264,7 +266,7 @@ TEST(ParseSceneTest, ShouldDefaultTheRequesterToScene) {
   const Scene scene = parseOk(R"({"characters": [ {"id": "c", "position": [0, 0, 0]} ],
       "script": [ {"at_s": 0, "character": "c", "immediate": {"id": "i",
                    "target": {"object": "o"}}} ]})");
-  EXPECT_EQ(std::get<ScriptStep::Immediate>(scene.script[0].action).request.requester, "scene");
+  EXPECT_EQ(std::get<cmd::Immediate>(scene.script[0].command).request.requester, "scene");
 }
 
 TEST(ParseSceneTest, ShouldRefuseDuplicateKeys) {

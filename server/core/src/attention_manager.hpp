@@ -21,6 +21,8 @@
 
 namespace gazecast {
 
+class StateHasher;
+
 /// Distance at which a Local (direction) target is fixated: far enough that vergence is
 /// negligible, so only the direction matters.
 inline constexpr double kLocalFocusDistanceM = 10.0;
@@ -55,6 +57,10 @@ class AttentionManager {
   /// One tick: motion, arrival, R5 checks, perception (R16-R18), arbitration, awareness,
   /// collision courses, and the frame.
   void step(const WorldView& view, const Emitter& emit, Frame& frame);
+
+  /// Everything that decides the character's future (not per-tick scratch or derived
+  /// indices), for World::stateHash.
+  void hashState(StateHasher& h) const;
 
  private:
   struct Look {

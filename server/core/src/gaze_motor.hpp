@@ -9,6 +9,8 @@
 
 namespace gazecast {
 
+class StateHasher;
+
 /// One rotational degree of freedom driven with bounded speed and bounded acceleration.
 struct SmoothAxis {
   double angle_deg = 0.0;
@@ -44,6 +46,8 @@ class GazeMotor {
   geom::YawPitch targetRelativeToHead(const BodyPose& body, const Vec3& target) const;
   /// Target direction relative to the body's heading and the horizontal, degrees.
   static geom::YawPitch targetRelativeToBody(const BodyPose& body, const Vec3& target);
+
+  void hashState(StateHasher& h) const;
 
  private:
   enum class HeadMode { kHold, kCentre, kStay, kTrack };

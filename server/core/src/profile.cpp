@@ -165,6 +165,19 @@ std::optional<std::string> validateProfile(const Profile& profile) {
   return std::nullopt;
 }
 
+std::optional<std::string> applyParameters(
+    Profile& profile, const std::vector<std::pair<std::string, double>>& parameters) {
+  Profile candidate = profile;
+  for (const auto& [name, value] : parameters) {
+    const ParameterInfo* info = findParameter(name);
+    if (info == nullptr) return "unknown parameter '" + name + "'";
+    candidate.*(info->field) = value;
+  }
+  if (auto error = validateProfile(candidate)) return error;
+  profile = candidate;
+  return std::nullopt;
+}
+
 std::optional<Profile> presetProfile(std::string_view name) {
   for (const auto& preset : kPresets) {
     if (preset.name == name) return preset.make();

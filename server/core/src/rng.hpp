@@ -9,6 +9,8 @@
 
 namespace gazecast {
 
+class StateHasher;
+
 inline std::uint64_t splitmix64(std::uint64_t& state) {
   std::uint64_t z = (state += 0x9E3779B97F4A7C15ULL);
   z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
@@ -81,6 +83,8 @@ class Rng {
     const double mu = std::log(mean) - 0.5 * sigma2;
     return std::exp(mu + std::sqrt(sigma2) * normal());
   }
+
+  void hashState(StateHasher& h) const;
 
  private:
   static std::uint64_t rotl(std::uint64_t x, int k) { return (x << k) | (x >> (64 - k)); }

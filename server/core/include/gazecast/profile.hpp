@@ -6,6 +6,8 @@
 #include <span>
 #include <string>
 #include <string_view>
+#include <utility>
+#include <vector>
 
 namespace gazecast {
 
@@ -70,6 +72,12 @@ std::optional<std::string> setParameter(Profile& profile, std::string_view name,
 
 /// Checks the relations between parameters (e.g. random_pitch_min_deg <= max).
 std::optional<std::string> validateProfile(const Profile& profile);
+
+/// Sets every (name, value) pair, then checks the profile as a whole (so a related pair
+/// such as random_pitch_min/max may move together). Returns an error naming the first
+/// unknown or refused parameter and leaves the profile unchanged on error.
+std::optional<std::string> applyParameters(
+    Profile& profile, const std::vector<std::pair<std::string, double>>& parameters);
 
 /// The named presets: "default", "looks-around" (Figures 5-6), "looks-ahead" (Figure 7).
 std::optional<Profile> presetProfile(std::string_view name);

@@ -38,13 +38,16 @@ struct ObjectState {
   std::vector<std::pair<std::string, double>> tags;  ///< name -> value in [0,1]
 };
 
+inline constexpr double kMaxEyeHeightM = 10.0;  ///< BodyPose::eye_height_m limit
+inline constexpr double kMaxIpdM = 0.2;         ///< BodyPose::ipd_m limit
+
 /// A character's body pose, owned by the client (the core never steers the body).
 struct BodyPose {
   Vec3 position_m{0.0};        ///< root, on the ground
   double heading_deg = 0.0;    ///< yaw of the body's forward (+Z) about +Y, positive to the left
   Vec3 velocity_m_s{0.0};      ///< the body moves by it between pose updates
-  double eye_height_m = 1.65;  ///< [Limit: > 0] above the root
-  double ipd_m = 0.064;        ///< [Limit: 0..0.2] inter-pupillary distance
+  double eye_height_m = 1.65;  ///< [Limit: > 0, <= kMaxEyeHeightM] above the root
+  double ipd_m = 0.064;        ///< [Limit: 0..kMaxIpdM] inter-pupillary distance
 };
 
 enum class TargetKind : std::uint8_t { kObject, kLocation, kLocal };
@@ -63,6 +66,8 @@ struct Target {
 
 enum class Glance : std::uint8_t { kDontCare, kGlance, kGaze };
 
+inline constexpr int kMaxMonitorTimes = 1000000;  ///< Request::max_times limit
+
 /// An attention request from a behavioural controller (paper: Attention Requests).
 struct Request {
   std::string id;         ///< chosen by the client; unique among the character's live requests
@@ -71,7 +76,7 @@ struct Request {
   Glance glance = Glance::kDontCare;
   double interval_s = 2.0;       ///< monitor only: approximate time between looks [Limit: >= 0]
   double min_distance_m = 0.3;   ///< signed distance along the body's forward axis (R5, R9)
-  std::optional<int> max_times;  ///< monitor only: unlimited when empty [Limit: >= 1]
+  std::optional<int> max_times;  ///< monitor only: unlimited when empty [1..kMaxMonitorTimes]
   bool keep_head_still = false;  ///< head and shoulders must not move for this look (R9)
 };
 

@@ -1,0 +1,150 @@
+#pragma once
+/// The core's one input language: every change a client, a scene script or a test makes to
+/// a world is a Command, applied by World::apply, which checks it whole (every id, number
+/// and range) and answers with a Status and, for some commands, a result. A command that
+/// fails changes nothing.
+
+#include "gazecast/controllers.hpp"
+#include "gazecast/profile.hpp"
+#include "gazecast/status.hpp"
+#include "gazecast/types.hpp"
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <utility>
+#include <variant>
+#include <vector>
+
+namespace gazecast {
+
+/// Profile parameters by canonical name, applied over a base profile.
+using ParameterList = std::vector<std::pair<std::string, double>>;
+
+struct CharacterDef {
+  std::string id;  ///< unique in its world, not empty
+  Profile profile;
+  BodyPose body;
+  std::vector<std::string> aware_of;  ///< objects known from the start (R17, R19)
+  /// Peripheral controllers (R17); empty optional: the walking task's interest, moving, path.
+  std::optional<std::vector<ControllerSpec>> controllers;
+};
+
+/// A partial body pose: the fields given replace the character's current (dead-reckoned)
+/// pose, the others keep it.
+struct PosePatch {
+  std::string character;
+  std::optional<Vec3> position_m;
+  std::optional<double> heading_deg;
+  std::optional<Vec3> velocity_m_s;
+  std::optional<double> eye_height_m;
+  std::optional<double> ipd_m;
+
+  /// `current` with the given fields replaced.
+  BodyPose applyTo(BodyPose current) const;
+  bool operator==(const PosePatch&) const = default;
+};
+
+/// What a Purge removes (R5): one request, all monitors of a requester or of a target.
+struct PurgeFilter {
+  enum class By : std::uint8_t { kRequest, kRequester, kTarget };
+  By by = By::kRequest;
+  std::string name;    ///< request id or requester, for kRequest / kRequester
+  Target target;       ///< for kTarget
+  std::string purger;  ///< who asked, told of an unknown request id (may be empty)
+};
+
+namespace cmd {
+
+struct AddCharacter {
+  CharacterDef def;
+  ParameterList profile_overrides;  ///< applied over def.profile, checked as a whole
+};
+/// Its live requests get CANCELLED (CHARACTER_REMOVED).
+struct RemoveCharacter {
+  std::string character;
+};
+/// The profile becomes `base` (or stays the current one) with `overrides` applied.
+struct SetProfile {
+  std::string character;
+  std::optional<Profile> base;
+  ParameterList overrides;
+};
+/// R17: replaces the character's peripheral controllers.
+struct SetControllers {
+  std::string character;
+  std::vector<ControllerSpec> controllers;
+};
+/// Objects and body poses, applied whole or not at all before the next tick. A full
+/// snapshot removes every object it does not list; a delta upserts and removes by id
+/// (removing an id that is not there is harmless and not counted).
+struct Snapshot {
+  bool full = false;
+  std::vector<ObjectState> objects;      ///< whole states, upserted
+  std::vector<std::string> removed_ids;  ///< delta only
+  std::vector<PosePatch> bodies;
+
+  /// The one-change deltas of a scene script's set_object, remove_object and set_body.
+  static Snapshot upserting(ObjectState object) {
+    Snapshot s;
+    s.objects.push_back(std::move(object));
+    return s;
+  }
+  static Snapshot removing(std::string id) {
+    Snapshot s;
+    s.removed_ids.push_back(std::move(id));
+    return s;
+  }
+  static Snapshot posing(PosePatch body) {
+    Snapshot s;
+    s.bodies.push_back(std::move(body));
+    return s;
+  }
+};
+/// R2, R3, R9: answered at once with a SubmitOutcome.
+struct Immediate {
+  std::string character;
+  Request request;
+};
+/// R4: answered at once with a SubmitOutcome.
+struct Monitor {
+  std::string character;
+  Request request;
+};
+/// R5: answered with a PurgeResult.
+struct Purge {
+  std::string character;
+  PurgeFilter filter;
+};
+
+}  // namespace cmd
+
+using Command =
+    std::variant<cmd::AddCharacter, cmd::RemoveCharacter, cmd::SetProfile, cmd::SetControllers,
+                 cmd::Snapshot, cmd::Immediate, cmd::Monitor, cmd::Purge>;
+
+/// The answer to a submission (R3, R9): exactly one of these, at once.
+struct SubmitOutcome {
+  EventKind kind = EventKind::kAccepted;  ///< kAccepted, kLockBusy or kRejected
+  Reason reason = Reason::kNone;          ///< on kRejected
+  std::string holder;                     ///< on kLockBusy: request id holding the lock
+  std::string holder_requester;           ///< on kLockBusy: its requester
+};
+struct SnapshotResult {
+  std::uint32_t upserted = 0;
+  std::uint32_t removed = 0;
+};
+struct PurgeResult {
+  int removed = 0;  ///< monitors removed
+};
+
+/// What World::apply returns: the status, the tick the command takes effect in, and the
+/// command's result when it has one and succeeded (Immediate, Monitor: SubmitOutcome;
+/// Snapshot: SnapshotResult; Purge: PurgeResult; SetProfile: the profile now in effect).
+struct CommandResult {
+  Status status;
+  std::int64_t tick = 0;
+  std::variant<std::monostate, SubmitOutcome, SnapshotResult, PurgeResult, Profile> value;
+};
+
+}  // namespace gazecast

@@ -1,0 +1,271 @@
+// World::apply: every command is checked whole (ids, numbers, ranges, references, limits)
+// before anything changes, so a refused command leaves the world as it was.
+
+#include "world_impl.hpp"
+
+#include <cmath>
+#include <set>
+#include <type_traits>
+
+namespace gazecast {
+namespace {
+
+bool finite(const Vec3& v) {
+  return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
+}
+
+std::string quoted(const std::string& id) { return "'" + id + "'"; }
+std::string characterPlace(const std::string& id) { return "character " + quoted(id) + ": "; }
+
+Status notFound(const std::string& character) {
+  return Status::notFound(characterPlace(character) + "not found");
+}
+
+Status checkObject(const ObjectState& o) {
+  const std::string where = "object " + quoted(o.id) + ": ";
+  if (o.id.empty()) return Status::invalid("object: id must not be empty");
+  if (!finite(o.position_m)) return Status::invalid(where + "position_m must be finite");
+  if (!finite(o.velocity_m_s)) return Status::invalid(where + "velocity_m_s must be finite");
+  if (const auto* s = std::get_if<Sphere>(&o.shape)) {
+    if (!(std::isfinite(s->radius_m) && s->radius_m > 0.0))
+      return Status::invalid(where + "sphere radius_m must be > 0");
+  } else {
+    const Vec3 h = std::get<Box>(o.shape).half_extents_m;
+    if (!finite(h) || h.x <= 0.0 || h.y <= 0.0 || h.z <= 0.0) {
+      return Status::invalid(where + "box half_extents_m must all be > 0");
+    }
+  }
+  if (!(o.interest >= 0.0 && o.interest <= 1.0))
+    return Status::invalid(where + "interest must be in [0, 1]");
+  for (const auto& [name, value] : o.tags) {
+    if (name.empty()) return Status::invalid(where + "tag names must not be empty");
+    if (!(value >= 0.0 && value <= 1.0))
+      return Status::invalid(where + "tag " + quoted(name) + " must be in [0, 1]");
+  }
+  return {};
+}
+
+Status checkBody(const BodyPose& b, const std::string& character) {
+  const std::string where = characterPlace(character);
+  if (!finite(b.position_m)) return Status::invalid(where + "position_m must be finite");
+  if (!finite(b.velocity_m_s)) return Status::invalid(where + "velocity_m_s must be finite");
+  if (!std::isfinite(b.heading_deg)) return Status::invalid(where + "heading_deg must be finite");
+  if (!(std::isfinite(b.eye_height_m) && b.eye_height_m > 0.0 &&
+        b.eye_height_m <= kMaxEyeHeightM)) {
+    return Status::invalid(where + "eye_height_m must be in (0, 10]");
+  }
+  if (!(b.ipd_m >= 0.0 && b.ipd_m <= kMaxIpdM))
+    return Status::invalid(where + "ipd_m must be in [0, 0.2]");
+  return {};
+}
+
+Status checkTarget(const Target& t, const std::string& where) {
+  switch (t.kind) {
+    case TargetKind::kObject:
+      if (t.object_id.empty()) return Status::invalid(where + "target object id must not be empty");
+      return {};
+    case TargetKind::kLocation:
+      if (!finite(t.point)) return Status::invalid(where + "target location must be finite");
+      return {};
+    case TargetKind::kLocal:
+      if (!finite(t.point) || glm::length(t.point) < 1e-9) {
+        return Status::invalid(where + "target local direction must be finite and non-zero");
+      }
+      return {};
+  }
+  return Status::invalid(where + "unknown target kind");
+}
+
+Status checkRequest(const Request& r) {
+  const std::string where = "request " + quoted(r.id) + ": ";
+  if (r.id.empty()) return Status::invalid("request: id must not be empty");
+  if (Status s = checkTarget(r.target, where); !s.ok()) return s;
+  if (!(std::isfinite(r.interval_s) && r.interval_s >= 0.0))
+    return Status::invalid(where + "interval_s must be >= 0");
+  if (std::isnan(r.min_distance_m))
+    return Status::invalid(where + "min_distance_m must be a number");
+  if (r.max_times && (*r.max_times < 1 || *r.max_times > kMaxMonitorTimes))
+    return Status::invalid(where + "max_times must be in [1, " + std::to_string(kMaxMonitorTimes) +
+                           "]");
+  return {};
+}
+
+// `base` with `overrides` applied, checked as a whole (so a related pair such as
+// random_pitch_min/max may move together).
+Status withOverrides(Profile& base, const ParameterList& overrides, const std::string& where) {
+  if (auto e = applyParameters(base, overrides)) return Status::invalid(where + *e);
+  return {};
+}
+
+Status checkControllers(const std::vector<ControllerSpec>& list, const std::string& character) {
+  if (auto e = validateControllers(list)) return Status::invalid(characterPlace(character) + *e);
+  return {};
+}
+
+}  // namespace
+
+// One handler per command; each checks everything first, then changes the world.
+class CommandApplier {
+ public:
+  explicit CommandApplier(World::Impl& w) : w_(w) {}
+
+  CommandResult operator()(const cmd::AddCharacter& c) {
+    const CharacterDef& def = c.def;
+    if (def.id.empty()) return fail(Status::invalid("character: id must not be empty"));
+    const std::string where = characterPlace(def.id);
+    if (w_.character_index.contains(def.id))
+      return fail(Status::alreadyExists(where + "already exists"));
+    if (w_.characters.size() >= w_.def.limits.max_characters) {
+      return fail(Status::exhausted("the world holds its limit of " +
+                                    std::to_string(w_.def.limits.max_characters) + " characters"));
+    }
+    if (Status s = checkBody(def.body, def.id); !s.ok()) return fail(s);
+    Profile profile = def.profile;
+    if (Status s = withOverrides(profile, c.profile_overrides, where); !s.ok()) return fail(s);
+    if (auto e = validateProfile(profile)) return fail(Status::invalid(where + *e));
+    const auto controllers = def.controllers.value_or(defaultControllers());
+    if (Status s = checkControllers(controllers, def.id); !s.ok()) return fail(s);
+    for (const auto& object_id : def.aware_of) {
+      if (w_.view.find(object_id) == nullptr) {
+        return fail(Status::invalid(where + "aware_of names unknown object " + quoted(object_id)));
+      }
+    }
+    w_.characters.emplace_back(def.id, profile, def.body, w_.def.seed);
+    w_.characters.back().setControllers(controllers);
+    w_.character_index.emplace(def.id, w_.characters.size() - 1);
+    const Emitter emit = w_.betweenSteps();
+    for (const auto& object_id : def.aware_of) {
+      w_.characters.back().markAware(*w_.view.find(object_id), w_.view, emit);
+    }
+    return done();
+  }
+
+  CommandResult operator()(const cmd::RemoveCharacter& c) {
+    const auto it = w_.character_index.find(c.character);
+    if (it == w_.character_index.end()) return fail(notFound(c.character));
+    const std::size_t index = it->second;
+    w_.characters[index].cancelAll(Reason::kCharacterRemoved, w_.betweenSteps());
+    w_.characters.erase(w_.characters.begin() + static_cast<std::ptrdiff_t>(index));
+    w_.character_index.clear();
+    for (std::size_t i = 0; i < w_.characters.size(); ++i) {
+      w_.character_index.emplace(w_.characters[i].id(), i);
+    }
+    return done();
+  }
+
+  CommandResult operator()(const cmd::SetProfile& c) {
+    AttentionManager* character = w_.find(c.character);
+    if (character == nullptr) return fail(notFound(c.character));
+    const std::string where = characterPlace(c.character);
+    Profile profile = c.base.value_or(character->profile());
+    if (Status s = withOverrides(profile, c.overrides, where); !s.ok()) return fail(s);
+    if (auto e = validateProfile(profile)) return fail(Status::invalid(where + *e));
+    character->setProfile(profile);
+    return done(profile);
+  }
+
+  CommandResult operator()(const cmd::SetControllers& c) {
+    AttentionManager* character = w_.find(c.character);
+    if (character == nullptr) return fail(notFound(c.character));
+    if (Status s = checkControllers(c.controllers, c.character); !s.ok()) return fail(s);
+    character->setControllers(c.controllers);
+    return done();
+  }
+
+  CommandResult operator()(const cmd::Snapshot& c) {
+    if (c.full && !c.removed_ids.empty()) {
+      return fail(
+          Status::invalid("removed_object_ids: a FULL snapshot removes what it does not list"));
+    }
+    std::set<std::string> listed;
+    std::size_t new_objects = 0;
+    for (std::size_t i = 0; i < c.objects.size(); ++i) {
+      const std::string where = "objects[" + std::to_string(i) + "]: ";
+      if (Status s = checkObject(c.objects[i]); !s.ok()) return fail(s.prefixed(where));
+      if (!listed.insert(c.objects[i].id).second) {
+        return fail(Status::invalid(where + "object " + quoted(c.objects[i].id) + " listed twice"));
+      }
+      new_objects += w_.view.find(c.objects[i].id) == nullptr;
+    }
+    std::vector<BodyPose> bodies;
+    bodies.reserve(c.bodies.size());
+    for (std::size_t i = 0; i < c.bodies.size(); ++i) {
+      const std::string where = "bodies[" + std::to_string(i) + "]: ";
+      const AttentionManager* character = w_.find(c.bodies[i].character);
+      if (character == nullptr) return fail(notFound(c.bodies[i].character).prefixed(where));
+      bodies.push_back(c.bodies[i].applyTo(character->body()));
+      if (Status s = checkBody(bodies.back(), c.bodies[i].character); !s.ok())
+        return fail(s.prefixed(where));
+    }
+    const std::size_t after = c.full ? c.objects.size() : w_.view.objects().size() + new_objects;
+    if (after > w_.def.limits.max_objects) {
+      return fail(Status::exhausted("the world would hold " + std::to_string(after) +
+                                    " objects, the limit is " +
+                                    std::to_string(w_.def.limits.max_objects)));
+    }
+
+    SnapshotResult result;
+    if (c.full) {
+      std::vector<std::string> gone;
+      for (const auto& o : w_.view.objects()) {
+        if (!listed.contains(o.id)) gone.push_back(o.id);
+      }
+      for (const auto& id : gone) result.removed += w_.removeObject(id);
+    } else {
+      for (const auto& id : c.removed_ids) result.removed += w_.removeObject(id);
+    }
+    for (const auto& o : c.objects) w_.upsertObject(o);
+    result.upserted = static_cast<std::uint32_t>(c.objects.size());
+    for (std::size_t i = 0; i < bodies.size(); ++i)
+      w_.find(c.bodies[i].character)->setBody(bodies[i]);
+    return done(result);
+  }
+
+  CommandResult operator()(const cmd::Immediate& c) { return submit(c.character, c.request, true); }
+  CommandResult operator()(const cmd::Monitor& c) { return submit(c.character, c.request, false); }
+
+  CommandResult operator()(const cmd::Purge& c) {
+    AttentionManager* character = w_.find(c.character);
+    if (character == nullptr) return fail(notFound(c.character));
+    if (c.filter.by == PurgeFilter::By::kTarget) {
+      if (Status s = checkTarget(c.filter.target, "purge: "); !s.ok()) return fail(s);
+    } else if (c.filter.name.empty()) {
+      return fail(Status::invalid("purge: request id or requester must not be empty"));
+    }
+    return done(PurgeResult{character->purge(c.filter, w_.betweenSteps())});
+  }
+
+ private:
+  CommandResult submit(const std::string& name, const Request& request, bool immediate) {
+    AttentionManager* character = w_.find(name);
+    if (character == nullptr) return fail(notFound(name));
+    if (Status s = checkRequest(request); !s.ok()) return fail(s);
+    w_.refreshSpatial();
+    const Emitter emit = w_.betweenSteps();
+    return done(immediate ? character->submitImmediate(request, w_.view, emit)
+                          : character->submitMonitor(request, w_.view, emit));
+  }
+
+  CommandResult fail(Status status) const { return {std::move(status), w_.next_tick, {}}; }
+  template <typename Value = std::monostate>
+  CommandResult done(Value value = {}) const {
+    return {Status{}, w_.next_tick, std::move(value)};
+  }
+
+  World::Impl& w_;
+};
+
+CommandResult World::apply(const Command& command) {
+  return std::visit(CommandApplier(*impl_), command);
+}
+
+BodyPose PosePatch::applyTo(BodyPose current) const {
+  if (position_m) current.position_m = *position_m;
+  if (heading_deg) current.heading_deg = *heading_deg;
+  if (velocity_m_s) current.velocity_m_s = *velocity_m_s;
+  if (eye_height_m) current.eye_height_m = *eye_height_m;
+  if (ipd_m) current.ipd_m = *ipd_m;
+  return current;
+}
+
+}  // namespace gazecast

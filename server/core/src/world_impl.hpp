@@ -1,0 +1,67 @@
+#pragma once
+// World's state, shared by world.cpp (stepping, reading, hashing) and world_commands.cpp
+// (checking and applying commands).
+
+#include "attention_manager.hpp"
+#include "world_view.hpp"
+
+#include "gazecast/world.hpp"
+
+#include <algorithm>
+#include <cstddef>
+#include <string>
+#include <unordered_map>
+#include <vector>
+
+namespace gazecast {
+
+struct World::Impl {
+  WorldDef def;
+  std::int64_t next_tick = 0;
+  WorldView view;
+  bool spatial_dirty = true;  // objects changed since the spatial indices were built
+  std::vector<AttentionManager> characters;
+  std::unordered_map<std::string, std::size_t> character_index;
+  // Events and awareness changes of commands applied between steps, stamped with next_tick.
+  std::vector<Event> pending_events;
+  std::vector<AwarenessChange> pending_awareness;
+  StepResult result;
+
+  double tickSeconds() const { return 1.0 / def.tick_hz; }
+  double timeOf(std::int64_t tick) const { return static_cast<double>(tick) / def.tick_hz; }
+
+  Emitter betweenSteps() {
+    return {&pending_events, &pending_awareness, next_tick, timeOf(next_tick)};
+  }
+  AttentionManager* find(const std::string& id) {
+    const auto it = character_index.find(id);
+    return it == character_index.end() ? nullptr : &characters[it->second];
+  }
+  const AttentionManager* find(const std::string& id) const {
+    const auto it = character_index.find(id);
+    return it == character_index.end() ? nullptr : &characters[it->second];
+  }
+  void rebuildIdIndex() {
+    view.index_.clear();
+    for (std::size_t i = 0; i < view.objects_.size(); ++i)
+      view.index_.emplace(view.objects_[i].id, i);
+  }
+  // The spatial indices see the objects as they stand; rebuilt (O(n)) when they changed.
+  void refreshSpatial() {
+    if (!spatial_dirty) return;
+    view.index_all_->rebuild(view.objects_, false);
+    view.index_occluders_->rebuild(view.objects_, true);
+    view.max_object_speed_ = 0.0;
+    for (const auto& o : view.objects_) {
+      view.max_object_speed_ = std::max(view.max_object_speed_, glm::length(o.velocity_m_s));
+    }
+    spatial_dirty = false;
+  }
+
+  // Changes that cannot fail, once a command has been checked whole.
+  void upsertObject(const ObjectState& object);
+  /// Monitors on it go (R5 OBJECT_REMOVED), awareness lists drop it (R19).
+  bool removeObject(const std::string& id);
+};
+
+}  // namespace gazecast

@@ -1,0 +1,68 @@
+#include "snapshot_stream.hpp"
+
+#include "convert.hpp"
+
+namespace gazecast::service {
+
+SnapshotStream* SnapshotStream::start(std::shared_ptr<WorldHost> host,
+                                      v1::StreamSnapshotsResponse* response, OpenCalls& open_calls,
+                                      ClientStreams& registry) {
+  auto stream = std::make_shared<SnapshotStream>(std::move(host), response, open_calls);
+  stream->self_ = stream;
+  registry.add(stream);
+  stream->host_->post([stream] {
+    if (!stream->finished_) stream->StartRead(&stream->request_);
+  });
+  return stream.get();
+}
+
+SnapshotStream::SnapshotStream(std::shared_ptr<WorldHost> host,
+                               v1::StreamSnapshotsResponse* response, OpenCalls& open_calls)
+    : open_call_(open_calls), host_(std::move(host)), response_(response) {}
+
+void SnapshotStream::OnReadDone(bool ok) {
+  if (!ok) {
+    end(grpc::Status::OK);  // the client finished its stream (or it was ended)
+    return;
+  }
+  host_->post([self = shared_from_this()] { self->apply(); });
+}
+
+void SnapshotStream::end(const grpc::Status& status) {
+  host_->post([self = shared_from_this(), status] { self->finish(status); });
+}
+
+void SnapshotStream::finish(const grpc::Status& status) {
+  if (finished_) return;
+  finished_ = true;
+  Finish(status);
+}
+
+void SnapshotStream::OnDone() {
+  open_call_.leave();
+  self_.reset();
+}
+
+void SnapshotStream::apply() {
+  if (finished_) return;
+  if (host_->closed()) {
+    finish({grpc::StatusCode::UNAVAILABLE, "world '" + host_->id() + "' is closed"});
+    return;
+  }
+  const std::string where = "snapshot " + std::to_string(response_->applied()) + ": ";
+  auto snapshot = convert::toCommand(request_.snapshot());
+  if (auto* refused = std::get_if<Status>(&snapshot)) {
+    finish(convert::toGrpc(refused->prefixed(where)));
+    return;
+  }
+  const CommandResult result = host_->world().apply(std::get<cmd::Snapshot>(std::move(snapshot)));
+  if (!result.status.ok()) {
+    finish(convert::toGrpc(result.status.prefixed(where)));
+    return;
+  }
+  response_->set_applied(response_->applied() + 1);
+  response_->set_last_applies_at_tick(result.tick);
+  StartRead(&request_);
+}
+
+}  // namespace gazecast::service

@@ -1,0 +1,68 @@
+#include "tick_fanout.hpp"
+
+#include <algorithm>
+
+namespace gazecast::service {
+
+TickFanout::TickFanout(Strand strand, std::string world_id, double tick_hz,
+                       std::size_t max_watchers, std::shared_ptr<Metrics> metrics)
+    : strand_(std::move(strand)),
+      world_id_(std::move(world_id)),
+      tick_hz_(tick_hz),
+      max_watchers_(max_watchers),
+      metrics_(std::move(metrics)) {}
+
+void TickFanout::onTick(const StepResult& result) {
+  assertOnStrand(strand_);
+  // Every distinct watched set is serialised here, once, so the tick is final when shared.
+  std::vector<CharacterSet> sets;
+  for (const auto& w : watchers_) {
+    if (std::find(sets.begin(), sets.end(), w->characters()) == sets.end())
+      sets.push_back(w->characters());
+  }
+  last_tick_ = encodeTick(result, sets);
+  for (const auto& watcher : watchers_) watcher->deliver(last_tick_);
+}
+
+void TickFanout::onClose(const std::vector<Event>& cancelled, Reason reason) {
+  assertOnStrand(strand_);
+  closed_ = true;
+  const grpc::Status status =
+      reason == Reason::kWorldDeleted
+          ? grpc::Status(grpc::StatusCode::NOT_FOUND, "world '" + world_id_ + "' was deleted")
+          : grpc::Status(grpc::StatusCode::UNAVAILABLE, "the server is shutting down");
+  const TickPtr last = closingTick(last_tick_, cancelled, tick_hz_);
+  for (const auto& watcher : watchers_) watcher->deliver(withFrames(last, watcher->characters()));
+  for (const auto& watcher : watchers_) watcher->end(status);
+  metrics_->watchers -= static_cast<std::int64_t>(watchers_.size());
+  watchers_.clear();
+}
+
+grpc::Status TickFanout::addWatcher(const std::shared_ptr<WatchSink>& sink) {
+  assertOnStrand(strand_);
+  if (closed_) return {grpc::StatusCode::UNAVAILABLE, "world '" + world_id_ + "' is closed"};
+  if (watchers_.size() >= max_watchers_) {
+    return {grpc::StatusCode::RESOURCE_EXHAUSTED, "the world has its limit of watchers"};
+  }
+  watchers_.push_back(sink);
+  metrics_->watchers += 1;
+  if (last_tick_) {
+    // A late joiner starts from the current state.
+    last_tick_ = withFrames(last_tick_, sink->characters());
+    sink->deliver(last_tick_);
+  }
+  return grpc::Status::OK;
+}
+
+void TickFanout::removeWatcher(const WatchSink* sink) {
+  assertOnStrand(strand_);
+  metrics_->watchers -= static_cast<std::int64_t>(
+      std::erase_if(watchers_, [&](const auto& w) { return w.get() == sink; }));
+}
+
+std::size_t TickFanout::watcherCount() const {
+  assertOnStrand(strand_);
+  return watchers_.size();
+}
+
+}  // namespace gazecast::service

@@ -1,0 +1,53 @@
+#pragma once
+// TickFanout: a world's watchers. It hears the host's ticks on the world's strand, converts
+// each once (tick_wire) with the frames every watched set needs, and hands the shared tick
+// to every watcher; when the world ends, it sends the closing events and ends every watcher.
+
+#include "tick_wire.hpp"
+#include "world_host.hpp"
+
+#include <grpcpp/support/status.h>
+
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace gazecast::service {
+
+/// The fan-out's side of a Watch stream. Called on the world's strand.
+class WatchSink {
+ public:
+  virtual ~WatchSink() = default;
+  /// The characters it watches (empty: all).
+  virtual const CharacterSet& characters() const = 0;
+  virtual void deliver(const TickPtr& tick) = 0;
+  /// The world is going away (deleted, shutdown): send what is queued, then this status.
+  virtual void end(grpc::Status status) = 0;
+};
+
+class TickFanout final : public TickListener {
+ public:
+  TickFanout(Strand strand, std::string world_id, double tick_hz, std::size_t max_watchers,
+             std::shared_ptr<Metrics> metrics);
+
+  // On the strand only.
+  void onTick(const StepResult& result) override;
+  void onClose(const std::vector<Event>& cancelled, Reason reason) override;
+  /// Adds a watcher, which first gets the last tick, if any, as the current state; else
+  /// why not (UNAVAILABLE once closed, RESOURCE_EXHAUSTED at the watcher limit).
+  grpc::Status addWatcher(const std::shared_ptr<WatchSink>& sink);
+  void removeWatcher(const WatchSink* sink);
+  std::size_t watcherCount() const;
+
+ private:
+  Strand strand_;
+  std::string world_id_;
+  double tick_hz_;
+  std::size_t max_watchers_;
+  std::shared_ptr<Metrics> metrics_;
+  bool closed_ = false;
+  TickPtr last_tick_;
+  std::vector<std::shared_ptr<WatchSink>> watchers_;
+};
+
+}  // namespace gazecast::service

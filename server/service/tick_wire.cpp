@@ -1,0 +1,115 @@
+#include "tick_wire.hpp"
+
+#include "convert.hpp"
+
+#include <google/protobuf/io/coded_stream.h>
+#include <google/protobuf/wire_format_lite.h>
+
+namespace gazecast::service {
+namespace {
+
+using google::protobuf::internal::WireFormatLite;
+
+TickData::Frames serialise(const pb::WorldTick& all, const CharacterSet& characters) {
+  pb::WorldTick subset;
+  for (const auto& f : all.frames()) {
+    if (characters.empty() || characters.contains(f.character_id())) *subset.add_frames() = f;
+  }
+  return {std::make_shared<const std::string>(subset.SerializeAsString()),
+          static_cast<std::size_t>(subset.frames_size())};
+}
+
+// Bytes shared with the tick: the slice keeps the string alive until gRPC has sent it.
+grpc::Slice sharedSlice(const std::shared_ptr<const std::string>& bytes) {
+  auto* keep = new std::shared_ptr<const std::string>(bytes);
+  return grpc::Slice(
+      const_cast<char*>((*keep)->data()), (*keep)->size(),
+      [](void* user) { delete static_cast<std::shared_ptr<const std::string>*>(user); }, keep);
+}
+
+}  // namespace
+
+TickData::Frames TickData::framesOf(const CharacterSet& characters) const {
+  const auto it = frames_by_set.find(characters);
+  return it != frames_by_set.end() ? it->second : serialise(frames, characters);
+}
+
+TickPtr encodeTick(const StepResult& result, const std::vector<CharacterSet>& sets) {
+  auto data = std::make_shared<TickData>();
+  data->tick = result.tick;
+  data->t_s = result.t;
+  for (const Frame& frame : result.frames) convert::toProto(frame, data->frames.add_frames());
+  data->frames_by_set.emplace(CharacterSet{}, serialise(data->frames, {}));
+  for (const auto& set : sets) {
+    if (!data->frames_by_set.contains(set))
+      data->frames_by_set.emplace(set, serialise(data->frames, set));
+  }
+  data->events.resize(result.events.size());
+  for (std::size_t i = 0; i < result.events.size(); ++i) {
+    convert::toProto(result.events[i], &data->events[i]);
+  }
+  data->awareness.resize(result.awareness.size());
+  for (std::size_t i = 0; i < result.awareness.size(); ++i) {
+    convert::toProto(result.awareness[i], &data->awareness[i]);
+  }
+  return data;
+}
+
+TickPtr withFrames(const TickPtr& tick, const CharacterSet& characters) {
+  if (tick->frames_by_set.contains(characters)) return tick;
+  auto copy = std::make_shared<TickData>(*tick);
+  copy->frames_by_set.emplace(characters, serialise(copy->frames, characters));
+  return copy;
+}
+
+TickPtr closingTick(const TickPtr& last, const std::vector<Event>& cancelled, double tick_hz) {
+  auto data = last ? std::make_shared<TickData>(*last) : std::make_shared<TickData>();
+  if (!last) data->frames_by_set.emplace(CharacterSet{}, serialise(data->frames, {}));
+  data->events.clear();
+  data->awareness.clear();
+  data->events.resize(cancelled.size());
+  for (std::size_t i = 0; i < cancelled.size(); ++i)
+    convert::toProto(cancelled[i], &data->events[i]);
+  if (!cancelled.empty()) data->tick = cancelled.front().tick;
+  data->t_s = static_cast<double>(data->tick) / tick_hz;
+  return data;
+}
+
+void toProto(const StepResult& result, pb::WorldTick* out) {
+  out->set_tick(result.tick);
+  out->set_t_s(result.t);
+  for (const Frame& frame : result.frames) convert::toProto(frame, out->add_frames());
+  for (const auto& a : result.awareness) convert::toProto(a, out->add_awareness());
+  for (const auto& e : result.events) convert::toProto(e, out->add_events());
+}
+
+grpc::ByteBuffer watchMessage(const TickData& tick, const TickData::Frames& frames,
+                              std::vector<pb::AwarenessChange> awareness,
+                              std::vector<pb::RequestEvent> events, std::uint32_t skipped_ticks,
+                              bool initial_state) {
+  pb::WorldTick rest;
+  rest.set_tick(tick.tick);
+  rest.set_t_s(tick.t_s);
+  for (auto& a : awareness) *rest.add_awareness() = std::move(a);
+  for (auto& e : events) *rest.add_events() = std::move(e);
+  const std::string rest_wire = rest.SerializeAsString();
+  pb::WatchResponse trailer;
+  trailer.set_skipped_ticks(skipped_ticks);
+  trailer.set_initial_state(initial_state);
+
+  // The `tick` field's tag and length, then its two parts: shared frames, then the rest.
+  std::string head(2 * 5, '\0');  // two varint32s, 5 bytes at most each
+  auto* end = reinterpret_cast<std::uint8_t*>(head.data());
+  end = google::protobuf::io::CodedOutputStream::WriteVarint32ToArray(
+      WireFormatLite::MakeTag(pb::WatchResponse::kTickFieldNumber,
+                              WireFormatLite::WIRETYPE_LENGTH_DELIMITED),
+      end);
+  end = google::protobuf::io::CodedOutputStream::WriteVarint32ToArray(
+      static_cast<std::uint32_t>(frames.wire->size() + rest_wire.size()), end);
+  head.resize(static_cast<std::size_t>(end - reinterpret_cast<std::uint8_t*>(head.data())));
+  const std::string tail = rest_wire + trailer.SerializeAsString();
+  grpc::Slice slices[3] = {grpc::Slice(head), sharedSlice(frames.wire), grpc::Slice(tail)};
+  return grpc::ByteBuffer(slices, 3);
+}
+
+}  // namespace gazecast::service

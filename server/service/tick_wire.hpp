@@ -1,0 +1,64 @@
+#pragma once
+// The tick on the wire: each tick converted once into a TickData shared (read-only) by
+// every watcher, and a Watch message assembled from its shared bytes without copying them.
+
+#include "gazecast/v1/service.pb.h"
+#include "gazecast/world.hpp"
+
+#include <grpcpp/support/byte_buffer.h>
+
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <set>
+#include <string>
+#include <vector>
+
+namespace gazecast::service {
+
+namespace pb = ::gazecast::v1;
+
+/// A set of watched characters; empty means all of them.
+using CharacterSet = std::set<std::string>;
+
+/// What one tick produced, converted once. Immutable once built: every subset of frames a
+/// watcher needs is serialised when the tick is built (on the world's strand), never later.
+struct TickData {
+  std::int64_t tick = 0;
+  double t_s = 0.0;
+  /// Every character's frame, in character order (only WorldTick.frames is set).
+  pb::WorldTick frames;
+  /// Frames on the wire (WorldTick field `frames`, repeated), by watched set; the empty
+  /// set holds every character's.
+  struct Frames {
+    std::shared_ptr<const std::string> wire;
+    std::size_t count = 0;
+  };
+  std::map<CharacterSet, Frames> frames_by_set;
+  std::vector<pb::RequestEvent> events;
+  std::vector<pb::AwarenessChange> awareness;
+
+  /// The serialised frames of `characters` (serialised now when the set is new to this
+  /// tick, which only a caller building a copy should need).
+  Frames framesOf(const CharacterSet& characters) const;
+};
+using TickPtr = std::shared_ptr<const TickData>;
+
+/// One tick, with the frames of every set in `sets` serialised.
+TickPtr encodeTick(const StepResult& result, const std::vector<CharacterSet>& sets);
+/// `tick` with the frames of `characters` serialised too (a watcher joining with a new set).
+TickPtr withFrames(const TickPtr& tick, const CharacterSet& characters);
+/// The last message of a closing world: the last tick's frames (if any) with `cancelled`.
+TickPtr closingTick(const TickPtr& last, const std::vector<Event>& cancelled, double tick_hz);
+
+/// The whole tick as a Step reply carries it.
+void toProto(const StepResult& result, pb::WorldTick* out);
+
+/// WatchResponse { tick = WorldTick { frames, tick, t_s, awareness, events }, skipped_ticks,
+/// initial_state }, with `frames` the shared bytes.
+grpc::ByteBuffer watchMessage(const TickData& tick, const TickData::Frames& frames,
+                              std::vector<pb::AwarenessChange> awareness,
+                              std::vector<pb::RequestEvent> events, std::uint32_t skipped_ticks,
+                              bool initial_state);
+
+}  // namespace gazecast::service

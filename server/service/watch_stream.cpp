@@ -1,0 +1,148 @@
+#include "watch_stream.hpp"
+
+#include "log.hpp"
+
+#include <cmath>
+
+namespace gazecast::service {
+
+WatchStream* WatchStream::start(std::shared_ptr<WorldHost> host, std::shared_ptr<TickFanout> fanout,
+                                const pb::WatchRequest& request, std::size_t max_backlog,
+                                OpenCalls& open_calls) {
+  auto stream = std::make_shared<WatchStream>(host, fanout, request, max_backlog, open_calls);
+  stream->self_ = stream;
+  host->post([host, fanout, stream] {
+    if (host->closed()) {
+      stream->end({grpc::StatusCode::UNAVAILABLE, "world '" + host->id() + "' is closed"});
+    } else if (grpc::Status refused = fanout->addWatcher(stream); !refused.ok()) {
+      stream->end(refused);
+    }
+  });
+  return stream.get();
+}
+
+WatchStream::WatchStream(std::shared_ptr<WorldHost> host, std::shared_ptr<TickFanout> fanout,
+                         const pb::WatchRequest& request, std::size_t max_backlog,
+                         OpenCalls& open_calls)
+    : open_call_(open_calls),
+      host_(std::move(host)),
+      fanout_(std::move(fanout)),
+      characters_(request.character_ids().begin(), request.character_ids().end()),
+      requesters_(request.requesters().begin(), request.requesters().end()),
+      max_backlog_(max_backlog) {
+  if (request.rate_hz() > 0.0) {
+    ticks_per_message_ = std::max<std::int64_t>(
+        1,
+        static_cast<std::int64_t>(std::ceil(host_->worldDef().tick_hz / request.rate_hz() - 1e-9)));
+  }
+}
+
+void WatchStream::perform(const Action& action) {
+  if (action.write) StartWrite(&buffer_);
+  if (action.finish) Finish(*action.finish);
+}
+
+void WatchStream::deliver(const TickPtr& tick) {
+  const auto keep = shared_from_this();
+  Action action;
+  {
+    MutexLock lock(mutex_);
+    if (done_ || finishing_) return;
+    latest_ = tick;
+    for (const auto& e : tick->events) {
+      if (requesters_.contains(e.requester())) pending_events_.push_back(e);
+    }
+    for (const auto& a : tick->awareness) {
+      if (watches(a.character_id())) pending_awareness_.push_back(a);
+    }
+    if (pending_events_.size() + pending_awareness_.size() > max_backlog_) {
+      // Events are never dropped silently: end the stream; the client can watch again.
+      action = finishLocked(
+          grpc::Status(grpc::StatusCode::RESOURCE_EXHAUSTED,
+                       "watcher fell behind by more than " + std::to_string(max_backlog_) +
+                           " events; watch again to resume from the current state"));
+    } else {
+      action = nextLocked();
+    }
+  }
+  perform(action);
+}
+
+void WatchStream::end(grpc::Status status) {
+  const auto keep = shared_from_this();
+  Action action;
+  {
+    MutexLock lock(mutex_);
+    end_status_ = std::move(status);
+    action = nextLocked();
+  }
+  perform(action);
+}
+
+void WatchStream::OnWriteDone(bool ok) {
+  const auto keep = shared_from_this();
+  Action action;
+  {
+    MutexLock lock(mutex_);
+    in_flight_ = false;
+    action = ok ? nextLocked()
+                : finishLocked(grpc::Status(grpc::StatusCode::CANCELLED, "stream closed"));
+  }
+  perform(action);
+}
+
+void WatchStream::OnCancel() {
+  const auto keep = shared_from_this();
+  Action action;
+  {
+    MutexLock lock(mutex_);
+    action = finishLocked(grpc::Status::CANCELLED);
+  }
+  perform(action);
+}
+
+void WatchStream::OnDone() {
+  {
+    MutexLock lock(mutex_);
+    done_ = true;
+  }
+  host_->post([fanout = fanout_, self = shared_from_this()] { fanout->removeWatcher(self.get()); });
+  self_.reset();
+}
+
+WatchStream::Action WatchStream::finishLocked(grpc::Status status) {
+  if (finishing_) return {};
+  finishing_ = true;
+  if (status.error_code() == grpc::StatusCode::RESOURCE_EXHAUSTED) {
+    log::warn("watcher ended", {{"world", host_->id()}, {"status", status.error_message()}});
+  }
+  return {false, std::move(status)};
+}
+
+// The newest frames with every pending event, when no write is in flight and the watcher's
+// rate allows; a slow reader thus skips frames but never queues them.
+WatchStream::Action WatchStream::nextLocked() {
+  if (in_flight_ || finishing_ || done_) return {};
+  if (!latest_) return end_status_ ? finishLocked(*end_status_) : Action{};
+  const bool fresh = latest_->tick != last_sent_tick_;
+  const bool due =
+      fresh && (last_sent_tick_ < 0 || latest_->tick - last_sent_tick_ >= ticks_per_message_);
+  const bool flush_for_end = end_status_ && (fresh || !pending_events_.empty());
+  if (!due && !flush_for_end) return end_status_ ? finishLocked(*end_status_) : Action{};
+
+  const TickData::Frames frames = latest_->framesOf(characters_);
+  const auto skipped = last_sent_tick_ < 0 ? 0
+                                           : static_cast<std::uint32_t>(std::max<std::int64_t>(
+                                                 0, latest_->tick - last_sent_tick_ - 1));
+  buffer_ = watchMessage(*latest_, frames, std::move(pending_awareness_),
+                         std::move(pending_events_), skipped, last_sent_tick_ < 0);
+  pending_awareness_.clear();
+  pending_events_.clear();
+  host_->metrics().frames_sent += frames.count;
+  host_->metrics().frames_skipped += skipped;
+  last_sent_tick_ = latest_->tick;
+  in_flight_ = true;
+  return {true, std::nullopt};
+}
+
+}  // namespace gazecast::service

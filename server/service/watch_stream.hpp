@@ -1,0 +1,76 @@
+#pragma once
+// WatchStream: the reactor of one Watch call. The fan-out delivers ticks on the world's
+// strand; gRPC calls OnWriteDone and OnCancel on its own threads; one mutex orders them,
+// and gRPC is only called (StartWrite, Finish) with it released, since a reaction may run
+// inline. One write in flight: each tick replaces the frames waiting to go (latest-wins),
+// events and awareness changes accumulate until sent.
+
+#include "open_calls.hpp"
+#include "thread_annotations.hpp"
+#include "tick_fanout.hpp"
+
+#include <grpcpp/support/server_callback.h>
+
+#include <memory>
+#include <optional>
+#include <unordered_set>
+#include <vector>
+
+namespace gazecast::service {
+
+class WatchStream final : public grpc::ServerWriteReactor<grpc::ByteBuffer>,
+                          public WatchSink,
+                          public std::enable_shared_from_this<WatchStream> {
+ public:
+  /// Makes the stream and registers it with the world's fan-out; it owns itself until
+  /// OnDone, like every reactor of the service.
+  static WatchStream* start(std::shared_ptr<WorldHost> host, std::shared_ptr<TickFanout> fanout,
+                            const pb::WatchRequest& request, std::size_t max_backlog,
+                            OpenCalls& open_calls);
+
+  const CharacterSet& characters() const override { return characters_; }
+  void deliver(const TickPtr& tick) override GAZECAST_EXCLUDES(mutex_);
+  void end(grpc::Status status) override GAZECAST_EXCLUDES(mutex_);
+
+  void OnWriteDone(bool ok) override GAZECAST_EXCLUDES(mutex_);
+  void OnCancel() override GAZECAST_EXCLUDES(mutex_);
+  void OnDone() override;
+
+  WatchStream(std::shared_ptr<WorldHost> host, std::shared_ptr<TickFanout> fanout,
+              const pb::WatchRequest& request, std::size_t max_backlog, OpenCalls& open_calls);
+
+ private:
+  // What to ask of gRPC once the mutex is released.
+  struct Action {
+    bool write = false;
+    std::optional<grpc::Status> finish;
+  };
+  void perform(const Action& action);
+  bool watches(const std::string& character) const {
+    return characters_.empty() || characters_.contains(character);
+  }
+  Action finishLocked(grpc::Status status) GAZECAST_REQUIRES(mutex_);
+  Action nextLocked() GAZECAST_REQUIRES(mutex_);
+
+  OpenCalls::Scope open_call_;
+  const std::shared_ptr<WorldHost> host_;
+  const std::shared_ptr<TickFanout> fanout_;
+  const CharacterSet characters_;
+  const std::unordered_set<std::string> requesters_;
+  const std::size_t max_backlog_;
+  std::int64_t ticks_per_message_ = 1;
+  std::shared_ptr<WatchStream> self_;  // set by start(), released in OnDone
+
+  Mutex mutex_;
+  TickPtr latest_ GAZECAST_GUARDED_BY(mutex_);
+  std::vector<pb::RequestEvent> pending_events_ GAZECAST_GUARDED_BY(mutex_);
+  std::vector<pb::AwarenessChange> pending_awareness_ GAZECAST_GUARDED_BY(mutex_);
+  std::int64_t last_sent_tick_ GAZECAST_GUARDED_BY(mutex_) = -1;
+  grpc::ByteBuffer buffer_;  // the write in flight: set under the mutex while none is
+  std::optional<grpc::Status> end_status_ GAZECAST_GUARDED_BY(mutex_);
+  bool in_flight_ GAZECAST_GUARDED_BY(mutex_) = false;
+  bool finishing_ GAZECAST_GUARDED_BY(mutex_) = false;
+  bool done_ GAZECAST_GUARDED_BY(mutex_) = false;
+};
+
+}  // namespace gazecast::service

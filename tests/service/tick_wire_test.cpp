@@ -1,0 +1,86 @@
+// tick_wire: a tick converted once, its frames serialised once per watched set when the tick
+// is built, and Watch messages assembled from those shared bytes.
+
+#include "tick_wire.hpp"
+
+#include <gtest/gtest.h>
+
+namespace gazecast::service {
+namespace {
+
+StepResult threeCharacters() {
+  StepResult r;
+  r.tick = 12;
+  r.t = 0.2;
+  for (const char* id : {"ann", "bob", "cy"}) {
+    Frame f;
+    f.tick = r.tick;
+    f.character = id;
+    r.frames.push_back(f);
+  }
+  Event e;
+  e.tick = r.tick;
+  e.character = "ann";
+  e.request = "i1";
+  e.requester = "nav";
+  r.events.push_back(e);
+  return r;
+}
+
+std::vector<std::string> idsOf(const std::string& wire) {
+  pb::WorldTick decoded;
+  EXPECT_TRUE(decoded.ParseFromString(wire));
+  std::vector<std::string> ids;
+  for (const auto& f : decoded.frames()) ids.push_back(f.character_id());
+  return ids;
+}
+
+// Watchers of the same characters share one serialisation of a tick's frames for them.
+TEST(TickWireTest, EveryWatchedSetIsSerialisedOnceWhenTheTickIsBuilt) {
+  const TickPtr tick = encodeTick(threeCharacters(), {{"cy", "ann"}, {"bob"}});
+  ASSERT_EQ(tick->frames_by_set.size(), 3u);  // all, {ann, cy}, {bob}
+  const auto pair = tick->framesOf({"ann", "cy"});
+  EXPECT_EQ(pair.wire.get(), tick->framesOf({"cy", "ann"}).wire.get());  // shared, not copied
+  EXPECT_EQ(pair.count, 2u);
+  EXPECT_EQ(idsOf(*pair.wire), (std::vector<std::string>{"ann", "cy"}));  // character order
+  EXPECT_EQ(tick->framesOf({}).count, 3u);
+  EXPECT_EQ(idsOf(*tick->framesOf({"bob"}).wire), std::vector<std::string>{"bob"});
+  ASSERT_EQ(tick->events.size(), 1u);
+  EXPECT_EQ(tick->events[0].request_id(), "i1");
+}
+
+// A late joiner with a new set gets a copy that has it; the shared tick is never changed.
+TEST(TickWireTest, ANewSetMakesACopyAndLeavesTheSharedTickAlone) {
+  const TickPtr tick = encodeTick(threeCharacters(), {});
+  EXPECT_EQ(withFrames(tick, {}).get(), tick.get());
+  const TickPtr joined = withFrames(tick, {"bob"});
+  EXPECT_NE(joined.get(), tick.get());
+  EXPECT_EQ(tick->frames_by_set.size(), 1u);
+  EXPECT_EQ(joined->frames_by_set.size(), 2u);
+  EXPECT_EQ(joined->frames_by_set.at({}).wire.get(), tick->frames_by_set.at({}).wire.get());
+  // Ids that would run together without a separator are different sets.
+  const TickPtr split = withFrames(withFrames(tick, {"a", "bc"}), {"ab", "c"});
+  EXPECT_EQ(split->frames_by_set.size(), 3u);
+}
+
+// The assembled bytes are a WatchResponse: shared frames, then the rest of the tick.
+TEST(TickWireTest, WatchMessageParsesAsAWatchResponse) {
+  const TickPtr tick = encodeTick(threeCharacters(), {{"ann", "cy"}});
+  grpc::ByteBuffer buffer = watchMessage(*tick, tick->framesOf({"ann", "cy"}), {}, tick->events,
+                                         /*skipped_ticks=*/3, /*initial_state=*/true);
+  grpc::Slice slice;
+  ASSERT_TRUE(buffer.DumpToSingleSlice(&slice).ok());
+  pb::WatchResponse message;
+  ASSERT_TRUE(message.ParseFromArray(slice.begin(), static_cast<int>(slice.size())));
+  EXPECT_EQ(message.tick().tick(), 12);
+  EXPECT_DOUBLE_EQ(message.tick().t_s(), 0.2);
+  ASSERT_EQ(message.tick().frames_size(), 2);
+  EXPECT_EQ(message.tick().frames(1).character_id(), "cy");
+  ASSERT_EQ(message.tick().events_size(), 1);
+  EXPECT_EQ(message.tick().events(0).requester(), "nav");
+  EXPECT_EQ(message.skipped_ticks(), 3u);
+  EXPECT_TRUE(message.initial_state());
+}
+
+}  // namespace
+}  // namespace gazecast::service
