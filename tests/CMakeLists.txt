@@ -57,7 +57,7 @@ if(GAZECAST_BUILD_SERVICE)
   add_test(NAME clients.python
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/clients/python_clients.sh
       $<TARGET_FILE:gazecast-server> $<TARGET_FILE:gazecast-sim>
-      ${PROJECT_BINARY_DIR}/client_examples/python/gen)
+      ${PROJECT_BINARY_DIR}/client_examples/python/gen $<TARGET_FILE:gazecast-scene-calls>)
   set_tests_properties(clients.python PROPERTIES LABELS clients TIMEOUT 180)
   add_test(NAME clients.browser
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/clients/browser_clients.sh

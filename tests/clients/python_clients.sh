@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
 # The Python client examples against a real gazecast-server, with Debian's python3:
-#   python_clients.sh GAZECAST_SERVER_BIN GAZECAST_SIM_BIN PYTHON_STUBS_DIR
+#   python_clients.sh GAZECAST_SERVER_BIN GAZECAST_SIM_BIN PYTHON_STUBS_DIR SCENE_CALLS_BIN
 GAZECAST_SERVER_BIN=$1
 sim=$2
 export GAZECAST_PYTHON_STUBS=$3
+scene_calls=$4
 here=$(cd "$(dirname "$0")" && pwd)
 examples=$here/../../client_examples/python
 scenes=$here/../../scenes
@@ -12,21 +13,24 @@ python=/usr/bin/python3
 work=$(mktemp -d)
 trap 'cleanup_servers; rm -rf "$work"' EXIT
 
-# record_stepped: a scene recorded through the service equals the simulator's run of it,
-# record for record, for scenes with requests, purges, object changes and tag controllers.
+# record_stepped: every shipped scene recorded through the service equals the simulator's
+# run of it, record for record: requests, purges, object changes, set_body and
+# set_controllers steps, tag controllers.
 start_server --no-world
-for scene in monitor immediate catch; do
+for path in "$scenes"/*.json; do
+  scene=$(basename "$path" .json)
   "$python" "$examples/record_stepped.py" --server "127.0.0.1:$SERVER_PORT" \
-    --scene "$scenes/$scene.json" --world "rec-$scene" --out "$work/$scene.jsonl"
-  "$sim" "$scenes/$scene.json" --out "$work/$scene-sim.jsonl"
+    --scene "$path" --world "rec-$scene" --out "$work/$scene.jsonl" --scene-calls "$scene_calls"
+  "$sim" "$path" --out "$work/$scene-sim.jsonl"
   "$python" "$here/same_records.py" "$work/$scene.jsonl" "$work/$scene-sim.jsonl"
 done
-# A scene step the service cannot replay is refused with what and where.
-printf '{"characters":[{"id":"a","position":[0,0,0]}],"script":[{"at_s":1,"set_body":{"character":"a","heading_deg":10}}]}' >"$work/bad.json"
-if err=$("$python" "$examples/record_stepped.py" --server "127.0.0.1:$SERVER_PORT" --scene "$work/bad.json" 2>&1); then
-  echo "FAILED: a set_body step was recorded" >&2; exit 1
+# A scene that is not valid is refused with what and where, and nothing is recorded.
+printf '{"characters":[{"id":"a","position":[0,0,0]}],"script":[{"at_s":1,"set_body":{"character":"a","heading":10}}]}' >"$work/bad.json"
+if err=$("$python" "$examples/record_stepped.py" --server "127.0.0.1:$SERVER_PORT" --scene "$work/bad.json" \
+  --scene-calls "$scene_calls" --out "$work/bad.jsonl" 2>&1); then
+  echo "FAILED: an invalid scene was recorded" >&2; exit 1
 fi
-expect "set_body refused" "$err" 'bad.json: script step at 1 s: only immediate, monitor, purge'
+expect "bad scene refused" "$err" 'bad.json: /script/0/set_body/heading: unknown key'
 
 # click_to_look: the menu on the server's start-up columns world.
 start_server --world-token demo
