@@ -4,7 +4,7 @@ project(gazecast VERSION 0.1.0 LANGUAGES CXX)
 option(GAZECAST_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(GAZECAST_BUILD_BENCH "Build the Google Benchmark programs in bench/" OFF)
 option(GAZECAST_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
-option(GAZECAST_WERROR "Treat warnings in gazecast's own code as errors" ON)
+option(GAZECAST_WERROR "Treat warnings in gazecast's own code as errors (the ci presets)" OFF)
 option(GAZECAST_BUILD_SERVICE "Build the gRPC service, server and clients" ON)
 
 set(CMAKE_CXX_STANDARD 20)
@@ -25,6 +25,8 @@ target_compile_options(gazecast_options INTERFACE
   -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion
   # Determinism: no fused multiply-add contraction, never -ffast-math.
   -ffp-contract=off
+  # Clang checks the locking that thread_annotations.hpp declares (server/service).
+  $<$<CXX_COMPILER_ID:Clang>:-Wthread-safety>
   $<$<BOOL:${GAZECAST_WERROR}>:-Werror>)
 if(GAZECAST_SANITIZE)
   target_compile_options(gazecast_options INTERFACE

@@ -1,5 +1,5 @@
 # gazecast images, built from one multi-stage recipe on Debian 12. The build stage runs the
-# same scripts/setup.sh and scripts/build.sh as CI, so CI exercises every step of it even
+# same scripts/setup.sh and CMake presets as CI, so CI exercises every step of it even
 # though no Docker engine runs there. Targets:
 #   server  gazecast-server (non-root, health-checked through grpc.health.v1)
 #   router  nginx routing gRPC calls by world id (docker/router)
@@ -11,7 +11,7 @@ FROM debian:12 AS build
 WORKDIR /src/gazecast
 COPY . .
 RUN bash scripts/setup.sh \
- && bash scripts/build.sh build -DCMAKE_BUILD_TYPE=RelWithDebInfo -DGAZECAST_BUILD_TESTS=OFF
+ && cmake --preset image && cmake --build --preset image
 
 # The shared libraries the C++ programs need at run time, and nothing to build with.
 FROM debian:12-slim AS runtime

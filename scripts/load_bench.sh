@@ -5,5 +5,6 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
-bash scripts/build.sh build-bench -DCMAKE_BUILD_TYPE=Release -DGAZECAST_BUILD_TESTS=OFF -DGAZECAST_BUILD_BENCH=ON
+cmake --preset bench >/dev/null
+cmake --build --preset bench
 ./build-bench/bench/load_bench --characters 1000 --watchers 1,10,100 --seconds 5 "$@"

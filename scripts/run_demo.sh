@@ -9,7 +9,8 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
-bash scripts/build.sh build -DCMAKE_BUILD_TYPE=RelWithDebInfo
+cmake --preset release >/dev/null
+cmake --build --preset release
 
 echo "== gazecast-sim scenes/columns.json --summary"
 ./build/server/sim/gazecast-sim scenes/columns.json --summary

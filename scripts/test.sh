@@ -1,14 +1,17 @@
 #!/usr/bin/env bash
-# Every test: install, check formatting, build, run all ctest tiers; then the same tests
-# again in an AddressSanitizer + UndefinedBehaviorSanitizer build (skip it with
-# GAZECAST_SANITIZE=0).
+# Every test: install, check formatting, build with GCC (warnings are errors) and run all
+# ctest tiers; then build again with Clang, AddressSanitizer and UndefinedBehaviorSanitizer
+# (warnings are errors there too) and run every test there (GAZECAST_SANITIZE=0 skips it).
+# The configurations are CMakePresets.json's `ci` and `ci-clang-sanitize`.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
 bash scripts/check_format.sh
-bash scripts/build.sh build -DCMAKE_BUILD_TYPE=RelWithDebInfo -DGAZECAST_BUILD_TESTS=ON
-ctest --test-dir build --output-on-failure -j2
+cmake --preset ci >/dev/null
+cmake --build --preset ci
+ctest --preset ci
 if [[ "${GAZECAST_SANITIZE:-1}" != 0 ]]; then
-  bash scripts/build.sh build-asan -DCMAKE_BUILD_TYPE=Debug -DGAZECAST_SANITIZE=ON -DGAZECAST_BUILD_TESTS=ON
-  ctest --test-dir build-asan --output-on-failure -j2
+  cmake --preset ci-clang-sanitize >/dev/null
+  cmake --build --preset ci-clang-sanitize
+  ctest --preset ci-clang-sanitize
 fi

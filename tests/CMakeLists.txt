@@ -11,15 +11,18 @@ function(gazecast_test_tier name label)
   gtest_discover_tests(${name} PROPERTIES LABELS ${label} DISCOVERY_TIMEOUT 60)
 endfunction()
 
-# Unit tier: rules, motor, perception geometry, profiles, controllers, scene parser.
+# Unit tier, mirroring server/: unit/core/ the core's units (each test cites its rule),
+# unit/sim/ the scene format and the script player.
 gazecast_test_tier(gazecast_unit_tests unit
-  unit/attention_manager_test.cpp
-  unit/controllers_test.cpp
-  unit/gaze_motor_test.cpp
-  unit/perception_test.cpp
-  unit/profile_test.cpp
-  unit/scene_test.cpp
-  unit/spatial_index_test.cpp)
+  unit/core/attention_manager_test.cpp
+  unit/core/controllers_test.cpp
+  unit/core/gaze_motor_test.cpp
+  unit/core/perception_test.cpp
+  unit/core/profile_test.cpp
+  unit/core/spatial_index_test.cpp
+  unit/core/world_test.cpp
+  unit/sim/scene_test.cpp
+  unit/sim/script_player_test.cpp)
 
 # Scenario tier: whole runs, statistics, the paper's figures and determinism.
 gazecast_test_tier(gazecast_scenario_tests scenario
@@ -27,9 +30,11 @@ gazecast_test_tier(gazecast_scenario_tests scenario
   scenario/perception_test.cpp
   scenario/statistics_test.cpp)
 
-# Service tier: a real server in-process on port 0 and real stubs.
 if(GAZECAST_BUILD_SERVICE)
+  # Service tier: the adapter's units (convert, tick_wire) and a real server in-process on
+  # port 0 with real stubs, a file per subject.
   gazecast_test_tier(gazecast_service_tests service
+    service/convert_test.cpp
     service/memory_test.cpp
     service/operations_test.cpp
     service/replay_test.cpp

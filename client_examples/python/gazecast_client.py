@@ -12,7 +12,7 @@ _STUBS = os.environ.get(
     "GAZECAST_PYTHON_STUBS",
     os.path.join(_HERE, "..", "..", "build", "client_examples", "python", "gen"))
 if not os.path.isdir(os.path.join(_STUBS, "gazecast", "v1")):
-    sys.exit(f"gazecast Python stubs not found in {_STUBS}: build first (scripts/build.sh build)"
+    sys.exit(f"gazecast Python stubs not found in {_STUBS}: build first (cmake --preset release && cmake --build --preset release)"
              " or set GAZECAST_PYTHON_STUBS")
 sys.path.insert(0, _STUBS)
 

@@ -49,9 +49,10 @@ std::variant<std::string, grpc::Status> createWorldFromScene(service::GazecastSe
   request.set_clock(stepped ? v1::CLOCK_MODE_STEPPED : v1::CLOCK_MODE_REALTIME);
   auto created = service.createWorld(request, token);
   if (auto* refused = std::get_if<grpc::Status>(&created)) return *refused;
-  auto& [access_token, world] = std::get<0>(created);
+  const auto& [access_token, world] = std::get<0>(created);
   std::promise<std::optional<std::string>> done;
-  world.host->post([&, host = world.host] { done.set_value(populateWorld(host->world(), scene)); });
+  world.host->post(
+      [&done, &scene, host = world.host] { done.set_value(populateWorld(host->world(), scene)); });
   if (auto e = done.get_future().get()) return grpc::Status(grpc::StatusCode::INVALID_ARGUMENT, *e);
   return access_token;
 }

@@ -148,10 +148,10 @@ grpc::ServerUnaryReactor* GazecastService::CreateWorld(grpc::CallbackServerConte
     reactor->Finish(*refused);
     return reactor;
   }
-  auto [token, world] = std::get<std::pair<std::string, HostedWorld>>(std::move(created));
+  const auto& [token, world] = std::get<std::pair<std::string, HostedWorld>>(created);
   response->set_access_token(token);
-  world.host->post([this, world, reactor, response] {
-    *response->mutable_world() = info(world);
+  world.host->post([this, hosted = world, reactor, response] {
+    *response->mutable_world() = info(hosted);
     reactor->Finish(Status::OK);
   });
   return reactor;
@@ -291,9 +291,10 @@ grpc::ServerReadReactor<pb::StreamSnapshotsRequest>* GazecastService::StreamSnap
                                registry_.clientStreams());
 }
 
-grpc::ServerUnaryReactor* GazecastService::Immediate(grpc::CallbackServerContext* context,
-                                                     const pb::ImmediateRequest* request,
-                                                     pb::ImmediateResponse* response) {
+// R3, R9: the reply says at once ACCEPTED, LOCK_BUSY or REJECTED.
+template <typename Request, typename Response>
+grpc::ServerUnaryReactor* GazecastService::submit(grpc::CallbackServerContext* context,
+                                                  const Request* request, Response* response) {
   return applyCommand(
       context, request->world_id(), convert::toCommand(*request),
       [request, response](const CommandResult& r, WorldHost& host) {
@@ -304,17 +305,16 @@ grpc::ServerUnaryReactor* GazecastService::Immediate(grpc::CallbackServerContext
       /*is_request=*/true);
 }
 
+grpc::ServerUnaryReactor* GazecastService::Immediate(grpc::CallbackServerContext* context,
+                                                     const pb::ImmediateRequest* request,
+                                                     pb::ImmediateResponse* response) {
+  return submit(context, request, response);
+}
+
 grpc::ServerUnaryReactor* GazecastService::Monitor(grpc::CallbackServerContext* context,
                                                    const pb::MonitorRequest* request,
                                                    pb::MonitorResponse* response) {
-  return applyCommand(
-      context, request->world_id(), convert::toCommand(*request),
-      [request, response](const CommandResult& r, WorldHost& host) {
-        const auto& outcome = std::get<SubmitOutcome>(r.value);
-        countOutcome(outcome, host.metrics());
-        convert::toProto(outcome, request->request_id(), r.tick, response->mutable_outcome());
-      },
-      /*is_request=*/true);
+  return submit(context, request, response);
 }
 
 grpc::ServerUnaryReactor* GazecastService::Purge(grpc::CallbackServerContext* context,

@@ -98,6 +98,11 @@ class GazecastService final
                                          std::variant<C, Status> command, Answer answer,
                                          bool is_request = false);
 
+  /// Immediate and Monitor: applyCommand, answering with the request's outcome.
+  template <typename Request, typename Response>
+  grpc::ServerUnaryReactor* submit(grpc::CallbackServerContext* context, const Request* request,
+                                   Response* response);
+
   ServiceOptions options_;
   WorldRegistry registry_;
 };

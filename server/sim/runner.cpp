@@ -35,7 +35,7 @@ namespace {
 class SceneRun {
  public:
   SceneRun(const Scene& scene, const RunSettings& settings, const RunOptions& options)
-      : scene_(scene), settings_(settings), world_(settings.world) {
+      : scene_(scene), settings_(settings), world_(settings.world), inspect_(options.inspect) {
     warn_ = options.warn ? options.warn : [](const std::string& message) {
       std::cerr << "warning: " << message << '\n';
     };
@@ -52,6 +52,7 @@ class SceneRun {
         }
       }
       sink(world_.step());
+      if (inspect_) inspect_(world_);
     }
     StepResult shutdown;
     shutdown.tick = settings_.last_tick;
@@ -65,6 +66,7 @@ class SceneRun {
   RunSettings settings_;
   World world_;
   std::function<void(const std::string&)> warn_;
+  std::function<void(const World&)> inspect_;
 };
 
 }  // namespace

@@ -22,6 +22,8 @@ struct RunOptions {
   /// Receives warnings about script steps the world refused (the message names the step);
   /// they go to std::cerr when this is empty.
   std::function<void(const std::string&)> warn;
+  /// Called after every tick with the world as it stands (e.g. for World::stateHash).
+  std::function<void(const World&)> inspect;
 };
 
 /// The settings a run actually uses: the scene's, with the overrides applied.

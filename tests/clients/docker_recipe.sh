@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # No Docker engine runs here, so this checks what can be checked of docker/ without one:
-# the build stage's steps are CI's own (scripts/setup.sh, scripts/build.sh); here, every
+# the build stage's steps are CI's own (scripts/setup.sh, the CMake presets); here, every
 # file the later stages copy out of the build exists after that build, every package they
 # install exists in Debian 12, every compose target is a stage, and the router's entrypoint
 # renders a configuration that nginx accepts.
@@ -13,7 +13,7 @@ failed=0
 fail() { echo "FAILED: $*" >&2; failed=1; }
 
 grep -q 'RUN bash scripts/setup.sh' "$dockerfile" || fail "the build stage does not run scripts/setup.sh"
-grep -q 'bash scripts/build.sh build ' "$dockerfile" || fail "the build stage does not run scripts/build.sh"
+grep -q 'cmake --build --preset image' "$dockerfile" || fail "the build stage does not build the image preset"
 
 # COPY --from=build /src/gazecast/PATH: build/... from the build tree, the rest from the sources.
 while read -r path; do

@@ -239,9 +239,35 @@ std::string jsonLines(const Scene& scene, RunOptions options) {
   return out.str();
 }
 
-// Determinism: the same scene and seed give byte-identical output; a golden hash of a long
-// run guards against accidental changes of behaviour (update it only for intended ones).
-TEST(DeterminismTest, GoldenHashOfLongColumnsRun) {
+// Determinism, on the raw state (as Box2D's and Jolt's checks hash transforms, not text): the
+// world's stateHash after every tick of a long run, folded into one golden number. Equal runs
+// give equal sequences; another seed gives another. Update it only for intended changes.
+TEST(DeterminismTest, GoldenStateHashOfLongColumnsRun) {
+  const Scene scene = load("columns.json");
+  const auto stateHashes = [&](std::uint64_t seed) {
+    RunOptions options;
+    options.duration_s = 120.0;
+    options.seed = seed;
+    options.warn = [](const std::string& w) { ADD_FAILURE() << w; };
+    std::vector<std::uint64_t> hashes;
+    options.inspect = [&](const World& world) { hashes.push_back(world.stateHash()); };
+    EXPECT_FALSE(runScene(scene, options, [](const StepResult&) {}));
+    return hashes;
+  };
+  const std::vector<std::uint64_t> first = stateHashes(scene.world.seed);
+  ASSERT_EQ(first.size(), 7201u);
+  EXPECT_EQ(first, stateHashes(scene.world.seed));
+  const std::vector<std::uint64_t> other = stateHashes(scene.world.seed + 1);
+  EXPECT_EQ(other.size(), first.size());
+  EXPECT_NE(other.back(), first.back());
+  std::uint64_t folded = 0xCBF29CE484222325ULL;
+  for (std::uint64_t h : first) folded = (folded ^ h) * 0x100000001B3ULL;
+  EXPECT_EQ(folded, 0xbcba2c25372ec26dULL) << std::hex << "0x" << folded;
+}
+
+// The output format stays what it was: the JSON lines of the same long run, hashed. (The
+// state hash above is the determinism check; this one guards the text the tools read.)
+TEST(DeterminismTest, GoldenHashOfLongColumnsRunOutput) {
   const Scene scene = load("columns.json");
   RunOptions long_run;
   long_run.duration_s = 120.0;

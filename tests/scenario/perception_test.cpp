@@ -4,6 +4,7 @@
 
 #include "perception.hpp"
 #include "geometry.hpp"
+#include "lockstep.hpp"
 #include "output.hpp"
 #include "rng.hpp"
 #include "runner.hpp"
@@ -253,50 +254,61 @@ TEST(CatchSceneTest, SpotsWatchesAndReportsTheBall) {
   EXPECT_TRUE(spotted_by_tag);
 }
 
-// The spatial index changes nothing but speed: random worlds of walking characters among
-// moving and still objects give byte-identical output with the grid and the brute force.
+// A random world of walking characters among moving and still objects, the same for a seed.
+void randomStreet(World& world, std::uint64_t seed) {
+  Rng scene(seed, "scene");
+  for (int i = 0; i < 400; ++i) {
+    ObjectState o =
+        scene.bernoulli(0.3)
+            ? boxAt(numbered("o", static_cast<std::size_t>(i)),
+                    {scene.uniform(-40, 40), 1, scene.uniform(-40, 40)}, {0.4, 1, 0.4},
+                    scene.bernoulli(0.5), scene.uniform())
+            : sphereAt(numbered("o", static_cast<std::size_t>(i)),
+                       {scene.uniform(-40, 40), 1.2, scene.uniform(-40, 40)}, 0.2, scene.uniform());
+    if (scene.bernoulli(0.3)) o.velocity_m_s = {scene.uniform(-3, 3), 0, scene.uniform(-3, 3)};
+    if (scene.bernoulli(0.2)) o.tags = {{"ball", scene.uniform()}};
+    ASSERT_TRUE(putObject(world, o).ok());
+  }
+  for (int i = 0; i < 20; ++i) {
+    CharacterDef def;
+    def.id = numbered("c", static_cast<std::size_t>(i));
+    def.body.position_m = {scene.uniform(-30, 30), 0, scene.uniform(-30, 30)};
+    def.body.heading_deg = scene.uniform(-180, 180);
+    def.body.velocity_m_s = geom::directionOf(def.body.heading_deg, 0) * 1.2;
+    if (i % 2 == 0) {
+      def.controllers = defaultControllers();
+      def.controllers->push_back({ControllerKind::kTag, "ball", {}});
+    }
+    ASSERT_TRUE(addCharacter(world, def).ok());
+  }
+}
+
+// The spatial index changes nothing but speed: random worlds stepped in lockstep with the
+// grid and the brute force give the same output and the same state, tick for tick.
 TEST(SpatialIndexEquivalenceTest, SameFramesWithGridAndBruteForce) {
   Rng rng(99, "equivalence");
   for (int trial = 0; trial < 4; ++trial) {
+    SCOPED_TRACE(trial);
     const std::uint64_t seed = rng.next();
-    std::string outputs[2];
-    for (int kind = 0; kind < 2; ++kind) {
-      World world(
-          {seed, 60.0, kind == 0 ? SpatialIndexKind::kGrid : SpatialIndexKind::kBruteForce});
-      Rng scene(seed, "scene");
-      for (int i = 0; i < 400; ++i) {
-        ObjectState o = scene.bernoulli(0.3)
-                            ? boxAt("o" + std::to_string(i),
-                                    {scene.uniform(-40, 40), 1, scene.uniform(-40, 40)},
-                                    {0.4, 1, 0.4}, scene.bernoulli(0.5), scene.uniform())
-                            : sphereAt("o" + std::to_string(i),
-                                       {scene.uniform(-40, 40), 1.2, scene.uniform(-40, 40)}, 0.2,
-                                       scene.uniform());
-        if (scene.bernoulli(0.3)) o.velocity_m_s = {scene.uniform(-3, 3), 0, scene.uniform(-3, 3)};
-        if (scene.bernoulli(0.2)) o.tags = {{"ball", scene.uniform()}};
-        ASSERT_TRUE(putObject(world, o).ok());
-      }
-      for (int i = 0; i < 20; ++i) {
-        CharacterDef def;
-        def.id = "c" + std::to_string(i);
-        def.body.position_m = {scene.uniform(-30, 30), 0, scene.uniform(-30, 30)};
-        def.body.heading_deg = scene.uniform(-180, 180);
-        def.body.velocity_m_s = geom::directionOf(def.body.heading_deg, 0) * 1.2;
-        if (i % 2 == 0) {
-          def.controllers = defaultControllers();
-          def.controllers->push_back({ControllerKind::kTag, "ball", {}});
-        }
-        ASSERT_TRUE(addCharacter(world, def).ok());
-      }
-      std::ostringstream out;
-      JsonLinesWriter writer(out, 60.0);
-      for (int t = 0; t < 240; ++t) writer.write(world.step());
-      outputs[kind] = out.str();
-    }
-    EXPECT_EQ(outputs[0].size(), outputs[1].size());
-    EXPECT_TRUE(outputs[0] == outputs[1]) << "trial " << trial;
-    EXPECT_NE(outputs[0].find("\"aware\":true"), std::string::npos);
-    EXPECT_NE(outputs[0].find("ttc_s"), std::string::npos);
+    WorldDef grid_def{seed, 60.0, SpatialIndexKind::kGrid};
+    WorldDef brute_def = grid_def;
+    brute_def.spatial_index = SpatialIndexKind::kBruteForce;
+    World grid(grid_def), brute(brute_def);
+    randomStreet(grid, seed);
+    randomStreet(brute, seed);
+    std::string all_output;
+    const auto ticksOf = [&](World& world, bool keep) -> NextTick {
+      return [&world, keep, &all_output, n = 0]() mutable -> std::optional<std::string> {
+        if (n++ == 240) return std::nullopt;
+        std::ostringstream out;
+        JsonLinesWriter(out, 60.0).write(world.step());
+        if (keep) all_output += out.str();
+        return out.str() + "state " + std::to_string(world.stateHash());
+      };
+    };
+    EXPECT_TRUE(inLockstep(ticksOf(grid, true), ticksOf(brute, false)));
+    EXPECT_NE(all_output.find("\"aware\":true"), std::string::npos);
+    EXPECT_NE(all_output.find("ttc_s"), std::string::npos);
   }
 }
 

@@ -70,9 +70,8 @@ TEST(StatisticsTest, UndirectedObjectChoiceIsProportionalToInterest) {
   const std::vector<double> interest = {0.1, 0.3, 0.5, 0.7, 0.9};
   std::vector<ObjectState> objects;
   for (std::size_t i = 0; i < interest.size(); ++i) {
-    objects.push_back(testing::sphereAt("o" + std::to_string(i),
-                                        {-4.0 + 2.0 * static_cast<double>(i), 1.6, 8.0}, 0.2,
-                                        interest[i]));
+    objects.push_back(testing::sphereAt(
+        numbered("o", i), {-4.0 + 2.0 * static_cast<double>(i), 1.6, 8.0}, 0.2, interest[i]));
   }
   const auto looks = runLooks(p, objects, 60 * 60 * 10);
   std::map<std::string, int> counts;
@@ -88,7 +87,7 @@ TEST(StatisticsTest, UndirectedObjectChoiceIsProportionalToInterest) {
   double chi2 = 0.0;
   for (std::size_t i = 0; i < interest.size(); ++i) {
     const double expected = total * interest[i] / interest_sum;
-    const double observed = counts["o" + std::to_string(i)];
+    const double observed = counts[numbered("o", i)];
     chi2 += (observed - expected) * (observed - expected) / expected;
   }
   EXPECT_LT(chi2, 18.467);  // chi-square, 4 degrees of freedom, alpha = 0.001

@@ -41,7 +41,7 @@ TEST(ServiceLimitsTest, RequestRateAndCharacterLimits) {
     context.AddMetadata("authorization", "Bearer " + created.access_token());
     pb::AddCharacterRequest add;
     add.set_world_id("w");
-    add.set_character_id("c" + std::to_string(i));
+    add.set_character_id(testing::numbered("c", static_cast<std::size_t>(i)));
     pb::AddCharacterResponse added;
     const grpc::Status status = stub->AddCharacter(&context, add, &added);
     if (status.error_code() == StatusCode::RESOURCE_EXHAUSTED) {

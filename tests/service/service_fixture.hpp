@@ -2,6 +2,7 @@
 // The service tests' fixture: a real server in-process on port 0 and a real stub over
 // loopback, with short forms of the calls most tests make.
 
+#include "commands.hpp"
 #include "convert.hpp"
 #include "server.hpp"
 

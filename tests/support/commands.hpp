@@ -4,6 +4,8 @@
 #include "gazecast/world.hpp"
 
 #include <string>
+#include <string_view>
+#include <utility>
 
 namespace gazecast::testing {
 
@@ -33,6 +35,35 @@ inline CommandResult submitMonitor(World& world, const std::string& character,
                                    const Request& request) {
   return world.apply(cmd::Monitor{character, request});
 }
+// Purge filters by name (brace-initialising PurgeFilter trips GCC 12's -Wmaybe-uninitialized).
+inline PurgeFilter byRequest(std::string id, std::string purger = {}) {
+  PurgeFilter f;
+  f.by = PurgeFilter::By::kRequest;
+  f.name = std::move(id);
+  f.purger = std::move(purger);
+  return f;
+}
+inline PurgeFilter byRequester(std::string requester) {
+  PurgeFilter f;
+  f.by = PurgeFilter::By::kRequester;
+  f.name = std::move(requester);
+  return f;
+}
+inline PurgeFilter byTarget(Target target) {
+  PurgeFilter f;
+  f.by = PurgeFilter::By::kTarget;
+  f.target = std::move(target);
+  return f;
+}
+
+/// "o" + 7 -> "o7", written so that GCC 12 sees no overlapping copy (its -Wrestrict
+/// misfires on "literal" + std::to_string(n)).
+inline std::string numbered(std::string_view prefix, std::size_t n) {
+  std::string id(prefix);
+  id += std::to_string(n);
+  return id;
+}
+
 /// Monitors removed, or -1 when the purge was refused.
 inline int purge(World& world, const std::string& character, const PurgeFilter& filter) {
   const CommandResult r = world.apply(cmd::Purge{character, filter});

@@ -3,6 +3,7 @@
 #include <array>
 #include <cmath>
 #include <sstream>
+#include <utility>
 
 namespace gazecast {
 namespace {
@@ -80,37 +81,29 @@ constexpr std::array kParameters = {
                   "radius of the body for the collision-course test"},
 };
 
+// A preset: the default profile with a few parameters changed.
 struct Preset {
   std::string_view name;
-  Profile (*make)();
+  std::array<std::pair<double Profile::*, double>, 4> changes;
+  std::size_t count;
 };
 
-Profile makeDefault() { return Profile{}; }
-
-// Figures 5-6: looks about, level.
-Profile makeLooksAround() {
-  Profile p;
-  p.p_look_around = 0.8;
-  p.preferred_pitch_deg = -3;
-  p.p_keep_preferred_pitch = 0.5;
-  p.p_glance_far = 0.5;
-  return p;
-}
-
-// Figure 7: gazes at the ground ahead, only glances aside.
-Profile makeLooksAhead() {
-  Profile p;
-  p.p_look_around = 0.15;
-  p.preferred_pitch_deg = -20;
-  p.p_keep_preferred_pitch = 0.9;
-  p.p_glance_far = 0.9;
-  return p;
-}
-
 constexpr std::array kPresets = {
-    Preset{"default", &makeDefault},
-    Preset{"looks-around", &makeLooksAround},
-    Preset{"looks-ahead", &makeLooksAhead},
+    Preset{"default", {}, 0},
+    // Figures 5-6: looks about, level.
+    Preset{"looks-around",
+           {{{&Profile::p_look_around, 0.8},
+             {&Profile::preferred_pitch_deg, -3},
+             {&Profile::p_keep_preferred_pitch, 0.5},
+             {&Profile::p_glance_far, 0.5}}},
+           4},
+    // Figure 7: gazes at the ground ahead, only glances aside.
+    Preset{"looks-ahead",
+           {{{&Profile::p_look_around, 0.15},
+             {&Profile::preferred_pitch_deg, -20},
+             {&Profile::p_keep_preferred_pitch, 0.9},
+             {&Profile::p_glance_far, 0.9}}},
+           4},
 };
 
 constexpr std::array<std::string_view, kPresets.size()> kPresetNames = {
@@ -180,7 +173,11 @@ std::optional<std::string> applyParameters(
 
 std::optional<Profile> presetProfile(std::string_view name) {
   for (const auto& preset : kPresets) {
-    if (preset.name == name) return preset.make();
+    if (preset.name != name) continue;
+    Profile p;
+    for (std::size_t i = 0; i < preset.count; ++i)
+      p.*(preset.changes[i].first) = preset.changes[i].second;
+    return p;
   }
   return std::nullopt;
 }

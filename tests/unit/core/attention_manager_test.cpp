@@ -175,10 +175,10 @@ TEST_F(AttentionManagerTest, PurgeByRequestRequesterAndTarget) {
   auto m4 = objectRequest("m4", "ahead");
   for (const auto& m : {m1, m2, m3, m4}) monitor(m);
   step();
-  EXPECT_EQ(purge(world_, "c", {PurgeFilter::By::kRequest, "m1", {}, "test"}), 1);
-  EXPECT_EQ(purge(world_, "c", {PurgeFilter::By::kRequester, "nav", {}, ""}), 1);
-  EXPECT_EQ(purge(world_, "c", {PurgeFilter::By::kTarget, "", Target::object("ahead"), ""}), 2);
-  EXPECT_EQ(purge(world_, "c", {PurgeFilter::By::kRequest, "nope", {}, "test"}), 0);
+  EXPECT_EQ(purge(world_, "c", byRequest("m1", "test")), 1);
+  EXPECT_EQ(purge(world_, "c", byRequester("nav")), 1);
+  EXPECT_EQ(purge(world_, "c", byTarget(Target::object("ahead"))), 2);
+  EXPECT_EQ(purge(world_, "c", byRequest("nope", "test")), 0);
   step();
   for (const char* id : {"m1", "m2", "m3", "m4"}) {
     EXPECT_EQ(eventsOf(id).back().kind, EventKind::kMonitorRemoved) << id;

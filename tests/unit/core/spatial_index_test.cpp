@@ -2,6 +2,7 @@
 // on random worlds (negative coordinates, large and small shapes, occluders).
 
 #include "spatial_index.hpp"
+#include "commands.hpp"
 
 #include "rng.hpp"
 
@@ -16,7 +17,7 @@ std::vector<ObjectState> randomWorld(Rng& rng, int count) {
   std::vector<ObjectState> objects;
   for (int i = 0; i < count; ++i) {
     ObjectState o;
-    o.id = "o" + std::to_string(i);
+    o.id = testing::numbered("o", static_cast<std::size_t>(i));
     o.position_m = {rng.uniform(-70, 70), rng.uniform(0, 4), rng.uniform(-70, 70)};
     const bool large = rng.bernoulli(0.05);
     if (rng.bernoulli(0.5)) {

@@ -1,0 +1,97 @@
+// convert: requests become core commands and commands become requests again, field for
+// field (a pose keeps which fields it carries); the core's status codes map to gRPC's.
+
+#include "convert.hpp"
+
+#include <gtest/gtest.h>
+
+namespace gazecast::convert {
+namespace {
+
+template <typename Message, typename C>
+C roundTrip(const C& command) {
+  const Call call = toCall(command, "w");
+  const auto& message = dynamic_cast<const Message&>(*call.request);
+  EXPECT_EQ(message.world_id(), "w");
+  auto back = toCommand(message);
+  EXPECT_TRUE(std::holds_alternative<C>(back));
+  return std::get<C>(back);
+}
+
+TEST(ConvertTest, APoseCarriesOnlyTheFieldsItNames) {
+  PosePatch turn;
+  turn.character = "ann";
+  turn.heading_deg = 0.0;  // zero, but named: it must travel
+  cmd::Snapshot snapshot = cmd::Snapshot::posing(turn);
+  const Call call = toCall(snapshot, "w");
+  EXPECT_EQ(call.rpc, "PushSnapshot");
+  const auto& message = dynamic_cast<const pb::PushSnapshotRequest&>(*call.request);
+  ASSERT_EQ(message.bodies_size(), 1);
+  EXPECT_TRUE(message.bodies(0).body().has_heading_deg());
+  EXPECT_FALSE(message.bodies(0).body().has_position_m());
+  EXPECT_FALSE(message.bodies(0).body().has_velocity_m_s());
+  const cmd::Snapshot back = roundTrip<pb::PushSnapshotRequest>(snapshot);
+  EXPECT_EQ(back.bodies, snapshot.bodies);
+}
+
+TEST(ConvertTest, RequestsSurviveTheRoundTrip) {
+  Request r;
+  r.id = "m1";
+  r.requester = "nav";
+  r.target = Target::local({0, 0.2, 1});
+  r.glance = Glance::kGlance;
+  r.interval_s = 1.5;
+  r.min_distance_m = -2;
+  r.max_times = 3;
+  r.keep_head_still = true;
+  const cmd::Monitor monitor = roundTrip<pb::MonitorRequest>(cmd::Monitor{"ann", r});
+  EXPECT_EQ(monitor.character, "ann");
+  EXPECT_EQ(monitor.request.target, r.target);
+  EXPECT_EQ(monitor.request.glance, r.glance);
+  EXPECT_EQ(monitor.request.interval_s, r.interval_s);
+  EXPECT_EQ(monitor.request.min_distance_m, r.min_distance_m);
+  EXPECT_EQ(monitor.request.max_times, r.max_times);
+  EXPECT_TRUE(monitor.request.keep_head_still);
+
+  PurgeFilter filter;
+  filter.by = PurgeFilter::By::kTarget;
+  filter.target = Target::object("ball");
+  filter.purger = "nav";
+  const cmd::Purge purge = roundTrip<pb::PurgeRequest>(cmd::Purge{"ann", filter});
+  EXPECT_EQ(purge.filter.by, PurgeFilter::By::kTarget);
+  EXPECT_EQ(purge.filter.target, filter.target);
+  EXPECT_EQ(purge.filter.purger, "nav");
+
+  std::vector<ControllerSpec> list = {{ControllerKind::kInterest, "", {}},
+                                      {ControllerKind::kTag, "ball", {{"imminent_ttc_s", 0.8}}}};
+  const cmd::SetControllers set =
+      roundTrip<pb::SetControllersRequest>(cmd::SetControllers{"ann", list});
+  EXPECT_EQ(set.controllers, list);
+}
+
+TEST(ConvertTest, WhatOnlyTheWireCanGetWrongIsRefusedHere) {
+  pb::ImmediateRequest no_target;
+  no_target.set_character_id("ann");
+  auto converted = toCommand(no_target);
+  ASSERT_TRUE(std::holds_alternative<Status>(converted));
+  EXPECT_NE(std::get<Status>(converted).message().find("target must set one of"),
+            std::string::npos);
+  pb::SetControllersRequest no_kind;
+  no_kind.add_controllers();
+  EXPECT_TRUE(std::holds_alternative<Status>(toCommand(no_kind)));
+  pb::PurgeRequest no_filter;
+  EXPECT_TRUE(std::holds_alternative<Status>(toCommand(no_filter)));
+}
+
+TEST(ConvertTest, CoreCodesMapToGrpcCodes) {
+  EXPECT_TRUE(toGrpc(Status{}).ok());
+  EXPECT_EQ(toGrpc(Status::invalid("x")).error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  EXPECT_EQ(toGrpc(Status::notFound("x")).error_code(), grpc::StatusCode::NOT_FOUND);
+  EXPECT_EQ(toGrpc(Status::alreadyExists("x")).error_code(), grpc::StatusCode::ALREADY_EXISTS);
+  EXPECT_EQ(toGrpc(Status::exhausted("x")).error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED);
+  EXPECT_EQ(toGrpc(Status::notFound("character 'x': not found")).error_message(),
+            "character 'x': not found");
+}
+
+}  // namespace
+}  // namespace gazecast::convert
