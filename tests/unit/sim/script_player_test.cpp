@@ -11,7 +11,13 @@ namespace {
 std::vector<ScriptStep> stepsAt(std::initializer_list<double> times) {
   std::vector<ScriptStep> steps;
   std::size_t index = 0;
-  for (double t : times) steps.push_back({t, index++, cmd::RemoveCharacter{"x"}});
+  for (double t : times) {
+    // Built in place: moving a temporary variant trips GCC 12's -Wmaybe-uninitialized.
+    ScriptStep& step = steps.emplace_back();
+    step.at_s = t;
+    step.file_index = index++;
+    step.command = cmd::RemoveCharacter{"x"};
+  }
   return steps;
 }
 
