@@ -25,7 +25,6 @@ class GAZECAST_CAPABILITY("mutex") Mutex {
  public:
   void lock() GAZECAST_ACQUIRE() { mutex_.lock(); }
   void unlock() GAZECAST_RELEASE() { mutex_.unlock(); }
-  std::mutex& native() { return mutex_; }
 
  private:
   std::mutex mutex_;
