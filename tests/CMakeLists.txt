@@ -28,7 +28,8 @@ gazecast_test_tier(gazecast_unit_tests unit
 gazecast_test_tier(gazecast_scenario_tests scenario
   scenario/columns_test.cpp
   scenario/perception_test.cpp
-  scenario/statistics_test.cpp)
+  scenario/statistics_test.cpp
+  scenario/terminal_events_test.cpp)
 
 if(GAZECAST_BUILD_SERVICE)
   # Service tier: the adapter's units (convert, tick_wire) and a real server in-process on

@@ -4,11 +4,10 @@
 
 namespace gazecast::service {
 
-TickFanout::TickFanout(Strand strand, std::string world_id, double tick_hz,
-                       std::size_t max_watchers, std::shared_ptr<Metrics> metrics)
+TickFanout::TickFanout(Strand strand, std::string world_id, std::size_t max_watchers,
+                       std::shared_ptr<Metrics> metrics)
     : strand_(std::move(strand)),
       world_id_(std::move(world_id)),
-      tick_hz_(tick_hz),
       max_watchers_(max_watchers),
       metrics_(std::move(metrics)) {}
 
@@ -24,14 +23,14 @@ void TickFanout::onTick(const StepResult& result) {
   for (const auto& watcher : watchers_) watcher->deliver(last_tick_);
 }
 
-void TickFanout::onClose(const std::vector<Event>& cancelled, Reason reason) {
+void TickFanout::onClose(const StepResult& last_events, Reason reason) {
   assertOnStrand(strand_);
   closed_ = true;
   const grpc::Status status =
       reason == Reason::kWorldDeleted
           ? grpc::Status(grpc::StatusCode::NOT_FOUND, "world '" + world_id_ + "' was deleted")
           : grpc::Status(grpc::StatusCode::UNAVAILABLE, "the server is shutting down");
-  const TickPtr last = closingTick(last_tick_, cancelled, tick_hz_);
+  const TickPtr last = closingTick(last_tick_, last_events);
   for (const auto& watcher : watchers_) watcher->deliver(withFrames(last, watcher->characters()));
   for (const auto& watcher : watchers_) watcher->end(status);
   metrics_->watchers -= static_cast<std::int64_t>(watchers_.size());

@@ -27,12 +27,12 @@ class WatchSink {
 
 class TickFanout final : public TickListener {
  public:
-  TickFanout(Strand strand, std::string world_id, double tick_hz, std::size_t max_watchers,
+  TickFanout(Strand strand, std::string world_id, std::size_t max_watchers,
              std::shared_ptr<Metrics> metrics);
 
   // On the strand only.
   void onTick(const StepResult& result) override;
-  void onClose(const std::vector<Event>& cancelled, Reason reason) override;
+  void onClose(const StepResult& last, Reason reason) override;
   /// Adds a watcher, which first gets the last tick, if any, as the current state; else
   /// why not (UNAVAILABLE once closed, RESOURCE_EXHAUSTED at the watcher limit).
   grpc::Status addWatcher(const std::shared_ptr<WatchSink>& sink);
@@ -42,7 +42,6 @@ class TickFanout final : public TickListener {
  private:
   Strand strand_;
   std::string world_id_;
-  double tick_hz_;
   std::size_t max_watchers_;
   std::shared_ptr<Metrics> metrics_;
   bool closed_ = false;

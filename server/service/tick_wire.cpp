@@ -62,16 +62,17 @@ TickPtr withFrames(const TickPtr& tick, const CharacterSet& characters) {
   return copy;
 }
 
-TickPtr closingTick(const TickPtr& last, const std::vector<Event>& cancelled, double tick_hz) {
+TickPtr closingTick(const TickPtr& last, const StepResult& end) {
   auto data = last ? std::make_shared<TickData>(*last) : std::make_shared<TickData>();
   if (!last) data->frames_by_set.emplace(CharacterSet{}, serialise(data->frames, {}));
-  data->events.clear();
-  data->awareness.clear();
-  data->events.resize(cancelled.size());
-  for (std::size_t i = 0; i < cancelled.size(); ++i)
-    convert::toProto(cancelled[i], &data->events[i]);
-  if (!cancelled.empty()) data->tick = cancelled.front().tick;
-  data->t_s = static_cast<double>(data->tick) / tick_hz;
+  data->tick = end.tick;
+  data->t_s = end.t;
+  data->events.assign(end.events.size(), {});
+  for (std::size_t i = 0; i < end.events.size(); ++i)
+    convert::toProto(end.events[i], &data->events[i]);
+  data->awareness.assign(end.awareness.size(), {});
+  for (std::size_t i = 0; i < end.awareness.size(); ++i)
+    convert::toProto(end.awareness[i], &data->awareness[i]);
   return data;
 }
 

@@ -48,8 +48,9 @@ using TickPtr = std::shared_ptr<const TickData>;
 TickPtr encodeTick(const StepResult& result, const std::vector<CharacterSet>& sets);
 /// `tick` with the frames of `characters` serialised too (a watcher joining with a new set).
 TickPtr withFrames(const TickPtr& tick, const CharacterSet& characters);
-/// The last message of a closing world: the last tick's frames (if any) with `cancelled`.
-TickPtr closingTick(const TickPtr& last, const std::vector<Event>& cancelled, double tick_hz);
+/// The last message of a closing world: the last tick's frames (if any) with the events and
+/// awareness changes World::end returned, at its tick.
+TickPtr closingTick(const TickPtr& last, const StepResult& end);
 
 /// The whole tick as a Step reply carries it.
 void toProto(const StepResult& result, pb::WorldTick* out);

@@ -127,7 +127,8 @@ WatchStream::Action WatchStream::nextLocked() {
   const bool fresh = latest_->tick != last_sent_tick_;
   const bool due =
       fresh && (last_sent_tick_ < 0 || latest_->tick - last_sent_tick_ >= ticks_per_message_);
-  const bool flush_for_end = end_status_ && (fresh || !pending_events_.empty());
+  const bool flush_for_end =
+      end_status_ && (fresh || !pending_events_.empty() || !pending_awareness_.empty());
   if (!due && !flush_for_end) return end_status_ ? finishLocked(*end_status_) : Action{};
 
   const TickData::Frames frames = latest_->framesOf(characters_);

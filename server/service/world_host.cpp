@@ -109,7 +109,7 @@ void WorldHost::close(Reason reason) {
   closed_ = true;
   timer_.cancel();
   // R15: every live request gets its terminal event, delivered as a last tick.
-  listener_->onClose(world_.cancelAll(reason), reason);
+  listener_->onClose(world_.end(reason), reason);
 }
 
 }  // namespace gazecast::service

@@ -39,9 +39,10 @@ class TickListener {
  public:
   virtual ~TickListener() = default;
   virtual void onTick(const StepResult& result) = 0;
-  /// The world ended (deleted, or the server shuts down): `cancelled` are the CANCELLED
-  /// events of its live requests, stamped with its last tick.
-  virtual void onClose(const std::vector<Event>& cancelled, Reason reason) = 0;
+  /// The world ended (deleted, or the server shuts down): `last` holds what World::end
+  /// returned, the events of the calls since the last tick and then the CANCELLED of every
+  /// live request (no frames).
+  virtual void onClose(const StepResult& last, Reason reason) = 0;
 };
 
 struct HostDef {
@@ -88,8 +89,8 @@ class WorldHost : public std::enable_shared_from_this<WorldHost> {
   /// Computes up to `ticks` ticks now (none once closed); each goes to the listener, then
   /// to `each` when given.
   void runTicks(std::uint32_t ticks, const std::function<void(const StepResult&)>& each = {});
-  /// Cancels every live request (R15 CANCELLED with the reason), tells the listener, and
-  /// stops the timer.
+  /// Ends the world (World::end: the calls' pending events, then R15 CANCELLED with the
+  /// reason for every live request), tells the listener, and stops the timer.
   void close(Reason reason);
 
  private:

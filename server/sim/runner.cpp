@@ -54,11 +54,8 @@ class SceneRun {
       sink(world_.step());
       if (inspect_) inspect_(world_);
     }
-    StepResult shutdown;
-    shutdown.tick = settings_.last_tick;
-    shutdown.t = static_cast<double>(settings_.last_tick) / settings_.world.tick_hz;
-    shutdown.events = world_.cancelAll();
-    if (!shutdown.events.empty()) sink(shutdown);
+    const StepResult shutdown = world_.end();
+    if (!shutdown.events.empty() || !shutdown.awareness.empty()) sink(shutdown);
   }
 
  private:

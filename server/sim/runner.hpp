@@ -44,7 +44,7 @@ std::optional<std::string> populateWorld(World& world, const Scene& scene);
 using StepSink = std::function<void(const StepResult&)>;
 
 /// Runs ticks 0..floor(duration_s * tick_hz). Before tick n it applies every script step
-/// with at_s <= n / tick_hz. After the last tick it ends the world (World::cancelAll) and
+/// with at_s <= n / tick_hz. After the last tick it ends the world (World::end) and
 /// hands those CANCELLED events to the sink as one more StepResult of the last tick, with
 /// no frames. Returns an error, having run nothing, when the options are invalid or the
 /// world refuses the scene's objects or characters.

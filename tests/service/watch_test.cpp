@@ -63,6 +63,57 @@ TEST_F(ServiceTest, WatchDeliversFramesAndOnlyItsRequestersEvents) {
   context->TryCancel();
 }
 
+// R15 exactly (issue 10): the events of calls made after the last tick (a monitor's
+// ACCEPTED, a Purge's MONITOR_REMOVED, a live immediate's ACCEPTED) reach the watchers when
+// the world is deleted before its next tick, followed by the CANCELLED of what was live.
+TEST_F(ServiceTest, EventsOfCallsBeforeDeleteWorldAreDelivered) {
+  const std::string t = createWorld("w");
+  ASSERT_TRUE(pushObjects("w", t, {sphere("ball", {1, 1.6, 5})}).ok());
+  ASSERT_TRUE(addCharacter("w", t, "c").ok());
+  step("w", t, 1, false);
+  pb::WatchRequest request;
+  request.set_world_id("w");
+  request.add_requesters("nav");
+  auto context = with(t);
+  auto reader = stub_->Watch(context.get(), request);
+  pb::WatchResponse message;
+  ASSERT_TRUE(reader->Read(&message));  // the current state
+
+  pb::MonitorRequest monitor;
+  monitor.set_world_id("w");
+  monitor.set_character_id("c");
+  monitor.set_request_id("m1");
+  monitor.set_requester("nav");
+  *monitor.mutable_target() = objectTarget("ball");
+  pb::MonitorResponse monitored;
+  ASSERT_TRUE(stub_->Monitor(with(t).get(), monitor, &monitored).ok());
+  pb::PurgeRequest purge;
+  purge.set_world_id("w");
+  purge.set_character_id("c");
+  purge.set_request_id("m1");
+  pb::PurgeResponse purged;
+  ASSERT_TRUE(stub_->Purge(with(t).get(), purge, &purged).ok());
+  EXPECT_EQ(purged.removed(), 1u);
+  EXPECT_EQ(immediate("w", t, "c", "i1", objectTarget("ball"), "nav").outcome(),
+            pb::OUTCOME_ACCEPTED);
+  pb::DeleteWorldRequest remove;
+  remove.set_world_id("w");
+  pb::DeleteWorldResponse removed;
+  ASSERT_TRUE(stub_->DeleteWorld(with(t).get(), remove, &removed).ok());
+
+  std::vector<std::pair<std::string, pb::EventKind>> got;
+  while (reader->Read(&message)) {
+    for (const auto& e : message.tick().events()) got.emplace_back(e.request_id(), e.event());
+  }
+  EXPECT_EQ(reader->Finish().error_code(), StatusCode::NOT_FOUND);
+  const std::vector<std::pair<std::string, pb::EventKind>> want = {
+      {"m1", pb::EVENT_KIND_ACCEPTED},
+      {"m1", pb::EVENT_KIND_MONITOR_REMOVED},
+      {"i1", pb::EVENT_KIND_ACCEPTED},
+      {"i1", pb::EVENT_KIND_CANCELLED}};
+  EXPECT_EQ(got, want);
+}
+
 // A Watch client that goes away is cleaned up on the server.
 TEST_F(ServiceTest, VanishedWatcherIsRemoved) {
   const std::string t = createWorld("w");

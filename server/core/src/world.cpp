@@ -141,13 +141,17 @@ const StepResult& World::step() {
   return r;
 }
 
-std::vector<Event> World::cancelAll(Reason reason) {
-  std::vector<Event> events;
-  std::vector<AwarenessChange> unused;
-  const std::int64_t last = std::max<std::int64_t>(0, impl_->next_tick - 1);
-  const Emitter emit{&events, &unused, last, impl_->timeOf(last)};
-  for (auto& c : impl_->characters) c.cancelAll(reason, emit);
-  return events;
+StepResult World::end(Reason reason) {
+  Impl& w = *impl_;
+  StepResult r;
+  const bool pending = !w.pending_events.empty() || !w.pending_awareness.empty();
+  r.tick = pending ? w.next_tick : std::max<std::int64_t>(0, w.next_tick - 1);
+  r.t = w.timeOf(r.tick);
+  r.events.swap(w.pending_events);
+  r.awareness.swap(w.pending_awareness);
+  const Emitter emit{&r.events, &r.awareness, r.tick, r.t};
+  for (auto& c : w.characters) c.cancelAll(reason, emit);
+  return r;
 }
 
 }  // namespace gazecast

@@ -287,7 +287,7 @@ TEST_F(AttentionManagerTest, ExactlyOneTerminalEventIncludingShutdown) {
   immediate(objectRequest("i1", "left", Glance::kGaze));
   monitor(objectRequest("m1", "right"));
   run(3);
-  for (const auto& e : world_.cancelAll()) events_.push_back(e);
+  for (const auto& e : world_.end().events) events_.push_back(e);
   EXPECT_EQ(eventsOf("i1").back().kind, EventKind::kCancelled);
   EXPECT_EQ(eventsOf("m1").back().kind, EventKind::kCancelled);
   EXPECT_EQ(terminalCount(eventsOf("i1"), false), 1);

@@ -70,10 +70,14 @@ class World {
   /// of the tick computed next, and findObject/findBody between steps show that state.
   const StepResult& step();
 
-  /// Ends the world: every live request gets CANCELLED with the reason (SHUTDOWN, or
-  /// WORLD_DELETED), stamped with the last computed tick. Returns those events; the world
-  /// stays usable.
-  std::vector<Event> cancelAll(Reason reason = Reason::kShutdown);
+  /// Ends the world (R15: every request gets its terminal event, even when its world is
+  /// deleted or the service shuts down). Returns, as one last StepResult without frames,
+  /// first the events and awareness changes of commands applied since the last step (they
+  /// would have come with the next one), then a CANCELLED with the reason (SHUTDOWN, or
+  /// WORLD_DELETED) for every live request. It is stamped with the last computed tick, or
+  /// with the next one when commands came after it, so ticks never go back. The world
+  /// stays usable; its live requests are gone.
+  StepResult end(Reason reason = Reason::kShutdown);
 
   /// A 64-bit hash of the whole simulation state (objects, bodies, profiles, controllers,
   /// awareness, requests, looks, motors, random generators, pending events): two worlds
