@@ -90,14 +90,21 @@ Status toCore(const pb::Target& in, Target& out, const std::string& where) {
   return Status::invalid(where + ": target must set one of object_id, location_m, local_direction");
 }
 
-Glance toCore(pb::Glance glance) {
+Status toCore(int glance, Glance& out, const std::string& where) {
   switch (glance) {
     case pb::GLANCE_GLANCE:
-      return Glance::kGlance;
+      out = Glance::kGlance;
+      return {};
     case pb::GLANCE_GAZE:
-      return Glance::kGaze;
+      out = Glance::kGaze;
+      return {};
+    case pb::GLANCE_UNSPECIFIED:
+    case pb::GLANCE_DONT_CARE:
+      out = Glance::kDontCare;
+      return {};
     default:
-      return Glance::kDontCare;
+      return Status::invalid(where + ": " + std::to_string(glance) +
+                             " is not a Glance (GLANCE_GLANCE, GLANCE_GAZE, GLANCE_DONT_CARE)");
   }
 }
 
@@ -315,7 +322,7 @@ Status requestOf(const Message& m, Request& r) {
   r.id = m.request_id();
   r.requester = m.requester();
   if (Status s = toCore(m.target(), r.target, "target"); !s.ok()) return s;
-  r.glance = toCore(m.glance());
+  if (Status s = toCore(m.glance(), r.glance, "glance"); !s.ok()) return s;
   r.keep_head_still = m.keep_head_still();
   if (m.has_min_distance_m()) r.min_distance_m = m.min_distance_m();
   return {};
@@ -445,6 +452,10 @@ Converted<cmd::RemoveCharacter> toCommand(const pb::RemoveCharacterRequest& in) 
 }
 
 Converted<cmd::Snapshot> toCommand(const pb::PushSnapshotRequest& in) {
+  if (!pb::SnapshotKind_IsValid(in.kind())) {
+    return invalid("kind: " + std::to_string(in.kind()) +
+                   " is not a SnapshotKind (SNAPSHOT_KIND_FULL, SNAPSHOT_KIND_DELTA)");
+  }
   cmd::Snapshot c;
   c.full = in.kind() == pb::SNAPSHOT_KIND_FULL;
   c.objects.resize(static_cast<std::size_t>(in.objects_size()));

@@ -67,7 +67,9 @@ std::optional<std::string> Server::start() {
       return e;
     }
   }
+  // "" is the server as a whole; clients and routers may also ask by service name.
   server_->GetHealthCheckService()->SetServingStatus(true);
+  server_->GetHealthCheckService()->SetServingStatus(pb::Gazecast::service_full_name(), true);
   return std::nullopt;
 }
 
@@ -98,6 +100,7 @@ void Server::drain() {
   drained_ = true;
   log::info("draining", {{"port", std::to_string(port_)}});
   server_->GetHealthCheckService()->SetServingStatus(false);
+  server_->GetHealthCheckService()->SetServingStatus(pb::Gazecast::service_full_name(), false);
   service_->closeAll();
 }
 

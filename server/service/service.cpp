@@ -121,6 +121,11 @@ grpc::ServerUnaryReactor* GazecastService::applyCommand(grpc::CallbackServerCont
 
 std::variant<std::pair<std::string, HostedWorld>, grpc::Status> GazecastService::createWorld(
     const pb::CreateWorldRequest& request, const std::string& fixed_token) {
+  if (!pb::ClockMode_IsValid(request.clock())) {
+    return Status(StatusCode::INVALID_ARGUMENT,
+                  "clock: " + std::to_string(request.clock()) +
+                      " is not a ClockMode (CLOCK_MODE_REALTIME, CLOCK_MODE_STEPPED)");
+  }
   const double tick_hz = request.tick_hz() == 0.0 ? 60.0 : request.tick_hz();
   const ClockMode clock =
       request.clock() == pb::CLOCK_MODE_STEPPED ? ClockMode::kStepped : ClockMode::kRealtime;

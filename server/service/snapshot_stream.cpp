@@ -1,5 +1,6 @@
 #include "snapshot_stream.hpp"
 
+#include "auth.hpp"
 #include "convert.hpp"
 
 namespace gazecast::service {
@@ -50,6 +51,14 @@ void SnapshotStream::apply() {
     return;
   }
   const std::string where = "snapshot " + std::to_string(response_->applied()) + ": ";
+  const std::string& named = request_.snapshot().world_id();
+  if (!named.empty() && named != host_->id()) {
+    // The stream is routed by its metadata; a message for another world would land here.
+    finish({grpc::StatusCode::INVALID_ARGUMENT, where + "world_id '" + named +
+                                                    "' differs from the stream's " + kRoutingKey +
+                                                    " '" + host_->id() + "'"});
+    return;
+  }
   auto snapshot = convert::toCommand(request_.snapshot());
   if (auto* refused = std::get_if<Status>(&snapshot)) {
     finish(convert::toGrpc(refused->prefixed(where)));

@@ -14,7 +14,16 @@ WatchStream* WatchStream::start(std::shared_ptr<WorldHost> host, std::shared_ptr
   host->post([host, fanout, stream] {
     if (host->closed()) {
       stream->end({grpc::StatusCode::UNAVAILABLE, "world '" + host->id() + "' is closed"});
-    } else if (grpc::Status refused = fanout->addWatcher(stream); !refused.ok()) {
+      return;
+    }
+    for (const std::string& id : stream->characters_) {
+      if (host->world().findBody(id) == nullptr) {
+        stream->end({grpc::StatusCode::NOT_FOUND,
+                     "character_ids: character '" + id + "' is not in world '" + host->id() + "'"});
+        return;
+      }
+    }
+    if (grpc::Status refused = fanout->addWatcher(stream); !refused.ok()) {
       stream->end(refused);
     }
   });

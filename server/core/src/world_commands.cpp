@@ -3,6 +3,8 @@
 
 #include "world_impl.hpp"
 
+#include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <set>
 #include <type_traits>
@@ -17,13 +19,27 @@ bool finite(const Vec3& v) {
 std::string quoted(const std::string& id) { return "'" + id + "'"; }
 std::string characterPlace(const std::string& id) { return "character " + quoted(id) + ": "; }
 
+// Ids are bounded and plain, so they are safe to log, to route on and to use as file names.
+Status checkId(std::string_view what, const std::string& id, bool may_be_empty = false) {
+  if (id.empty() && may_be_empty) return {};
+  const bool plain = std::all_of(id.begin(), id.end(), [](char c) {
+    return std::isalnum(static_cast<unsigned char>(c)) != 0 ||
+           kIdPunctuation.find(c) != std::string_view::npos;
+  });
+  if (!id.empty() && id.size() <= kMaxIdBytes && plain) return {};
+  const std::string shown = id.size() > 40 ? id.substr(0, 40) + "..." : id;
+  return Status::invalid(std::string(what) + " '" + shown + "' must be 1-" +
+                         std::to_string(kMaxIdBytes) + " letters, digits or . _ - : (got " +
+                         std::to_string(id.size()) + " bytes)");
+}
+
 Status notFound(const std::string& character) {
   return Status::notFound(characterPlace(character) + "not found");
 }
 
 Status checkObject(const ObjectState& o) {
+  if (Status s = checkId("object id", o.id); !s.ok()) return s;
   const std::string where = "object " + quoted(o.id) + ": ";
-  if (o.id.empty()) return Status::invalid("object: id must not be empty");
   if (!finite(o.position_m)) return Status::invalid(where + "position_m must be finite");
   if (!finite(o.velocity_m_s)) return Status::invalid(where + "velocity_m_s must be finite");
   if (const auto* s = std::get_if<Sphere>(&o.shape)) {
@@ -38,7 +54,7 @@ Status checkObject(const ObjectState& o) {
   if (!(o.interest >= 0.0 && o.interest <= 1.0))
     return Status::invalid(where + "interest must be in [0, 1]");
   for (const auto& [name, value] : o.tags) {
-    if (name.empty()) return Status::invalid(where + "tag names must not be empty");
+    if (Status s = checkId("tag name", name); !s.ok()) return s.prefixed(where);
     if (!(value >= 0.0 && value <= 1.0))
       return Status::invalid(where + "tag " + quoted(name) + " must be in [0, 1]");
   }
@@ -62,8 +78,7 @@ Status checkBody(const BodyPose& b, const std::string& character) {
 Status checkTarget(const Target& t, const std::string& where) {
   switch (t.kind) {
     case TargetKind::kObject:
-      if (t.object_id.empty()) return Status::invalid(where + "target object id must not be empty");
-      return {};
+      return checkId("target object id", t.object_id).prefixed(where);
     case TargetKind::kLocation:
       if (!finite(t.point)) return Status::invalid(where + "target location must be finite");
       return {};
@@ -77,8 +92,9 @@ Status checkTarget(const Target& t, const std::string& where) {
 }
 
 Status checkRequest(const Request& r) {
+  if (Status s = checkId("request id", r.id); !s.ok()) return s;
   const std::string where = "request " + quoted(r.id) + ": ";
-  if (r.id.empty()) return Status::invalid("request: id must not be empty");
+  if (Status s = checkId("requester", r.requester, true); !s.ok()) return s.prefixed(where);
   if (Status s = checkTarget(r.target, where); !s.ok()) return s;
   if (!(std::isfinite(r.interval_s) && r.interval_s >= 0.0))
     return Status::invalid(where + "interval_s must be >= 0");
@@ -98,6 +114,11 @@ Status withOverrides(Profile& base, const ParameterList& overrides, const std::s
 }
 
 Status checkControllers(const std::vector<ControllerSpec>& list, const std::string& character) {
+  for (const auto& c : list) {
+    if (c.kind != ControllerKind::kTag) continue;
+    if (Status s = checkId("controller tag name", c.tag_name); !s.ok())
+      return s.prefixed(characterPlace(character));
+  }
   if (auto e = validateControllers(list)) return Status::invalid(characterPlace(character) + *e);
   return {};
 }
@@ -111,7 +132,7 @@ class CommandApplier {
 
   CommandResult operator()(const cmd::AddCharacter& c) {
     const CharacterDef& def = c.def;
-    if (def.id.empty()) return fail(Status::invalid("character: id must not be empty"));
+    if (Status s = checkId("character id", def.id); !s.ok()) return fail(s);
     const std::string where = characterPlace(def.id);
     if (w_.character_index.contains(def.id))
       return fail(Status::alreadyExists(where + "already exists"));
@@ -177,6 +198,9 @@ class CommandApplier {
       return fail(
           Status::invalid("removed_object_ids: a FULL snapshot removes what it does not list"));
     }
+    for (const auto& id : c.removed_ids) {
+      if (Status s = checkId("removed object id", id); !s.ok()) return fail(s);
+    }
     std::set<std::string> listed;
     std::size_t new_objects = 0;
     for (std::size_t i = 0; i < c.objects.size(); ++i) {
@@ -229,9 +253,14 @@ class CommandApplier {
     if (character == nullptr) return fail(notFound(c.character));
     if (c.filter.by == PurgeFilter::By::kTarget) {
       if (Status s = checkTarget(c.filter.target, "purge: "); !s.ok()) return fail(s);
-    } else if (c.filter.name.empty()) {
-      return fail(Status::invalid("purge: request id or requester must not be empty"));
+    } else if (Status s =
+                   checkId(c.filter.by == PurgeFilter::By::kRequest ? "request id" : "requester",
+                           c.filter.name);
+               !s.ok()) {
+      return fail(s.prefixed("purge: "));
     }
+    if (Status s = checkId("purger", c.filter.purger, true); !s.ok())
+      return fail(s.prefixed("purge: "));
     return done(PurgeResult{character->purge(c.filter, w_.betweenSteps())});
   }
 

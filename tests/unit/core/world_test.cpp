@@ -137,6 +137,31 @@ TEST(WorldApplyTest, SetProfileAppliesOverridesAsAWhole) {
             StatusCode::kInvalid);
 }
 
+// Ids are 1-128 bytes of letters, digits and . _ - :, checked by the core for every kind.
+TEST(WorldApplyTest, IdsAreBoundedAndPlain) {
+  World world = withWalker();
+  CharacterDef def;
+  def.id = "two words";
+  EXPECT_EQ(addCharacter(world, def).code(), StatusCode::kInvalid);
+  def.id = std::string(kMaxIdBytes, 'a');
+  EXPECT_TRUE(addCharacter(world, def).ok());
+  def.id += "a";
+  EXPECT_EQ(addCharacter(world, def).code(), StatusCode::kInvalid);
+  EXPECT_EQ(putObject(world, sphereAt("", {0, 1, 1})).code(), StatusCode::kInvalid);
+  ObjectState tagged = sphereAt("tagged", {0, 1, 1});
+  tagged.tags = {{"no/slash", 1.0}};
+  EXPECT_EQ(putObject(world, tagged).code(), StatusCode::kInvalid);
+  Request r = objectRequest(std::string(kMaxIdBytes + 1, 'r'), "ball");
+  EXPECT_EQ(submitImmediate(world, "walker", r).status.code(), StatusCode::kInvalid);
+  r = objectRequest("ok", "ball");
+  r.requester = "";  // no one hears: allowed
+  EXPECT_TRUE(submitMonitor(world, "walker", r).status.ok());
+  r.id = "ok2";
+  r.requester = "tag:ball";
+  EXPECT_TRUE(submitMonitor(world, "walker", r).status.ok());
+  EXPECT_EQ(purge(world, "walker", byRequester("bad requester")), -1);
+}
+
 // stateHash sees everything that decides the future: equal worlds hash equal, and a
 // pending request, a moved object or one more tick change it.
 TEST(WorldStateHashTest, EqualStatesHashEqualAndAnyChangeShows) {

@@ -5,6 +5,7 @@
 
 #include <glm/vec3.hpp>
 
+#include <cstddef>
 #include <cstdint>
 #include <limits>
 #include <optional>
@@ -37,6 +38,13 @@ struct ObjectState {
   double interest = 0.0;                             ///< [Limit: 0..1] undirected choice (R7)
   std::vector<std::pair<std::string, double>> tags;  ///< name -> value in [0,1]
 };
+
+/// Ids of characters, objects, requests and tags, and requester names: 1 to kMaxIdBytes of
+/// letters, digits and . _ - : (a colon names a controller's or an action's requests,
+/// "tag:ball"). A requester or purger may also be empty (no one hears of it).
+inline constexpr std::size_t kMaxIdBytes = 128;
+/// The characters an id may use besides letters and digits.
+inline constexpr std::string_view kIdPunctuation = "._-:";
 
 inline constexpr double kMaxEyeHeightM = 10.0;  ///< BodyPose::eye_height_m limit
 inline constexpr double kMaxIpdM = 0.2;         ///< BodyPose::ipd_m limit

@@ -1,0 +1,146 @@
+// The strict contract (issue 10): every field that arrives is checked, and the answer says
+// what and where. One test per case.
+
+#include "service_fixture.hpp"
+
+#include "grpc/health/v1/health.grpc.pb.h"
+
+#include <gtest/gtest.h>
+
+namespace gazecast {
+namespace {
+
+namespace pb = ::gazecast::v1;
+using grpc::StatusCode;
+using testing::ServiceTest;
+using testing::sphere;
+
+bool says(const grpc::Status& status, const std::string& text) {
+  return status.error_message().find(text) != std::string::npos;
+}
+
+class ContractTest : public ServiceTest {
+ protected:
+  void SetUp() override {
+    ServiceTest::SetUp();
+    token_ = createWorld("w");
+    ASSERT_TRUE(pushObjects("w", token_, {sphere("ball", {0, 1.5, 5})}).ok());
+    ASSERT_TRUE(addCharacter("w", token_, "c").ok());
+  }
+  grpc::Status immediateWith(const std::function<void(pb::ImmediateRequest&)>& change) {
+    pb::ImmediateRequest request;
+    request.set_world_id("w");
+    request.set_character_id("c");
+    request.set_request_id("i1");
+    request.set_requester("nav");
+    request.mutable_target()->set_object_id("ball");
+    change(request);
+    pb::ImmediateResponse response;
+    return stub_->Immediate(with(token_).get(), request, &response);
+  }
+  std::string token_;
+};
+
+TEST_F(ContractTest, AGlanceOutsideItsEnumIsRefused) {
+  const grpc::Status status =
+      immediateWith([](pb::ImmediateRequest& r) { r.set_glance(static_cast<pb::Glance>(99)); });
+  EXPECT_EQ(status.error_code(), StatusCode::INVALID_ARGUMENT);
+  EXPECT_TRUE(says(status, "glance: 99 is not a Glance")) << status.error_message();
+  EXPECT_TRUE(immediateWith([](pb::ImmediateRequest& r) { r.set_glance(pb::GLANCE_GAZE); }).ok());
+}
+
+TEST_F(ContractTest, AClockOutsideItsEnumIsRefused) {
+  pb::CreateWorldRequest request;
+  request.set_world_id("other");
+  request.set_clock(static_cast<pb::ClockMode>(7));
+  pb::CreateWorldResponse response;
+  const grpc::Status status = stub_->CreateWorld(with("").get(), request, &response);
+  EXPECT_EQ(status.error_code(), StatusCode::INVALID_ARGUMENT);
+  EXPECT_TRUE(says(status, "clock: 7 is not a ClockMode")) << status.error_message();
+}
+
+TEST_F(ContractTest, ASnapshotKindOutsideItsEnumIsRefused) {
+  pb::PushSnapshotRequest request;
+  request.set_world_id("w");
+  request.set_kind(static_cast<pb::SnapshotKind>(9));
+  request.add_removed_object_ids("ball");
+  pb::PushSnapshotResponse response;
+  const grpc::Status status = stub_->PushSnapshot(with(token_).get(), request, &response);
+  EXPECT_EQ(status.error_code(), StatusCode::INVALID_ARGUMENT);
+  EXPECT_TRUE(says(status, "kind: 9 is not a SnapshotKind")) << status.error_message();
+}
+
+TEST_F(ContractTest, IdsAreBoundedAndPlain) {
+  const std::string huge(64 * 1024, 'x');
+  const grpc::Status long_id =
+      immediateWith([&](pb::ImmediateRequest& r) { r.set_request_id(huge); });
+  EXPECT_EQ(long_id.error_code(), StatusCode::INVALID_ARGUMENT);
+  EXPECT_TRUE(says(long_id, "request id")) << long_id.error_message();
+  EXPECT_TRUE(says(long_id, "(got 65536 bytes)")) << long_id.error_message();
+  const grpc::Status spaced =
+      immediateWith([](pb::ImmediateRequest& r) { r.set_requester("two words"); });
+  EXPECT_EQ(spaced.error_code(), StatusCode::INVALID_ARGUMENT);
+  EXPECT_TRUE(says(spaced, "requester 'two words'")) << spaced.error_message();
+  EXPECT_EQ(addCharacter("w", token_, std::string(129, 'c')).error_code(),
+            StatusCode::INVALID_ARGUMENT);
+  EXPECT_TRUE(addCharacter("w", token_, std::string(128, 'c')).ok());
+  EXPECT_EQ(pushObjects("w", token_, {sphere("b\xC3\xA4ll", {0, 1, 4})}).error_code(),
+            StatusCode::INVALID_ARGUMENT);
+  EXPECT_TRUE(immediateWith([](pb::ImmediateRequest& r) { r.set_requester("tag:ball"); }).ok());
+}
+
+TEST_F(ContractTest, WatchingAnUnknownCharacterIsNotFound) {
+  pb::WatchRequest request;
+  request.set_world_id("w");
+  request.add_character_ids("c");
+  request.add_character_ids("nobody");
+  auto context = with(token_);
+  auto reader = stub_->Watch(context.get(), request);
+  pb::WatchResponse message;
+  EXPECT_FALSE(reader->Read(&message));
+  const grpc::Status status = reader->Finish();
+  EXPECT_EQ(status.error_code(), StatusCode::NOT_FOUND);
+  EXPECT_TRUE(says(status, "character 'nobody' is not in world 'w'")) << status.error_message();
+}
+
+TEST_F(ContractTest, EveryStreamedSnapshotMustNameTheRoutedWorld) {
+  auto context = with(token_);
+  context->AddMetadata("x-gazecast-world", "w");
+  pb::StreamSnapshotsResponse response;
+  auto writer = stub_->StreamSnapshots(context.get(), &response);
+  pb::StreamSnapshotsRequest ok;
+  ok.mutable_snapshot()->set_world_id("w");
+  convert::toProto(sphere("cup", {1, 1, 3}), ok.mutable_snapshot()->add_objects());
+  ASSERT_TRUE(writer->Write(ok));
+  pb::StreamSnapshotsRequest elsewhere;
+  elsewhere.mutable_snapshot()->set_world_id("v");
+  elsewhere.mutable_snapshot()->add_removed_object_ids("ball");
+  writer->Write(elsewhere);
+  writer->WritesDone();
+  const grpc::Status status = writer->Finish();
+  EXPECT_EQ(status.error_code(), StatusCode::INVALID_ARGUMENT);
+  EXPECT_TRUE(says(status, "snapshot 1: world_id 'v' differs")) << status.error_message();
+  // The first message was applied (the cup), nothing of the refused one (the ball stays).
+  pb::GetWorldRequest get;
+  get.set_world_id("w");
+  pb::GetWorldResponse got;
+  ASSERT_TRUE(stub_->GetWorld(with(token_).get(), get, &got).ok());
+  EXPECT_EQ(got.world().object_count(), 2u);
+}
+
+TEST_F(ContractTest, HealthAnswersForTheServiceByName) {
+  auto health = grpc::health::v1::Health::NewStub(channel_);
+  grpc::health::v1::HealthCheckRequest request;
+  request.set_service("gazecast.v1.Gazecast");
+  grpc::health::v1::HealthCheckResponse response;
+  ASSERT_TRUE(health->Check(with("").get(), request, &response).ok());
+  EXPECT_EQ(response.status(), grpc::health::v1::HealthCheckResponse::SERVING);
+  server_->drain();
+  ASSERT_TRUE(health->Check(with("").get(), request, &response).ok());
+  EXPECT_EQ(response.status(), grpc::health::v1::HealthCheckResponse::NOT_SERVING);
+  request.set_service("no.such.Service");
+  EXPECT_EQ(health->Check(with("").get(), request, &response).error_code(), StatusCode::NOT_FOUND);
+}
+
+}  // namespace
+}  // namespace gazecast
