@@ -11,7 +11,7 @@ add_library(gazecast_core
   src/spatial_index.cpp
   src/world.cpp
   src/world_commands.cpp
-  src/state_hash.cpp)
+  src/state_io.cpp)
 add_library(gazecast::core ALIAS gazecast_core)
 target_include_directories(gazecast_core PUBLIC include PRIVATE src)
 target_link_libraries(gazecast_core PUBLIC glm::glm PRIVATE gazecast_options)

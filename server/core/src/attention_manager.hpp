@@ -21,7 +21,8 @@
 
 namespace gazecast {
 
-class StateHasher;
+class StateReader;
+class StateWriter;
 
 /// Distance at which a Local (direction) target is fixated: far enough that vergence is
 /// negligible, so only the direction matters.
@@ -59,8 +60,9 @@ class AttentionManager {
   void step(const WorldView& view, const Emitter& emit, Frame& frame);
 
   /// Everything that decides the character's future (not per-tick scratch or derived
-  /// indices), for World::stateHash.
-  void hashState(StateHasher& h) const;
+  /// indices), for World::save and World::stateHash; load rebuilds the derived parts.
+  void save(StateWriter& out) const;
+  void load(StateReader& in);
 
  private:
   struct Look {
@@ -101,6 +103,8 @@ class AttentionManager {
     const Controller* controller = nullptr;
   };
 
+  template <typename Archive>
+  void transfer(Archive& a);
   bool isLive(const std::string& request_id) const;
   std::optional<Vec3> resolvePoint(const Target& target, const WorldView& view,
                                    bool keep_preferred_pitch) const;

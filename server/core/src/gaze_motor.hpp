@@ -9,7 +9,8 @@
 
 namespace gazecast {
 
-class StateHasher;
+class StateReader;
+class StateWriter;
 
 /// One rotational degree of freedom driven with bounded speed and bounded acceleration.
 struct SmoothAxis {
@@ -47,7 +48,9 @@ class GazeMotor {
   /// Target direction relative to the body's heading and the horizontal, degrees.
   static geom::YawPitch targetRelativeToBody(const BodyPose& body, const Vec3& target);
 
-  void hashState(StateHasher& h) const;
+  // Every joint and the saccade in progress (state_io.cpp).
+  void save(StateWriter& out) const;
+  void load(StateReader& in);
 
  private:
   enum class HeadMode { kHold, kCentre, kStay, kTrack };
@@ -58,6 +61,8 @@ class GazeMotor {
   EyeGoal desiredEyes(const BodyPose& body, const Vec3& target, const Profile& profile) const;
   void startSaccade(const EyeGoal& goal);
   void updateHeadGoal(double target_yaw_deg, double target_pitch_deg, const Profile& profile);
+  template <typename Archive>
+  void transfer(Archive& a);
 
   SmoothAxis shoulder_yaw_, neck_yaw_, neck_pitch_;
   double left_eye_yaw_deg_ = 0.0, right_eye_yaw_deg_ = 0.0, eye_pitch_deg_ = 0.0;

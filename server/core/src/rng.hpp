@@ -9,7 +9,8 @@
 
 namespace gazecast {
 
-class StateHasher;
+class StateReader;
+class StateWriter;
 
 inline std::uint64_t splitmix64(std::uint64_t& state) {
   std::uint64_t z = (state += 0x9E3779B97F4A7C15ULL);
@@ -84,7 +85,9 @@ class Rng {
     return std::exp(mu + std::sqrt(sigma2) * normal());
   }
 
-  void hashState(StateHasher& h) const;
+  // The generator's state (state_io.cpp).
+  void save(StateWriter& out) const;
+  void load(StateReader& in);
 
  private:
   static std::uint64_t rotl(std::uint64_t x, int k) { return (x << k) | (x >> (64 - k)); }

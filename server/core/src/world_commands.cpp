@@ -37,7 +37,9 @@ Status notFound(const std::string& character) {
   return Status::notFound(characterPlace(character) + "not found");
 }
 
-Status checkObject(const ObjectState& o) {
+}  // namespace
+
+Status checkObjectState(const ObjectState& o) {
   if (Status s = checkId("object id", o.id); !s.ok()) return s;
   const std::string where = "object " + quoted(o.id) + ": ";
   if (!finite(o.position_m)) return Status::invalid(where + "position_m must be finite");
@@ -61,7 +63,7 @@ Status checkObject(const ObjectState& o) {
   return {};
 }
 
-Status checkBody(const BodyPose& b, const std::string& character) {
+Status checkBodyPose(const BodyPose& b, const std::string& character) {
   const std::string where = characterPlace(character);
   if (!finite(b.position_m)) return Status::invalid(where + "position_m must be finite");
   if (!finite(b.velocity_m_s)) return Status::invalid(where + "velocity_m_s must be finite");
@@ -74,6 +76,8 @@ Status checkBody(const BodyPose& b, const std::string& character) {
     return Status::invalid(where + "ipd_m must be in [0, 0.2]");
   return {};
 }
+
+namespace {
 
 Status checkTarget(const Target& t, const std::string& where) {
   switch (t.kind) {
@@ -140,7 +144,7 @@ class CommandApplier {
       return fail(Status::exhausted("the world holds its limit of " +
                                     std::to_string(w_.def.limits.max_characters) + " characters"));
     }
-    if (Status s = checkBody(def.body, def.id); !s.ok()) return fail(s);
+    if (Status s = checkBodyPose(def.body, def.id); !s.ok()) return fail(s);
     Profile profile = def.profile;
     if (Status s = withOverrides(profile, c.profile_overrides, where); !s.ok()) return fail(s);
     if (auto e = validateProfile(profile)) return fail(Status::invalid(where + *e));
@@ -205,7 +209,7 @@ class CommandApplier {
     std::size_t new_objects = 0;
     for (std::size_t i = 0; i < c.objects.size(); ++i) {
       const std::string where = "objects[" + std::to_string(i) + "]: ";
-      if (Status s = checkObject(c.objects[i]); !s.ok()) return fail(s.prefixed(where));
+      if (Status s = checkObjectState(c.objects[i]); !s.ok()) return fail(s.prefixed(where));
       if (!listed.insert(c.objects[i].id).second) {
         return fail(Status::invalid(where + "object " + quoted(c.objects[i].id) + " listed twice"));
       }
@@ -218,7 +222,7 @@ class CommandApplier {
       const AttentionManager* character = w_.find(c.bodies[i].character);
       if (character == nullptr) return fail(notFound(c.bodies[i].character).prefixed(where));
       bodies.push_back(c.bodies[i].applyTo(character->body()));
-      if (Status s = checkBody(bodies.back(), c.bodies[i].character); !s.ok())
+      if (Status s = checkBodyPose(bodies.back(), c.bodies[i].character); !s.ok())
         return fail(s.prefixed(where));
     }
     const std::size_t after = c.full ? c.objects.size() : w_.view.objects().size() + new_objects;

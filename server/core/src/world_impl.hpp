@@ -64,4 +64,8 @@ struct World::Impl {
   bool removeObject(const std::string& id);
 };
 
+// The checks World::apply makes of a snapshot's parts, also made of a restored world.
+Status checkObjectState(const ObjectState& object);
+Status checkBodyPose(const BodyPose& body, const std::string& character);
+
 }  // namespace gazecast

@@ -3,6 +3,7 @@
 // occlusion tests and the clock of the tick being computed. Owned by World.
 
 #include "gazecast/types.hpp"
+#include "gazecast/world.hpp"
 #include "spatial_index.hpp"
 
 #include <memory>
@@ -45,6 +46,8 @@ class WorldView {
 
  private:
   friend class World;
+  template <typename A>
+  friend void transferWorld(A& a, World::Impl& w);
   std::vector<ObjectState> objects_;
   std::vector<std::uint32_t> serials_;  // parallel to objects_
   std::uint32_t next_serial_ = 0;

@@ -15,6 +15,8 @@
 #include <limits>
 #include <memory>
 #include <string>
+#include <string_view>
+#include <variant>
 #include <vector>
 
 namespace gazecast {
@@ -81,8 +83,17 @@ class World {
 
   /// A 64-bit hash of the whole simulation state (objects, bodies, profiles, controllers,
   /// awareness, requests, looks, motors, random generators, pending events): two worlds
-  /// with equal hashes compute the same future from the same commands.
+  /// with equal hashes compute the same future from the same commands. It hashes exactly
+  /// what save() writes.
   std::uint64_t stateHash() const;
+
+  /// The whole state as bytes: a versioned header, the state, a checksum. restore() of them
+  /// gives a world that computes the same future, bit for bit (checkpoints, moving a world
+  /// between servers, undoing a Step whose reply would be too large).
+  std::string save() const;
+  /// A world from save()'s bytes, or kInvalid naming why not (not a saved world, another
+  /// format version, truncated, a failed checksum, a value out of its range).
+  static std::variant<World, Status> restore(std::string_view bytes);
 
   // Reading the state.
   const ObjectState* findObject(const std::string& id) const;
@@ -102,6 +113,8 @@ class World {
  private:
   friend class CommandApplier;
   struct Impl;
+  template <typename A>
+  friend void transferWorld(A& a, Impl& w);
   std::unique_ptr<Impl> impl_;
 };
 

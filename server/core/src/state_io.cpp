@@ -1,0 +1,205 @@
+// World::save, World::restore and World::stateHash, and the transfer of each part's state:
+// one description of the state serves all three, so what is hashed is what is saved.
+
+#include "state_io.hpp"
+
+#include "attention_manager.hpp"
+#include "gaze_motor.hpp"
+#include "rng.hpp"
+#include "world_impl.hpp"
+
+#include <algorithm>
+
+namespace gazecast {
+namespace {
+
+constexpr char kMagic[4] = {'G', 'Z', 'C', 'W'};
+constexpr std::uint32_t kFormatVersion = 1;
+
+std::uint64_t fnv1a(std::string_view bytes) {
+  std::uint64_t h = 0xCBF29CE484222325ULL;
+  for (unsigned char c : bytes) {
+    h ^= c;
+    h *= 0x100000001B3ULL;
+  }
+  return h;
+}
+
+// The spatial index is how queries run, not state: a world restores with the default one.
+template <typename A>
+void transferDef(A& a, WorldDef& def) {
+  transfer(a, def.seed);
+  transfer(a, def.tick_hz);
+  transfer(a, def.limits.max_characters);
+  transfer(a, def.limits.max_objects);
+}
+
+}  // namespace
+
+void Rng::save(StateWriter& out) const {
+  out.raw(s_, sizeof s_);
+  out.raw(&spare_, sizeof spare_);
+  out.raw(&has_spare_, sizeof has_spare_);
+}
+void Rng::load(StateReader& in) {
+  in.raw(s_, sizeof s_);
+  in.raw(&spare_, sizeof spare_);
+  in.raw(&has_spare_, sizeof has_spare_);
+}
+
+template <typename A>
+void GazeMotor::transfer(A& a) {
+  for (SmoothAxis* axis : {&shoulder_yaw_, &neck_yaw_, &neck_pitch_}) {
+    gazecast::transfer(a, axis->angle_deg);
+    gazecast::transfer(a, axis->velocity_deg_s);
+  }
+  for (double* v :
+       {&left_eye_yaw_deg_, &right_eye_yaw_deg_, &eye_pitch_deg_, &head_goal_yaw_deg_,
+        &head_goal_pitch_deg_, &shoulder_goal_deg_, &saccade_elapsed_s_, &saccade_duration_s_,
+        &saccade_start_.left_yaw_deg, &saccade_start_.right_yaw_deg, &saccade_start_.pitch_deg}) {
+    gazecast::transfer(a, *v);
+  }
+  fields(a, mode_, neck_at_goal_, in_saccade_, settled_);
+}
+void GazeMotor::save(StateWriter& out) const { const_cast<GazeMotor*>(this)->transfer(out); }
+void GazeMotor::load(StateReader& in) { transfer(in); }
+
+template <typename A>
+void AttentionManager::transfer(A& a) {
+  using gazecast::transfer;
+  fields(a, id_, profile_, body_);
+  if constexpr (A::kReads) {
+    rng_.load(a);
+    motor_.load(a);
+  } else {
+    rng_.save(a);
+    motor_.save(a);
+  }
+  bool has_look = look_.has_value();
+  transfer(a, has_look);
+  if constexpr (A::kReads) {
+    if (has_look)
+      look_.emplace();
+    else
+      look_.reset();
+  }
+  if (look_) {
+    Look& l = *look_;
+    fields(a, l.source, l.from_request, l.request_id, l.requester, l.target, l.keep_preferred_pitch,
+           l.keep_head_still, l.look_class, l.length_s, l.arrived, l.arrived_tick, l.seq,
+           l.last_point, l.object_serial);
+  }
+  fields(a, look_seq_, pending_immediate_, pending_source_, lock_holder_, lock_requester_);
+  sequence(a, monitors_,
+           [&](Monitor& m) { fields(a, m.request, m.last_chosen_t, m.times_looked); });
+  sequence(a, awareness_, [&](AwareEntry& e) { fields(a, e.object_id, e.serial, e.last_seen_t); });
+  std::vector<ControllerSpec> specs = controllers();
+  transfer(a, specs);
+  // An unordered set: saved in serial order, so equal states give equal bytes.
+  std::vector<std::uint32_t> captured(captured_.begin(), captured_.end());
+  std::sort(captured.begin(), captured.end());
+  transfer(a, captured);
+  transfer(a, peripheral_requests_);
+  if constexpr (A::kReads) {
+    // What derives from the rest: controllers' parameters, the awareness index.
+    setControllers(specs);
+    aware_index_.clear();
+    for (std::size_t i = 0; i < awareness_.size(); ++i)
+      aware_index_.emplace(awareness_[i].serial, i);
+    captured_ = {captured.begin(), captured.end()};
+  }
+}
+void AttentionManager::save(StateWriter& out) const {
+  const_cast<AttentionManager*>(this)->transfer(out);
+}
+void AttentionManager::load(StateReader& in) { transfer(in); }
+
+// The payload: the definition, the clock, the objects, the characters, pending output.
+template <typename A>
+void transferWorld(A& a, World::Impl& w) {
+  transferDef(a, w.def);
+  fields(a, w.next_tick, w.view.objects_, w.view.serials_, w.view.next_serial_);
+  std::size_t characters = w.characters.size();
+  a.count(characters);
+  if constexpr (A::kReads) {
+    w.characters.clear();
+    for (std::size_t i = 0; i < characters && a.ok(); ++i) {
+      w.characters.emplace_back("", Profile{}, BodyPose{}, 0);
+      w.characters.back().load(a);
+    }
+  } else {
+    for (const AttentionManager& c : w.characters) c.save(a);
+  }
+  fields(a, w.pending_events, w.pending_awareness);
+}
+
+std::string World::save() const {
+  StateWriter payload;
+  transferWorld(payload, *impl_);
+  std::string out(kMagic, sizeof kMagic);
+  out.append(reinterpret_cast<const char*>(&kFormatVersion), sizeof kFormatVersion);
+  const auto size = static_cast<std::uint64_t>(payload.bytes().size());
+  out.append(reinterpret_cast<const char*>(&size), sizeof size);
+  out += payload.bytes();
+  const std::uint64_t checksum = fnv1a(payload.bytes());
+  out.append(reinterpret_cast<const char*>(&checksum), sizeof checksum);
+  return out;
+}
+
+std::uint64_t World::stateHash() const {
+  StateWriter payload;
+  transferWorld(payload, *impl_);
+  return fnv1a(payload.bytes());
+}
+
+std::variant<World, Status> World::restore(std::string_view bytes) {
+  constexpr std::size_t kHeader = sizeof kMagic + sizeof(std::uint32_t) + sizeof(std::uint64_t);
+  if (bytes.size() < kHeader + sizeof(std::uint64_t) ||
+      std::string_view(bytes.data(), sizeof kMagic) != std::string_view(kMagic, sizeof kMagic)) {
+    return Status::invalid("not a saved gazecast world");
+  }
+  std::uint32_t version = 0;
+  std::memcpy(&version, bytes.data() + sizeof kMagic, sizeof version);
+  if (version != kFormatVersion) {
+    return Status::invalid("saved world format " + std::to_string(version) + ", this build reads " +
+                           std::to_string(kFormatVersion));
+  }
+  std::uint64_t size = 0;
+  std::memcpy(&size, bytes.data() + sizeof kMagic + sizeof version, sizeof size);
+  if (size != bytes.size() - kHeader - sizeof(std::uint64_t)) {
+    return Status::invalid("saved world is truncated or has trailing bytes");
+  }
+  const std::string_view payload = bytes.substr(kHeader, size);
+  std::uint64_t checksum = 0;
+  std::memcpy(&checksum, bytes.data() + kHeader + size, sizeof checksum);
+  if (checksum != fnv1a(payload)) return Status::invalid("saved world fails its checksum");
+
+  StateReader in(payload);
+  WorldDef def;
+  transferDef(in, def);
+  if (!in.ok()) return Status::invalid("saved world is corrupt");
+  if (Status s = checkWorldDef(def); !s.ok()) return s.prefixed("saved world: ");
+  World world(def);
+  StateReader all(payload);
+  transferWorld(all, *world.impl_);
+  if (!all.ok() || !all.atEnd()) return Status::invalid("saved world is corrupt");
+  World::Impl& w = *world.impl_;
+  // What a well-formed world cannot hold is refused, however it got into the bytes.
+  if (w.view.serials_.size() != w.view.objects_.size())
+    return Status::invalid("saved world is corrupt: objects and serials differ");
+  for (const ObjectState& o : w.view.objects_) {
+    if (Status s = checkObjectState(o); !s.ok()) return s.prefixed("saved world: ");
+  }
+  for (const AttentionManager& c : w.characters) {
+    if (Status s = checkBodyPose(c.body(), c.id()); !s.ok()) return s.prefixed("saved world: ");
+    if (auto e = validateProfile(c.profile())) return Status::invalid("saved world: " + *e);
+    const auto index = static_cast<std::size_t>(&c - w.characters.data());
+    if (!w.character_index.emplace(c.id(), index).second)
+      return Status::invalid("saved world: character '" + c.id() + "' twice");
+  }
+  w.rebuildIdIndex();
+  w.spatial_dirty = true;
+  return world;
+}
+
+}  // namespace gazecast

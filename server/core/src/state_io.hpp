@@ -1,0 +1,191 @@
+#pragma once
+// Saving, restoring and hashing the simulation state with one description of it (Jolt's
+// SaveState/RestoreState): each part's `transfer(Archive&)` names its fields once, and a
+// StateWriter (bytes out), a StateReader (bytes in) or a StateHasher (via the writer's
+// bytes) walks them. Raw bits, little-endian hosts; doubles keep every bit.
+
+#include "gazecast/command.hpp"
+#include "gazecast/types.hpp"
+
+#include <cstdint>
+#include <cstring>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <type_traits>
+#include <utility>
+#include <variant>
+#include <vector>
+
+namespace gazecast {
+
+class StateWriter {
+ public:
+  static constexpr bool kReads = false;
+  void raw(const void* data, std::size_t size) {
+    out_.append(static_cast<const char*>(data), size);
+  }
+  /// The number of elements of a container about to be written.
+  void count(std::size_t& n) {
+    const auto v = static_cast<std::uint64_t>(n);
+    raw(&v, sizeof v);
+  }
+  std::string& bytes() { return out_; }
+
+ private:
+  std::string out_;
+};
+
+class StateReader {
+ public:
+  static constexpr bool kReads = true;
+  explicit StateReader(std::string_view in) : in_(in) {}
+  void raw(void* data, std::size_t size) {
+    if (!ok_ || size > in_.size()) {
+      ok_ = false;
+      std::memset(data, 0, size);
+      return;
+    }
+    std::memcpy(data, in_.data(), size);
+    in_.remove_prefix(size);
+  }
+  /// A count read back; one that the remaining bytes cannot hold fails the read (so a
+  /// corrupt count never allocates much).
+  void count(std::size_t& n) {
+    std::uint64_t v = 0;
+    raw(&v, sizeof v);
+    if (v > in_.size()) {
+      ok_ = false;
+      v = 0;
+    }
+    n = static_cast<std::size_t>(v);
+  }
+  bool ok() const { return ok_; }
+  bool atEnd() const { return in_.empty(); }
+  void fail() { ok_ = false; }
+
+ private:
+  std::string_view in_;
+  bool ok_ = true;
+};
+
+// The value types, field by field.
+
+template <typename A, typename T>
+requires(std::is_arithmetic_v<T> || std::is_enum_v<T>) void transfer(A& a, T& v) {
+  a.raw(&v, sizeof v);
+}
+
+template <typename A>
+void transfer(A& a, std::string& s) {
+  std::size_t n = s.size();
+  a.count(n);
+  if constexpr (A::kReads) s.resize(n);
+  a.raw(s.data(), n);
+}
+
+template <typename A>
+void transfer(A& a, Vec3& v) {
+  transfer(a, v.x);
+  transfer(a, v.y);
+  transfer(a, v.z);
+}
+
+template <typename A, typename T>
+void transfer(A& a, std::optional<T>& v) {
+  bool present = v.has_value();
+  transfer(a, present);
+  if constexpr (A::kReads) {
+    if (present)
+      v.emplace();
+    else
+      v.reset();
+  }
+  if (present) transfer(a, *v);
+}
+
+template <typename A, typename T>
+void transfer(A& a, std::vector<T>& list) {
+  std::size_t n = list.size();
+  a.count(n);
+  if constexpr (A::kReads) list.resize(n);
+  for (auto& item : list) transfer(a, item);
+}
+
+/// Each of `values`, in order.
+template <typename A, typename... T>
+void fields(A& a, T&... values) {
+  (transfer(a, values), ...);
+}
+
+/// A container's count, then `each(element)` for every element (resized when reading).
+template <typename A, typename T, typename Each>
+void sequence(A& a, std::vector<T>& list, Each&& each) {
+  std::size_t n = list.size();
+  a.count(n);
+  if constexpr (A::kReads) list.resize(n);
+  for (T& item : list) each(item);
+}
+
+template <typename A, typename X, typename Y>
+void transfer(A& a, std::pair<X, Y>& p) {
+  transfer(a, p.first);
+  transfer(a, p.second);
+}
+
+template <typename A>
+void transfer(A& a, Profile& p) {
+  for (const auto& info : profileParameters()) transfer(a, p.*(info.field));
+}
+
+template <typename A>
+void transfer(A& a, BodyPose& b) {
+  fields(a, b.position_m, b.heading_deg, b.velocity_m_s, b.eye_height_m, b.ipd_m);
+}
+
+template <typename A>
+void transfer(A& a, Target& t) {
+  fields(a, t.kind, t.object_id, t.point);
+}
+
+template <typename A>
+void transfer(A& a, Request& r) {
+  fields(a, r.id, r.requester, r.target, r.glance, r.interval_s, r.min_distance_m, r.max_times,
+         r.keep_head_still);
+}
+
+template <typename A>
+void transfer(A& a, ObjectState& o) {
+  fields(a, o.id, o.position_m, o.velocity_m_s);
+  auto shape = static_cast<std::uint8_t>(o.shape.index());
+  transfer(a, shape);
+  if constexpr (A::kReads) {
+    if (shape == 0)
+      o.shape = Sphere{};
+    else
+      o.shape = Box{};
+  }
+  if (auto* sphere = std::get_if<Sphere>(&o.shape)) {
+    transfer(a, sphere->radius_m);
+  } else {
+    transfer(a, std::get<Box>(o.shape).half_extents_m);
+  }
+  fields(a, o.occluder, o.interest, o.tags);
+}
+
+template <typename A>
+void transfer(A& a, ControllerSpec& c) {
+  fields(a, c.kind, c.tag_name, c.overrides);
+}
+
+template <typename A>
+void transfer(A& a, Event& e) {
+  fields(a, e.tick, e.t, e.character, e.request, e.requester, e.kind, e.reason, e.holder);
+}
+
+template <typename A>
+void transfer(A& a, AwarenessChange& c) {
+  fields(a, c.tick, c.t, c.character, c.object, c.aware);
+}
+
+}  // namespace gazecast
