@@ -46,7 +46,9 @@ std::optional<std::string> Server::start() {
   for (int i = 0; i < std::max(1, options_.threads); ++i) {
     threads_.emplace_back([this] { io_.run(); });
   }
-  service_ = std::make_unique<GazecastService>(io_, options_.service);
+  ServiceOptions service = options_.service;
+  service.max_reply_bytes = options_.max_message_bytes;  // a Step reply must fit in one message
+  service_ = std::make_unique<GazecastService>(io_, service);
 
   grpc::EnableDefaultHealthCheckService(true);
   grpc::reflection::InitProtoReflectionServerBuilderPlugin();

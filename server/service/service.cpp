@@ -335,23 +335,46 @@ grpc::ServerUnaryReactor* GazecastService::Purge(grpc::CallbackServerContext* co
 grpc::ServerUnaryReactor* GazecastService::Step(grpc::CallbackServerContext* context,
                                                 const pb::StepRequest* request,
                                                 pb::StepResponse* response) {
-  return onWorld(context, request->world_id(), [request, response](const HostedWorld& world) {
-    WorldHost& host = *world.host;
-    if (host.clock() != ClockMode::kStepped) {
-      return Status(StatusCode::FAILED_PRECONDITION,
-                    "world '" + host.id() + "' is REALTIME; Step needs a STEPPED world");
-    }
-    if (request->ticks() < 1 || request->ticks() > kMaxStepTicks) {
-      return invalid("ticks must be in [1, " + std::to_string(kMaxStepTicks) + "]");
-    }
-    std::function<void(const StepResult&)> keep;
-    if (request->return_frames()) {
-      keep = [response](const StepResult& r) { toProto(r, response->add_ticks()); };
-    }
-    host.runTicks(request->ticks(), keep);
-    response->set_next_tick(host.world().nextTick());
-    return Status::OK;
-  });
+  const std::size_t max_reply_bytes = options_.max_reply_bytes - 1024;  // the reply's framing
+  return onWorld(
+      context, request->world_id(), [request, response, max_reply_bytes](const HostedWorld& world) {
+        WorldHost& host = *world.host;
+        if (host.clock() != ClockMode::kStepped) {
+          return Status(StatusCode::FAILED_PRECONDITION,
+                        "world '" + host.id() + "' is REALTIME; Step needs a STEPPED world");
+        }
+        if (request->ticks() < 1 || request->ticks() > kMaxStepTicks) {
+          return invalid("ticks must be in [1, " + std::to_string(kMaxStepTicks) + "]");
+        }
+        if (!request->return_frames()) {
+          host.runTicks(request->ticks());
+        } else {
+          // Atomic: a reply too large to send leaves the world as it was, with the count that fits.
+          Status too_large;
+          host.tryTicks(request->ticks(), [&](const std::vector<StepResult>& results) {
+            std::size_t bytes = 0, fitting = 0;
+            for (const StepResult& r : results) {
+              toProto(r, response->add_ticks());
+              const std::size_t tick_bytes =
+                  response->ticks(response->ticks_size() - 1).ByteSizeLong() + 8;
+              if (bytes + tick_bytes <= max_reply_bytes) fitting += 1;
+              bytes += tick_bytes;
+            }
+            if (bytes <= max_reply_bytes) return true;
+            response->clear_ticks();
+            too_large =
+                Status(StatusCode::RESOURCE_EXHAUSTED,
+                       "the reply of " + std::to_string(results.size()) + " ticks would be " +
+                           std::to_string(bytes) + " bytes, over the limit of " +
+                           std::to_string(max_reply_bytes) + "; at most " +
+                           std::to_string(fitting) + " ticks fit (the world did not advance)");
+            return false;
+          });
+          if (!too_large.ok()) return too_large;
+        }
+        response->set_next_tick(host.world().nextTick());
+        return Status::OK;
+      });
 }
 
 grpc::ServerWriteReactor<grpc::ByteBuffer>* GazecastService::Watch(

@@ -22,6 +22,7 @@ struct ServiceOptions {
   std::size_t max_worlds = 100;
   HostLimits host;
   std::size_t max_event_backlog = 10000;   ///< per watcher, before RESOURCE_EXHAUSTED
+  std::size_t max_reply_bytes = 16 << 20;  ///< the largest reply (the server's message limit)
   std::map<std::string, Profile> presets;  ///< extra presets by name (from profile files)
   std::shared_ptr<Metrics> metrics = std::make_shared<Metrics>();
 };

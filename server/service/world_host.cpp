@@ -103,6 +103,28 @@ void WorldHost::runTicks(std::uint32_t ticks, const std::function<void(const Ste
   }
 }
 
+bool WorldHost::tryTicks(std::uint32_t ticks,
+                         const std::function<bool(const std::vector<StepResult>&)>& accept) {
+  assertOnStrand(strand_);
+  if (closed_) return accept({});
+  const std::string before = world_.save();
+  std::vector<StepResult> results;
+  results.reserve(ticks);
+  const auto started = std::chrono::steady_clock::now();
+  for (std::uint32_t i = 0; i < ticks; ++i) results.push_back(world_.step());
+  if (!accept(results)) {
+    world_ = std::get<World>(World::restore(before));
+    return false;
+  }
+  for (const StepResult& result : results) listener_->onTick(result);
+  metrics_->ticks += ticks;
+  metrics_->tick_nanoseconds +=
+      static_cast<std::uint64_t>(std::chrono::duration_cast<std::chrono::nanoseconds>(
+                                     std::chrono::steady_clock::now() - started)
+                                     .count());
+  return true;
+}
+
 void WorldHost::close(Reason reason) {
   assertOnStrand(strand_);
   if (closed_) return;

@@ -89,6 +89,12 @@ class WorldHost : public std::enable_shared_from_this<WorldHost> {
   /// Computes up to `ticks` ticks now (none once closed); each goes to the listener, then
   /// to `each` when given.
   void runTicks(std::uint32_t ticks, const std::function<void(const StepResult&)>& each = {});
+  /// Computes `ticks` ticks and hands them all to `accept` before anyone else sees them.
+  /// When it says yes they go to the listener as runTicks' do; when it says no the world
+  /// is put back as it was (World::save/restore), as if the ticks had never run. So a
+  /// Step whose reply cannot be sent changes nothing.
+  bool tryTicks(std::uint32_t ticks,
+                const std::function<bool(const std::vector<StepResult>&)>& accept);
   /// Ends the world (World::end: the calls' pending events, then R15 CANCELLED with the
   /// reason for every live request), tells the listener, and stops the timer.
   void close(Reason reason);

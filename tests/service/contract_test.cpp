@@ -142,5 +142,60 @@ TEST_F(ContractTest, HealthAnswersForTheServiceByName) {
   EXPECT_EQ(health->Check(with("").get(), request, &response).error_code(), StatusCode::NOT_FOUND);
 }
 
+// Step is atomic: a reply over the message limit is refused before the world advances, with
+// the largest tick count that fits; that many then go through.
+TEST(StepContractTest, AStepWhoseReplyWouldNotFitChangesNothing) {
+  service::ServerOptions options;
+  options.listen = "127.0.0.1:0";
+  options.max_message_bytes = 256 * 1024;
+  service::Server server(options);
+  ASSERT_FALSE(server.start());
+  auto stub = pb::Gazecast::NewStub(grpc::CreateChannel(
+      "127.0.0.1:" + std::to_string(server.port()), grpc::InsecureChannelCredentials()));
+  const auto with = [](const std::string& token) {
+    auto context = std::make_unique<grpc::ClientContext>();
+    if (!token.empty()) context->AddMetadata("authorization", "Bearer " + token);
+    return context;
+  };
+  pb::CreateWorldRequest create;
+  create.set_world_id("big");
+  create.set_clock(pb::CLOCK_MODE_STEPPED);
+  pb::CreateWorldResponse created;
+  ASSERT_TRUE(stub->CreateWorld(with("").get(), create, &created).ok());
+  const std::string token = created.access_token();
+  for (int i = 0; i < 40; ++i) {
+    pb::AddCharacterRequest add;
+    add.set_world_id("big");
+    add.set_character_id(testing::numbered("c", static_cast<std::size_t>(i)));
+    pb::AddCharacterResponse added;
+    ASSERT_TRUE(stub->AddCharacter(with(token).get(), add, &added).ok());
+  }
+  pb::StepRequest step;
+  step.set_world_id("big");
+  step.set_ticks(600);
+  step.set_return_frames(true);
+  pb::StepResponse stepped;
+  const grpc::Status refused = stub->Step(with(token).get(), step, &stepped);
+  ASSERT_EQ(refused.error_code(), StatusCode::RESOURCE_EXHAUSTED);
+  EXPECT_TRUE(says(refused, "(the world did not advance)")) << refused.error_message();
+  const std::string text = refused.error_message();
+  const auto at = text.find("at most ");
+  ASSERT_NE(at, std::string::npos);
+  const int fitting = std::stoi(text.substr(at + 8));
+  EXPECT_GT(fitting, 0);
+  EXPECT_LT(fitting, 600);
+  pb::GetWorldRequest get;
+  get.set_world_id("big");
+  pb::GetWorldResponse got;
+  ASSERT_TRUE(stub->GetWorld(with(token).get(), get, &got).ok());
+  EXPECT_EQ(got.world().next_tick(), 0);
+  step.set_ticks(static_cast<std::uint32_t>(fitting));
+  const grpc::Status ok = stub->Step(with(token).get(), step, &stepped);
+  ASSERT_TRUE(ok.ok()) << ok.error_message();
+  EXPECT_EQ(stepped.ticks_size(), fitting);
+  EXPECT_EQ(stepped.next_tick(), fitting);
+  server.shutdown();
+}
+
 }  // namespace
 }  // namespace gazecast
