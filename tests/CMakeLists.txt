@@ -36,6 +36,7 @@ if(GAZECAST_BUILD_SERVICE)
   # Service tier: the adapter's units (convert, tick_wire) and a real server in-process on
   # port 0 with real stubs, a file per subject.
   gazecast_test_tier(gazecast_service_tests service
+    service/checkpoint_test.cpp
     service/contract_test.cpp
     service/convert_test.cpp
     service/memory_test.cpp

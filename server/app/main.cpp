@@ -7,6 +7,7 @@
 #include <CLI/CLI.hpp>
 
 #include <csignal>
+#include <filesystem>
 #include <iostream>
 
 int main(int argc, char** argv) {
@@ -39,6 +40,12 @@ int main(int argc, char** argv) {
   cli.add_option("--max-requests-per-s", options.service.host.max_requests_per_s,
                  "calls per second on one world (0: no limit)")
       ->check(CLI::Range(0.0, 1e9));
+  cli.add_option("--checkpoint-dir", options.service.checkpoints.dir,
+                 "write every world here and restore them at start (SIGTERM keeps them live)");
+  cli.add_option("--checkpoint-interval-s", options.service.checkpoints.interval_s,
+                 "seconds between checkpoints of a world")
+      ->check(CLI::Range(0.01, 3600.0))
+      ->capture_default_str();
   cli.add_option("--max-message-bytes", options.max_message_bytes,
                  "largest message accepted or sent")
       ->check(CLI::Range(std::size_t{1024}, std::size_t{1} << 30));
@@ -81,7 +88,20 @@ int main(int argc, char** argv) {
     std::cerr << "gazecast-server: " << *e << "\n";
     return 1;
   }
-  if (!no_world) {
+  if (!options.service.checkpoints.dir.empty()) {
+    std::error_code error;
+    std::filesystem::create_directories(options.service.checkpoints.dir, error);
+    if (error) {
+      std::cerr << "gazecast-server: --checkpoint-dir '" << options.service.checkpoints.dir
+                << "': " << error.message() << "\n";
+      return 2;
+    }
+  }
+  // Worlds of the checkpoint directory come back first; a refused file is logged, not fatal.
+  for (const std::string& line : server.service().registry().restoreAll()) {
+    gazecast::service::log::info("checkpoint", {{"result", line}});
+  }
+  if (!no_world && !server.service().registry().find(world_id)) {
     auto scene = world_scene.empty() ? gazecast::parseScene(gazecast::app::defaultSceneJson(),
                                                             "columns.json (embedded)")
                                      : [&]() -> std::variant<gazecast::Scene, std::string> {

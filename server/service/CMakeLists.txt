@@ -3,6 +3,7 @@
 # world_registry, the two streaming reactors, the thin handlers (service), the server.
 add_library(gazecast_service
   auth.cpp
+  checkpoint.cpp
   convert.cpp
   log.cpp
   metrics.cpp

@@ -1,5 +1,6 @@
 #include "service.hpp"
 
+#include "checkpoint.hpp"
 #include "convert.hpp"
 #include "log.hpp"
 #include "snapshot_stream.hpp"
@@ -44,7 +45,7 @@ void countOutcome(const SubmitOutcome& outcome, Metrics& metrics) {
 GazecastService::GazecastService(boost::asio::io_context& io, ServiceOptions options)
     : options_(std::move(options)),
       registry_(io, options_.max_worlds, options_.host, options_.metrics,
-                AdminToken(options_.admin_token)) {}
+                AdminToken(options_.admin_token), options_.checkpoints) {}
 
 std::optional<Profile> GazecastService::preset(const std::string& name) const {
   if (const auto it = options_.presets.find(name); it != options_.presets.end()) return it->second;
@@ -159,6 +160,54 @@ grpc::ServerUnaryReactor* GazecastService::CreateWorld(grpc::CallbackServerConte
     *response->mutable_world() = info(hosted);
     reactor->Finish(Status::OK);
   });
+  return reactor;
+}
+
+grpc::ServerUnaryReactor* GazecastService::ExportWorld(grpc::CallbackServerContext* context,
+                                                       const pb::ExportWorldRequest* request,
+                                                       pb::ExportWorldResponse* response) {
+  if (!registry_.admin().open() && !registry_.admin().carriedBy(context)) {
+    auto* reactor = context->DefaultReactor();
+    reactor->Finish(
+        Status(StatusCode::PERMISSION_DENIED, "exporting a world needs the admin token"));
+    return reactor;
+  }
+  return onWorld(context, request->world_id(), [this, response](const HostedWorld& world) {
+    response->set_checkpoint(world.host->checkpoint());
+    *response->mutable_world() = info(world);
+    return Status::OK;
+  });
+}
+
+grpc::ServerUnaryReactor* GazecastService::ImportWorld(grpc::CallbackServerContext* context,
+                                                       const pb::ImportWorldRequest* request,
+                                                       pb::ImportWorldResponse* response) {
+  auto* reactor = context->DefaultReactor();
+  if (!registry_.admin().open() && !registry_.admin().carriedBy(context)) {
+    reactor->Finish(
+        Status(StatusCode::PERMISSION_DENIED, "importing a world needs the admin token"));
+    return reactor;
+  }
+  // Behind a router the world must land where its calls are routed.
+  const auto decoded = decodeCheckpoint(request->checkpoint());
+  if (const auto* c = std::get_if<Checkpoint>(&decoded)) {
+    if (auto status = misrouted(context, c->world_id)) {
+      reactor->Finish(*status);
+      return reactor;
+    }
+  }
+  auto adopted = registry_.adopt(request->checkpoint());
+  if (auto* refused = std::get_if<Status>(&adopted)) {
+    reactor->Finish(Status(refused->error_code(), "checkpoint: " + refused->error_message()));
+    return reactor;
+  }
+  const HostedWorld world = std::get<HostedWorld>(adopted);
+  response->set_access_token(world.host->token());
+  world.host->post([this, world, reactor, response] {
+    *response->mutable_world() = info(world);
+    reactor->Finish(Status::OK);
+  });
+  log::info("world imported", {{"world", world.host->id()}});
   return reactor;
 }
 

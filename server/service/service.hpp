@@ -23,6 +23,7 @@ struct ServiceOptions {
   HostLimits host;
   std::size_t max_event_backlog = 10000;   ///< per watcher, before RESOURCE_EXHAUSTED
   std::size_t max_reply_bytes = 16 << 20;  ///< the largest reply (the server's message limit)
+  CheckpointOptions checkpoints;           ///< --checkpoint-dir, --checkpoint-interval-s
   std::map<std::string, Profile> presets;  ///< extra presets by name (from profile files)
   std::shared_ptr<Metrics> metrics = std::make_shared<Metrics>();
 };
@@ -53,6 +54,10 @@ class GazecastService final
                                      pb::GetWorldResponse*) override;
   grpc::ServerUnaryReactor* ListWorlds(grpc::CallbackServerContext*, const pb::ListWorldsRequest*,
                                        pb::ListWorldsResponse*) override;
+  grpc::ServerUnaryReactor* ExportWorld(grpc::CallbackServerContext*, const pb::ExportWorldRequest*,
+                                        pb::ExportWorldResponse*) override;
+  grpc::ServerUnaryReactor* ImportWorld(grpc::CallbackServerContext*, const pb::ImportWorldRequest*,
+                                        pb::ImportWorldResponse*) override;
   grpc::ServerUnaryReactor* AddCharacter(grpc::CallbackServerContext*,
                                          const pb::AddCharacterRequest*,
                                          pb::AddCharacterResponse*) override;

@@ -1,5 +1,8 @@
 #include "world_host.hpp"
 
+#include "checkpoint.hpp"
+#include "log.hpp"
+
 namespace gazecast::service {
 namespace {
 
@@ -10,22 +13,58 @@ constexpr int kMaxCatchUpTicks = 4;
 }  // namespace
 
 WorldHost::WorldHost(Strand strand, HostDef def, std::shared_ptr<Metrics> metrics,
-                     std::shared_ptr<TickListener> listener)
+                     std::shared_ptr<TickListener> listener, std::optional<World> restored)
     : def_(std::move(def)),
       metrics_(std::move(metrics)),
       listener_(std::move(listener)),
       strand_(std::move(strand)),
       timer_(strand_),
+      checkpoint_timer_(strand_),
       period_(std::chrono::duration_cast<std::chrono::steady_clock::duration>(
           std::chrono::duration<double>(1.0 / def_.world.tick_hz))),
-      world_(def_.world) {}
+      world_(restored ? std::move(*restored) : World(def_.world)) {}
 
 void WorldHost::start() {
-  if (def_.clock != ClockMode::kRealtime) return;
   post([self = shared_from_this()] {
+    if (!self->def_.checkpoint_dir.empty()) self->scheduleCheckpoint();
+    if (self->def_.clock != ClockMode::kRealtime) return;
     self->next_deadline_ = std::chrono::steady_clock::now() + self->period_;
     self->scheduleTick();
   });
+}
+
+void WorldHost::scheduleCheckpoint() {
+  checkpoint_timer_.expires_after(std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+      std::chrono::duration<double>(def_.checkpoint_interval_s)));
+  checkpoint_timer_.async_wait([self = shared_from_this()](const boost::system::error_code& e) {
+    if (e || self->closed_) return;
+    if (auto error = self->writeCheckpoint()) log::warn("checkpoint failed", {{"error", *error}});
+    self->scheduleCheckpoint();
+  });
+}
+
+std::string WorldHost::checkpoint() const {
+  assertOnStrand(strand_);
+  return encodeCheckpoint({def_.id, def_.token, def_.clock, world_.save()});
+}
+
+std::optional<std::string> WorldHost::writeCheckpoint() const {
+  return writeAtomically(checkpointPath(def_.checkpoint_dir, def_.id), checkpoint());
+}
+
+void WorldHost::suspend() {
+  assertOnStrand(strand_);
+  if (closed_) return;
+  if (auto error = writeCheckpoint()) {
+    log::warn("final checkpoint failed", {{"world", def_.id}, {"error", *error}});
+  }
+  closed_ = true;
+  timer_.cancel();
+  checkpoint_timer_.cancel();
+  StepResult none;  // nothing ends: the world's requests carry on where it is restored
+  none.tick = std::max<std::int64_t>(0, world_.nextTick() - 1);
+  none.t = static_cast<double>(none.tick) / def_.world.tick_hz;
+  listener_->onClose(none, Reason::kShutdown);
 }
 
 World& WorldHost::world() {
@@ -130,6 +169,11 @@ void WorldHost::close(Reason reason) {
   if (closed_) return;
   closed_ = true;
   timer_.cancel();
+  checkpoint_timer_.cancel();
+  if (!def_.checkpoint_dir.empty() && reason == Reason::kWorldDeleted) {
+    std::error_code ignored;  // a world never checkpointed has no file
+    std::filesystem::remove(checkpointPath(def_.checkpoint_dir, def_.id), ignored);
+  }
   // R15: every live request gets its terminal event, delivered as a last tick.
   listener_->onClose(world_.end(reason), reason);
 }

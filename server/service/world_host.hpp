@@ -17,6 +17,7 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -51,6 +52,10 @@ struct HostDef {
   WorldDef world;     ///< seed, tick rate, and the limits on characters and objects
   ClockMode clock = ClockMode::kRealtime;
   double max_requests_per_s = 20000;  ///< calls per second (a 1 s burst); 0: no limit
+  /// Where the world's checkpoint file lives (empty: no checkpoints), and how often it is
+  /// written (seconds of wall time, both clocks).
+  std::string checkpoint_dir;
+  double checkpoint_interval_s = 1.0;
 };
 
 /// A snapshot of the host's counters, for GetWorld and ListWorlds.
@@ -62,8 +67,9 @@ struct HostInfo {
 
 class WorldHost : public std::enable_shared_from_this<WorldHost> {
  public:
+  /// `restored`: a world brought back from a checkpoint, else a new one from def.world.
   WorldHost(Strand strand, HostDef def, std::shared_ptr<Metrics> metrics,
-            std::shared_ptr<TickListener> listener);
+            std::shared_ptr<TickListener> listener, std::optional<World> restored = {});
 
   // Fixed at creation: readable from any thread.
   const std::string& id() const { return def_.id; }
@@ -96,18 +102,28 @@ class WorldHost : public std::enable_shared_from_this<WorldHost> {
   bool tryTicks(std::uint32_t ticks,
                 const std::function<bool(const std::vector<StepResult>&)>& accept);
   /// Ends the world (World::end: the calls' pending events, then R15 CANCELLED with the
-  /// reason for every live request), tells the listener, and stops the timer.
+  /// reason for every live request), tells the listener, and stops the timers. A deleted
+  /// world's checkpoint file goes too.
   void close(Reason reason);
+  /// The world as a checkpoint (checkpoint.hpp): id, token, clock and World::save.
+  std::string checkpoint() const;
+  /// Writes the checkpoint file now; an error message when it cannot.
+  std::optional<std::string> writeCheckpoint() const;
+  /// The server stops but the world is to come back: a last checkpoint, then the watchers
+  /// end (UNAVAILABLE); live requests are not cancelled, they carry on when it is restored.
+  void suspend();
 
  private:
   void scheduleTick();
   void onTimer();
+  void scheduleCheckpoint();
 
   HostDef def_;
   std::shared_ptr<Metrics> metrics_;
   std::shared_ptr<TickListener> listener_;
   Strand strand_;
   boost::asio::steady_timer timer_;
+  boost::asio::steady_timer checkpoint_timer_;
   std::chrono::steady_clock::duration period_;
   std::chrono::steady_clock::time_point next_deadline_;
   World world_;

@@ -1,5 +1,6 @@
 #include "world_registry.hpp"
 
+#include "checkpoint.hpp"
 #include "log.hpp"
 
 #include <future>
@@ -8,17 +9,20 @@
 namespace gazecast::service {
 
 WorldRegistry::WorldRegistry(boost::asio::io_context& io, std::size_t max_worlds, HostLimits limits,
-                             std::shared_ptr<Metrics> metrics, AdminToken admin)
+                             std::shared_ptr<Metrics> metrics, AdminToken admin,
+                             CheckpointOptions checkpoints)
     : io_(io),
       max_worlds_(max_worlds),
       limits_(limits),
       metrics_(std::move(metrics)),
-      admin_(std::move(admin)) {}
+      admin_(std::move(admin)),
+      checkpoints_(std::move(checkpoints)) {}
 
 std::variant<HostedWorld, grpc::Status> WorldRegistry::create(const std::string& id,
                                                               std::uint64_t seed, double tick_hz,
                                                               ClockMode clock,
-                                                              const std::string& token) {
+                                                              const std::string& token,
+                                                              std::optional<World> restored) {
   static const std::regex kId("[A-Za-z0-9._-]{1,64}");
   if (!std::regex_match(id, kId)) {
     return grpc::Status(grpc::StatusCode::INVALID_ARGUMENT,
@@ -32,6 +36,8 @@ std::variant<HostedWorld, grpc::Status> WorldRegistry::create(const std::string&
   def.world.limits = {limits_.max_characters, limits_.max_objects};
   def.clock = clock;
   def.max_requests_per_s = limits_.max_requests_per_s;
+  def.checkpoint_dir = checkpoints_.dir;
+  def.checkpoint_interval_s = checkpoints_.interval_s;
   if (Status s = checkWorldDef(def.world); !s.ok()) {
     return grpc::Status(grpc::StatusCode::INVALID_ARGUMENT, s.message());
   }
@@ -49,7 +55,8 @@ std::variant<HostedWorld, grpc::Status> WorldRegistry::create(const std::string&
     // The host and its fan-out share one strand: the fan-out runs inside the host's ticks.
     Strand strand = boost::asio::make_strand(io_);
     world.fanout = std::make_shared<TickFanout>(strand, id, limits_.max_watchers, metrics_);
-    world.host = std::make_shared<WorldHost>(strand, def, metrics_, world.fanout);
+    world.host =
+        std::make_shared<WorldHost>(strand, def, metrics_, world.fanout, std::move(restored));
     worlds_.emplace(id, world);
     metrics_->worlds += 1;
   }
@@ -58,6 +65,40 @@ std::variant<HostedWorld, grpc::Status> WorldRegistry::create(const std::string&
                               {"clock", clock == ClockMode::kStepped ? "STEPPED" : "REALTIME"},
                               {"tick_hz", std::to_string(tick_hz)}});
   return world;
+}
+
+std::variant<HostedWorld, grpc::Status> WorldRegistry::adopt(std::string_view bytes) {
+  auto decoded = decodeCheckpoint(bytes);
+  if (auto* error = std::get_if<std::string>(&decoded)) {
+    return grpc::Status(grpc::StatusCode::INVALID_ARGUMENT, *error);
+  }
+  Checkpoint& c = std::get<Checkpoint>(decoded);
+  auto restored = World::restore(c.world);
+  if (auto* error = std::get_if<Status>(&restored)) {
+    return grpc::Status(grpc::StatusCode::INVALID_ARGUMENT, error->message());
+  }
+  World& world = std::get<World>(restored);
+  const WorldDef def = world.def();
+  return create(c.world_id, def.seed, def.tick_hz, c.clock, c.token, std::move(world));
+}
+
+std::vector<std::string> WorldRegistry::restoreAll() {
+  std::vector<std::string> lines;
+  if (checkpoints_.dir.empty()) return lines;
+  for (auto& [path, read] : readCheckpointFiles(checkpoints_.dir)) {
+    if (auto* error = std::get_if<1>(&read)) {
+      lines.push_back(*error);
+      continue;
+    }
+    auto adopted = adopt(std::get<0>(read));
+    if (auto* refused = std::get_if<grpc::Status>(&adopted)) {
+      lines.push_back("checkpoint '" + path.string() + "' refused: " + refused->error_message());
+    } else {
+      lines.push_back("world '" + std::get<HostedWorld>(adopted).host->id() + "' restored from '" +
+                      path.string() + "'");
+    }
+  }
+  return lines;
 }
 
 std::optional<HostedWorld> WorldRegistry::find(const std::string& id) const {
@@ -111,8 +152,12 @@ void WorldRegistry::closeAll() {
   for (auto& [id, world] : worlds) {
     auto promise = std::make_shared<std::promise<void>>();
     done.push_back(promise->get_future());
-    world.host->post([host = world.host, promise] {
-      host->close(Reason::kShutdown);
+    world.host->post([host = world.host, promise, keep = !checkpoints_.dir.empty()] {
+      if (keep) {
+        host->suspend();
+      } else {
+        host->close(Reason::kShutdown);
+      }
       promise->set_value();
     });
   }

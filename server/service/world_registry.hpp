@@ -20,6 +20,12 @@
 
 namespace gazecast::service {
 
+/// Where worlds are checkpointed (empty: nowhere), and how often.
+struct CheckpointOptions {
+  std::string dir;
+  double interval_s = 1.0;
+};
+
 struct HostLimits {
   std::size_t max_characters = 10000;
   std::size_t max_objects = 100000;
@@ -36,13 +42,22 @@ struct HostedWorld {
 class WorldRegistry {
  public:
   WorldRegistry(boost::asio::io_context& io, std::size_t max_worlds, HostLimits limits,
-                std::shared_ptr<Metrics> metrics, AdminToken admin);
+                std::shared_ptr<Metrics> metrics, AdminToken admin,
+                CheckpointOptions checkpoints = {});
 
   /// A new world, started; or why not (a bad id or tick rate, a taken id, the limit).
+  /// `restored`: the world comes back from a checkpoint (its seed and rate are its own).
   std::variant<HostedWorld, grpc::Status> create(const std::string& id, std::uint64_t seed,
                                                  double tick_hz, ClockMode clock,
-                                                 const std::string& token)
+                                                 const std::string& token,
+                                                 std::optional<World> restored = {})
       GAZECAST_EXCLUDES(mutex_);
+  /// A world from checkpoint bytes (ImportWorld, a restart), with its id and token; or why
+  /// not (INVALID_ARGUMENT naming what is wrong with the bytes, ALREADY_EXISTS, limits).
+  std::variant<HostedWorld, grpc::Status> adopt(std::string_view checkpoint);
+  /// Every world of the checkpoint directory, started; a line per file for the log: the
+  /// world restored, or why the file was refused (the others still restore).
+  std::vector<std::string> restoreAll();
   std::optional<HostedWorld> find(const std::string& id) const GAZECAST_EXCLUDES(mutex_);
   /// The world a call names, if its metadata routes to it and its token opens it; else
   /// the status to answer with.
@@ -53,7 +68,8 @@ class WorldRegistry {
       GAZECAST_EXCLUDES(mutex_);
   void erase(const std::string& id) GAZECAST_EXCLUDES(mutex_);
   /// Closes every world on its strand (CANCELLED for every live request, a status for every
-  /// watcher), then ends the client streams; blocks until done.
+  /// watcher), then ends the client streams; blocks until done. With a checkpoint
+  /// directory the worlds are suspended instead (a last checkpoint, nothing cancelled).
   void closeAll() GAZECAST_EXCLUDES(mutex_);
 
   const AdminToken& admin() const { return admin_; }
@@ -66,6 +82,7 @@ class WorldRegistry {
   const HostLimits limits_;
   const std::shared_ptr<Metrics> metrics_;
   const AdminToken admin_;
+  const CheckpointOptions checkpoints_;
   mutable Mutex mutex_;
   std::map<std::string, HostedWorld> worlds_ GAZECAST_GUARDED_BY(mutex_);
   OpenCalls open_calls_;
