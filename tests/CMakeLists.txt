@@ -55,7 +55,8 @@ if(GAZECAST_BUILD_SERVICE)
   gazecast_test_tier(gazecast_process_tests service service/process_test.cpp)
   target_compile_definitions(gazecast_process_tests
     PRIVATE GAZECAST_SERVER_BINARY="$<TARGET_FILE:gazecast-server>")
-  target_link_libraries(gazecast_process_tests PRIVATE gazecast_proto gazecast_reflection_proto)
+  target_link_libraries(gazecast_process_tests
+    PRIVATE gazecast_service_checkpoint gazecast_proto gazecast_reflection_proto)
   add_dependencies(gazecast_process_tests gazecast-server)
 
   # Clients tier: each client example run against a real gazecast-server process.

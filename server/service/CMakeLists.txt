@@ -1,9 +1,15 @@
 # The gRPC adapter, a file per job: auth (tokens, routing key), convert (proto <-> core),
 # world_host (a core world on its strand), tick_wire and tick_fanout (ticks to watchers),
 # world_registry, the two streaming reactors, the thin handlers (service), the server.
+# Checkpoint files on their own: the process tests read them without linking gRPC's
+# reflection library a second time.
+add_library(gazecast_service_checkpoint checkpoint.cpp)
+target_include_directories(gazecast_service_checkpoint PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(gazecast_service_checkpoint
+  PUBLIC gazecast::core Boost::system PRIVATE gazecast_options)
+
 add_library(gazecast_service
   auth.cpp
-  checkpoint.cpp
   convert.cpp
   log.cpp
   metrics.cpp
@@ -18,5 +24,6 @@ add_library(gazecast_service
   world_registry.cpp)
 target_include_directories(gazecast_service PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(gazecast_service
-  PUBLIC gazecast::core gazecast_proto gRPC::grpc++ Boost::system spdlog::spdlog
+  PUBLIC gazecast::core gazecast_service_checkpoint gazecast_proto gRPC::grpc++ Boost::system
+         spdlog::spdlog
   PRIVATE gRPC::grpc++_reflection gazecast_options)

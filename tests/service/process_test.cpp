@@ -1,6 +1,7 @@
 // gazecast-server as a process: flags, profile presets from files, and SIGTERM with open
 // requests and streams (each ends with its terminal event and a status; the process exits 0).
 
+#include "checkpoint.hpp"
 #include "gazecast/v1/service.grpc.pb.h"
 #include "grpc/reflection/v1alpha/reflection.grpc.pb.h"
 
@@ -64,6 +65,11 @@ class ServerProcess {
       if (l.find("\"event\":\"" + event + "\"") != std::string::npos) return l;
     }
     return {};
+  }
+  void killNow() {
+    kill(pid_, SIGKILL);
+    waitpid(pid_, nullptr, 0);
+    pid_ = -1;
   }
   int terminate() {
     kill(pid_, SIGTERM);
@@ -165,6 +171,130 @@ TEST(ServerProcessTest, SigtermEndsRequestsAndStreamsThenExitsCleanly) {
 }
 
 // Server reflection lists the service, so generic gRPC tools can call it.
+std::unique_ptr<pb::Gazecast::Stub> stubAt(int port) {
+  return pb::Gazecast::NewStub(
+      grpc::CreateChannel("127.0.0.1:" + std::to_string(port), grpc::InsecureChannelCredentials()));
+}
+
+// On the start-up columns world: short looks, and a live monitor on the gold sphere.
+void shortLooksAndAMonitor(pb::Gazecast::Stub& stub) {
+  pb::UpdateProfileRequest profile;
+  profile.set_world_id("columns");
+  profile.set_character_id("walker");
+  profile.mutable_profile()->set_gaze_mean_s(0.4);
+  profile.mutable_profile()->set_gaze_sd_s(0.1);
+  pb::UpdateProfileResponse updated;
+  ASSERT_TRUE(stub.UpdateProfile(with("tok").get(), profile, &updated).ok());
+  pb::MonitorRequest monitor;
+  monitor.set_world_id("columns");
+  monitor.set_character_id("walker");
+  monitor.set_request_id("m1");
+  monitor.set_requester("nav");
+  monitor.mutable_target()->set_object_id("gold-sphere");
+  monitor.set_interval_s(0.3);
+  pb::MonitorResponse monitored;
+  ASSERT_TRUE(stub.Monitor(with("tok").get(), monitor, &monitored).ok());
+  ASSERT_EQ(monitored.outcome().outcome(), pb::OUTCOME_ACCEPTED);
+}
+
+pb::StepResponse stepFrames(pb::Gazecast::Stub& stub, std::uint32_t ticks) {
+  pb::StepRequest step;
+  step.set_world_id("columns");
+  step.set_ticks(ticks);
+  step.set_return_frames(true);
+  pb::StepResponse stepped;
+  const grpc::Status status = stub.Step(with("tok").get(), step, &stepped);
+  EXPECT_TRUE(status.ok()) << status.error_message();
+  return stepped;
+}
+
+std::filesystem::path freshDir(const std::string& name) {
+  const auto dir = std::filesystem::temp_directory_path() /
+                   ("gazecast-" + name + "-" + std::to_string(getpid()));
+  std::filesystem::remove_all(dir);
+  return dir;
+}
+
+// SIGTERM with --checkpoint-dir keeps the world: restarted on the same directory it computes
+// ticks 100-199 byte for byte like an uninterrupted twin, its token works, and its monitor
+// (accepted before the restart) keeps looking.
+TEST(ServerProcessTest, SigtermAndRestartOnTheCheckpointDirectoryLosesNothing) {
+  const auto dir = freshDir("process-checkpoints");
+  const std::vector<std::string> args = {"--listen", "127.0.0.1:0", "--world-token", "tok",
+                                         "--world-stepped"};
+  std::vector<std::string> with_dir = args;
+  with_dir.insert(with_dir.end(), {"--checkpoint-dir", dir.string()});
+  {
+    ServerProcess first(with_dir);
+    auto stub = stubAt(portOf(first.waitFor("listening")));
+    shortLooksAndAMonitor(*stub);
+    stepFrames(*stub, 100);
+    EXPECT_EQ(first.terminate(), 0);
+  }
+  ServerProcess restarted(with_dir);
+  ServerProcess twin(args);
+  auto restored = stubAt(portOf(restarted.waitFor("listening")));
+  auto uninterrupted = stubAt(portOf(twin.waitFor("listening")));
+  shortLooksAndAMonitor(*uninterrupted);
+  stepFrames(*uninterrupted, 100);
+  const pb::StepResponse expected = stepFrames(*uninterrupted, 100);
+  const pb::StepResponse got = stepFrames(*restored, 100);
+  ASSERT_EQ(got.ticks_size(), 100);
+  EXPECT_EQ(got.ticks(0).tick(), 100);
+  bool monitor_looked = false;
+  for (int i = 0; i < got.ticks_size(); ++i) {
+    ASSERT_EQ(got.ticks(i).SerializeAsString(), expected.ticks(i).SerializeAsString())
+        << "tick " << got.ticks(i).tick();
+    for (const auto& e : got.ticks(i).events()) {
+      monitor_looked |= e.request_id() == "m1" && e.event() == pb::EVENT_KIND_STARTED;
+    }
+  }
+  EXPECT_TRUE(monitor_looked);
+  std::filesystem::remove_all(dir);
+}
+
+// After SIGKILL a REALTIME world comes back from its last checkpoint: no older than the
+// checkpoint interval (with a tick of timer slack) at the moment of the kill.
+TEST(ServerProcessTest, SigkillLosesAtMostTheCheckpointInterval) {
+  const auto dir = freshDir("process-sigkill");
+  const std::vector<std::string> args = {
+      "--listen",         "127.0.0.1:0", "--world-token",           "tok",
+      "--checkpoint-dir", dir.string(),  "--checkpoint-interval-s", "0.25"};
+  std::int64_t before_kill = 0;
+  {
+    ServerProcess first(args);
+    auto stub = stubAt(portOf(first.waitFor("listening")));
+    pb::GetWorldRequest get;
+    get.set_world_id("columns");
+    pb::GetWorldResponse got;
+    // Let it run past a few checkpoints; the world's own clock says when.
+    do {
+      ASSERT_TRUE(stub->GetWorld(with("tok").get(), get, &got).ok());
+    } while (got.world().next_tick() < 90);
+    before_kill = got.world().next_tick();
+    first.killNow();
+  }
+  // The checkpoint on disk is at most one interval (15 ticks at 60 Hz, plus a tick of timer
+  // slack) older than the kill, which came after before_kill.
+  std::ifstream file(dir / "columns.gzcw", std::ios::binary);
+  const std::string bytes((std::istreambuf_iterator<char>(file)), std::istreambuf_iterator<char>());
+  auto checkpoint = service::decodeCheckpoint(bytes);
+  ASSERT_TRUE(std::holds_alternative<service::Checkpoint>(checkpoint));
+  auto saved = World::restore(std::get<service::Checkpoint>(checkpoint).world);
+  ASSERT_TRUE(std::holds_alternative<World>(saved));
+  const std::int64_t saved_tick = std::get<World>(saved).nextTick();
+  EXPECT_GE(saved_tick, before_kill - 15 - 1)
+      << "checkpoint at tick " << saved_tick << ", killed after tick " << before_kill;
+  ServerProcess restarted(args);
+  auto stub = stubAt(portOf(restarted.waitFor("listening")));
+  pb::GetWorldRequest get;
+  get.set_world_id("columns");
+  pb::GetWorldResponse got;
+  ASSERT_TRUE(stub->GetWorld(with("tok").get(), get, &got).ok());
+  EXPECT_GE(got.world().next_tick(), saved_tick);  // it came back from there and runs on
+  std::filesystem::remove_all(dir);
+}
+
 TEST(ServerProcessTest, ReflectionListsTheService) {
   ServerProcess server({"--listen", "127.0.0.1:0", "--no-world"});
   const int port = portOf(server.waitFor("listening"));
