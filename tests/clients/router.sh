@@ -13,10 +13,14 @@ trap '[[ -n $nginx_pid ]] && kill "$nginx_pid" 2>/dev/null; cleanup_servers; rm 
 
 replicas=()
 pids=()
-for _ in 1 2 3; do
-  start_server --no-world --admin-token admin
+dirs=()
+for n in 1 2 3; do
+  # Each replica checkpoints its worlds, so one can be restarted without losing them.
+  mkdir -p "$work/checkpoints-$n"
+  start_server --no-world --admin-token admin --checkpoint-dir "$work/checkpoints-$n"
   replicas+=("127.0.0.1:$SERVER_PORT")
   pids+=("$SERVER_PID")
+  dirs+=("$work/checkpoints-$n")
 done
 
 # A free port for the router: bind to 0 and read it back, then let nginx take it.
@@ -54,4 +58,5 @@ done
 
 /usr/bin/python3 "$here/router_test.py" --router "127.0.0.1:$router_port" \
   --replicas "$(IFS=,; echo "${replicas[*]}")" --pids "$(IFS=,; echo "${pids[*]}")" \
-  --access-log "$work/access.log"
+  --access-log "$work/access.log" --server-bin "$GAZECAST_SERVER_BIN" \
+  --checkpoint-dirs "$(IFS=,; echo "${dirs[*]}")"

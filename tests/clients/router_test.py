@@ -6,6 +6,7 @@ import argparse
 import collections
 import os
 import signal
+import subprocess
 import sys
 import time
 
@@ -85,9 +86,12 @@ def main():
     parser.add_argument("--replicas", required=True)
     parser.add_argument("--pids", required=True)
     parser.add_argument("--access-log", required=True)
+    parser.add_argument("--server-bin", required=True)
+    parser.add_argument("--checkpoint-dirs", required=True)
     args = parser.parse_args()
     replicas = args.replicas.split(",")
     pids = dict(zip(replicas, map(int, args.pids.split(","))))
+    checkpoint_dirs = dict(zip(replicas, args.checkpoint_dirs.split(",")))
 
     client = RoutedClient(args.router)
     for world in WORLDS:
@@ -127,7 +131,47 @@ def main():
     live = [r for r in replicas if r != victim]
     now = where_worlds_live(live)
     check(len(now[WORLDS[0]]) == 1, f"{WORLDS[0]} now lives on {now[WORLDS[0]][0]}")
+    rolling_restart(client, live, pids, checkpoint_dirs, args.server_bin)
     print("router: all passed")
+
+
+def rolling_restart(client, live, pids, checkpoint_dirs, server_bin):
+    """SIGTERM a live replica holding worlds, start it again on its checkpoint directory and
+    address: every world it held answers again through the router, with its state."""
+    placed = where_worlds_live(live)
+    held = collections.defaultdict(list)
+    for world, (address,) in placed.items():
+        held[address].append(world)
+    replica = max(held, key=lambda a: len(held[a]))
+    before = {w: client.call("GetWorld", w, pb.GetWorldRequest(world_id=w, include_state=True))
+              for w in held[replica]}
+    os.kill(pids[replica], signal.SIGTERM)
+    deadline = time.monotonic() + 30
+    while time.monotonic() < deadline:  # the replica exits once its worlds are checkpointed
+        try:
+            os.kill(pids[replica], 0)
+        except ProcessLookupError:
+            break
+        time.sleep(0.05)
+    restarted = subprocess.Popen(
+        [server_bin, "--listen", replica, "--no-world", "--admin-token", "admin",
+         "--checkpoint-dir", checkpoint_dirs[replica]],
+        stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, text=True)
+    try:
+        for line in restarted.stdout:
+            if '"event":"listening"' in line:
+                break
+        for world, old in before.items():
+            now = client.call("GetWorld", world, pb.GetWorldRequest(world_id=world, include_state=True))
+            check(now.world.next_tick == old.world.next_tick
+                  and [c.character_id for c in now.characters] == [c.character_id for c in old.characters]
+                  and [o.id for o in now.objects] == [o.id for o in old.objects],
+                  f"{world} answers after the rolling restart of {replica}, "
+                  f"at tick {now.world.next_tick} with its characters and objects")
+        check(len(before) >= 1, f"{len(before)} worlds came back on {replica}")
+    finally:
+        restarted.send_signal(signal.SIGTERM)
+        restarted.wait(timeout=30)
 
 
 if __name__ == "__main__":
