@@ -71,6 +71,8 @@ def tick_records(tick, tick_hz):
             record["reason"] = types.Reason.Name(e.reason)[7:]
         if e.event == types.EVENT_KIND_LOCK_BUSY:
             record["holder"] = e.holder_request_id
+        if e.duplicate_submission:
+            record["duplicate"] = True
         yield record
     for a in tick.awareness:
         yield {"type": "aware", "tick": a.tick, "t": a.tick / tick_hz, "character": a.character_id,

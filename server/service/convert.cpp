@@ -296,6 +296,7 @@ void toProto(const Event& e, pb::RequestEvent* out) {
   out->set_event(toProto(e.kind));
   out->set_reason(toProto(e.reason));
   if (e.kind == EventKind::kLockBusy) out->set_holder_request_id(e.holder);
+  out->set_duplicate_submission(e.duplicate);
 }
 
 void toProto(const AwarenessChange& a, pb::AwarenessChange* out) {

@@ -80,6 +80,7 @@ OrderedJson eventToJson(const Event& event, double tick_hz) {
   j["event"] = std::string(toString(event.kind));
   if (event.reason != Reason::kNone) j["reason"] = std::string(toString(event.reason));
   if (event.kind == EventKind::kLockBusy) j["holder"] = event.holder;
+  if (event.duplicate) j["duplicate"] = true;
   return j;
 }
 

@@ -119,7 +119,8 @@ TEST(TerminalEventsTest, EveryRequestEndsWithExactlyOneTerminalEventWhereverTheW
       ASSERT_GE(e.tick, last_tick) << "events out of tick order";
       last_tick = e.tick;
       if (e.reason == Reason::kUnknownRequest) continue;  // a Purge's answer, not a request
-      if (e.reason == Reason::kDuplicateId) {             // the refused twin's own terminal
+      ASSERT_EQ(e.duplicate, e.reason == Reason::kDuplicateId);
+      if (e.duplicate) {  // the refused twin's own terminal event
         ++duplicate_events;
         continue;
       }

@@ -180,7 +180,8 @@ void transfer(A& a, ControllerSpec& c) {
 
 template <typename A>
 void transfer(A& a, Event& e) {
-  fields(a, e.tick, e.t, e.character, e.request, e.requester, e.kind, e.reason, e.holder);
+  fields(a, e.tick, e.t, e.character, e.request, e.requester, e.kind, e.reason, e.holder,
+         e.duplicate);
 }
 
 template <typename A>

@@ -162,6 +162,22 @@ TEST(WorldApplyTest, IdsAreBoundedAndPlain) {
   EXPECT_EQ(purge(world, "walker", byRequester("bad requester")), -1);
 }
 
+// A second submission with a live request's id is refused with an event that says it is
+// the refused twin's, so a client never takes it for the live request's own end.
+TEST(WorldApplyTest, ADuplicateSubmissionIsToldApartFromTheLiveRequest) {
+  World world = withWalker();
+  ASSERT_TRUE(submitMonitor(world, "walker", objectRequest("m1", "ball")).status.ok());
+  const CommandResult twin = submitMonitor(world, "walker", objectRequest("m1", "ball"));
+  ASSERT_TRUE(twin.status.ok());
+  EXPECT_EQ(std::get<SubmitOutcome>(twin.value).reason, Reason::kDuplicateId);
+  const StepResult& r = world.step();
+  ASSERT_GE(r.events.size(), 2u);
+  EXPECT_EQ(r.events[0].kind, EventKind::kAccepted);
+  EXPECT_FALSE(r.events[0].duplicate);
+  EXPECT_EQ(r.events[1].kind, EventKind::kRejected);
+  EXPECT_TRUE(r.events[1].duplicate);
+}
+
 // stateHash sees everything that decides the future: equal worlds hash equal, and a
 // pending request, a moved object or one more tick change it.
 TEST(WorldStateHashTest, EqualStatesHashEqualAndAnyChangeShows) {

@@ -142,6 +142,9 @@ struct Event {
   EventKind kind = EventKind::kAccepted;
   Reason reason = Reason::kNone;
   std::string holder;  ///< on LOCK_BUSY: the request holding the immediate lock
+  /// A REJECTED (DUPLICATE_ID) answering a second submission that reused a live request's
+  /// id: it ends that submission, not the live request of the same id.
+  bool duplicate = false;
 };
 
 /// An object joined or left a character's awareness list (R19).
