@@ -6,7 +6,8 @@ include(GoogleTest)
 function(gazecast_test_tier name label)
   add_executable(${name} ${ARGN})
   target_include_directories(${name} PRIVATE support ${PROJECT_SOURCE_DIR}/server/core/src)
-  target_compile_definitions(${name} PRIVATE GAZECAST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  target_compile_definitions(${name} PRIVATE GAZECAST_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                             $<$<BOOL:${GAZECAST_SANITIZE}>:GAZECAST_SANITIZED>)
   target_link_libraries(${name} PRIVATE gazecast::core gazecast_scene GTest::gtest_main gazecast_options)
   gtest_discover_tests(${name} PROPERTIES LABELS ${label} DISCOVERY_TIMEOUT 60)
 endfunction()
@@ -29,6 +30,7 @@ gazecast_test_tier(gazecast_scenario_tests scenario
   scenario/columns_test.cpp
   scenario/perception_test.cpp
   scenario/save_restore_test.cpp
+  scenario/soak_test.cpp
   scenario/statistics_test.cpp
   scenario/terminal_events_test.cpp)
 
