@@ -24,3 +24,6 @@ gazecast_grpc_proto_stubs(gazecast_health_proto grpc/health/v1/health.proto)
 # Reflection stubs go only into clients (the process test): a binary that also links
 # libgrpc++_reflection (as the service does) aborts at start-up (toolchain.md).
 gazecast_grpc_proto_stubs(gazecast_reflection_proto grpc/reflection/v1alpha/reflection.proto)
+# grpc.reflection.v1, which gRPC 1.51's library does not serve: the server implements it
+# (reflection_v1.cpp); no symbol of it is in libgrpc++_reflection, so both can link.
+gazecast_grpc_proto_stubs(gazecast_reflection_v1_proto grpc/reflection/v1/reflection.proto)

@@ -58,7 +58,8 @@ if(GAZECAST_BUILD_SERVICE)
   target_compile_definitions(gazecast_process_tests
     PRIVATE GAZECAST_SERVER_BINARY="$<TARGET_FILE:gazecast-server>")
   target_link_libraries(gazecast_process_tests
-    PRIVATE gazecast_service_checkpoint gazecast_proto gazecast_reflection_proto)
+    PRIVATE gazecast_service_checkpoint gazecast_proto gazecast_reflection_proto
+            gazecast_reflection_v1_proto)
   add_dependencies(gazecast_process_tests gazecast-server)
 
   # Clients tier: each client example run against a real gazecast-server process.

@@ -14,6 +14,7 @@ add_library(gazecast_service
   log.cpp
   metrics.cpp
   open_calls.cpp
+  reflection_v1.cpp
   server.cpp
   service.cpp
   snapshot_stream.cpp
@@ -24,6 +25,7 @@ add_library(gazecast_service
   world_registry.cpp)
 target_include_directories(gazecast_service PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(gazecast_service
-  PUBLIC gazecast::core gazecast_service_checkpoint gazecast_proto gRPC::grpc++ Boost::system
+  PUBLIC gazecast::core gazecast_service_checkpoint gazecast_proto gazecast_reflection_v1_proto
+         gRPC::grpc++ Boost::system
          spdlog::spdlog
   PRIVATE gRPC::grpc++_reflection gazecast_options)

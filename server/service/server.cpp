@@ -57,6 +57,10 @@ std::optional<std::string> Server::start() {
   builder.SetMaxReceiveMessageSize(static_cast<int>(options_.max_message_bytes));
   builder.SetMaxSendMessageSize(static_cast<int>(options_.max_message_bytes));
   builder.RegisterService(service_.get());
+  reflection_v1_ = std::make_unique<ReflectionV1>(std::vector<std::string>{
+      pb::Gazecast::service_full_name(), "grpc.health.v1.Health",
+      "grpc.reflection.v1.ServerReflection", "grpc.reflection.v1alpha.ServerReflection"});
+  builder.RegisterService(reflection_v1_.get());
   server_ = builder.BuildAndStart();
   if (!server_ || port_ == 0) {
     shutdown();

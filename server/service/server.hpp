@@ -3,6 +3,7 @@
 // reflection. `main` only parses flags and runs one; the service tests run one in-process.
 
 #include "metrics.hpp"
+#include "reflection_v1.hpp"
 #include "service.hpp"
 
 #include <grpcpp/server.h>
@@ -48,6 +49,7 @@ class Server {
   std::optional<boost::asio::executor_work_guard<boost::asio::io_context::executor_type>> work_;
   std::vector<std::thread> threads_;
   std::unique_ptr<GazecastService> service_;
+  std::unique_ptr<ReflectionV1> reflection_v1_;
   std::unique_ptr<grpc::Server> server_;
   std::unique_ptr<MetricsHttpServer> metrics_;
   int port_ = 0;

@@ -3,7 +3,10 @@
 
 #include "checkpoint.hpp"
 #include "gazecast/v1/service.grpc.pb.h"
+#include "grpc/reflection/v1/reflection.grpc.pb.h"
 #include "grpc/reflection/v1alpha/reflection.grpc.pb.h"
+
+#include <google/protobuf/descriptor.pb.h>
 
 #include <grpcpp/grpcpp.h>
 #include <gtest/gtest.h>
@@ -170,7 +173,6 @@ TEST(ServerProcessTest, SigtermEndsRequestsAndStreamsThenExitsCleanly) {
   std::filesystem::remove_all(dir);
 }
 
-// Server reflection lists the service, so generic gRPC tools can call it.
 std::unique_ptr<pb::Gazecast::Stub> stubAt(int port) {
   return pb::Gazecast::NewStub(
       grpc::CreateChannel("127.0.0.1:" + std::to_string(port), grpc::InsecureChannelCredentials()));
@@ -295,6 +297,7 @@ TEST(ServerProcessTest, SigkillLosesAtMostTheCheckpointInterval) {
   std::filesystem::remove_all(dir);
 }
 
+// Server reflection lists the service, so generic gRPC tools can call it.
 TEST(ServerProcessTest, ReflectionListsTheService) {
   ServerProcess server({"--listen", "127.0.0.1:0", "--no-world"});
   const int port = portOf(server.waitFor("listening"));
@@ -315,6 +318,53 @@ TEST(ServerProcessTest, ReflectionListsTheService) {
     names.push_back(service.name());
   EXPECT_NE(std::find(names.begin(), names.end(), "gazecast.v1.Gazecast"), names.end());
   EXPECT_NE(std::find(names.begin(), names.end(), "grpc.health.v1.Health"), names.end());
+  while (stream->Read(&response)) {
+  }
+  EXPECT_TRUE(stream->Finish().ok());
+  EXPECT_EQ(server.terminate(), 0);
+}
+
+// grpc.reflection.v1 too: the service listed, and its files (with their dependencies) by
+// symbol, so tools that speak only v1 can build calls.
+TEST(ServerProcessTest, ReflectionV1ListsAndDescribesTheService) {
+  namespace rv1 = grpc::reflection::v1;
+  ServerProcess server({"--listen", "127.0.0.1:0", "--no-world"});
+  const int port = portOf(server.waitFor("listening"));
+  ASSERT_GT(port, 0);
+  auto reflection = rv1::ServerReflection::NewStub(
+      grpc::CreateChannel("127.0.0.1:" + std::to_string(port), grpc::InsecureChannelCredentials()));
+  grpc::ClientContext context;
+  context.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(10));
+  auto stream = reflection->ServerReflectionInfo(&context);
+  rv1::ServerReflectionRequest list;
+  list.set_list_services("");
+  ASSERT_TRUE(stream->Write(list));
+  rv1::ServerReflectionResponse response;
+  ASSERT_TRUE(stream->Read(&response));
+  std::vector<std::string> names;
+  for (const auto& service : response.list_services_response().service())
+    names.push_back(service.name());
+  EXPECT_NE(std::find(names.begin(), names.end(), "gazecast.v1.Gazecast"), names.end());
+  EXPECT_NE(std::find(names.begin(), names.end(), "grpc.reflection.v1.ServerReflection"),
+            names.end());
+  rv1::ServerReflectionRequest symbol;
+  symbol.set_file_containing_symbol("gazecast.v1.Gazecast");
+  ASSERT_TRUE(stream->Write(symbol));
+  ASSERT_TRUE(stream->Read(&response));
+  std::vector<std::string> files;
+  for (const auto& bytes : response.file_descriptor_response().file_descriptor_proto()) {
+    google::protobuf::FileDescriptorProto file;
+    ASSERT_TRUE(file.ParseFromString(bytes));
+    files.push_back(file.name());
+  }
+  EXPECT_EQ(files,
+            (std::vector<std::string>{"gazecast/v1/types.proto", "gazecast/v1/service.proto"}));
+  rv1::ServerReflectionRequest unknown;
+  unknown.set_file_containing_symbol("no.such.Service");
+  ASSERT_TRUE(stream->Write(unknown));
+  ASSERT_TRUE(stream->Read(&response));
+  EXPECT_EQ(response.error_response().error_code(), static_cast<int>(grpc::StatusCode::NOT_FOUND));
+  stream->WritesDone();
   while (stream->Read(&response)) {
   }
   EXPECT_TRUE(stream->Finish().ok());
