@@ -23,6 +23,7 @@
 #include <fstream>
 #include <regex>
 #include <string>
+#include <thread>
 
 extern char** environ;
 
@@ -269,10 +270,13 @@ TEST(ServerProcessTest, SigkillLosesAtMostTheCheckpointInterval) {
     pb::GetWorldRequest get;
     get.set_world_id("columns");
     pb::GetWorldResponse got;
-    // Let it run past a few checkpoints; the world's own clock says when.
-    do {
+    // Let it run past a few checkpoints; the world's own clock says when (polled gently, so
+    // the tests running beside this one keep their share of the machine).
+    for (;;) {
       ASSERT_TRUE(stub->GetWorld(with("tok").get(), get, &got).ok());
-    } while (got.world().next_tick() < 90);
+      if (got.world().next_tick() >= 90) break;
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    }
     before_kill = got.world().next_tick();
     first.killNow();
   }
