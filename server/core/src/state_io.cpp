@@ -79,7 +79,7 @@ void AttentionManager::transfer(A& a) {
   transfer(a, has_look);
   if constexpr (A::kReads) {
     if (has_look)
-      look_.emplace();
+      look_ = Look{};
     else
       look_.reset();
   }
