@@ -15,15 +15,6 @@ namespace {
 constexpr char kMagic[4] = {'G', 'Z', 'C', 'K'};
 constexpr std::uint32_t kVersion = 1;
 
-std::uint64_t fnv1a(std::string_view bytes) {
-  std::uint64_t h = 0xCBF29CE484222325ULL;
-  for (unsigned char c : bytes) {
-    h ^= c;
-    h *= 0x100000001B3ULL;
-  }
-  return h;
-}
-
 template <typename T>
 void put(std::string& out, T value) {
   out.append(reinterpret_cast<const char*>(&value), sizeof value);
@@ -64,7 +55,7 @@ std::string encodeCheckpoint(const Checkpoint& c) {
   std::string out(kMagic, sizeof kMagic);
   put(out, kVersion);
   out += body;
-  put(out, fnv1a(body));
+  put(out, checksum64(body));
   return out;
 }
 
@@ -83,7 +74,7 @@ std::variant<Checkpoint, std::string> decodeCheckpoint(std::string_view bytes) {
   const std::string_view body = in.substr(0, in.size() - sizeof(std::uint64_t));
   std::uint64_t checksum = 0;
   std::memcpy(&checksum, in.data() + body.size(), sizeof checksum);
-  if (checksum != fnv1a(body)) return std::string("checkpoint fails its checksum");
+  if (checksum != checksum64(body)) return std::string("checkpoint fails its checksum");
   Checkpoint c;
   std::uint8_t clock = 0;
   std::string_view fields = body;

@@ -16,15 +16,6 @@ namespace {
 constexpr char kMagic[4] = {'G', 'Z', 'C', 'W'};
 constexpr std::uint32_t kFormatVersion = 1;
 
-std::uint64_t fnv1a(std::string_view bytes) {
-  std::uint64_t h = 0xCBF29CE484222325ULL;
-  for (unsigned char c : bytes) {
-    h ^= c;
-    h *= 0x100000001B3ULL;
-  }
-  return h;
-}
-
 // The spatial index is how queries run, not state: a world restores with the default one.
 template <typename A>
 void transferDef(A& a, WorldDef& def) {
@@ -133,6 +124,8 @@ void transferWorld(A& a, World::Impl& w) {
   fields(a, w.pending_events, w.pending_awareness);
 }
 
+std::uint64_t checksum64(std::string_view bytes) { return fnv1a64(bytes); }
+
 std::string World::save() const {
   StateWriter payload;
   transferWorld(payload, *impl_);
@@ -141,7 +134,7 @@ std::string World::save() const {
   const auto size = static_cast<std::uint64_t>(payload.bytes().size());
   out.append(reinterpret_cast<const char*>(&size), sizeof size);
   out += payload.bytes();
-  const std::uint64_t checksum = fnv1a(payload.bytes());
+  const std::uint64_t checksum = checksum64(payload.bytes());
   out.append(reinterpret_cast<const char*>(&checksum), sizeof checksum);
   return out;
 }
@@ -149,7 +142,7 @@ std::string World::save() const {
 std::uint64_t World::stateHash() const {
   StateWriter payload;
   transferWorld(payload, *impl_);
-  return fnv1a(payload.bytes());
+  return checksum64(payload.bytes());
 }
 
 std::variant<World, Status> World::restore(std::string_view bytes) {
@@ -172,7 +165,7 @@ std::variant<World, Status> World::restore(std::string_view bytes) {
   const std::string_view payload = bytes.substr(kHeader, size);
   std::uint64_t checksum = 0;
   std::memcpy(&checksum, bytes.data() + kHeader + size, sizeof checksum);
-  if (checksum != fnv1a(payload)) return Status::invalid("saved world fails its checksum");
+  if (checksum != checksum64(payload)) return Status::invalid("saved world fails its checksum");
 
   StateReader in(payload);
   WorldDef def;

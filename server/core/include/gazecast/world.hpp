@@ -47,6 +47,9 @@ inline WorldDef defaultWorldDef() { return {}; }
 /// kInvalid naming tick_hz when it is out of its range; World's constructor needs an ok def.
 Status checkWorldDef(const WorldDef& def);
 
+/// FNV-1a (64 bit) of `bytes`: the checksum World::save writes, for envelopes around it.
+std::uint64_t checksum64(std::string_view bytes);
+
 class World {
  public:
   /// A def that fails checkWorldDef gets the default tick rate (60 Hz).
