@@ -13,13 +13,11 @@ TickFanout::TickFanout(Strand strand, std::string world_id, std::size_t max_watc
 
 void TickFanout::onTick(const StepResult& result) {
   assertOnStrand(strand_);
-  // Every distinct watched set is serialised here, once, so the tick is final when shared.
-  std::vector<CharacterSet> sets;
-  for (const auto& w : watchers_) {
-    if (std::find(sets.begin(), sets.end(), w->characters()) == sets.end())
-      sets.push_back(w->characters());
-  }
-  last_tick_ = encodeTick(result, sets);
+  // Every distinct watched set is serialised here, once, so the tick is final when shared
+  // (encodeTick skips the sets it has already; no set is copied).
+  watched_sets_.clear();
+  for (const auto& w : watchers_) watched_sets_.push_back(&w->characters());
+  last_tick_ = encodeTick(result, watched_sets_);
   for (const auto& watcher : watchers_) watcher->deliver(last_tick_);
 }
 

@@ -47,6 +47,7 @@ class TickFanout final : public TickListener {
   bool closed_ = false;
   TickPtr last_tick_;
   std::vector<std::shared_ptr<WatchSink>> watchers_;
+  std::vector<const CharacterSet*> watched_sets_;  // scratch of onTick, kept for its capacity
 };
 
 }  // namespace gazecast::service

@@ -34,15 +34,15 @@ TickData::Frames TickData::framesOf(const CharacterSet& characters) const {
   return it != frames_by_set.end() ? it->second : serialise(frames, characters);
 }
 
-TickPtr encodeTick(const StepResult& result, const std::vector<CharacterSet>& sets) {
+TickPtr encodeTick(const StepResult& result, const std::vector<const CharacterSet*>& sets) {
   auto data = std::make_shared<TickData>();
   data->tick = result.tick;
   data->t_s = result.t;
   for (const Frame& frame : result.frames) convert::toProto(frame, data->frames.add_frames());
   data->frames_by_set.emplace(CharacterSet{}, serialise(data->frames, {}));
-  for (const auto& set : sets) {
-    if (!data->frames_by_set.contains(set))
-      data->frames_by_set.emplace(set, serialise(data->frames, set));
+  for (const CharacterSet* set : sets) {
+    if (!data->frames_by_set.contains(*set))
+      data->frames_by_set.emplace(*set, serialise(data->frames, *set));
   }
   data->events.resize(result.events.size());
   for (std::size_t i = 0; i < result.events.size(); ++i) {

@@ -44,8 +44,8 @@ struct TickData {
 };
 using TickPtr = std::shared_ptr<const TickData>;
 
-/// One tick, with the frames of every set in `sets` serialised.
-TickPtr encodeTick(const StepResult& result, const std::vector<CharacterSet>& sets);
+/// One tick, with the frames of every set in `sets` serialised (each distinct set once).
+TickPtr encodeTick(const StepResult& result, const std::vector<const CharacterSet*>& sets);
 /// `tick` with the frames of `characters` serialised too (a watcher joining with a new set).
 TickPtr withFrames(const TickPtr& tick, const CharacterSet& characters);
 /// The last message of a closing world: the last tick's frames (if any) with the events and

@@ -37,7 +37,8 @@ std::vector<std::string> idsOf(const std::string& wire) {
 
 // Watchers of the same characters share one serialisation of a tick's frames for them.
 TEST(TickWireTest, EveryWatchedSetIsSerialisedOnceWhenTheTickIsBuilt) {
-  const TickPtr tick = encodeTick(threeCharacters(), {{"cy", "ann"}, {"bob"}});
+  const CharacterSet pair_set{"cy", "ann"}, bob{"bob"}, pair_again{"ann", "cy"};
+  const TickPtr tick = encodeTick(threeCharacters(), {&pair_set, &bob, &pair_again});
   ASSERT_EQ(tick->frames_by_set.size(), 3u);  // all, {ann, cy}, {bob}
   const auto pair = tick->framesOf({"ann", "cy"});
   EXPECT_EQ(pair.wire.get(), tick->framesOf({"cy", "ann"}).wire.get());  // shared, not copied
@@ -65,7 +66,8 @@ TEST(TickWireTest, ANewSetMakesACopyAndLeavesTheSharedTickAlone) {
 
 // The assembled bytes are a WatchResponse: shared frames, then the rest of the tick.
 TEST(TickWireTest, WatchMessageParsesAsAWatchResponse) {
-  const TickPtr tick = encodeTick(threeCharacters(), {{"ann", "cy"}});
+  const CharacterSet pair_set{"ann", "cy"};
+  const TickPtr tick = encodeTick(threeCharacters(), {&pair_set});
   grpc::ByteBuffer buffer = watchMessage(*tick, tick->framesOf({"ann", "cy"}), {}, tick->events,
                                          /*skipped_ticks=*/3, /*initial_state=*/true);
   grpc::Slice slice;

@@ -205,25 +205,30 @@ class CommandApplier {
     for (const auto& id : c.removed_ids) {
       if (Status s = checkId("removed object id", id); !s.ok()) return fail(s);
     }
+    // "objects[2]: ", built only for a refusal (snapshots stream in at the tick rate).
+    const auto place = [](const char* list, std::size_t i) {
+      return std::string(list) + "[" + std::to_string(i) + "]: ";
+    };
     std::set<std::string> listed;
     std::size_t new_objects = 0;
     for (std::size_t i = 0; i < c.objects.size(); ++i) {
-      const std::string where = "objects[" + std::to_string(i) + "]: ";
-      if (Status s = checkObjectState(c.objects[i]); !s.ok()) return fail(s.prefixed(where));
+      if (Status s = checkObjectState(c.objects[i]); !s.ok())
+        return fail(s.prefixed(place("objects", i)));
       if (!listed.insert(c.objects[i].id).second) {
-        return fail(Status::invalid(where + "object " + quoted(c.objects[i].id) + " listed twice"));
+        return fail(Status::invalid(place("objects", i) + "object " + quoted(c.objects[i].id) +
+                                    " listed twice"));
       }
       new_objects += w_.view.find(c.objects[i].id) == nullptr;
     }
-    std::vector<BodyPose> bodies;
+    std::vector<std::pair<AttentionManager*, BodyPose>> bodies;  // looked up once
     bodies.reserve(c.bodies.size());
     for (std::size_t i = 0; i < c.bodies.size(); ++i) {
-      const std::string where = "bodies[" + std::to_string(i) + "]: ";
-      const AttentionManager* character = w_.find(c.bodies[i].character);
-      if (character == nullptr) return fail(notFound(c.bodies[i].character).prefixed(where));
-      bodies.push_back(c.bodies[i].applyTo(character->body()));
-      if (Status s = checkBodyPose(bodies.back(), c.bodies[i].character); !s.ok())
-        return fail(s.prefixed(where));
+      AttentionManager* character = w_.find(c.bodies[i].character);
+      if (character == nullptr)
+        return fail(notFound(c.bodies[i].character).prefixed(place("bodies", i)));
+      bodies.emplace_back(character, c.bodies[i].applyTo(character->body()));
+      if (Status s = checkBodyPose(bodies.back().second, c.bodies[i].character); !s.ok())
+        return fail(s.prefixed(place("bodies", i)));
     }
     const std::size_t after = c.full ? c.objects.size() : w_.view.objects().size() + new_objects;
     if (after > w_.def.limits.max_objects) {
@@ -244,8 +249,7 @@ class CommandApplier {
     }
     for (const auto& o : c.objects) w_.upsertObject(o);
     result.upserted = static_cast<std::uint32_t>(c.objects.size());
-    for (std::size_t i = 0; i < bodies.size(); ++i)
-      w_.find(c.bodies[i].character)->setBody(bodies[i]);
+    for (auto& [character, body] : bodies) character->setBody(body);
     return done(result);
   }
 
