@@ -14,6 +14,7 @@ add_library(gazecast_service
   log.cpp
   metrics.cpp
   open_calls.cpp
+  raw_calls.cpp
   reflection_v1.cpp
   server.cpp
   service.cpp

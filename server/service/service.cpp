@@ -18,6 +18,9 @@ using grpc::StatusCode;
 
 constexpr std::uint32_t kMaxStepTicks = 100000;
 
+const google::protobuf::ServiceDescriptor* const kGazecast =
+    pb::WatchRequest::descriptor()->file()->FindServiceByName("Gazecast");
+
 Status invalid(const std::string& message) { return {StatusCode::INVALID_ARGUMENT, message}; }
 
 template <typename Reactor>
@@ -45,7 +48,64 @@ void countOutcome(const SubmitOutcome& outcome, Metrics& metrics) {
 GazecastService::GazecastService(boost::asio::io_context& io, ServiceOptions options)
     : options_(std::move(options)),
       registry_(io, options_.max_worlds, options_.host, options_.metrics,
-                AdminToken(options_.admin_token), options_.checkpoints) {}
+                AdminToken(options_.admin_token), options_.checkpoints) {
+  serve(&GazecastService::handleCreateWorld);
+  serve(&GazecastService::handleDeleteWorld);
+  serve(&GazecastService::handleGetWorld);
+  serve(&GazecastService::handleListWorlds);
+  serve(&GazecastService::handleExportWorld);
+  serve(&GazecastService::handleImportWorld);
+  serve(&GazecastService::handleAddCharacter);
+  serve(&GazecastService::handleUpdateProfile);
+  serve(&GazecastService::handleSetControllers);
+  serve(&GazecastService::handleRemoveCharacter);
+  serve(&GazecastService::handlePushSnapshot);
+  serve(&GazecastService::handleImmediate);
+  serve(&GazecastService::handleMonitor);
+  serve(&GazecastService::handlePurge);
+  serve(&GazecastService::handleStep);
+  MarkMethodRawCallback(
+      methodIndex(pb::StreamSnapshotsRequest::descriptor()),
+      new grpc::internal::CallbackClientStreamingHandler<grpc::ByteBuffer, grpc::ByteBuffer>(
+          [this](grpc::CallbackServerContext* context, grpc::ByteBuffer* reply) {
+            return handleStreamSnapshots(context, reply);
+          }));
+  MarkMethodRawCallback(
+      methodIndex(pb::WatchRequest::descriptor()),
+      new grpc::internal::CallbackServerStreamingHandler<grpc::ByteBuffer, grpc::ByteBuffer>(
+          [this](grpc::CallbackServerContext* context, const grpc::ByteBuffer* request) {
+            return handleWatch(context, request);
+          }));
+  // Every method served raw: one left to the generated synchronous stubs would abort().
+  GPR_ASSERT(served_ + 2 == kGazecast->method_count());
+}
+
+int GazecastService::methodIndex(const google::protobuf::Descriptor* request_type) {
+  for (int i = 0; i < kGazecast->method_count(); ++i) {
+    if (kGazecast->method(i)->input_type() == request_type) return i;
+  }
+  GPR_ASSERT(false && "no method of gazecast.v1.Gazecast takes this request type");
+  return -1;
+}
+
+template <typename Request, typename Response>
+void GazecastService::serve(void (GazecastService::*handler)(Call<Request, Response>&)) {
+  const int index = methodIndex(Request::descriptor());
+  GPR_ASSERT(kGazecast->method(index)->output_type() == Response::descriptor());
+  served_ += 1;
+  MarkMethodRawCallback(
+      index, new grpc::internal::CallbackUnaryHandler<grpc::ByteBuffer, grpc::ByteBuffer>(
+                 [this, handler](grpc::CallbackServerContext* context,
+                                 const grpc::ByteBuffer* request, grpc::ByteBuffer* reply) {
+                   auto* call = new Call<Request, Response>(context, reply);
+                   if (const Status parsed = parseMessage(*request, call->request); parsed.ok()) {
+                     (this->*handler)(*call);
+                   } else {
+                     call->finish(parsed);
+                   }
+                   return call;
+                 }));
+}
 
 std::optional<Profile> GazecastService::preset(const std::string& name) const {
   if (const auto it = options_.presets.find(name); it != options_.presets.end()) return it->second;
@@ -71,18 +131,16 @@ pb::WorldInfo GazecastService::info(const HostedWorld& world) const {
 }
 
 template <typename Work>
-grpc::ServerUnaryReactor* GazecastService::onWorld(grpc::CallbackServerContext* context,
-                                                   const std::string& world_id, Work work,
-                                                   bool is_request) {
-  grpc::ServerUnaryReactor* reactor = context->DefaultReactor();
-  auto found = registry_.authorize(context, world_id);
+void GazecastService::onWorld(UnaryCall& call, const std::string& world_id, Work work,
+                              bool is_request) {
+  auto found = registry_.authorize(call.context(), world_id);
   if (auto* status = std::get_if<Status>(&found)) {
-    reactor->Finish(*status);
-    return reactor;
+    call.finish(*status);
+    return;
   }
   auto world = std::get<HostedWorld>(std::move(found));
-  auto call = std::make_shared<OpenCalls::Scope>(registry_.openCalls());
-  world.host->post([this, world, reactor, is_request, work = std::move(work), call]() mutable {
+  auto open = std::make_shared<OpenCalls::Scope>(registry_.openCalls());
+  world.host->post([this, world, &call, is_request, work = std::move(work), open]() mutable {
     WorldHost& host = *world.host;
     Status status;
     if (host.closed()) {
@@ -96,19 +154,17 @@ grpc::ServerUnaryReactor* GazecastService::onWorld(grpc::CallbackServerContext* 
       status = work(world);
       if (is_request && !status.ok()) host.metrics().requests_invalid += 1;
     }
-    reactor->Finish(std::move(status));
-    call->leave();
+    call.finish(status);
+    open->leave();
   });
-  return reactor;
 }
 
 template <typename C, typename Answer>
-grpc::ServerUnaryReactor* GazecastService::applyCommand(grpc::CallbackServerContext* context,
-                                                        const std::string& world_id,
-                                                        std::variant<C, gazecast::Status> command,
-                                                        Answer answer, bool is_request) {
-  return onWorld(
-      context, world_id,
+void GazecastService::applyCommand(UnaryCall& call, const std::string& world_id,
+                                   std::variant<C, gazecast::Status> command, Answer answer,
+                                   bool is_request) {
+  onWorld(
+      call, world_id,
       [command = std::move(command), answer = std::move(answer)](const HostedWorld& world) {
         if (const auto* refused = std::get_if<gazecast::Status>(&command))
           return convert::toGrpc(*refused);
@@ -136,85 +192,73 @@ std::variant<std::pair<std::string, HostedWorld>, grpc::Status> GazecastService:
   return std::pair(std::move(token), std::get<HostedWorld>(std::move(created)));
 }
 
-grpc::ServerUnaryReactor* GazecastService::CreateWorld(grpc::CallbackServerContext* context,
-                                                       const pb::CreateWorldRequest* request,
-                                                       pb::CreateWorldResponse* response) {
-  auto* reactor = context->DefaultReactor();
-  if (!registry_.admin().open() && !registry_.admin().carriedBy(context)) {
-    reactor->Finish(
-        Status(StatusCode::PERMISSION_DENIED, "creating a world needs the admin token"));
-    return reactor;
+void GazecastService::handleCreateWorld(
+    Call<pb::CreateWorldRequest, pb::CreateWorldResponse>& call) {
+  if (!registry_.admin().open() && !registry_.admin().carriedBy(call.context())) {
+    call.finish(Status(StatusCode::PERMISSION_DENIED, "creating a world needs the admin token"));
+    return;
   }
-  if (auto status = misrouted(context, request->world_id())) {
-    reactor->Finish(*status);
-    return reactor;
+  if (auto status = misrouted(call.context(), call.request.world_id())) {
+    call.finish(*status);
+    return;
   }
-  auto created = createWorld(*request);
+  auto created = createWorld(call.request);
   if (auto* refused = std::get_if<Status>(&created)) {
-    reactor->Finish(*refused);
-    return reactor;
+    call.finish(*refused);
+    return;
   }
   const auto& [token, world] = std::get<std::pair<std::string, HostedWorld>>(created);
-  response->set_access_token(token);
-  world.host->post([this, hosted = world, reactor, response] {
-    *response->mutable_world() = info(hosted);
-    reactor->Finish(Status::OK);
+  call.response.set_access_token(token);
+  world.host->post([this, hosted = world, &call] {
+    *call.response.mutable_world() = info(hosted);
+    call.finish(Status::OK);
   });
-  return reactor;
 }
 
-grpc::ServerUnaryReactor* GazecastService::ExportWorld(grpc::CallbackServerContext* context,
-                                                       const pb::ExportWorldRequest* request,
-                                                       pb::ExportWorldResponse* response) {
-  if (!registry_.admin().open() && !registry_.admin().carriedBy(context)) {
-    auto* reactor = context->DefaultReactor();
-    reactor->Finish(
-        Status(StatusCode::PERMISSION_DENIED, "exporting a world needs the admin token"));
-    return reactor;
+void GazecastService::handleExportWorld(
+    Call<pb::ExportWorldRequest, pb::ExportWorldResponse>& call) {
+  if (!registry_.admin().open() && !registry_.admin().carriedBy(call.context())) {
+    call.finish(Status(StatusCode::PERMISSION_DENIED, "exporting a world needs the admin token"));
+    return;
   }
-  return onWorld(context, request->world_id(), [this, response](const HostedWorld& world) {
-    response->set_checkpoint(world.host->checkpoint());
-    *response->mutable_world() = info(world);
+  onWorld(call, call.request.world_id(), [this, &call](const HostedWorld& world) {
+    call.response.set_checkpoint(world.host->checkpoint());
+    *call.response.mutable_world() = info(world);
     return Status::OK;
   });
 }
 
-grpc::ServerUnaryReactor* GazecastService::ImportWorld(grpc::CallbackServerContext* context,
-                                                       const pb::ImportWorldRequest* request,
-                                                       pb::ImportWorldResponse* response) {
-  auto* reactor = context->DefaultReactor();
-  if (!registry_.admin().open() && !registry_.admin().carriedBy(context)) {
-    reactor->Finish(
-        Status(StatusCode::PERMISSION_DENIED, "importing a world needs the admin token"));
-    return reactor;
+void GazecastService::handleImportWorld(
+    Call<pb::ImportWorldRequest, pb::ImportWorldResponse>& call) {
+  if (!registry_.admin().open() && !registry_.admin().carriedBy(call.context())) {
+    call.finish(Status(StatusCode::PERMISSION_DENIED, "importing a world needs the admin token"));
+    return;
   }
   // Behind a router the world must land where its calls are routed.
-  const auto decoded = decodeCheckpoint(request->checkpoint());
+  const auto decoded = decodeCheckpoint(call.request.checkpoint());
   if (const auto* c = std::get_if<Checkpoint>(&decoded)) {
-    if (auto status = misrouted(context, c->world_id)) {
-      reactor->Finish(*status);
-      return reactor;
+    if (auto status = misrouted(call.context(), c->world_id)) {
+      call.finish(*status);
+      return;
     }
   }
-  auto adopted = registry_.adopt(request->checkpoint());
+  auto adopted = registry_.adopt(call.request.checkpoint());
   if (auto* refused = std::get_if<Status>(&adopted)) {
-    reactor->Finish(Status(refused->error_code(), "checkpoint: " + refused->error_message()));
-    return reactor;
+    call.finish(Status(refused->error_code(), "checkpoint: " + refused->error_message()));
+    return;
   }
   const HostedWorld world = std::get<HostedWorld>(adopted);
-  response->set_access_token(world.host->token());
-  world.host->post([this, world, reactor, response] {
-    *response->mutable_world() = info(world);
-    reactor->Finish(Status::OK);
-  });
+  call.response.set_access_token(world.host->token());
   log::info("world imported", {{"world", world.host->id()}});
-  return reactor;
+  world.host->post([this, world, &call] {
+    *call.response.mutable_world() = info(world);
+    call.finish(Status::OK);
+  });
 }
 
-grpc::ServerUnaryReactor* GazecastService::DeleteWorld(grpc::CallbackServerContext* context,
-                                                       const pb::DeleteWorldRequest* request,
-                                                       pb::DeleteWorldResponse*) {
-  return onWorld(context, request->world_id(), [this](const HostedWorld& world) {
+void GazecastService::handleDeleteWorld(
+    Call<pb::DeleteWorldRequest, pb::DeleteWorldResponse>& call) {
+  onWorld(call, call.request.world_id(), [this](const HostedWorld& world) {
     world.host->close(Reason::kWorldDeleted);
     registry_.erase(world.host->id());
     log::info("world deleted", {{"world", world.host->id()}});
@@ -222,19 +266,18 @@ grpc::ServerUnaryReactor* GazecastService::DeleteWorld(grpc::CallbackServerConte
   });
 }
 
-grpc::ServerUnaryReactor* GazecastService::GetWorld(grpc::CallbackServerContext* context,
-                                                    const pb::GetWorldRequest* request,
-                                                    pb::GetWorldResponse* response) {
-  return onWorld(context, request->world_id(), [this, request, response](const HostedWorld& w) {
-    *response->mutable_world() = info(w);
+void GazecastService::handleGetWorld(Call<pb::GetWorldRequest, pb::GetWorldResponse>& call) {
+  onWorld(call, call.request.world_id(), [this, &call](const HostedWorld& w) {
+    pb::GetWorldResponse& response = call.response;
+    *response.mutable_world() = info(w);
     const World& world = w.host->world();
-    for (const auto& id : world.characterIds()) response->add_character_ids(id);
-    if (!request->include_state()) return Status::OK;
+    for (const auto& id : world.characterIds()) response.add_character_ids(id);
+    if (!call.request.include_state()) return Status::OK;
     for (const auto& id : world.objectIds()) {
-      convert::toProto(*world.findObject(id), response->add_objects());
+      convert::toProto(*world.findObject(id), response.add_objects());
     }
     for (const auto& id : world.characterIds()) {
-      auto* c = response->add_characters();
+      auto* c = response.add_characters();
       c->set_character_id(id);
       convert::toProto(*world.findBody(id), c->mutable_body());
       convert::toProto(*world.findProfile(id), c->mutable_profile());
@@ -244,14 +287,11 @@ grpc::ServerUnaryReactor* GazecastService::GetWorld(grpc::CallbackServerContext*
   });
 }
 
-grpc::ServerUnaryReactor* GazecastService::ListWorlds(grpc::CallbackServerContext* context,
-                                                      const pb::ListWorldsRequest*,
-                                                      pb::ListWorldsResponse* response) {
-  auto* reactor = context->DefaultReactor();
-  const std::vector<HostedWorld> visible = registry_.openedBy(context);
+void GazecastService::handleListWorlds(Call<pb::ListWorldsRequest, pb::ListWorldsResponse>& call) {
+  const std::vector<HostedWorld> visible = registry_.openedBy(call.context());
   if (visible.empty()) {
-    reactor->Finish(Status::OK);
-    return reactor;
+    call.finish(Status::OK);
+    return;
   }
   // Each world's info is read on its own strand; the last one to answer finishes the call.
   struct Gathered {
@@ -262,7 +302,7 @@ grpc::ServerUnaryReactor* GazecastService::ListWorlds(grpc::CallbackServerContex
   auto gathered = std::make_shared<Gathered>();
   gathered->remaining = visible.size();
   for (const auto& world : visible) {
-    world.host->post([this, world, gathered, reactor, response] {
+    world.host->post([this, world, gathered, &call] {
       pb::WorldInfo one = info(world);
       {
         MutexLock lock(gathered->mutex);
@@ -272,173 +312,151 @@ grpc::ServerUnaryReactor* GazecastService::ListWorlds(grpc::CallbackServerContex
       MutexLock lock(gathered->mutex);
       std::sort(gathered->infos.begin(), gathered->infos.end(),
                 [](const auto& a, const auto& b) { return a.world_id() < b.world_id(); });
-      for (auto& i : gathered->infos) *response->add_worlds() = std::move(i);
-      reactor->Finish(Status::OK);
+      for (auto& i : gathered->infos) *call.response.add_worlds() = std::move(i);
+      call.finish(Status::OK);
     });
   }
-  return reactor;
 }
 
-grpc::ServerUnaryReactor* GazecastService::AddCharacter(grpc::CallbackServerContext* context,
-                                                        const pb::AddCharacterRequest* request,
-                                                        pb::AddCharacterResponse*) {
-  const auto base = preset(request->preset());
-  auto command = base ? convert::toCommand(*request, *base)
-                      : gazecast::Status::invalid("preset '" + request->preset() + "' is unknown");
-  return applyCommand(context, request->world_id(), std::move(command),
-                      [](const CommandResult&, WorldHost&) {});
+void GazecastService::handleAddCharacter(
+    Call<pb::AddCharacterRequest, pb::AddCharacterResponse>& call) {
+  const auto& request = call.request;
+  const auto base = preset(request.preset());
+  auto command = base ? convert::toCommand(request, *base)
+                      : gazecast::Status::invalid("preset '" + request.preset() + "' is unknown");
+  applyCommand(call, request.world_id(), std::move(command),
+               [](const CommandResult&, WorldHost&) {});
 }
 
-grpc::ServerUnaryReactor* GazecastService::UpdateProfile(grpc::CallbackServerContext* context,
-                                                         const pb::UpdateProfileRequest* request,
-                                                         pb::UpdateProfileResponse* response) {
+void GazecastService::handleUpdateProfile(
+    Call<pb::UpdateProfileRequest, pb::UpdateProfileResponse>& call) {
+  const auto& request = call.request;
   std::optional<Profile> base;  // "" keeps the current profile as the base
-  if (!request->preset().empty()) base = preset(request->preset());
-  auto command = request->preset().empty() || base
-                     ? convert::toCommand(*request, base)
-                     : gazecast::Status::invalid("preset '" + request->preset() + "' is unknown");
-  return applyCommand(context, request->world_id(), std::move(command),
-                      [response](const CommandResult& r, WorldHost&) {
-                        convert::toProto(std::get<Profile>(r.value), response->mutable_profile());
-                      });
+  if (!request.preset().empty()) base = preset(request.preset());
+  auto command = request.preset().empty() || base
+                     ? convert::toCommand(request, base)
+                     : gazecast::Status::invalid("preset '" + request.preset() + "' is unknown");
+  applyCommand(call, request.world_id(), std::move(command),
+               [&call](const CommandResult& r, WorldHost&) {
+                 convert::toProto(std::get<Profile>(r.value), call.response.mutable_profile());
+               });
 }
 
-grpc::ServerUnaryReactor* GazecastService::SetControllers(grpc::CallbackServerContext* context,
-                                                          const pb::SetControllersRequest* request,
-                                                          pb::SetControllersResponse*) {
-  return applyCommand(context, request->world_id(), convert::toCommand(*request),
-                      [](const CommandResult&, WorldHost&) {});
+void GazecastService::handleSetControllers(
+    Call<pb::SetControllersRequest, pb::SetControllersResponse>& call) {
+  applyCommand(call, call.request.world_id(), convert::toCommand(call.request),
+               [](const CommandResult&, WorldHost&) {});
 }
 
-grpc::ServerUnaryReactor* GazecastService::RemoveCharacter(
-    grpc::CallbackServerContext* context, const pb::RemoveCharacterRequest* request,
-    pb::RemoveCharacterResponse*) {
-  return applyCommand(context, request->world_id(), convert::toCommand(*request),
-                      [](const CommandResult&, WorldHost&) {});
+void GazecastService::handleRemoveCharacter(
+    Call<pb::RemoveCharacterRequest, pb::RemoveCharacterResponse>& call) {
+  applyCommand(call, call.request.world_id(), convert::toCommand(call.request),
+               [](const CommandResult&, WorldHost&) {});
 }
 
-grpc::ServerUnaryReactor* GazecastService::PushSnapshot(grpc::CallbackServerContext* context,
-                                                        const pb::PushSnapshotRequest* request,
-                                                        pb::PushSnapshotResponse* response) {
-  return applyCommand(context, request->world_id(), convert::toCommand(*request),
-                      [response](const CommandResult& r, WorldHost&) {
-                        const auto& applied = std::get<SnapshotResult>(r.value);
-                        response->set_applies_at_tick(r.tick);
-                        response->set_upserted(applied.upserted);
-                        response->set_removed(applied.removed);
-                      });
+void GazecastService::handlePushSnapshot(
+    Call<pb::PushSnapshotRequest, pb::PushSnapshotResponse>& call) {
+  applyCommand(call, call.request.world_id(), convert::toCommand(call.request),
+               [&call](const CommandResult& r, WorldHost&) {
+                 const auto& applied = std::get<SnapshotResult>(r.value);
+                 call.response.set_applies_at_tick(r.tick);
+                 call.response.set_upserted(applied.upserted);
+                 call.response.set_removed(applied.removed);
+               });
 }
 
-grpc::ServerReadReactor<pb::StreamSnapshotsRequest>* GazecastService::StreamSnapshots(
-    grpc::CallbackServerContext* context, pb::StreamSnapshotsResponse* response) {
+grpc::ServerReadReactor<grpc::ByteBuffer>* GazecastService::handleStreamSnapshots(
+    grpc::CallbackServerContext* context, grpc::ByteBuffer* reply) {
+  using RefusedStream = Refused<grpc::ServerReadReactor<grpc::ByteBuffer>>;
   // The world comes from metadata here, as the stream's messages may not be read yet.
   const std::string world_id = routedWorld(context);
   if (world_id.empty()) {
-    return new Refused<grpc::ServerReadReactor<pb::StreamSnapshotsRequest>>(
-        invalid("StreamSnapshots needs 'x-gazecast-world' metadata"));
+    return new RefusedStream(invalid("StreamSnapshots needs 'x-gazecast-world' metadata"));
   }
   auto found = registry_.authorize(context, world_id);
-  if (auto* status = std::get_if<Status>(&found)) {
-    return new Refused<grpc::ServerReadReactor<pb::StreamSnapshotsRequest>>(*status);
-  }
-  return SnapshotStream::start(std::get<HostedWorld>(found).host, response, registry_.openCalls(),
+  if (auto* status = std::get_if<Status>(&found)) return new RefusedStream(*status);
+  return SnapshotStream::start(std::get<HostedWorld>(found).host, reply, registry_.openCalls(),
                                registry_.clientStreams());
 }
 
 // R3, R9: the reply says at once ACCEPTED, LOCK_BUSY or REJECTED.
 template <typename Request, typename Response>
-grpc::ServerUnaryReactor* GazecastService::submit(grpc::CallbackServerContext* context,
-                                                  const Request* request, Response* response) {
-  return applyCommand(
-      context, request->world_id(), convert::toCommand(*request),
-      [request, response](const CommandResult& r, WorldHost& host) {
+void GazecastService::submit(Call<Request, Response>& call) {
+  applyCommand(
+      call, call.request.world_id(), convert::toCommand(call.request),
+      [&call](const CommandResult& r, WorldHost& host) {
         const auto& outcome = std::get<SubmitOutcome>(r.value);
         countOutcome(outcome, host.metrics());
-        convert::toProto(outcome, request->request_id(), r.tick, response->mutable_outcome());
+        convert::toProto(outcome, call.request.request_id(), r.tick,
+                         call.response.mutable_outcome());
       },
       /*is_request=*/true);
 }
 
-grpc::ServerUnaryReactor* GazecastService::Immediate(grpc::CallbackServerContext* context,
-                                                     const pb::ImmediateRequest* request,
-                                                     pb::ImmediateResponse* response) {
-  return submit(context, request, response);
+void GazecastService::handleImmediate(Call<pb::ImmediateRequest, pb::ImmediateResponse>& call) {
+  submit(call);
 }
 
-grpc::ServerUnaryReactor* GazecastService::Monitor(grpc::CallbackServerContext* context,
-                                                   const pb::MonitorRequest* request,
-                                                   pb::MonitorResponse* response) {
-  return submit(context, request, response);
+void GazecastService::handleMonitor(Call<pb::MonitorRequest, pb::MonitorResponse>& call) {
+  submit(call);
 }
 
-grpc::ServerUnaryReactor* GazecastService::Purge(grpc::CallbackServerContext* context,
-                                                 const pb::PurgeRequest* request,
-                                                 pb::PurgeResponse* response) {
-  return applyCommand(
-      context, request->world_id(), convert::toCommand(*request),
-      [response](const CommandResult& r, WorldHost&) {
-        response->set_removed(static_cast<std::uint32_t>(std::get<PurgeResult>(r.value).removed));
-      });
+void GazecastService::handlePurge(Call<pb::PurgeRequest, pb::PurgeResponse>& call) {
+  applyCommand(call, call.request.world_id(), convert::toCommand(call.request),
+               [&call](const CommandResult& r, WorldHost&) {
+                 call.response.set_removed(
+                     static_cast<std::uint32_t>(std::get<PurgeResult>(r.value).removed));
+               });
 }
 
-grpc::ServerUnaryReactor* GazecastService::Step(grpc::CallbackServerContext* context,
-                                                const pb::StepRequest* request,
-                                                pb::StepResponse* response) {
+void GazecastService::handleStep(Call<pb::StepRequest, pb::StepResponse>& call) {
   const std::size_t max_reply_bytes = options_.max_reply_bytes - 1024;  // the reply's framing
-  return onWorld(
-      context, request->world_id(), [request, response, max_reply_bytes](const HostedWorld& world) {
-        WorldHost& host = *world.host;
-        if (host.clock() != ClockMode::kStepped) {
-          return Status(StatusCode::FAILED_PRECONDITION,
-                        "world '" + host.id() + "' is REALTIME; Step needs a STEPPED world");
+  onWorld(call, call.request.world_id(), [&call, max_reply_bytes](const HostedWorld& world) {
+    const pb::StepRequest& request = call.request;
+    pb::StepResponse& response = call.response;
+    WorldHost& host = *world.host;
+    if (host.clock() != ClockMode::kStepped) {
+      return Status(StatusCode::FAILED_PRECONDITION,
+                    "world '" + host.id() + "' is REALTIME; Step needs a STEPPED world");
+    }
+    if (request.ticks() < 1 || request.ticks() > kMaxStepTicks) {
+      return invalid("ticks must be in [1, " + std::to_string(kMaxStepTicks) + "]");
+    }
+    if (!request.return_frames()) {
+      host.runTicks(request.ticks());
+    } else {
+      // Atomic: a reply too large to send leaves the world as it was, with the count that fits.
+      Status too_large;
+      host.tryTicks(request.ticks(), [&](const std::vector<StepResult>& results) {
+        std::size_t bytes = 0, fitting = 0;
+        for (const StepResult& r : results) {
+          toProto(r, response.add_ticks());
+          const std::size_t tick_bytes =
+              response.ticks(response.ticks_size() - 1).ByteSizeLong() + 8;
+          if (bytes + tick_bytes <= max_reply_bytes) fitting += 1;
+          bytes += tick_bytes;
         }
-        if (request->ticks() < 1 || request->ticks() > kMaxStepTicks) {
-          return invalid("ticks must be in [1, " + std::to_string(kMaxStepTicks) + "]");
-        }
-        if (!request->return_frames()) {
-          host.runTicks(request->ticks());
-        } else {
-          // Atomic: a reply too large to send leaves the world as it was, with the count that fits.
-          Status too_large;
-          host.tryTicks(request->ticks(), [&](const std::vector<StepResult>& results) {
-            std::size_t bytes = 0, fitting = 0;
-            for (const StepResult& r : results) {
-              toProto(r, response->add_ticks());
-              const std::size_t tick_bytes =
-                  response->ticks(response->ticks_size() - 1).ByteSizeLong() + 8;
-              if (bytes + tick_bytes <= max_reply_bytes) fitting += 1;
-              bytes += tick_bytes;
-            }
-            if (bytes <= max_reply_bytes) return true;
-            response->clear_ticks();
-            too_large =
-                Status(StatusCode::RESOURCE_EXHAUSTED,
-                       "the reply of " + std::to_string(results.size()) + " ticks would be " +
-                           std::to_string(bytes) + " bytes, over the limit of " +
-                           std::to_string(max_reply_bytes) + "; at most " +
-                           std::to_string(fitting) + " ticks fit (the world did not advance)");
-            return false;
-          });
-          if (!too_large.ok()) return too_large;
-        }
-        response->set_next_tick(host.world().nextTick());
-        return Status::OK;
+        if (bytes <= max_reply_bytes) return true;
+        response.clear_ticks();
+        too_large = Status(StatusCode::RESOURCE_EXHAUSTED,
+                           "the reply of " + std::to_string(results.size()) + " ticks would be " +
+                               std::to_string(bytes) + " bytes, over the limit of " +
+                               std::to_string(max_reply_bytes) + "; at most " +
+                               std::to_string(fitting) + " ticks fit (the world did not advance)");
+        return false;
       });
+      if (!too_large.ok()) return too_large;
+    }
+    response.set_next_tick(host.world().nextTick());
+    return Status::OK;
+  });
 }
 
-grpc::ServerWriteReactor<grpc::ByteBuffer>* GazecastService::Watch(
+grpc::ServerWriteReactor<grpc::ByteBuffer>* GazecastService::handleWatch(
     grpc::CallbackServerContext* context, const grpc::ByteBuffer* raw) {
   using RefusedWatch = Refused<grpc::ServerWriteReactor<grpc::ByteBuffer>>;
   pb::WatchRequest request;
-  {
-    std::vector<grpc::Slice> slices;
-    std::string bytes;
-    if (raw->Dump(&slices).ok()) {
-      for (const auto& slice : slices)
-        bytes.append(reinterpret_cast<const char*>(slice.begin()), slice.size());
-    }
-    if (!request.ParseFromString(bytes)) return new RefusedWatch(invalid("malformed WatchRequest"));
-  }
+  if (Status parsed = parseMessage(*raw, request); !parsed.ok()) return new RefusedWatch(parsed);
   auto found = registry_.authorize(context, request.world_id());
   if (auto* status = std::get_if<Status>(&found)) return new RefusedWatch(*status);
   if (!(request.rate_hz() >= 0.0 && request.rate_hz() <= 1000.0)) {

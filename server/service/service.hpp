@@ -5,6 +5,7 @@
 // (watch_stream, snapshot_stream); the worlds live in the WorldRegistry.
 
 #include "gazecast/v1/service.grpc.pb.h"
+#include "raw_calls.hpp"
 #include "world_registry.hpp"
 
 #include <boost/asio/io_context.hpp>
@@ -28,9 +29,10 @@ struct ServiceOptions {
   std::shared_ptr<Metrics> metrics = std::make_shared<Metrics>();
 };
 
-// Watch is a raw method: its messages are assembled from bytes shared by all watchers.
-class GazecastService final
-    : public pb::Gazecast::WithRawCallbackMethod_Watch<pb::Gazecast::CallbackService> {
+// Every method is raw (raw_calls.hpp): the service parses each request itself, so bytes
+// that are not the request get INVALID_ARGUMENT with a reason, and Watch's messages are
+// assembled from bytes shared by all watchers.
+class GazecastService final : public pb::Gazecast::Service {
  public:
   GazecastService(boost::asio::io_context& io, ServiceOptions options);
 
@@ -46,71 +48,56 @@ class GazecastService final
     return registry_.openCalls().waitIdle(deadline);
   }
 
-  grpc::ServerUnaryReactor* CreateWorld(grpc::CallbackServerContext*, const pb::CreateWorldRequest*,
-                                        pb::CreateWorldResponse*) override;
-  grpc::ServerUnaryReactor* DeleteWorld(grpc::CallbackServerContext*, const pb::DeleteWorldRequest*,
-                                        pb::DeleteWorldResponse*) override;
-  grpc::ServerUnaryReactor* GetWorld(grpc::CallbackServerContext*, const pb::GetWorldRequest*,
-                                     pb::GetWorldResponse*) override;
-  grpc::ServerUnaryReactor* ListWorlds(grpc::CallbackServerContext*, const pb::ListWorldsRequest*,
-                                       pb::ListWorldsResponse*) override;
-  grpc::ServerUnaryReactor* ExportWorld(grpc::CallbackServerContext*, const pb::ExportWorldRequest*,
-                                        pb::ExportWorldResponse*) override;
-  grpc::ServerUnaryReactor* ImportWorld(grpc::CallbackServerContext*, const pb::ImportWorldRequest*,
-                                        pb::ImportWorldResponse*) override;
-  grpc::ServerUnaryReactor* AddCharacter(grpc::CallbackServerContext*,
-                                         const pb::AddCharacterRequest*,
-                                         pb::AddCharacterResponse*) override;
-  grpc::ServerUnaryReactor* UpdateProfile(grpc::CallbackServerContext*,
-                                          const pb::UpdateProfileRequest*,
-                                          pb::UpdateProfileResponse*) override;
-  grpc::ServerUnaryReactor* SetControllers(grpc::CallbackServerContext*,
-                                           const pb::SetControllersRequest*,
-                                           pb::SetControllersResponse*) override;
-  grpc::ServerUnaryReactor* RemoveCharacter(grpc::CallbackServerContext*,
-                                            const pb::RemoveCharacterRequest*,
-                                            pb::RemoveCharacterResponse*) override;
-  grpc::ServerUnaryReactor* PushSnapshot(grpc::CallbackServerContext*,
-                                         const pb::PushSnapshotRequest*,
-                                         pb::PushSnapshotResponse*) override;
-  grpc::ServerReadReactor<pb::StreamSnapshotsRequest>* StreamSnapshots(
-      grpc::CallbackServerContext*, pb::StreamSnapshotsResponse*) override;
-  grpc::ServerUnaryReactor* Immediate(grpc::CallbackServerContext*, const pb::ImmediateRequest*,
-                                      pb::ImmediateResponse*) override;
-  grpc::ServerUnaryReactor* Monitor(grpc::CallbackServerContext*, const pb::MonitorRequest*,
-                                    pb::MonitorResponse*) override;
-  grpc::ServerUnaryReactor* Purge(grpc::CallbackServerContext*, const pb::PurgeRequest*,
-                                  pb::PurgeResponse*) override;
-  grpc::ServerUnaryReactor* Step(grpc::CallbackServerContext*, const pb::StepRequest*,
-                                 pb::StepResponse*) override;
-  grpc::ServerWriteReactor<grpc::ByteBuffer>* Watch(grpc::CallbackServerContext*,
-                                                    const grpc::ByteBuffer*) override;
-
  private:
+  // The unary handlers, each called with its request parsed (named apart from the
+  // generated synchronous methods, which they would hide).
+  void handleCreateWorld(Call<pb::CreateWorldRequest, pb::CreateWorldResponse>& call);
+  void handleDeleteWorld(Call<pb::DeleteWorldRequest, pb::DeleteWorldResponse>& call);
+  void handleGetWorld(Call<pb::GetWorldRequest, pb::GetWorldResponse>& call);
+  void handleListWorlds(Call<pb::ListWorldsRequest, pb::ListWorldsResponse>& call);
+  void handleExportWorld(Call<pb::ExportWorldRequest, pb::ExportWorldResponse>& call);
+  void handleImportWorld(Call<pb::ImportWorldRequest, pb::ImportWorldResponse>& call);
+  void handleAddCharacter(Call<pb::AddCharacterRequest, pb::AddCharacterResponse>& call);
+  void handleUpdateProfile(Call<pb::UpdateProfileRequest, pb::UpdateProfileResponse>& call);
+  void handleSetControllers(Call<pb::SetControllersRequest, pb::SetControllersResponse>& call);
+  void handleRemoveCharacter(Call<pb::RemoveCharacterRequest, pb::RemoveCharacterResponse>& call);
+  void handlePushSnapshot(Call<pb::PushSnapshotRequest, pb::PushSnapshotResponse>& call);
+  void handleImmediate(Call<pb::ImmediateRequest, pb::ImmediateResponse>& call);
+  void handleMonitor(Call<pb::MonitorRequest, pb::MonitorResponse>& call);
+  void handlePurge(Call<pb::PurgeRequest, pb::PurgeResponse>& call);
+  void handleStep(Call<pb::StepRequest, pb::StepResponse>& call);
+  // The streaming ones, whose reactors parse each message they read.
+  grpc::ServerReadReactor<grpc::ByteBuffer>* handleStreamSnapshots(
+      grpc::CallbackServerContext* context, grpc::ByteBuffer* reply);
+  grpc::ServerWriteReactor<grpc::ByteBuffer>* handleWatch(grpc::CallbackServerContext* context,
+                                                          const grpc::ByteBuffer* request);
+
+  /// Registers `handler` as the raw handler of the method taking `Request`.
+  template <typename Request, typename Response>
+  void serve(void (GazecastService::*handler)(Call<Request, Response>&));
+  /// The index of the method taking `request_type` in gazecast.v1.Gazecast.
+  int methodIndex(const google::protobuf::Descriptor* request_type);
+
   std::optional<Profile> preset(const std::string& name) const;
   pb::WorldInfo info(const HostedWorld& world) const;
 
   /// The shape of every call on a world: authorize, then run `work` on the world's strand
   /// (unless the world is closed or over its call budget) and finish with its status.
   template <typename Work>
-  grpc::ServerUnaryReactor* onWorld(grpc::CallbackServerContext* context,
-                                    const std::string& world_id, Work work,
-                                    bool is_request = false);
+  void onWorld(UnaryCall& call, const std::string& world_id, Work work, bool is_request = false);
   /// A command handler: onWorld, applying `command` (or refusing why it could not be
   /// converted) and handing the core's result to `answer`.
   template <typename C, typename Answer>
-  grpc::ServerUnaryReactor* applyCommand(grpc::CallbackServerContext* context,
-                                         const std::string& world_id,
-                                         std::variant<C, Status> command, Answer answer,
-                                         bool is_request = false);
+  void applyCommand(UnaryCall& call, const std::string& world_id, std::variant<C, Status> command,
+                    Answer answer, bool is_request = false);
 
   /// Immediate and Monitor: applyCommand, answering with the request's outcome.
   template <typename Request, typename Response>
-  grpc::ServerUnaryReactor* submit(grpc::CallbackServerContext* context, const Request* request,
-                                   Response* response);
+  void submit(Call<Request, Response>& call);
 
   ServiceOptions options_;
   WorldRegistry registry_;
+  int served_ = 0;  ///< unary methods registered by serve()
 };
 
 }  // namespace gazecast::service

@@ -2,24 +2,24 @@
 
 #include "auth.hpp"
 #include "convert.hpp"
+#include "raw_calls.hpp"
 
 namespace gazecast::service {
 
-SnapshotStream* SnapshotStream::start(std::shared_ptr<WorldHost> host,
-                                      v1::StreamSnapshotsResponse* response, OpenCalls& open_calls,
-                                      ClientStreams& registry) {
-  auto stream = std::make_shared<SnapshotStream>(std::move(host), response, open_calls);
+SnapshotStream* SnapshotStream::start(std::shared_ptr<WorldHost> host, grpc::ByteBuffer* reply,
+                                      OpenCalls& open_calls, ClientStreams& registry) {
+  auto stream = std::make_shared<SnapshotStream>(std::move(host), reply, open_calls);
   stream->self_ = stream;
   registry.add(stream);
   stream->host_->post([stream] {
-    if (!stream->finished_) stream->StartRead(&stream->request_);
+    if (!stream->finished_) stream->StartRead(&stream->read_);
   });
   return stream.get();
 }
 
-SnapshotStream::SnapshotStream(std::shared_ptr<WorldHost> host,
-                               v1::StreamSnapshotsResponse* response, OpenCalls& open_calls)
-    : open_call_(open_calls), host_(std::move(host)), response_(response) {}
+SnapshotStream::SnapshotStream(std::shared_ptr<WorldHost> host, grpc::ByteBuffer* reply,
+                               OpenCalls& open_calls)
+    : open_call_(open_calls), host_(std::move(host)), reply_(reply) {}
 
 void SnapshotStream::OnReadDone(bool ok) {
   if (!ok) {
@@ -36,6 +36,7 @@ void SnapshotStream::end(const grpc::Status& status) {
 void SnapshotStream::finish(const grpc::Status& status) {
   if (finished_) return;
   finished_ = true;
+  if (status.ok()) serialiseMessage(response_, *reply_);
   Finish(status);
 }
 
@@ -50,8 +51,13 @@ void SnapshotStream::apply() {
     finish({grpc::StatusCode::UNAVAILABLE, "world '" + host_->id() + "' is closed"});
     return;
   }
-  const std::string where = "snapshot " + std::to_string(response_->applied()) + ": ";
-  const std::string& named = request_.snapshot().world_id();
+  const std::string where = "snapshot " + std::to_string(response_.applied()) + ": ";
+  v1::StreamSnapshotsRequest request;
+  if (grpc::Status parsed = parseMessage(read_, request, where); !parsed.ok()) {
+    finish(parsed);
+    return;
+  }
+  const std::string& named = request.snapshot().world_id();
   if (!named.empty() && named != host_->id()) {
     // The stream is routed by its metadata; a message for another world would land here.
     finish({grpc::StatusCode::INVALID_ARGUMENT, where + "world_id '" + named +
@@ -59,7 +65,7 @@ void SnapshotStream::apply() {
                                                     " '" + host_->id() + "'"});
     return;
   }
-  auto snapshot = convert::toCommand(request_.snapshot());
+  auto snapshot = convert::toCommand(request.snapshot());
   if (auto* refused = std::get_if<Status>(&snapshot)) {
     finish(convert::toGrpc(refused->prefixed(where)));
     return;
@@ -69,9 +75,9 @@ void SnapshotStream::apply() {
     finish(convert::toGrpc(result.status.prefixed(where)));
     return;
   }
-  response_->set_applied(response_->applied() + 1);
-  response_->set_last_applies_at_tick(result.tick);
-  StartRead(&request_);
+  response_.set_applied(response_.applied() + 1);
+  response_.set_last_applies_at_tick(result.tick);
+  StartRead(&read_);
 }
 
 }  // namespace gazecast::service

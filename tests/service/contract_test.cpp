@@ -5,6 +5,10 @@
 
 #include "grpc/health/v1/health.grpc.pb.h"
 
+#include <grpcpp/generic/generic_stub.h>
+
+#include <future>
+
 #include <gtest/gtest.h>
 
 namespace gazecast {
@@ -37,6 +41,31 @@ class ContractTest : public ServiceTest {
     change(request);
     pb::ImmediateResponse response;
     return stub_->Immediate(with(token_).get(), request, &response);
+  }
+  /// Watches `characters` of "w": the status the stream ends with before any message.
+  grpc::Status watchRefusal(const std::vector<std::string>& characters) {
+    pb::WatchRequest request;
+    request.set_world_id("w");
+    for (const auto& c : characters) request.add_character_ids(c);
+    auto context = with(token_);
+    auto reader = stub_->Watch(context.get(), request);
+    pb::WatchResponse message;
+    EXPECT_FALSE(reader->Read(&message));
+    return reader->Finish();
+  }
+  /// Streams a snapshot adding a cup to "w", then `second`: the status the stream ends with.
+  grpc::Status streamCupThen(const pb::StreamSnapshotsRequest& second) {
+    auto context = with(token_);
+    context->AddMetadata("x-gazecast-world", "w");
+    pb::StreamSnapshotsResponse response;
+    auto writer = stub_->StreamSnapshots(context.get(), &response);
+    pb::StreamSnapshotsRequest cup;
+    cup.mutable_snapshot()->set_world_id("w");
+    convert::toProto(sphere("cup", {1, 1, 3}), cup.mutable_snapshot()->add_objects());
+    EXPECT_TRUE(writer->Write(cup));
+    writer->Write(second);
+    writer->WritesDone();
+    return writer->Finish();
   }
   std::string token_;
 };
@@ -90,34 +119,16 @@ TEST_F(ContractTest, IdsAreBoundedAndPlain) {
 }
 
 TEST_F(ContractTest, WatchingAnUnknownCharacterIsNotFound) {
-  pb::WatchRequest request;
-  request.set_world_id("w");
-  request.add_character_ids("c");
-  request.add_character_ids("nobody");
-  auto context = with(token_);
-  auto reader = stub_->Watch(context.get(), request);
-  pb::WatchResponse message;
-  EXPECT_FALSE(reader->Read(&message));
-  const grpc::Status status = reader->Finish();
+  const grpc::Status status = watchRefusal({"c", "nobody"});
   EXPECT_EQ(status.error_code(), StatusCode::NOT_FOUND);
   EXPECT_TRUE(says(status, "character 'nobody' is not in world 'w'")) << status.error_message();
 }
 
 TEST_F(ContractTest, EveryStreamedSnapshotMustNameTheRoutedWorld) {
-  auto context = with(token_);
-  context->AddMetadata("x-gazecast-world", "w");
-  pb::StreamSnapshotsResponse response;
-  auto writer = stub_->StreamSnapshots(context.get(), &response);
-  pb::StreamSnapshotsRequest ok;
-  ok.mutable_snapshot()->set_world_id("w");
-  convert::toProto(sphere("cup", {1, 1, 3}), ok.mutable_snapshot()->add_objects());
-  ASSERT_TRUE(writer->Write(ok));
   pb::StreamSnapshotsRequest elsewhere;
   elsewhere.mutable_snapshot()->set_world_id("v");
   elsewhere.mutable_snapshot()->add_removed_object_ids("ball");
-  writer->Write(elsewhere);
-  writer->WritesDone();
-  const grpc::Status status = writer->Finish();
+  const grpc::Status status = streamCupThen(elsewhere);
   EXPECT_EQ(status.error_code(), StatusCode::INVALID_ARGUMENT);
   EXPECT_TRUE(says(status, "snapshot 1: world_id 'v' differs")) << status.error_message();
   // The first message was applied (the cup), nothing of the refused one (the ball stays).
@@ -126,6 +137,57 @@ TEST_F(ContractTest, EveryStreamedSnapshotMustNameTheRoutedWorld) {
   pb::GetWorldResponse got;
   ASSERT_TRUE(stub_->GetWorld(with(token_).get(), get, &got).ok());
   EXPECT_EQ(got.world().object_count(), 2u);
+}
+
+// Bytes that are not the request: a field tag with a varint that never ends.
+const std::string kGarbage = "\x0a\xff\xff\xff\xff\xff\xff\xff\xff\xff\xff\xff";
+
+TEST_F(ContractTest, BytesThatAreNotTheRequestAreInvalidArgumentForEveryUnaryMethod) {
+  const auto* service = pb::WatchRequest::descriptor()->file()->FindServiceByName("Gazecast");
+  grpc::GenericStub generic(channel_);
+  int unary = 0;
+  for (int i = 0; i < service->method_count(); ++i) {
+    const auto* method = service->method(i);
+    if (method->client_streaming() || method->server_streaming()) continue;
+    unary += 1;
+    const std::string path = "/gazecast.v1.Gazecast/" + method->name();
+    grpc::Slice slice(kGarbage);
+    const grpc::ByteBuffer request(&slice, 1);
+    grpc::ByteBuffer reply;
+    std::promise<grpc::Status> done;
+    auto context = with(token_);
+    generic.UnaryCall(context.get(), path, grpc::StubOptions(), &request, &reply,
+                      [&done](grpc::Status status) { done.set_value(std::move(status)); });
+    const grpc::Status status = done.get_future().get();
+    EXPECT_EQ(status.error_code(), StatusCode::INVALID_ARGUMENT) << path;
+    EXPECT_TRUE(says(status, "are not a " + method->input_type()->full_name()))
+        << path << ": " << status.error_message();
+  }
+  EXPECT_EQ(unary, 15);
+}
+
+TEST_F(ContractTest, AStringThatIsNotUtf8IsInvalidArgument) {
+  // The C++ client sends a proto3 string as it is (logging a complaint); the server must not.
+  const grpc::Status status =
+      immediateWith([](pb::ImmediateRequest& r) { r.set_request_id("bad\xff\xfe"); });
+  EXPECT_EQ(status.error_code(), StatusCode::INVALID_ARGUMENT);
+  EXPECT_TRUE(says(status, "are not a gazecast.v1.ImmediateRequest")) << status.error_message();
+}
+
+TEST_F(ContractTest, AWatchRequestThatDoesNotParseIsInvalidArgument) {
+  const grpc::Status status = watchRefusal({"c\xff"});
+  EXPECT_EQ(status.error_code(), StatusCode::INVALID_ARGUMENT);
+  EXPECT_TRUE(says(status, "are not a gazecast.v1.WatchRequest")) << status.error_message();
+}
+
+TEST_F(ContractTest, AStreamedSnapshotThatDoesNotParseEndsTheStreamWithItsPlace) {
+  pb::StreamSnapshotsRequest bad;
+  convert::toProto(sphere("mug\xff", {1, 1, 3}), bad.mutable_snapshot()->add_objects());
+  const grpc::Status status = streamCupThen(bad);
+  EXPECT_EQ(status.error_code(), StatusCode::INVALID_ARGUMENT);
+  EXPECT_TRUE(says(status, "snapshot 1: the")) << status.error_message();
+  EXPECT_TRUE(says(status, "are not a gazecast.v1.StreamSnapshotsRequest"))
+      << status.error_message();
 }
 
 TEST_F(ContractTest, HealthAnswersForTheServiceByName) {
