@@ -6,6 +6,7 @@ option(GAZECAST_BUILD_BENCH "Build the Google Benchmark programs in bench/" OFF)
 option(GAZECAST_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(GAZECAST_WERROR "Treat warnings in gazecast's own code as errors (the ci presets)" OFF)
 option(GAZECAST_BUILD_SERVICE "Build the gRPC service, server and clients" ON)
+option(GAZECAST_FUZZ "Build the libFuzzer targets in tests/fuzz (Clang)" OFF)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -32,6 +33,15 @@ if(GAZECAST_SANITIZE)
   target_compile_options(gazecast_options INTERFACE
     -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
   target_link_options(gazecast_options INTERFACE -fsanitize=address,undefined)
+endif()
+if(GAZECAST_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "GAZECAST_FUZZ needs Clang (libFuzzer): -DCMAKE_CXX_COMPILER=clang++")
+  endif()
+  # Coverage for the fuzzers' guidance in all of gazecast's code; the fuzz targets link
+  # libFuzzer's main themselves.
+  target_compile_options(gazecast_options INTERFACE -fsanitize=fuzzer-no-link)
+  target_link_options(gazecast_options INTERFACE -fsanitize=fuzzer-no-link)
 endif()
 
 add_subdirectory(server/core)

@@ -85,3 +85,7 @@ if(GAZECAST_BUILD_SERVICE)
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/clients/docker_recipe.sh ${PROJECT_BINARY_DIR})
   set_tests_properties(clients.docker_recipe PROPERTIES LABELS clients TIMEOUT 60)
 endif()
+
+if(GAZECAST_FUZZ)
+  add_subdirectory(fuzz)
+endif()

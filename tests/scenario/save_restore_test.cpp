@@ -10,6 +10,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cstring>
 #include <sstream>
 
 namespace gazecast {
@@ -101,6 +102,43 @@ TEST(SaveRestoreTest, BytesThatAreNotASavedWorldAreRefused) {
     EXPECT_EQ(refused(flipped), "saved world fails its checksum") << at;
   }
   EXPECT_EQ(refused(saved), "");
+}
+
+// Bytes with a valid checksum but a corrupt state (the request fuzzer's first find: a bool
+// read as 153): every byte of a saved world's state set in turn to values no bool or enum
+// holds, the checksum made right again. Each is refused or restores a world that steps;
+// under the sanitizers nothing reads an impossible value.
+TEST(SaveRestoreTest, ACorruptStateBehindAValidChecksumIsRefusedOrHarmless) {
+  World world;
+  CharacterDef def;
+  def.id = "c";
+  def.controllers = defaultControllers();
+  ASSERT_TRUE(testing::addCharacter(world, def).ok());
+  ASSERT_TRUE(testing::putObject(world, testing::sphereAt("ball", {0, 1.5, 5})).ok());
+  ASSERT_TRUE(testing::submitMonitor(world, "c", testing::objectRequest("m", "ball")).status.ok());
+  for (int i = 0; i < 30; ++i) world.step();  // a look under way, awareness, a monitor
+  const std::string saved = world.save();
+  constexpr std::size_t kHeader = 16, kChecksum = 8;
+  int refused = 0, restored = 0;
+  for (std::size_t at = kHeader; at < saved.size() - kChecksum; ++at) {
+    for (const int value : {0x02, 0x99, 0xff}) {
+      std::string corrupt = saved;
+      corrupt[at] = static_cast<char>(value);
+      const std::string_view payload(corrupt.data() + kHeader, saved.size() - kHeader - kChecksum);
+      const std::uint64_t checksum = checksum64(payload);
+      std::memcpy(corrupt.data() + saved.size() - kChecksum, &checksum, kChecksum);
+      auto r = World::restore(corrupt);
+      if (auto* w = std::get_if<World>(&r)) {
+        ++restored;
+        for (int i = 0; i < 3; ++i) w->step();
+      } else {
+        ++refused;
+      }
+    }
+  }
+  // Both happen: many bytes are free (positions, times), many are not (counts, bools, enums).
+  EXPECT_GT(refused, 100);
+  EXPECT_GT(restored, 100);
 }
 
 }  // namespace

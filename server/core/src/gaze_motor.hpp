@@ -54,6 +54,7 @@ class GazeMotor {
 
  private:
   enum class HeadMode { kHold, kCentre, kStay, kTrack };
+  friend constexpr HeadMode enumLast(HeadMode) { return HeadMode::kTrack; }  // state_io.hpp
   struct EyeGoal {
     double left_yaw_deg, right_yaw_deg, pitch_deg;
   };

@@ -34,8 +34,8 @@ void Rng::save(StateWriter& out) const {
 }
 void Rng::load(StateReader& in) {
   in.raw(s_, sizeof s_);
-  in.raw(&spare_, sizeof spare_);
-  in.raw(&has_spare_, sizeof has_spare_);
+  transfer(in, spare_);
+  transfer(in, has_spare_);  // checked: a bool is 0 or 1
 }
 
 template <typename A>

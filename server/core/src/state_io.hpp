@@ -5,6 +5,7 @@
 // bytes) walks them. Raw bits, little-endian hosts; doubles keep every bit.
 
 #include "gazecast/command.hpp"
+#include "gazecast/controllers.hpp"
 #include "gazecast/types.hpp"
 
 #include <cstdint>
@@ -71,9 +72,40 @@ class StateReader {
 
 // The value types, field by field.
 
+// The last value of each enum the state holds (found by argument-dependent lookup; a
+// class's private enum declares its own as a hidden friend). Reading past it fails the
+// read, as does a bool that is neither 0 nor 1: corrupt or hostile bytes never give a
+// value the code cannot handle.
+constexpr TargetKind enumLast(TargetKind) { return TargetKind::kLocal; }
+constexpr Glance enumLast(Glance) { return Glance::kGaze; }
+constexpr Source enumLast(Source) { return Source::kPeripheral; }
+constexpr LookClass enumLast(LookClass) { return LookClass::kGaze; }
+constexpr Phase enumLast(Phase) { return Phase::kFixating; }
+constexpr EventKind enumLast(EventKind) { return EventKind::kCancelled; }
+constexpr Reason enumLast(Reason) { return Reason::kWorldDeleted; }
+constexpr ControllerKind enumLast(ControllerKind) { return ControllerKind::kTag; }
+constexpr PurgeFilter::By enumLast(PurgeFilter::By) { return PurgeFilter::By::kTarget; }
+
 template <typename A, typename T>
 requires(std::is_arithmetic_v<T> || std::is_enum_v<T>) void transfer(A& a, T& v) {
-  a.raw(&v, sizeof v);
+  if constexpr (A::kReads && (std::is_enum_v<T> || std::is_same_v<T, bool>)) {
+    using Bits = typename std::conditional_t<std::is_enum_v<T>, std::underlying_type<T>,
+                                             std::type_identity<unsigned char>>::type;
+    static_assert(sizeof(Bits) == sizeof(T));
+    Bits bits{};
+    a.raw(&bits, sizeof bits);
+    Bits last = 1;
+    if constexpr (std::is_enum_v<T>) last = static_cast<Bits>(enumLast(T{}));
+    bool below = false;
+    if constexpr (std::is_signed_v<Bits>) below = bits < 0;
+    if (below || bits > last) {
+      a.fail();
+      bits = 0;
+    }
+    v = static_cast<T>(bits);
+  } else {
+    a.raw(&v, sizeof v);
+  }
 }
 
 template <typename A>

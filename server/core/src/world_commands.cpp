@@ -12,8 +12,12 @@
 namespace gazecast {
 namespace {
 
-bool finite(const Vec3& v) {
-  return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
+constexpr const char* kPositionLimit = "position_m must be finite, within +-1000000 m";
+constexpr const char* kVelocityLimit = "velocity_m_s must be finite, within +-10000 m/s";
+
+// Finite, every component within +-limit (false for NaN).
+bool within(const Vec3& v, double limit) {
+  return std::abs(v.x) <= limit && std::abs(v.y) <= limit && std::abs(v.z) <= limit;
 }
 
 std::string quoted(const std::string& id) { return "'" + id + "'"; }
@@ -42,15 +46,15 @@ Status notFound(const std::string& character) {
 Status checkObjectState(const ObjectState& o) {
   if (Status s = checkId("object id", o.id); !s.ok()) return s;
   const std::string where = "object " + quoted(o.id) + ": ";
-  if (!finite(o.position_m)) return Status::invalid(where + "position_m must be finite");
-  if (!finite(o.velocity_m_s)) return Status::invalid(where + "velocity_m_s must be finite");
+  if (!within(o.position_m, kMaxCoordinateM)) return Status::invalid(where + kPositionLimit);
+  if (!within(o.velocity_m_s, kMaxSpeedMS)) return Status::invalid(where + kVelocityLimit);
   if (const auto* s = std::get_if<Sphere>(&o.shape)) {
-    if (!(std::isfinite(s->radius_m) && s->radius_m > 0.0))
-      return Status::invalid(where + "sphere radius_m must be > 0");
+    if (!(s->radius_m > 0.0 && s->radius_m <= kMaxSizeM))
+      return Status::invalid(where + "sphere radius_m must be in (0, 10000]");
   } else {
     const Vec3 h = std::get<Box>(o.shape).half_extents_m;
-    if (!finite(h) || h.x <= 0.0 || h.y <= 0.0 || h.z <= 0.0) {
-      return Status::invalid(where + "box half_extents_m must all be > 0");
+    if (!within(h, kMaxSizeM) || h.x <= 0.0 || h.y <= 0.0 || h.z <= 0.0) {
+      return Status::invalid(where + "box half_extents_m must all be in (0, 10000]");
     }
   }
   if (!(o.interest >= 0.0 && o.interest <= 1.0))
@@ -65,8 +69,8 @@ Status checkObjectState(const ObjectState& o) {
 
 Status checkBodyPose(const BodyPose& b, const std::string& character) {
   const std::string where = characterPlace(character);
-  if (!finite(b.position_m)) return Status::invalid(where + "position_m must be finite");
-  if (!finite(b.velocity_m_s)) return Status::invalid(where + "velocity_m_s must be finite");
+  if (!within(b.position_m, kMaxCoordinateM)) return Status::invalid(where + kPositionLimit);
+  if (!within(b.velocity_m_s, kMaxSpeedMS)) return Status::invalid(where + kVelocityLimit);
   if (!std::isfinite(b.heading_deg)) return Status::invalid(where + "heading_deg must be finite");
   if (!(std::isfinite(b.eye_height_m) && b.eye_height_m > 0.0 &&
         b.eye_height_m <= kMaxEyeHeightM)) {
@@ -84,11 +88,12 @@ Status checkTarget(const Target& t, const std::string& where) {
     case TargetKind::kObject:
       return checkId("target object id", t.object_id).prefixed(where);
     case TargetKind::kLocation:
-      if (!finite(t.point)) return Status::invalid(where + "target location must be finite");
+      if (!within(t.point, kMaxCoordinateM))
+        return Status::invalid(where + "target location must be finite, within +-1000000 m");
       return {};
     case TargetKind::kLocal:
-      if (!finite(t.point) || glm::length(t.point) < 1e-9) {
-        return Status::invalid(where + "target local direction must be finite and non-zero");
+      if (!within(t.point, kMaxCoordinateM) || glm::length(t.point) < 1e-9) {
+        return Status::invalid(where + "target local direction must be non-zero, within +-1000000");
       }
       return {};
   }

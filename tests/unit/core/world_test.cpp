@@ -162,6 +162,35 @@ TEST(WorldApplyTest, IdsAreBoundedAndPlain) {
   EXPECT_EQ(purge(world, "walker", byRequester("bad requester")), -1);
 }
 
+// Every vector and size a client sends is bounded, so the model's arithmetic stays finite
+// (the request fuzzer's second find: a body moving at -5.4e199 m/s made the threat lane's
+// query radius infinite).
+TEST(WorldApplyTest, PositionsSpeedsAndSizesAreBounded) {
+  World world = withWalker();
+  const auto place = [&](Vec3 at, Vec3 velocity, double radius) {
+    ObjectState o = sphereAt("o", at);
+    o.velocity_m_s = velocity;
+    o.shape = Sphere{radius};
+    return putObject(world, o);
+  };
+  EXPECT_TRUE(place({kMaxCoordinateM, 0, -kMaxCoordinateM}, {0, 0, kMaxSpeedMS}, kMaxSizeM).ok());
+  EXPECT_EQ(place({kMaxCoordinateM * 1.01, 0, 0}, {}, 1).message(),
+            "objects[0]: object 'o': position_m must be finite, within +-1000000 m");
+  EXPECT_EQ(place({0, 0, 0}, {-5.4e199, 0, 0}, 1).message(),
+            "objects[0]: object 'o': velocity_m_s must be finite, within +-10000 m/s");
+  EXPECT_EQ(place({0, 0, 0}, {}, kMaxSizeM * 2).message(),
+            "objects[0]: object 'o': sphere radius_m must be in (0, 10000]");
+  BodyPose fast;
+  fast.velocity_m_s = {0, 0, -5.4e199};
+  EXPECT_EQ(setBody(world, "walker", fast).message(),
+            "bodies[0]: character 'walker': velocity_m_s must be finite, within +-10000 m/s");
+  BodyPose far;
+  far.position_m = {0, std::numeric_limits<double>::max(), 0};
+  EXPECT_EQ(setBody(world, "walker", far).code(), StatusCode::kInvalid);
+  EXPECT_EQ(submitImmediate(world, "walker", locationRequest("i", {1e300, 0, 1})).status.code(),
+            StatusCode::kInvalid);
+}
+
 // A second submission with a live request's id is refused with an event that says it is
 // the refused twin's, so a client never takes it for the live request's own end.
 TEST(WorldApplyTest, ADuplicateSubmissionIsToldApartFromTheLiveRequest) {

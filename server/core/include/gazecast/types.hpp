@@ -48,6 +48,13 @@ inline constexpr std::string_view kIdPunctuation = "._-:";
 
 inline constexpr double kMaxEyeHeightM = 10.0;  ///< BodyPose::eye_height_m limit
 inline constexpr double kMaxIpdM = 0.2;         ///< BodyPose::ipd_m limit
+/// The world's extent: every coordinate of a position, a location target or a direction is
+/// within +-kMaxCoordinateM; every velocity component within +-kMaxSpeedMS; every radius
+/// and half extent at most kMaxSizeM. So the model's arithmetic stays finite and exact
+/// enough (doubles keep 0.1 nm at 1,000 km), whatever a client sends.
+inline constexpr double kMaxCoordinateM = 1e6;
+inline constexpr double kMaxSpeedMS = 1e4;
+inline constexpr double kMaxSizeM = 1e4;
 
 /// A character's body pose, owned by the client (the core never steers the body).
 struct BodyPose {

@@ -1,0 +1,147 @@
+// Writes the fuzz targets' seed corpora (committed in corpus/): every shipped scene for the
+// scene fuzzer; for the request fuzzer, the calls that replay each scene (its first byte
+// picking the path, as request_paths.hpp orders them), a saved world's payload and an
+// ImportWorld of it; for the sequence fuzzer, random byte strings of a few lengths.
+//   seed_writer SCENES_DIR CORPUS_DIR
+
+#include "request_paths.hpp"
+#include "rng.hpp"
+#include "scene_calls.hpp"
+
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <set>
+
+namespace {
+
+namespace fs = std::filesystem;
+using gazecast::fuzz::requestPaths;
+
+void write(const fs::path& path, const std::string& bytes) {
+  std::ofstream(path, std::ios::binary) << bytes;
+}
+
+// The request fuzzer's input for `rpc`'s message `bytes`.
+std::string requestInput(const std::string& rpc, const std::string& bytes) {
+  const auto& paths = requestPaths();
+  for (std::size_t i = 0; i < paths.size(); ++i) {
+    if (paths[i].rpc == rpc) return std::string(1, static_cast<char>(i)) + bytes;
+  }
+  return {};
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc != 3) {
+    std::cerr << "usage: seed_writer SCENES_DIR CORPUS_DIR\n";
+    return 2;
+  }
+  const fs::path scenes = argv[1], corpus = argv[2];
+  for (const char* target : {"scene_fuzzer", "request_fuzzer", "sequence_fuzzer"}) {
+    fs::remove_all(corpus / target);
+    fs::create_directories(corpus / target);
+  }
+  std::set<std::string> written;
+  std::map<std::string, int> per_rpc;  // a few of each kind: Step calls repeat
+  std::set<fs::path> scene_files;
+  for (const auto& entry : fs::directory_iterator(scenes)) {
+    if (entry.path().extension() == ".json") scene_files.insert(entry.path());
+  }
+  for (const fs::path& file : scene_files) {
+    fs::copy_file(file, corpus / "scene_fuzzer" / file.filename());
+    auto loaded = gazecast::loadSceneFile(file.string());
+    const auto& scene = std::get<gazecast::Scene>(loaded);
+    auto settings = gazecast::resolveRunSettings(scene, {});
+    for (const auto& call :
+         gazecast::app::sceneCalls(scene, std::get<gazecast::RunSettings>(settings), "w")) {
+      const std::string input = requestInput(call.rpc, call.request->SerializeAsString());
+      if (input.empty() || per_rpc[call.rpc] >= 6 || !written.insert(input).second) continue;
+      write(corpus / "request_fuzzer" / (call.rpc + "-" + std::to_string(per_rpc[call.rpc]++)),
+            input);
+    }
+  }
+  // Calls on the fuzzers' own world (request_paths.hpp: c0, c1, o0..o3), one of each kind
+  // the scenes do not make.
+  namespace pb = gazecast::v1;
+  const auto seed = [&](const std::string& rpc, const google::protobuf::Message& message) {
+    write(corpus / "request_fuzzer" / (rpc + "-own"),
+          requestInput(rpc, message.SerializeAsString()));
+  };
+  pb::ImmediateRequest immediate;
+  immediate.set_world_id("w");
+  immediate.set_character_id("c0");
+  immediate.set_request_id("i1");
+  immediate.set_requester("nav");
+  immediate.mutable_target()->set_object_id("o1");
+  immediate.set_glance(pb::GLANCE_GLANCE);
+  seed("Immediate", immediate);
+  pb::MonitorRequest monitor;
+  monitor.set_world_id("w");
+  monitor.set_character_id("c1");
+  monitor.set_request_id("m1");
+  monitor.mutable_target()->mutable_location_m()->set_z(4);
+  seed("Monitor", monitor);
+  pb::PurgeRequest purge;
+  purge.set_world_id("w");
+  purge.set_character_id("c1");
+  purge.set_request_id("m0");
+  seed("Purge", purge);
+  pb::UpdateProfileRequest profile;
+  profile.set_world_id("w");
+  profile.set_character_id("c0");
+  profile.set_preset("default");
+  seed("UpdateProfile", profile);
+  pb::RemoveCharacterRequest remove;
+  remove.set_world_id("w");
+  remove.set_character_id("c1");
+  seed("RemoveCharacter", remove);
+  pb::StreamSnapshotsRequest streamed;
+  streamed.mutable_snapshot()->set_world_id("w");
+  streamed.mutable_snapshot()->add_removed_object_ids("o2");
+  auto* cup = streamed.mutable_snapshot()->add_objects();
+  cup->set_id("o0");
+  cup->mutable_position_m()->set_z(3);
+  cup->mutable_shape()->mutable_sphere()->set_radius_m(0.1);
+  seed("StreamSnapshots", streamed);
+  pb::GetWorldRequest get;
+  get.set_world_id("w");
+  get.set_include_state(true);
+  seed("GetWorld", get);
+  pb::DeleteWorldRequest deleted;
+  deleted.set_world_id("w");
+  seed("DeleteWorld", deleted);
+  seed("ListWorlds", pb::ListWorldsRequest());
+  pb::ExportWorldRequest exported;
+  exported.set_world_id("w");
+  seed("ExportWorld", exported);
+  pb::WatchRequest watch;
+  watch.set_world_id("w");
+  watch.add_character_ids("c0");
+  watch.add_requesters("nav");
+  watch.set_rate_hz(30);
+  seed("Watch", watch);
+
+  // A saved world: its payload for "restore", and as a checkpoint for ImportWorld.
+  const std::string& saved = gazecast::fuzz::baseWorld();
+  write(corpus / "request_fuzzer" / "restore-0",
+        requestInput("restore", saved.substr(16, saved.size() - 24)));
+  gazecast::v1::ImportWorldRequest import;
+  import.set_checkpoint(gazecast::service::encodeCheckpoint(
+      {"w", "token", gazecast::service::ClockMode::kStepped, saved}));
+  write(corpus / "request_fuzzer" / "ImportWorld-0",
+        requestInput("ImportWorld", import.SerializeAsString()));
+
+  gazecast::Rng rng(1, "fuzz-seeds");
+  for (std::size_t length : {8, 16, 32, 64, 128, 256, 512}) {
+    for (int n = 0; n < 3; ++n) {
+      std::string bytes(length, '\0');
+      for (char& b : bytes) b = static_cast<char>(rng.next() & 0xff);
+      write(corpus / "sequence_fuzzer" / (std::to_string(length) + "-" + std::to_string(n)), bytes);
+    }
+  }
+  std::cout << "seeds written to " << corpus << "\n";
+  return 0;
+}
