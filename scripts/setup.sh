@@ -5,6 +5,7 @@ set -euo pipefail
 
 packages=(
   build-essential g++ cmake ninja-build pkg-config clang-format
+  clang libfuzzer-14-dev  # the sanitizer build and the fuzz targets (tests/fuzz)
   libglm-dev             # core maths (the only dependency of server/core)
   nlohmann-json3-dev     # scene files and JSON-lines output of the simulator
   libcli11-dev           # command-line flags

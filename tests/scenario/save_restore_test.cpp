@@ -3,14 +3,17 @@
 
 #include "lockstep.hpp"
 #include "output.hpp"
+#include "rng.hpp"
 #include "runner.hpp"
 #include "scene.hpp"
 #include "script_player.hpp"
+#include "state_io.hpp"
 #include "world_fixture.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cstring>
+#include <limits>
 #include <sstream>
 
 namespace gazecast {
@@ -139,6 +142,27 @@ TEST(SaveRestoreTest, ACorruptStateBehindAValidChecksumIsRefusedOrHarmless) {
   // Both happen: many bytes are free (positions, times), many are not (counts, bools, enums).
   EXPECT_GT(refused, 100);
   EXPECT_GT(restored, 100);
+}
+
+// The request fuzzer's third find: a restored generator state of all zeros, the one state
+// xoshiro256 never leaves, made normal() loop for ever. It is refused, as is a spare
+// deviate no normal() makes.
+TEST(SaveRestoreTest, AGeneratorStateItCouldNeverReachIsRefused) {
+  const auto loads = [](const std::uint64_t words[4], double spare) {
+    StateWriter out;
+    out.raw(words, 4 * sizeof(std::uint64_t));
+    out.raw(&spare, sizeof spare);
+    const bool has_spare = true;
+    out.raw(&has_spare, sizeof has_spare);
+    StateReader in(out.bytes());
+    Rng rng(1, "x");
+    rng.load(in);
+    return in.ok();
+  };
+  const std::uint64_t zero[4] = {0, 0, 0, 0}, some[4] = {1, 0, 0, 0};
+  EXPECT_FALSE(loads(zero, 0.5));
+  EXPECT_TRUE(loads(some, 0.5));
+  EXPECT_FALSE(loads(some, std::numeric_limits<double>::quiet_NaN()));
 }
 
 }  // namespace

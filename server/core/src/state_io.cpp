@@ -9,6 +9,7 @@
 #include "world_impl.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 namespace gazecast {
 namespace {
@@ -36,6 +37,9 @@ void Rng::load(StateReader& in) {
   in.raw(s_, sizeof s_);
   transfer(in, spare_);
   transfer(in, has_spare_);  // checked: a bool is 0 or 1
+  // xoshiro256's one state it never leaves (all zero: normal() would loop for ever), and
+  // a spare no normal() makes.
+  if ((s_[0] | s_[1] | s_[2] | s_[3]) == 0 || !std::isfinite(spare_)) in.fail();
 }
 
 template <typename A>
