@@ -165,5 +165,28 @@ TEST(SaveRestoreTest, AGeneratorStateItCouldNeverReachIsRefused) {
   EXPECT_FALSE(loads(some, std::numeric_limits<double>::quiet_NaN()));
 }
 
+// The request fuzzer's fourth find: a restored clock far out of range made tick arithmetic
+// overflow. A clock below zero or past 2^40 ticks is refused, as is a look that arrived
+// after the world's present (the payload's clock follows the world's definition).
+TEST(SaveRestoreTest, AClockOutOfRangeIsRefused) {
+  World world;
+  for (int i = 0; i < 5; ++i) world.step();
+  const std::string saved = world.save();
+  constexpr std::size_t kHeader = 16, kClockAt = kHeader + 32, kChecksum = 8;
+  std::int64_t clock = 0;
+  std::memcpy(&clock, saved.data() + kClockAt, sizeof clock);
+  ASSERT_EQ(clock, 5);  // the layout this test relies on
+  for (const std::int64_t bad : {std::int64_t{-1}, std::int64_t{1} << 41}) {
+    std::string corrupt = saved;
+    std::memcpy(corrupt.data() + kClockAt, &bad, sizeof bad);
+    const std::string_view payload(corrupt.data() + kHeader, saved.size() - kHeader - kChecksum);
+    const std::uint64_t checksum = checksum64(payload);
+    std::memcpy(corrupt.data() + saved.size() - kChecksum, &checksum, kChecksum);
+    auto r = World::restore(corrupt);
+    ASSERT_TRUE(std::holds_alternative<Status>(r)) << bad;
+    EXPECT_EQ(std::get<Status>(r).message(), "saved world is corrupt: its clock is out of range");
+  }
+}
+
 }  // namespace
 }  // namespace gazecast

@@ -63,6 +63,9 @@ class AttentionManager {
   /// indices), for World::save and World::stateHash; load rebuilds the derived parts.
   void save(StateWriter& out) const;
   void load(StateReader& in);
+  /// What a restored state holds that no command could have made (a request no check would
+  /// pass, a look that arrived after now, a non-finite angle), or nothing.
+  std::optional<std::string> restoredError(std::int64_t next_tick) const;
 
  private:
   struct Look {

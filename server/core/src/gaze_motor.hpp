@@ -51,6 +51,8 @@ class GazeMotor {
   // Every joint and the saccade in progress (state_io.cpp).
   void save(StateWriter& out) const;
   void load(StateReader& in);
+  /// Every angle, speed and time finite, the saccade's times not negative.
+  bool restoredWellFormed() const;
 
  private:
   enum class HeadMode { kHold, kCentre, kStay, kTrack };

@@ -16,6 +16,9 @@ namespace {
 
 constexpr char kMagic[4] = {'G', 'Z', 'C', 'W'};
 constexpr std::uint32_t kFormatVersion = 1;
+// A clock no world reaches (2^40 ticks: 35 years at 1000 Hz), so tick arithmetic never
+// overflows.
+constexpr std::int64_t kMaxRestoredTick = std::int64_t{1} << 40;
 
 // The spatial index is how queries run, not state: a world restores with the default one.
 template <typename A>
@@ -56,6 +59,19 @@ void GazeMotor::transfer(A& a) {
   }
   fields(a, mode_, neck_at_goal_, in_saccade_, settled_);
 }
+bool GazeMotor::restoredWellFormed() const {
+  for (const SmoothAxis* axis : {&shoulder_yaw_, &neck_yaw_, &neck_pitch_}) {
+    if (!std::isfinite(axis->angle_deg) || !std::isfinite(axis->velocity_deg_s)) return false;
+  }
+  for (double v :
+       {left_eye_yaw_deg_, right_eye_yaw_deg_, eye_pitch_deg_, head_goal_yaw_deg_,
+        head_goal_pitch_deg_, shoulder_goal_deg_, saccade_elapsed_s_, saccade_duration_s_,
+        saccade_start_.left_yaw_deg, saccade_start_.right_yaw_deg, saccade_start_.pitch_deg}) {
+    if (!std::isfinite(v)) return false;
+  }
+  return saccade_elapsed_s_ >= 0.0 && saccade_duration_s_ >= 0.0;
+}
+
 void GazeMotor::save(StateWriter& out) const { const_cast<GazeMotor*>(this)->transfer(out); }
 void GazeMotor::load(StateReader& in) { transfer(in); }
 
@@ -104,6 +120,44 @@ void AttentionManager::transfer(A& a) {
     captured_ = {captured.begin(), captured.end()};
   }
 }
+std::optional<std::string> AttentionManager::restoredError(std::int64_t next_tick) const {
+  const auto failed = [this](const Status& s) -> std::optional<std::string> {
+    if (s.ok()) return std::nullopt;
+    return "character '" + id_ + "': " + s.message();
+  };
+  if (auto e = failed(checkId("character id", id_))) return e;
+  if (!motor_.restoredWellFormed()) return failed(Status::invalid("gaze motor out of range"));
+  if (pending_immediate_) {
+    if (auto e = failed(gazecast::checkRequest(*pending_immediate_))) return e;
+  }
+  for (const Monitor& m : monitors_) {
+    if (auto e = failed(gazecast::checkRequest(m.request))) return e;
+    if ((m.last_chosen_t && !std::isfinite(*m.last_chosen_t)) || m.times_looked < 0 ||
+        m.times_looked > kMaxMonitorTimes) {
+      return failed(Status::invalid("monitor '" + m.request.id + "' out of range"));
+    }
+  }
+  if (look_) {
+    if (auto e = failed(checkTarget(look_->target, "look: "))) return e;
+    if (auto e = failed(checkId("look request id", look_->request_id, true))) return e;
+    if (auto e = failed(checkId("look requester", look_->requester, true))) return e;
+    const bool point_ok = std::abs(look_->last_point.x) <= kMaxCoordinateM &&
+                          std::abs(look_->last_point.y) <= kMaxCoordinateM &&
+                          std::abs(look_->last_point.z) <= kMaxCoordinateM;
+    if (!(look_->length_s >= 0.0 && std::isfinite(look_->length_s)) || !point_ok ||
+        look_->arrived_tick < 0 || look_->arrived_tick > next_tick) {
+      return failed(Status::invalid("look out of range"));
+    }
+  }
+  if (auto e = failed(checkId("lock holder", lock_holder_, true))) return e;
+  if (auto e = failed(checkId("lock requester", lock_requester_, true))) return e;
+  for (const AwareEntry& a : awareness_) {
+    if (auto e = failed(checkId("aware object id", a.object_id))) return e;
+    if (!std::isfinite(a.last_seen_t)) return failed(Status::invalid("awareness out of range"));
+  }
+  return failed(checkControllers(controllers(), id_));
+}
+
 void AttentionManager::save(StateWriter& out) const {
   const_cast<AttentionManager*>(this)->transfer(out);
 }
@@ -182,6 +236,8 @@ std::variant<World, Status> World::restore(std::string_view bytes) {
   if (!all.ok() || !all.atEnd()) return Status::invalid("saved world is corrupt");
   World::Impl& w = *world.impl_;
   // What a well-formed world cannot hold is refused, however it got into the bytes.
+  if (w.next_tick < 0 || w.next_tick > kMaxRestoredTick)
+    return Status::invalid("saved world is corrupt: its clock is out of range");
   if (w.view.serials_.size() != w.view.objects_.size())
     return Status::invalid("saved world is corrupt: objects and serials differ");
   for (const ObjectState& o : w.view.objects_) {
@@ -190,6 +246,7 @@ std::variant<World, Status> World::restore(std::string_view bytes) {
   for (const AttentionManager& c : w.characters) {
     if (Status s = checkBodyPose(c.body(), c.id()); !s.ok()) return s.prefixed("saved world: ");
     if (auto e = validateProfile(c.profile())) return Status::invalid("saved world: " + *e);
+    if (auto e = c.restoredError(w.next_tick)) return Status::invalid("saved world: " + *e);
     const auto index = static_cast<std::size_t>(&c - w.characters.data());
     if (!w.character_index.emplace(c.id(), index).second)
       return Status::invalid("saved world: character '" + c.id() + "' twice");

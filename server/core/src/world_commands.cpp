@@ -23,8 +23,10 @@ bool within(const Vec3& v, double limit) {
 std::string quoted(const std::string& id) { return "'" + id + "'"; }
 std::string characterPlace(const std::string& id) { return "character " + quoted(id) + ": "; }
 
+}  // namespace
+
 // Ids are bounded and plain, so they are safe to log, to route on and to use as file names.
-Status checkId(std::string_view what, const std::string& id, bool may_be_empty = false) {
+Status checkId(std::string_view what, const std::string& id, bool may_be_empty) {
   if (id.empty() && may_be_empty) return {};
   const bool plain = std::all_of(id.begin(), id.end(), [](char c) {
     return std::isalnum(static_cast<unsigned char>(c)) != 0 ||
@@ -36,6 +38,8 @@ Status checkId(std::string_view what, const std::string& id, bool may_be_empty =
                          std::to_string(kMaxIdBytes) + " letters, digits or . _ - : (got " +
                          std::to_string(id.size()) + " bytes)");
 }
+
+namespace {
 
 Status notFound(const std::string& character) {
   return Status::notFound(characterPlace(character) + "not found");
@@ -81,8 +85,6 @@ Status checkBodyPose(const BodyPose& b, const std::string& character) {
   return {};
 }
 
-namespace {
-
 Status checkTarget(const Target& t, const std::string& where) {
   switch (t.kind) {
     case TargetKind::kObject:
@@ -115,12 +117,16 @@ Status checkRequest(const Request& r) {
   return {};
 }
 
+namespace {
+
 // `base` with `overrides` applied, checked as a whole (so a related pair such as
 // random_pitch_min/max may move together).
 Status withOverrides(Profile& base, const ParameterList& overrides, const std::string& where) {
   if (auto e = applyParameters(base, overrides)) return Status::invalid(where + *e);
   return {};
 }
+
+}  // namespace
 
 Status checkControllers(const std::vector<ControllerSpec>& list, const std::string& character) {
   for (const auto& c : list) {
@@ -131,8 +137,6 @@ Status checkControllers(const std::vector<ControllerSpec>& list, const std::stri
   if (auto e = validateControllers(list)) return Status::invalid(characterPlace(character) + *e);
   return {};
 }
-
-}  // namespace
 
 // One handler per command; each checks everything first, then changes the world.
 class CommandApplier {

@@ -67,5 +67,9 @@ struct World::Impl {
 // The checks World::apply makes of a snapshot's parts, also made of a restored world.
 Status checkObjectState(const ObjectState& object);
 Status checkBodyPose(const BodyPose& body, const std::string& character);
+Status checkId(std::string_view what, const std::string& id, bool may_be_empty = false);
+Status checkTarget(const Target& target, const std::string& where);
+Status checkRequest(const Request& request);
+Status checkControllers(const std::vector<ControllerSpec>& list, const std::string& character);
 
 }  // namespace gazecast
