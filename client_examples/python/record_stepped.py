@@ -83,15 +83,19 @@ def tick_records(tick, tick_hz):
             focus["object"] = f.focus.object_id
         if f.focus.kind != types.FOCUS_KIND_NONE:
             focus["point"] = xyz(f.focus.point_m)
-        yield {"type": "frame", "tick": tick.tick, "t": t, "character": f.character_id,
-               "look_seq": f.look_seq, "focus": focus,
-               "source": short_name(types.Source, f.source, "SOURCE_"),
-               "look": short_name(types.LookClass, f.look, "LOOK_CLASS_"),
-               "phase": short_name(types.Phase, f.phase, "PHASE_"),
-               "eyes": {"left": angles(f.left_eye), "right": angles(f.right_eye)},
-               "head": angles(f.head), "shoulders": {"yaw_deg": f.shoulder_yaw_deg},
-               "gaze_dir": xyz(f.gaze_dir), "fixation": xyz(f.fixation_m),
-               "collision": [{"object": c.object_id, "ttc_s": c.ttc_s} for c in f.collisions]}
+        frame = {"type": "frame", "tick": tick.tick, "t": t, "character": f.character_id,
+                 "look_seq": f.look_seq, "focus": focus,
+                 "source": short_name(types.Source, f.source, "SOURCE_"),
+                 "look": short_name(types.LookClass, f.look, "LOOK_CLASS_"),
+                 "phase": short_name(types.Phase, f.phase, "PHASE_"),
+                 "eyes": {"left": angles(f.left_eye), "right": angles(f.right_eye)}}
+        if f.has_lids:  # R20: as the simulator, no key for a character without lids
+            frame["lids"] = {"left": f.left_lid_closure, "right": f.right_lid_closure}
+        frame.update({"head": angles(f.head), "shoulders": {"yaw_deg": f.shoulder_yaw_deg},
+                      "gaze_dir": xyz(f.gaze_dir), "fixation": xyz(f.fixation_m),
+                      "collision": [{"object": c.object_id, "ttc_s": c.ttc_s}
+                                    for c in f.collisions]})
+        yield frame
 
 
 def record(client, calls, out, admin_token):

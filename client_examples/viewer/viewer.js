@@ -30,6 +30,9 @@ const SLIDERS = [
   ['head_speed_deg_s', 20, 720, 10],
   ['shoulder_speed_deg_s', 10, 360, 5],
   ['peripheral_half_angle_deg', 10, 120, 1],
+  // Lifelike eyes (R20-R25): 0 blinks a minute and head alignment 1 are the paper's eyes.
+  ['blink_rate_per_min', 0, 40, 1],
+  ['head_alignment', 0, 1, 0.05],
 ];
 
 const short = (name, prefix) => (name ?? '').replace(prefix, '').toLowerCase();

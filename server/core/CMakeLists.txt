@@ -4,6 +4,7 @@ add_library(gazecast_core
   src/profile.cpp
   src/geometry.cpp
   src/gaze_motor.cpp
+  src/eyelids.cpp
   src/attention_manager.cpp
   src/controllers.cpp
   src/peripheral_controllers.cpp

@@ -281,6 +281,9 @@ void toProto(const Frame& f, pb::CharacterFrame* out) {
   out->set_shoulder_yaw_deg(f.shoulder_yaw_deg);
   toProto(f.gaze_dir, out->mutable_gaze_dir());
   toProto(f.fixation, out->mutable_fixation_m());
+  out->set_has_lids(f.has_lids);
+  out->set_left_lid_closure(f.left_lid_closure);
+  out->set_right_lid_closure(f.right_lid_closure);
   for (const auto& c : f.collisions) {
     auto* entry = out->add_collisions();
     entry->set_object_id(c.object);

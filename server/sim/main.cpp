@@ -73,6 +73,7 @@ int main(int argc, char** argv) {
   double tick_hz = 0.0;
   std::string out_path;
   bool summary_only = false;
+  bool paper = false;
   app.add_option("scene", scene_path, "Scene file (JSON, see scenes/README.md)")->required();
   CLI::Option* seed_option = app.add_option("--seed", seed, "World seed (overrides the scene's)")
                                  ->check(nonNegativeInteger());
@@ -84,6 +85,9 @@ int main(int argc, char** argv) {
           ->check(numberIn(gazecast::kMinTickHz, true, gazecast::kMaxTickHz));
   app.add_option("--out", out_path, "Write to FILE instead of standard output");
   app.add_flag("--summary", summary_only, "Print a readable summary instead of JSON lines");
+  app.add_flag("--paper", paper,
+               "Every character with the paper's eyes (the paper preset over its profile: "
+               "blinks, fixational movements and the other lifelike rules off)");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -102,6 +106,7 @@ int main(int argc, char** argv) {
   if (seed_option->count() > 0) options.seed = seed;
   if (duration_option->count() > 0) options.duration_s = duration_s;
   if (tick_option->count() > 0) options.tick_hz = tick_hz;
+  options.paper = paper;
   options.warn = [](const std::string& message) { printError("warning: " + message); };
   std::variant<gazecast::RunSettings, std::string> settings =
       gazecast::resolveRunSettings(scene, options);

@@ -53,6 +53,12 @@ OrderedJson frameToJson(const Frame& frame, double tick_hz) {
   eyes["left"] = eyeJson(frame.left_eye);
   eyes["right"] = eyeJson(frame.right_eye);
   j["eyes"] = std::move(eyes);
+  if (frame.has_lids) {  // R20; a character without lids (the paper preset) has no key
+    OrderedJson lids;
+    lids["left"] = frame.left_lid_closure;
+    lids["right"] = frame.right_lid_closure;
+    j["lids"] = std::move(lids);
+  }
   OrderedJson head;
   head["yaw_deg"] = frame.head_yaw_deg;
   head["pitch_deg"] = frame.head_pitch_deg;

@@ -94,8 +94,23 @@ std::variant<RunSettings, std::string> resolveRunSettings(const Scene& scene,
   return settings;
 }
 
+Scene withPaperEyes(Scene scene) {
+  for (CharacterDef& c : scene.characters) overlayPreset(c.profile, "paper");
+  for (ScriptStep& step : scene.script) {
+    if (auto* set = std::get_if<cmd::SetProfile>(&step.command); set && set->base) {
+      overlayPreset(*set->base, "paper");
+    }
+  }
+  return scene;
+}
+
 std::optional<std::string> runScene(const Scene& scene, const RunOptions& options,
                                     const StepSink& sink) {
+  if (options.paper) {
+    RunOptions lifelike_off = options;
+    lifelike_off.paper = false;
+    return runScene(withPaperEyes(scene), lifelike_off, sink);
+  }
   std::variant<RunSettings, std::string> settings = resolveRunSettings(scene, options);
   if (auto* error = std::get_if<std::string>(&settings)) return *error;
   SceneRun run(scene, std::get<RunSettings>(settings), options);

@@ -19,6 +19,9 @@ struct RunOptions {
   std::optional<std::uint64_t> seed;
   std::optional<double> duration_s;  ///< [Limit: > 0]
   std::optional<double> tick_hz;     ///< [Limit: 1..1000]
+  /// Every character with the paper's eyes (`--paper`): the `paper` preset over its profile
+  /// and over every profile a script step sets, so R20-R25 are off whatever the preset.
+  bool paper = false;
   /// Receives warnings about script steps the world refused (the message names the step);
   /// they go to std::cerr when this is empty.
   std::function<void(const std::string&)> warn;
@@ -48,6 +51,9 @@ using StepSink = std::function<void(const StepResult&)>;
 /// hands those CANCELLED events to the sink as one more StepResult of the last tick, with
 /// no frames. Returns an error, having run nothing, when the options are invalid or the
 /// world refuses the scene's objects or characters.
+/// The scene with the paper's eyes for every character (RunOptions::paper).
+Scene withPaperEyes(Scene scene);
+
 std::optional<std::string> runScene(const Scene& scene, const RunOptions& options,
                                     const StepSink& sink);
 

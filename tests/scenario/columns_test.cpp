@@ -262,15 +262,18 @@ TEST(DeterminismTest, GoldenStateHashOfLongColumnsRun) {
   EXPECT_NE(other.back(), first.back());
   std::uint64_t folded = 0xCBF29CE484222325ULL;
   for (std::uint64_t h : first) folded = (folded ^ h) * 0x100000001B3ULL;
-  EXPECT_EQ(folded, 0x408c451bd0bccf9cULL) << std::hex << "0x" << folded;
+  EXPECT_EQ(folded, 0x4c721629c6694099ULL) << std::hex << "0x" << folded;
 }
 
 // The output format stays what it was: the JSON lines of the same long run, hashed. (The
 // state hash above is the determinism check; this one guards the text the tools read.)
+// With the paper's eyes (--paper) it is byte for byte the output from before the lifelike
+// rules R20-R25.
 TEST(DeterminismTest, GoldenHashOfLongColumnsRunOutput) {
   const Scene scene = load("columns.json");
   RunOptions long_run;
   long_run.duration_s = 120.0;
+  long_run.paper = true;
   const std::string first = jsonLines(scene, long_run);
   const std::string second = jsonLines(scene, long_run);
   EXPECT_EQ(first, second);

@@ -23,7 +23,11 @@ bool isImmediateChannel(Source source) {
 
 AttentionManager::AttentionManager(std::string id, const Profile& profile, const BodyPose& body,
                                    std::uint64_t world_seed)
-    : id_(std::move(id)), profile_(profile), body_(body), rng_(world_seed, id_) {}
+    : id_(std::move(id)),
+      profile_(profile),
+      body_(body),
+      rng_(world_seed, id_),
+      lids_(world_seed, id_) {}
 
 void AttentionManager::setProfile(const Profile& profile) {
   profile_ = profile;
@@ -154,6 +158,10 @@ void AttentionManager::startLook(Source source, const Request& request, bool fro
                                       : nullptr) {
     look.object_serial = view.serialOf(*object);
   }
+  // R20: a large shift may bring a blink with it.
+  lids_.onGazeShift(geom::angleBetweenDeg(motor_.gazeDirection(body_),
+                                          look.last_point - GazeMotor::eyeCentre(body_)),
+                    view.t, profile_);
   motor_.beginLook(body_, look.last_point, look.keep_head_still, profile_);
   look_ = std::move(look);
   if (from_request) emit.event(id_, request.id, request.requester, EventKind::kStarted);
@@ -448,8 +456,17 @@ void AttentionManager::step(const WorldView& view, const Emitter& emit, Frame& f
     if (!look_->arrived && motor_.settled()) arrive(view, emit);
     if (look_->target.kind == TargetKind::kObject) markAware(look_->target.object_id, view, emit);
   }
+  lids_.advance(view.t, profile_);  // R20
+  // R24: an undirected look at an object ends once it falls behind, checked every tick.
+  if (look_ && profile_.drop_passed_objects != 0.0 && look_->source == Source::kUndirected &&
+      look_->target.kind == TargetKind::kObject &&
+      forwardDistance(look_->last_point) < kUndirectedMinDistanceM) {
+    endLook(Reason::kNone, emit);
+  }
   checkMonitors(view, emit);
-  perceive(view, emit);  // R16-R18: may take the immediate channel for an imminent object
+  // R16-R18: may take the immediate channel for an imminent object; with blinks_occlude,
+  // shut lids see nothing (R20).
+  if (profile_.blinks_occlude == 0.0 || !lids_.shut(view.t, profile_)) perceive(view, emit);
   if (pending_immediate_) processImmediate(view, emit);
   // R10: a look lasts its length from arrival, then the next request is chosen this tick.
   if (look_ && look_->arrived &&
@@ -488,6 +505,9 @@ void AttentionManager::fillFrame(const WorldView& view, Frame& frame) const {
   frame.head_yaw_deg = motor_.headYawDeg();
   frame.head_pitch_deg = motor_.headPitchDeg();
   frame.shoulder_yaw_deg = motor_.shoulderYawDeg();
+  frame.has_lids = EyeLids::live(profile_);  // R20
+  frame.left_lid_closure = lids_.closure(view.t, frame.left_eye.pitch_deg, profile_);
+  frame.right_lid_closure = lids_.closure(view.t, frame.right_eye.pitch_deg, profile_);
 }
 
 }  // namespace gazecast

@@ -4,6 +4,7 @@
 // chosen request (R9-R11), drives the GazeMotor (R12-R14), reports R15 events and keeps the
 // awareness list with the default interest controller (R17, R19).
 
+#include "eyelids.hpp"
 #include "gaze_motor.hpp"
 #include "gazecast/controllers.hpp"
 #include "gazecast/profile.hpp"
@@ -148,6 +149,7 @@ class AttentionManager {
   BodyPose body_;
   Rng rng_;
   GazeMotor motor_;
+  EyeLids lids_;  // R20, its own random stream
 
   std::optional<Look> look_;
   std::uint64_t look_seq_ = 0;

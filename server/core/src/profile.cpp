@@ -79,14 +79,50 @@ constexpr std::array kParameters = {
                   "look-ahead of the collision-course test"},
     ParameterInfo{"body_radius_m", &Profile::body_radius_m, 0, 5, false,
                   "radius of the body for the collision-course test"},
+    ParameterInfo{"blink_rate_per_min", &Profile::blink_rate_per_min, 0, 120, false,
+                  "spontaneous blinks a minute (R20)"},
+    ParameterInfo{"blink_duration_s", &Profile::blink_duration_s, 0.05, 2, false,
+                  "length of one blink (R20)"},
+    ParameterInfo{"gaze_evoked_blink_deg", &Profile::gaze_evoked_blink_deg, 0, 360, false,
+                  "gaze shifts larger than this may bring a blink (R20)"},
+    ParameterInfo{"p_gaze_evoked_blink", &Profile::p_gaze_evoked_blink, 0, 1, false,
+                  "probability of a blink with a large gaze shift (R20)"},
+    ParameterInfo{"lid_pitch_follow", &Profile::lid_pitch_follow, 0, 0.05, false,
+                  "lid closure per degree the eyes look down (R20)"},
+    ParameterInfo{"blinks_occlude", &Profile::blinks_occlude, 0, 1, true,
+                  "1: the character perceives nothing while its lids are shut (R20)"},
+    ParameterInfo{"microsaccade_rate_hz", &Profile::microsaccade_rate_hz, 0, 10, false,
+                  "microsaccades a second while fixating (R21)"},
+    ParameterInfo{"refixation_range_deg", &Profile::refixation_range_deg, 0, 30, false,
+                  "refixations within this of the target (R21)"},
+    ParameterInfo{"head_alignment", &Profile::head_alignment, 0, 1, false,
+                  "the head's share of a gaze shift; 1 points the head (R22)"},
+    ParameterInfo{"eye_margin_deg", &Profile::eye_margin_deg, 0, 30, false,
+                  "eyes kept this far inside their range (R22)"},
+    ParameterInfo{"pursuit_max_deg_s", &Profile::pursuit_max_deg_s, 1, 1000, false,
+                  "smooth pursuit speed, beyond it catch-up saccades (R25)"},
+    ParameterInfo{"drop_passed_objects", &Profile::drop_passed_objects, 0, 1, true,
+                  "1: an undirected look at an object ends when it falls behind (R24)"},
 };
 
 // A preset: the default profile with a few parameters changed.
 struct Preset {
   std::string_view name;
-  std::array<std::pair<double Profile::*, double>, 4> changes;
+  std::array<std::pair<double Profile::*, double>, 8> changes;
   std::size_t count;
 };
+
+// What the `paper` preset changes: the values that switch R20-R25 off.
+constexpr std::array<std::pair<double Profile::*, double>, 8> kPaperChanges = {{
+    {&Profile::blink_rate_per_min, 0},
+    {&Profile::p_gaze_evoked_blink, 0},
+    {&Profile::lid_pitch_follow, 0},
+    {&Profile::microsaccade_rate_hz, 0},
+    {&Profile::refixation_range_deg, 0},
+    {&Profile::head_alignment, 1},
+    {&Profile::drop_passed_objects, 0},
+    {&Profile::blinks_occlude, 0},
+}};
 
 constexpr std::array kPresets = {
     Preset{"default", {}, 0},
@@ -104,10 +140,12 @@ constexpr std::array kPresets = {
              {&Profile::p_keep_preferred_pitch, 0.9},
              {&Profile::p_glance_far, 0.9}}},
            4},
+    // The paper's eyes (R1-R19 only): every lifelike rule R20-R25 switched off.
+    Preset{"paper", kPaperChanges, kPaperChanges.size()},
 };
 
 constexpr std::array<std::string_view, kPresets.size()> kPresetNames = {
-    kPresets[0].name, kPresets[1].name, kPresets[2].name};
+    kPresets[0].name, kPresets[1].name, kPresets[2].name, kPresets[3].name};
 
 }  // namespace
 
@@ -171,15 +209,20 @@ std::optional<std::string> applyParameters(
   return std::nullopt;
 }
 
-std::optional<Profile> presetProfile(std::string_view name) {
+bool overlayPreset(Profile& profile, std::string_view name) {
   for (const auto& preset : kPresets) {
     if (preset.name != name) continue;
-    Profile p;
     for (std::size_t i = 0; i < preset.count; ++i)
-      p.*(preset.changes[i].first) = preset.changes[i].second;
-    return p;
+      profile.*(preset.changes[i].first) = preset.changes[i].second;
+    return true;
   }
-  return std::nullopt;
+  return false;
+}
+
+std::optional<Profile> presetProfile(std::string_view name) {
+  Profile p;
+  if (!overlayPreset(p, name)) return std::nullopt;
+  return p;
 }
 
 std::span<const std::string_view> presetNames() { return kPresetNames; }

@@ -15,7 +15,7 @@ namespace gazecast {
 namespace {
 
 constexpr char kMagic[4] = {'G', 'Z', 'C', 'W'};
-constexpr std::uint32_t kFormatVersion = 1;
+constexpr std::uint32_t kFormatVersion = 2;  // 2: the lifelike parameters (R20-R25)
 // A clock no world reaches (2^40 ticks: 35 years at 1000 Hz), so tick arithmetic never
 // overflows.
 constexpr std::int64_t kMaxRestoredTick = std::int64_t{1} << 40;
@@ -100,6 +100,10 @@ void AttentionManager::transfer(A& a) {
            l.keep_head_still, l.look_class, l.length_s, l.arrived, l.arrived_tick, l.seq,
            l.last_point, l.object_serial);
   }
+  if constexpr (A::kReads)
+    lids_.load(a);
+  else
+    lids_.save(a);
   fields(a, look_seq_, pending_immediate_, pending_source_, lock_holder_, lock_requester_);
   sequence(a, monitors_,
            [&](Monitor& m) { fields(a, m.request, m.last_chosen_t, m.times_looked); });
@@ -127,6 +131,7 @@ std::optional<std::string> AttentionManager::restoredError(std::int64_t next_tic
   };
   if (auto e = failed(checkId("character id", id_))) return e;
   if (!motor_.restoredWellFormed()) return failed(Status::invalid("gaze motor out of range"));
+  if (!lids_.restoredWellFormed()) return failed(Status::invalid("lids out of range"));
   if (pending_immediate_) {
     if (auto e = failed(gazecast::checkRequest(*pending_immediate_))) return e;
   }
@@ -156,6 +161,22 @@ std::optional<std::string> AttentionManager::restoredError(std::int64_t next_tic
     if (!std::isfinite(a.last_seen_t)) return failed(Status::invalid("awareness out of range"));
   }
   return failed(checkControllers(controllers(), id_));
+}
+
+template <typename A>
+void EyeLids::transfer(A& a) {
+  fields(a, blinking_, blink_start_t_, scheduled_, next_blink_t_);
+}
+void EyeLids::save(StateWriter& out) const {
+  rng_.save(out);
+  const_cast<EyeLids*>(this)->transfer(out);
+}
+void EyeLids::load(StateReader& in) {
+  rng_.load(in);
+  transfer(in);
+}
+bool EyeLids::restoredWellFormed() const {
+  return std::isfinite(blink_start_t_) && std::isfinite(next_blink_t_);
 }
 
 void AttentionManager::save(StateWriter& out) const {

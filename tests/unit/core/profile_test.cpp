@@ -18,7 +18,19 @@ TEST(ProfileTest, DefaultsMatchTheDesignTable) {
   EXPECT_EQ(p.preferred_pitch_deg, -10);
   EXPECT_EQ(p.head_speed_deg_s, 180);
   EXPECT_EQ(p.peripheral_monitor_interval_s, 3);
-  EXPECT_EQ(profileParameters().size(), 35u);  // the table plus two extensions
+  // The table, two extensions, and R20-R25's twelve (beyond-the-paper.md).
+  EXPECT_EQ(profileParameters().size(), 47u);
+  EXPECT_EQ(p.blink_rate_per_min, 17);
+  EXPECT_EQ(p.blink_duration_s, 0.2);
+  EXPECT_EQ(p.gaze_evoked_blink_deg, 30);
+  EXPECT_EQ(p.p_gaze_evoked_blink, 0.9);
+  EXPECT_EQ(p.lid_pitch_follow, 0.01);
+  EXPECT_EQ(p.blinks_occlude, 0);
+  EXPECT_EQ(p.microsaccade_rate_hz, 1.5);
+  EXPECT_EQ(p.refixation_range_deg, 4);
+  EXPECT_EQ(p.head_alignment, 0.4);
+  EXPECT_EQ(p.eye_margin_deg, 10);
+  EXPECT_EQ(p.pursuit_max_deg_s, 100);
   for (const auto& info : profileParameters()) {
     EXPECT_EQ(findParameter(info.name), &info);
     const double v = p.*(info.field);
@@ -42,6 +54,26 @@ TEST(ProfileTest, PresetsFollowTheFigures) {
   EXPECT_EQ(ahead->p_keep_preferred_pitch, 0.9);
   EXPECT_EQ(ahead->p_glance_far, 0.9);
   EXPECT_FALSE(presetProfile("looks-sideways"));
+}
+
+// The paper preset switches every lifelike rule off and nothing else; over another preset
+// it keeps that preset's choices.
+TEST(ProfileTest, ThePaperPresetSwitchesTheLifelikeRulesOff) {
+  const auto paper = presetProfile("paper");
+  ASSERT_TRUE(paper);
+  EXPECT_EQ(paper->blink_rate_per_min, 0);
+  EXPECT_EQ(paper->p_gaze_evoked_blink, 0);
+  EXPECT_EQ(paper->lid_pitch_follow, 0);
+  EXPECT_EQ(paper->microsaccade_rate_hz, 0);
+  EXPECT_EQ(paper->refixation_range_deg, 0);
+  EXPECT_EQ(paper->head_alignment, 1);
+  EXPECT_EQ(paper->drop_passed_objects, 0);
+  EXPECT_EQ(paper->gaze_mean_s, Profile{}.gaze_mean_s);
+  Profile around = *presetProfile("looks-around");
+  ASSERT_TRUE(overlayPreset(around, "paper"));
+  EXPECT_EQ(around.p_look_around, 0.8);
+  EXPECT_EQ(around.blink_rate_per_min, 0);
+  EXPECT_FALSE(overlayPreset(around, "no-such-preset"));
 }
 
 TEST(ProfileTest, RefusesUnknownAndOutOfRangeNamingTheParameter) {

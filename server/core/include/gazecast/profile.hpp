@@ -48,6 +48,19 @@ struct Profile {
   // Extensions beyond the design table, for the collision-course output (R19).
   double collision_horizon_s = 3;  ///< look-ahead of the collision-course test [0..60]
   double body_radius_m = 0.3;      ///< the body as a vertical cylinder of this radius [0..5]
+  // Lifelike eyes (beyond-the-paper.md R20-R25); the `paper` preset turns each off.
+  double blink_rate_per_min = 17;     ///< R20 spontaneous blinks [0..120]
+  double blink_duration_s = 0.2;      ///< R20 one blink, closing faster than opening [0.05..2]
+  double gaze_evoked_blink_deg = 30;  ///< R20 shifts larger than this may bring a blink [0..360]
+  double p_gaze_evoked_blink = 0.9;   ///< R20
+  double lid_pitch_follow = 0.01;     ///< R20 closure per degree the eyes look down [0..0.05]
+  double blinks_occlude = 0;          ///< R20 1: no perception while the lids are shut [0, 1]
+  double microsaccade_rate_hz = 1.5;  ///< R21 [0..10]
+  double refixation_range_deg = 4;    ///< R21 [0..30]
+  double head_alignment = 0.4;        ///< R22 the head's share of a shift [0..1]; 1: R12
+  double eye_margin_deg = 10;         ///< R22 eyes kept this far inside their range [0..30]
+  double pursuit_max_deg_s = 100;     ///< R25 smooth pursuit speed [1..1000]
+  double drop_passed_objects = 1;     ///< R24 1: an undirected look ends at what is passed [0, 1]
 };
 
 /// Description of one parameter: its canonical name, valid range and where it lives.
@@ -79,8 +92,12 @@ std::optional<std::string> validateProfile(const Profile& profile);
 std::optional<std::string> applyParameters(
     Profile& profile, const std::vector<std::pair<std::string, double>>& parameters);
 
-/// The named presets: "default", "looks-around" (Figures 5-6), "looks-ahead" (Figure 7).
+/// The named presets: "default", "looks-around" (Figures 5-6), "looks-ahead" (Figure 7),
+/// "paper" (the paper's eyes: R20-R25 off).
 std::optional<Profile> presetProfile(std::string_view name);
+/// Applies what preset `name` changes from the default on top of `profile` (so "paper" over
+/// "looks-around" gives looks-around with the paper's eyes); false for an unknown name.
+bool overlayPreset(Profile& profile, std::string_view name);
 std::span<const std::string_view> presetNames();
 
 }  // namespace gazecast

@@ -196,6 +196,10 @@ struct Frame {
   Vec3 fixation{0.0};            ///< world point the eyes converge on
   /// Aware objects on a collision course (R19 output for navigation), soonest first.
   std::vector<CollisionCourse> collisions;
+  /// R20: each eye's lid closure, 0 open to 1 shut; `has_lids` is false for a character
+  /// without lids (the `paper` preset), whose closures stay 0.
+  bool has_lids = false;
+  double left_lid_closure = 0.0, right_lid_closure = 0.0;
 };
 
 /// Everything one World::step() produced, in a deterministic order.
