@@ -19,7 +19,7 @@ status=0
 "$binary" -max_total_time="$seconds" -print_final_stats=1 -timeout=10 -rss_limit_mb=4096 \
   -artifact_prefix="$findings/$(basename "$binary")-" "${flags[@]}" "$scratch/new" "${corpora[@]}" \
   >"$scratch/log" 2>&1 || status=$?
-grep -E "INFO: seed corpus|^#[0-9]+ +DONE|^Done|stat::number_of_executed_units|stat::average_exec_per_sec|ERROR|SUMMARY|invariant violated|artifact" \
+grep -E "INFO: seed corpus|^#[0-9]+[[:space:]]+DONE|^Done|stat::number_of_executed_units|stat::average_exec_per_sec|ERROR|SUMMARY|invariant violated|artifact" \
   "$scratch/log" || true
 if ((status != 0)); then
   echo "fuzz: $(basename "$binary") failed (exit $status); its input is in $findings" >&2
