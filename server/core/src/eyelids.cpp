@@ -47,9 +47,7 @@ void EyeLids::onGazeShift(double amplitude_deg, double t_s, const Profile& p) {
 void EyeLids::advance(double t_s, const Profile& p) {
   if (blinking_ && t_s - blink_start_t_ >= p.blink_duration_s) blinking_ = false;
   if (!scheduled_ || p.blink_rate_per_min <= 0.0) {
-    // First tick, or the rate was 0 and is no longer (or now is: nothing is due).
-    if (p.blink_rate_per_min > 0.0) scheduleNext(t_s, p);
-    scheduled_ = p.blink_rate_per_min > 0.0;
+    scheduleNext(t_s, p);  // first tick, or the rate changed to or from 0
     return;
   }
   if (t_s >= next_blink_t_ && !blinking_) startBlink(t_s, p);
