@@ -65,6 +65,8 @@ test('a character turns its head to an object glanced at from the menu', { timeo
     // must turn to look at it.
     const findTarget = (c) => {
       const s = window.gazecast;
+      // Head yaw relative to the body's heading: the shoulders' turn plus the neck's.
+      const headInBody = (f) => (f.shoulder_yaw_deg ?? 0) + (f.head.yaw_deg ?? 0);
       const pose = s.bodies[c].pose;
       let best = null;
       for (const [id, o] of Object.entries(s.objects)) {
@@ -75,9 +77,10 @@ test('a character turns its head to an object glanced at from the menu', { timeo
         // Ahead by at least 1.5 m, so it stays in front (R9 refuses what is too close).
         const ahead = Math.hypot(dx, dz) * Math.cos((b * Math.PI) / 180);
         // Away from where the head points now, so the turn is the request's doing.
-        const away = Math.abs(b - s.frames[c].head.yaw_deg) > 25;
+        const away = Math.abs(b - headInBody(s.frames[c])) > 30;
         if (Math.abs(b) > 30 && Math.abs(b) < 75 && ahead > 1.5 && away && (!best || Math.hypot(dx, dz) < best.distance)) {
-          best = { id, bearing: b, distance: Math.hypot(dx, dz) };
+          // The head's yaw read here, with the bearing: by the click it may have moved on.
+          best = { id, bearing: b, distance: Math.hypot(dx, dz), headYaw: headInBody(s.frames[c]) };
         }
       }
       return best;
@@ -85,7 +88,7 @@ test('a character turns its head to an object glanced at from the menu', { timeo
     // If the character walks, wait (bounded) until an object is well to a side.
     const handle = await page.waitForFunction(findTarget, character, { timeout: 20000 });
     const target = await handle.jsonValue();
-    const yawBefore = await page.evaluate((c) => window.gazecast.frames[c].head.yaw_deg, character);
+    const yawBefore = target.headYaw;
 
     // Open the menu by clicking the object in the top view, then choose Gaze.
     const at = await page.evaluate((id) => window.gazecast.screenPositionOf(id, 'top'), target.id);
@@ -105,8 +108,12 @@ test('a character turns its head to an object glanced at from the menu', { timeo
     const after = await page.evaluate((c) => window.gazecast.frames[c], character);
     assert.equal(after.focus.object_id, target.id);
     assert.equal(after.source, 'SOURCE_IMMEDIATE');
-    assert.ok(Math.sign(after.head.yaw_deg) === Math.sign(target.bearing) && Math.abs(after.head.yaw_deg - yawBefore) > 10,
-      `head yaw ${yawBefore.toFixed(1)} -> ${after.head.yaw_deg.toFixed(1)} toward a bearing of ${target.bearing.toFixed(1)}`);
+    // Toward the object: the head ends nearer its bearing than it was when the object was
+    // chosen (R22 may leave part of the shift to the eyes, so not necessarily on it).
+    const yawAfter = (after.shoulder_yaw_deg ?? 0) + (after.head.yaw_deg ?? 0);
+    assert.ok(Math.sign(yawAfter) === Math.sign(target.bearing) &&
+      Math.abs(yawAfter - target.bearing) < Math.abs(yawBefore - target.bearing) - 10,
+      `head yaw ${yawBefore.toFixed(1)} -> ${yawAfter.toFixed(1)} toward a bearing of ${target.bearing.toFixed(1)}`);
     assert.equal(await page.textContent('#source'), 'immediate');
     assert.equal(await page.textContent('#focus'), target.id);
     // The screenshot shows it too: the immediate channel's colour appears in the views.
