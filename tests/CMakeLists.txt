@@ -18,6 +18,7 @@ gazecast_test_tier(gazecast_unit_tests unit
   unit/core/attention_manager_test.cpp
   unit/core/controllers_test.cpp
   unit/core/gaze_motor_test.cpp
+  unit/core/lifelike_motor_test.cpp
   unit/core/perception_test.cpp
   unit/core/profile_test.cpp
   unit/core/spatial_index_test.cpp

@@ -5,6 +5,7 @@ add_library(gazecast_core
   src/geometry.cpp
   src/gaze_motor.cpp
   src/eyelids.cpp
+  src/fixation.cpp
   src/attention_manager.cpp
   src/controllers.cpp
   src/peripheral_controllers.cpp

@@ -138,28 +138,36 @@ void expectMotorLimits(const std::vector<Frame>& frames, const Profile& p, doubl
     ASSERT_LE(vergence, p.max_vergence_deg + 1e-9) << "eyes cross at tick " << f.tick;
     ASSERT_LE(std::abs(f.head_yaw_deg), p.head_range_yaw_deg + 1e-9);
     ASSERT_LE(std::abs(f.head_pitch_deg), p.head_range_pitch_deg + 1e-9);
+    // R23: a shift of up to 180 deg may carry head and shoulders at 2.5 deg/s per degree.
+    const double largest_shift_speed = p.coordinated_shifts != 0.0 ? 2.5 * 180.0 : 0.0;
+    const double head_speed = std::max(p.head_speed_deg_s, largest_shift_speed);
+    const double shoulder_speed = std::max(p.shoulder_speed_deg_s, largest_shift_speed);
     if (prev != nullptr) {
-      ASSERT_LE(std::abs(f.head_yaw_deg - prev->head_yaw_deg), p.head_speed_deg_s * dt + 1e-9)
+      ASSERT_LE(std::abs(f.head_yaw_deg - prev->head_yaw_deg), head_speed * dt + 1e-9)
           << "tick " << f.tick;
-      ASSERT_LE(std::abs(f.head_pitch_deg - prev->head_pitch_deg), p.head_speed_deg_s * dt + 1e-9);
-      ASSERT_LE(std::abs(f.shoulder_yaw_deg - prev->shoulder_yaw_deg),
-                p.shoulder_speed_deg_s * dt + 1e-9);
-      // Eyes: within a saccade the main sequence keeps peak speed under ~700 deg/s.
-      ASSERT_LE(std::abs(f.left_eye.yaw_deg - prev->left_eye.yaw_deg), 720.0 * dt);
-      ASSERT_LE(std::abs(f.left_eye.pitch_deg - prev->left_eye.pitch_deg), 720.0 * dt);
+      ASSERT_LE(std::abs(f.head_pitch_deg - prev->head_pitch_deg), head_speed * dt + 1e-9);
+      ASSERT_LE(std::abs(f.shoulder_yaw_deg - prev->shoulder_yaw_deg), shoulder_speed * dt + 1e-9);
+      // Eyes: within a saccade the main sequence keeps peak speed under ~700 deg/s; R25
+      // makes 700 a hard limit for every frame.
+      const double eye_speed = p.coordinated_shifts != 0.0 ? 700.0 + 1e-6 : 720.0;
+      ASSERT_LE(std::abs(f.left_eye.yaw_deg - prev->left_eye.yaw_deg), eye_speed * dt);
+      ASSERT_LE(std::abs(f.left_eye.pitch_deg - prev->left_eye.pitch_deg), eye_speed * dt);
     }
     prev = &f;
   }
 }
 
-// R12, R13 over whole runs of both presets, several seeds each.
+// R12, R13 over whole runs of both presets, several seeds each, with the lifelike eyes and
+// with the paper's.
 TEST(ColumnsSceneTest, EyesStayInRangeAndJointsRespectTheirSpeeds) {
   for (const char* name : {"columns.json", "columns-looks-ahead.json"}) {
-    const Scene scene = load(name);
-    for (std::uint64_t seed = 1; seed <= 4; ++seed) {
-      SCOPED_TRACE(std::string(name) + " seed " + std::to_string(seed));
-      expectMotorLimits(framesOf(run(scene, withSeed(seed)), scene.characters[0].id),
-                        scene.characters[0].profile, 1.0 / scene.world.tick_hz);
+    for (const bool paper : {false, true}) {
+      const Scene scene = paper ? withPaperEyes(load(name)) : load(name);
+      for (std::uint64_t seed = 1; seed <= 4; ++seed) {
+        SCOPED_TRACE(std::string(name) + " seed " + std::to_string(seed) + (paper ? " paper" : ""));
+        expectMotorLimits(framesOf(run(scene, withSeed(seed)), scene.characters[0].id),
+                          scene.characters[0].profile, 1.0 / scene.world.tick_hz);
+      }
     }
   }
 }
@@ -262,7 +270,7 @@ TEST(DeterminismTest, GoldenStateHashOfLongColumnsRun) {
   EXPECT_NE(other.back(), first.back());
   std::uint64_t folded = 0xCBF29CE484222325ULL;
   for (std::uint64_t h : first) folded = (folded ^ h) * 0x100000001B3ULL;
-  EXPECT_EQ(folded, 0x4c721629c6694099ULL) << std::hex << "0x" << folded;
+  EXPECT_EQ(folded, 0x770661990e9bc50aULL) << std::hex << "0x" << folded;
 }
 
 // The output format stays what it was: the JSON lines of the same long run, hashed. (The

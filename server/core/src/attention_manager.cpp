@@ -27,7 +27,8 @@ AttentionManager::AttentionManager(std::string id, const Profile& profile, const
       profile_(profile),
       body_(body),
       rng_(world_seed, id_),
-      lids_(world_seed, id_) {}
+      lids_(world_seed, id_),
+      fixation_(world_seed, id_) {}
 
 void AttentionManager::setProfile(const Profile& profile) {
   profile_ = profile;
@@ -163,6 +164,7 @@ void AttentionManager::startLook(Source source, const Request& request, bool fro
                                           look.last_point - GazeMotor::eyeCentre(body_)),
                     view.t, profile_);
   motor_.beginLook(body_, look.last_point, look.keep_head_still, profile_);
+  fixation_.onLookStart(motor_.saccadeDurationS());  // R21: back on target with the saccade
   look_ = std::move(look);
   if (from_request) emit.event(id_, request.id, request.requester, EventKind::kStarted);
   if (request.target.kind == TargetKind::kObject) markAware(request.target.object_id, view, emit);
@@ -441,6 +443,27 @@ void AttentionManager::undirected(const WorldView& view, const Emitter& emit) {
   startLook(Source::kUndirected, request, false, view, emit);
 }
 
+// R21: how far refixations may land from the look's target: an object's angular radius
+// (none for one under half a degree: a point), the whole range for R8's directions, none
+// for a location.
+double AttentionManager::fixationalSpreadDeg(const WorldView& view) const {
+  constexpr double kPointDeg = 0.5;
+  switch (look_->target.kind) {
+    case TargetKind::kLocal:
+      return profile_.refixation_range_deg;
+    case TargetKind::kLocation:
+      return 0.0;
+    case TargetKind::kObject:
+      break;
+  }
+  const ObjectState* object = view.find(look_->target.object_id);
+  if (object == nullptr) return 0.0;
+  const double distance = glm::length(object->position_m - GazeMotor::eyeCentre(body_));
+  const double radius_deg =
+      geom::toDeg(std::atan2(geom::boundingRadius(object->shape), std::max(distance, 1e-6)));
+  return radius_deg < kPointDeg ? 0.0 : radius_deg;
+}
+
 // R1: immediate (handled before this) > monitor > undirected.
 void AttentionManager::chooseNext(const WorldView& view, const Emitter& emit) {
   if (!chooseMonitor(view, emit)) undirected(view, emit);
@@ -448,6 +471,7 @@ void AttentionManager::chooseNext(const WorldView& view, const Emitter& emit) {
 
 void AttentionManager::step(const WorldView& view, const Emitter& emit, Frame& frame) {
   // Motion over the tick that just passed (tick 0 is the initial state: nothing moves).
+  const EyeAngles left_before = motor_.leftEye(), right_before = motor_.rightEye();
   if (look_ && view.tick > 0) {
     if (const auto point = resolvePoint(look_->target, view, look_->keep_preferred_pitch)) {
       look_->last_point = *point;
@@ -457,6 +481,16 @@ void AttentionManager::step(const WorldView& view, const Emitter& emit, Frame& f
     if (look_->target.kind == TargetKind::kObject) markAware(look_->target.object_id, view, emit);
   }
   lids_.advance(view.t, profile_);  // R20
+  // R21: small saccades while the look fixates (arrived, no saccade under way), within what
+  // R25's eye speed limit leaves after the motor's own movement this tick.
+  const bool fixating = look_ && look_->arrived && !motor_.inSaccade();
+  const double motor_step =
+      std::max(std::hypot(motor_.leftEye().yaw_deg - left_before.yaw_deg,
+                          motor_.leftEye().pitch_deg - left_before.pitch_deg),
+               std::hypot(motor_.rightEye().yaw_deg - right_before.yaw_deg,
+                          motor_.rightEye().pitch_deg - right_before.pitch_deg));
+  fixation_.advance(view.t, view.dt, fixating, fixating ? fixationalSpreadDeg(view) : 0.0,
+                    GazeMotor::kEyeSpeedLimitDegS * view.dt - motor_step, profile_);
   // R24: an undirected look at an object ends once it falls behind, checked every tick.
   if (look_ && profile_.drop_passed_objects != 0.0 && look_->source == Source::kUndirected &&
       look_->target.kind == TargetKind::kObject &&
@@ -484,7 +518,7 @@ void AttentionManager::fillFrame(const WorldView& view, Frame& frame) const {
   frame.character = id_;
   frame.has_focus = look_.has_value();
   const Vec3 eye = GazeMotor::eyeCentre(body_);
-  frame.gaze_dir = motor_.gazeDirection(body_);
+  frame.gaze_dir = motor_.gazeDirection(body_, fixation_.yawDeg(), fixation_.pitchDeg());
   if (look_) {
     frame.look_seq = look_->seq;
     frame.focus_kind = look_->target.kind;
@@ -500,8 +534,16 @@ void AttentionManager::fillFrame(const WorldView& view, Frame& frame) const {
     frame.focus_point = eye + frame.gaze_dir;
     frame.fixation = frame.focus_point;
   }
-  frame.left_eye = motor_.leftEye();
-  frame.right_eye = motor_.rightEye();
+  // R21: the fixational movements drawn on top of the motor's eyes, inside their range.
+  const auto withFixation = [&](EyeAngles e) {
+    e.yaw_deg = std::clamp(e.yaw_deg + fixation_.yawDeg(), -profile_.eye_range_yaw_deg,
+                           profile_.eye_range_yaw_deg);
+    e.pitch_deg = std::clamp(e.pitch_deg + fixation_.pitchDeg(), -profile_.eye_range_pitch_deg,
+                             profile_.eye_range_pitch_deg);
+    return e;
+  };
+  frame.left_eye = withFixation(motor_.leftEye());
+  frame.right_eye = withFixation(motor_.rightEye());
   frame.head_yaw_deg = motor_.headYawDeg();
   frame.head_pitch_deg = motor_.headPitchDeg();
   frame.shoulder_yaw_deg = motor_.shoulderYawDeg();

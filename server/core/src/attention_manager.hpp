@@ -5,6 +5,7 @@
 // awareness list with the default interest controller (R17, R19).
 
 #include "eyelids.hpp"
+#include "fixation.hpp"
 #include "gaze_motor.hpp"
 #include "gazecast/controllers.hpp"
 #include "gazecast/profile.hpp"
@@ -143,13 +144,15 @@ class AttentionManager {
     return aware_index_.contains(view.serialOf(object));
   }
   void fillFrame(const WorldView& view, Frame& frame) const;
+  double fixationalSpreadDeg(const WorldView& view) const;
 
   std::string id_;
   Profile profile_;
   BodyPose body_;
   Rng rng_;
   GazeMotor motor_;
-  EyeLids lids_;  // R20, its own random stream
+  EyeLids lids_;                  // R20, its own random stream
+  FixationalMovements fixation_;  // R21, its own random stream
 
   std::optional<Look> look_;
   std::uint64_t look_seq_ = 0;

@@ -1,7 +1,11 @@
 #pragma once
 // GazeMotor: turns a fixation point into eye, head and shoulder angles over time.
 // R12 (head windows, half shoulder turn, per-eye vergence, ocular motor and neck limits),
-// R13 (saccade main sequence, speed-limited smooth head and shoulder motion), R14 (tracking).
+// R13 (saccade main sequence, speed-limited smooth head and shoulder motion), R14 (tracking);
+// beyond the paper (beyond-the-paper.md): R22 the eye-head split by head_alignment, and with
+// coordinated_shifts R23 (one movement, head speed growing with the shift, ARRIVED on
+// target) and R25 (pursuit at most pursuit_max_deg_s, no eye faster than 700 deg/s). With
+// the paper preset (head_alignment 1, coordinated_shifts 0) every angle is the paper's.
 
 #include "gazecast/profile.hpp"
 #include "gazecast/types.hpp"
@@ -11,6 +15,9 @@ namespace gazecast {
 
 class StateReader;
 class StateWriter;
+
+/// R13's main sequence: a saccade of `amplitude_deg` lasts 21 ms + 2.2 ms per degree.
+inline double mainSequenceS(double amplitude_deg) { return 0.021 + 0.0022 * amplitude_deg; }
 
 /// One rotational degree of freedom driven with bounded speed and bounded acceleration.
 struct SmoothAxis {
@@ -23,6 +30,10 @@ struct SmoothAxis {
 
 class GazeMotor {
  public:
+  /// R25: no frame shows an eye turning faster than 700 deg/s (the fastest human saccades);
+  /// the motor keeps a hair under it, so speeds measured from printed angles never exceed it.
+  static constexpr double kEyeSpeedLimitDegS = 700.0 * 0.995;
+
   /// R12: plans how head and shoulders take part in a new look and starts the saccade.
   void beginLook(const BodyPose& body, const Vec3& target, bool keep_head_still,
                  const Profile& profile);
@@ -30,6 +41,9 @@ class GazeMotor {
   void advance(const BodyPose& body, const Vec3& target, const Profile& profile, double dt_s);
   /// Eyes and head are on target (or as near as their limits allow) and at rest.
   bool settled() const { return settled_; }
+  /// A saccade is under way (R13); its duration, main sequence, when it started.
+  bool inSaccade() const { return in_saccade_; }
+  double saccadeDurationS() const { return saccade_duration_s_; }
 
   EyeAngles leftEye() const { return {left_eye_yaw_deg_, eye_pitch_deg_}; }
   EyeAngles rightEye() const { return {right_eye_yaw_deg_, eye_pitch_deg_}; }
@@ -39,8 +53,10 @@ class GazeMotor {
 
   /// World position midway between the eyes.
   static Vec3 eyeCentre(const BodyPose& body);
-  /// World direction of the cyclopean gaze (the mean of both eyes).
-  Vec3 gazeDirection(const BodyPose& body) const;
+  /// World direction of the cyclopean gaze (the mean of both eyes), the eyes turned further
+  /// by the given offsets (R21's fixational movements are drawn on top of the motor's eyes).
+  Vec3 gazeDirection(const BodyPose& body, double yaw_offset_deg = 0.0,
+                     double pitch_offset_deg = 0.0) const;
   /// Head forward direction in the world.
   Vec3 headDirection(const BodyPose& body) const;
   /// Target direction relative to the current head, degrees (for R9's keep-head-still test).
@@ -59,13 +75,30 @@ class GazeMotor {
   friend constexpr HeadMode enumLast(HeadMode) { return HeadMode::kTrack; }  // state_io.hpp
   struct EyeGoal {
     double left_yaw_deg, right_yaw_deg, pitch_deg;
+    bool limited = false;  // the ocular motor range (or the shift's limit) cut it short
+  };
+  struct EyeLimits {
+    double yaw_deg, pitch_deg;
   };
 
-  EyeGoal desiredEyes(const BodyPose& body, const Vec3& target, const Profile& profile) const;
+  EyeGoal desiredEyes(const BodyPose& body, const Vec3& target, const Profile& profile,
+                      EyeLimits limits) const;
+  EyeLimits eyeLimits(const Profile& profile) const;
   void startSaccade(const EyeGoal& goal);
   void updateHeadGoal(double target_yaw_deg, double target_pitch_deg, const Profile& profile);
+  void advancePaperEyes(const EyeGoal& goal, const Profile& profile, double dt_s);
+  void advanceCoordinatedEyes(const EyeGoal& goal, const geom::YawPitch& target,
+                              const Profile& profile, double dt_s);
+  double headSpeed(const Profile& p) const {
+    return shift_head_speed_deg_s_ > 0.0 ? shift_head_speed_deg_s_ : p.head_speed_deg_s;
+  }
+  double shoulderSpeed(const Profile& p) const {
+    return shift_shoulder_speed_deg_s_ > 0.0 ? shift_shoulder_speed_deg_s_ : p.shoulder_speed_deg_s;
+  }
   template <typename Archive>
   void transfer(Archive& a);
+  template <typename Self, typename Visit>
+  static void visitNumbers(Self& motor, Visit visit);
 
   SmoothAxis shoulder_yaw_, neck_yaw_, neck_pitch_;
   double left_eye_yaw_deg_ = 0.0, right_eye_yaw_deg_ = 0.0, eye_pitch_deg_ = 0.0;
@@ -80,6 +113,14 @@ class GazeMotor {
   double saccade_elapsed_s_ = 0.0, saccade_duration_s_ = 0.0;
   EyeGoal saccade_start_{0.0, 0.0, 0.0};
   bool settled_ = false;
+
+  // R22: the part of a head-turning shift left to the eyes (0 with head_alignment 1).
+  double eye_share_yaw_deg_ = 0.0, eye_share_pitch_deg_ = 0.0;
+  // R23: this look's head and shoulder peak speeds (0: the profile's).
+  double shift_head_speed_deg_s_ = 0.0, shift_shoulder_speed_deg_s_ = 0.0;
+  // R25: the target's direction last tick (body frame) and how far pursuit lags behind it.
+  double last_target_yaw_deg_ = 0.0, last_target_pitch_deg_ = 0.0;
+  double lag_yaw_deg_ = 0.0, lag_pitch_deg_ = 0.0;
 };
 
 }  // namespace gazecast

@@ -103,17 +103,19 @@ constexpr std::array kParameters = {
                   "smooth pursuit speed, beyond it catch-up saccades (R25)"},
     ParameterInfo{"drop_passed_objects", &Profile::drop_passed_objects, 0, 1, true,
                   "1: an undirected look at an object ends when it falls behind (R24)"},
+    ParameterInfo{"coordinated_shifts", &Profile::coordinated_shifts, 0, 1, true,
+                  "1: eyes, head and shoulders shift as one movement, pursuit capped (R23, R25)"},
 };
 
 // A preset: the default profile with a few parameters changed.
 struct Preset {
   std::string_view name;
-  std::array<std::pair<double Profile::*, double>, 8> changes;
+  std::array<std::pair<double Profile::*, double>, 9> changes;
   std::size_t count;
 };
 
 // What the `paper` preset changes: the values that switch R20-R25 off.
-constexpr std::array<std::pair<double Profile::*, double>, 8> kPaperChanges = {{
+constexpr std::array<std::pair<double Profile::*, double>, 9> kPaperChanges = {{
     {&Profile::blink_rate_per_min, 0},
     {&Profile::p_gaze_evoked_blink, 0},
     {&Profile::lid_pitch_follow, 0},
@@ -122,6 +124,7 @@ constexpr std::array<std::pair<double Profile::*, double>, 8> kPaperChanges = {{
     {&Profile::head_alignment, 1},
     {&Profile::drop_passed_objects, 0},
     {&Profile::blinks_occlude, 0},
+    {&Profile::coordinated_shifts, 0},
 }};
 
 constexpr std::array kPresets = {

@@ -15,7 +15,8 @@ namespace gazecast {
 namespace {
 
 constexpr char kMagic[4] = {'G', 'Z', 'C', 'W'};
-constexpr std::uint32_t kFormatVersion = 2;  // 2: the lifelike parameters (R20-R25)
+constexpr std::uint32_t kFormatVersion =
+    3;  // 2: the lifelike parameters (R20-R25); 3: R21-R25 state
 // A clock no world reaches (2^40 ticks: 35 years at 1000 Hz), so tick arithmetic never
 // overflows.
 constexpr std::int64_t kMaxRestoredTick = std::int64_t{1} << 40;
@@ -45,31 +46,33 @@ void Rng::load(StateReader& in) {
   if ((s_[0] | s_[1] | s_[2] | s_[3]) == 0 || !std::isfinite(spare_)) in.fail();
 }
 
+// Every number the motor keeps, visited in one order by saving, loading and checking.
+template <typename Self, typename Visit>
+void GazeMotor::visitNumbers(Self& m, Visit visit) {
+  for (auto* axis : {&m.shoulder_yaw_, &m.neck_yaw_, &m.neck_pitch_}) {
+    visit(axis->angle_deg);
+    visit(axis->velocity_deg_s);
+  }
+  for (auto* v :
+       {&m.left_eye_yaw_deg_, &m.right_eye_yaw_deg_, &m.eye_pitch_deg_, &m.head_goal_yaw_deg_,
+        &m.head_goal_pitch_deg_, &m.shoulder_goal_deg_, &m.saccade_elapsed_s_,
+        &m.saccade_duration_s_, &m.saccade_start_.left_yaw_deg, &m.saccade_start_.right_yaw_deg,
+        &m.saccade_start_.pitch_deg, &m.eye_share_yaw_deg_, &m.eye_share_pitch_deg_,
+        &m.shift_head_speed_deg_s_, &m.shift_shoulder_speed_deg_s_, &m.last_target_yaw_deg_,
+        &m.last_target_pitch_deg_, &m.lag_yaw_deg_, &m.lag_pitch_deg_}) {
+    visit(*v);
+  }
+}
 template <typename A>
 void GazeMotor::transfer(A& a) {
-  for (SmoothAxis* axis : {&shoulder_yaw_, &neck_yaw_, &neck_pitch_}) {
-    gazecast::transfer(a, axis->angle_deg);
-    gazecast::transfer(a, axis->velocity_deg_s);
-  }
-  for (double* v :
-       {&left_eye_yaw_deg_, &right_eye_yaw_deg_, &eye_pitch_deg_, &head_goal_yaw_deg_,
-        &head_goal_pitch_deg_, &shoulder_goal_deg_, &saccade_elapsed_s_, &saccade_duration_s_,
-        &saccade_start_.left_yaw_deg, &saccade_start_.right_yaw_deg, &saccade_start_.pitch_deg}) {
-    gazecast::transfer(a, *v);
-  }
+  visitNumbers(*this, [&a](double& v) { gazecast::transfer(a, v); });
   fields(a, mode_, neck_at_goal_, in_saccade_, settled_);
 }
 bool GazeMotor::restoredWellFormed() const {
-  for (const SmoothAxis* axis : {&shoulder_yaw_, &neck_yaw_, &neck_pitch_}) {
-    if (!std::isfinite(axis->angle_deg) || !std::isfinite(axis->velocity_deg_s)) return false;
-  }
-  for (double v :
-       {left_eye_yaw_deg_, right_eye_yaw_deg_, eye_pitch_deg_, head_goal_yaw_deg_,
-        head_goal_pitch_deg_, shoulder_goal_deg_, saccade_elapsed_s_, saccade_duration_s_,
-        saccade_start_.left_yaw_deg, saccade_start_.right_yaw_deg, saccade_start_.pitch_deg}) {
-    if (!std::isfinite(v)) return false;
-  }
-  return saccade_elapsed_s_ >= 0.0 && saccade_duration_s_ >= 0.0;
+  bool finite = true;
+  visitNumbers(*this, [&finite](const double& v) { finite = finite && std::isfinite(v); });
+  return finite && saccade_elapsed_s_ >= 0.0 && saccade_duration_s_ >= 0.0 &&
+         shift_head_speed_deg_s_ >= 0.0 && shift_shoulder_speed_deg_s_ >= 0.0;
 }
 
 void GazeMotor::save(StateWriter& out) const { const_cast<GazeMotor*>(this)->transfer(out); }
@@ -100,10 +103,13 @@ void AttentionManager::transfer(A& a) {
            l.keep_head_still, l.look_class, l.length_s, l.arrived, l.arrived_tick, l.seq,
            l.last_point, l.object_serial);
   }
-  if constexpr (A::kReads)
+  if constexpr (A::kReads) {
     lids_.load(a);
-  else
+    fixation_.load(a);
+  } else {
     lids_.save(a);
+    fixation_.save(a);
+  }
   fields(a, look_seq_, pending_immediate_, pending_source_, lock_holder_, lock_requester_);
   sequence(a, monitors_,
            [&](Monitor& m) { fields(a, m.request, m.last_chosen_t, m.times_looked); });
@@ -132,6 +138,9 @@ std::optional<std::string> AttentionManager::restoredError(std::int64_t next_tic
   if (auto e = failed(checkId("character id", id_))) return e;
   if (!motor_.restoredWellFormed()) return failed(Status::invalid("gaze motor out of range"));
   if (!lids_.restoredWellFormed()) return failed(Status::invalid("lids out of range"));
+  if (!fixation_.restoredWellFormed()) {
+    return failed(Status::invalid("fixational movements out of range"));
+  }
   if (pending_immediate_) {
     if (auto e = failed(gazecast::checkRequest(*pending_immediate_))) return e;
   }
@@ -177,6 +186,29 @@ void EyeLids::load(StateReader& in) {
 }
 bool EyeLids::restoredWellFormed() const {
   return std::isfinite(blink_start_t_) && std::isfinite(next_blink_t_);
+}
+
+template <typename A>
+void FixationalMovements::transfer(A& a) {
+  fields(a, yaw_deg_, pitch_deg_, moving_, from_yaw_deg_, from_pitch_deg_, to_yaw_deg_,
+         to_pitch_deg_, elapsed_s_, duration_s_, scheduled_, next_t_);
+}
+void FixationalMovements::save(StateWriter& out) const {
+  rng_.save(out);
+  const_cast<FixationalMovements*>(this)->transfer(out);
+}
+void FixationalMovements::load(StateReader& in) {
+  rng_.load(in);
+  transfer(in);
+}
+bool FixationalMovements::restoredWellFormed() const {
+  // Offsets of fixational size only: R21 keeps them within refixation_range_deg's bound.
+  for (double v :
+       {yaw_deg_, pitch_deg_, from_yaw_deg_, from_pitch_deg_, to_yaw_deg_, to_pitch_deg_}) {
+    if (!(std::abs(v) <= 45.0)) return false;
+  }
+  return std::isfinite(next_t_) && elapsed_s_ >= 0.0 && std::isfinite(elapsed_s_) &&
+         duration_s_ >= 0.0 && std::isfinite(duration_s_);
 }
 
 void AttentionManager::save(StateWriter& out) const {

@@ -1,6 +1,9 @@
-// R12-R14: eyes, head and shoulders.
+// R12-R14: eyes, head and shoulders, as the paper has them (the `paper` preset: the head
+// points at the target, joints at fixed speeds). The lifelike motor (R22, R23, R25) is
+// tested in lifelike_motor_test.cpp.
 
 #include "gaze_motor.hpp"
+#include "gazecast/profile.hpp"
 
 #include <gtest/gtest.h>
 
@@ -10,6 +13,8 @@ namespace gazecast {
 namespace {
 
 constexpr double kDt = 1.0 / 60.0;
+
+Profile paperProfile() { return presetProfile("paper").value(); }
 
 // A target at the given yaw/pitch (degrees, body frame) and distance from the eyes of a
 // character at the origin facing +Z.
@@ -36,7 +41,7 @@ double gazeYawDeg(const GazeMotor& m) {
 // R12: inside the centre window the eyes alone move; the head stays centred.
 TEST(GazeMotorTest, SmallShiftMovesEyesOnly) {
   GazeMotor motor;
-  const Profile p;
+  const Profile p = paperProfile();
   const Vec3 target = targetAt(10, -5);
   motor.beginLook(BodyPose{}, target, false, p);
   ASSERT_GT(settle(motor, target, p), 0);
@@ -49,7 +54,7 @@ TEST(GazeMotorTest, SmallShiftMovesEyesOnly) {
 // take half the head's yaw to the target; the head returns to centre afterwards.
 TEST(GazeMotorTest, HeadAndShouldersTurnAndReturn) {
   GazeMotor motor;
-  const Profile p;
+  const Profile p = paperProfile();
   Vec3 target = targetAt(30, 0);
   motor.beginLook(BodyPose{}, target, false, p);
   ASSERT_GT(settle(motor, target, p), 0);
@@ -79,7 +84,7 @@ TEST(GazeMotorTest, HeadAndShouldersTurnAndReturn) {
 // R12: the eyes converge on a near target, each from its own position, within limits;
 // they never diverge or cross, and stay within the ocular motor range.
 TEST(GazeMotorTest, VergenceAndOcularMotorLimits) {
-  const Profile p;
+  const Profile p = paperProfile();
   GazeMotor motor;
   const Vec3 near = targetAt(0, 0, 0.4);
   motor.beginLook(BodyPose{}, near, false, p);
@@ -105,7 +110,7 @@ TEST(GazeMotorTest, VergenceAndOcularMotorLimits) {
 
 // R13: saccade duration follows the main sequence, 21 ms + 2.2 ms per degree.
 TEST(GazeMotorTest, SaccadeDurationFollowsMainSequence) {
-  const Profile p;
+  const Profile p = paperProfile();
   const double dt = 0.0005;                     // fine ticks to time the saccade
   for (const double amplitude : {5.0, 10.0}) {  // inside the centre window: eyes only
     GazeMotor motor;
@@ -120,7 +125,7 @@ TEST(GazeMotorTest, SaccadeDurationFollowsMainSequence) {
 // R13: peak eye speed stays under about 700 deg/s, head and shoulders never exceed their
 // speeds, so no angle jumps between frames except within a saccade.
 TEST(GazeMotorTest, SpeedsAreBounded) {
-  const Profile p;
+  const Profile p = paperProfile();
   GazeMotor motor;
   const double dt = 0.001;
   const Vec3 target = targetAt(-120, 20);

@@ -18,8 +18,9 @@ TEST(ProfileTest, DefaultsMatchTheDesignTable) {
   EXPECT_EQ(p.preferred_pitch_deg, -10);
   EXPECT_EQ(p.head_speed_deg_s, 180);
   EXPECT_EQ(p.peripheral_monitor_interval_s, 3);
-  // The table, two extensions, and R20-R25's twelve (beyond-the-paper.md).
-  EXPECT_EQ(profileParameters().size(), 47u);
+  // The table, two extensions, and R20-R25's thirteen (beyond-the-paper.md).
+  EXPECT_EQ(p.coordinated_shifts, 1);
+  EXPECT_EQ(profileParameters().size(), 48u);
   EXPECT_EQ(p.blink_rate_per_min, 17);
   EXPECT_EQ(p.blink_duration_s, 0.2);
   EXPECT_EQ(p.gaze_evoked_blink_deg, 30);
@@ -68,6 +69,7 @@ TEST(ProfileTest, ThePaperPresetSwitchesTheLifelikeRulesOff) {
   EXPECT_EQ(paper->refixation_range_deg, 0);
   EXPECT_EQ(paper->head_alignment, 1);
   EXPECT_EQ(paper->drop_passed_objects, 0);
+  EXPECT_EQ(paper->coordinated_shifts, 0);
   EXPECT_EQ(paper->gaze_mean_s, Profile{}.gaze_mean_s);
   Profile around = *presetProfile("looks-around");
   ASSERT_TRUE(overlayPreset(around, "paper"));

@@ -1,0 +1,241 @@
+// The lifelike motor (beyond-the-paper.md): R22 the eye-head split, R23 large shifts as one
+// movement with ARRIVED on target, R25 pursuit at most pursuit_max_deg_s and no eye faster
+// than 700 deg/s. Default profile throughout; the paper's motor is gaze_motor_test.cpp's.
+
+#include "gaze_motor.hpp"
+#include "gazecast/profile.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+namespace gazecast {
+namespace {
+
+// A target at the given yaw/pitch (degrees, body frame) and distance from the eyes of a
+// character at the origin facing +Z.
+Vec3 targetAt(double yaw_deg, double pitch_deg, double distance_m = 5.0) {
+  return GazeMotor::eyeCentre(BodyPose{}) + geom::directionOf(yaw_deg, pitch_deg) * distance_m;
+}
+
+double cyclopeanYawDeg(const GazeMotor& m) {
+  return 0.5 * (m.leftEye().yaw_deg + m.rightEye().yaw_deg);
+}
+double headInBodyYawDeg(const GazeMotor& m) { return m.shoulderYawDeg() + m.headYawDeg(); }
+double gazeErrorDeg(const GazeMotor& m, const Vec3& target) {
+  return geom::angleBetweenDeg(m.gazeDirection(BodyPose{}),
+                               target - GazeMotor::eyeCentre(BodyPose{}));
+}
+// The largest angle either eye turned through between two states, in degrees.
+double eyeStepDeg(const EyeAngles& l0, const EyeAngles& r0, const GazeMotor& m) {
+  return std::max(
+      std::hypot(m.leftEye().yaw_deg - l0.yaw_deg, m.leftEye().pitch_deg - l0.pitch_deg),
+      std::hypot(m.rightEye().yaw_deg - r0.yaw_deg, m.rightEye().pitch_deg - r0.pitch_deg));
+}
+
+struct Probe {
+  double head_share;    // the head's final yaw in the body over the target's yaw
+  double eyes_off_deg;  // the eyes' final yaw in the head
+};
+// A still character, head and eyes centred, shifts to a level target at `yaw_deg`.
+Probe probe(double yaw_deg, const Profile& p) {
+  GazeMotor motor;
+  const Vec3 target = targetAt(yaw_deg, 0);
+  motor.beginLook(BodyPose{}, target, false, p);
+  for (int i = 0; i < 600; ++i) motor.advance(BodyPose{}, target, p, 1.0 / 60.0);
+  return {headInBodyYawDeg(motor) / yaw_deg, cyclopeanYawDeg(motor)};
+}
+
+// R22 with the default head_alignment: no head up to 15 deg, a share rising smoothly
+// beyond it (0.2-0.6 at 25 deg, 0.5-0.9 at 60 deg, at most 0.25 between probes 5 deg
+// apart), the eyes ending 3-15 deg off centre for 30-90 deg shifts (Freedman & Sparks 1997).
+TEST(LifelikeMotorTest, TheEyeHeadSplitIsHuman) {
+  const Profile p;
+  double previous_share = 0.0;
+  for (double yaw = 10; yaw <= 90; yaw += 5) {
+    const Probe r = probe(yaw, p);
+    SCOPED_TRACE(testing::Message()
+                 << yaw << " deg: head share " << r.head_share << ", eyes " << r.eyes_off_deg);
+    if (yaw <= 15) {
+      EXPECT_LE(std::abs(r.head_share * yaw), 1.0);
+    }
+    if (yaw == 25) {
+      EXPECT_TRUE(r.head_share >= 0.2 && r.head_share <= 0.6);
+    }
+    if (yaw == 60) {
+      EXPECT_TRUE(r.head_share >= 0.5 && r.head_share <= 0.9);
+    }
+    if (yaw >= 30) {
+      EXPECT_TRUE(r.eyes_off_deg >= 3 && r.eyes_off_deg <= 15);
+    }
+    EXPECT_LE(std::abs(r.head_share - previous_share), 0.25);
+    previous_share = r.head_share;
+  }
+}
+
+// R22's ends: alignment 1 points the head at the target (R12); 0 turns it only as far as
+// keeps the eyes eye_margin_deg inside their range.
+TEST(LifelikeMotorTest, HeadAlignmentSpansMinimalToFullHeadTurns) {
+  Profile p;
+  p.head_alignment = 1;
+  EXPECT_NEAR(probe(60, p).head_share, 1.0, 0.01);
+  p.head_alignment = 0;
+  const double eye_limit = p.eye_range_yaw_deg - p.eye_margin_deg;
+  EXPECT_NEAR(probe(60, p).eyes_off_deg, eye_limit, 0.3);
+  EXPECT_NEAR(probe(25, p).head_share, 0.0, 0.01);  // within the eyes' reach: no head
+}
+
+struct Shift {
+  double eyes_at_limit_s = 0.0;  // time the eyes spent at 38 deg or more
+  double on_target_s = -1.0;     // when the gaze came within 1 deg to stay
+  double arrived_s = -1.0;       // when the motor first settled
+  double arrived_error_deg = 0.0;
+  double head_peak_deg_s = 0.0;
+  bool opposite = false;  // eyes and head apart in direction by more than 5 deg each
+  double fastest_eye_deg_s = 0.0;
+};
+// A large level shift at 1 ms ticks, from rest at the centre.
+Shift largeShift(double yaw_deg, const Profile& p) {
+  constexpr double kDt = 0.001;
+  GazeMotor motor;
+  const Vec3 target = targetAt(yaw_deg, 0);
+  motor.beginLook(BodyPose{}, target, false, p);
+  Shift s;
+  double head_before = 0.0;
+  for (int i = 1; i <= 3000; ++i) {
+    const EyeAngles l0 = motor.leftEye(), r0 = motor.rightEye();
+    motor.advance(BodyPose{}, target, p, kDt);
+    const double t = i * kDt;
+    if (std::abs(motor.leftEye().yaw_deg) >= 38 || std::abs(motor.rightEye().yaw_deg) >= 38) {
+      s.eyes_at_limit_s += kDt;
+    }
+    const double error = gazeErrorDeg(motor, target);
+    if (error < 1.0 && s.on_target_s < 0) s.on_target_s = t;
+    if (error >= 1.0) s.on_target_s = -1.0;
+    if (motor.settled() && s.arrived_s < 0) {
+      s.arrived_s = t;
+      s.arrived_error_deg = error;
+    }
+    const double head = headInBodyYawDeg(motor);
+    s.head_peak_deg_s = std::max(s.head_peak_deg_s, std::abs(head - head_before) / kDt);
+    head_before = head;
+    const double eyes = cyclopeanYawDeg(motor) * (yaw_deg < 0 ? -1 : 1);
+    const double head_way = head * (yaw_deg < 0 ? -1 : 1);
+    s.opposite = s.opposite || (eyes < -5 && head_way > 5) || (eyes > 5 && head_way < -5);
+    s.fastest_eye_deg_s = std::max(s.fastest_eye_deg_s, eyeStepDeg(l0, r0, motor) / kDt);
+  }
+  return s;
+}
+
+// R23: eyes, head and shoulders shift as one movement: the eyes wait at their limit for at
+// most 150 ms, the gaze is on target by 3 ms x amplitude + 100 ms (Guitton & Volle 1987),
+// the head's peak speed grows with the shift, ARRIVED comes only under 1 deg of error.
+TEST(LifelikeMotorTest, LargeShiftsAreOneMovementAndArriveOnTarget) {
+  const Profile p;
+  double previous_peak = 0.0;
+  for (const double yaw : {60.0, 120.0, 160.0, -160.0}) {
+    const Shift s = largeShift(yaw, p);
+    SCOPED_TRACE(testing::Message() << yaw << " deg");
+    EXPECT_LE(s.eyes_at_limit_s, 0.150);
+    ASSERT_GT(s.on_target_s, 0.0);
+    EXPECT_LE(s.on_target_s, 0.003 * std::abs(yaw) + 0.100);
+    ASSERT_GT(s.arrived_s, 0.0);
+    EXPECT_LT(s.arrived_error_deg, 1.0);
+    EXPECT_FALSE(s.opposite);
+    EXPECT_LE(s.fastest_eye_deg_s, 700.0 + 1e-6);
+    if (yaw > 0) {
+      EXPECT_GT(s.head_peak_deg_s, previous_peak);
+      previous_peak = s.head_peak_deg_s;
+    }
+  }
+}
+
+// R13 stays: the main sequence, 21 ms + 2.2 ms per degree, for eye-only shifts.
+TEST(LifelikeMotorTest, TheMainSequenceIsThePapers) {
+  const Profile p;
+  constexpr double kDt = 0.0005;
+  for (const double amplitude : {5.0, 10.0}) {
+    GazeMotor motor;
+    const Vec3 target = targetAt(amplitude, 0, 50);
+    motor.beginLook(BodyPose{}, target, false, p);
+    int ticks = 0;
+    while (!motor.settled() && ticks < 100000) {
+      motor.advance(BodyPose{}, target, p, kDt);
+      ++ticks;
+    }
+    EXPECT_NEAR(ticks * kDt, 0.021 + 0.0022 * amplitude, 0.0015) << amplitude;
+  }
+}
+
+struct Pursuit {
+  double fastest_smooth_deg_s = 0.0;  // gaze speed in ticks without a saccade, once on target
+  int catch_up_saccades = 0;
+  double fastest_eye_deg_s = 0.0;
+};
+// A target circling the still character at `speed_deg_s` (5 m away), eyes level.
+Pursuit pursue(double speed_deg_s, double dt, const Profile& p) {
+  GazeMotor motor;
+  const double start_yaw = -80.0;
+  Vec3 target = targetAt(start_yaw, 0);
+  motor.beginLook(BodyPose{}, target, false, p);
+  Pursuit r;
+  double gaze_before = geom::yawPitchOf(motor.gazeDirection(BodyPose{})).yaw_deg;
+  bool was_in_saccade = true;
+  bool on_target = false;  // the first shift, head and all, is over
+  const int ticks = static_cast<int>(160.0 / speed_deg_s / dt);  // 160 deg of travel
+  for (int i = 1; i <= ticks; ++i) {
+    target = targetAt(start_yaw + speed_deg_s * i * dt, 0);
+    const EyeAngles l0 = motor.leftEye(), r0 = motor.rightEye();
+    motor.advance(BodyPose{}, target, p, dt);
+    const double gaze = geom::yawPitchOf(motor.gazeDirection(BodyPose{})).yaw_deg;
+    if (motor.inSaccade() && !was_in_saccade && on_target) ++r.catch_up_saccades;
+    if (!motor.inSaccade() && !was_in_saccade && on_target) {
+      r.fastest_smooth_deg_s = std::max(r.fastest_smooth_deg_s, std::abs(gaze - gaze_before) / dt);
+    }
+    r.fastest_eye_deg_s = std::max(r.fastest_eye_deg_s, eyeStepDeg(l0, r0, motor) / dt);
+    was_in_saccade = motor.inSaccade();
+    gaze_before = gaze;
+    // Measured from the tick after the gaze first reached the target.
+    on_target = on_target || gazeErrorDeg(motor, target) < 1.0;
+  }
+  return r;
+}
+
+// R25: smooth pursuit up to pursuit_max_deg_s (Meyer, Lasker & Robinson 1985); a faster
+// target is followed at that speed and caught up with saccades.
+TEST(LifelikeMotorTest, PursuitIsCappedAndCatchesUpWithSaccades) {
+  const Profile p;
+  constexpr double kDt = 1.0 / 250.0;
+  const Pursuit slow = pursue(40.0, kDt, p);
+  EXPECT_EQ(slow.catch_up_saccades, 0);
+  EXPECT_LE(slow.fastest_smooth_deg_s, p.pursuit_max_deg_s + 1.0);
+  const Pursuit fast = pursue(250.0, kDt, p);
+  EXPECT_GT(fast.catch_up_saccades, 0);
+  EXPECT_LE(fast.fastest_smooth_deg_s, p.pursuit_max_deg_s + 1.0);
+  EXPECT_LE(fast.fastest_eye_deg_s, 700.0 + 1e-6);
+}
+
+// R25: an object flying through the head never makes an eye jump: at most 700 deg/s in
+// every frame at 60, 250 and 1000 Hz.
+TEST(LifelikeMotorTest, AnObjectThroughTheHeadMakesNoPop) {
+  const Profile p;
+  for (const double hz : {60.0, 250.0, 1000.0}) {
+    const double dt = 1.0 / hz;
+    GazeMotor motor;
+    const Vec3 eye = GazeMotor::eyeCentre(BodyPose{});
+    // 12 m/s from 3 m ahead and a little to the left, through the eyes and on behind.
+    const Vec3 start = eye + Vec3(0.05, 0.02, 3.0), velocity(0.0, 0.0, -12.0);
+    motor.beginLook(BodyPose{}, start, false, p);
+    double fastest = 0.0;
+    for (int i = 1; i <= static_cast<int>(0.6 * hz); ++i) {
+      const EyeAngles l0 = motor.leftEye(), r0 = motor.rightEye();
+      motor.advance(BodyPose{}, start + velocity * (i * dt), p, dt);
+      fastest = std::max(fastest, eyeStepDeg(l0, r0, motor) / dt);
+    }
+    EXPECT_LE(fastest, 700.0 + 1e-6) << hz << " Hz";
+  }
+}
+
+}  // namespace
+}  // namespace gazecast
