@@ -8,9 +8,22 @@ function(gazecast_test_tier name label)
   target_include_directories(${name} PRIVATE support ${PROJECT_SOURCE_DIR}/server/core/src)
   target_compile_definitions(${name} PRIVATE GAZECAST_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                              $<$<BOOL:${GAZECAST_SANITIZE}>:GAZECAST_SANITIZED>)
-  target_link_libraries(${name} PRIVATE gazecast::core gazecast_scene GTest::gtest_main gazecast_options)
+  target_link_libraries(${name} PRIVATE gazecast::core gazecast_scene gazecast_fidelity GTest::gtest_main
+                        gazecast_options)
   gtest_discover_tests(${name} PROPERTIES LABELS ${label} DISCOVERY_TIMEOUT 60)
 endfunction()
+
+# The fidelity measures (R20-R25 against human data): a library the tests use, and the
+# report (gazecast-fidelity, scripts/fidelity.sh) that prints them beside their references.
+add_library(gazecast_fidelity STATIC fidelity/measures.cpp fidelity/report.cpp)
+target_include_directories(gazecast_fidelity PUBLIC fidelity
+  PRIVATE support ${PROJECT_SOURCE_DIR}/server/core/src)
+target_compile_definitions(gazecast_fidelity PRIVATE GAZECAST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(gazecast_fidelity PUBLIC gazecast::core gazecast_scene PRIVATE gazecast_options)
+add_executable(gazecast-fidelity fidelity/main.cpp)
+target_link_libraries(gazecast-fidelity PRIVATE gazecast_fidelity gazecast_options)
+add_test(NAME fidelity.report COMMAND gazecast-fidelity)
+set_tests_properties(fidelity.report PROPERTIES LABELS scenario TIMEOUT 900)
 
 # Unit tier, mirroring server/: unit/core/ the core's units (each test cites its rule),
 # unit/sim/ the scene format and the script player.

@@ -3,6 +3,7 @@
 // seeds; their tolerances are stated next to each.
 
 #include "geometry.hpp"
+#include "measures.hpp"
 #include "runner.hpp"
 #include "scene.hpp"
 #include "world_fixture.hpp"
@@ -19,55 +20,12 @@ namespace {
 
 using namespace gazecast::testing;  // NOLINT: the test helpers
 
-constexpr double kHz = 60.0;
+constexpr double kHz = 60.0;  // fidelity::idleRun's rate
 
-// A character standing among a few objects of interest, looking about for `seconds`: its
-// frames.
-std::vector<Frame> idleRun(std::uint64_t seed, double seconds, const char* preset = "default",
-                           double p_look_around = 0.5) {
-  World world(WorldDef{seed, kHz});
-  for (int i = 0; i < 8; ++i) {
-    const double a = geom::toRad(-80.0 + 20.0 * i);
-    EXPECT_TRUE(putObject(world, sphereAt(numbered("o", static_cast<std::size_t>(i)),
-                                          {4 * std::sin(a), 1.2 + 0.2 * (i % 3), 4 * std::cos(a)},
-                                          0.2, 0.8))
-                    .ok());
-  }
-  CharacterDef def;
-  def.id = "c";
-  def.profile = *presetProfile(preset);
-  def.profile.p_look_around = p_look_around;
-  def.controllers = defaultControllers();
-  EXPECT_TRUE(addCharacter(world, def).ok());
-  std::vector<Frame> frames;
-  const auto ticks = static_cast<int>(seconds * kHz);
-  for (int t = 0; t <= ticks; ++t) frames.push_back(world.step().frames.at(0));
-  return frames;
-}
-
-// The closure a blink adds above what the lids show for the eyes' pitch alone (R20).
-double blinkPart(const Frame& f, const Profile& p) {
-  const double follow =
-      std::clamp(p.lid_pitch_follow * std::max(0.0, -f.left_eye.pitch_deg), 0.0, 1.0);
-  return follow >= 1.0 ? 0.0 : (f.left_lid_closure - follow) / (1.0 - follow);
-}
-
-struct Blink {
-  double start_s, duration_s;
-};
-
+using fidelity::Blink;
+using fidelity::idleRun;
 std::vector<Blink> blinksOf(const std::vector<Frame>& frames, const Profile& p) {
-  std::vector<Blink> blinks;
-  bool in = false;
-  for (const Frame& f : frames) {
-    const bool closed = blinkPart(f, p) > 1e-9;
-    if (closed && !in) blinks.push_back({f.t, 0.0});
-    if (closed) blinks.back().duration_s = f.t - blinks.back().start_s + 1.0 / kHz;
-    in = closed;
-  }
-  // One still under way when the run ends has no length yet.
-  if (in) blinks.pop_back();
-  return blinks;
+  return fidelity::blinksOf(frames, p, 1.0 / kHz);
 }
 
 // R20: 12-22 blinks a minute at the default rate of 17, each 0.15-0.4 s, no gap over 10 s,
@@ -104,22 +62,11 @@ TEST(BlinkTest, SpontaneousBlinksComeAtAHumanRateAndLength) {
 // A blink is seen from the first frame after it starts, so one frame more is allowed.
 TEST(BlinkTest, LargeGazeShiftsBringABlink) {
   const Profile p;
-  const Vec3 eye{0.0, BodyPose{}.eye_height_m, 0.0};  // idleRun's character stands still
   int large = 0, with_blink = 0;
   for (std::uint64_t seed = 1; seed <= 10; ++seed) {
-    const std::vector<Frame> frames = idleRun(seed, 60.0, "default", 0.9);  // many large shifts
-    const std::vector<Blink> blinks = blinksOf(frames, p);
-    for (std::size_t i = 1; i < frames.size(); ++i) {
-      const Frame& f = frames[i];
-      if (f.look_seq == frames[i - 1].look_seq || !f.has_focus) continue;
-      if (geom::angleBetweenDeg(f.gaze_dir, f.focus_point - eye) <= p.gaze_evoked_blink_deg) {
-        continue;
-      }
-      ++large;
-      with_blink += std::any_of(blinks.begin(), blinks.end(), [&](const Blink& b) {
-        return b.start_s >= f.t && b.start_s <= f.t + 0.05 + 1.0 / kHz;
-      });
-    }
+    const auto evoked = fidelity::evokedBlinks(idleRun(seed, 60.0, "default", 0.9), p, 1.0 / kHz);
+    large += evoked.large_shifts;  // many large shifts
+    with_blink += evoked.with_blink;
   }
   EXPECT_GE(large, 100);
   EXPECT_GE(2 * with_blink, large) << with_blink << " of " << large;
@@ -144,27 +91,7 @@ Scene loadScene(const std::string& name) {
 // walking direction (R24), over a columns walk with seeds 1-10.
 int looksBackAtPassedObjects(const Scene& scene) {
   int behind = 0;
-  for (std::uint64_t seed = 1; seed <= 10; ++seed) {
-    RunOptions options;
-    options.seed = seed;
-    std::vector<Frame> frames;
-    std::map<std::string, BodyPose> bodies;  // at each frame's tick
-    options.inspect = [&](const World& world) {
-      for (const Frame& f : frames) {
-        if (f.source != Source::kUndirected || !f.has_focus || f.focus_kind != TargetKind::kObject)
-          continue;
-        BodyPose body = *world.findBody(f.character);
-        body.position_m -= body.velocity_m_s / scene.world.tick_hz;  // back to the frame's tick
-        const Vec3 eye = body.position_m + Vec3(0, body.eye_height_m, 0);
-        const double ahead = glm::dot(f.focus_point - eye, geom::directionOf(body.heading_deg, 0));
-        behind += ahead < 0.3 - 1e-9;
-      }
-      frames.clear();
-    };
-    EXPECT_FALSE(runScene(scene, options, [&](const StepResult& r) {
-      frames.insert(frames.end(), r.frames.begin(), r.frames.end());
-    }));
-  }
+  for (std::uint64_t seed = 1; seed <= 10; ++seed) behind += fidelity::walk(scene, seed).behind;
   return behind;
 }
 

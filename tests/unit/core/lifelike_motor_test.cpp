@@ -4,6 +4,7 @@
 
 #include "gaze_motor.hpp"
 #include "gazecast/profile.hpp"
+#include "measures.hpp"
 
 #include <gtest/gtest.h>
 
@@ -13,38 +14,20 @@
 namespace gazecast {
 namespace {
 
-// A target at the given yaw/pitch (degrees, body frame) and distance from the eyes of a
-// character at the origin facing +Z.
+using fidelity::eyeHeadSplit;
+using fidelity::largeShift;
+using fidelity::LargeShift;
+using fidelity::pursue;
+using fidelity::Pursuit;
+
 Vec3 targetAt(double yaw_deg, double pitch_deg, double distance_m = 5.0) {
   return GazeMotor::eyeCentre(BodyPose{}) + geom::directionOf(yaw_deg, pitch_deg) * distance_m;
-}
-
-double cyclopeanYawDeg(const GazeMotor& m) {
-  return 0.5 * (m.leftEye().yaw_deg + m.rightEye().yaw_deg);
-}
-double headInBodyYawDeg(const GazeMotor& m) { return m.shoulderYawDeg() + m.headYawDeg(); }
-double gazeErrorDeg(const GazeMotor& m, const Vec3& target) {
-  return geom::angleBetweenDeg(m.gazeDirection(BodyPose{}),
-                               target - GazeMotor::eyeCentre(BodyPose{}));
 }
 // The largest angle either eye turned through between two states, in degrees.
 double eyeStepDeg(const EyeAngles& l0, const EyeAngles& r0, const GazeMotor& m) {
   return std::max(
       std::hypot(m.leftEye().yaw_deg - l0.yaw_deg, m.leftEye().pitch_deg - l0.pitch_deg),
       std::hypot(m.rightEye().yaw_deg - r0.yaw_deg, m.rightEye().pitch_deg - r0.pitch_deg));
-}
-
-struct Probe {
-  double head_share;    // the head's final yaw in the body over the target's yaw
-  double eyes_off_deg;  // the eyes' final yaw in the head
-};
-// A still character, head and eyes centred, shifts to a level target at `yaw_deg`.
-Probe probe(double yaw_deg, const Profile& p) {
-  GazeMotor motor;
-  const Vec3 target = targetAt(yaw_deg, 0);
-  motor.beginLook(BodyPose{}, target, false, p);
-  for (int i = 0; i < 600; ++i) motor.advance(BodyPose{}, target, p, 1.0 / 60.0);
-  return {headInBodyYawDeg(motor) / yaw_deg, cyclopeanYawDeg(motor)};
 }
 
 // R22 with the default head_alignment: no head up to 15 deg, a share rising smoothly
@@ -54,7 +37,7 @@ TEST(LifelikeMotorTest, TheEyeHeadSplitIsHuman) {
   const Profile p;
   double previous_share = 0.0;
   for (double yaw = 10; yaw <= 90; yaw += 5) {
-    const Probe r = probe(yaw, p);
+    const auto r = eyeHeadSplit(yaw, p);
     SCOPED_TRACE(testing::Message()
                  << yaw << " deg: head share " << r.head_share << ", eyes " << r.eyes_off_deg);
     if (yaw <= 15) {
@@ -79,53 +62,11 @@ TEST(LifelikeMotorTest, TheEyeHeadSplitIsHuman) {
 TEST(LifelikeMotorTest, HeadAlignmentSpansMinimalToFullHeadTurns) {
   Profile p;
   p.head_alignment = 1;
-  EXPECT_NEAR(probe(60, p).head_share, 1.0, 0.01);
+  EXPECT_NEAR(eyeHeadSplit(60, p).head_share, 1.0, 0.01);
   p.head_alignment = 0;
   const double eye_limit = p.eye_range_yaw_deg - p.eye_margin_deg;
-  EXPECT_NEAR(probe(60, p).eyes_off_deg, eye_limit, 0.3);
-  EXPECT_NEAR(probe(25, p).head_share, 0.0, 0.01);  // within the eyes' reach: no head
-}
-
-struct Shift {
-  double eyes_at_limit_s = 0.0;  // time the eyes spent at 38 deg or more
-  double on_target_s = -1.0;     // when the gaze came within 1 deg to stay
-  double arrived_s = -1.0;       // when the motor first settled
-  double arrived_error_deg = 0.0;
-  double head_peak_deg_s = 0.0;
-  bool opposite = false;  // eyes and head apart in direction by more than 5 deg each
-  double fastest_eye_deg_s = 0.0;
-};
-// A large level shift at 1 ms ticks, from rest at the centre.
-Shift largeShift(double yaw_deg, const Profile& p) {
-  constexpr double kDt = 0.001;
-  GazeMotor motor;
-  const Vec3 target = targetAt(yaw_deg, 0);
-  motor.beginLook(BodyPose{}, target, false, p);
-  Shift s;
-  double head_before = 0.0;
-  for (int i = 1; i <= 3000; ++i) {
-    const EyeAngles l0 = motor.leftEye(), r0 = motor.rightEye();
-    motor.advance(BodyPose{}, target, p, kDt);
-    const double t = i * kDt;
-    if (std::abs(motor.leftEye().yaw_deg) >= 38 || std::abs(motor.rightEye().yaw_deg) >= 38) {
-      s.eyes_at_limit_s += kDt;
-    }
-    const double error = gazeErrorDeg(motor, target);
-    if (error < 1.0 && s.on_target_s < 0) s.on_target_s = t;
-    if (error >= 1.0) s.on_target_s = -1.0;
-    if (motor.settled() && s.arrived_s < 0) {
-      s.arrived_s = t;
-      s.arrived_error_deg = error;
-    }
-    const double head = headInBodyYawDeg(motor);
-    s.head_peak_deg_s = std::max(s.head_peak_deg_s, std::abs(head - head_before) / kDt);
-    head_before = head;
-    const double eyes = cyclopeanYawDeg(motor) * (yaw_deg < 0 ? -1 : 1);
-    const double head_way = head * (yaw_deg < 0 ? -1 : 1);
-    s.opposite = s.opposite || (eyes < -5 && head_way > 5) || (eyes > 5 && head_way < -5);
-    s.fastest_eye_deg_s = std::max(s.fastest_eye_deg_s, eyeStepDeg(l0, r0, motor) / kDt);
-  }
-  return s;
+  EXPECT_NEAR(eyeHeadSplit(60, p).eyes_off_deg, eye_limit, 0.3);
+  EXPECT_NEAR(eyeHeadSplit(25, p).head_share, 0.0, 0.01);  // within the eyes' reach: no head
 }
 
 // R23: eyes, head and shoulders shift as one movement: the eyes wait at their limit for at
@@ -135,7 +76,7 @@ TEST(LifelikeMotorTest, LargeShiftsAreOneMovementAndArriveOnTarget) {
   const Profile p;
   double previous_peak = 0.0;
   for (const double yaw : {60.0, 120.0, 160.0, -160.0}) {
-    const Shift s = largeShift(yaw, p);
+    const LargeShift s = largeShift(yaw, p);
     SCOPED_TRACE(testing::Message() << yaw << " deg");
     EXPECT_LE(s.eyes_at_limit_s, 0.150);
     ASSERT_GT(s.on_target_s, 0.0);
@@ -166,40 +107,6 @@ TEST(LifelikeMotorTest, TheMainSequenceIsThePapers) {
     }
     EXPECT_NEAR(ticks * kDt, 0.021 + 0.0022 * amplitude, 0.0015) << amplitude;
   }
-}
-
-struct Pursuit {
-  double fastest_smooth_deg_s = 0.0;  // gaze speed in ticks without a saccade, once on target
-  int catch_up_saccades = 0;
-  double fastest_eye_deg_s = 0.0;
-};
-// A target circling the still character at `speed_deg_s` (5 m away), eyes level.
-Pursuit pursue(double speed_deg_s, double dt, const Profile& p) {
-  GazeMotor motor;
-  const double start_yaw = -80.0;
-  Vec3 target = targetAt(start_yaw, 0);
-  motor.beginLook(BodyPose{}, target, false, p);
-  Pursuit r;
-  double gaze_before = geom::yawPitchOf(motor.gazeDirection(BodyPose{})).yaw_deg;
-  bool was_in_saccade = true;
-  bool on_target = false;  // the first shift, head and all, is over
-  const int ticks = static_cast<int>(160.0 / speed_deg_s / dt);  // 160 deg of travel
-  for (int i = 1; i <= ticks; ++i) {
-    target = targetAt(start_yaw + speed_deg_s * i * dt, 0);
-    const EyeAngles l0 = motor.leftEye(), r0 = motor.rightEye();
-    motor.advance(BodyPose{}, target, p, dt);
-    const double gaze = geom::yawPitchOf(motor.gazeDirection(BodyPose{})).yaw_deg;
-    if (motor.inSaccade() && !was_in_saccade && on_target) ++r.catch_up_saccades;
-    if (!motor.inSaccade() && !was_in_saccade && on_target) {
-      r.fastest_smooth_deg_s = std::max(r.fastest_smooth_deg_s, std::abs(gaze - gaze_before) / dt);
-    }
-    r.fastest_eye_deg_s = std::max(r.fastest_eye_deg_s, eyeStepDeg(l0, r0, motor) / dt);
-    was_in_saccade = motor.inSaccade();
-    gaze_before = gaze;
-    // Measured from the tick after the gaze first reached the target.
-    on_target = on_target || gazeErrorDeg(motor, target) < 1.0;
-  }
-  return r;
 }
 
 // R25: smooth pursuit up to pursuit_max_deg_s (Meyer, Lasker & Robinson 1985); a faster
