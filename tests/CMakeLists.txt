@@ -37,6 +37,7 @@ gazecast_test_tier(gazecast_unit_tests unit
   unit/core/spatial_index_test.cpp
   unit/core/world_test.cpp
   unit/sim/scene_test.cpp
+  unit/sim/plot_test.cpp
   unit/sim/script_player_test.cpp)
 
 # Scenario tier: whole runs, statistics, the paper's figures and determinism.

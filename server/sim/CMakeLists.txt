@@ -1,12 +1,13 @@
 # The offline simulator: scene files in, JSON lines or a summary out.
 
-# Scene parsing, the runner, JSON-lines output and the run summary: shared by gazecast-sim
+# Scene parsing, the runner, JSON-lines output, the run summary and the trace plot: shared by gazecast-sim
 # and the scenario tests.
 add_library(gazecast_scene
   scene.cpp
   runner.cpp
   script_player.cpp
   output.cpp
+  plot.cpp
   summary.cpp)
 target_include_directories(gazecast_scene PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(gazecast_scene

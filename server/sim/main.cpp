@@ -5,6 +5,7 @@
 // scene or bad flags.
 
 #include "output.hpp"
+#include "plot.hpp"
 #include "runner.hpp"
 #include "scene.hpp"
 #include "summary.hpp"
@@ -72,6 +73,7 @@ int main(int argc, char** argv) {
   double duration_s = 0.0;
   double tick_hz = 0.0;
   std::string out_path;
+  std::string plot_path;
   bool summary_only = false;
   bool paper = false;
   app.add_option("scene", scene_path, "Scene file (JSON, see scenes/README.md)")->required();
@@ -85,6 +87,9 @@ int main(int argc, char** argv) {
           ->check(numberIn(gazecast::kMinTickHz, true, gazecast::kMaxTickHz));
   app.add_option("--out", out_path, "Write to FILE instead of standard output");
   app.add_flag("--summary", summary_only, "Print a readable summary instead of JSON lines");
+  app.add_option("--plot", plot_path,
+                 "Draw every character's eye, head and shoulder angles over the run into FILE "
+                 "(SVG, an eye-tracker-style plot); the JSON lines then go only to --out");
   app.add_flag("--paper", paper,
                "Every character with the paper's eyes (the paper preset over its profile: "
                "blinks, fixational movements and the other lifelike rules off)");
@@ -124,22 +129,39 @@ int main(int argc, char** argv) {
       return kExitIo;
     }
   }
+  std::ofstream plot_file;
+  if (!plot_path.empty()) {
+    plot_file.open(plot_path, std::ios::binary | std::ios::trunc);
+    if (!plot_file) {
+      printError(plot_path + ": cannot write: " + std::strerror(errno));
+      return kExitIo;
+    }
+  }
   std::ostream& out = out_path.empty() ? std::cout : file;
+  // With --plot the SVG is the product: JSON lines only when --out asks for them too.
+  const bool write_lines = !summary_only && (plot_path.empty() || !out_path.empty());
 
   gazecast::JsonLinesWriter writer(out, run_tick_hz);
   gazecast::Summary summary(run_tick_hz);
+  gazecast::TracePlot plot;
   const gazecast::StepSink sink = [&](const gazecast::StepResult& result) {
-    if (summary_only) {
-      summary.add(result);
-    } else {
-      writer.write(result);
-    }
+    if (summary_only) summary.add(result);
+    if (write_lines) writer.write(result);
+    if (!plot_path.empty()) plot.add(result);
   };
   if (std::optional<std::string> error = gazecast::runScene(scene, options, sink)) {
     printError(*error);
     return kExitUsage;
   }
   if (summary_only) summary.print(out);
+  if (!plot_path.empty()) {
+    plot.write(plot_file);
+    plot_file.flush();
+    if (!plot_file) {
+      printError(plot_path + ": write failed");
+      return kExitIo;
+    }
+  }
 
   out.flush();
   if (!out) {
