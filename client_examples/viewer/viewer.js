@@ -30,9 +30,23 @@ const SLIDERS = [
   ['head_speed_deg_s', 20, 720, 10],
   ['shoulder_speed_deg_s', 10, 360, 5],
   ['peripheral_half_angle_deg', 10, 120, 1],
-  // Lifelike eyes (R20-R25): 0 blinks a minute and head alignment 1 are the paper's eyes.
+  // Lifelike eyes (R20-R25); the paper's eyes are blink rate 0, microsaccades and
+  // refixations 0, head alignment 1, coordinated shifts 0.
   ['blink_rate_per_min', 0, 40, 1],
+  ['blink_duration_s', 0.05, 1, 0.01],
+  ['microsaccade_rate_hz', 0, 5, 0.1],
+  ['refixation_range_deg', 0, 15, 0.5],
   ['head_alignment', 0, 1, 0.05],
+  ['eye_margin_deg', 0, 30, 1],
+  ['pursuit_max_deg_s', 10, 400, 5],
+  ['coordinated_shifts', 0, 1, 1],
+];
+// The strip chart: how much history, and the colour of each trace.
+const CHART_SECONDS = 10;
+const CHART_TRACES = [
+  ['shoulders', '#b88cf0'],
+  ['eyes', '#57d07a'],
+  ['head', '#ff9d45'],
 ];
 
 const short = (name, prefix) => (name ?? '').replace(prefix, '').toLowerCase();
@@ -54,6 +68,8 @@ const state = {
   objects: {}, // object id -> { state, at }
   events: [],
   lastReply: null,
+  history: {}, // character id -> samples of the last CHART_SECONDS, for the strip chart
+  blinksSeen: {}, // character id -> blinks seen (lids more than half shut)
 };
 window.gazecast = state;
 
@@ -179,6 +195,16 @@ function makeRig(id, body) {
     part(new THREE.SphereGeometry(0.013, 12, 8), 0x1b3a5c, eye, [0, 0, 0.019]);
     return eye;
   });
+  // R20: an upper lid over each eye, a skin-coloured cap a little larger than the eyeball,
+  // swung down over the front as the lid closes (setLid).
+  const lids = eyes.map((eye) => {
+    const lid = new THREE.Group();
+    lid.position.copy(eye.position);
+    head.add(lid);
+    part(new THREE.SphereGeometry(0.0285, 18, 10, 0, 2 * Math.PI, 0, Math.PI / 2), 0xd9a988, lid)
+      .material.side = THREE.DoubleSide;
+    return lid;
+  });
   const rayMaterial = new THREE.LineBasicMaterial({ color: SOURCE_COLORS.undirected });
   const ray = new THREE.Line(new THREE.BufferGeometry().setFromPoints([new THREE.Vector3(), new THREE.Vector3()]), rayMaterial);
   ray.frustumCulled = false;
@@ -199,7 +225,7 @@ function makeRig(id, body) {
   halo.position.y = 0.01;
   root.add(halo);
   scene.add(root);
-  const rig = { id, root, shoulders, head, eyes, ray, fixation, awareLines, halo };
+  const rig = { id, root, shoulders, head, eyes, lids, ray, fixation, awareLines, halo };
   characterRigs.set(id, rig);
   return rig;
 }
@@ -212,6 +238,7 @@ function setCharacters(characters, at) {
     characterRigs.delete(id);
     delete state.bodies[id];
     delete state.frames[id];
+    delete state.history[id];
   }
   for (const c of characters) {
     state.bodies[c.character_id] = { pose: c.body, at };
@@ -244,6 +271,9 @@ function updateRig(rig, now) {
   rig.head.rotation.set(-f.head.pitch_deg * DEG, f.head.yaw_deg * DEG, 0);
   const eyeAngles = [f.left_eye, f.right_eye];
   rig.eyes.forEach((eye, i) => eye.rotation.set(-eyeAngles[i].pitch_deg * DEG, eyeAngles[i].yaw_deg * DEG, 0));
+  // Open, the cap sits tilted back over the top of the eye; shut, it covers the front.
+  const closures = [f.left_lid_closure ?? 0, f.right_lid_closure ?? 0];
+  rig.lids.forEach((lid, i) => (lid.rotation.x = (-70 + 160 * closures[i]) * DEG));
   const color = SOURCE_COLORS[short(f.source, 'SOURCE_')] ?? SOURCE_COLORS.unspecified;
   const from = new THREE.Vector3();
   rig.eyes[0].getWorldPosition(from);
@@ -309,14 +339,107 @@ function placeCameras() {
   camera.lookAt(target);
 }
 
+// The face close-up: a camera 0.6 m in front of the selected character's shoulders (so the
+// head is seen turning), at eye height, looking at the face.
+const faceView = makeView('face', new THREE.PerspectiveCamera(28, 1, 0.05, 50));
+function placeFaceCamera() {
+  const rig = characterRigs.get(state.selected);
+  if (!rig) return;
+  const eyes = new THREE.Vector3();
+  rig.head.getWorldPosition(eyes);
+  const heading = rig.root.rotation.y + rig.shoulders.rotation.y;
+  faceView.camera.position.set(eyes.x + 0.6 * Math.sin(heading), eyes.y + 0.04, eyes.z + 0.6 * Math.cos(heading));
+  faceView.camera.lookAt(eyes.x, eyes.y - 0.01, eyes.z);
+}
+
 function render() {
   const now = performance.now();
   for (const rig of characterRigs.values()) updateRig(rig, now);
   updateObjects(now);
   placeCameras();
+  placeFaceCamera();
   topView.renderer.render(scene, topCamera);
   perspectiveView.renderer.render(scene, perspectiveView.camera);
+  faceView.renderer.render(scene, faceView.camera);
+  drawChart();
   requestAnimationFrame(render);
+}
+
+// ---- the strip chart: the selected character's last CHART_SECONDS ------------------------
+
+function recordSample(f, t) {
+  const samples = (state.history[f.character_id] ??= []);
+  const lid = Math.max(f.left_lid_closure ?? 0, f.right_lid_closure ?? 0);
+  const previous = samples[samples.length - 1];
+  if (lid > 0.5 && !(previous?.lid > 0.5)) state.blinksSeen[f.character_id] = (state.blinksSeen[f.character_id] ?? 0) + 1;
+  samples.push({
+    t,
+    eyes: [(f.left_eye.yaw_deg + f.right_eye.yaw_deg) / 2, (f.left_eye.pitch_deg + f.right_eye.pitch_deg) / 2],
+    head: [(f.shoulder_yaw_deg ?? 0) + f.head.yaw_deg, f.head.pitch_deg],
+    shoulders: [f.shoulder_yaw_deg ?? 0, null],
+    lid,
+    look: short(f.look, 'LOOK_CLASS_'),
+    source: short(f.source, 'SOURCE_'),
+    seq: f.look_seq,
+  });
+  while (samples.length && samples[0].t < t - CHART_SECONDS) samples.shift();
+}
+
+const hex = (n, alpha) => `rgba(${(n >> 16) & 255},${(n >> 8) & 255},${n & 255},${alpha})`;
+
+function drawChart() {
+  const canvas = $('chart');
+  // Drawn at the screen's resolution, so the traces stay crisp.
+  const scale = window.devicePixelRatio || 1;
+  if (canvas.width !== Math.round(canvas.clientWidth * scale)) {
+    canvas.width = Math.round(canvas.clientWidth * scale);
+    canvas.height = Math.round(canvas.clientHeight * scale);
+  }
+  const g = canvas.getContext('2d');
+  const { width, height } = canvas;
+  g.clearRect(0, 0, width, height);
+  const samples = state.history[state.selected] ?? [];
+  if (samples.length < 2) return;
+  const end = samples[samples.length - 1].t;
+  const x = (t) => width - ((end - t) / CHART_SECONDS) * width;
+  // Two panels: yaw (+-120 deg) above, pitch (+-60 deg) below.
+  const panels = [
+    { index: 0, top: 0, range: 120 },
+    { index: 1, top: height / 2, range: 60 },
+  ];
+  const h = height / 2 - 4;
+  for (const panel of panels) {
+    const y = (deg) => panel.top + h / 2 - (Math.max(-panel.range, Math.min(panel.range, deg)) / panel.range) * (h / 2);
+    // Bands: each look in its channel's colour, lighter for a glance.
+    let start = 0;
+    for (let i = 1; i <= samples.length; i++) {
+      if (i < samples.length && samples[i].seq === samples[start].seq) continue;
+      const s = samples[start];
+      g.fillStyle = hex(SOURCE_COLORS[s.source] ?? SOURCE_COLORS.unspecified, s.look === 'glance' ? 0.12 : 0.26);
+      g.fillRect(x(s.t), panel.top, x(samples[i - 1].t) - x(s.t) + 1, h);
+      start = i;
+    }
+    g.strokeStyle = '#3a414c';
+    g.beginPath();
+    g.moveTo(0, y(0));
+    g.lineTo(width, y(0));
+    g.stroke();
+    for (const [name, colour] of CHART_TRACES) {
+      if (samples[0][name][panel.index] === null) continue;
+      g.strokeStyle = colour;
+      g.lineWidth = (name === 'head' ? 2 : 1.5) * scale;
+      g.beginPath();
+      samples.forEach((s, i) => (i ? g.lineTo(x(s.t), y(s[name][panel.index])) : g.moveTo(x(s.t), y(s[name][panel.index]))));
+      g.stroke();
+    }
+    g.fillStyle = '#8a93a3';
+    g.font = '11px system-ui';
+    g.fillText(panel.index ? 'pitch' : 'yaw', 4, panel.top + 12);
+  }
+  // Blinks: a red tick along the top while the lids are more than half shut.
+  g.fillStyle = '#ff4d4d';
+  for (const s of samples) if (s.lid > 0.5) g.fillRect(x(s.t) - 1, 0, 3, 8);
+  state.chart = { samples: samples.length, seconds: end - samples[0].t };
 }
 
 // ---- the side panel ------------------------------------------------------------------------
@@ -356,6 +479,9 @@ function renderPanel() {
   $('eyes').textContent = `${fmt((f.left_eye.yaw_deg + f.right_eye.yaw_deg) / 2)}° / ${fmt(f.left_eye.pitch_deg)}°`;
   $('head').textContent = `${fmt(f.head.yaw_deg)}° / ${fmt(f.head.pitch_deg)}°`;
   $('shoulders').textContent = `${fmt(f.shoulder_yaw_deg)}°`;
+  $('lids').textContent = f.has_lids
+    ? `${(f.left_lid_closure ?? 0).toFixed(2)} / ${(f.right_lid_closure ?? 0).toFixed(2)}`
+    : 'none (paper eyes)';
   $('collisions').textContent = f.collisions.length
     ? f.collisions.map((c) => `${c.object_id} in ${c.ttc_s.toFixed(1)} s`).join(', ')
     : 'none';
@@ -457,7 +583,10 @@ function onMessage(m) {
   } else if (m.type === 'tick') {
     state.ticks += 1;
     state.lastTick = m;
-    for (const f of m.frames) state.frames[f.character_id] = f;
+    for (const f of m.frames) {
+      state.frames[f.character_id] = f;
+      recordSample(f, m.tick / (state.world?.tick_hz || 60));
+    }
     for (const a of m.awareness) {
       const set = (state.awareness[a.character_id] ??= new Set());
       if (a.aware) set.add(a.object_id);

@@ -136,3 +136,65 @@ test('a character turns its head to an object glanced at from the menu', { timeo
     await browser.close();
   }
 });
+
+// Counts the pixels of an element's screenshot within 40 of each given colour, its warm
+// (skin-like, however lit) pixels and its distinct colours.
+async function colourCounts(page, selector, path, wanted) {
+  const png = await page.locator(selector).screenshot({ path });
+  return page.evaluate(async ({ b64, wanted }) => {
+    const image = new Image();
+    image.src = `data:image/png;base64,${b64}`;
+    await image.decode();
+    const canvas = Object.assign(document.createElement('canvas'), { width: image.width, height: image.height });
+    const context = canvas.getContext('2d');
+    context.drawImage(image, 0, 0);
+    const data = context.getImageData(0, 0, image.width, image.height).data;
+    const counts = Object.fromEntries(Object.keys(wanted).map((k) => [k, 0]));
+    const colours = new Set();
+    let warm = 0;
+    for (let i = 0; i < data.length; i += 4) {
+      colours.add((data[i] << 16) | (data[i + 1] << 8) | data[i + 2]);
+      if (data[i] > 70 && data[i] > data[i + 2] + 20 && data[i] >= data[i + 1] && data[i + 1] > data[i + 2]) warm += 1;
+      for (const [name, [r, g, b]] of Object.entries(wanted)) {
+        if (Math.abs(data[i] - r) + Math.abs(data[i + 1] - g) + Math.abs(data[i + 2] - b) < 40) counts[name] += 1;
+      }
+    }
+    return { ...counts, warm, colours: colours.size };
+  }, { b64: png.toString('base64'), wanted });
+}
+
+test('the face close-up blinks and the strip chart traces eyes, head and shoulders', { timeout: 90000 }, async () => {
+  assert.ok(url, 'GAZECAST_VIEWER_URL must name the bridge');
+  mkdirSync(shots, { recursive: true });
+  const browser = await chromium.launch({
+    executablePath: process.env.CHROMIUM ?? '/usr/bin/chromium',
+    args: ['--no-sandbox', '--use-angle=swiftshader', '--enable-unsafe-swiftshader', '--ignore-gpu-blocklist'],
+  });
+  try {
+    const page = await browser.newPage({ viewport: { width: 1400, height: 900 } });
+    const errors = [];
+    page.on('pageerror', (e) => errors.push(e.message));
+    await page.goto(url);
+    // R20: never 10 s without a blink at the default rate; the chart keeps 10 s.
+    await page.waitForFunction((c) => (window.gazecast.blinksSeen[c] ?? 0) >= 1 && window.gazecast.chart?.seconds > 3,
+      character, { timeout: 15000 });
+    const frame = await page.evaluate((c) => window.gazecast.frames[c], character);
+    assert.equal(frame.has_lids, true);
+    assert.match(await page.textContent('#lids'), /^\d\.\d\d \/ \d\.\d\d$/);
+
+    const face = await colourCounts(page, '#face', join(shots, 'viewer-face.png'), { iris: [0x1b, 0x3a, 0x5c] });
+    assert.ok(face.colours > 30 && face.warm > 2000, `the face close-up draws the head: ${JSON.stringify(face)}`);
+    const chart = await colourCounts(page, '#chart', join(shots, 'viewer-chart.png'), {
+      eyes: [0x57, 0xd0, 0x7a], head: [0xff, 0x9d, 0x45], blink: [0xff, 0x4d, 0x4d],
+    });
+    assert.ok(chart.eyes > 30 && chart.head > 30 && chart.blink > 5, `the chart draws its traces: ${JSON.stringify(chart)}`);
+
+    // With the paper's eyes (blink rate 0) the lids stay open.
+    await page.evaluate((c) => window.gazecast.setProfile(c, { blink_rate_per_min: 0, p_gaze_evoked_blink: 0, lid_pitch_follow: 0 }), character);
+    await page.waitForFunction((c) => window.gazecast.frames[c]?.has_lids === false, character, { timeout: 5000 });
+    assert.equal(await page.textContent('#lids'), 'none (paper eyes)');
+    assert.deepEqual(errors, []);
+  } finally {
+    await browser.close();
+  }
+});
