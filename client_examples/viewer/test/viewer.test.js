@@ -41,13 +41,18 @@ async function measure(page, path) {
   }, { b64: png.toString('base64'), panelLeft });
 }
 
-test('a character turns its head to an object glanced at from the menu', { timeout: 90000 }, async () => {
+// Headless Chromium (Debian's, or $CHROMIUM) drawing WebGL in software.
+async function launch() {
   assert.ok(url, 'GAZECAST_VIEWER_URL must name the bridge');
   mkdirSync(shots, { recursive: true });
-  const browser = await chromium.launch({
+  return chromium.launch({
     executablePath: process.env.CHROMIUM ?? '/usr/bin/chromium',
     args: ['--no-sandbox', '--use-angle=swiftshader', '--enable-unsafe-swiftshader', '--ignore-gpu-blocklist'],
   });
+}
+
+test('a character turns its head to an object glanced at from the menu', { timeout: 90000 }, async () => {
+  const browser = await launch();
   try {
     const page = await browser.newPage({ viewport: { width: 1400, height: 720 } });
     const errors = [];
@@ -164,12 +169,7 @@ async function colourCounts(page, selector, path, wanted) {
 }
 
 test('the face close-up blinks and the strip chart traces eyes, head and shoulders', { timeout: 90000 }, async () => {
-  assert.ok(url, 'GAZECAST_VIEWER_URL must name the bridge');
-  mkdirSync(shots, { recursive: true });
-  const browser = await chromium.launch({
-    executablePath: process.env.CHROMIUM ?? '/usr/bin/chromium',
-    args: ['--no-sandbox', '--use-angle=swiftshader', '--enable-unsafe-swiftshader', '--ignore-gpu-blocklist'],
-  });
+  const browser = await launch();
   try {
     const page = await browser.newPage({ viewport: { width: 1400, height: 900 } });
     const errors = [];
