@@ -8,6 +8,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <iostream>
@@ -55,15 +56,21 @@ int main(int argc, char** argv) {
   auto reader = client.stub().Watch(context.get(), request);
   const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
   pb::WatchResponse message;
-  std::printf("%8s  %-13s %-14s %-10s %-6s %8s %8s %9s\n", "t (s)", "character", "looks at",
-              "source", "look", "head yaw", "eyes yaw", "shoulders");
+  std::printf("%8s  %-13s %-14s %-10s %-6s %8s %8s %9s %5s\n", "t (s)", "character", "looks at",
+              "source", "look", "head yaw", "eyes yaw", "shoulders", "lids");
   while (std::chrono::steady_clock::now() < until && reader->Read(&message)) {
     for (const auto& f : message.tick().frames()) {
-      std::printf("%8.2f  %-13s %-14s %-10s %-6s %8.1f %8.1f %9.1f\n", message.tick().t_s(),
-                  f.character_id().c_str(), focusName(f.focus()).c_str(),
-                  sourceName(f.source()).c_str(),
-                  f.look() == pb::LOOK_CLASS_GLANCE ? "glance" : "gaze", f.head().yaw_deg(),
-                  0.5 * (f.left_eye().yaw_deg() + f.right_eye().yaw_deg()), f.shoulder_yaw_deg());
+      // R20: the lids' closure (0 open, 1 shut); "-" for a character without lids.
+      char lids[8] = "-";
+      if (f.has_lids()) {
+        std::snprintf(lids, sizeof lids, "%.2f",
+                      std::max(f.left_lid_closure(), f.right_lid_closure()));
+      }
+      std::printf(
+          "%8.2f  %-13s %-14s %-10s %-6s %8.1f %8.1f %9.1f %5s\n", message.tick().t_s(),
+          f.character_id().c_str(), focusName(f.focus()).c_str(), sourceName(f.source()).c_str(),
+          f.look() == pb::LOOK_CLASS_GLANCE ? "glance" : "gaze", f.head().yaw_deg(),
+          0.5 * (f.left_eye().yaw_deg() + f.right_eye().yaw_deg()), f.shoulder_yaw_deg(), lids);
     }
   }
   context->TryCancel();

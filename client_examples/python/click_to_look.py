@@ -158,7 +158,10 @@ class Menu:
         print(f"{self.character} looks at {focus}: "
               f"{short_name(types.Source, f.source, 'SOURCE_')}, "
               f"{short_name(types.LookClass, f.look, 'LOOK_CLASS_')}, "
-              f"{short_name(types.Phase, f.phase, 'PHASE_')}; head yaw {f.head.yaw_deg:.1f} deg")
+              f"{short_name(types.Phase, f.phase, 'PHASE_')}; head yaw {f.head.yaw_deg:.1f} deg, "
+              f"eyes yaw {(f.left_eye.yaw_deg + f.right_eye.yaw_deg) / 2:.1f} deg, "
+              + (f"lids {max(f.left_lid_closure, f.right_lid_closure):.2f}" if f.has_lids
+                 else "no lids"))
 
     def run_command(self, line):
         words = line.split()

@@ -8,6 +8,12 @@
 #include <algorithm>
 
 namespace gazecast::convert {
+
+std::optional<Profile> namedPreset(const std::string& name,
+                                   const std::map<std::string, Profile>& server_presets) {
+  if (const auto it = server_presets.find(name); it != server_presets.end()) return it->second;
+  return presetProfile(name.empty() ? "default" : name);
+}
 namespace {
 
 using google::protobuf::FieldDescriptor;

@@ -10,6 +10,7 @@
 
 #include <grpcpp/support/status.h>
 
+#include <map>
 #include <memory>
 #include <optional>
 #include <string>
@@ -36,6 +37,11 @@ void toProto(const BodyPose& in, pb::BodyPose* out);
 void toProto(const Profile& profile, pb::Profile* out);
 /// The parameters set in `in`, as (canonical name, value) pairs.
 ParameterList setParameters(const pb::Profile& in);
+
+/// The profile a request's `preset` names: the server's own presets (its profile files)
+/// first, then the core's; "" is "default". Empty when neither knows the name.
+std::optional<Profile> namedPreset(const std::string& name,
+                                   const std::map<std::string, Profile>& server_presets = {});
 
 // Requests into commands. `base` is the profile a preset names (the service knows them).
 Converted<cmd::AddCharacter> toCommand(const pb::AddCharacterRequest& in, const Profile& base);

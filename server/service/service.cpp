@@ -108,8 +108,7 @@ void GazecastService::serve(void (GazecastService::*handler)(Call<Request, Respo
 }
 
 std::optional<Profile> GazecastService::preset(const std::string& name) const {
-  if (const auto it = options_.presets.find(name); it != options_.presets.end()) return it->second;
-  return presetProfile(name.empty() ? "default" : name);
+  return convert::namedPreset(name, options_.presets);
 }
 
 // On the world's strand.

@@ -74,7 +74,7 @@ void parseOnly(const std::string& bytes) {
 
 // The profile a preset names, as the service looks it up ("" is the default).
 inline std::optional<Profile> presetOf(const std::string& name) {
-  return presetProfile(name.empty() ? "default" : name);
+  return convert::namedPreset(name);
 }
 
 inline void restoreAndStep(std::string_view saved) {
