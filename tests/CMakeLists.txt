@@ -46,6 +46,7 @@ gazecast_test_tier(gazecast_scenario_tests scenario
   scenario/lifelike_test.cpp
   scenario/perception_test.cpp
   scenario/save_restore_test.cpp
+  scenario/social_test.cpp
   scenario/soak_test.cpp
   scenario/statistics_test.cpp
   scenario/terminal_events_test.cpp)

@@ -123,8 +123,9 @@ function broadcast(message) {
 }
 
 const requestCalls = {
-  glance: (m) => ['Immediate', { ...lookFields(m, 'glance'), glance: 'GLANCE_GLANCE' }],
-  gaze: (m) => ['Immediate', { ...lookFields(m, 'gaze'), glance: 'GLANCE_GAZE' }],
+  // `priority` (R31, optional): a higher one takes the lock from the holder.
+  glance: (m) => ['Immediate', { ...lookFields(m, 'glance'), glance: 'GLANCE_GLANCE', priority: m.priority ?? 0 }],
+  gaze: (m) => ['Immediate', { ...lookFields(m, 'gaze'), glance: 'GLANCE_GAZE', priority: m.priority ?? 0 }],
   monitor: (m) => ['Monitor', { ...lookFields(m, 'monitor'), interval_s: m.interval_s ?? 2 }],
   purge: (m) => [
     'Purge',

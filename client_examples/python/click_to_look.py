@@ -9,8 +9,9 @@ and why), then the request's events as the character carries it out.
 
 Commands (an object is its number in the list or its id):
   list                 the objects, numbered, with their distance from the character
-  glance OBJ           an Immediate request: a short look now
-  gaze OBJ             an Immediate request: a long look now
+  glance OBJ [PRIO]    an Immediate request: a short look now (PRIO: its priority, R31:
+                       a higher one takes the look from a lower one; default 0)
+  gaze OBJ [PRIO]      an Immediate request: a long look now
   monitor OBJ [SEC]    a Monitor request: look at it every SEC seconds (default 2)
   purge OBJ            remove every request of this character aimed at OBJ
   now                  where the character looks at this moment
@@ -119,14 +120,15 @@ class Menu:
             detail = ""
         print(f"{what}: {kind}{detail} ({o.request_id}, tick {o.tick})")
 
-    def look(self, glance, name):
+    def look(self, glance, name, priority="0"):
         target = self.resolve(name)
         if target is None:
             return
         verb = "glance" if glance == types.GLANCE_GLANCE else "gaze"
         reply = self.client.call("Immediate", pb.ImmediateRequest(
             world_id=self.world, character_id=self.character, request_id=self.next_id(verb),
-            requester=self.requester, target=types.Target(object_id=target), glance=glance))
+            requester=self.requester, target=types.Target(object_id=target), glance=glance,
+            priority=int(priority)))
         self.outcome(f"{verb} {target}", reply)
 
     def monitor(self, name, interval="2"):
@@ -170,8 +172,8 @@ class Menu:
         verb, args = words[0].lower(), words[1:]
         commands = {
             "list": (0, self.list),
-            "glance": (1, lambda name: self.look(types.GLANCE_GLANCE, name)),
-            "gaze": (1, lambda name: self.look(types.GLANCE_GAZE, name)),
+            "glance": (1, lambda *a: self.look(types.GLANCE_GLANCE, *a)),
+            "gaze": (1, lambda *a: self.look(types.GLANCE_GAZE, *a)),
             "monitor": (1, self.monitor),
             "purge": (1, self.purge),
             "now": (0, self.now),

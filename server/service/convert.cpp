@@ -213,6 +213,8 @@ pb::Reason toProto(Reason reason) {
       return pb::REASON_SHUTDOWN;
     case Reason::kWorldDeleted:
       return pb::REASON_WORLD_DELETED;
+    case Reason::kPreempted:
+      return pb::REASON_PREEMPTED;
   }
   return pb::REASON_UNSPECIFIED;
 }
@@ -480,6 +482,7 @@ Converted<cmd::Snapshot> toCommand(const pb::PushSnapshotRequest& in) {
 Converted<cmd::Immediate> toCommand(const pb::ImmediateRequest& in) {
   cmd::Immediate c{in.character_id(), {}};
   if (Status s = requestOf(in, c.request); !s.ok()) return s;
+  c.request.priority = in.priority();  // R31; the core checks its range
   return c;
 }
 
@@ -573,6 +576,7 @@ Call toCall(const Command& command, const std::string& world_id) {
         } else if constexpr (std::is_same_v<T, cmd::Immediate>) {
           pb::ImmediateRequest m;
           requestToProto(world_id, c.character, c.request, m);
+          m.set_priority(c.request.priority);
           return call("Immediate", std::move(m));
         } else if constexpr (std::is_same_v<T, cmd::Monitor>) {
           pb::MonitorRequest m;

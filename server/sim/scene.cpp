@@ -255,6 +255,12 @@ class Node {
     if (v > std::numeric_limits<int>::max()) fail("too large");
     return static_cast<int>(v);
   }
+  int intIn(int min_value, int max_value) const {
+    const int v = intAtLeast(min_value);
+    if (v > max_value)
+      fail("must be in [" + std::to_string(min_value) + ", " + std::to_string(max_value) + "]");
+    return v;
+  }
   bool boolean() const {
     if (!value_->is_boolean()) failType("true or false");
     return value_->get<bool>();
@@ -366,7 +372,7 @@ Glance parseGlance(const Node& node) {
 // uses them. A missing requester defaults to "scene".
 Request parseRequest(const Node& node) {
   node.requireObject({"id", "requester", "target", "glance", "interval_s", "max_times",
-                      "min_distance_m", "keep_head_still"});
+                      "min_distance_m", "keep_head_still", "priority"});
   Request request;
   request.id = node.get("id").nonEmptyString();
   if (std::optional<Node> requester = node.find("requester")) {
@@ -383,6 +389,10 @@ Request parseRequest(const Node& node) {
   }
   if (std::optional<Node> max_times = node.find("max_times")) {
     request.max_times = max_times->intAtLeast(1);
+  }
+  // R31 (immediate requests only; a monitor carries it without use).
+  if (std::optional<Node> priority = node.find("priority")) {
+    request.priority = priority->intIn(-kMaxPriority, kMaxPriority);
   }
   return request;
 }

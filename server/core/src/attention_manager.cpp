@@ -174,6 +174,20 @@ void AttentionManager::releaseLockIf(const std::string& request_id) {
   if (lock_holder_ == request_id) {
     lock_holder_.clear();
     lock_requester_.clear();
+    lock_priority_ = 0;
+  }
+}
+
+// R31: a higher-priority request takes the lock. The holder, waiting for its tick or in its
+// look before ARRIVED, ends ENDED(PREEMPTED): its terminal event.
+void AttentionManager::preemptLockHolder(const Emitter& emit) {
+  if (pending_immediate_ && pending_immediate_->id == lock_holder_) {
+    emit.event(id_, pending_immediate_->id, pending_immediate_->requester, EventKind::kEnded,
+               Reason::kPreempted);
+    pending_immediate_.reset();
+    releaseLockIf(lock_holder_);
+  } else if (look_ && look_->from_request && look_->request_id == lock_holder_) {
+    endLook(Reason::kPreempted, emit);  // releases the lock
   }
 }
 
@@ -254,17 +268,20 @@ SubmitOutcome AttentionManager::acceptImmediate(const Request& request, Source s
   SubmitOutcome outcome;
   if (isLive(request.id)) {
     outcome = {EventKind::kRejected, Reason::kDuplicateId, {}, {}};
-  } else if (!lock_holder_.empty()) {
-    // R3: refused at once, naming the holder; nothing else changes.
+  } else if (!lock_holder_.empty() && request.priority <= lock_priority_) {
+    // R3: refused at once, naming the holder; nothing else changes. R31: so is a request
+    // of the holder's priority or lower.
     outcome = {EventKind::kLockBusy, Reason::kNone, lock_holder_, lock_requester_};
   } else if (const Reason reason = checkRequest(request, view); reason != Reason::kNone) {
     outcome = {EventKind::kRejected, reason, {}, {}};  // R9 at submission
   } else {
+    if (!lock_holder_.empty()) preemptLockHolder(emit);  // R31: higher priority
     outcome = {EventKind::kAccepted, Reason::kNone, {}, {}};
     pending_immediate_ = request;
     pending_source_ = source;
     lock_holder_ = request.id;
     lock_requester_ = request.requester;
+    lock_priority_ = request.priority;
   }
   emit.event(id_, request.id, request.requester, outcome.kind, outcome.reason, outcome.holder);
   return outcome;
@@ -349,6 +366,7 @@ void AttentionManager::cancelAll(Reason reason, const Emitter& emit) {
   monitors_.clear();
   lock_holder_.clear();
   lock_requester_.clear();
+  lock_priority_ = 0;
   if (look_ && look_->from_request) look_.reset();
 }
 

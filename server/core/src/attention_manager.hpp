@@ -125,6 +125,7 @@ class AttentionManager {
   void arrive(const WorldView& view, const Emitter& emit);
   void removeMonitor(std::size_t index, Reason reason, const Emitter& emit);
   void releaseLockIf(const std::string& request_id);
+  void preemptLockHolder(const Emitter& emit);
 
   void checkMonitors(const WorldView& view, const Emitter& emit);
   void processImmediate(const WorldView& view, const Emitter& emit);
@@ -159,6 +160,7 @@ class AttentionManager {
   std::optional<Request> pending_immediate_;    // accepted, processed at the next step (R2)
   Source pending_source_ = Source::kImmediate;  // kPeripheral for captures (R18)
   std::string lock_holder_, lock_requester_;    // R3: empty when the channel is free
+  int lock_priority_ = 0;                       // R31: the holder's priority
   std::vector<Monitor> monitors_;               // R4: in order of submission
   std::vector<AwareEntry> awareness_;           // R19: in order of joining
   std::unordered_map<std::uint32_t, std::size_t> aware_index_;  // serial -> awareness_ index

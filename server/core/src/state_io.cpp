@@ -110,7 +110,8 @@ void AttentionManager::transfer(A& a) {
     lids_.save(a);
     fixation_.save(a);
   }
-  fields(a, look_seq_, pending_immediate_, pending_source_, lock_holder_, lock_requester_);
+  fields(a, look_seq_, pending_immediate_, pending_source_, lock_holder_, lock_requester_,
+         lock_priority_);
   sequence(a, monitors_,
            [&](Monitor& m) { fields(a, m.request, m.last_chosen_t, m.times_looked); });
   sequence(a, awareness_, [&](AwareEntry& e) { fields(a, e.object_id, e.serial, e.last_seen_t); });
@@ -165,6 +166,7 @@ std::optional<std::string> AttentionManager::restoredError(std::int64_t next_tic
   }
   if (auto e = failed(checkId("lock holder", lock_holder_, true))) return e;
   if (auto e = failed(checkId("lock requester", lock_requester_, true))) return e;
+  if (std::abs(lock_priority_) > kMaxPriority) return failed(Status::invalid("lock priority"));
   for (const AwareEntry& a : awareness_) {
     if (auto e = failed(checkId("aware object id", a.object_id))) return e;
     if (!std::isfinite(a.last_seen_t)) return failed(Status::invalid("awareness out of range"));

@@ -96,6 +96,8 @@ std::string_view toString(Reason r) {
       return "CHARACTER_REMOVED";
     case Reason::kShutdown:
       return "SHUTDOWN";
+    case Reason::kPreempted:
+      return "PREEMPTED";
     case Reason::kWorldDeleted:
       return "WORLD_DELETED";
   }

@@ -114,6 +114,10 @@ Status checkRequest(const Request& r) {
   if (r.max_times && (*r.max_times < 1 || *r.max_times > kMaxMonitorTimes))
     return Status::invalid(where + "max_times must be in [1, " + std::to_string(kMaxMonitorTimes) +
                            "]");
+  if (r.priority < -kMaxPriority || r.priority > kMaxPriority) {
+    return Status::invalid(where + "priority must be in [-" + std::to_string(kMaxPriority) + ", " +
+                           std::to_string(kMaxPriority) + "]");
+  }
   return {};
 }
 

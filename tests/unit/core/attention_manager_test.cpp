@@ -54,6 +54,50 @@ TEST_F(AttentionManagerTest, LockBusyNamesHolderAndChangesNothing) {
   EXPECT_EQ(e[0].holder, "i1");
 }
 
+Request withPriority(Request r, int priority) {
+  r.priority = priority;
+  return r;
+}
+
+// R31: a higher priority takes the lock. The holder in its look ends ENDED(PREEMPTED), its
+// one terminal event, and the new request proceeds; equal or lower gets LOCK_BUSY.
+TEST_F(AttentionManagerTest, AHigherPriorityPreemptsTheHolder) {
+  immediate(objectRequest("low", "left", Glance::kGaze));
+  step();
+  ASSERT_EQ(kindsOf("low"), (std::vector{EventKind::kAccepted, EventKind::kStarted}));
+  const auto same = immediate(withPriority(objectRequest("same", "right"), 0));
+  EXPECT_EQ(same.kind, EventKind::kLockBusy);
+  EXPECT_EQ(same.holder, "low");
+  const auto below = immediate(withPriority(objectRequest("below", "right"), -3));
+  EXPECT_EQ(below.kind, EventKind::kLockBusy);
+
+  EXPECT_EQ(immediate(withPriority(objectRequest("alarm", "right"), 5)).kind, EventKind::kAccepted);
+  EXPECT_EQ(step().frames[0].focus_object, "right");  // events made by calls come with it
+  const auto low = eventsOf("low");
+  ASSERT_EQ(low.size(), 3u);
+  EXPECT_EQ(low.back().kind, EventKind::kEnded);
+  EXPECT_EQ(low.back().reason, Reason::kPreempted);
+  EXPECT_EQ(terminalCount(low, false), 1);
+  EXPECT_EQ(kindsOf("alarm"), (std::vector{EventKind::kAccepted, EventKind::kStarted}));
+  // The alarm holds the lock at its priority now.
+  EXPECT_EQ(immediate(withPriority(objectRequest("again", "left"), 5)).kind, EventKind::kLockBusy);
+  ASSERT_TRUE(runUntilEvent("alarm", EventKind::kArrived, 120));
+  EXPECT_EQ(eventsOf("low").size(), 3u);  // nothing after its terminal event
+}
+
+// R31: a holder still waiting for its tick (ACCEPTED, not STARTED) is preempted too.
+TEST_F(AttentionManagerTest, APendingHolderIsPreemptedBeforeItStarts) {
+  immediate(objectRequest("first", "left"));
+  EXPECT_EQ(immediate(withPriority(objectRequest("urgent", "right"), 1)).kind,
+            EventKind::kAccepted);
+  step();
+  EXPECT_EQ(kindsOf("first"), (std::vector{EventKind::kAccepted, EventKind::kEnded}));
+  EXPECT_EQ(eventsOf("first").back().reason, Reason::kPreempted);
+  EXPECT_EQ(lastFrame().focus_object, "right");
+  run(30);
+  EXPECT_EQ(kindsOf("first").size(), 2u);
+}
+
 // R3: the lock is released when eyes and head arrive; a later immediate then cuts the
 // first look short (ENDED INTERRUPTED).
 TEST_F(AttentionManagerTest, LockReleasedOnArrival) {

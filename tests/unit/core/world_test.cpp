@@ -38,6 +38,10 @@ TEST(WorldApplyTest, StatusCodesNameTheKindOfRefusal) {
   const CommandResult refused = submitMonitor(world, "walker", bad);
   EXPECT_EQ(refused.status.code(), StatusCode::kInvalid);
   EXPECT_NE(refused.status.message().find("max_times must be in [1, 1000000]"), std::string::npos);
+  Request loud = objectRequest("alarm", "ball");
+  loud.priority = kMaxPriority + 1;  // R31's bound
+  const CommandResult too_loud = submitImmediate(world, "walker", loud);
+  EXPECT_EQ(too_loud.status.message(), "request 'alarm': priority must be in [-1000, 1000]");
   EXPECT_EQ(world.apply(cmd::RemoveCharacter{"nobody"}).status.code(), StatusCode::kNotFound);
   EXPECT_EQ(checkWorldDef({1, 0.5}).code(), StatusCode::kInvalid);
   EXPECT_TRUE(checkWorldDef({1, 1000}).ok());

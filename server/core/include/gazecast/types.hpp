@@ -82,6 +82,7 @@ struct Target {
 enum class Glance : std::uint8_t { kDontCare, kGlance, kGaze };
 
 inline constexpr int kMaxMonitorTimes = 1000000;  ///< Request::max_times limit
+inline constexpr int kMaxPriority = 1000;         ///< |Request::priority| limit (R31)
 
 /// An attention request from a behavioural controller (paper: Attention Requests).
 struct Request {
@@ -93,6 +94,9 @@ struct Request {
   double min_distance_m = 0.3;   ///< signed distance along the body's forward axis (R5, R9)
   std::optional<int> max_times;  ///< monitor only: unlimited when empty [1..kMaxMonitorTimes]
   bool keep_head_still = false;  ///< head and shoulders must not move for this look (R9)
+  /// Immediate only (R31): a higher priority takes the lock from a lower one [Limit:
+  /// -kMaxPriority..kMaxPriority]. Peripheral captures (R18) have 0.
+  int priority = 0;
 };
 
 /// Which channel a look came from (R1).
@@ -129,6 +133,7 @@ enum class Reason : std::uint8_t {
   kCharacterRemoved,   ///< CANCELLED: the character left the world
   kShutdown,           ///< CANCELLED: the world ended
   kWorldDeleted,       ///< CANCELLED: the world was deleted
+  kPreempted,          ///< ENDED: a higher-priority immediate request took the lock (R31)
 };
 
 std::string_view toString(Source);
