@@ -6,6 +6,7 @@
 #include "output.hpp"
 #include "runner.hpp"
 #include "scene.hpp"
+#include "shipped_scenes.hpp"
 #include "world_fixture.hpp"
 
 #include <gtest/gtest.h>
@@ -22,14 +23,7 @@ namespace {
 
 const std::string kScenes = std::string(GAZECAST_SOURCE_DIR) + "/scenes/";
 
-Scene load(const std::string& name) {
-  auto loaded = loadSceneFile(kScenes + name);
-  if (auto* error = std::get_if<SceneFileError>(&loaded)) {
-    ADD_FAILURE() << error->message;
-    return {};
-  }
-  return std::get<Scene>(std::move(loaded));
-}
+Scene load(const std::string& name) { return testing::loadShippedScene(name); }
 
 struct RunRecord {
   std::vector<StepResult> steps;

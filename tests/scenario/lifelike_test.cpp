@@ -6,6 +6,7 @@
 #include "measures.hpp"
 #include "runner.hpp"
 #include "scene.hpp"
+#include "shipped_scenes.hpp"
 #include "world_fixture.hpp"
 
 #include <gtest/gtest.h>
@@ -81,11 +82,7 @@ TEST(BlinkTest, ThePaperPresetHasNoLids) {
   }
 }
 
-Scene loadScene(const std::string& name) {
-  auto loaded = loadSceneFile(std::string(GAZECAST_SOURCE_DIR) + "/scenes/" + name);
-  EXPECT_TRUE(std::holds_alternative<Scene>(loaded));
-  return std::get<Scene>(std::move(loaded));
-}
+Scene loadScene(const std::string& name) { return testing::loadShippedScene(name); }
 
 // Frames of undirected looks at an object less than 0.3 m ahead of the eyes along the
 // walking direction (R24), over a columns walk with seeds 1-10.

@@ -7,6 +7,7 @@
 #include "runner.hpp"
 #include "scene.hpp"
 #include "script_player.hpp"
+#include "shipped_scenes.hpp"
 #include "state_io.hpp"
 #include "world_fixture.hpp"
 
@@ -19,11 +20,7 @@
 namespace gazecast {
 namespace {
 
-Scene loadScene(const std::string& name) {
-  auto loaded = loadSceneFile(std::string(GAZECAST_SOURCE_DIR) + "/scenes/" + name);
-  EXPECT_TRUE(std::holds_alternative<Scene>(loaded));
-  return std::get<Scene>(std::move(loaded));
-}
+Scene loadScene(const std::string& name) { return testing::loadShippedScene(name); }
 
 // Steps a world through a scene's script, one tick per call, from the tick it is at (the
 // steps due before the ticks it has computed count as played).

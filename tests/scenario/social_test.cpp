@@ -2,6 +2,7 @@
 
 #include "runner.hpp"
 #include "scene.hpp"
+#include "shipped_scenes.hpp"
 #include "world_fixture.hpp"
 
 #include <gtest/gtest.h>
@@ -13,11 +14,7 @@
 namespace gazecast {
 namespace {
 
-Scene loadScene(const std::string& name) {
-  auto loaded = loadSceneFile(std::string(GAZECAST_SOURCE_DIR) + "/scenes/" + name);
-  EXPECT_TRUE(std::holds_alternative<Scene>(loaded));
-  return std::get<Scene>(std::move(loaded));
-}
+Scene loadScene(const std::string& name) { return testing::loadShippedScene(name); }
 
 std::map<std::string, std::vector<Event>> eventsByRequest(const Scene& scene) {
   std::map<std::string, std::vector<Event>> by_request;
