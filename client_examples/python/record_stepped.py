@@ -61,7 +61,7 @@ def xyz(v):
 
 
 def tick_records(tick, tick_hz):
-    """The simulator's records of one tick: events, awareness changes, then frames."""
+    """The simulator's records of one tick: events, awareness changes, contacts, frames."""
     t = tick.tick / tick_hz
     for e in tick.events:
         record = {"type": "event", "tick": e.tick, "t": e.tick / tick_hz,
@@ -77,10 +77,16 @@ def tick_records(tick, tick_hz):
     for a in tick.awareness:
         yield {"type": "aware", "tick": a.tick, "t": a.tick / tick_hz, "character": a.character_id,
                "object": a.object_id, "aware": a.aware}
+    for c in tick.contacts:  # R28: eye contact begun or ended
+        yield {"type": "contact", "tick": c.tick, "t": c.tick / tick_hz, "a": c.a, "b": c.b,
+               "started": c.started}
     for f in tick.frames:
         focus = {"kind": short_name(types.FocusKind, f.focus.kind, "FOCUS_KIND_")}
         if f.focus.kind == types.FOCUS_KIND_OBJECT:
             focus["object"] = f.focus.object_id
+        if f.focus.kind == types.FOCUS_KIND_CHARACTER:  # R26
+            focus["character"] = f.focus.character_id
+            focus["part"] = short_name(types.CharacterPart, f.focus.part, "CHARACTER_PART_")
         if f.focus.kind != types.FOCUS_KIND_NONE:
             focus["point"] = xyz(f.focus.point_m)
         frame = {"type": "frame", "tick": tick.tick, "t": t, "character": f.character_id,
@@ -95,6 +101,13 @@ def tick_records(tick, tick_hz):
                       "gaze_dir": xyz(f.gaze_dir), "fixation": xyz(f.fixation_m),
                       "collision": [{"object": c.object_id, "ttc_s": c.ttc_s}
                                     for c in f.collisions]})
+        # R28: as the simulator, only when there is something to say.
+        if f.looking_at:
+            frame["looking_at"] = f.looking_at
+        if f.eye_contact:
+            frame["eye_contact"] = f.eye_contact
+        if f.looked_at_by:
+            frame["looked_at_by"] = list(f.looked_at_by)
         yield frame
 
 

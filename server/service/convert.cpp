@@ -90,10 +90,32 @@ Status toCore(const pb::Target& in, Target& out, const std::string& where) {
     case pb::Target::kLocalDirection:
       out = Target::local(toCore(in.local_direction()));
       return {};
+    case pb::Target::kCharacter: {  // R26
+      CharacterPart part = CharacterPart::kEyes;
+      switch (in.character().part()) {
+        case pb::CHARACTER_PART_UNSPECIFIED:
+        case pb::CHARACTER_PART_EYES:
+          break;
+        case pb::CHARACTER_PART_HEAD:
+          part = CharacterPart::kHead;
+          break;
+        case pb::CHARACTER_PART_BODY:
+          part = CharacterPart::kBody;
+          break;
+        default:
+          return Status::invalid(where +
+                                 ".character.part: " + std::to_string(in.character().part()) +
+                                 " is not a CharacterPart (EYES, HEAD, BODY)");
+      }
+      out = Target::character(in.character().character_id(), part);
+      return {};
+    }
     case pb::Target::KIND_NOT_SET:
       break;
   }
-  return Status::invalid(where + ": target must set one of object_id, location_m, local_direction");
+  return Status::invalid(where +
+                         ": target must set one of object_id, location_m, local_direction, "
+                         "character");
 }
 
 Status toCore(int glance, Glance& out, const std::string& where) {
@@ -125,7 +147,23 @@ void toProto(const Target& in, pb::Target* out) {
     case TargetKind::kLocal:
       toProto(in.point, out->mutable_local_direction());
       break;
+    case TargetKind::kCharacter:
+      out->mutable_character()->set_character_id(in.character_id);
+      out->mutable_character()->set_part(toProto(in.part));
+      break;
   }
+}
+
+pb::CharacterPart toProto(CharacterPart part) {
+  switch (part) {
+    case CharacterPart::kEyes:
+      return pb::CHARACTER_PART_EYES;
+    case CharacterPart::kHead:
+      return pb::CHARACTER_PART_HEAD;
+    case CharacterPart::kBody:
+      return pb::CHARACTER_PART_BODY;
+  }
+  return pb::CHARACTER_PART_UNSPECIFIED;
 }
 
 pb::Glance toProto(Glance glance) {
@@ -243,8 +281,18 @@ pb::EventKind toProto(EventKind kind) {
   return pb::EVENT_KIND_UNSPECIFIED;
 }
 
+void toProto(const ContactChange& in, pb::ContactChange* out) {
+  out->set_tick(in.tick);
+  out->set_a(in.a);
+  out->set_b(in.b);
+  out->set_started(in.started);
+}
+
 void toProto(const Frame& f, pb::CharacterFrame* out) {
   out->set_character_id(f.character);
+  out->set_looking_at(f.looking_at);  // R28
+  out->set_eye_contact(f.eye_contact);
+  for (const auto& id : f.looked_at_by) out->add_looked_at_by(id);
   out->set_look_seq(f.look_seq);
   auto* focus = out->mutable_focus();
   if (!f.has_focus) {
@@ -260,6 +308,11 @@ void toProto(const Frame& f, pb::CharacterFrame* out) {
         break;
       case TargetKind::kLocal:
         focus->set_kind(pb::FOCUS_KIND_LOCAL);
+        break;
+      case TargetKind::kCharacter:
+        focus->set_kind(pb::FOCUS_KIND_CHARACTER);
+        focus->set_character_id(f.focus_character);
+        focus->set_part(toProto(f.focus_part));
         break;
     }
     toProto(f.focus_point, focus->mutable_point_m());

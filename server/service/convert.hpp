@@ -35,6 +35,7 @@ void toProto(const ObjectState& in, pb::ObjectState* out);
 PosePatch toCore(const pb::BodyPose& in, const std::string& character);
 void toProto(const BodyPose& in, pb::BodyPose* out);
 void toProto(const Profile& profile, pb::Profile* out);
+pb::CharacterPart toProto(CharacterPart part);
 /// The parameters set in `in`, as (canonical name, value) pairs.
 ParameterList setParameters(const pb::Profile& in);
 
@@ -67,5 +68,6 @@ void toProto(const SubmitOutcome& outcome, const std::string& request_id, std::i
 void toProto(const Frame& frame, pb::CharacterFrame* out);
 void toProto(const Event& event, pb::RequestEvent* out);
 void toProto(const AwarenessChange& change, pb::AwarenessChange* out);
+void toProto(const ContactChange& change, pb::ContactChange* out);
 
 }  // namespace gazecast::convert

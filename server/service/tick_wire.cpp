@@ -52,6 +52,10 @@ TickPtr encodeTick(const StepResult& result, const std::vector<const CharacterSe
   for (std::size_t i = 0; i < result.awareness.size(); ++i) {
     convert::toProto(result.awareness[i], &data->awareness[i]);
   }
+  data->contacts.resize(result.contacts.size());
+  for (std::size_t i = 0; i < result.contacts.size(); ++i) {
+    convert::toProto(result.contacts[i], &data->contacts[i]);
+  }
   return data;
 }
 
@@ -73,6 +77,9 @@ TickPtr closingTick(const TickPtr& last, const StepResult& end) {
   data->awareness.assign(end.awareness.size(), {});
   for (std::size_t i = 0; i < end.awareness.size(); ++i)
     convert::toProto(end.awareness[i], &data->awareness[i]);
+  data->contacts.assign(end.contacts.size(), {});
+  for (std::size_t i = 0; i < end.contacts.size(); ++i)
+    convert::toProto(end.contacts[i], &data->contacts[i]);
   return data;
 }
 
@@ -82,17 +89,19 @@ void toProto(const StepResult& result, pb::WorldTick* out) {
   for (const Frame& frame : result.frames) convert::toProto(frame, out->add_frames());
   for (const auto& a : result.awareness) convert::toProto(a, out->add_awareness());
   for (const auto& e : result.events) convert::toProto(e, out->add_events());
+  for (const auto& c : result.contacts) convert::toProto(c, out->add_contacts());
 }
 
 grpc::ByteBuffer watchMessage(const TickData& tick, const TickData::Frames& frames,
                               std::vector<pb::AwarenessChange> awareness,
                               std::vector<pb::RequestEvent> events, std::uint32_t skipped_ticks,
-                              bool initial_state) {
+                              bool initial_state, std::vector<pb::ContactChange> contacts) {
   pb::WorldTick rest;
   rest.set_tick(tick.tick);
   rest.set_t_s(tick.t_s);
   for (auto& a : awareness) *rest.add_awareness() = std::move(a);
   for (auto& e : events) *rest.add_events() = std::move(e);
+  for (auto& c : contacts) *rest.add_contacts() = std::move(c);
   const std::string rest_wire = rest.SerializeAsString();
   pb::WatchResponse trailer;
   trailer.set_skipped_ticks(skipped_ticks);

@@ -37,6 +37,7 @@ struct TickData {
   std::map<CharacterSet, Frames> frames_by_set;
   std::vector<pb::RequestEvent> events;
   std::vector<pb::AwarenessChange> awareness;
+  std::vector<pb::ContactChange> contacts;  // R28
 
   /// The serialised frames of `characters` (serialised now when the set is new to this
   /// tick, which only a caller building a copy should need).
@@ -55,11 +56,11 @@ TickPtr closingTick(const TickPtr& last, const StepResult& end);
 /// The whole tick as a Step reply carries it.
 void toProto(const StepResult& result, pb::WorldTick* out);
 
-/// WatchResponse { tick = WorldTick { frames, tick, t_s, awareness, events }, skipped_ticks,
-/// initial_state }, with `frames` the shared bytes.
+/// WatchResponse { tick = WorldTick { frames, tick, t_s, awareness, events, contacts },
+/// skipped_ticks, initial_state }, with `frames` the shared bytes.
 grpc::ByteBuffer watchMessage(const TickData& tick, const TickData::Frames& frames,
                               std::vector<pb::AwarenessChange> awareness,
                               std::vector<pb::RequestEvent> events, std::uint32_t skipped_ticks,
-                              bool initial_state);
+                              bool initial_state, std::vector<pb::ContactChange> contacts = {});
 
 }  // namespace gazecast::service

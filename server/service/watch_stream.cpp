@@ -64,7 +64,11 @@ void WatchStream::deliver(const TickPtr& tick) {
     for (const auto& a : tick->awareness) {
       if (watches(a.character_id())) pending_awareness_.push_back(a);
     }
-    if (pending_events_.size() + pending_awareness_.size() > max_backlog_) {
+    for (const auto& c : tick->contacts) {
+      if (watches(c.a()) || watches(c.b())) pending_contacts_.push_back(c);
+    }
+    if (pending_events_.size() + pending_awareness_.size() + pending_contacts_.size() >
+        max_backlog_) {
       // Events are never dropped silently: end the stream; the client can watch again.
       action = finishLocked(
           grpc::Status(grpc::StatusCode::RESOURCE_EXHAUSTED,
@@ -137,16 +141,19 @@ WatchStream::Action WatchStream::nextLocked() {
   const bool due =
       fresh && (last_sent_tick_ < 0 || latest_->tick - last_sent_tick_ >= ticks_per_message_);
   const bool flush_for_end =
-      end_status_ && (fresh || !pending_events_.empty() || !pending_awareness_.empty());
+      end_status_ && (fresh || !pending_events_.empty() || !pending_awareness_.empty() ||
+                      !pending_contacts_.empty());
   if (!due && !flush_for_end) return end_status_ ? finishLocked(*end_status_) : Action{};
 
   const TickData::Frames frames = latest_->framesOf(characters_);
   const auto skipped = last_sent_tick_ < 0 ? 0
                                            : static_cast<std::uint32_t>(std::max<std::int64_t>(
                                                  0, latest_->tick - last_sent_tick_ - 1));
-  buffer_ = watchMessage(*latest_, frames, std::move(pending_awareness_),
-                         std::move(pending_events_), skipped, last_sent_tick_ < 0);
+  buffer_ =
+      watchMessage(*latest_, frames, std::move(pending_awareness_), std::move(pending_events_),
+                   skipped, last_sent_tick_ < 0, std::move(pending_contacts_));
   pending_awareness_.clear();
+  pending_contacts_.clear();
   pending_events_.clear();
   host_->metrics().frames_sent += frames.count;
   host_->metrics().frames_skipped += skipped;

@@ -41,6 +41,10 @@ OrderedJson frameToJson(const Frame& frame, double tick_hz) {
   if (frame.has_focus) {
     focus["kind"] = std::string(toString(frame.focus_kind));
     if (frame.focus_kind == TargetKind::kObject) focus["object"] = frame.focus_object;
+    if (frame.focus_kind == TargetKind::kCharacter) {  // R26
+      focus["character"] = frame.focus_character;
+      focus["part"] = std::string(toString(frame.focus_part));
+    }
     focus["point"] = vec3Json(frame.focus_point);
   } else {
     focus["kind"] = "none";  // no point: the frame's fixation says where the eyes are
@@ -76,6 +80,10 @@ OrderedJson frameToJson(const Frame& frame, double tick_hz) {
     collisions.push_back(std::move(entry));
   }
   j["collision"] = std::move(collisions);
+  // R28, only when there is something to say (so the paper's output stays byte for byte).
+  if (!frame.looking_at.empty()) j["looking_at"] = frame.looking_at;
+  if (!frame.eye_contact.empty()) j["eye_contact"] = frame.eye_contact;
+  if (!frame.looked_at_by.empty()) j["looked_at_by"] = frame.looked_at_by;
   return j;
 }
 
@@ -97,9 +105,21 @@ OrderedJson awarenessToJson(const AwarenessChange& change, double tick_hz) {
   return j;
 }
 
+OrderedJson contactToJson(const ContactChange& change, double tick_hz) {
+  OrderedJson j;
+  j["type"] = "contact";
+  j["tick"] = change.tick;
+  j["t"] = tickTime(change.tick, tick_hz);
+  j["a"] = change.a;
+  j["b"] = change.b;
+  j["started"] = change.started;
+  return j;
+}
+
 void JsonLinesWriter::write(const StepResult& result) {
   for (const Event& event : result.events) line(eventToJson(event, tick_hz_));
   for (const AwarenessChange& change : result.awareness) line(awarenessToJson(change, tick_hz_));
+  for (const ContactChange& change : result.contacts) line(contactToJson(change, tick_hz_));
   for (const Frame& frame : result.frames) line(frameToJson(frame, tick_hz_));
 }
 

@@ -16,6 +16,8 @@ nlohmann::ordered_json frameToJson(const Frame& frame, double tick_hz);
 nlohmann::ordered_json eventToJson(const Event& event, double tick_hz);
 /// {"type":"aware","tick","t","character","object","aware"}
 nlohmann::ordered_json awarenessToJson(const AwarenessChange& change, double tick_hz);
+/// R28: a `contact` line, eye contact begun or ended between two characters.
+nlohmann::ordered_json contactToJson(const ContactChange& change, double tick_hz);
 
 /// Writes StepResults as JSON lines: a tick's events, then its awareness changes, then its
 /// frames, each in the order the StepResult holds them.

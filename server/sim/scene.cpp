@@ -349,9 +349,27 @@ ObjectState parseObject(const Node& node) {
 }
 
 Target parseTarget(const Node& node) {
-  node.requireObject({"object", "location", "local"});
-  const std::string_view kind = node.oneOf({"object", "location", "local"});
+  node.requireObject({"object", "location", "local", "character", "part"});
+  const std::string_view kind = node.oneOf({"object", "location", "local", "character"});
   const Node value = node.get(kind);
+  const std::optional<Node> part = node.find("part");
+  if (part && kind != "character") part->fail("a part is for character targets");
+  if (kind == "character") {  // R26
+    CharacterPart which = CharacterPart::kEyes;
+    if (part) {
+      const std::string name = part->string();
+      if (name == "eyes") {
+        which = CharacterPart::kEyes;
+      } else if (name == "head") {
+        which = CharacterPart::kHead;
+      } else if (name == "body") {
+        which = CharacterPart::kBody;
+      } else {
+        part->fail("expected \"eyes\", \"head\" or \"body\"");
+      }
+    }
+    return Target::character(value.nonEmptyString(), which);
+  }
   if (kind == "object") return Target::object(value.nonEmptyString());
   const Vec3 p = value.vec3();
   if (kind == "location") return Target::location(p);

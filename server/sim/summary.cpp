@@ -25,6 +25,8 @@ std::string targetName(const Frame& frame) {
       return frame.focus_object;
     case TargetKind::kLocal:
       return "local";
+    case TargetKind::kCharacter:
+      return "character " + frame.focus_character;
     case TargetKind::kLocation:
       break;
   }

@@ -1,5 +1,7 @@
 // Social gaze (beyond-the-paper.md R26-R32) over whole scenes.
 
+#include "commands.hpp"
+#include "gaze_motor.hpp"
 #include "runner.hpp"
 #include "scene.hpp"
 #include "shipped_scenes.hpp"
@@ -47,6 +49,129 @@ TEST(PriorityTest, TheAlarmTakesTheLockFromTheTour) {
   EXPECT_EQ(kinds("alarm-again"), std::vector{EventKind::kLockBusy});
   EXPECT_EQ(events["alarm-again"][0].holder, "alarm-ring");
   EXPECT_EQ(events["back-to-it"].back().kind, EventKind::kEnded);
+}
+
+CharacterDef characterAt(const std::string& id, Vec3 position, double heading_deg,
+                         Vec3 velocity = Vec3(0.0)) {
+  CharacterDef def;
+  def.id = id;
+  def.body.position_m = position;
+  def.body.heading_deg = heading_deg;
+  def.body.velocity_m_s = velocity;
+  return def;
+}
+
+Request lookAt(const std::string& id, Target target, Glance glance = Glance::kGaze) {
+  Request r;
+  r.id = id;
+  r.requester = "test";
+  r.target = std::move(target);
+  r.glance = glance;
+  return r;
+}
+
+// R26: a character target tracks the other's live eyes: once ARRIVED, every frame's
+// fixation lies within 0.1 m of the walking character's eye midpoint.
+TEST(CharacterTargetTest, TracksAWalkingCharactersEyes) {
+  using namespace gazecast::testing;
+  World world(WorldDef{7, 60.0});
+  ASSERT_TRUE(addCharacter(world, characterAt("ann", {0, 0, 0}, 0)).ok());
+  ASSERT_TRUE(addCharacter(world, characterAt("bob", {-3, 0, 5}, 90, {0.9, 0, 0})).ok());
+  world.step();
+  const CommandResult accepted =
+      submitImmediate(world, "ann", lookAt("see-bob", Target::character("bob")));
+  ASSERT_EQ(std::get<SubmitOutcome>(accepted.value).kind, EventKind::kAccepted);
+  bool arrived = false, ended = false;
+  int checked = 0;
+  for (int i = 0; i < 600 && !ended; ++i) {
+    const StepResult& r = world.step();
+    for (const Event& e : r.events) {
+      arrived = arrived || (e.request == "see-bob" && e.kind == EventKind::kArrived);
+      ended = ended || (e.request == "see-bob" && e.kind == EventKind::kEnded);
+    }
+    if (!arrived || ended) continue;
+    BodyPose bob = *world.findBody("bob");
+    bob.position_m -= bob.velocity_m_s / 60.0;  // back to the frame's tick
+    const Frame& ann = r.frames[0];
+    EXPECT_EQ(ann.focus_kind, TargetKind::kCharacter);
+    EXPECT_EQ(ann.focus_character, "bob");
+    EXPECT_EQ(ann.looking_at, "bob");
+    EXPECT_LE(glm::length(ann.fixation - GazeMotor::eyeCentre(bob)), 0.1) << "tick " << r.tick;
+    EXPECT_EQ(r.frames[1].looked_at_by, std::vector<std::string>{"ann"});
+    ++checked;
+  }
+  EXPECT_TRUE(ended);
+  EXPECT_GT(checked, 30);
+}
+
+// R26: a character never targets itself, and objects and characters share one namespace.
+TEST(CharacterTargetTest, SelfTargetsAndIdClashesAreRefused) {
+  using namespace gazecast::testing;
+  World world(WorldDef{7, 60.0});
+  ASSERT_TRUE(addCharacter(world, characterAt("ann", {0, 0, 0}, 0)).ok());
+  const CommandResult self = submitImmediate(world, "ann", lookAt("me", Target::character("ann")));
+  EXPECT_EQ(self.status.message(),
+            "character 'ann': request 'me': a character cannot look at itself");
+  ObjectState lamp;
+  lamp.id = "ann";
+  lamp.position_m = {0, 1, 3};
+  EXPECT_EQ(putObject(world, lamp).code(), StatusCode::kAlreadyExists);
+  lamp.id = "lamp";
+  ASSERT_TRUE(putObject(world, lamp).ok());
+  EXPECT_EQ(addCharacter(world, characterAt("lamp", {1, 0, 0}, 0)).code(),
+            StatusCode::kAlreadyExists);
+  // An unknown character is refused like an unknown object (R9).
+  const CommandResult ghost =
+      submitImmediate(world, "ann", lookAt("ghost", Target::character("nobody")));
+  EXPECT_EQ(std::get<SubmitOutcome>(ghost.value).reason, Reason::kUnknownObject);
+}
+
+// R28, the corridor scene: two walkers exchange a glance. While both fixate each other's
+// eyes both frames name the other in eye_contact; the pair gets exactly one contact start
+// and one end, the end when the first looks away.
+TEST(MutualGazeTest, TheCorridorWalkersExchangeAGlance) {
+  const Scene scene = loadScene("corridor.json");
+  std::vector<ContactChange> contacts;
+  int both = 0;
+  RunOptions options;
+  EXPECT_FALSE(runScene(scene, options, [&](const StepResult& r) {
+    contacts.insert(contacts.end(), r.contacts.begin(), r.contacts.end());
+    const Frame& ann = r.frames[0];
+    const Frame& bob = r.frames[1];
+    EXPECT_EQ(ann.eye_contact.empty(), bob.eye_contact.empty()) << "tick " << r.tick;
+    if (!ann.eye_contact.empty()) {
+      EXPECT_EQ(ann.eye_contact, "bob");
+      EXPECT_EQ(bob.eye_contact, "ann");
+      EXPECT_EQ(ann.looking_at, "bob");
+      EXPECT_EQ(bob.looking_at, "ann");
+      ++both;
+    }
+  }));
+  ASSERT_EQ(contacts.size(), 2u);
+  EXPECT_TRUE(contacts[0].started);
+  EXPECT_FALSE(contacts[1].started);
+  EXPECT_EQ(contacts[0].a, "ann");
+  EXPECT_EQ(contacts[0].b, "bob");
+  EXPECT_EQ(both, contacts[1].tick - contacts[0].tick);
+}
+
+// R28: contact still held when the world ends ends with it.
+TEST(MutualGazeTest, ContactEndsWithTheWorld) {
+  using namespace gazecast::testing;
+  World world(WorldDef{3, 60.0});
+  ASSERT_TRUE(addCharacter(world, characterAt("ann", {0, 0, 0}, 0)).ok());
+  ASSERT_TRUE(addCharacter(world, characterAt("bob", {0.4, 0, 2.5}, 180)).ok());
+  world.step();
+  submitImmediate(world, "ann", lookAt("a", Target::character("bob")));
+  submitImmediate(world, "bob", lookAt("b", Target::character("ann")));
+  int started = 0;
+  for (int i = 0; i < 30; ++i) {
+    for (const ContactChange& c : world.step().contacts) started += c.started;
+  }
+  ASSERT_EQ(started, 1);
+  const StepResult end = world.end(Reason::kShutdown);
+  ASSERT_EQ(end.contacts.size(), 1u);
+  EXPECT_FALSE(end.contacts[0].started);
 }
 
 }  // namespace

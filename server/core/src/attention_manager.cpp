@@ -10,6 +10,9 @@ namespace {
 constexpr double kNoMinimumDistance = -std::numeric_limits<double>::infinity();
 // Undirected looks at objects refuse, like a default request, what is not in front.
 constexpr double kUndirectedMinDistanceM = 0.3;
+// R26: the parts of another character, from the midpoint of its eyes.
+constexpr double kEyesAheadOfHeadCentreM = 0.09;
+constexpr double kChestBelowEyesM = 0.35;
 
 Vec3 bodyForward(const BodyPose& body) { return geom::directionOf(body.heading_deg, 0.0); }
 
@@ -76,6 +79,22 @@ std::optional<Vec3> AttentionManager::resolvePoint(const Target& target, const W
     case TargetKind::kLocal: {
       const auto frame = geom::Frame3::fromYawPitch(body_.heading_deg, 0.0);
       return eye + frame.toWorld(glm::normalize(target.point)) * kLocalFocusDistanceM;
+    }
+    case TargetKind::kCharacter: {
+      // R26: the other character's live pose: the midpoint of its eyes, its head's centre
+      // (behind the eyes) or its chest.
+      const BodyPose* other = view.findCharacterBody(target.character_id);
+      if (other == nullptr) return std::nullopt;
+      const Vec3 eyes = GazeMotor::eyeCentre(*other);
+      switch (target.part) {
+        case CharacterPart::kEyes:
+          return eyes;
+        case CharacterPart::kHead:
+          return eyes - bodyForward(*other) * kEyesAheadOfHeadCentreM;
+        case CharacterPart::kBody:
+          return eyes - Vec3(0.0, kChestBelowEyesM, 0.0);
+      }
+      return eyes;
     }
     case TargetKind::kObject: {
       const ObjectState* object = view.find(target.object_id);
@@ -470,6 +489,7 @@ double AttentionManager::fixationalSpreadDeg(const WorldView& view) const {
     case TargetKind::kLocal:
       return profile_.refixation_range_deg;
     case TargetKind::kLocation:
+    case TargetKind::kCharacter:  // a face: microsaccades only, steady on the eyes (R28)
       return 0.0;
     case TargetKind::kObject:
       break;
@@ -541,6 +561,8 @@ void AttentionManager::fillFrame(const WorldView& view, Frame& frame) const {
     frame.look_seq = look_->seq;
     frame.focus_kind = look_->target.kind;
     frame.focus_object = look_->target.object_id;
+    frame.focus_character = look_->target.character_id;
+    frame.focus_part = look_->target.part;
     frame.focus_point = look_->last_point;
     frame.source = look_->source;
     frame.look = look_->look_class;
@@ -549,6 +571,7 @@ void AttentionManager::fillFrame(const WorldView& view, Frame& frame) const {
   } else {
     frame.look_seq = look_seq_;
     frame.focus_object.clear();
+    frame.focus_character.clear();
     frame.focus_point = eye + frame.gaze_dir;
     frame.fixation = frame.focus_point;
   }

@@ -103,6 +103,8 @@ constexpr std::array kParameters = {
                   "smooth pursuit speed, beyond it catch-up saccades (R25)"},
     ParameterInfo{"drop_passed_objects", &Profile::drop_passed_objects, 0, 1, true,
                   "1: an undirected look at an object ends when it falls behind (R24)"},
+    ParameterInfo{"eye_contact_tolerance_m", &Profile::eye_contact_tolerance_m, 0, 2, false,
+                  "eye contact: fixation within this of the other's eyes (R28)"},
     ParameterInfo{"coordinated_shifts", &Profile::coordinated_shifts, 0, 1, true,
                   "1: eyes, head and shoulders shift as one movement, pursuit capped (R23, R25)"},
 };

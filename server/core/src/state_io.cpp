@@ -235,6 +235,8 @@ void transferWorld(A& a, World::Impl& w) {
     for (const AttentionManager& c : w.characters) c.save(a);
   }
   fields(a, w.pending_events, w.pending_awareness);
+  sequence(a, w.contacts,
+           [&](std::pair<std::string, std::string>& p) { fields(a, p.first, p.second); });
 }
 
 std::uint64_t checksum64(std::string_view bytes) { return fnv1a64(bytes); }
@@ -305,6 +307,14 @@ std::variant<World, Status> World::restore(std::string_view bytes) {
     const auto index = static_cast<std::size_t>(&c - w.characters.data());
     if (!w.character_index.emplace(c.id(), index).second)
       return Status::invalid("saved world: character '" + c.id() + "' twice");
+  }
+  // R28: contact only between characters of the world, each pair once, in order.
+  for (std::size_t i = 0; i < w.contacts.size(); ++i) {
+    const auto& [a, b] = w.contacts[i];
+    if (!(a < b) || !w.character_index.contains(a) || !w.character_index.contains(b) ||
+        (i > 0 && !(w.contacts[i - 1] < w.contacts[i]))) {
+      return Status::invalid("saved world: eye contact between unknown characters");
+    }
   }
   w.rebuildIdIndex();
   w.spatial_dirty = true;

@@ -76,7 +76,8 @@ class StateReader {
 // class's private enum declares its own as a hidden friend). Reading past it fails the
 // read, as does a bool that is neither 0 nor 1: corrupt or hostile bytes never give a
 // value the code cannot handle.
-constexpr TargetKind enumLast(TargetKind) { return TargetKind::kLocal; }
+constexpr TargetKind enumLast(TargetKind) { return TargetKind::kCharacter; }
+constexpr CharacterPart enumLast(CharacterPart) { return CharacterPart::kBody; }
 constexpr Glance enumLast(Glance) { return Glance::kGaze; }
 constexpr Source enumLast(Source) { return Source::kPeripheral; }
 constexpr LookClass enumLast(LookClass) { return LookClass::kGaze; }
@@ -177,7 +178,7 @@ void transfer(A& a, BodyPose& b) {
 
 template <typename A>
 void transfer(A& a, Target& t) {
-  fields(a, t.kind, t.object_id, t.point);
+  fields(a, t.kind, t.object_id, t.point, t.character_id, t.part);
 }
 
 template <typename A>

@@ -28,6 +28,20 @@ std::string_view toString(TargetKind k) {
       return "location";
     case TargetKind::kLocal:
       return "local";
+    case TargetKind::kCharacter:
+      return "character";
+  }
+  return "?";
+}
+
+std::string_view toString(CharacterPart p) {
+  switch (p) {
+    case CharacterPart::kEyes:
+      return "eyes";
+    case CharacterPart::kHead:
+      return "head";
+    case CharacterPart::kBody:
+      return "body";
   }
   return "?";
 }

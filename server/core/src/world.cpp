@@ -40,6 +40,53 @@ World::World(WorldDef def) : impl_(std::make_unique<Impl>()) {
   impl_->view.dt = impl_->tickSeconds();
   impl_->view.index_all_ = makeSpatialIndex(def.spatial_index);
   impl_->view.index_occluders_ = makeSpatialIndex(def.spatial_index);
+  impl_->view.characters_ = &impl_->characters;
+  impl_->view.character_index_ = &impl_->character_index;
+}
+
+void World::Impl::updateMutualGaze(StepResult& r) {
+  r.contacts.clear();
+  for (Frame& f : r.frames) {
+    f.looking_at = f.has_focus && f.focus_kind == TargetKind::kCharacter ? f.focus_character : "";
+    f.eye_contact.clear();
+    f.looked_at_by.clear();
+  }
+  std::vector<std::pair<std::string, std::string>> now;
+  for (std::size_t i = 0; i < r.frames.size(); ++i) {
+    Frame& f = r.frames[i];
+    if (f.looking_at.empty()) continue;
+    const auto it = character_index.find(f.looking_at);
+    if (it == character_index.end()) continue;
+    Frame& other = r.frames[it->second];
+    other.looked_at_by.push_back(f.character);  // frames are in character order
+    // Both fixate within their tolerance of the other's eyes: once per pair, from the first.
+    if (other.looking_at != f.character || it->second < i) continue;
+    const auto fixates = [&](const Frame& from, std::size_t to) {
+      return glm::length(from.fixation - GazeMotor::eyeCentre(characters[to].body())) <=
+             characters[character_index.at(from.character)].profile().eye_contact_tolerance_m;
+    };
+    if (fixates(f, it->second) && fixates(other, i)) {
+      f.eye_contact = other.character;
+      other.eye_contact = f.character;
+      now.emplace_back(std::min(f.character, other.character),
+                       std::max(f.character, other.character));
+    }
+  }
+  std::sort(now.begin(), now.end());
+  for (const auto& pair : contacts) {
+    if (!std::binary_search(now.begin(), now.end(), pair))
+      r.contacts.push_back({r.tick, r.t, pair.first, pair.second, false});
+  }
+  for (const auto& pair : now) {
+    if (!std::binary_search(contacts.begin(), contacts.end(), pair))
+      r.contacts.push_back({r.tick, r.t, pair.first, pair.second, true});
+  }
+  contacts = std::move(now);
+}
+
+const BodyPose* WorldView::findCharacterBody(const std::string& id) const {
+  const auto it = character_index_->find(id);
+  return it == character_index_->end() ? nullptr : &(*characters_)[it->second].body();
 }
 World::~World() = default;
 World::World(World&&) noexcept = default;
@@ -132,6 +179,7 @@ const StepResult& World::step() {
   for (std::size_t i = 0; i < w.characters.size(); ++i) {
     w.characters[i].step(w.view, emit, r.frames[i]);
   }
+  w.updateMutualGaze(r);
   // Dead reckoning to the next tick, so that what a client sets before a tick (a snapshot
   // or a pose stamped with that tick's time) is exactly what that tick computes with.
   for (auto& o : w.view.objects_) o.position_m += o.velocity_m_s * w.view.dt;
@@ -151,6 +199,9 @@ StepResult World::end(Reason reason) {
   r.awareness.swap(w.pending_awareness);
   const Emitter emit{&r.events, &r.awareness, r.tick, r.t};
   for (auto& c : w.characters) c.cancelAll(reason, emit);
+  // R28: contact held to the end ends with the world.
+  for (const auto& [a, b] : w.contacts) r.contacts.push_back({r.tick, r.t, a, b, false});
+  w.contacts.clear();
   return r;
 }
 

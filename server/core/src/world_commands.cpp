@@ -98,6 +98,8 @@ Status checkTarget(const Target& t, const std::string& where) {
         return Status::invalid(where + "target local direction must be non-zero, within +-1000000");
       }
       return {};
+    case TargetKind::kCharacter:
+      return checkId("target character id", t.character_id).prefixed(where);
   }
   return Status::invalid(where + "unknown target kind");
 }
@@ -153,6 +155,9 @@ class CommandApplier {
     const std::string where = characterPlace(def.id);
     if (w_.character_index.contains(def.id))
       return fail(Status::alreadyExists(where + "already exists"));
+    // R26: objects and characters share one namespace.
+    if (w_.view.find(def.id) != nullptr)
+      return fail(Status::alreadyExists(where + "an object of the world has this id"));
     if (w_.characters.size() >= w_.def.limits.max_characters) {
       return fail(Status::exhausted("the world holds its limit of " +
                                     std::to_string(w_.def.limits.max_characters) + " characters"));
@@ -231,6 +236,10 @@ class CommandApplier {
         return fail(Status::invalid(place("objects", i) + "object " + quoted(c.objects[i].id) +
                                     " listed twice"));
       }
+      if (w_.character_index.contains(c.objects[i].id)) {  // R26: one namespace
+        return fail(Status::alreadyExists(place("objects", i) + "object " +
+                                          quoted(c.objects[i].id) + ": a character has this id"));
+      }
       new_objects += w_.view.find(c.objects[i].id) == nullptr;
     }
     std::vector<std::pair<AttentionManager*, BodyPose>> bodies;  // looked up once
@@ -290,6 +299,10 @@ class CommandApplier {
     AttentionManager* character = w_.find(name);
     if (character == nullptr) return fail(notFound(name));
     if (Status s = checkRequest(request); !s.ok()) return fail(s);
+    if (request.target.kind == TargetKind::kCharacter && request.target.character_id == name) {
+      return fail(Status::invalid(characterPlace(name) + "request " + quoted(request.id) +
+                                  ": a character cannot look at itself"));
+    }
     w_.refreshSpatial();
     const Emitter emit = w_.betweenSteps();
     return done(immediate ? character->submitImmediate(request, w_.view, emit)

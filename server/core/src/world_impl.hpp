@@ -26,6 +26,8 @@ struct World::Impl {
   std::vector<Event> pending_events;
   std::vector<AwarenessChange> pending_awareness;
   StepResult result;
+  // R28: the pairs holding eye contact after the last tick (a < b), sorted.
+  std::vector<std::pair<std::string, std::string>> contacts;
 
   double tickSeconds() const { return 1.0 / def.tick_hz; }
   double timeOf(std::int64_t tick) const { return static_cast<double>(tick) / def.tick_hz; }
@@ -57,6 +59,10 @@ struct World::Impl {
     }
     spatial_dirty = false;
   }
+
+  /// R28: looking_at, eye_contact and looked_at_by on this tick's frames, and the contact
+  /// changes against the last tick's pairs (world.cpp).
+  void updateMutualGaze(StepResult& r);
 
   // Changes that cannot fail, once a command has been checked whole.
   void upsertObject(const ObjectState& object);

@@ -14,8 +14,12 @@
 
 namespace gazecast {
 
+class AttentionManager;
+
 class WorldView {
  public:
+  /// R26: another character's body as it stands this tick, or null (world.cpp).
+  const BodyPose* findCharacterBody(const std::string& id) const;
   const ObjectState* find(const std::string& id) const {
     const auto it = index_.find(id);
     return it == index_.end() ? nullptr : &objects_[it->second];
@@ -54,6 +58,9 @@ class WorldView {
   std::unordered_map<std::string, std::size_t> index_;
   std::unique_ptr<SpatialIndex> index_all_, index_occluders_;
   double max_object_speed_ = 0.0;
+  // The world's characters and their index (World::Impl's, which outlives this view).
+  const std::vector<AttentionManager>* characters_ = nullptr;
+  const std::unordered_map<std::string, std::size_t>* character_index_ = nullptr;
 };
 
 /// Collects a tick's events and awareness changes, stamped with the tick and time.

@@ -61,7 +61,8 @@ struct Profile {
   double eye_margin_deg = 10;         ///< R22 eyes kept this far inside their range [0..30]
   double pursuit_max_deg_s = 100;     ///< R25 smooth pursuit speed [1..1000]
   double drop_passed_objects = 1;     ///< R24 1: an undirected look ends at what is passed [0, 1]
-  double coordinated_shifts = 1;      ///< R23, R25 1: eyes, head, shoulders as one movement [0, 1]
+  double eye_contact_tolerance_m = 0.1;  ///< R28 fixation this near the other's eyes [0..2]
+  double coordinated_shifts = 1;  ///< R23, R25 1: eyes, head, shoulders as one movement [0, 1]
 };
 
 /// Description of one parameter: its canonical name, valid range and where it lives.

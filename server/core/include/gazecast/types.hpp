@@ -65,17 +65,49 @@ struct BodyPose {
   double ipd_m = 0.064;        ///< [Limit: 0..kMaxIpdM] inter-pupillary distance
 };
 
-enum class TargetKind : std::uint8_t { kObject, kLocation, kLocal };
+enum class TargetKind : std::uint8_t { kObject, kLocation, kLocal, kCharacter };
+/// R26: where on another character a look lands.
+enum class CharacterPart : std::uint8_t {
+  kEyes,  ///< the midpoint between the eyes (the default)
+  kHead,  ///< the centre of the head
+  kBody,  ///< the chest
+};
 
 /// What a request looks at.
 struct Target {
   TargetKind kind = TargetKind::kLocation;
   std::string object_id;      ///< for kObject
   Vec3 point{0.0, 0.0, 1.0};  ///< world point (kLocation) or direction in the body frame (kLocal)
+  std::string character_id;   ///< for kCharacter (R26): another character of the world
+  CharacterPart part = CharacterPart::kEyes;  ///< for kCharacter
 
-  static Target object(std::string id) { return {TargetKind::kObject, std::move(id), Vec3(0.0)}; }
-  static Target location(Vec3 p) { return {TargetKind::kLocation, {}, p}; }
-  static Target local(Vec3 d) { return {TargetKind::kLocal, {}, d}; }
+  static Target object(std::string id) {
+    Target t;
+    t.kind = TargetKind::kObject;
+    t.object_id = std::move(id);
+    t.point = Vec3(0.0);
+    return t;
+  }
+  static Target location(Vec3 p) {
+    Target t;
+    t.kind = TargetKind::kLocation;
+    t.point = p;
+    return t;
+  }
+  static Target local(Vec3 d) {
+    Target t;
+    t.kind = TargetKind::kLocal;
+    t.point = d;
+    return t;
+  }
+  static Target character(std::string id, CharacterPart part = CharacterPart::kEyes) {
+    Target t;
+    t.kind = TargetKind::kCharacter;
+    t.point = Vec3(0.0);
+    t.character_id = std::move(id);
+    t.part = part;
+    return t;
+  }
   bool operator==(const Target&) const = default;
 };
 
@@ -142,6 +174,7 @@ std::string_view toString(Phase);
 std::string_view toString(EventKind);
 std::string_view toString(Reason);
 std::string_view toString(TargetKind);
+std::string_view toString(CharacterPart);
 std::string_view toString(Glance);
 
 /// One R15 event, addressed to the request's requester.
@@ -168,6 +201,14 @@ struct AwarenessChange {
   bool aware = true;
 };
 
+/// R28: two characters started or stopped holding eye contact (a before b by id).
+struct ContactChange {
+  std::int64_t tick = 0;
+  double t = 0.0;
+  std::string a, b;
+  bool started = true;
+};
+
 struct EyeAngles {
   double yaw_deg = 0.0;    ///< relative to the head, positive to the character's left
   double pitch_deg = 0.0;  ///< relative to the head, positive up
@@ -189,8 +230,10 @@ struct Frame {
   std::uint64_t look_seq = 0;  ///< increments at every new look, even at the same target
   bool has_focus = false;
   TargetKind focus_kind = TargetKind::kLocation;
-  std::string focus_object;  ///< when focus_kind is kObject
-  Vec3 focus_point{0.0};     ///< world point of the focus
+  std::string focus_object;                         ///< when focus_kind is kObject
+  std::string focus_character;                      ///< when focus_kind is kCharacter (R26)
+  CharacterPart focus_part = CharacterPart::kEyes;  ///< when focus_kind is kCharacter
+  Vec3 focus_point{0.0};                            ///< world point of the focus
   Source source = Source::kUndirected;
   LookClass look = LookClass::kGaze;
   Phase phase = Phase::kShifting;
@@ -201,6 +244,10 @@ struct Frame {
   Vec3 fixation{0.0};            ///< world point the eyes converge on
   /// Aware objects on a collision course (R19 output for navigation), soonest first.
   std::vector<CollisionCourse> collisions;
+  /// R28: the character whose body is the focus (empty: none), the one it holds eye
+  /// contact with (empty: none), and the characters looking at it, in character order.
+  std::string looking_at, eye_contact;
+  std::vector<std::string> looked_at_by;
   /// R20: each eye's lid closure, 0 open to 1 shut; `has_lids` is false for a character
   /// without lids (the `paper` preset), whose closures stay 0.
   bool has_lids = false;
@@ -214,6 +261,7 @@ struct StepResult {
   std::vector<Event> events;               ///< submissions first, then processing order
   std::vector<AwarenessChange> awareness;  ///< in order of occurrence
   std::vector<Frame> frames;               ///< one per character, in character order
+  std::vector<ContactChange> contacts;     ///< R28: eye contact that began or ended
 };
 
 }  // namespace gazecast
