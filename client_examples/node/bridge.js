@@ -141,7 +141,8 @@ function lookFields(m, verb) {
     character_id: m.character,
     request_id: `viewer-${verb}-${requestCount}`,
     requester: 'viewer',
-    target: { object_id: m.object },
+    // R26: `target_character` aims at another character's eyes instead of an object.
+    target: m.target_character ? { character: { character_id: m.target_character } } : { object_id: m.object },
   };
 }
 

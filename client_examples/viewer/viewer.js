@@ -225,7 +225,14 @@ function makeRig(id, body) {
   halo.position.y = 0.01;
   root.add(halo);
   scene.add(root);
-  const rig = { id, root, shoulders, head, eyes, lids, ray, fixation, awareLines, halo };
+  // R28: a gold line between two faces holding eye contact (drawn by the lower id's rig).
+  const contactLine = new THREE.Line(
+    new THREE.BufferGeometry().setFromPoints([new THREE.Vector3(), new THREE.Vector3()]),
+    new THREE.LineBasicMaterial({ color: 0xffd54a }),
+  );
+  contactLine.frustumCulled = false;
+  scene.add(contactLine);
+  const rig = { id, root, shoulders, head, eyes, lids, ray, fixation, awareLines, halo, contactLine };
   characterRigs.set(id, rig);
   return rig;
 }
@@ -234,7 +241,7 @@ function setCharacters(characters, at) {
   const seen = new Set(characters.map((c) => c.character_id));
   for (const [id, rig] of characterRigs) {
     if (seen.has(id)) continue;
-    for (const o of [rig.root, rig.ray, rig.fixation, rig.awareLines]) scene.remove(o);
+    for (const o of [rig.root, rig.ray, rig.fixation, rig.awareLines, rig.contactLine]) scene.remove(o);
     characterRigs.delete(id);
     delete state.bodies[id];
     delete state.frames[id];
@@ -280,6 +287,13 @@ function updateRig(rig, now) {
   from.add(rig.eyes[1].getWorldPosition(new THREE.Vector3())).multiplyScalar(0.5);
   const to = new THREE.Vector3(f.fixation_m.x, f.fixation_m.y, f.fixation_m.z);
   rig.ray.geometry.setFromPoints([from, to]);
+  const partner = f.eye_contact ? characterRigs.get(f.eye_contact) : null;
+  rig.contactLine.visible = Boolean(partner) && rig.id < f.eye_contact;
+  if (rig.contactLine.visible) {
+    const other = new THREE.Vector3();
+    partner.head.getWorldPosition(other);
+    rig.contactLine.geometry.setFromPoints([from, other]);
+  }
   rig.ray.material.color.setHex(color);
   rig.fixation.position.copy(to);
   rig.fixation.material.color.setHex(color);
@@ -470,7 +484,11 @@ function renderPanel() {
   const f = state.frames[state.selected];
   if (!f) return;
   const source = short(f.source, 'SOURCE_');
-  const focus = f.focus.kind === 'FOCUS_KIND_OBJECT' ? f.focus.object_id : short(f.focus.kind, 'FOCUS_KIND_');
+  const focus = f.focus.kind === 'FOCUS_KIND_OBJECT'
+    ? f.focus.object_id
+    : f.focus.kind === 'FOCUS_KIND_CHARACTER'
+      ? `${f.focus.character_id} (${short(f.focus.part, 'CHARACTER_PART_') || 'eyes'})`
+      : short(f.focus.kind, 'FOCUS_KIND_');
   $('focus').textContent = focus;
   $('source').textContent = source;
   $('source').className = `chip ${source}`;
@@ -479,6 +497,9 @@ function renderPanel() {
   $('eyes').textContent = `${fmt((f.left_eye.yaw_deg + f.right_eye.yaw_deg) / 2)}° / ${fmt(f.left_eye.pitch_deg)}°`;
   $('head').textContent = `${fmt(f.head.yaw_deg)}° / ${fmt(f.head.pitch_deg)}°`;
   $('shoulders').textContent = `${fmt(f.shoulder_yaw_deg)}°`;
+  // R28: whom it looks at, with whom it holds eye contact, who looks at it.
+  $('social').textContent = f.looking_at ? `${f.looking_at}${f.eye_contact ? ' · eye contact' : ''}` : '–';
+  $('lookedby').textContent = f.looked_at_by?.length ? f.looked_at_by.join(', ') : '–';
   $('lids').textContent = f.has_lids
     ? `${(f.left_lid_closure ?? 0).toFixed(2)} / ${(f.right_lid_closure ?? 0).toFixed(2)}`
     : 'none (paper eyes)';
@@ -561,6 +582,12 @@ async function request(kind, character, object) {
   return reply;
 }
 state.request = request;
+// R26: a look at another character's eyes (for tests and the console).
+state.lookAtCharacter = async (kind, character, other) => {
+  const reply = await send({ type: 'request', kind, character, target_character: other });
+  state.lastReply = reply;
+  return reply;
+};
 
 async function setProfile(character, profile) {
   const reply = await send({ type: 'profile', character, profile });

@@ -189,6 +189,19 @@ test('the face close-up blinks and the strip chart traces eyes, head and shoulde
     });
     assert.ok(chart.eyes > 30 && chart.head > 30 && chart.blink > 5, `the chart draws its traces: ${JSON.stringify(chart)}`);
 
+    // R26, R28: ann and bo gaze at each other's eyes: eye contact, in the panel and drawn
+    // as a gold line between the faces.
+    for (const [from, to] of [['ann', 'bo'], ['bo', 'ann']]) {
+      const reply = await page.evaluate(([a, b]) => window.gazecast.lookAtCharacter('gaze', a, b), [from, to]);
+      assert.equal(reply.ok, true, JSON.stringify(reply));
+    }
+    await page.waitForFunction(() => window.gazecast.frames.ann?.eye_contact === 'bo' && window.gazecast.frames.bo?.eye_contact === 'ann',
+      null, { timeout: 5000 });
+    await page.waitForFunction(() => document.getElementById('social').textContent === 'bo · eye contact', null, { timeout: 2000 });
+    assert.equal(await page.textContent('#lookedby'), 'bo');
+    const views = await colourCounts(page, '#views', join(shots, 'viewer-contact.png'), { gold: [0xff, 0xd5, 0x4a] });
+    assert.ok(views.gold > 10, `the eye-contact line is drawn: ${JSON.stringify(views)}`);
+
     // With the paper's eyes (blink rate 0) the lids stay open.
     await page.evaluate((c) => window.gazecast.setProfile(c, { blink_rate_per_min: 0, p_gaze_evoked_blink: 0, lid_pitch_follow: 0 }), character);
     await page.waitForFunction((c) => window.gazecast.frames[c]?.has_lids === false, character, { timeout: 5000 });
