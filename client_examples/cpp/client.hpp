@@ -36,6 +36,8 @@ inline std::string focusName(const pb::Focus& f) {
       return "a location";
     case pb::FOCUS_KIND_LOCAL:
       return "a direction";
+    case pb::FOCUS_KIND_CHARACTER:  // R26
+      return "char " + f.character_id();
     default:
       return "nothing";
   }
