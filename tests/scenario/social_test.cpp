@@ -155,15 +155,60 @@ TEST(MutualGazeTest, TheCorridorWalkersExchangeAGlance) {
   EXPECT_EQ(both, contacts[1].tick - contacts[0].tick);
 }
 
-// R28: contact still held when the world ends ends with it.
-TEST(MutualGazeTest, ContactEndsWithTheWorld) {
+// ann and bob face each other 2.5 m apart, each asked to gaze at the other's eyes.
+World facingPair() {
   using namespace gazecast::testing;
   World world(WorldDef{3, 60.0});
-  ASSERT_TRUE(addCharacter(world, characterAt("ann", {0, 0, 0}, 0)).ok());
-  ASSERT_TRUE(addCharacter(world, characterAt("bob", {0.4, 0, 2.5}, 180)).ok());
+  EXPECT_TRUE(addCharacter(world, characterAt("ann", {0, 0, 0}, 0)).ok());
+  EXPECT_TRUE(addCharacter(world, characterAt("bob", {0.4, 0, 2.5}, 180)).ok());
   world.step();
   submitImmediate(world, "ann", lookAt("a", Target::character("bob")));
   submitImmediate(world, "bob", lookAt("b", Target::character("ann")));
+  return world;
+}
+
+// R15 with R26: when the character looked at leaves, a look at it ends and a monitor on it
+// goes (reason CHARACTER_REMOVED), each request's one terminal event; eye contact with it
+// ends.
+TEST(CharacterTargetTest, LooksAtACharacterThatLeavesEnd) {
+  World world = facingPair();
+  Request watch = lookAt("m", Target::character("bob", CharacterPart::kHead));
+  watch.interval_s = 5;
+  testing::submitMonitor(world, "ann", watch);
+  std::vector<Event> events;
+  std::vector<ContactChange> contacts;
+  const auto keep = [&](const StepResult& r) {
+    events.insert(events.end(), r.events.begin(), r.events.end());
+    contacts.insert(contacts.end(), r.contacts.begin(), r.contacts.end());
+  };
+  for (int i = 0; i < 30; ++i) keep(world.step());
+  ASSERT_TRUE(world.apply(cmd::RemoveCharacter{"bob"}).status.ok());
+  for (int i = 0; i < 5; ++i) keep(world.step());
+  const auto last = [&](const std::string& id) {
+    Event found;
+    int terminals = 0;
+    for (const Event& e : events) {
+      if (e.request != id) continue;
+      found = e;
+      terminals += e.kind == EventKind::kEnded || e.kind == EventKind::kMonitorRemoved ||
+                   e.kind == EventKind::kCancelled;
+    }
+    return std::pair{found, terminals};
+  };
+  EXPECT_EQ(last("a").first.kind, EventKind::kEnded);
+  EXPECT_EQ(last("a").first.reason, Reason::kCharacterRemoved);
+  EXPECT_EQ(last("a").second, 1);
+  EXPECT_EQ(last("m").first.kind, EventKind::kMonitorRemoved);
+  EXPECT_EQ(last("m").first.reason, Reason::kCharacterRemoved);
+  EXPECT_EQ(last("b").first.kind, EventKind::kCancelled);
+  ASSERT_EQ(contacts.size(), 2u);
+  EXPECT_FALSE(contacts[1].started);
+  EXPECT_TRUE(world.step().frames[0].looking_at.empty());
+}
+
+// R28: contact still held when the world ends ends with it.
+TEST(MutualGazeTest, ContactEndsWithTheWorld) {
+  World world = facingPair();
   int started = 0;
   for (int i = 0; i < 30; ++i) {
     for (const ContactChange& c : world.step().contacts) started += c.started;

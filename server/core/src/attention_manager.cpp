@@ -370,6 +370,20 @@ void AttentionManager::onObjectRemoved(const std::string& object_id, std::uint32
   }
 }
 
+void AttentionManager::onCharacterRemoved(const std::string& character_id, const Emitter& emit) {
+  const auto onIt = [&](const Target& t) {
+    return t.kind == TargetKind::kCharacter && t.character_id == character_id;
+  };
+  for (std::size_t i = 0; i < monitors_.size();) {
+    if (onIt(monitors_[i].request.target)) {
+      removeMonitor(i, Reason::kCharacterRemoved, emit);
+    } else {
+      ++i;
+    }
+  }
+  if (look_ && onIt(look_->target)) endLook(Reason::kCharacterRemoved, emit);
+}
+
 void AttentionManager::cancelAll(Reason reason, const Emitter& emit) {
   if (pending_immediate_) {
     emit.event(id_, pending_immediate_->id, pending_immediate_->requester, EventKind::kCancelled,

@@ -54,6 +54,9 @@ class AttentionManager {
   SubmitOutcome submitMonitor(const Request& request, const WorldView& view, const Emitter& emit);
   int purge(const PurgeFilter& filter, const Emitter& emit);
   void onObjectRemoved(const std::string& object_id, std::uint32_t serial, const Emitter& emit);
+  /// R26: another character left the world: monitors on it go, a look at it ends (both with
+  /// reason CHARACTER_REMOVED).
+  void onCharacterRemoved(const std::string& character_id, const Emitter& emit);
   /// Every live request gets CANCELLED with the reason (R15).
   void cancelAll(Reason reason, const Emitter& emit);
 

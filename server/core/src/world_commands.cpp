@@ -193,6 +193,7 @@ class CommandApplier {
     for (std::size_t i = 0; i < w_.characters.size(); ++i) {
       w_.character_index.emplace(w_.characters[i].id(), i);
     }
+    for (auto& other : w_.characters) other.onCharacterRemoved(c.character, w_.betweenSteps());
     return done();
   }
 
