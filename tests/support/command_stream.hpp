@@ -1,5 +1,6 @@
 #pragma once
-// A stream of commands among a few characters and objects, with ticks in between, ending
+// A stream of commands among a few characters and objects (requests at objects, locations
+// and other characters, immediate ones with priorities), with ticks in between, ending
 // the world (as DeleteWorld and shutdown do) wherever the stream stops; and R15's check of
 // what came out. The choices come from a source: an Rng for the property test
 // (terminal_events_test), the fuzzer's bytes for the sequence fuzzer (tests/fuzz).
@@ -71,9 +72,18 @@ CommandStream playCommandStream(Choices& choices, std::uint64_t seed, StreamShap
                                  ? same_kind[choices.index(same_kind.size())]  // may be live
                                  : numbered(monitor ? "m" : "i", ids.size());
       same_kind.push_back(id);
-      Request r = choices.bernoulli(0.8) ? objectRequest(id, object)
-                                         : locationRequest(id, {choices.uniform(-5, 5), 1.5, 8});
+      const double aim = choices.uniform();
+      Request r = aim < 0.7    ? objectRequest(id, object)
+                  : aim < 0.85 ? locationRequest(id, {choices.uniform(-5, 5), 1.5, 8})
+                               : objectRequest(id, object);
+      if (aim >= 0.85) {  // R26: another character (or itself, which is refused)
+        r.target = Target::character(characters[choices.index(characters.size())],
+                                     static_cast<CharacterPart>(choices.index(3)));
+      }
       r.requester = choices.bernoulli(0.5) ? "nav" : "look";
+      if (!monitor && choices.bernoulli(0.3)) {
+        r.priority = static_cast<int>(choices.index(4)) - 1;  // R31: -1..2, preemption
+      }
       if (monitor && choices.bernoulli(0.5)) r.max_times = 1 + static_cast<int>(choices.index(3));
       if (monitor) r.interval_s = choices.uniform(0, 2);
       const CommandResult c =
