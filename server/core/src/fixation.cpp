@@ -1,6 +1,6 @@
 #include "fixation.hpp"
 
-#include "gaze_motor.hpp"  // mainSequenceS
+#include "gaze_motor.hpp"  // mainSequenceS, saccadeProgress
 
 #include <algorithm>
 #include <cmath>
@@ -61,7 +61,7 @@ void FixationalMovements::advance(double t_s, double dt_s, bool fixating, double
   if (moving_) {
     elapsed_s_ += dt_s;
     if (elapsed_s_ < duration_s_) {
-      s = 0.5 * (1.0 - std::cos(std::numbers::pi * elapsed_s_ / duration_s_));
+      s = saccadeProgress(elapsed_s_, duration_s_);
     }
     moving_ = s < 1.0;
   }

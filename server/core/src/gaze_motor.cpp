@@ -151,6 +151,12 @@ GazeMotor::EyeGoal GazeMotor::desiredEyes(const BodyPose& body, const Vec3& targ
           cyclopean != wanted || eye_pitch != pitch};
 }
 
+GazeMotor::EyeGoal GazeMotor::saccadeEyes(const EyeGoal& goal, double share) const {
+  return {between(saccade_start_.left_yaw_deg, goal.left_yaw_deg, share),
+          between(saccade_start_.right_yaw_deg, goal.right_yaw_deg, share),
+          between(saccade_start_.pitch_deg, goal.pitch_deg, share), goal.limited};
+}
+
 void GazeMotor::startSaccade(const EyeGoal& goal) {
   const double d_yaw = 0.5 * (goal.left_yaw_deg + goal.right_yaw_deg) -
                        0.5 * (left_eye_yaw_deg_ + right_eye_yaw_deg_);
@@ -304,13 +310,11 @@ void GazeMotor::advancePaperEyes(const EyeGoal& goal, const Profile& profile, do
       right_eye_yaw_deg_ = goal.right_yaw_deg;
       eye_pitch_deg_ = goal.pitch_deg;
     } else {
-      // Half-cosine velocity profile: peak speed pi/2 * amplitude / duration, which the
-      // main sequence keeps under about 700 deg/s.
-      const double s =
-          0.5 * (1.0 - std::cos(std::numbers::pi * saccade_elapsed_s_ / saccade_duration_s_));
-      left_eye_yaw_deg_ = between(saccade_start_.left_yaw_deg, goal.left_yaw_deg, s);
-      right_eye_yaw_deg_ = between(saccade_start_.right_yaw_deg, goal.right_yaw_deg, s);
-      eye_pitch_deg_ = between(saccade_start_.pitch_deg, goal.pitch_deg, s);
+      const EyeGoal now =
+          saccadeEyes(goal, saccadeProgress(saccade_elapsed_s_, saccade_duration_s_));
+      left_eye_yaw_deg_ = now.left_yaw_deg;
+      right_eye_yaw_deg_ = now.right_yaw_deg;
+      eye_pitch_deg_ = now.pitch_deg;
     }
     return;
   }
@@ -350,11 +354,7 @@ void GazeMotor::advanceCoordinatedEyes(const EyeGoal& goal, const geom::YawPitch
     lag_pitch_deg_ = 0.0;
     saccade_elapsed_s_ += dt_s;
     if (saccade_elapsed_s_ < saccade_duration_s_) {
-      const double s =
-          0.5 * (1.0 - std::cos(std::numbers::pi * saccade_elapsed_s_ / saccade_duration_s_));
-      wanted.left_yaw_deg = between(saccade_start_.left_yaw_deg, goal.left_yaw_deg, s);
-      wanted.right_yaw_deg = between(saccade_start_.right_yaw_deg, goal.right_yaw_deg, s);
-      wanted.pitch_deg = between(saccade_start_.pitch_deg, goal.pitch_deg, s);
+      wanted = saccadeEyes(goal, saccadeProgress(saccade_elapsed_s_, saccade_duration_s_));
     } else {
       in_saccade_ = false;
     }

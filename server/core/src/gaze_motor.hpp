@@ -11,6 +11,9 @@
 #include "gazecast/types.hpp"
 #include "geometry.hpp"
 
+#include <cmath>
+#include <numbers>
+
 namespace gazecast {
 
 class StateReader;
@@ -18,6 +21,12 @@ class StateWriter;
 
 /// R13's main sequence: a saccade of `amplitude_deg` lasts 21 ms + 2.2 ms per degree.
 inline double mainSequenceS(double amplitude_deg) { return 0.021 + 0.0022 * amplitude_deg; }
+/// How far through its amplitude a saccade is after `elapsed_s` of `duration_s` (0 to 1):
+/// a half-cosine velocity profile, peak speed pi/2 * amplitude / duration, which the main
+/// sequence keeps under about 700 deg/s.
+inline double saccadeProgress(double elapsed_s, double duration_s) {
+  return 0.5 * (1.0 - std::cos(std::numbers::pi * elapsed_s / duration_s));
+}
 
 /// One rotational degree of freedom driven with bounded speed and bounded acceleration.
 struct SmoothAxis {
@@ -85,6 +94,8 @@ class GazeMotor {
                       EyeLimits limits) const;
   EyeLimits eyeLimits(const Profile& profile) const;
   void startSaccade(const EyeGoal& goal);
+  /// The eyes `share` of the way from where the saccade started to `goal`.
+  EyeGoal saccadeEyes(const EyeGoal& goal, double share) const;
   void updateHeadGoal(double target_yaw_deg, double target_pitch_deg, const Profile& profile);
   void advancePaperEyes(const EyeGoal& goal, const Profile& profile, double dt_s);
   void advanceCoordinatedEyes(const EyeGoal& goal, const geom::YawPitch& target,
