@@ -6,15 +6,10 @@
 // +Z forward and +X to its left; yaw about +Y positive to the left, pitch positive up. In
 // three.js that is rotation.y = yaw and rotation.x = -pitch, in 'YXZ' order.
 import * as THREE from 'three';
+import { drawChart, recordSample } from './chart.js';
+import { SOURCE_COLORS, short } from './common.js';
 
 const DEG = Math.PI / 180;
-const SOURCE_COLORS = {
-  immediate: 0xff5a4e,
-  monitor: 0xffb347,
-  undirected: 0x6fb7ff,
-  peripheral: 0x7ee08a,
-  unspecified: 0x8a93a3,
-};
 // The designer parameters of the paper's interface, with slider ranges inside the
 // service's limits.
 const SLIDERS = [
@@ -41,15 +36,7 @@ const SLIDERS = [
   ['pursuit_max_deg_s', 10, 400, 5],
   ['coordinated_shifts', 0, 1, 1],
 ];
-// The strip chart: how much history, and the colour of each trace.
-const CHART_SECONDS = 10;
-const CHART_TRACES = [
-  ['shoulders', '#b88cf0'],
-  ['eyes', '#57d07a'],
-  ['head', '#ff9d45'],
-];
 
-const short = (name, prefix) => (name ?? '').replace(prefix, '').toLowerCase();
 const $ = (id) => document.getElementById(id);
 
 // ---- page state, readable by tests and the console as window.gazecast ---------------------
@@ -375,86 +362,10 @@ function render() {
   topView.renderer.render(scene, topCamera);
   perspectiveView.renderer.render(scene, perspectiveView.camera);
   faceView.renderer.render(scene, faceView.camera);
-  drawChart();
+  state.chart = drawChart($('chart'), state.history[state.selected] ?? []) ?? state.chart;
   requestAnimationFrame(render);
 }
 
-// ---- the strip chart: the selected character's last CHART_SECONDS ------------------------
-
-function recordSample(f, t) {
-  const samples = (state.history[f.character_id] ??= []);
-  const lid = Math.max(f.left_lid_closure ?? 0, f.right_lid_closure ?? 0);
-  const previous = samples[samples.length - 1];
-  if (lid > 0.5 && !(previous?.lid > 0.5)) state.blinksSeen[f.character_id] = (state.blinksSeen[f.character_id] ?? 0) + 1;
-  samples.push({
-    t,
-    eyes: [(f.left_eye.yaw_deg + f.right_eye.yaw_deg) / 2, (f.left_eye.pitch_deg + f.right_eye.pitch_deg) / 2],
-    head: [(f.shoulder_yaw_deg ?? 0) + f.head.yaw_deg, f.head.pitch_deg],
-    shoulders: [f.shoulder_yaw_deg ?? 0, null],
-    lid,
-    look: short(f.look, 'LOOK_CLASS_'),
-    source: short(f.source, 'SOURCE_'),
-    seq: f.look_seq,
-  });
-  while (samples.length && samples[0].t < t - CHART_SECONDS) samples.shift();
-}
-
-const hex = (n, alpha) => `rgba(${(n >> 16) & 255},${(n >> 8) & 255},${n & 255},${alpha})`;
-
-function drawChart() {
-  const canvas = $('chart');
-  // Drawn at the screen's resolution, so the traces stay crisp.
-  const scale = window.devicePixelRatio || 1;
-  if (canvas.width !== Math.round(canvas.clientWidth * scale)) {
-    canvas.width = Math.round(canvas.clientWidth * scale);
-    canvas.height = Math.round(canvas.clientHeight * scale);
-  }
-  const g = canvas.getContext('2d');
-  const { width, height } = canvas;
-  g.clearRect(0, 0, width, height);
-  const samples = state.history[state.selected] ?? [];
-  if (samples.length < 2) return;
-  const end = samples[samples.length - 1].t;
-  const x = (t) => width - ((end - t) / CHART_SECONDS) * width;
-  // Two panels: yaw (+-120 deg) above, pitch (+-60 deg) below.
-  const panels = [
-    { index: 0, top: 0, range: 120 },
-    { index: 1, top: height / 2, range: 60 },
-  ];
-  const h = height / 2 - 4;
-  for (const panel of panels) {
-    const y = (deg) => panel.top + h / 2 - (Math.max(-panel.range, Math.min(panel.range, deg)) / panel.range) * (h / 2);
-    // Bands: each look in its channel's colour, lighter for a glance.
-    let start = 0;
-    for (let i = 1; i <= samples.length; i++) {
-      if (i < samples.length && samples[i].seq === samples[start].seq) continue;
-      const s = samples[start];
-      g.fillStyle = hex(SOURCE_COLORS[s.source] ?? SOURCE_COLORS.unspecified, s.look === 'glance' ? 0.12 : 0.26);
-      g.fillRect(x(s.t), panel.top, x(samples[i - 1].t) - x(s.t) + 1, h);
-      start = i;
-    }
-    g.strokeStyle = '#3a414c';
-    g.beginPath();
-    g.moveTo(0, y(0));
-    g.lineTo(width, y(0));
-    g.stroke();
-    for (const [name, colour] of CHART_TRACES) {
-      if (samples[0][name][panel.index] === null) continue;
-      g.strokeStyle = colour;
-      g.lineWidth = (name === 'head' ? 2 : 1.5) * scale;
-      g.beginPath();
-      samples.forEach((s, i) => (i ? g.lineTo(x(s.t), y(s[name][panel.index])) : g.moveTo(x(s.t), y(s[name][panel.index]))));
-      g.stroke();
-    }
-    g.fillStyle = '#8a93a3';
-    g.font = '11px system-ui';
-    g.fillText(panel.index ? 'pitch' : 'yaw', 4, panel.top + 12);
-  }
-  // Blinks: a red tick along the top while the lids are more than half shut.
-  g.fillStyle = '#ff4d4d';
-  for (const s of samples) if (s.lid > 0.5) g.fillRect(x(s.t) - 1, 0, 3, 8);
-  state.chart = { samples: samples.length, seconds: end - samples[0].t };
-}
 
 // ---- the side panel ------------------------------------------------------------------------
 
@@ -612,7 +523,7 @@ function onMessage(m) {
     state.lastTick = m;
     for (const f of m.frames) {
       state.frames[f.character_id] = f;
-      recordSample(f, m.tick / (state.world?.tick_hz || 60));
+      recordSample(state, f, m.tick / (state.world?.tick_hz || 60));
     }
     for (const a of m.awareness) {
       const set = (state.awareness[a.character_id] ??= new Set());
