@@ -57,6 +57,7 @@ const state = {
   lastReply: null,
   history: {}, // character id -> samples of the last CHART_SECONDS, for the strip chart
   blinksSeen: {}, // character id -> blinks seen (lids more than half shut)
+  contactsDrawn: {}, // character id -> the partner its eye-contact line joins, or null
 };
 window.gazecast = state;
 
@@ -277,10 +278,14 @@ function updateRig(rig, now) {
   const partner = f.eye_contact ? characterRigs.get(f.eye_contact) : null;
   rig.contactLine.visible = Boolean(partner) && rig.id < f.eye_contact;
   if (rig.contactLine.visible) {
-    const other = new THREE.Vector3();
+    // Over the two heads, so the gaze rays (which join the same eyes) do not hide it.
+    const mine = new THREE.Vector3(), other = new THREE.Vector3();
+    rig.head.getWorldPosition(mine);
     partner.head.getWorldPosition(other);
-    rig.contactLine.geometry.setFromPoints([from, other]);
+    const above = new THREE.Vector3(0, 0.2, 0);
+    rig.contactLine.geometry.setFromPoints([mine.add(above), other.add(above)]);
   }
+  state.contactsDrawn[rig.id] = rig.contactLine.visible ? f.eye_contact : null;
   rig.ray.material.color.setHex(color);
   rig.fixation.position.copy(to);
   rig.fixation.material.color.setHex(color);
