@@ -81,7 +81,7 @@ World makeWorld(int characters, int objects, const Layout& layout = {}, std::uin
     def.body.heading_deg = next() * 360.0 - 180.0;
     const double h = def.body.heading_deg * 3.14159265358979 / 180.0;
     def.body.velocity_m_s = {1.2 * std::sin(h), 0.0, 1.2 * std::cos(h)};
-    (void)world.apply(gazecast::cmd::AddCharacter{def, {}});
+    (void)world.apply(gazecast::cmd::AddCharacter{def, {}, {}});
   }
   return world;
 }

@@ -44,6 +44,7 @@ gazecast_test_tier(gazecast_unit_tests unit
 gazecast_test_tier(gazecast_scenario_tests scenario
   scenario/columns_test.cpp
   scenario/lifelike_test.cpp
+  scenario/people_test.cpp
   scenario/perception_test.cpp
   scenario/save_restore_test.cpp
   scenario/social_test.cpp

@@ -196,8 +196,42 @@ Status toCore(const pb::ControllerSpec& in, ControllerSpec& out, const std::stri
       return Status::invalid(where + ": kind must be INTEREST, MOVING, PATH or TAG");
   }
   out.tag_name = in.tag_name();
+  if (in.overrides().has_traits() || in.overrides().has_look_rules()) {
+    return Status::invalid(where +
+                           ": overrides: traits and look_rules belong to a character's profile");
+  }
   out.overrides = setParameters(in.overrides());
   return {};
+}
+
+void toProto(const cmd::ProfileExtras& extras, pb::Profile* out) {
+  if (extras.traits) {
+    const Traits& t = *extras.traits;
+    pb::Traits* traits = out->mutable_traits();
+    if (t.curiosity) traits->set_curiosity(*t.curiosity);
+    if (t.shyness) traits->set_shyness(*t.shyness);
+    if (t.alertness) traits->set_alertness(*t.alertness);
+    if (t.sociability) traits->set_sociability(*t.sociability);
+  }
+  if (extras.look_rules) {
+    pb::LookRules* rules = out->mutable_look_rules();
+    for (const LookRule& r : *extras.look_rules) {
+      pb::LookRule* rule = rules->add_rules();
+      switch (r.match) {
+        case LookRule::Match::kTag:
+          rule->set_tag(r.name);
+          break;
+        case LookRule::Match::kCharacter:
+          rule->set_character(true);
+          break;
+        case LookRule::Match::kId:
+          rule->set_id(r.name);
+          break;
+      }
+      if (r.p_glance) rule->set_p_glance(*r.p_glance);
+      rule->set_length_scale(r.length_scale);
+    }
+  }
 }
 
 void toProto(const Profile& profile, pb::Profile* out) {
@@ -207,6 +241,52 @@ void toProto(const Profile& profile, pb::Profile* out) {
       reflection->SetDouble(out, field, profile.*(info.field));
     }
   }
+  cmd::ProfileExtras extras;
+  if (profile.traits.any()) extras.traits = profile.traits;
+  if (!profile.look_rules.empty()) extras.look_rules = profile.look_rules;
+  toProto(extras, out);
+}
+
+Converted<cmd::ProfileExtras> extrasOf(const pb::Profile& in) {
+  cmd::ProfileExtras extras;
+  if (in.has_traits()) {
+    const pb::Traits& t = in.traits();
+    Traits traits;
+    if (t.has_curiosity()) traits.curiosity = t.curiosity();
+    if (t.has_shyness()) traits.shyness = t.shyness();
+    if (t.has_alertness()) traits.alertness = t.alertness();
+    if (t.has_sociability()) traits.sociability = t.sociability();
+    extras.traits = traits;  // ranges: the core checks them
+  }
+  if (in.has_look_rules()) {
+    std::vector<LookRule> rules;
+    for (int i = 0; i < in.look_rules().rules_size(); ++i) {
+      const pb::LookRule& r = in.look_rules().rules(i);
+      const std::string where = "profile.look_rules[" + std::to_string(i) + "]: ";
+      LookRule rule;
+      switch (r.match_case()) {
+        case pb::LookRule::kTag:
+          rule.match = LookRule::Match::kTag;
+          rule.name = r.tag();
+          break;
+        case pb::LookRule::kCharacter:
+          if (!r.character()) return Status::invalid(where + "character must be true");
+          rule.match = LookRule::Match::kCharacter;
+          break;
+        case pb::LookRule::kId:
+          rule.match = LookRule::Match::kId;
+          rule.name = r.id();
+          break;
+        case pb::LookRule::MATCH_NOT_SET:
+          return Status::invalid(where + "match: one of tag, character, id is required");
+      }
+      if (r.has_p_glance()) rule.p_glance = r.p_glance();
+      if (r.has_length_scale()) rule.length_scale = r.length_scale();
+      rules.push_back(std::move(rule));
+    }
+    extras.look_rules = std::move(rules);
+  }
+  return extras;
 }
 
 ParameterList setParameters(const pb::Profile& in) {
@@ -491,6 +571,9 @@ Converted<cmd::AddCharacter> toCommand(const pb::AddCharacterRequest& in, const 
   c.def.id = in.character_id();
   c.def.profile = base;
   c.profile_overrides = setParameters(in.profile());
+  auto extras = extrasOf(in.profile());
+  if (auto* s = std::get_if<Status>(&extras)) return *s;
+  c.profile_extras = std::get<cmd::ProfileExtras>(std::move(extras));
   c.def.body = toCore(in.body(), in.character_id()).applyTo(BodyPose{});
   if (in.has_controllers()) {
     auto list = controllersOf(in.controllers().controllers());
@@ -498,12 +581,18 @@ Converted<cmd::AddCharacter> toCommand(const pb::AddCharacterRequest& in, const 
     c.def.controllers = std::get<std::vector<ControllerSpec>>(std::move(list));
   }
   c.def.aware_of.assign(in.aware_of().begin(), in.aware_of().end());
+  if (in.has_interest()) c.def.interest = in.interest();  // R27; the core checks the range
+  for (const auto& [name, value] : in.tags()) c.def.tags.emplace_back(name, value);
+  std::sort(c.def.tags.begin(), c.def.tags.end());  // a map's order is unspecified
   return c;
 }
 
 Converted<cmd::SetProfile> toCommand(const pb::UpdateProfileRequest& in,
                                      std::optional<Profile> base) {
-  return cmd::SetProfile{in.character_id(), std::move(base), setParameters(in.profile())};
+  auto extras = extrasOf(in.profile());
+  if (auto* s = std::get_if<Status>(&extras)) return *s;
+  return cmd::SetProfile{in.character_id(), std::move(base), setParameters(in.profile()),
+                         std::get<cmd::ProfileExtras>(std::move(extras))};
 }
 
 Converted<cmd::SetControllers> toCommand(const pb::SetControllersRequest& in) {
@@ -581,7 +670,8 @@ Call toCall(const Command& command, const std::string& world_id) {
           m.set_world_id(world_id);
           m.set_character_id(c.def.id);
           Profile profile = c.def.profile;
-          (void)applyParameters(profile, c.profile_overrides);
+          (void)applyProfileChange(
+              profile, {c.profile_extras.traits, c.profile_overrides, c.profile_extras.look_rules});
           toProto(profile, m.mutable_profile());
           toProto(c.def.body, m.mutable_body());
           if (c.def.controllers) {
@@ -589,6 +679,8 @@ Call toCall(const Command& command, const std::string& world_id) {
               toProto(spec, m.mutable_controllers()->add_controllers());
           }
           for (const auto& id : c.def.aware_of) m.add_aware_of(id);
+          m.set_interest(c.def.interest);
+          for (const auto& [name, value] : c.def.tags) (*m.mutable_tags())[name] = value;
           return call("AddCharacter", std::move(m));
         } else if constexpr (std::is_same_v<T, cmd::RemoveCharacter>) {
           pb::RemoveCharacterRequest m;
@@ -602,10 +694,11 @@ Call toCall(const Command& command, const std::string& world_id) {
           if (c.base) {
             // A base profile travels whole, with its overrides applied.
             Profile profile = *c.base;
-            (void)applyParameters(profile, c.overrides);
+            (void)applyProfileChange(profile, {c.extras.traits, c.overrides, c.extras.look_rules});
             toProto(profile, m.mutable_profile());
           } else {
             toProto(c.overrides, m.mutable_profile());
+            toProto(c.extras, m.mutable_profile());
           }
           return call("UpdateProfile", std::move(m));
         } else if constexpr (std::is_same_v<T, cmd::SetControllers>) {

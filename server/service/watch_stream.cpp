@@ -58,6 +58,11 @@ void WatchStream::deliver(const TickPtr& tick) {
     MutexLock lock(mutex_);
     if (done_ || finishing_) return;
     latest_ = tick;
+    // What earlier ticks left unsent: the backlog. One tick's own output never counts, so a
+    // watcher that keeps up is never ended, however much a tick brings (R27: a crowd's
+    // first tick makes every character aware of every other).
+    const std::size_t behind =
+        pending_events_.size() + pending_awareness_.size() + pending_contacts_.size();
     for (const auto& e : tick->events) {
       if (requesters_.contains(e.requester())) pending_events_.push_back(e);
     }
@@ -67,8 +72,7 @@ void WatchStream::deliver(const TickPtr& tick) {
     for (const auto& c : tick->contacts) {
       if (watches(c.a()) || watches(c.b())) pending_contacts_.push_back(c);
     }
-    if (pending_events_.size() + pending_awareness_.size() + pending_contacts_.size() >
-        max_backlog_) {
+    if (behind > max_backlog_) {
       // Events are never dropped silently: end the stream; the client can watch again.
       action = finishLocked(
           grpc::Status(grpc::StatusCode::RESOURCE_EXHAUSTED,

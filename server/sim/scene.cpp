@@ -1,6 +1,5 @@
 #include "scene.hpp"
-
-#include <nlohmann/json.hpp>
+#include "scene_json.hpp"
 
 #include <algorithm>
 #include <cerrno>
@@ -16,298 +15,7 @@
 namespace gazecast {
 namespace {
 
-using Json = nlohmann::json;
-
-// Thrown inside the parser only, so that deep helpers can give up at once; parseScene
-// turns it into the error value.
-struct Failure {
-  std::string pointer;
-  std::string problem;
-};
-
-std::string escapeToken(std::string_view token) {
-  std::string out;
-  for (char c : token) {
-    if (c == '~') {
-      out += "~0";
-    } else if (c == '/') {
-      out += "~1";
-    } else {
-      out += c;
-    }
-  }
-  return out;
-}
-
-std::string inQuotes(std::string_view s) { return "\"" + std::string(s) + "\""; }
-
-template <typename Names>
-std::string joined(const Names& names) {
-  std::string out;
-  for (std::string_view n : names) {
-    if (!out.empty()) out += ", ";
-    out += n;
-  }
-  return out;
-}
-
-// Builds the document like nlohmann's own DOM parser, but refuses duplicate keys, which
-// nlohmann would resolve silently to the last value.
-class StrictDomBuilder {
- public:
-  bool null() { return put(Json(nullptr)); }
-  bool boolean(bool value) { return put(Json(value)); }
-  bool number_integer(Json::number_integer_t value) { return put(Json(value)); }
-  bool number_unsigned(Json::number_unsigned_t value) { return put(Json(value)); }
-  bool number_float(Json::number_float_t value, const Json::string_t& /*text*/) {
-    return put(Json(value));
-  }
-  bool string(Json::string_t& value) { return put(Json(std::move(value))); }
-  bool binary(Json::binary_t& /*value*/) { return false; }  // text JSON has no binary values
-  bool start_object(std::size_t /*size*/) { return open(Json::object()); }
-  bool end_object() { return close(); }
-  bool start_array(std::size_t /*size*/) { return open(Json::array()); }
-  bool end_array() { return close(); }
-  bool key(Json::string_t& name) {
-    const Level& top = stack_.back();
-    if (top.value->contains(name)) {
-      duplicate_ = Failure{top.pointer + "/" + escapeToken(name), "duplicate key"};
-      return false;
-    }
-    key_ = name;
-    return true;
-  }
-  bool parse_error(std::size_t position, const std::string& /*last_token*/,
-                   const Json::exception& error) {
-    syntax_position_ = position;
-    syntax_message_ = error.what();
-    return false;
-  }
-
-  Json& root() { return root_; }
-  const std::optional<Failure>& duplicate() const { return duplicate_; }
-  std::size_t syntaxPosition() const { return syntax_position_; }
-  const std::string& syntaxMessage() const { return syntax_message_; }
-
- private:
-  struct Level {
-    Json* value;
-    std::string pointer;
-  };
-
-  // Stores a value where the parser is; returns the stored value and its pointer.
-  Level store(Json value) {
-    if (stack_.empty()) {
-      root_ = std::move(value);
-      return {&root_, ""};
-    }
-    const Level& top = stack_.back();
-    if (top.value->is_array()) {
-      top.value->push_back(std::move(value));
-      return {&top.value->back(), top.pointer + "/" + std::to_string(top.value->size() - 1)};
-    }
-    Json& slot = (*top.value)[key_];
-    slot = std::move(value);
-    return {&slot, top.pointer + "/" + escapeToken(key_)};
-  }
-  bool put(Json value) {
-    store(std::move(value));
-    return true;
-  }
-  bool open(Json container) {
-    // Only the top container ever grows, so pointers to the open ones stay valid.
-    stack_.push_back(store(std::move(container)));
-    return true;
-  }
-  bool close() {
-    stack_.pop_back();
-    return true;
-  }
-
-  Json root_;
-  std::vector<Level> stack_;
-  std::string key_;
-  std::optional<Failure> duplicate_;
-  std::size_t syntax_position_ = 0;
-  std::string syntax_message_;
-};
-
-// "LINE:COLUMN" (both from 1) of the character nlohmann read last before failing.
-std::string lineColumn(std::string_view text, std::size_t chars_read) {
-  const std::size_t index = std::min(chars_read == 0 ? 0 : chars_read - 1, text.size());
-  std::size_t line = 1;
-  std::size_t line_start = 0;
-  for (std::size_t i = 0; i < index; ++i) {
-    if (text[i] == '\n') {
-      ++line;
-      line_start = i + 1;
-    }
-  }
-  return std::to_string(line) + ":" + std::to_string(index - line_start + 1);
-}
-
-// nlohmann's message without its "[json.exception...] parse error at line L, column C: "
-// prefix, since the caller prints its own position.
-std::string syntaxDetail(const std::string& what) {
-  const std::size_t column = what.find("column ");
-  if (column != std::string::npos) {
-    const std::size_t colon = what.find(": ", column);
-    if (colon != std::string::npos) return what.substr(colon + 2);
-  }
-  const std::size_t bracket = what.find("] ");
-  return bracket == std::string::npos ? what : what.substr(bracket + 2);
-}
-
-// A value of the document and its JSON pointer, with checked accessors.
-class Node {
- public:
-  Node(const Json& value, std::string pointer) : value_(&value), pointer_(std::move(pointer)) {}
-
-  const Json& json() const { return *value_; }
-  const std::string& pointer() const { return pointer_; }
-
-  [[noreturn]] void fail(std::string problem) const { throw Failure{pointer_, std::move(problem)}; }
-  [[noreturn]] void failType(std::string_view expected) const {
-    fail("expected " + std::string(expected) + ", got " + describe());
-  }
-
-  /// An object whose keys are all in `allowed`.
-  void requireObject(std::initializer_list<std::string_view> allowed) const {
-    if (!value_->is_object()) failType("an object");
-    for (const auto& [name, value] : value_->items()) {
-      if (std::find(allowed.begin(), allowed.end(), name) == allowed.end()) {
-        child(name).fail("unknown key (allowed: " + joined(allowed) + ")");
-      }
-    }
-  }
-  std::optional<Node> find(std::string_view name) const {
-    const auto it = value_->find(name);
-    if (it == value_->end()) return std::nullopt;
-    return child(name);
-  }
-  Node get(std::string_view name) const {
-    std::optional<Node> node = find(name);
-    if (!node) fail("missing key " + inQuotes(name));
-    return *node;
-  }
-  /// The elements of an array.
-  std::vector<Node> elements() const {
-    if (!value_->is_array()) failType("an array");
-    std::vector<Node> out;
-    out.reserve(value_->size());
-    for (std::size_t i = 0; i < value_->size(); ++i) {
-      out.emplace_back((*value_)[i], pointer_ + "/" + std::to_string(i));
-    }
-    return out;
-  }
-  /// The one key of `choices` that this object has (it must have exactly one).
-  std::string_view oneOf(std::initializer_list<std::string_view> choices) const {
-    std::optional<std::string_view> found;
-    for (std::string_view c : choices) {
-      if (!value_->contains(c)) continue;
-      if (found)
-        fail("has both " + inQuotes(*found) + " and " + inQuotes(c) + "; give one of " +
-             joined(choices));
-      found = c;
-    }
-    if (!found) fail("needs one of " + joined(choices));
-    return *found;
-  }
-
-  double number() const {
-    if (!value_->is_number()) failType("a number");
-    const double v = value_->get<double>();
-    if (!std::isfinite(v)) fail("not a finite number");
-    return v;
-  }
-  double numberAtLeast(double min_value) const {
-    const double v = number();
-    if (v < min_value) fail("must be >= " + shortNumber(min_value));
-    return v;
-  }
-  double numberAbove(double min_value) const {
-    const double v = number();
-    if (!(v > min_value)) fail("must be > " + shortNumber(min_value));
-    return v;
-  }
-  double numberIn(double min_value, double max_value) const {
-    const double v = number();
-    if (v < min_value || v > max_value) {
-      fail("must be in [" + shortNumber(min_value) + ", " + shortNumber(max_value) + "]");
-    }
-    return v;
-  }
-  std::uint64_t unsignedInteger() const {
-    if (value_->is_number_unsigned()) return value_->get<std::uint64_t>();
-    if (value_->is_number_integer()) fail("must be >= 0");
-    failType("a non-negative integer");
-  }
-  int intAtLeast(int min_value) const {
-    if (!value_->is_number_integer()) failType("an integer");
-    if (value_->is_number_unsigned()) {
-      const auto v = value_->get<std::uint64_t>();
-      if (v > static_cast<std::uint64_t>(std::numeric_limits<int>::max())) fail("too large");
-      if (static_cast<std::int64_t>(v) < min_value) fail("must be >= " + std::to_string(min_value));
-      return static_cast<int>(v);
-    }
-    const auto v = value_->get<std::int64_t>();
-    if (v < min_value) fail("must be >= " + std::to_string(min_value));
-    if (v > std::numeric_limits<int>::max()) fail("too large");
-    return static_cast<int>(v);
-  }
-  int intIn(int min_value, int max_value) const {
-    const int v = intAtLeast(min_value);
-    if (v > max_value)
-      fail("must be in [" + std::to_string(min_value) + ", " + std::to_string(max_value) + "]");
-    return v;
-  }
-  bool boolean() const {
-    if (!value_->is_boolean()) failType("true or false");
-    return value_->get<bool>();
-  }
-  std::string string() const {
-    if (!value_->is_string()) failType("a string");
-    return value_->get<std::string>();
-  }
-  std::string nonEmptyString() const {
-    std::string s = string();
-    if (s.empty()) fail("must not be empty");
-    return s;
-  }
-  Vec3 vec3() const {
-    if (!value_->is_array() || value_->size() != 3) failType("an array of 3 numbers");
-    const std::vector<Node> e = elements();
-    return {e[0].number(), e[1].number(), e[2].number()};
-  }
-
- private:
-  Node child(std::string_view name) const {
-    return Node(value_->at(std::string(name)), pointer_ + "/" + escapeToken(name));
-  }
-  std::string describe() const {
-    if (value_->is_array() && value_->size() == 0) return "an empty array";
-    if (value_->is_string()) return "string " + value_->dump();
-    if (value_->is_number() || value_->is_boolean() || value_->is_null()) return value_->dump();
-    return std::string(value_->is_object() ? "an object" : "an array");
-  }
-  static std::string shortNumber(double v) { return Json(v).dump(); }
-
-  const Json* value_;
-  std::string pointer_;
-};
-
-double optionalNumber(const Node& parent, std::string_view name, double fallback) {
-  std::optional<Node> n = parent.find(name);
-  return n ? n->number() : fallback;
-}
-Vec3 optionalVec3(const Node& parent, std::string_view name, Vec3 fallback) {
-  std::optional<Node> n = parent.find(name);
-  return n ? n->vec3() : fallback;
-}
-bool optionalBool(const Node& parent, std::string_view name, bool fallback) {
-  std::optional<Node> n = parent.find(name);
-  return n ? n->boolean() : fallback;
-}
+using namespace scene_json;  // the parser below is written in its terms
 
 Shape parseShape(const Node& node) {
   node.requireObject({"sphere", "box"});
@@ -326,6 +34,20 @@ Shape parseShape(const Node& node) {
   return Box{h};
 }
 
+// An object's or a character's (R27) "tags": name -> value in [0, 1].
+std::vector<std::pair<std::string, double>> parseTags(const Node& node) {
+  std::vector<std::pair<std::string, double>> list;
+  std::optional<Node> tags = node.find("tags");
+  if (!tags) return list;
+  if (!tags->json().is_object()) tags->failType("an object of tag name -> value in [0, 1]");
+  for (const auto& [name, value] : tags->json().items()) {
+    const Node tag = *tags->find(name);
+    if (name.empty()) tag.fail("tag names must not be empty");
+    list.emplace_back(name, tag.numberIn(0.0, 1.0));
+  }
+  return list;
+}
+
 ObjectState parseObject(const Node& node) {
   node.requireObject({"id", "position", "velocity", "shape", "occluder", "interest", "tags"});
   ObjectState object;
@@ -337,14 +59,7 @@ ObjectState parseObject(const Node& node) {
   if (std::optional<Node> interest = node.find("interest")) {
     object.interest = interest->numberIn(0.0, 1.0);
   }
-  if (std::optional<Node> tags = node.find("tags")) {
-    if (!tags->json().is_object()) tags->failType("an object of tag name -> value in [0, 1]");
-    for (const auto& [name, value] : tags->json().items()) {
-      const Node tag = *tags->find(name);
-      if (name.empty()) tag.fail("tag names must not be empty");
-      object.tags.emplace_back(name, tag.numberIn(0.0, 1.0));
-    }
-  }
+  object.tags = parseTags(node);
   return object;
 }
 
@@ -482,6 +197,49 @@ std::vector<ControllerSpec> parseControllers(const Node& node) {
   return out;
 }
 
+// R32: {"curiosity": 0.8, ...}, each trait in [0, 1].
+Traits parseTraits(const Node& node) {
+  node.requireObject({"curiosity", "shyness", "alertness", "sociability"});
+  Traits traits;
+  const auto read = [&](std::string_view name, std::optional<double>& out) {
+    if (std::optional<Node> n = node.find(name)) out = n->numberIn(0.0, 1.0);
+  };
+  read("curiosity", traits.curiosity);
+  read("shyness", traits.shyness);
+  read("alertness", traits.alertness);
+  read("sociability", traits.sociability);
+  return traits;
+}
+
+// R30: [{"match": {"tag": "x" | "character": true | "id": "bob"}, "p_glance": p,
+// "length_scale": k}, ...].
+std::vector<LookRule> parseLookRules(const Node& node) {
+  std::vector<LookRule> rules;
+  const std::vector<Node> elements = node.elements();
+  if (elements.size() > kMaxLookRules)
+    node.fail("at most " + std::to_string(kMaxLookRules) + " rules");
+  for (const Node& element : elements) {
+    element.requireObject({"match", "p_glance", "length_scale"});
+    LookRule rule;
+    const Node match = element.get("match");
+    match.requireObject({"tag", "character", "id"});
+    const std::string_view kind = match.oneOf({"tag", "character", "id"});
+    if (kind == "character") {
+      rule.match = LookRule::Match::kCharacter;
+      if (!match.get("character").boolean()) match.get("character").fail("must be true");
+    } else {
+      rule.match = kind == "tag" ? LookRule::Match::kTag : LookRule::Match::kId;
+      rule.name = match.get(kind).nonEmptyString();
+    }
+    if (std::optional<Node> p = element.find("p_glance")) rule.p_glance = p->numberIn(0.0, 1.0);
+    if (std::optional<Node> k = element.find("length_scale"))
+      rule.length_scale = k->numberIn(kMinLengthScale, kMaxLengthScale);
+    if (auto error = checkLookRules({rule})) element.fail(error->substr(error->find(": ") + 2));
+    rules.push_back(std::move(rule));
+  }
+  return rules;
+}
+
 Profile parseProfile(const Node& character) {
   std::string preset_name = "default";
   if (std::optional<Node> preset = character.find("preset")) {
@@ -499,8 +257,16 @@ Profile parseProfile(const Node& character) {
       std::string name;
       double value;
     };
+    // R32: traits first, so that a parameter given beside them wins.
+    if (std::optional<Node> traits = overrides->find("traits")) {
+      ProfileChange change;
+      change.traits = parseTraits(*traits);
+      if (std::optional<std::string> error = applyProfileChange(profile, change))
+        traits->fail(*error);
+    }
     std::vector<Pending> pending;
     for (const auto& [name, value] : overrides->json().items()) {
+      if (name == "traits" || name == "look_rules") continue;
       const Node node = *overrides->find(name);
       pending.push_back({node, name, parameterValue(node, name)});
     }
@@ -519,6 +285,9 @@ Profile parseProfile(const Node& character) {
       if (refused.size() == pending.size()) first_error->first.fail(first_error->second);
       pending = std::move(refused);
     }
+    if (std::optional<Node> rules = overrides->find("look_rules")) {
+      profile.look_rules = parseLookRules(*rules);  // R30
+    }
   }
   if (std::optional<std::string> error = validateProfile(profile)) character.fail(*error);
   return profile;
@@ -526,7 +295,7 @@ Profile parseProfile(const Node& character) {
 
 CharacterDef parseCharacter(const Node& node, const std::set<std::string>& object_ids) {
   node.requireObject({"id", "preset", "profile", "position", "heading_deg", "velocity",
-                      "eye_height_m", "ipd_m", "aware_of", "controllers"});
+                      "eye_height_m", "ipd_m", "aware_of", "controllers", "interest", "tags"});
   CharacterDef def;
   def.id = node.get("id").nonEmptyString();
   def.profile = parseProfile(node);
@@ -549,6 +318,9 @@ CharacterDef parseCharacter(const Node& node, const std::set<std::string>& objec
   if (std::optional<Node> controllers = node.find("controllers")) {
     def.controllers = parseControllers(*controllers);
   }
+  if (std::optional<Node> interest = node.find("interest"))
+    def.interest = interest->numberIn(0.0, 1.0);
+  def.tags = parseTags(node);
   return def;
 }
 
@@ -664,16 +436,10 @@ Scene parseRoot(const Node& root) {
 std::variant<Scene, std::string> parseScene(std::string_view json_text,
                                             std::string_view source_name) {
   const std::string source(source_name);
-  StrictDomBuilder builder;
-  if (!Json::sax_parse(json_text.begin(), json_text.end(), &builder)) {
-    if (const std::optional<Failure>& dup = builder.duplicate()) {
-      return source + ": " + dup->pointer + ": " + dup->problem;
-    }
-    return source + ":" + lineColumn(json_text, builder.syntaxPosition()) +
-           ": invalid JSON: " + syntaxDetail(builder.syntaxMessage());
-  }
+  std::variant<Json, std::string> document = parseStrict(json_text, source);
+  if (auto* error = std::get_if<std::string>(&document)) return std::move(*error);
   try {
-    Scene scene = parseRoot(Node(builder.root(), ""));
+    Scene scene = parseRoot(Node(std::get<Json>(document), ""));
     scene.source = source;
     return scene;
   } catch (const Failure& failure) {
@@ -717,7 +483,7 @@ std::vector<PlacedCommand> setupCommands(const Scene& scene) {
   }
   for (std::size_t i = 0; i < scene.characters.size(); ++i) {
     out.push_back({scene.source + ": /characters/" + std::to_string(i),
-                   cmd::AddCharacter{scene.characters[i], {}}});
+                   cmd::AddCharacter{scene.characters[i], {}, {}}});
   }
   return out;
 }

@@ -127,15 +127,20 @@ TEST(CharacterTargetTest, SelfTargetsAndIdClashesAreRefused) {
 }
 
 // R28, the corridor scene: two walkers exchange a glance. While both fixate each other's
-// eyes both frames name the other in eye_contact; the pair gets exactly one contact start
-// and one end, the end when the first looks away.
+// eyes both frames name the other in eye_contact; each episode of contact gets exactly one
+// start and one end, the end when the first looks away. The scripted exchange is the first;
+// later ones come from R27 (each walker's moving controller sees the other approach).
 TEST(MutualGazeTest, TheCorridorWalkersExchangeAGlance) {
   const Scene scene = loadScene("corridor.json");
   std::vector<ContactChange> contacts;
+  std::int64_t ann_glance_ended = -1;
   int both = 0;
   RunOptions options;
   EXPECT_FALSE(runScene(scene, options, [&](const StepResult& r) {
     contacts.insert(contacts.end(), r.contacts.begin(), r.contacts.end());
+    for (const Event& e : r.events) {
+      if (e.request == "ann-sees-bob" && e.kind == EventKind::kEnded) ann_glance_ended = r.tick;
+    }
     const Frame& ann = r.frames[0];
     const Frame& bob = r.frames[1];
     EXPECT_EQ(ann.eye_contact.empty(), bob.eye_contact.empty()) << "tick " << r.tick;
@@ -147,12 +152,17 @@ TEST(MutualGazeTest, TheCorridorWalkersExchangeAGlance) {
       ++both;
     }
   }));
-  ASSERT_EQ(contacts.size(), 2u);
-  EXPECT_TRUE(contacts[0].started);
-  EXPECT_FALSE(contacts[1].started);
-  EXPECT_EQ(contacts[0].a, "ann");
-  EXPECT_EQ(contacts[0].b, "bob");
-  EXPECT_EQ(both, contacts[1].tick - contacts[0].tick);
+  ASSERT_GE(contacts.size(), 2u);
+  ASSERT_EQ(contacts.size() % 2, 0u);
+  std::int64_t held = 0;
+  for (std::size_t i = 0; i < contacts.size(); ++i) {
+    EXPECT_EQ(contacts[i].started, i % 2 == 0) << "contact line " << i;
+    EXPECT_EQ(contacts[i].a, "ann");
+    EXPECT_EQ(contacts[i].b, "bob");
+    if (i % 2 == 1) held += contacts[i].tick - contacts[i - 1].tick;
+  }
+  EXPECT_EQ(contacts[1].tick, ann_glance_ended);  // the scripted glance: ann looks away first
+  EXPECT_EQ(both, held);
 }
 
 // ann and bob face each other 2.5 m apart, each asked to gaze at the other's eyes.

@@ -27,8 +27,11 @@ std::size_t heapInUse() {
 // latest-wins), while a watcher that keeps reading on the same world keeps getting ticks.
 TEST_F(ServiceTest, SlowWatcherKeepsMemoryFlatWhileFastOneKeepsUp) {
   const std::string t = createWorld("live", pb::CLOCK_MODE_REALTIME);
-  for (int i = 0; i < 200; ++i)
-    ASSERT_TRUE(addCharacter("live", t, testing::numbered("c", static_cast<std::size_t>(i))).ok());
+  for (int i = 0; i < 200; ++i) {  // a crowd 2 m apart, perceiving each other (R27)
+    const Vec3 at(2.0 * (i % 20), 0.0, 2.0 * (i / 20));
+    ASSERT_TRUE(
+        addCharacter("live", t, testing::numbered("c", static_cast<std::size_t>(i)), "", at).ok());
+  }
   pb::WatchRequest request;
   request.set_world_id("live");
   auto slow_context = with(t);

@@ -14,6 +14,7 @@
 
 #include <chrono>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -55,12 +56,15 @@ class ServiceTest : public ::testing::Test {
     return response.access_token();
   }
 
+  /// At `position` (default the origin), facing +Z.
   grpc::Status addCharacter(const std::string& world, const std::string& token,
-                            const std::string& id, const std::string& preset = "") {
+                            const std::string& id, const std::string& preset = "",
+                            std::optional<Vec3> position = std::nullopt) {
     pb::AddCharacterRequest request;
     request.set_world_id(world);
     request.set_character_id(id);
     request.set_preset(preset);
+    if (position) convert::toProto(*position, request.mutable_body()->mutable_position_m());
     pb::AddCharacterResponse response;
     return stub_->AddCharacter(with(token).get(), request, &response);
   }

@@ -18,7 +18,7 @@ inline bool removeObject(World& world, const std::string& id) {
   return r.status.ok() && std::get<SnapshotResult>(r.value).removed == 1;
 }
 inline Status addCharacter(World& world, const CharacterDef& def) {
-  return world.apply(cmd::AddCharacter{def, {}}).status;
+  return world.apply(cmd::AddCharacter{def, {}, {}}).status;
 }
 /// The whole pose, as a patch that names every field.
 inline Status setBody(World& world, const std::string& character, const BodyPose& body) {

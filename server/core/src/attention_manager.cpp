@@ -28,6 +28,7 @@ AttentionManager::AttentionManager(std::string id, const Profile& profile, const
                                    std::uint64_t world_seed)
     : id_(std::move(id)),
       profile_(profile),
+      look_rules_(effectiveLookRules(profile)),
       body_(body),
       rng_(world_seed, id_),
       lids_(world_seed, id_),
@@ -35,6 +36,7 @@ AttentionManager::AttentionManager(std::string id, const Profile& profile, const
 
 void AttentionManager::setProfile(const Profile& profile) {
   profile_ = profile;
+  look_rules_ = effectiveLookRules(profile);
   setControllers(controllers());  // their parameters derive from the profile
 }
 
@@ -143,9 +145,11 @@ Reason AttentionManager::checkRequest(const Request& request, const WorldView& v
 
 // R10: the look class, from the request or, for DONT_CARE, from how far the target lies
 // from the preferred gaze direction.
-LookClass AttentionManager::chooseLookClass(Glance glance, const Vec3& point) {
+LookClass AttentionManager::chooseLookClass(Glance glance, const Vec3& point,
+                                            std::optional<double> p_glance) {
   if (glance == Glance::kGlance) return LookClass::kGlance;
   if (glance == Glance::kGaze) return LookClass::kGaze;
+  if (p_glance) return rng_.bernoulli(*p_glance) ? LookClass::kGlance : LookClass::kGaze;  // R30
   const auto frame = geom::Frame3::fromYawPitch(body_.heading_deg, 0.0);
   const Vec3 preferred = frame.toWorld(geom::directionOf(0.0, profile_.preferred_pitch_deg));
   const Vec3 to_target = point - GazeMotor::eyeCentre(body_);
@@ -153,6 +157,31 @@ LookClass AttentionManager::chooseLookClass(Glance glance, const Vec3& point) {
                     geom::angleBetweenDeg(preferred, to_target) <= profile_.near_preferred_deg;
   return rng_.bernoulli(near ? profile_.p_glance_near : profile_.p_glance_far) ? LookClass::kGlance
                                                                                : LookClass::kGaze;
+}
+
+const LookRule* AttentionManager::lookRuleFor(const Target& target, const WorldView& view) const {
+  if (look_rules_.empty()) return nullptr;
+  const std::string* id = nullptr;
+  const std::vector<std::pair<std::string, double>>* tags = nullptr;
+  if (target.kind == TargetKind::kObject) {
+    id = &target.object_id;
+    if (const ObjectState* object = view.find(target.object_id)) tags = &object->tags;
+  } else if (target.kind == TargetKind::kCharacter) {
+    id = &target.character_id;
+    tags = view.findCharacterTags(target.character_id);
+  }
+  const auto tagged = [&](const std::string& name) {
+    return tags != nullptr && std::any_of(tags->begin(), tags->end(),
+                                          [&](const auto& tag) { return tag.first == name; });
+  };
+  for (const LookRule& rule : look_rules_) {
+    const bool match =
+        (rule.match == LookRule::Match::kCharacter && target.kind == TargetKind::kCharacter) ||
+        (rule.match == LookRule::Match::kId && id != nullptr && *id == rule.name) ||
+        (rule.match == LookRule::Match::kTag && tagged(rule.name));
+    if (match) return &rule;
+  }
+  return nullptr;
 }
 
 void AttentionManager::startLook(Source source, const Request& request, bool from_request,
@@ -168,10 +197,13 @@ void AttentionManager::startLook(Source source, const Request& request, bool fro
   look.keep_preferred_pitch =
       request.target.kind == TargetKind::kObject && rng_.bernoulli(profile_.p_keep_preferred_pitch);
   look.last_point = resolvePoint(look.target, view, look.keep_preferred_pitch).value();
-  look.look_class = chooseLookClass(request.glance, look.last_point);
+  const LookRule* rule = lookRuleFor(request.target, view);  // R30
+  look.look_class = chooseLookClass(request.glance, look.last_point,
+                                    rule != nullptr ? rule->p_glance : std::nullopt);
   look.length_s = look.look_class == LookClass::kGlance
                       ? rng_.logNormalMeanSd(profile_.glance_mean_s, profile_.glance_sd_s)
                       : rng_.logNormalMeanSd(profile_.gaze_mean_s, profile_.gaze_sd_s);
+  if (rule != nullptr) look.length_s *= rule->length_scale;
   look.seq = ++look_seq_;
   if (const ObjectState* object = request.target.kind == TargetKind::kObject
                                       ? view.find(request.target.object_id)
@@ -186,7 +218,7 @@ void AttentionManager::startLook(Source source, const Request& request, bool fro
   fixation_.onLookStart(motor_.saccadeDurationS());  // R21: back on target with the saccade
   look_ = std::move(look);
   if (from_request) emit.event(id_, request.id, request.requester, EventKind::kStarted);
-  if (request.target.kind == TargetKind::kObject) markAware(request.target.object_id, view, emit);
+  markAwareOf(request.target, view, emit);
 }
 
 void AttentionManager::releaseLockIf(const std::string& request_id) {
@@ -272,9 +304,45 @@ void AttentionManager::markAware(const ObjectState& object, const WorldView& vie
   }
 }
 
-void AttentionManager::markAware(const std::string& object_id, const WorldView& view,
-                                 const Emitter& emit) {
-  if (const ObjectState* object = view.find(object_id)) markAware(*object, view, emit);
+void AttentionManager::markAwareOf(const Target& target, const WorldView& view,
+                                   const Emitter& emit) {
+  const ObjectState* perceived = nullptr;
+  if (target.kind == TargetKind::kObject) {
+    perceived = view.find(target.object_id);
+  } else if (target.kind == TargetKind::kCharacter && profile_.perceive_characters != 0.0) {
+    perceived = view.findPerson(target.character_id);
+  }
+  if (perceived != nullptr) markAware(*perceived, view, emit);
+}
+
+void AttentionManager::forget(std::uint32_t serial, const std::string& id, const Emitter& emit) {
+  captured_.erase(serial);
+  const auto it = aware_index_.find(serial);
+  if (it == aware_index_.end()) return;
+  // R19: what leaves the world leaves the list (which keeps its joining order).
+  awareness_.erase(awareness_.begin() + static_cast<std::ptrdiff_t>(it->second));
+  aware_index_.clear();
+  for (std::size_t i = 0; i < awareness_.size(); ++i) aware_index_.emplace(awareness_[i].serial, i);
+  emit.aware(id_, id, false);
+}
+
+Target AttentionManager::targetOf(const ObjectState& perceived, const WorldView& view) {
+  return view.isPerson(perceived) ? Target::character(perceived.id) : Target::object(perceived.id);
+}
+
+ObjectState AttentionManager::perceivedAs() const {
+  // R27: a box from the feet to a little above the eyes, as wide as the body.
+  constexpr double kCrownAboveEyesM = 0.12;
+  const double half_height = (body_.eye_height_m + kCrownAboveEyesM) / 2.0;
+  const double radius = std::max(profile_.body_radius_m, 0.05);
+  ObjectState o;
+  o.id = id_;
+  o.position_m = body_.position_m + Vec3(0.0, half_height, 0.0);
+  o.velocity_m_s = body_.velocity_m_s;
+  o.shape = Box{Vec3(radius, half_height, radius)};
+  o.interest = interest_;
+  o.tags = tags_;
+  return o;
 }
 
 SubmitOutcome AttentionManager::submitImmediate(const Request& request, const WorldView& view,
@@ -359,18 +427,11 @@ void AttentionManager::onObjectRemoved(const std::string& object_id, std::uint32
   if (look_ && look_->target.kind == TargetKind::kObject && look_->target.object_id == object_id) {
     endLook(Reason::kObjectRemoved, emit);
   }
-  captured_.erase(serial);
-  if (const auto it = aware_index_.find(serial); it != aware_index_.end()) {
-    // R19: objects that leave the world leave the list (which keeps its joining order).
-    awareness_.erase(awareness_.begin() + static_cast<std::ptrdiff_t>(it->second));
-    aware_index_.clear();
-    for (std::size_t i = 0; i < awareness_.size(); ++i)
-      aware_index_.emplace(awareness_[i].serial, i);
-    emit.aware(id_, object_id, false);
-  }
+  forget(serial, object_id, emit);
 }
 
-void AttentionManager::onCharacterRemoved(const std::string& character_id, const Emitter& emit) {
+void AttentionManager::onCharacterRemoved(const std::string& character_id, std::uint32_t serial,
+                                          const Emitter& emit) {
   const auto onIt = [&](const Target& t) {
     return t.kind == TargetKind::kCharacter && t.character_id == character_id;
   };
@@ -382,6 +443,7 @@ void AttentionManager::onCharacterRemoved(const std::string& character_id, const
     }
   }
   if (look_ && onIt(look_->target)) endLook(Reason::kCharacterRemoved, emit);
+  forget(serial, character_id, emit);  // R27
 }
 
 void AttentionManager::cancelAll(Reason reason, const Emitter& emit) {
@@ -470,14 +532,15 @@ void AttentionManager::undirected(const WorldView& view, const Emitter& emit) {
     return;
   }
   if (!rng_.bernoulli(profile_.p_random_location) && !awareness_.empty()) {
-    // R7: a uniform pick from the awareness list, accepted with probability = interest.
+    // R7: a uniform pick from the awareness list, accepted with probability = interest;
+    // R27: the list holds characters too, looked at in the eyes.
     const int tries = static_cast<int>(profile_.max_object_tries);
     for (int attempt = 0; attempt < tries; ++attempt) {
       const AwareEntry& pick = awareness_[rng_.index(awareness_.size())];
-      const ObjectState* object = view.find(pick.object_id);
+      const ObjectState* object = view.findPerceived(pick.object_id);
       if (object == nullptr || !rng_.bernoulli(object->interest)) continue;
       Request candidate = request;
-      candidate.target = Target::object(object->id);
+      candidate.target = targetOf(*object, view);
       candidate.min_distance_m = kUndirectedMinDistanceM;
       if (checkRequest(candidate, view) != Reason::kNone) continue;  // behind or hidden
       startLook(Source::kUndirected, candidate, false, view, emit);
@@ -530,7 +593,7 @@ void AttentionManager::step(const WorldView& view, const Emitter& emit, Frame& f
     }
     motor_.advance(body_, look_->last_point, profile_, view.dt);  // R13, R14
     if (!look_->arrived && motor_.settled()) arrive(view, emit);
-    if (look_->target.kind == TargetKind::kObject) markAware(look_->target.object_id, view, emit);
+    markAwareOf(look_->target, view, emit);
   }
   lids_.advance(view.t, profile_);  // R20
   // R21: small saccades while the look fixates (arrived, no saccade under way), within what
@@ -543,9 +606,10 @@ void AttentionManager::step(const WorldView& view, const Emitter& emit, Frame& f
                           motor_.rightEye().pitch_deg - right_before.pitch_deg));
   fixation_.advance(view.t, view.dt, fixating, fixating ? fixationalSpreadDeg(view) : 0.0,
                     GazeMotor::kEyeSpeedLimitDegS * view.dt - motor_step, profile_);
-  // R24: an undirected look at an object ends once it falls behind, checked every tick.
+  // R24: an undirected look at an object (or a character, R27) ends once it falls behind,
+  // checked every tick.
   if (look_ && profile_.drop_passed_objects != 0.0 && look_->source == Source::kUndirected &&
-      look_->target.kind == TargetKind::kObject &&
+      (look_->target.kind == TargetKind::kObject || look_->target.kind == TargetKind::kCharacter) &&
       forwardDistance(look_->last_point) < kUndirectedMinDistanceM) {
     endLook(Reason::kNone, emit);
   }

@@ -42,6 +42,19 @@ class AttentionManager {
   void moveBody(double dt_s) { body_.position_m += body_.velocity_m_s * dt_s; }
   const Profile& profile() const { return profile_; }
   void setProfile(const Profile& profile);
+  /// R27: how the others perceive this character: interest, tags, and its serial
+  /// (WorldView::kPersonBit | n, unique in its world).
+  void setPresence(double interest, std::vector<std::pair<std::string, double>> tags,
+                   std::uint32_t serial) {
+    interest_ = interest;
+    tags_ = std::move(tags);
+    person_serial_ = serial;
+  }
+  std::uint32_t personSerial() const { return person_serial_; }
+  double interest() const { return interest_; }
+  const std::vector<std::pair<std::string, double>>& tags() const { return tags_; }
+  /// R27: this character's stand-in in the others' perception, as it stands now.
+  ObjectState perceivedAs() const;
   /// R17: the peripheral controllers, each with its own view of the parameters.
   void setControllers(const std::vector<ControllerSpec>& controllers);
   std::vector<ControllerSpec> controllers() const;
@@ -56,7 +69,9 @@ class AttentionManager {
   void onObjectRemoved(const std::string& object_id, std::uint32_t serial, const Emitter& emit);
   /// R26: another character left the world: monitors on it go, a look at it ends (both with
   /// reason CHARACTER_REMOVED).
-  void onCharacterRemoved(const std::string& character_id, const Emitter& emit);
+  /// R27: it also leaves the awareness list.
+  void onCharacterRemoved(const std::string& character_id, std::uint32_t serial,
+                          const Emitter& emit);
   /// Every live request gets CANCELLED with the reason (R15).
   void cancelAll(Reason reason, const Emitter& emit);
 
@@ -118,7 +133,9 @@ class AttentionManager {
                                    bool keep_preferred_pitch) const;
   double forwardDistance(const Vec3& point) const;
   Reason checkRequest(const Request& request, const WorldView& view) const;
-  LookClass chooseLookClass(Glance glance, const Vec3& point);
+  LookClass chooseLookClass(Glance glance, const Vec3& point, std::optional<double> p_glance);
+  /// R30: the first look rule matching the target, or null.
+  const LookRule* lookRuleFor(const Target& target, const WorldView& view) const;
 
   void startLook(Source source, const Request& request, bool from_request, const WorldView& view,
                  const Emitter& emit);
@@ -143,7 +160,12 @@ class AttentionManager {
   void submitPeripheralImmediate(const Imminent& imminent, const WorldView& view,
                                  const Emitter& emit);
   void findCollisions(const WorldView& view, Frame& frame) const;
-  void markAware(const std::string& object_id, const WorldView& view, const Emitter& emit);
+  /// The target's object, or its character when this one perceives characters (R27).
+  void markAwareOf(const Target& target, const WorldView& view, const Emitter& emit);
+  /// R19: an object or character that leaves the world leaves the awareness list.
+  void forget(std::uint32_t serial, const std::string& id, const Emitter& emit);
+  /// What a look at a perceived object or character aims at (R27: a character's eyes).
+  static Target targetOf(const ObjectState& perceived, const WorldView& view);
   bool isAware(const ObjectState& object, const WorldView& view) const {
     return aware_index_.contains(view.serialOf(object));
   }
@@ -152,7 +174,11 @@ class AttentionManager {
 
   std::string id_;
   Profile profile_;
+  std::vector<LookRule> look_rules_;  // R30, R32: effectiveLookRules(profile_)
   BodyPose body_;
+  double interest_ = 0.5;                                // R27
+  std::vector<std::pair<std::string, double>> tags_;     // R27
+  std::uint32_t person_serial_ = WorldView::kPersonBit;  // R27
   Rng rng_;
   GazeMotor motor_;
   EyeLids lids_;                  // R20, its own random stream

@@ -51,6 +51,13 @@ bool AttentionManager::selects(const Controller& c, const ObjectState& object) c
 // still becomes an immediate request. Compared by id only when the serial matches, so the
 // common case costs an integer comparison.
 bool AttentionManager::busyWith(const ObjectState& object, const WorldView& view) const {
+  if (view.isPerson(object)) {  // R27
+    const auto aims = [&](const Target& t) {
+      return t.kind == TargetKind::kCharacter && t.character_id == object.id;
+    };
+    return (look_ && aims(look_->target)) ||
+           (pending_immediate_ && aims(pending_immediate_->target));
+  }
   const auto aims = [&](const Target& t) {
     return t.kind == TargetKind::kObject && t.object_id == object.id;
   };
@@ -64,7 +71,7 @@ void AttentionManager::submitPeripheralMonitor(const Controller& c, const Object
   Request request;
   request.id = c.name + ":" + object.id + ":monitor:" + std::to_string(++peripheral_requests_);
   request.requester = c.name;
-  request.target = Target::object(object.id);
+  request.target = targetOf(object, view);
   request.interval_s = c.params.peripheral_monitor_interval_s;
   request.min_distance_m = 0.0;  // stop monitoring once it is behind
   submitMonitor(request, view, emit);
@@ -76,7 +83,7 @@ void AttentionManager::submitPeripheralImmediate(const Imminent& imminent, const
   request.id = imminent.controller->name + ":" + imminent.object->id +
                ":immediate:" + std::to_string(++peripheral_requests_);
   request.requester = imminent.controller->name;
-  request.target = Target::object(imminent.object->id);
+  request.target = targetOf(*imminent.object, view);
   request.min_distance_m = kNoMinimumDistance;  // whatever is about to hit, wherever it is
   acceptImmediate(request, Source::kPeripheral, view, emit);
 }
@@ -100,21 +107,33 @@ void AttentionManager::perceive(const WorldView& view, const Emitter& emit) {
   for (const auto& c : controllers_) horizon_s = std::max(horizon_s, c.params.imminent_ttc_s);
   threat_radius_m_ = (view.maxObjectSpeed() + body_speed) * horizon_s + profile_.body_radius_m;
   view.query(DiskQuery{eye, threat_radius_m_, -1}, candidates_);
+  // R27: the other characters, in the same lanes (their stand-ins are indexed apart).
+  const bool people = profile_.perceive_characters != 0.0 && view.hasPeople();
+  if (people) {
+    const double person_reach =
+        (view.maxPersonSpeed() + body_speed) * horizon_s + profile_.body_radius_m;
+    view.queryPeople(DiskQuery{eye, person_reach, -1}, candidates_);
+    threat_radius_m_ = std::max(threat_radius_m_, person_reach);
+  }
   // Path lane, every tick: the corridor along the body's velocity (R17).
   for (const auto& c : controllers_) {
-    if (c.corridor) view.query(*c.corridor, candidates_);
+    if (!c.corridor) continue;
+    view.query(*c.corridor, candidates_);
+    if (people) view.queryPeople(*c.corridor, candidates_);
   }
   // Sweep lane: one phase of the whole periphery a tick, all of it every kSweepPhases ticks.
-  view.query(
-      DiskQuery{eye, profile_.perception_range_m, static_cast<int>(view.tick % kSweepPhases)},
-      candidates_);
+  const DiskQuery sweep{eye, profile_.perception_range_m,
+                        static_cast<int>(view.tick % kSweepPhases)};
+  view.query(sweep, candidates_);
+  if (people) view.queryPeople(sweep, candidates_);
   std::sort(candidates_.begin(), candidates_.end());
   candidates_.erase(std::unique(candidates_.begin(), candidates_.end()), candidates_.end());
 
   Imminent best;
   for (const std::uint32_t index : candidates_) {
-    const ObjectState& object = view.objects()[index];
-    if (!periphery.contains(object.position_m)) continue;  // R16: outside, nothing captures
+    const ObjectState& object = view.perceived(index);
+    if (!periphery.contains(object.position_m)) continue;   // R16: outside, nothing captures
+    if (view.serialOf(object) == person_serial_) continue;  // R27: not itself
     bool selected = false;
     const Controller* requesting = nullptr;  // the first controller that may ask for a look
     const Controller* imminent_by = nullptr;
@@ -164,7 +183,8 @@ void AttentionManager::findCollisions(const WorldView& view, Frame& frame) const
   frame.collisions.clear();
   const double reach = threat_radius_m_;
   for (const std::uint32_t index : candidates_) {
-    const ObjectState& object = view.objects()[index];
+    const ObjectState& object = view.perceived(index);
+    if (view.serialOf(object) == person_serial_) continue;
     const double dx = object.position_m.x - body_.position_m.x;
     const double dz = object.position_m.z - body_.position_m.z;
     const double r = reach + horizontalRadius(object.shape);

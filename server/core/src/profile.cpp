@@ -1,6 +1,10 @@
 #include "gazecast/profile.hpp"
 
+#include "gazecast/types.hpp"
+
+#include <algorithm>
 #include <array>
+#include <cctype>
 #include <cmath>
 #include <sstream>
 #include <utility>
@@ -107,17 +111,19 @@ constexpr std::array kParameters = {
                   "eye contact: fixation within this of the other's eyes (R28)"},
     ParameterInfo{"coordinated_shifts", &Profile::coordinated_shifts, 0, 1, true,
                   "1: eyes, head and shoulders shift as one movement, pursuit capped (R23, R25)"},
+    ParameterInfo{"perceive_characters", &Profile::perceive_characters, 0, 1, true,
+                  "1: other characters are perceived like objects (R27)"},
 };
 
 // A preset: the default profile with a few parameters changed.
 struct Preset {
   std::string_view name;
-  std::array<std::pair<double Profile::*, double>, 9> changes;
+  std::array<std::pair<double Profile::*, double>, 10> changes;
   std::size_t count;
 };
 
-// What the `paper` preset changes: the values that switch R20-R25 off.
-constexpr std::array<std::pair<double Profile::*, double>, 9> kPaperChanges = {{
+// What the `paper` preset changes: the values that switch R20-R25 and R27 off.
+constexpr std::array<std::pair<double Profile::*, double>, 10> kPaperChanges = {{
     {&Profile::blink_rate_per_min, 0},
     {&Profile::p_gaze_evoked_blink, 0},
     {&Profile::lid_pitch_follow, 0},
@@ -127,6 +133,7 @@ constexpr std::array<std::pair<double Profile::*, double>, 9> kPaperChanges = {{
     {&Profile::drop_passed_objects, 0},
     {&Profile::blinks_occlude, 0},
     {&Profile::coordinated_shifts, 0},
+    {&Profile::perceive_characters, 0},
 }};
 
 constexpr std::array kPresets = {
@@ -145,14 +152,133 @@ constexpr std::array kPresets = {
              {&Profile::p_keep_preferred_pitch, 0.9},
              {&Profile::p_glance_far, 0.9}}},
            4},
-    // The paper's eyes (R1-R19 only): every lifelike rule R20-R25 switched off.
+    // The paper's eyes (R1-R19 only): every rule R20-R25 and R27 switched off.
     Preset{"paper", kPaperChanges, kPaperChanges.size()},
 };
 
 constexpr std::array<std::string_view, kPresets.size()> kPresetNames = {
     kPresets[0].name, kPresets[1].name, kPresets[2].name, kPresets[3].name};
 
+// R32: what each trait stands for, a parameter going linearly from `at_0` (trait 0) to
+// `at_1` (trait 1); integers are rounded. README.md, "Traits", has this table.
+struct TraitMapping {
+  std::optional<double> Traits::*trait;
+  std::string_view parameter;
+  double at_0, at_1;
+};
+constexpr std::array kTraitMappings = {
+    TraitMapping{&Traits::curiosity, "p_look_around", 0.2, 0.8},
+    TraitMapping{&Traits::curiosity, "p_random_location", 0.4, 0.05},
+    TraitMapping{&Traits::curiosity, "max_object_tries", 5, 25},
+    TraitMapping{&Traits::alertness, "peripheral_half_angle_deg", 60, 100},
+    TraitMapping{&Traits::alertness, "perception_range_m", 15, 45},
+    TraitMapping{&Traits::alertness, "imminent_ttc_s", 1.0, 2.5},
+    TraitMapping{&Traits::alertness, "p_monitor_peripheral", 0.2, 0.9},
+};
+// The people rule: shyness makes glances likelier and looks shorter, sociability looks
+// longer (and, without shyness, gazes likelier).
+constexpr double kShyPGlanceAt0 = 0.3, kShyPGlanceAt1 = 1.0;
+constexpr double kShyLengthAt0 = 1.3, kShyLengthAt1 = 0.5;
+constexpr double kSociablePGlanceAt0 = 0.6, kSociablePGlanceAt1 = 0.1;
+constexpr double kSociableLengthAt0 = 0.6, kSociableLengthAt1 = 1.6;
+
+double lerp(double at_0, double at_1, double t) { return at_0 + (at_1 - at_0) * t; }
+
+// A tag or id as types.hpp defines them.
+bool validName(const std::string& name) {
+  if (name.empty() || name.size() > kMaxIdBytes) return false;
+  return std::all_of(name.begin(), name.end(), [](char c) {
+    return std::isalnum(static_cast<unsigned char>(c)) != 0 ||
+           kIdPunctuation.find(c) != std::string_view::npos;
+  });
+}
+
 }  // namespace
+
+std::optional<std::string> checkLookRules(const std::vector<LookRule>& rules) {
+  if (rules.size() > kMaxLookRules) {
+    return "look_rules: at most " + std::to_string(kMaxLookRules) + " rules";
+  }
+  for (std::size_t i = 0; i < rules.size(); ++i) {
+    const LookRule& r = rules[i];
+    const std::string where = "look_rules[" + std::to_string(i) + "]: ";
+    if (r.match == LookRule::Match::kCharacter) {
+      if (!r.name.empty()) return where + "a character match names nothing";
+    } else if (!validName(r.name)) {
+      return where + (r.match == LookRule::Match::kTag ? "tag" : "id") +
+             " must be 1 to 128 letters, digits or . _ - :";
+    }
+    if (r.p_glance && !(*r.p_glance >= 0.0 && *r.p_glance <= 1.0))
+      return where + "p_glance must be in [0, 1]";
+    if (!(r.length_scale >= kMinLengthScale && r.length_scale <= kMaxLengthScale))
+      return where + "length_scale must be in [0.01, 100]";
+  }
+  return std::nullopt;
+}
+
+std::optional<std::string> checkTraits(const Traits& traits) {
+  const std::pair<std::string_view, const std::optional<double>*> all[] = {
+      {"curiosity", &traits.curiosity},
+      {"shyness", &traits.shyness},
+      {"alertness", &traits.alertness},
+      {"sociability", &traits.sociability}};
+  for (const auto& [name, value] : all) {
+    if (*value && !(**value >= 0.0 && **value <= 1.0))
+      return "trait '" + std::string(name) + "' must be in [0, 1]";
+  }
+  return std::nullopt;
+}
+
+std::vector<std::pair<std::string, double>> traitParameters(const Traits& traits) {
+  std::vector<std::pair<std::string, double>> list;
+  for (const auto& m : kTraitMappings) {
+    const std::optional<double>& t = traits.*(m.trait);
+    if (!t) continue;
+    double value = lerp(m.at_0, m.at_1, *t);
+    if (findParameter(m.parameter)->integer) value = std::round(value);
+    list.emplace_back(std::string(m.parameter), value);
+  }
+  return list;
+}
+
+std::optional<LookRule> traitLookRule(const Traits& traits) {
+  if (!traits.shyness && !traits.sociability) return std::nullopt;
+  LookRule rule;
+  rule.match = LookRule::Match::kCharacter;
+  if (traits.shyness) {
+    rule.p_glance = lerp(kShyPGlanceAt0, kShyPGlanceAt1, *traits.shyness);
+    rule.length_scale *= lerp(kShyLengthAt0, kShyLengthAt1, *traits.shyness);
+  } else {
+    rule.p_glance = lerp(kSociablePGlanceAt0, kSociablePGlanceAt1, *traits.sociability);
+  }
+  if (traits.sociability) {
+    rule.length_scale *= lerp(kSociableLengthAt0, kSociableLengthAt1, *traits.sociability);
+  }
+  return rule;
+}
+
+std::vector<LookRule> effectiveLookRules(const Profile& profile) {
+  std::vector<LookRule> rules = profile.look_rules;
+  if (auto rule = traitLookRule(profile.traits)) rules.push_back(*rule);
+  return rules;
+}
+
+std::optional<std::string> applyProfileChange(Profile& profile, const ProfileChange& change) {
+  Profile candidate = profile;
+  if (change.traits) {
+    if (auto e = checkTraits(*change.traits)) return e;
+    candidate.traits = *change.traits;
+    for (const auto& [name, value] : traitParameters(*change.traits))
+      candidate.*(findParameter(name)->field) = value;
+  }
+  if (change.look_rules) {
+    if (auto e = checkLookRules(*change.look_rules)) return e;
+    candidate.look_rules = *change.look_rules;
+  }
+  if (auto e = applyParameters(candidate, change.parameters)) return e;
+  profile = std::move(candidate);
+  return std::nullopt;
+}
 
 std::span<const ParameterInfo> profileParameters() { return kParameters; }
 
@@ -198,7 +324,8 @@ std::optional<std::string> validateProfile(const Profile& profile) {
   if (profile.random_pitch_min_deg > profile.random_pitch_max_deg) {
     return "parameter 'random_pitch_min_deg' must not exceed 'random_pitch_max_deg'";
   }
-  return std::nullopt;
+  if (auto e = checkLookRules(profile.look_rules)) return e;
+  return checkTraits(profile.traits);
 }
 
 std::optional<std::string> applyParameters(

@@ -15,8 +15,8 @@ namespace gazecast {
 namespace {
 
 constexpr char kMagic[4] = {'G', 'Z', 'C', 'W'};
-constexpr std::uint32_t kFormatVersion =
-    3;  // 2: the lifelike parameters (R20-R25); 3: R21-R25 state
+// 2: the lifelike parameters (R20-R25); 3: R21-R25 state; 4: R27 presence, R29-R30
+constexpr std::uint32_t kFormatVersion = 4;
 // A clock no world reaches (2^40 ticks: 35 years at 1000 Hz), so tick arithmetic never
 // overflows.
 constexpr std::int64_t kMaxRestoredTick = std::int64_t{1} << 40;
@@ -81,7 +81,7 @@ void GazeMotor::load(StateReader& in) { transfer(in); }
 template <typename A>
 void AttentionManager::transfer(A& a) {
   using gazecast::transfer;
-  fields(a, id_, profile_, body_);
+  fields(a, id_, profile_, body_, interest_, tags_, person_serial_);
   if constexpr (A::kReads) {
     rng_.load(a);
     motor_.load(a);
@@ -137,6 +137,9 @@ std::optional<std::string> AttentionManager::restoredError(std::int64_t next_tic
     return "character '" + id_ + "': " + s.message();
   };
   if (auto e = failed(checkId("character id", id_))) return e;
+  if (auto e = failed(checkInterestAndTags(interest_, tags_, ""))) return e;
+  if ((person_serial_ & WorldView::kPersonBit) == 0)
+    return failed(Status::invalid("perception serial out of range"));
   if (!motor_.restoredWellFormed()) return failed(Status::invalid("gaze motor out of range"));
   if (!lids_.restoredWellFormed()) return failed(Status::invalid("lids out of range"));
   if (!fixation_.restoredWellFormed()) {
@@ -216,13 +219,17 @@ bool FixationalMovements::restoredWellFormed() const {
 void AttentionManager::save(StateWriter& out) const {
   const_cast<AttentionManager*>(this)->transfer(out);
 }
-void AttentionManager::load(StateReader& in) { transfer(in); }
+void AttentionManager::load(StateReader& in) {
+  transfer(in);
+  look_rules_ = effectiveLookRules(profile_);  // derived, not saved
+}
 
 // The payload: the definition, the clock, the objects, the characters, pending output.
 template <typename A>
 void transferWorld(A& a, World::Impl& w) {
   transferDef(a, w.def);
-  fields(a, w.next_tick, w.view.objects_, w.view.serials_, w.view.next_serial_);
+  fields(a, w.next_tick, w.view.objects_, w.view.serials_, w.view.next_serial_,
+         w.next_person_serial);
   std::size_t characters = w.characters.size();
   a.count(characters);
   if constexpr (A::kReads) {

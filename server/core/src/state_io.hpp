@@ -86,6 +86,7 @@ constexpr EventKind enumLast(EventKind) { return EventKind::kCancelled; }
 constexpr Reason enumLast(Reason) { return Reason::kPreempted; }
 constexpr ControllerKind enumLast(ControllerKind) { return ControllerKind::kTag; }
 constexpr PurgeFilter::By enumLast(PurgeFilter::By) { return PurgeFilter::By::kTarget; }
+constexpr LookRule::Match enumLast(LookRule::Match) { return LookRule::Match::kId; }
 
 template <typename A, typename T>
 requires(std::is_arithmetic_v<T> || std::is_enum_v<T>) void transfer(A& a, T& v) {
@@ -167,8 +168,15 @@ void transfer(A& a, std::pair<X, Y>& p) {
 }
 
 template <typename A>
+void transfer(A& a, LookRule& r) {
+  fields(a, r.match, r.name, r.p_glance, r.length_scale);
+}
+
+template <typename A>
 void transfer(A& a, Profile& p) {
   for (const auto& info : profileParameters()) transfer(a, p.*(info.field));
+  fields(a, p.look_rules, p.traits.curiosity, p.traits.shyness, p.traits.alertness,
+         p.traits.sociability);
 }
 
 template <typename A>

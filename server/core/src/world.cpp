@@ -40,6 +40,7 @@ World::World(WorldDef def) : impl_(std::make_unique<Impl>()) {
   impl_->view.dt = impl_->tickSeconds();
   impl_->view.index_all_ = makeSpatialIndex(def.spatial_index);
   impl_->view.index_occluders_ = makeSpatialIndex(def.spatial_index);
+  impl_->view.index_people_ = makeSpatialIndex(def.spatial_index);
   impl_->view.characters_ = &impl_->characters;
   impl_->view.character_index_ = &impl_->character_index;
 }
@@ -82,6 +83,36 @@ void World::Impl::updateMutualGaze(StepResult& r) {
       r.contacts.push_back({r.tick, r.t, pair.first, pair.second, true});
   }
   contacts = std::move(now);
+}
+
+void World::Impl::refreshPeople() {
+  view.people_.clear();
+  view.people_serials_.clear();
+  view.max_person_speed_ = 0.0;
+  const bool perceived =
+      characters.size() >= 2 &&
+      std::any_of(characters.begin(), characters.end(),
+                  [](const AttentionManager& c) { return c.profile().perceive_characters != 0.0; });
+  if (perceived) {
+    for (const auto& c : characters) {
+      view.people_.push_back(c.perceivedAs());
+      view.people_serials_.push_back(c.personSerial());
+      view.max_person_speed_ = std::max(view.max_person_speed_, glm::length(c.body().velocity_m_s));
+    }
+  }
+  view.index_people_->rebuild(view.people_, false);
+}
+
+const ObjectState* WorldView::findPerson(const std::string& id) const {
+  if (people_.empty()) return nullptr;
+  const auto it = character_index_->find(id);
+  return it == character_index_->end() ? nullptr : &people_[it->second];
+}
+
+const std::vector<std::pair<std::string, double>>* WorldView::findCharacterTags(
+    const std::string& id) const {
+  const auto it = character_index_->find(id);
+  return it == character_index_->end() ? nullptr : &(*characters_)[it->second].tags();
 }
 
 const BodyPose* WorldView::findCharacterBody(const std::string& id) const {
@@ -167,6 +198,7 @@ const StepResult& World::step() {
   w.view.tick = tick;
   w.view.t = t;
   w.refreshSpatial();
+  w.refreshPeople();
   StepResult& r = w.result;
   r.tick = tick;
   r.t = t;
@@ -180,6 +212,7 @@ const StepResult& World::step() {
     w.characters[i].step(w.view, emit, r.frames[i]);
   }
   w.updateMutualGaze(r);
+  w.view.people_.clear();  // R27: stand-ins for this tick only, rebuilt by the next
   // Dead reckoning to the next tick, so that what a client sets before a tick (a snapshot
   // or a pose stamped with that tick's time) is exactly what that tick computes with.
   for (auto& o : w.view.objects_) o.position_m += o.velocity_m_s * w.view.dt;

@@ -47,6 +47,20 @@ Status notFound(const std::string& character) {
 
 }  // namespace
 
+// What R7 and the tag controllers read of an object, or of a character (R27).
+Status checkInterestAndTags(double interest,
+                            const std::vector<std::pair<std::string, double>>& tags,
+                            const std::string& where) {
+  if (!(interest >= 0.0 && interest <= 1.0))
+    return Status::invalid(where + "interest must be in [0, 1]");
+  for (const auto& [name, value] : tags) {
+    if (Status s = checkId("tag name", name); !s.ok()) return s.prefixed(where);
+    if (!(value >= 0.0 && value <= 1.0))
+      return Status::invalid(where + "tag " + quoted(name) + " must be in [0, 1]");
+  }
+  return {};
+}
+
 Status checkObjectState(const ObjectState& o) {
   if (Status s = checkId("object id", o.id); !s.ok()) return s;
   const std::string where = "object " + quoted(o.id) + ": ";
@@ -61,14 +75,7 @@ Status checkObjectState(const ObjectState& o) {
       return Status::invalid(where + "box half_extents_m must all be in (0, 10000]");
     }
   }
-  if (!(o.interest >= 0.0 && o.interest <= 1.0))
-    return Status::invalid(where + "interest must be in [0, 1]");
-  for (const auto& [name, value] : o.tags) {
-    if (Status s = checkId("tag name", name); !s.ok()) return s.prefixed(where);
-    if (!(value >= 0.0 && value <= 1.0))
-      return Status::invalid(where + "tag " + quoted(name) + " must be in [0, 1]");
-  }
-  return {};
+  return checkInterestAndTags(o.interest, o.tags, where);
 }
 
 Status checkBodyPose(const BodyPose& b, const std::string& character) {
@@ -127,8 +134,10 @@ namespace {
 
 // `base` with `overrides` applied, checked as a whole (so a related pair such as
 // random_pitch_min/max may move together).
-Status withOverrides(Profile& base, const ParameterList& overrides, const std::string& where) {
-  if (auto e = applyParameters(base, overrides)) return Status::invalid(where + *e);
+Status withOverrides(Profile& base, const ParameterList& overrides,
+                     const cmd::ProfileExtras& extras, const std::string& where) {
+  const ProfileChange change{extras.traits, overrides, extras.look_rules};
+  if (auto e = applyProfileChange(base, change)) return Status::invalid(where + *e);
   return {};
 }
 
@@ -163,8 +172,10 @@ class CommandApplier {
                                     std::to_string(w_.def.limits.max_characters) + " characters"));
     }
     if (Status s = checkBodyPose(def.body, def.id); !s.ok()) return fail(s);
+    if (Status s = checkInterestAndTags(def.interest, def.tags, where); !s.ok()) return fail(s);
     Profile profile = def.profile;
-    if (Status s = withOverrides(profile, c.profile_overrides, where); !s.ok()) return fail(s);
+    if (Status s = withOverrides(profile, c.profile_overrides, c.profile_extras, where); !s.ok())
+      return fail(s);
     if (auto e = validateProfile(profile)) return fail(Status::invalid(where + *e));
     const auto controllers = def.controllers.value_or(defaultControllers());
     if (Status s = checkControllers(controllers, def.id); !s.ok()) return fail(s);
@@ -175,6 +186,8 @@ class CommandApplier {
     }
     w_.characters.emplace_back(def.id, profile, def.body, w_.def.seed);
     w_.characters.back().setControllers(controllers);
+    w_.characters.back().setPresence(def.interest, def.tags,
+                                     WorldView::kPersonBit | w_.next_person_serial++);
     w_.character_index.emplace(def.id, w_.characters.size() - 1);
     const Emitter emit = w_.betweenSteps();
     for (const auto& object_id : def.aware_of) {
@@ -187,13 +200,16 @@ class CommandApplier {
     const auto it = w_.character_index.find(c.character);
     if (it == w_.character_index.end()) return fail(notFound(c.character));
     const std::size_t index = it->second;
+    const std::uint32_t serial = w_.characters[index].personSerial();
     w_.characters[index].cancelAll(Reason::kCharacterRemoved, w_.betweenSteps());
     w_.characters.erase(w_.characters.begin() + static_cast<std::ptrdiff_t>(index));
     w_.character_index.clear();
     for (std::size_t i = 0; i < w_.characters.size(); ++i) {
       w_.character_index.emplace(w_.characters[i].id(), i);
     }
-    for (auto& other : w_.characters) other.onCharacterRemoved(c.character, w_.betweenSteps());
+    for (auto& other : w_.characters) {
+      other.onCharacterRemoved(c.character, serial, w_.betweenSteps());
+    }
     return done();
   }
 
@@ -202,7 +218,7 @@ class CommandApplier {
     if (character == nullptr) return fail(notFound(c.character));
     const std::string where = characterPlace(c.character);
     Profile profile = c.base.value_or(character->profile());
-    if (Status s = withOverrides(profile, c.overrides, where); !s.ok()) return fail(s);
+    if (Status s = withOverrides(profile, c.overrides, c.extras, where); !s.ok()) return fail(s);
     if (auto e = validateProfile(profile)) return fail(Status::invalid(where + *e));
     character->setProfile(profile);
     return done(profile);

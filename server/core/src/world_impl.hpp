@@ -26,6 +26,8 @@ struct World::Impl {
   std::vector<Event> pending_events;
   std::vector<AwarenessChange> pending_awareness;
   StepResult result;
+  // R27: numbers the characters' perception serials (WorldView::kPersonBit | n).
+  std::uint32_t next_person_serial = 0;
   // R28: the pairs holding eye contact after the last tick (a < b), sorted.
   std::vector<std::pair<std::string, std::string>> contacts;
 
@@ -60,6 +62,9 @@ struct World::Impl {
     spatial_dirty = false;
   }
 
+  /// R27: the characters as the others perceive them this tick, when any of them does.
+  void refreshPeople();
+
   /// R28: looking_at, eye_contact and looked_at_by on this tick's frames, and the contact
   /// changes against the last tick's pairs (world.cpp).
   void updateMutualGaze(StepResult& r);
@@ -72,6 +77,9 @@ struct World::Impl {
 
 // The checks World::apply makes of a snapshot's parts, also made of a restored world.
 Status checkObjectState(const ObjectState& object);
+Status checkInterestAndTags(double interest,
+                            const std::vector<std::pair<std::string, double>>& tags,
+                            const std::string& where);
 Status checkBodyPose(const BodyPose& body, const std::string& character);
 Status checkId(std::string_view what, const std::string& id, bool may_be_empty = false);
 Status checkTarget(const Target& target, const std::string& where);

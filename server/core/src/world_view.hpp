@@ -20,14 +20,38 @@ class WorldView {
  public:
   /// R26: another character's body as it stands this tick, or null (world.cpp).
   const BodyPose* findCharacterBody(const std::string& id) const;
+  /// R27, R30: another character's tags, or null.
+  const std::vector<std::pair<std::string, double>>* findCharacterTags(const std::string& id) const;
   const ObjectState* find(const std::string& id) const {
     const auto it = index_.find(id);
     return it == index_.end() ? nullptr : &objects_[it->second];
   }
   std::span<const ObjectState> objects() const { return objects_; }
-  /// A number that names an object for as long as it is in the world (ids are strings;
-  /// per-character bookkeeping keys on this instead, which is cheaper to hash).
+
+  /// R27: during a tick, the characters as the others perceive them, each an object-like
+  /// stand-in (a box from the feet to above the eyes, the character's interest and tags).
+  /// Perception indices with kPersonBit set name these; so do their serials.
+  static constexpr std::uint32_t kPersonBit = 0x80000000u;
+  bool isPerson(const ObjectState& o) const {
+    return !people_.empty() && &o >= people_.data() && &o < people_.data() + people_.size();
+  }
+  /// An object of the world or a perceived character (object and character ids share one
+  /// namespace), by id.
+  const ObjectState* findPerceived(const std::string& id) const {
+    if (const ObjectState* object = find(id)) return object;
+    return findPerson(id);
+  }
+  const ObjectState* findPerson(const std::string& id) const;
+  /// What a perception index (from query or queryPeople) names.
+  const ObjectState& perceived(std::uint32_t index) const {
+    return (index & kPersonBit) != 0 ? people_[index & ~kPersonBit] : objects_[index];
+  }
+
+  /// A number that names an object (or a character, R27) for as long as it is in the world
+  /// (ids are strings; per-character bookkeeping keys on this, which is cheaper to hash).
   std::uint32_t serialOf(const ObjectState& object) const {
+    if (isPerson(object))
+      return people_serials_[static_cast<std::size_t>(&object - people_.data())];
     return serials_[static_cast<std::size_t>(&object - objects_.data())];
   }
   /// Appends matching object indices (ascending, no repeats) through the world's index.
@@ -37,6 +61,17 @@ class WorldView {
   void query(const CorridorQuery& q, std::vector<std::uint32_t>& out) const {
     index_all_->query(q, out);
   }
+  /// R27: the same for the perceived characters, their indices marked with kPersonBit.
+  template <typename Query>
+  void queryPeople(const Query& q, std::vector<std::uint32_t>& out) const {
+    if (people_.empty()) return;
+    const std::size_t from = out.size();
+    index_people_->query(q, out);
+    for (std::size_t i = from; i < out.size(); ++i) out[i] |= kPersonBit;
+  }
+  bool hasPeople() const { return !people_.empty(); }
+  /// The highest speed of a perceived character this tick.
+  double maxPersonSpeed() const { return max_person_speed_; }
   /// The highest object speed in the world, so threat queries know how far to reach.
   double maxObjectSpeed() const { return max_object_speed_; }
   /// R9, R16: true when the segment from `from` to `to` meets an occluder other than
@@ -56,8 +91,12 @@ class WorldView {
   std::vector<std::uint32_t> serials_;  // parallel to objects_
   std::uint32_t next_serial_ = 0;
   std::unordered_map<std::string, std::size_t> index_;
-  std::unique_ptr<SpatialIndex> index_all_, index_occluders_;
+  std::unique_ptr<SpatialIndex> index_all_, index_occluders_, index_people_;
   double max_object_speed_ = 0.0;
+  // R27: rebuilt at the start of every tick from the characters, in their order.
+  std::vector<ObjectState> people_;
+  std::vector<std::uint32_t> people_serials_;
+  double max_person_speed_ = 0.0;
   // The world's characters and their index (World::Impl's, which outlives this view).
   const std::vector<AttentionManager>* characters_ = nullptr;
   const std::unordered_map<std::string, std::size_t>* character_index_ = nullptr;

@@ -20,7 +20,7 @@ TEST(ProfileTest, DefaultsMatchTheDesignTable) {
   EXPECT_EQ(p.peripheral_monitor_interval_s, 3);
   // The table, two extensions, R20-R25's thirteen and R28's tolerance (beyond-the-paper.md).
   EXPECT_EQ(p.coordinated_shifts, 1);
-  EXPECT_EQ(profileParameters().size(), 49u);
+  EXPECT_EQ(profileParameters().size(), 50u);
   EXPECT_EQ(p.blink_rate_per_min, 17);
   EXPECT_EQ(p.blink_duration_s, 0.2);
   EXPECT_EQ(p.gaze_evoked_blink_deg, 30);

@@ -128,17 +128,18 @@ TEST(WorldApplyTest, LimitsOnCharactersAndObjects) {
 TEST(WorldApplyTest, SetProfileAppliesOverridesAsAWhole) {
   World world = withWalker();
   const CommandResult moved = world.apply(cmd::SetProfile{
-      "walker", std::nullopt, {{"random_pitch_min_deg", 25}, {"random_pitch_max_deg", 30}}});
+      "walker", std::nullopt, {{"random_pitch_min_deg", 25}, {"random_pitch_max_deg", 30}}, {}});
   ASSERT_TRUE(moved.status.ok()) << moved.status.message();
   EXPECT_EQ(std::get<Profile>(moved.value).random_pitch_min_deg, 25.0);
   EXPECT_EQ(world.findProfile("walker")->random_pitch_max_deg, 30.0);
   const CommandResult bad =
-      world.apply(cmd::SetProfile{"walker", Profile{}, {{"p_look_around", 2}}});
+      world.apply(cmd::SetProfile{"walker", Profile{}, {{"p_look_around", 2}}, {}});
   EXPECT_EQ(bad.status.code(), StatusCode::kInvalid);
   EXPECT_NE(bad.status.message().find("p_look_around"), std::string::npos);
   EXPECT_EQ(world.findProfile("walker")->random_pitch_min_deg, 25.0);
-  EXPECT_EQ(world.apply(cmd::SetProfile{"walker", std::nullopt, {{"no_such", 1}}}).status.code(),
-            StatusCode::kInvalid);
+  EXPECT_EQ(
+      world.apply(cmd::SetProfile{"walker", std::nullopt, {{"no_such", 1}}, {}}).status.code(),
+      StatusCode::kInvalid);
 }
 
 // Ids are 1-128 bytes of letters, digits and . _ - :, checked by the core for every kind.

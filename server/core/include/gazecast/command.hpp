@@ -26,6 +26,10 @@ struct CharacterDef {
   Profile profile;
   BodyPose body;
   std::vector<std::string> aware_of;  ///< objects known from the start (R17, R19)
+  /// R27: how the other characters perceive this one: its interest for their undirected
+  /// attention (R7) [Limit: 0..1] and its tags (name -> value in [0, 1]) for tag controllers.
+  double interest = 0.5;
+  std::vector<std::pair<std::string, double>> tags;
   /// Peripheral controllers (R17); empty optional: the walking task's interest, moving, path.
   std::optional<std::vector<ControllerSpec>> controllers;
 };
@@ -56,9 +60,19 @@ struct PurgeFilter {
 
 namespace cmd {
 
+/// The parts of a profile change besides its parameters (see ProfileChange): traits are
+/// applied before the parameters, so an explicit parameter wins (R32); look rules replace
+/// the profile's own when given (R30).
+struct ProfileExtras {
+  std::optional<Traits> traits;
+  std::optional<std::vector<LookRule>> look_rules;
+  bool operator==(const ProfileExtras&) const = default;
+};
+
 struct AddCharacter {
   CharacterDef def;
   ParameterList profile_overrides;  ///< applied over def.profile, checked as a whole
+  ProfileExtras profile_extras;
 };
 /// Its live requests get CANCELLED (CHARACTER_REMOVED).
 struct RemoveCharacter {
@@ -69,6 +83,7 @@ struct SetProfile {
   std::string character;
   std::optional<Profile> base;
   ParameterList overrides;
+  ProfileExtras extras;
 };
 /// R17: replaces the character's peripheral controllers.
 struct SetControllers {

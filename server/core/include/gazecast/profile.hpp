@@ -2,6 +2,8 @@
 /// A character's designer parameters (attention-model.md, "Designer parameters"). The field
 /// names are the canonical parameter names: scene files, profile JSON and the proto use them.
 
+#include <cstddef>
+#include <cstdint>
 #include <optional>
 #include <span>
 #include <string>
@@ -10,6 +12,35 @@
 #include <vector>
 
 namespace gazecast {
+
+/// R30: a target-dependent look. The first rule of a profile that matches a look's target
+/// overrides R10's glance probability and scales the look's length.
+struct LookRule {
+  enum class Match : std::uint8_t {
+    kTag,        ///< objects and characters carrying the tag `name`
+    kCharacter,  ///< every character
+    kId,         ///< the object or character `name`
+  };
+  Match match = Match::kCharacter;
+  std::string name;                ///< the tag or the id, for kTag and kId
+  std::optional<double> p_glance;  ///< [Limit: 0..1]; absent: R10's own probabilities
+  double length_scale = 1.0;       ///< [Limit: kMinLengthScale..kMaxLengthScale]
+  bool operator==(const LookRule&) const = default;
+};
+inline constexpr double kMinLengthScale = 0.01;
+inline constexpr double kMaxLengthScale = 100.0;
+inline constexpr std::size_t kMaxLookRules = 32;
+
+/// R32: high-level traits, each in [0, 1] and optional; traitParameters() and
+/// traitLookRule() give what each stands for (the table in README.md, "Traits").
+struct Traits {
+  std::optional<double> curiosity;    ///< looks around more, at objects rather than nowhere
+  std::optional<double> shyness;      ///< only glances at people, and briefly
+  std::optional<double> alertness;    ///< wider, further, quicker peripheral vision
+  std::optional<double> sociability;  ///< looks longer at people
+  bool any() const { return curiosity || shyness || alertness || sociability; }
+  bool operator==(const Traits&) const = default;
+};
 
 struct Profile {
   double glance_mean_s = 0.35;               ///< glance length mean (log-normal, R10) [Limit: > 0]
@@ -62,7 +93,20 @@ struct Profile {
   double pursuit_max_deg_s = 100;     ///< R25 smooth pursuit speed [1..1000]
   double drop_passed_objects = 1;     ///< R24 1: an undirected look ends at what is passed [0, 1]
   double eye_contact_tolerance_m = 0.1;  ///< R28 fixation this near the other's eyes [0..2]
-  double coordinated_shifts = 1;  ///< R23, R25 1: eyes, head, shoulders as one movement [0, 1]
+  double coordinated_shifts = 1;   ///< R23, R25 1: eyes, head, shoulders as one movement [0, 1]
+  double perceive_characters = 1;  ///< R27 1: other characters are perceived like objects [0, 1]
+  /// R30: the profile's own look rules, tried before the one its traits make.
+  std::vector<LookRule> look_rules;
+  /// R32: the traits the profile was made with (their parameters are already set above).
+  Traits traits;
+};
+
+/// A change to a profile: traits first, then parameters by name (so an explicit value wins
+/// over its trait, R32), then the look rules (replaced when given, R30).
+struct ProfileChange {
+  std::optional<Traits> traits;
+  std::vector<std::pair<std::string, double>> parameters;
+  std::optional<std::vector<LookRule>> look_rules;
 };
 
 /// Description of one parameter: its canonical name, valid range and where it lives.
@@ -93,6 +137,20 @@ std::optional<std::string> validateProfile(const Profile& profile);
 /// unknown or refused parameter and leaves the profile unchanged on error.
 std::optional<std::string> applyParameters(
     Profile& profile, const std::vector<std::pair<std::string, double>>& parameters);
+
+/// R30: what is wrong with the rules (a bad name, a number out of range), or nothing.
+std::optional<std::string> checkLookRules(const std::vector<LookRule>& rules);
+/// R32: a trait out of [0, 1], or nothing.
+std::optional<std::string> checkTraits(const Traits& traits);
+/// R32: the parameters the given traits stand for.
+std::vector<std::pair<std::string, double>> traitParameters(const Traits& traits);
+/// R32: the look rule for people that shyness and sociability make, when either is given.
+std::optional<LookRule> traitLookRule(const Traits& traits);
+/// R30, R32: the rules a character follows: its own, then its traits' rule.
+std::vector<LookRule> effectiveLookRules(const Profile& profile);
+/// Applies the change (see ProfileChange), checking it whole; on error the profile is
+/// unchanged and the message names what was refused.
+std::optional<std::string> applyProfileChange(Profile& profile, const ProfileChange& change);
 
 /// The named presets: "default", "looks-around" (Figures 5-6), "looks-ahead" (Figure 7),
 /// "paper" (the paper's eyes: R20-R25 off).
