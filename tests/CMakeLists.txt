@@ -43,6 +43,7 @@ gazecast_test_tier(gazecast_unit_tests unit
 # Scenario tier: whole runs, statistics, the paper's figures and determinism.
 gazecast_test_tier(gazecast_scenario_tests scenario
   scenario/columns_test.cpp
+  scenario/conversation_test.cpp
   scenario/lifelike_test.cpp
   scenario/people_test.cpp
   scenario/perception_test.cpp

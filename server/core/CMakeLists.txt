@@ -7,6 +7,7 @@ add_library(gazecast_core
   src/eyelids.cpp
   src/fixation.cpp
   src/attention_manager.cpp
+  src/conversation.cpp
   src/controllers.cpp
   src/peripheral_controllers.cpp
   src/perception.cpp

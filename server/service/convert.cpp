@@ -333,6 +333,8 @@ pb::Reason toProto(Reason reason) {
       return pb::REASON_WORLD_DELETED;
     case Reason::kPreempted:
       return pb::REASON_PREEMPTED;
+    case Reason::kConversationEnded:
+      return pb::REASON_CONVERSATION_ENDED;
   }
   return pb::REASON_UNSPECIFIED;
 }
@@ -638,6 +640,19 @@ Converted<cmd::Monitor> toCommand(const pb::MonitorRequest& in) {
   return c;
 }
 
+Converted<cmd::StartConversation> toCommand(const pb::StartConversationRequest& in) {
+  return cmd::StartConversation{
+      in.conversation_id(), {in.members().begin(), in.members().end()}, in.speaker()};
+}
+
+Converted<cmd::SetSpeaker> toCommand(const pb::SetSpeakerRequest& in) {
+  return cmd::SetSpeaker{in.conversation_id(), in.speaker()};
+}
+
+Converted<cmd::EndConversation> toCommand(const pb::EndConversationRequest& in) {
+  return cmd::EndConversation{in.conversation_id()};
+}
+
 Converted<cmd::Purge> toCommand(const pb::PurgeRequest& in) {
   cmd::Purge c{in.character_id(), {}};
   c.filter.purger = in.purger();
@@ -731,6 +746,24 @@ Call toCall(const Command& command, const std::string& world_id) {
           if (c.request.max_times)
             m.set_max_times(static_cast<std::uint32_t>(*c.request.max_times));
           return call("Monitor", std::move(m));
+        } else if constexpr (std::is_same_v<T, cmd::StartConversation>) {
+          pb::StartConversationRequest m;
+          m.set_world_id(world_id);
+          m.set_conversation_id(c.conversation);
+          for (const auto& member : c.members) m.add_members(member);
+          m.set_speaker(c.speaker);
+          return call("StartConversation", std::move(m));
+        } else if constexpr (std::is_same_v<T, cmd::SetSpeaker>) {
+          pb::SetSpeakerRequest m;
+          m.set_world_id(world_id);
+          m.set_conversation_id(c.conversation);
+          m.set_speaker(c.speaker);
+          return call("SetSpeaker", std::move(m));
+        } else if constexpr (std::is_same_v<T, cmd::EndConversation>) {
+          pb::EndConversationRequest m;
+          m.set_world_id(world_id);
+          m.set_conversation_id(c.conversation);
+          return call("EndConversation", std::move(m));
         } else {
           static_assert(std::is_same_v<T, cmd::Purge>);
           pb::PurgeRequest m;

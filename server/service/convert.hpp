@@ -54,6 +54,9 @@ Converted<cmd::Snapshot> toCommand(const pb::PushSnapshotRequest& in);
 Converted<cmd::Immediate> toCommand(const pb::ImmediateRequest& in);
 Converted<cmd::Monitor> toCommand(const pb::MonitorRequest& in);
 Converted<cmd::Purge> toCommand(const pb::PurgeRequest& in);
+Converted<cmd::StartConversation> toCommand(const pb::StartConversationRequest& in);
+Converted<cmd::SetSpeaker> toCommand(const pb::SetSpeakerRequest& in);
+Converted<cmd::EndConversation> toCommand(const pb::EndConversationRequest& in);
 
 /// A command as the call that applies it (ImmediateRequest for cmd::Immediate, ...): its
 /// RPC's name and request message.

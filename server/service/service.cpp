@@ -63,6 +63,9 @@ GazecastService::GazecastService(boost::asio::io_context& io, ServiceOptions opt
   serve(&GazecastService::handleImmediate);
   serve(&GazecastService::handleMonitor);
   serve(&GazecastService::handlePurge);
+  serve(&GazecastService::handleStartConversation);
+  serve(&GazecastService::handleSetSpeaker);
+  serve(&GazecastService::handleEndConversation);
   serve(&GazecastService::handleStep);
   MarkMethodRawCallback(
       methodIndex(pb::StreamSnapshotsRequest::descriptor()),
@@ -406,6 +409,27 @@ void GazecastService::handlePurge(Call<pb::PurgeRequest, pb::PurgeResponse>& cal
                  call.response.set_removed(
                      static_cast<std::uint32_t>(std::get<PurgeResult>(r.value).removed));
                });
+}
+
+template <typename Request, typename Response>
+void GazecastService::conversationCall(Call<Request, Response>& call) {
+  applyCommand(
+      call, call.request.world_id(), convert::toCommand(call.request),
+      [&call](const CommandResult& r, WorldHost&) { call.response.set_applies_at_tick(r.tick); });
+}
+
+void GazecastService::handleStartConversation(
+    Call<pb::StartConversationRequest, pb::StartConversationResponse>& call) {
+  conversationCall(call);
+}
+
+void GazecastService::handleSetSpeaker(Call<pb::SetSpeakerRequest, pb::SetSpeakerResponse>& call) {
+  conversationCall(call);
+}
+
+void GazecastService::handleEndConversation(
+    Call<pb::EndConversationRequest, pb::EndConversationResponse>& call) {
+  conversationCall(call);
 }
 
 void GazecastService::handleStep(Call<pb::StepRequest, pb::StepResponse>& call) {

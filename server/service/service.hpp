@@ -65,6 +65,13 @@ class GazecastService final : public pb::Gazecast::Service {
   void handleImmediate(Call<pb::ImmediateRequest, pb::ImmediateResponse>& call);
   void handleMonitor(Call<pb::MonitorRequest, pb::MonitorResponse>& call);
   void handlePurge(Call<pb::PurgeRequest, pb::PurgeResponse>& call);
+  /// R29: the three conversation calls, each answered with the tick it applies in.
+  template <typename Request, typename Response>
+  void conversationCall(Call<Request, Response>& call);
+  void handleStartConversation(
+      Call<pb::StartConversationRequest, pb::StartConversationResponse>& call);
+  void handleSetSpeaker(Call<pb::SetSpeakerRequest, pb::SetSpeakerResponse>& call);
+  void handleEndConversation(Call<pb::EndConversationRequest, pb::EndConversationResponse>& call);
   void handleStep(Call<pb::StepRequest, pb::StepResponse>& call);
   // The streaming ones, whose reactors parse each message they read.
   grpc::ServerReadReactor<grpc::ByteBuffer>* handleStreamSnapshots(

@@ -342,12 +342,39 @@ PosePatch parseSetBody(const Node& node, const std::set<std::string>& characters
   return body;
 }
 
+// R29: {"conversation": {"id", "members", "speaker"}}, {"set_speaker": {"conversation",
+// "speaker"}}, {"end_conversation": {"conversation"}}; "speaker" may be "" (nobody).
+Command parseConversationStep(std::string_view action, const Node& body,
+                              const std::set<std::string>& characters) {
+  const auto speakerOf = [&](const Node& n) {
+    std::optional<Node> speaker = n.find("speaker");
+    if (!speaker || speaker->string().empty()) return std::string();
+    return knownCharacter(*speaker, characters);
+  };
+  if (action == "conversation") {
+    body.requireObject({"id", "members", "speaker"});
+    cmd::StartConversation c;
+    c.conversation = body.get("id").nonEmptyString();
+    for (const Node& member : body.get("members").elements())
+      c.members.push_back(knownCharacter(member, characters));
+    c.speaker = speakerOf(body);
+    return c;
+  }
+  if (action == "set_speaker") {
+    body.requireObject({"conversation", "speaker"});
+    return cmd::SetSpeaker{body.get("conversation").nonEmptyString(), speakerOf(body)};
+  }
+  body.requireObject({"conversation"});
+  return cmd::EndConversation{body.get("conversation").nonEmptyString()};
+}
+
 ScriptStep parseStep(const Node& node, std::size_t index, const std::set<std::string>& characters) {
   const std::initializer_list<std::string_view> kActions = {
-      "immediate",     "monitor",  "purge",          "set_object",
-      "remove_object", "set_body", "set_controllers"};
+      "immediate", "monitor",         "purge",        "set_object",  "remove_object",
+      "set_body",  "set_controllers", "conversation", "set_speaker", "end_conversation"};
   node.requireObject({"at_s", "character", "immediate", "monitor", "purge", "set_object",
-                      "remove_object", "set_body", "set_controllers"});
+                      "remove_object", "set_body", "set_controllers", "conversation", "set_speaker",
+                      "end_conversation"});
   ScriptStep step;
   step.file_index = index;
   step.at_s = node.get("at_s").numberAtLeast(0.0);
@@ -376,10 +403,12 @@ ScriptStep parseStep(const Node& node, std::size_t index, const std::set<std::st
     step.command = cmd::Snapshot::removing(body.nonEmptyString());
   } else if (action == "set_body") {
     step.command = cmd::Snapshot::posing(parseSetBody(body, characters));
-  } else {
+  } else if (action == "set_controllers") {
     body.requireObject({"character", "controllers"});
     step.command = cmd::SetControllers{knownCharacter(body.get("character"), characters),
                                        parseControllers(body.get("controllers"))};
+  } else {
+    step.command = parseConversationStep(action, body, characters);
   }
   return step;
 }

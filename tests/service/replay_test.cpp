@@ -50,6 +50,17 @@ class ReplayTest : public ServiceTest {
     } else if (call.rpc == "Purge") {
       pb::PurgeResponse r;
       unary(&pb::Gazecast::Stub::Purge, dynamic_cast<const pb::PurgeRequest&>(m), &r);
+    } else if (call.rpc == "StartConversation") {
+      pb::StartConversationResponse r;
+      unary(&pb::Gazecast::Stub::StartConversation,
+            dynamic_cast<const pb::StartConversationRequest&>(m), &r);
+    } else if (call.rpc == "SetSpeaker") {
+      pb::SetSpeakerResponse r;
+      unary(&pb::Gazecast::Stub::SetSpeaker, dynamic_cast<const pb::SetSpeakerRequest&>(m), &r);
+    } else if (call.rpc == "EndConversation") {
+      pb::EndConversationResponse r;
+      unary(&pb::Gazecast::Stub::EndConversation,
+            dynamic_cast<const pb::EndConversationRequest&>(m), &r);
     } else if (call.rpc == "Step") {
       pb::StepResponse r;
       unary(&pb::Gazecast::Stub::Step, dynamic_cast<const pb::StepRequest&>(m), &r);

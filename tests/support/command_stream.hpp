@@ -108,6 +108,21 @@ CommandStream playCommandStream(Choices& choices, std::uint64_t seed, StreamShap
     } else if (pick < 0.68 && characters.size() > 1) {
       (void)world.apply(cmd::RemoveCharacter{character});
       std::erase(characters, character);
+    } else if (pick < 0.74) {
+      // R29: conversations start (members may be taken or gone: refused), change speaker
+      // and end, their requests keeping R15 like the rest.
+      const std::string conversation = numbered("k", choices.index(3));
+      const double what = choices.uniform();
+      if (what < 0.5) {
+        std::vector<std::string> members = {character,
+                                            characters[choices.index(characters.size())]};
+        (void)world.apply(
+            cmd::StartConversation{conversation, members, choices.bernoulli(0.8) ? character : ""});
+      } else if (what < 0.8) {
+        (void)world.apply(cmd::SetSpeaker{conversation, character});
+      } else {
+        (void)world.apply(cmd::EndConversation{conversation});
+      }
     }
     if (choices.bernoulli(0.5)) {
       const std::size_t ticks = choices.index(shape.max_ticks_between);

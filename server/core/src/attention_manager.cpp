@@ -200,10 +200,14 @@ void AttentionManager::startLook(Source source, const Request& request, bool fro
   const LookRule* rule = lookRuleFor(request.target, view);  // R30
   look.look_class = chooseLookClass(request.glance, look.last_point,
                                     rule != nullptr ? rule->p_glance : std::nullopt);
-  look.length_s = look.look_class == LookClass::kGlance
-                      ? rng_.logNormalMeanSd(profile_.glance_mean_s, profile_.glance_sd_s)
-                      : rng_.logNormalMeanSd(profile_.gaze_mean_s, profile_.gaze_sd_s);
-  if (rule != nullptr) look.length_s *= rule->length_scale;
+  if (request.length_s) {
+    look.length_s = *request.length_s;  // R29: a conversation's phase
+  } else {
+    look.length_s = look.look_class == LookClass::kGlance
+                        ? rng_.logNormalMeanSd(profile_.glance_mean_s, profile_.glance_sd_s)
+                        : rng_.logNormalMeanSd(profile_.gaze_mean_s, profile_.gaze_sd_s);
+    if (rule != nullptr) look.length_s *= rule->length_scale;
+  }
   look.seq = ++look_seq_;
   if (const ObjectState* object = request.target.kind == TargetKind::kObject
                                       ? view.find(request.target.object_id)
@@ -444,6 +448,23 @@ void AttentionManager::onCharacterRemoved(const std::string& character_id, std::
   }
   if (look_ && onIt(look_->target)) endLook(Reason::kCharacterRemoved, emit);
   forget(serial, character_id, emit);  // R27
+}
+
+void AttentionManager::endRequestsOf(const std::string& requester, Reason reason,
+                                     const Emitter& emit) {
+  if (pending_immediate_ && pending_immediate_->requester == requester) {
+    emit.event(id_, pending_immediate_->id, requester, EventKind::kEnded, reason);
+    releaseLockIf(pending_immediate_->id);
+    pending_immediate_.reset();
+  }
+  if (look_ && look_->from_request && look_->requester == requester) endLook(reason, emit);
+  for (std::size_t i = 0; i < monitors_.size();) {
+    if (monitors_[i].request.requester == requester) {
+      removeMonitor(i, reason, emit);
+    } else {
+      ++i;
+    }
+  }
 }
 
 void AttentionManager::cancelAll(Reason reason, const Emitter& emit) {

@@ -72,6 +72,8 @@ class AttentionManager {
   /// R27: it also leaves the awareness list.
   void onCharacterRemoved(const std::string& character_id, std::uint32_t serial,
                           const Emitter& emit);
+  /// R29: the requester's live requests end (ENDED, or MONITOR_REMOVED) with the reason.
+  void endRequestsOf(const std::string& requester, Reason reason, const Emitter& emit);
   /// Every live request gets CANCELLED with the reason (R15).
   void cancelAll(Reason reason, const Emitter& emit);
 

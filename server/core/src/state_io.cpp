@@ -10,6 +10,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <set>
 
 namespace gazecast {
 namespace {
@@ -224,6 +225,20 @@ void AttentionManager::load(StateReader& in) {
   look_rules_ = effectiveLookRules(profile_);  // derived, not saved
 }
 
+template <typename A>
+void Conversation::transfer(A& a) {
+  using gazecast::transfer;
+  fields(a, id_, requester_, speaker_);
+  sequence(a, members_, [&](Member& m) {
+    fields(a, m.id, m.at_partner, m.phase_end_t, m.due, m.partner, m.looks);
+  });
+  if constexpr (A::kReads) {
+    rng_.load(a);
+  } else {
+    rng_.save(a);
+  }
+}
+
 // The payload: the definition, the clock, the objects, the characters, pending output.
 template <typename A>
 void transferWorld(A& a, World::Impl& w) {
@@ -244,6 +259,17 @@ void transferWorld(A& a, World::Impl& w) {
   fields(a, w.pending_events, w.pending_awareness);
   sequence(a, w.contacts,
            [&](std::pair<std::string, std::string>& p) { fields(a, p.first, p.second); });
+  std::size_t conversations = w.conversations.size();
+  a.count(conversations);
+  if constexpr (A::kReads) {
+    w.conversations.clear();
+    for (std::size_t i = 0; i < conversations && a.ok(); ++i) {
+      w.conversations.emplace_back("", std::vector<std::string>{}, "", 0);
+      w.conversations.back().transfer(a);
+    }
+  } else {
+    for (Conversation& c : w.conversations) c.transfer(a);
+  }
 }
 
 std::uint64_t checksum64(std::string_view bytes) { return fnv1a64(bytes); }
@@ -322,6 +348,18 @@ std::variant<World, Status> World::restore(std::string_view bytes) {
         (i > 0 && !(w.contacts[i - 1] < w.contacts[i]))) {
       return Status::invalid("saved world: eye contact between unknown characters");
     }
+  }
+  // R29: members are characters of the world, each in one conversation; speakers members.
+  std::set<std::string> in_conversation;
+  for (const Conversation& c : w.conversations) {
+    const auto members = c.members();
+    const bool well_formed =
+        checkId("conversation id", c.id()).ok() && c.requester() == "conversation:" + c.id() &&
+        members.size() >= 2 && (c.speaker().empty() || c.hasMember(c.speaker())) &&
+        std::all_of(members.begin(), members.end(), [&](const std::string& m) {
+          return w.character_index.contains(m) && in_conversation.insert(m).second;
+        });
+    if (!well_formed) return Status::invalid("saved world: a conversation is malformed");
   }
   w.rebuildIdIndex();
   w.spatial_dirty = true;

@@ -83,7 +83,7 @@ constexpr Source enumLast(Source) { return Source::kPeripheral; }
 constexpr LookClass enumLast(LookClass) { return LookClass::kGaze; }
 constexpr Phase enumLast(Phase) { return Phase::kFixating; }
 constexpr EventKind enumLast(EventKind) { return EventKind::kCancelled; }
-constexpr Reason enumLast(Reason) { return Reason::kPreempted; }
+constexpr Reason enumLast(Reason) { return Reason::kConversationEnded; }
 constexpr ControllerKind enumLast(ControllerKind) { return ControllerKind::kTag; }
 constexpr PurgeFilter::By enumLast(PurgeFilter::By) { return PurgeFilter::By::kTarget; }
 constexpr LookRule::Match enumLast(LookRule::Match) { return LookRule::Match::kId; }
@@ -192,7 +192,7 @@ void transfer(A& a, Target& t) {
 template <typename A>
 void transfer(A& a, Request& r) {
   fields(a, r.id, r.requester, r.target, r.glance, r.interval_s, r.min_distance_m, r.max_times,
-         r.keep_head_still, r.priority);
+         r.keep_head_still, r.priority, r.length_s);
 }
 
 template <typename A>

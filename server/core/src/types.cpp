@@ -112,6 +112,8 @@ std::string_view toString(Reason r) {
       return "SHUTDOWN";
     case Reason::kPreempted:
       return "PREEMPTED";
+    case Reason::kConversationEnded:
+      return "CONVERSATION_ENDED";
     case Reason::kWorldDeleted:
       return "WORLD_DELETED";
   }

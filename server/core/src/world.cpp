@@ -85,6 +85,25 @@ void World::Impl::updateMutualGaze(StepResult& r) {
   contacts = std::move(now);
 }
 
+void World::Impl::endConversation(const std::string& id, const Emitter& emit) {
+  Conversation* conversation = findConversation(id);
+  for (const auto& member : conversation->members()) {
+    if (AttentionManager* c = find(member))
+      c->endRequestsOf(conversation->requester(), Reason::kConversationEnded, emit);
+  }
+  conversations.erase(conversations.begin() + (conversation - conversations.data()));
+}
+
+void World::Impl::leaveConversations(const std::string& character, const Emitter& emit) {
+  for (std::size_t i = 0; i < conversations.size(); ++i) {
+    Conversation& conversation = conversations[i];
+    if (!conversation.hasMember(character)) continue;
+    conversation.removeMember(character);
+    if (conversation.members().size() < 2) endConversation(conversation.id(), emit);
+    return;  // one conversation at a time
+  }
+}
+
 void World::Impl::refreshPeople() {
   view.people_.clear();
   view.people_serials_.clear();
@@ -208,6 +227,9 @@ const StepResult& World::step() {
   w.pending_awareness.clear();
   r.frames.resize(w.characters.size());
   const Emitter emit{&r.events, &r.awareness, tick, t};
+  // R29: conversations ask for their members' next looks, which this tick then processes.
+  for (auto& conversation : w.conversations)
+    conversation.step(w.characters, w.character_index, w.view, emit);
   for (std::size_t i = 0; i < w.characters.size(); ++i) {
     w.characters[i].step(w.view, emit, r.frames[i]);
   }

@@ -127,6 +127,8 @@ Status checkRequest(const Request& r) {
     return Status::invalid(where + "priority must be in [-" + std::to_string(kMaxPriority) + ", " +
                            std::to_string(kMaxPriority) + "]");
   }
+  if (r.length_s && !(*r.length_s > 0.0 && *r.length_s <= kMaxLookLengthS))
+    return Status::invalid(where + "length_s must be in (0, 3600]");
   return {};
 }
 
@@ -210,6 +212,7 @@ class CommandApplier {
     for (auto& other : w_.characters) {
       other.onCharacterRemoved(c.character, serial, w_.betweenSteps());
     }
+    w_.leaveConversations(c.character, w_.betweenSteps());  // R29
     return done();
   }
 
@@ -292,6 +295,60 @@ class CommandApplier {
     return done(result);
   }
 
+  // R29: members are characters of the world, each in one conversation at a time.
+  CommandResult operator()(const cmd::StartConversation& c) {
+    if (Status s = checkId("conversation id", c.conversation); !s.ok()) return fail(s);
+    const std::string where = "conversation " + quoted(c.conversation) + ": ";
+    if (c.conversation.size() > kMaxConversationIdBytes) {
+      return fail(Status::invalid(where + "the id must be at most " +
+                                  std::to_string(kMaxConversationIdBytes) + " bytes"));
+    }
+    if (w_.findConversation(c.conversation) != nullptr)
+      return fail(Status::alreadyExists(where + "already exists"));
+    if (c.members.size() < 2 || c.members.size() > kMaxConversationMembers) {
+      return fail(Status::invalid(where + "needs 2 to " + std::to_string(kMaxConversationMembers) +
+                                  " members"));
+    }
+    for (std::size_t i = 0; i < c.members.size(); ++i) {
+      const std::string& member = c.members[i];
+      if (w_.find(member) == nullptr) return fail(notFound(member).prefixed(where));
+      if (std::find(c.members.begin(), c.members.begin() + static_cast<std::ptrdiff_t>(i),
+                    member) != c.members.begin() + static_cast<std::ptrdiff_t>(i)) {
+        return fail(Status::invalid(where + "member " + quoted(member) + " listed twice"));
+      }
+      for (const Conversation& other : w_.conversations) {
+        if (other.hasMember(member)) {
+          return fail(Status::alreadyExists(where + "character " + quoted(member) +
+                                            " is in conversation " + quoted(other.id())));
+        }
+      }
+    }
+    if (!c.speaker.empty() &&
+        std::find(c.members.begin(), c.members.end(), c.speaker) == c.members.end()) {
+      return fail(Status::invalid(where + "speaker " + quoted(c.speaker) + " is not a member"));
+    }
+    w_.conversations.emplace_back(c.conversation, c.members, c.speaker, w_.def.seed);
+    return done();
+  }
+
+  CommandResult operator()(const cmd::SetSpeaker& c) {
+    Conversation* conversation = w_.findConversation(c.conversation);
+    if (conversation == nullptr) return fail(unknownConversation(c.conversation));
+    if (!c.speaker.empty() && !conversation->hasMember(c.speaker)) {
+      return fail(Status::invalid("conversation " + quoted(c.conversation) + ": speaker " +
+                                  quoted(c.speaker) + " is not a member"));
+    }
+    conversation->setSpeaker(c.speaker);
+    return done();
+  }
+
+  CommandResult operator()(const cmd::EndConversation& c) {
+    if (w_.findConversation(c.conversation) == nullptr)
+      return fail(unknownConversation(c.conversation));
+    w_.endConversation(c.conversation, w_.betweenSteps());
+    return done();
+  }
+
   CommandResult operator()(const cmd::Immediate& c) { return submit(c.character, c.request, true); }
   CommandResult operator()(const cmd::Monitor& c) { return submit(c.character, c.request, false); }
 
@@ -326,6 +383,9 @@ class CommandApplier {
                           : character->submitMonitor(request, w_.view, emit));
   }
 
+  static Status unknownConversation(const std::string& id) {
+    return Status::notFound("conversation " + quoted(id) + " is not in the world");
+  }
   CommandResult fail(Status status) const { return {std::move(status), w_.next_tick, {}}; }
   template <typename Value = std::monostate>
   CommandResult done(Value value = {}) const {

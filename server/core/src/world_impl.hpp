@@ -3,6 +3,7 @@
 // (checking and applying commands).
 
 #include "attention_manager.hpp"
+#include "conversation.hpp"
 #include "world_view.hpp"
 
 #include "gazecast/world.hpp"
@@ -28,6 +29,8 @@ struct World::Impl {
   StepResult result;
   // R27: numbers the characters' perception serials (WorldView::kPersonBit | n).
   std::uint32_t next_person_serial = 0;
+  // R29: in order of starting.
+  std::vector<Conversation> conversations;
   // R28: the pairs holding eye contact after the last tick (a < b), sorted.
   std::vector<std::pair<std::string, std::string>> contacts;
 
@@ -61,6 +64,17 @@ struct World::Impl {
     }
     spatial_dirty = false;
   }
+
+  Conversation* findConversation(const std::string& id) {
+    const auto it = std::find_if(conversations.begin(), conversations.end(),
+                                 [&](const Conversation& c) { return c.id() == id; });
+    return it == conversations.end() ? nullptr : &*it;
+  }
+  /// R29: its members' conversational requests end (CONVERSATION_ENDED) and it goes.
+  void endConversation(const std::string& id, const Emitter& emit);
+  /// R29: a character left the world: its conversation goes on without it, or ends when
+  /// fewer than two members remain.
+  void leaveConversations(const std::string& character, const Emitter& emit);
 
   /// R27: the characters as the others perceive them this tick, when any of them does.
   void refreshPeople();

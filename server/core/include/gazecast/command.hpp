@@ -132,11 +132,34 @@ struct Purge {
   PurgeFilter filter;
 };
 
+/// R29: members' gaze follows the conversation until it ends. Members are characters of
+/// the world, 2 to kMaxConversationMembers, each in one conversation at a time; the speaker
+/// is one of them or empty (nobody speaks).
+struct StartConversation {
+  std::string conversation;
+  std::vector<std::string> members;
+  std::string speaker;
+};
+/// R29: a turn change (empty: nobody speaks).
+struct SetSpeaker {
+  std::string conversation;
+  std::string speaker;
+};
+/// R29: the members' conversational requests end (ENDED CONVERSATION_ENDED).
+struct EndConversation {
+  std::string conversation;
+};
+
 }  // namespace cmd
+
+inline constexpr std::size_t kMaxConversationMembers = 16;
+/// So that its requester, "conversation:" + id, is an id (kMaxIdBytes).
+inline constexpr std::size_t kMaxConversationIdBytes = kMaxIdBytes - 13;
 
 using Command =
     std::variant<cmd::AddCharacter, cmd::RemoveCharacter, cmd::SetProfile, cmd::SetControllers,
-                 cmd::Snapshot, cmd::Immediate, cmd::Monitor, cmd::Purge>;
+                 cmd::Snapshot, cmd::Immediate, cmd::Monitor, cmd::Purge, cmd::StartConversation,
+                 cmd::SetSpeaker, cmd::EndConversation>;
 
 /// The answer to a submission (R3, R9): exactly one of these, at once.
 struct SubmitOutcome {

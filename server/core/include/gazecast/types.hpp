@@ -129,7 +129,11 @@ struct Request {
   /// Immediate only (R31): a higher priority takes the lock from a lower one [Limit:
   /// -kMaxPriority..kMaxPriority]. Peripheral captures (R18) have 0.
   int priority = 0;
+  /// The look's length, from ARRIVED, instead of R10's draw [Limit: (0, kMaxLookLengthS]].
+  /// Set by conversations (R29) for their phases; clients' requests leave it absent.
+  std::optional<double> length_s;
 };
+inline constexpr double kMaxLookLengthS = 3600.0;
 
 /// Which channel a look came from (R1).
 enum class Source : std::uint8_t { kImmediate, kMonitor, kUndirected, kPeripheral };
@@ -166,6 +170,7 @@ enum class Reason : std::uint8_t {
   kShutdown,           ///< CANCELLED: the world ended
   kWorldDeleted,       ///< CANCELLED: the world was deleted
   kPreempted,          ///< ENDED: a higher-priority immediate request took the lock (R31)
+  kConversationEnded,  ///< ENDED, MONITOR_REMOVED: its conversation ended (R29)
 };
 
 std::string_view toString(Source);
