@@ -83,6 +83,46 @@ TEST(ConvertTest, WhatOnlyTheWireCanGetWrongIsRefusedHere) {
   EXPECT_TRUE(std::holds_alternative<Status>(toCommand(no_filter)));
 }
 
+// R29, R30, R32: conversations, traits and look rules travel field for field.
+TEST(ConvertTest, SocialCommandsSurviveTheRoundTrip) {
+  const cmd::StartConversation start{"chat", {"ann", "bo"}, "bo"};
+  const auto back = roundTrip<pb::StartConversationRequest>(start);
+  EXPECT_EQ(back.conversation, "chat");
+  EXPECT_EQ(back.members, start.members);
+  EXPECT_EQ(back.speaker, "bo");
+  EXPECT_EQ(roundTrip<pb::SetSpeakerRequest>(cmd::SetSpeaker{"chat", ""}).speaker, "");
+  EXPECT_EQ(roundTrip<pb::EndConversationRequest>(cmd::EndConversation{"chat"}).conversation,
+            "chat");
+
+  cmd::SetProfile change{"ann", std::nullopt, {{"p_look_around", 0.4}}, {}};
+  change.extras.traits = Traits{0.2, 1.0, std::nullopt, std::nullopt};
+  change.extras.look_rules = std::vector<LookRule>{{LookRule::Match::kTag, "ball", 1.0, 2.0},
+                                                   {LookRule::Match::kCharacter, "", {}, 0.5}};
+  const Call call = toCall(change, "w");
+  const auto& message = dynamic_cast<const pb::UpdateProfileRequest&>(*call.request);
+  auto converted = toCommand(message, std::nullopt);
+  ASSERT_TRUE(std::holds_alternative<cmd::SetProfile>(converted));
+  const auto& got = std::get<cmd::SetProfile>(converted);
+  EXPECT_EQ(got.overrides, change.overrides);
+  EXPECT_EQ(got.extras, change.extras);
+}
+
+TEST(ConvertTest, MalformedLookRulesAndControllerTraitsAreRefused) {
+  pb::UpdateProfileRequest no_match;
+  no_match.mutable_profile()->mutable_look_rules()->add_rules()->set_p_glance(1);
+  auto converted = toCommand(no_match, std::nullopt);
+  ASSERT_TRUE(std::holds_alternative<Status>(converted));
+  EXPECT_NE(std::get<Status>(converted).message().find("look_rules[0]: match"), std::string::npos);
+  pb::UpdateProfileRequest not_true;
+  not_true.mutable_profile()->mutable_look_rules()->add_rules()->set_character(false);
+  EXPECT_TRUE(std::holds_alternative<Status>(toCommand(not_true, std::nullopt)));
+  pb::SetControllersRequest traits_in_controller;
+  auto* controller = traits_in_controller.add_controllers();
+  controller->set_kind(pb::CONTROLLER_KIND_MOVING);
+  controller->mutable_overrides()->mutable_traits()->set_shyness(1);
+  EXPECT_TRUE(std::holds_alternative<Status>(toCommand(traits_in_controller)));
+}
+
 TEST(ConvertTest, CoreCodesMapToGrpcCodes) {
   EXPECT_TRUE(toGrpc(Status{}).ok());
   EXPECT_EQ(toGrpc(Status::invalid("x")).error_code(), grpc::StatusCode::INVALID_ARGUMENT);

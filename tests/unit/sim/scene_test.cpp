@@ -450,3 +450,69 @@ TEST(LoadSceneFileTest, ShouldTellAnUnreadableFileFromABadScene) {
 
 }  // namespace
 }  // namespace gazecast
+
+namespace gazecast {
+namespace {
+
+// R27, R30, R32: a character's interest and tags, its profile's traits (before the
+// parameters beside them) and look rules.
+TEST(ParseSceneTest, ShouldReadSocialCharacterKeys) {
+  const Scene scene = parseOk(R"({"characters": [ {"id": "c", "position": [0, 0, 0],
+      "interest": 0.9, "tags": {"guide": 1},
+      "profile": {"p_look_around": 0.3, "traits": {"curiosity": 1, "shyness": 0.5},
+                  "look_rules": [{"match": {"tag": "ball"}, "p_glance": 1, "length_scale": 2},
+                                 {"match": {"character": true}},
+                                 {"match": {"id": "bob"}, "p_glance": 0}]}} ]})");
+  ASSERT_EQ(scene.characters.size(), 1u);
+  const CharacterDef& c = scene.characters[0];
+  EXPECT_EQ(c.interest, 0.9);
+  EXPECT_EQ(c.tags, (std::vector<std::pair<std::string, double>>{{"guide", 1.0}}));
+  EXPECT_EQ(c.profile.p_look_around, 0.3);              // given beside the traits: it wins
+  EXPECT_DOUBLE_EQ(c.profile.p_random_location, 0.05);  // curiosity 1
+  EXPECT_EQ(c.profile.traits.shyness, 0.5);
+  ASSERT_EQ(c.profile.look_rules.size(), 3u);
+  EXPECT_EQ(c.profile.look_rules[0], (LookRule{LookRule::Match::kTag, "ball", 1.0, 2.0}));
+  EXPECT_EQ(c.profile.look_rules[1],
+            (LookRule{LookRule::Match::kCharacter, "", std::nullopt, 1.0}));
+  EXPECT_EQ(c.profile.look_rules[2], (LookRule{LookRule::Match::kId, "bob", 0.0, 1.0}));
+}
+
+TEST(ParseSceneTest, ShouldRefuseBadTraitsAndLookRules) {
+  const auto with = [](const std::string& profile) {
+    return R"({"characters": [ {"id": "c", "position": [0, 0, 0], "profile": )" + profile + "} ]}";
+  };
+  EXPECT_ERROR_STARTS(with(R"({"traits": {"shyness": 1.5}})"),
+                      "x.json: /characters/0/profile/traits/shyness: ");
+  EXPECT_ERROR_STARTS(with(R"({"traits": {"boldness": 1}})"),
+                      "x.json: /characters/0/profile/traits/boldness: unknown key");
+  EXPECT_ERROR_STARTS(with(R"({"look_rules": [{"match": {"character": false}}]})"),
+                      "x.json: /characters/0/profile/look_rules/0/match/character: must be true");
+  EXPECT_ERROR_STARTS(with(R"({"look_rules": [{"match": {"tag": "a", "id": "b"}}]})"),
+                      "x.json: /characters/0/profile/look_rules/0/match");
+  EXPECT_ERROR_STARTS(with(R"({"look_rules": [{"match": {"id": "b"}, "length_scale": 0}]})"),
+                      "x.json: /characters/0/profile/look_rules/0/length_scale: ");
+  EXPECT_ERROR_STARTS(R"({"characters": [ {"id": "c", "position": [0, 0, 0], "interest": 2} ]})",
+                      "x.json: /characters/0/interest: ");
+}
+
+// R29: the conversation steps, checked against the scene's characters.
+TEST(ParseSceneTest, ShouldReadConversationSteps) {
+  const Scene scene = parseOk(R"({"characters": [ {"id": "a", "position": [0, 0, 0]},
+                                                  {"id": "b", "position": [1, 0, 0]} ],
+      "script": [ {"at_s": 0, "conversation": {"id": "c1", "members": ["a", "b"], "speaker": "a"}},
+                  {"at_s": 1, "set_speaker": {"conversation": "c1", "speaker": ""}},
+                  {"at_s": 2, "end_conversation": {"conversation": "c1"}} ]})");
+  ASSERT_EQ(scene.script.size(), 3u);
+  const auto& start = std::get<cmd::StartConversation>(scene.script[0].command);
+  EXPECT_EQ(start.conversation, "c1");
+  EXPECT_EQ(start.members, (std::vector<std::string>{"a", "b"}));
+  EXPECT_EQ(start.speaker, "a");
+  EXPECT_EQ(std::get<cmd::SetSpeaker>(scene.script[1].command).speaker, "");
+  EXPECT_EQ(std::get<cmd::EndConversation>(scene.script[2].command).conversation, "c1");
+  EXPECT_ERROR_STARTS(R"({"characters": [ {"id": "a", "position": [0, 0, 0]} ],
+      "script": [ {"at_s": 0, "conversation": {"id": "c1", "members": ["a", "zed"]}} ]})",
+                      "x.json: /script/0/conversation/members/1: unknown character");
+}
+
+}  // namespace
+}  // namespace gazecast
