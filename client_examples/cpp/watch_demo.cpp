@@ -1,8 +1,11 @@
 // watch_demo: a small gazecast client. It adds a second character to a world (by default
 // the server's start-up "columns" world), then watches both for a few seconds and prints
-// where each one looks, a few lines a second.
+// where each one looks, a few lines a second. With --talk-with, the added character starts
+// a conversation with that one (R29), speaking, and the last column says whom each looks
+// at and whether they hold eye contact (R28).
 //
 //   watch_demo --server 127.0.0.1:50051 --world columns --token TOKEN --seconds 5
+//              [--talk-with walker]
 
 #include "client.hpp"
 
@@ -18,7 +21,7 @@ using gazecast::examples::focusName;
 using gazecast::examples::sourceName;
 
 int main(int argc, char** argv) {
-  std::string server = "127.0.0.1:50051", world = "columns", token, visitor = "visitor";
+  std::string server = "127.0.0.1:50051", world = "columns", token, visitor = "visitor", talk_with;
   double seconds = 5.0, rate_hz = 4.0;
   CLI::App cli{"watch_demo: print a few seconds of live gaze from a gazecast server"};
   cli.add_option("--server", server, "HOST:PORT of gazecast-server")->capture_default_str();
@@ -26,6 +29,7 @@ int main(int argc, char** argv) {
   cli.add_option("--token", token, "the world's access token")->required();
   cli.add_option("--add-character", visitor, "id of a character to add first (\"\": none)")
       ->capture_default_str();
+  cli.add_option("--talk-with", talk_with, "a character the added one talks to (R29)");
   cli.add_option("--seconds", seconds, "how long to watch")->check(CLI::Range(0.1, 3600.0));
   cli.add_option("--rate-hz", rate_hz, "messages per second")->check(CLI::Range(0.1, 1000.0));
   CLI11_PARSE(cli, argc, argv);
@@ -49,6 +53,22 @@ int main(int argc, char** argv) {
     }
   }
 
+  if (!visitor.empty() && !talk_with.empty()) {
+    pb::StartConversationRequest talk;
+    talk.set_world_id(world);
+    talk.set_conversation_id(visitor + "-chat");
+    talk.add_members(visitor);
+    talk.add_members(talk_with);
+    talk.set_speaker(visitor);
+    pb::StartConversationResponse started;
+    const grpc::Status status = client.stub().StartConversation(
+        client.context(std::chrono::seconds(5)).get(), talk, &started);
+    if (!status.ok() && status.error_code() != grpc::StatusCode::ALREADY_EXISTS) {
+      std::cerr << "watch_demo: StartConversation: " << status.error_message() << "\n";
+      return 1;
+    }
+  }
+
   pb::WatchRequest request;
   request.set_world_id(world);
   request.set_rate_hz(rate_hz);
@@ -56,8 +76,8 @@ int main(int argc, char** argv) {
   auto reader = client.stub().Watch(context.get(), request);
   const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
   pb::WatchResponse message;
-  std::printf("%8s  %-13s %-14s %-10s %-6s %8s %8s %9s %5s\n", "t (s)", "character", "looks at",
-              "source", "look", "head yaw", "eyes yaw", "shoulders", "lids");
+  std::printf("%8s  %-13s %-14s %-10s %-6s %8s %8s %9s %5s  %s\n", "t (s)", "character", "looks at",
+              "source", "look", "head yaw", "eyes yaw", "shoulders", "lids", "social");
   while (std::chrono::steady_clock::now() < until && reader->Read(&message)) {
     for (const auto& f : message.tick().frames()) {
       // R20: the lids' closure (0 open, 1 shut); "-" for a character without lids.
@@ -66,11 +86,15 @@ int main(int argc, char** argv) {
         std::snprintf(lids, sizeof lids, "%.2f",
                       std::max(f.left_lid_closure(), f.right_lid_closure()));
       }
-      std::printf(
-          "%8.2f  %-13s %-14s %-10s %-6s %8.1f %8.1f %9.1f %5s\n", message.tick().t_s(),
-          f.character_id().c_str(), focusName(f.focus()).c_str(), sourceName(f.source()).c_str(),
-          f.look() == pb::LOOK_CLASS_GLANCE ? "glance" : "gaze", f.head().yaw_deg(),
-          0.5 * (f.left_eye().yaw_deg() + f.right_eye().yaw_deg()), f.shoulder_yaw_deg(), lids);
+      // R28: whom it looks at, and eye contact.
+      std::string social = f.looking_at().empty() ? "-" : "at " + f.looking_at();
+      if (!f.eye_contact().empty()) social += ", eye contact";
+      std::printf("%8.2f  %-13s %-14s %-10s %-6s %8.1f %8.1f %9.1f %5s  %s\n", message.tick().t_s(),
+                  f.character_id().c_str(), focusName(f.focus()).c_str(),
+                  sourceName(f.source()).c_str(),
+                  f.look() == pb::LOOK_CLASS_GLANCE ? "glance" : "gaze", f.head().yaw_deg(),
+                  0.5 * (f.left_eye().yaw_deg() + f.right_eye().yaw_deg()), f.shoulder_yaw_deg(),
+                  lids, social.c_str());
     }
   }
   context->TryCancel();

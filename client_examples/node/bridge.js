@@ -10,6 +10,9 @@
 // profile changes, which the bridge makes as gRPC calls with the world's token:
 //   {"type":"request","id":N,"kind":"glance|gaze|monitor|purge","character":C,"object":O}
 //   {"type":"profile","id":N,"character":C,"profile":{"gaze_mean_s":2.5,...}}
+//     (R32: "profile":{"traits":{"shyness":0.9}} sets a trait)
+//   {"type":"conversation","id":N,"action":"start|speaker|end","conversation":ID,
+//    "members":[...],"speaker":S}   (R29: StartConversation, SetSpeaker, EndConversation)
 // Bridge -> browser: "hello" (world, objects, characters), "state" (objects and bodies, a
 // few times a second), "tick" (frames, events, awareness), "reply" (to a request), "status".
 
@@ -34,7 +37,10 @@ const { values: options } = parseArgs({
     viewer: { type: 'string', default: join(here, '..', 'viewer') },
     'rate-hz': { type: 'string', default: '30' },
     'state-hz': { type: 'string', default: '5' },
-    requesters: { type: 'string', default: 'viewer,menu,scene,navigation,interest,moving,path' },
+    requesters: {
+      type: 'string',
+      default: 'viewer,menu,scene,navigation,interest,moving,path,conversation:viewer-chat',
+    },
   },
 });
 
@@ -146,6 +152,13 @@ function lookFields(m, verb) {
   };
 }
 
+// R29: the viewer's conversation controls.
+const conversationCalls = {
+  start: (m) => ['StartConversation', { world_id: world, conversation_id: m.conversation, members: m.members, speaker: m.speaker ?? '' }],
+  speaker: (m) => ['SetSpeaker', { world_id: world, conversation_id: m.conversation, speaker: m.speaker ?? '' }],
+  end: (m) => ['EndConversation', { world_id: world, conversation_id: m.conversation }],
+};
+
 async function onBrowserMessage(ws, text) {
   let m;
   try {
@@ -166,6 +179,9 @@ async function onBrowserMessage(ws, text) {
         profile: m.profile,
       });
       reply({ ok: true, kind: 'profile', result });
+    } else if (m.type === 'conversation' && conversationCalls[m.action]) {
+      const [method, request] = conversationCalls[m.action](m);
+      reply({ ok: true, kind: 'conversation', result: await gazecast.call(method, request) });
     } else {
       reply({ ok: false, error: `unknown message type '${m.type}' or kind '${m.kind}'` });
     }

@@ -14,6 +14,10 @@ Commands (an object is its number in the list or its id):
   gaze OBJ [PRIO]      an Immediate request: a long look now
   monitor OBJ [SEC]    a Monitor request: look at it every SEC seconds (default 2)
   purge OBJ            remove every request of this character aimed at OBJ
+  traits NAME=V ...    R32: set traits (curiosity, shyness, alertness, sociability; 0..1)
+  talk ID ...          R29: a conversation of this character (speaking) and the others
+  speaker ID           R29: a turn change ('-': nobody speaks)
+  hush                 R29: end the conversation
   now                  where the character looks at this moment
   character ID         select another character
   wait SEC             pause (for scripted use)
@@ -28,6 +32,10 @@ import time
 import grpc
 
 from gazecast_client import Client, describe_error, pb, short_name, types
+
+
+# R29: the menu's one conversation.
+CONVERSATION = "menu-chat"
 
 
 class Menu:
@@ -72,8 +80,8 @@ class Menu:
         if self.stream is not None:
             self.stream.cancel()
         self.stream = self.client.watch(pb.WatchRequest(
-            world_id=self.world, character_ids=[self.character], requesters=[self.requester],
-            rate_hz=10.0))
+            world_id=self.world, character_ids=[self.character],
+            requesters=[self.requester, "conversation:" + CONVERSATION], rate_hz=10.0))
         threading.Thread(target=self.follow, args=(self.stream,), daemon=True).start()
         print(f"character: {self.character} in world {self.world}")
 
@@ -150,6 +158,40 @@ class Menu:
             target=types.Target(object_id=target), purger=self.requester))
         print(f"purge {target}: removed {reply.removed}")
 
+    def traits(self, *assignments):
+        traits = types.Traits()
+        for assignment in assignments:
+            name, _, value = assignment.partition("=")
+            if name not in ("curiosity", "shyness", "alertness", "sociability") or not value:
+                raise ValueError(f"'{assignment}' is not NAME=VALUE with a trait name")
+            setattr(traits, name, float(value))
+        reply = self.client.call("UpdateProfile", pb.UpdateProfileRequest(
+            world_id=self.world, character_id=self.character, profile=types.Profile(traits=traits)))
+        p = reply.profile
+        given = ", ".join(f"{n} {getattr(p.traits, n):.2f}"
+                          for n in ("curiosity", "shyness", "alertness", "sociability")
+                          if p.traits.HasField(n))
+        print(f"traits: {given}; p_look_around {p.p_look_around:.2f}, "
+              f"perception_range_m {p.perception_range_m:.1f}")
+
+    def talk(self, *others):
+        reply = self.client.call("StartConversation", pb.StartConversationRequest(
+            world_id=self.world, conversation_id=CONVERSATION,
+            members=[self.character, *others], speaker=self.character))
+        print(f"talk: {CONVERSATION} with {', '.join(others)}, {self.character} speaks "
+              f"(tick {reply.applies_at_tick})")
+
+    def speaker(self, who):
+        speaker = "" if who == "-" else who
+        reply = self.client.call("SetSpeaker", pb.SetSpeakerRequest(
+            world_id=self.world, conversation_id=CONVERSATION, speaker=speaker))
+        print(f"speaker: {speaker or 'nobody'} (tick {reply.applies_at_tick})")
+
+    def hush(self):
+        reply = self.client.call("EndConversation", pb.EndConversationRequest(
+            world_id=self.world, conversation_id=CONVERSATION))
+        print(f"hush: {CONVERSATION} ended (tick {reply.applies_at_tick})")
+
     def now(self):
         with self.lock:
             f = self.latest
@@ -177,6 +219,10 @@ class Menu:
             "monitor": (1, self.monitor),
             "purge": (1, self.purge),
             "now": (0, self.now),
+            "traits": (1, self.traits),
+            "talk": (1, self.talk),
+            "speaker": (1, self.speaker),
+            "hush": (0, self.hush),
             "character": (1, self.select),
             "wait": (1, lambda seconds: time.sleep(float(seconds))),
         }

@@ -424,25 +424,36 @@ function renderPanel() {
     : 'none';
 }
 
+// A labelled range input that sends `change(value)` once the user pauses.
+function sliderRow(name, [min, max, step], value, change) {
+  const row = document.createElement('label');
+  row.className = 'slider';
+  const input = Object.assign(document.createElement('input'), { type: 'range', min, max, step, name });
+  input.value = value;
+  const output = document.createElement('output');
+  output.textContent = Number(input.value).toFixed(2);
+  let timer = null;
+  input.addEventListener('input', () => {
+    output.textContent = Number(input.value).toFixed(2);
+    clearTimeout(timer);
+    timer = setTimeout(() => change(Number(input.value)), 120);
+  });
+  row.append(Object.assign(document.createElement('span'), { textContent: name }), output, input);
+  return row;
+}
+
+// R32: the high-level traits, 0.5 until set (README "Traits" lists what each moves).
+const TRAITS = ['curiosity', 'shyness', 'alertness', 'sociability'];
+
 function buildSliders() {
   const profile = state.profiles[state.selected] ?? {};
   $('profile').replaceChildren(
-    ...SLIDERS.map(([name, min, max, step]) => {
-      const row = document.createElement('label');
-      row.className = 'slider';
-      const input = Object.assign(document.createElement('input'), { type: 'range', min, max, step, name });
-      input.value = profile[name] ?? min;
-      const output = document.createElement('output');
-      output.textContent = Number(input.value).toFixed(2);
-      let timer = null;
-      input.addEventListener('input', () => {
-        output.textContent = Number(input.value).toFixed(2);
-        clearTimeout(timer);
-        timer = setTimeout(() => setProfile(state.selected, { [name]: Number(input.value) }), 120);
-      });
-      row.append(Object.assign(document.createElement('span'), { textContent: name }), output, input);
-      return row;
-    }),
+    ...SLIDERS.map(([name, ...range]) => sliderRow(name, range, profile[name] ?? range[0],
+      (v) => setProfile(state.selected, { [name]: v }))),
+  );
+  $('traits').replaceChildren(
+    ...TRAITS.map((name) => sliderRow(name, [0, 1, 0.05], profile.traits?.[name] ?? 0.5,
+      (v) => setProfile(state.selected, { traits: { [name]: v } }))),
   );
 }
 
@@ -513,6 +524,25 @@ async function setProfile(character, profile) {
   return reply;
 }
 state.setProfile = setProfile;
+
+// R29: one conversation of every character, the selected one speaking; its requests are
+// the requester conversation:viewer-chat, which the bridge watches.
+const CONVERSATION = 'viewer-chat';
+async function talk(action) {
+  const reply = await send({
+    type: 'conversation', action, conversation: CONVERSATION,
+    members: Object.keys(state.frames), speaker: state.selected,
+  });
+  state.lastReply = reply;
+  if (!reply.ok) logEvents({ text: `conversation: ${reply.error}` });
+  else state.speaker = action === 'end' ? null : state.selected;
+  $('speaker').textContent = state.speaker ? `${state.speaker} speaks` : '–';
+  return reply;
+}
+state.talk = talk;
+$('talk-start').addEventListener('click', () => talk('start'));
+$('talk-speaker').addEventListener('click', () => talk('speaker'));
+$('talk-end').addEventListener('click', () => talk('end'));
 state.select = selectCharacter;
 
 function onMessage(m) {

@@ -21,6 +21,14 @@ start_server --world-token demo
 out=$("$examples/columns_walk" --server "127.0.0.1:$SERVER_PORT" --world columns --token demo --seconds 2)
 expect "joined the columns world" "$out" '^t=  1s \| looks-ahead: .* \| looks-around: .* \| walker: '
 
+# watch_demo: a visitor joins and talks with the walker (R29), speaking: it looks at the
+# walker by the conversation's requests (R28's social column).
+out=$("$examples/watch_demo" --server "127.0.0.1:$SERVER_PORT" --world columns --token demo \
+  --talk-with walker --seconds 3)
+echo "$out" | tail -4
+expect "watch_demo prints frames" "$out" '^ +[0-9.]+  walker '
+expect "the visitor talks to the walker" "$out" '^ +[0-9.]+  visitor +char walker +immediate .* at walker'
+
 # navigate: Immediate on the collision course, the look happens, the body steps round.
 out=$("$examples/navigate" --server "$address")
 echo "$out"

@@ -35,7 +35,8 @@ expect "bad scene refused" "$err" 'bad.json: /script/0/set_body/heading: unknown
 # click_to_look: the menu on the server's start-up columns world.
 start_server --world-token demo
 out=$(printf '%s\n' "gaze gold-sphere" "wait 2" "glance 3" "monitor gold-column 1" "wait 2.5" \
-  "purge gold-column" "glance nothing-here" "now" "gaze gold-sphere" "gaze 3 5" "wait 1" "quit" |
+  "purge gold-column" "glance nothing-here" "now" "gaze gold-sphere" "gaze 3 5" "wait 1" \
+  "traits shyness=1 curiosity=0.2" "talk nobody" "quit" |
   timeout 60 "$python" "$examples/click_to_look.py" --server "127.0.0.1:$SERVER_PORT" --token demo)
 echo "$out"
 expect "objects listed" "$out" '^ +17  gold-sphere +[0-9.]+ m  interest 1.00'
@@ -50,6 +51,10 @@ expect "current look" "$out" '^walker looks at '
 # R31: a priority 5 gaze takes the look from the priority 0 one before it arrives.
 expect "priority accepted" "$out" '^gaze col-left-3: accepted \(menu-gaze-[0-9]+'
 expect "holder preempted" "$out" 'menu-gaze-[0-9]+: ended preempted'
+# R32: traits set over UpdateProfile (curiosity 0.2: p_look_around 0.32); R29: a
+# conversation with a character the world does not have is refused, naming it.
+expect "traits set" "$out" '^traits: curiosity 0.20, shyness 1.00; p_look_around 0.32'
+expect "conversation refused" "$out" "^talk: NOT_FOUND.*nobody"
 # A wrong token is told plainly.
 if err=$(timeout 20 "$python" "$examples/click_to_look.py" --server "127.0.0.1:$SERVER_PORT" --token wrong </dev/null 2>&1); then
   echo "FAILED: a wrong token was accepted" >&2; exit 1

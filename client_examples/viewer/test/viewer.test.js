@@ -205,6 +205,24 @@ test('the face close-up blinks and the strip chart traces eyes, head and shoulde
       null, { timeout: 2000 });
     await page.screenshot({ path: join(shots, 'viewer-contact.png') });
 
+    // R32: a trait slider sets the trait, which the profile keeps.
+    await page.evaluate(() => { window.gazecast.lastReply = null; });
+    await page.locator('#traits input[name="shyness"]').fill('0.9');
+    await page.waitForFunction(() => window.gazecast.lastReply?.kind === 'profile', null, { timeout: 5000 });
+    const shy = await page.evaluate(() => window.gazecast.lastReply);
+    assert.equal(shy.ok, true, JSON.stringify(shy));
+    assert.equal(shy.result.profile.traits.shyness, 0.9);
+    // R29: a conversation with the selected character speaking: the others look at it by
+    // the conversation's requests, whose events the panel lists.
+    const speaker = await page.evaluate(() => window.gazecast.selected);
+    const talk = await page.evaluate(() => window.gazecast.talk('start'));
+    assert.equal(talk.ok, true, JSON.stringify(talk));
+    assert.equal(await page.textContent('#speaker'), `${speaker} speaks`);
+    await page.waitForFunction((s) => window.gazecast.events.some(({ event: e }) => e?.requester === 'conversation:viewer-chat' &&
+      e.event === 'EVENT_KIND_ARRIVED' && e.character_id !== s), speaker, { timeout: 10000 });
+    const ended = await page.evaluate(() => window.gazecast.talk('end'));
+    assert.equal(ended.ok, true, JSON.stringify(ended));
+
     // With the paper's eyes (blink rate 0) the lids stay open.
     await page.evaluate((c) => window.gazecast.setProfile(c, { blink_rate_per_min: 0, p_gaze_evoked_blink: 0, lid_pitch_follow: 0 }), character);
     await page.waitForFunction((c) => window.gazecast.frames[c]?.has_lids === false, character, { timeout: 5000 });

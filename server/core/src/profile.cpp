@@ -267,8 +267,13 @@ std::optional<std::string> applyProfileChange(Profile& profile, const ProfileCha
   Profile candidate = profile;
   if (change.traits) {
     if (auto e = checkTraits(*change.traits)) return e;
-    candidate.traits = *change.traits;
-    for (const auto& [name, value] : traitParameters(*change.traits))
+    // The traits given replace those of the profile; the others stay.
+    const Traits& given = *change.traits;
+    for (auto field :
+         {&Traits::curiosity, &Traits::shyness, &Traits::alertness, &Traits::sociability}) {
+      if (given.*field) candidate.traits.*field = given.*field;
+    }
+    for (const auto& [name, value] : traitParameters(given))
       candidate.*(findParameter(name)->field) = value;
   }
   if (change.look_rules) {

@@ -101,8 +101,9 @@ struct Profile {
   Traits traits;
 };
 
-/// A change to a profile: traits first, then parameters by name (so an explicit value wins
-/// over its trait, R32), then the look rules (replaced when given, R30).
+/// A change to a profile: traits first (each one given replaces the profile's and sets its
+/// parameters; the others stay), then parameters by name (so an explicit value wins over its
+/// trait, R32), then the look rules (replaced when given, R30).
 struct ProfileChange {
   std::optional<Traits> traits;
   std::vector<std::pair<std::string, double>> parameters;
