@@ -284,6 +284,14 @@ void GazecastService::handleGetWorld(Call<pb::GetWorldRequest, pb::GetWorldRespo
       convert::toProto(*world.findBody(id), c->mutable_body());
       convert::toProto(*world.findProfile(id), c->mutable_profile());
       for (const auto& object : world.awareness(id)) c->add_aware_of(object);
+      c->set_interest(world.findInterest(id).value_or(0.0));
+      for (const auto& [name, value] : world.tags(id)) (*c->mutable_tags())[name] = value;
+    }
+    for (const auto& conversation : world.conversations()) {
+      auto* c = response.add_conversations();
+      c->set_conversation_id(conversation.id);
+      for (const auto& member : conversation.members) c->add_members(member);
+      c->set_speaker(conversation.speaker);
     }
     return Status::OK;
   });

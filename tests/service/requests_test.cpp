@@ -105,3 +105,87 @@ TEST_F(ServiceTest, LockBusyBetweenRacingClients) {
 
 }  // namespace
 }  // namespace gazecast
+
+namespace gazecast {
+namespace {
+
+// R29 over the service: a conversation starts, shows in GetWorld, drives its members by
+// requests of conversation:ID (ACCEPTED at once, in the Step's events), changes speaker and
+// ends them with CONVERSATION_ENDED; refusals carry their codes. R27: interest and tags
+// travel with AddCharacter and come back in GetWorld.
+using testing::ServiceTest;
+namespace pb = ::gazecast::v1;
+
+TEST_F(ServiceTest, ConversationsOverTheService) {
+  const std::string t = createWorld("w");
+  ASSERT_TRUE(addCharacter("w", t, "ann", "", Vec3(0, 0, 0)).ok());
+  pb::AddCharacterRequest bo;
+  bo.set_world_id("w");
+  bo.set_character_id("bo");
+  bo.mutable_body()->mutable_position_m()->set_z(1.5);
+  bo.mutable_body()->set_heading_deg(180);
+  bo.set_interest(0.9);
+  (*bo.mutable_tags())["guide"] = 1.0;
+  pb::AddCharacterResponse added;
+  ASSERT_TRUE(stub_->AddCharacter(with(t).get(), bo, &added).ok());
+
+  pb::StartConversationRequest start;
+  start.set_world_id("w");
+  start.set_conversation_id("chat");
+  start.add_members("ann");
+  start.add_members("bo");
+  start.set_speaker("ann");
+  pb::StartConversationResponse started;
+  ASSERT_TRUE(stub_->StartConversation(with(t).get(), start, &started).ok());
+  EXPECT_EQ(started.applies_at_tick(), 0);
+  pb::StartConversationResponse again;
+  EXPECT_EQ(stub_->StartConversation(with(t).get(), start, &again).error_code(),
+            grpc::StatusCode::ALREADY_EXISTS);
+
+  pb::GetWorldRequest get;
+  get.set_world_id("w");
+  get.set_include_state(true);
+  pb::GetWorldResponse world;
+  ASSERT_TRUE(stub_->GetWorld(with(t).get(), get, &world).ok());
+  ASSERT_EQ(world.conversations_size(), 1);
+  EXPECT_EQ(world.conversations(0).speaker(), "ann");
+  EXPECT_EQ(world.characters(1).interest(), 0.9);
+  EXPECT_EQ(world.characters(1).tags().at("guide"), 1.0);
+
+  const pb::StepResponse first = step("w", t, 30);
+  int accepted = 0;
+  for (const auto& e : first.ticks(0).events()) {
+    accepted += e.requester() == "conversation:chat" && e.event() == pb::EVENT_KIND_ACCEPTED;
+  }
+  EXPECT_EQ(accepted, 2);
+  EXPECT_EQ(first.ticks(29).frames(1).looking_at(), "ann");  // bo listens to ann
+
+  pb::SetSpeakerRequest turn;
+  turn.set_world_id("w");
+  turn.set_conversation_id("chat");
+  turn.set_speaker("carol");
+  pb::SetSpeakerResponse turned;
+  EXPECT_EQ(stub_->SetSpeaker(with(t).get(), turn, &turned).error_code(),
+            grpc::StatusCode::INVALID_ARGUMENT);
+  turn.set_speaker("bo");
+  ASSERT_TRUE(stub_->SetSpeaker(with(t).get(), turn, &turned).ok());
+  const pb::StepResponse second = step("w", t, 60);
+  EXPECT_EQ(second.ticks(59).frames(0).looking_at(), "bo");  // ann now listens to bo
+
+  pb::EndConversationRequest end;
+  end.set_world_id("w");
+  end.set_conversation_id("chat");
+  pb::EndConversationResponse ended;
+  ASSERT_TRUE(stub_->EndConversation(with(t).get(), end, &ended).ok());
+  int finished = 0;
+  const pb::StepResponse last = step("w", t, 1);
+  for (const auto& e : last.ticks(0).events()) {
+    finished += e.requester() == "conversation:chat" && e.reason() == pb::REASON_CONVERSATION_ENDED;
+  }
+  EXPECT_EQ(finished, 2);
+  EXPECT_EQ(stub_->EndConversation(with(t).get(), end, &ended).error_code(),
+            grpc::StatusCode::NOT_FOUND);
+}
+
+}  // namespace
+}  // namespace gazecast

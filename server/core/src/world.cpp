@@ -205,6 +205,22 @@ std::vector<ControllerSpec> World::controllers(const std::string& character) con
   return c == nullptr ? std::vector<ControllerSpec>{} : c->controllers();
 }
 
+std::optional<double> World::findInterest(const std::string& character) const {
+  const AttentionManager* c = impl_->find(character);
+  return c == nullptr ? std::nullopt : std::optional<double>(c->interest());
+}
+
+std::vector<std::pair<std::string, double>> World::tags(const std::string& character) const {
+  const AttentionManager* c = impl_->find(character);
+  return c == nullptr ? std::vector<std::pair<std::string, double>>{} : c->tags();
+}
+
+std::vector<World::ConversationInfo> World::conversations() const {
+  std::vector<ConversationInfo> list;
+  for (const auto& c : impl_->conversations) list.push_back({c.id(), c.members(), c.speaker()});
+  return list;
+}
+
 std::vector<std::string> World::awareness(const std::string& character) const {
   const AttentionManager* c = impl_->find(character);
   return c == nullptr ? std::vector<std::string>{} : c->awareness();

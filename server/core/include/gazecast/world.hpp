@@ -112,6 +112,17 @@ class World {
   std::vector<std::string> characterIds() const;
   /// The character's awareness list (R19), in the order objects joined it.
   std::vector<std::string> awareness(const std::string& character) const;
+  /// R27: how the others perceive the character: its interest (empty: no such character)
+  /// and its tags.
+  std::optional<double> findInterest(const std::string& character) const;
+  std::vector<std::pair<std::string, double>> tags(const std::string& character) const;
+  /// R29: the conversations, in the order they started.
+  struct ConversationInfo {
+    std::string id;
+    std::vector<std::string> members;
+    std::string speaker;  ///< empty: nobody speaks
+  };
+  std::vector<ConversationInfo> conversations() const;
 
  private:
   friend class CommandApplier;
