@@ -27,10 +27,13 @@ std::size_t heapInUse() {
 // latest-wins), while a watcher that keeps reading on the same world keeps getting ticks.
 TEST_F(ServiceTest, SlowWatcherKeepsMemoryFlatWhileFastOneKeepsUp) {
   const std::string t = createWorld("live", pb::CLOCK_MODE_REALTIME);
-  for (int i = 0; i < 200; ++i) {  // a crowd 2 m apart, perceiving each other (R27)
+  // A crowd 2 m apart with the paper's eyes: R27's perception of 199 others each would make
+  // the sanitizer build's ticks too slow for the test's 480 ticks; memory is the subject.
+  for (int i = 0; i < 200; ++i) {
     const Vec3 at(2.0 * (i % 20), 0.0, 2.0 * (i / 20));
     ASSERT_TRUE(
-        addCharacter("live", t, testing::numbered("c", static_cast<std::size_t>(i)), "", at).ok());
+        addCharacter("live", t, testing::numbered("c", static_cast<std::size_t>(i)), "paper", at)
+            .ok());
   }
   pb::WatchRequest request;
   request.set_world_id("live");
