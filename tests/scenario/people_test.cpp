@@ -110,6 +110,8 @@ TEST(PerceiveCharactersTest, UndirectedAttentionPicksPeopleByInterest) {
     chi2 += (observed - expected) * (observed - expected) / expected;
   }
   EXPECT_LT(chi2, 16.266) << total << " looks";  // 3 degrees of freedom, alpha = 0.001
+  RecordProperty("looks_at_people", total);
+  RecordProperty("chi_square", std::to_string(chi2));
   EXPECT_EQ(world.awareness("watcher").size(), 4u);
 }
 
@@ -246,6 +248,7 @@ TEST(TraitsTest, AShyCharacterGlancesAtPeople) {
   }
   ASSERT_GT(at_people, 200u);
   EXPECT_GE(fraction(glances, at_people), 0.95) << glances << " of " << at_people;
+  RecordProperty("glances_at_people", std::to_string(glances) + " of " + std::to_string(at_people));
 }
 
 // R32 acceptance: shyness shortens the looks at people and sociability lengthens them, the
@@ -261,10 +264,13 @@ TEST(TraitsTest, TraitsMoveTheLookLengthAtPeople) {
   const Sample shy = lengthWith(Traits{std::nullopt, 0.9, std::nullopt, std::nullopt}, 22);
   EXPECT_GT(bold.mean - shy.mean, 4.0 * std::hypot(bold.se, shy.se))
       << bold.mean << " vs " << shy.mean;
+  RecordProperty("shyness_mean_s", std::to_string(bold.mean) + " vs " + std::to_string(shy.mean));
   const Sample aloof = lengthWith(Traits{std::nullopt, std::nullopt, std::nullopt, 0.1}, 23);
   const Sample sociable = lengthWith(Traits{std::nullopt, std::nullopt, std::nullopt, 0.9}, 24);
   EXPECT_GT(sociable.mean - aloof.mean, 4.0 * std::hypot(sociable.se, aloof.se))
       << sociable.mean << " vs " << aloof.mean;
+  RecordProperty("sociability_mean_s",
+                 std::to_string(aloof.mean) + " vs " + std::to_string(sociable.mean));
 }
 
 // R32: a parameter given beside the traits wins over the trait's value.
