@@ -11,6 +11,7 @@ target_link_libraries(gazecast_service_checkpoint
 add_library(gazecast_service
   auth.cpp
   convert.cpp
+  convert_commands.cpp
   log.cpp
   metrics.cpp
   open_calls.cpp

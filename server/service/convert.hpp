@@ -38,6 +38,18 @@ void toProto(const Profile& profile, pb::Profile* out);
 pb::CharacterPart toProto(CharacterPart part);
 /// The parameters set in `in`, as (canonical name, value) pairs.
 ParameterList setParameters(const pb::Profile& in);
+/// Parameters by canonical name into the Profile fields of the same names.
+void toProto(const ParameterList& parameters, pb::Profile* out);
+/// R30, R32: a profile message's traits and look rules (convert.cpp), and back.
+Converted<cmd::ProfileExtras> extrasOf(const pb::Profile& in);
+void toProto(const cmd::ProfileExtras& extras, pb::Profile* out);
+/// Targets, glances and controllers; a refusal names `where`.
+Status toCore(const pb::Target& in, Target& out, const std::string& where);
+void toProto(const Target& in, pb::Target* out);
+Status toCore(int glance, Glance& out, const std::string& where);
+pb::Glance toProto(Glance glance);
+Status toCore(const pb::ControllerSpec& in, ControllerSpec& out, const std::string& where);
+pb::Reason toProto(Reason reason);
 
 /// The profile a request's `preset` names: the server's own presets (its profile files)
 /// first, then the core's; "" is "default". Empty when neither knows the name.
