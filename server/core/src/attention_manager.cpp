@@ -335,18 +335,22 @@ Target AttentionManager::targetOf(const ObjectState& perceived, const WorldView&
 }
 
 ObjectState AttentionManager::perceivedAs() const {
+  ObjectState o;
+  o.id = id_;
+  o.interest = interest_;
+  o.tags = tags_;
+  updatePerceived(o);
+  return o;
+}
+
+void AttentionManager::updatePerceived(ObjectState& o) const {
   // R27: a box from the feet to a little above the eyes, as wide as the body.
   constexpr double kCrownAboveEyesM = 0.12;
   const double half_height = (body_.eye_height_m + kCrownAboveEyesM) / 2.0;
   const double radius = std::max(profile_.body_radius_m, 0.05);
-  ObjectState o;
-  o.id = id_;
   o.position_m = body_.position_m + Vec3(0.0, half_height, 0.0);
   o.velocity_m_s = body_.velocity_m_s;
   o.shape = Box{Vec3(radius, half_height, radius)};
-  o.interest = interest_;
-  o.tags = tags_;
-  return o;
 }
 
 SubmitOutcome AttentionManager::submitImmediate(const Request& request, const WorldView& view,

@@ -55,6 +55,8 @@ class AttentionManager {
   const std::vector<std::pair<std::string, double>>& tags() const { return tags_; }
   /// R27: this character's stand-in in the others' perception, as it stands now.
   ObjectState perceivedAs() const;
+  /// Moves an existing stand-in to where this character stands now (no allocation).
+  void updatePerceived(ObjectState& stand_in) const;
   /// R17: the peripheral controllers, each with its own view of the parameters.
   void setControllers(const std::vector<ControllerSpec>& controllers);
   std::vector<ControllerSpec> controllers() const;

@@ -2,9 +2,7 @@
 
 #include "gazecast/types.hpp"
 
-#include <algorithm>
 #include <array>
-#include <cctype>
 #include <cmath>
 #include <sstream>
 #include <utility>
@@ -184,15 +182,6 @@ constexpr double kSociableLengthAt0 = 0.6, kSociableLengthAt1 = 1.6;
 
 double lerp(double at_0, double at_1, double t) { return at_0 + (at_1 - at_0) * t; }
 
-// A tag or id as types.hpp defines them.
-bool validName(const std::string& name) {
-  if (name.empty() || name.size() > kMaxIdBytes) return false;
-  return std::all_of(name.begin(), name.end(), [](char c) {
-    return std::isalnum(static_cast<unsigned char>(c)) != 0 ||
-           kIdPunctuation.find(c) != std::string_view::npos;
-  });
-}
-
 }  // namespace
 
 std::optional<std::string> checkLookRules(const std::vector<LookRule>& rules) {
@@ -204,7 +193,7 @@ std::optional<std::string> checkLookRules(const std::vector<LookRule>& rules) {
     const std::string where = "look_rules[" + std::to_string(i) + "]: ";
     if (r.match == LookRule::Match::kCharacter) {
       if (!r.name.empty()) return where + "a character match names nothing";
-    } else if (!validName(r.name)) {
+    } else if (!isId(r.name)) {
       return where + (r.match == LookRule::Match::kTag ? "tag" : "id") +
              " must be 1 to 128 letters, digits or . _ - :";
     }

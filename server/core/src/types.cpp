@@ -1,6 +1,16 @@
 #include "gazecast/types.hpp"
 
+#include <algorithm>
+#include <cctype>
+
 namespace gazecast {
+
+bool isId(std::string_view id) {
+  return !id.empty() && id.size() <= kMaxIdBytes && std::all_of(id.begin(), id.end(), [](char c) {
+    return std::isalnum(static_cast<unsigned char>(c)) != 0 ||
+           kIdPunctuation.find(c) != std::string_view::npos;
+  });
+}
 
 std::string_view toString(Source s) {
   switch (s) {

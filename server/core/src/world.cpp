@@ -105,25 +105,32 @@ void World::Impl::leaveConversations(const std::string& character, const Emitter
 }
 
 void World::Impl::refreshPeople() {
-  view.people_.clear();
-  view.people_serials_.clear();
-  view.max_person_speed_ = 0.0;
-  const bool perceived =
+  view.people_live_ =
       characters.size() >= 2 &&
       std::any_of(characters.begin(), characters.end(),
                   [](const AttentionManager& c) { return c.profile().perceive_characters != 0.0; });
-  if (perceived) {
+  if (!view.people_live_) return;
+  // Ids, interests and tags change only with the characters; the poses every tick.
+  if (people_stale || view.people_.size() != characters.size()) {
+    view.people_.clear();
+    view.people_serials_.clear();
     for (const auto& c : characters) {
       view.people_.push_back(c.perceivedAs());
       view.people_serials_.push_back(c.personSerial());
-      view.max_person_speed_ = std::max(view.max_person_speed_, glm::length(c.body().velocity_m_s));
     }
+    people_stale = false;
+  }
+  view.max_person_speed_ = 0.0;
+  for (std::size_t i = 0; i < characters.size(); ++i) {
+    characters[i].updatePerceived(view.people_[i]);
+    view.max_person_speed_ =
+        std::max(view.max_person_speed_, glm::length(characters[i].body().velocity_m_s));
   }
   view.index_people_->rebuild(view.people_, false);
 }
 
 const ObjectState* WorldView::findPerson(const std::string& id) const {
-  if (people_.empty()) return nullptr;
+  if (!people_live_) return nullptr;
   const auto it = character_index_->find(id);
   return it == character_index_->end() ? nullptr : &people_[it->second];
 }
@@ -250,7 +257,7 @@ const StepResult& World::step() {
     w.characters[i].step(w.view, emit, r.frames[i]);
   }
   w.updateMutualGaze(r);
-  w.view.people_.clear();  // R27: stand-ins for this tick only, rebuilt by the next
+  w.view.people_live_ = false;  // R27: stand-ins for this tick only, refreshed by the next
   // Dead reckoning to the next tick, so that what a client sets before a tick (a snapshot
   // or a pose stamped with that tick's time) is exactly what that tick computes with.
   for (auto& o : w.view.objects_) o.position_m += o.velocity_m_s * w.view.dt;

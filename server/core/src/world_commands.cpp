@@ -27,12 +27,7 @@ std::string characterPlace(const std::string& id) { return "character " + quoted
 
 // Ids are bounded and plain, so they are safe to log, to route on and to use as file names.
 Status checkId(std::string_view what, const std::string& id, bool may_be_empty) {
-  if (id.empty() && may_be_empty) return {};
-  const bool plain = std::all_of(id.begin(), id.end(), [](char c) {
-    return std::isalnum(static_cast<unsigned char>(c)) != 0 ||
-           kIdPunctuation.find(c) != std::string_view::npos;
-  });
-  if (!id.empty() && id.size() <= kMaxIdBytes && plain) return {};
+  if ((id.empty() && may_be_empty) || isId(id)) return {};
   const std::string shown = id.size() > 40 ? id.substr(0, 40) + "..." : id;
   return Status::invalid(std::string(what) + " '" + shown + "' must be 1-" +
                          std::to_string(kMaxIdBytes) + " letters, digits or . _ - : (got " +
@@ -191,6 +186,7 @@ class CommandApplier {
     w_.characters.back().setPresence(def.interest, def.tags,
                                      WorldView::kPersonBit | w_.next_person_serial++);
     w_.character_index.emplace(def.id, w_.characters.size() - 1);
+    w_.people_stale = true;
     const Emitter emit = w_.betweenSteps();
     for (const auto& object_id : def.aware_of) {
       w_.characters.back().markAware(*w_.view.find(object_id), w_.view, emit);
@@ -213,6 +209,7 @@ class CommandApplier {
       other.onCharacterRemoved(c.character, serial, w_.betweenSteps());
     }
     w_.leaveConversations(c.character, w_.betweenSteps());  // R29
+    w_.people_stale = true;
     return done();
   }
 

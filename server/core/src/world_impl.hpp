@@ -29,6 +29,8 @@ struct World::Impl {
   StepResult result;
   // R27: numbers the characters' perception serials (WorldView::kPersonBit | n).
   std::uint32_t next_person_serial = 0;
+  // R27: the stand-ins' ids, interests and tags must be rebuilt (characters came or went).
+  bool people_stale = true;
   // R29: in order of starting.
   std::vector<Conversation> conversations;
   // R28: the pairs holding eye contact after the last tick (a < b), sorted.

@@ -33,7 +33,7 @@ class WorldView {
   /// Perception indices with kPersonBit set name these; so do their serials.
   static constexpr std::uint32_t kPersonBit = 0x80000000u;
   bool isPerson(const ObjectState& o) const {
-    return !people_.empty() && &o >= people_.data() && &o < people_.data() + people_.size();
+    return people_live_ && &o >= people_.data() && &o < people_.data() + people_.size();
   }
   /// An object of the world or a perceived character (object and character ids share one
   /// namespace), by id.
@@ -64,12 +64,12 @@ class WorldView {
   /// R27: the same for the perceived characters, their indices marked with kPersonBit.
   template <typename Query>
   void queryPeople(const Query& q, std::vector<std::uint32_t>& out) const {
-    if (people_.empty()) return;
+    if (!people_live_) return;
     const std::size_t from = out.size();
     index_people_->query(q, out);
     for (std::size_t i = from; i < out.size(); ++i) out[i] |= kPersonBit;
   }
-  bool hasPeople() const { return !people_.empty(); }
+  bool hasPeople() const { return people_live_; }
   /// The highest speed of a perceived character this tick.
   double maxPersonSpeed() const { return max_person_speed_; }
   /// The highest object speed in the world, so threat queries know how far to reach.
@@ -93,7 +93,9 @@ class WorldView {
   std::unordered_map<std::string, std::size_t> index_;
   std::unique_ptr<SpatialIndex> index_all_, index_occluders_, index_people_;
   double max_object_speed_ = 0.0;
-  // R27: rebuilt at the start of every tick from the characters, in their order.
+  // R27: refreshed at the start of every tick from the characters, in their order; live
+  // during the tick only.
+  bool people_live_ = false;
   std::vector<ObjectState> people_;
   std::vector<std::uint32_t> people_serials_;
   double max_person_speed_ = 0.0;

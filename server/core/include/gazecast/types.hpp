@@ -45,6 +45,8 @@ struct ObjectState {
 inline constexpr std::size_t kMaxIdBytes = 128;
 /// The characters an id may use besides letters and digits.
 inline constexpr std::string_view kIdPunctuation = "._-:";
+/// True for an id as defined above (not empty).
+bool isId(std::string_view id);
 
 inline constexpr double kMaxEyeHeightM = 10.0;  ///< BodyPose::eye_height_m limit
 inline constexpr double kMaxIpdM = 0.2;         ///< BodyPose::ipd_m limit
