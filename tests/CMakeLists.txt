@@ -44,6 +44,7 @@ gazecast_test_tier(gazecast_unit_tests unit
 gazecast_test_tier(gazecast_scenario_tests scenario
   scenario/columns_test.cpp
   scenario/conversation_test.cpp
+  scenario/action_test.cpp
   scenario/lifelike_test.cpp
   scenario/people_test.cpp
   scenario/perception_test.cpp

@@ -51,6 +51,9 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(std::size_t{1024}, std::size_t{1} << 30));
   cli.add_option("--profiles-dir", profiles_dir,
                  "directory of profile JSON files, loaded as presets");
+  std::string actions_dir;
+  cli.add_option("--actions-dir", actions_dir,
+                 "directory of action template JSON files (R33), defined in every world");
   cli.add_option("--world-id", world_id, "id of the start-up world")->capture_default_str();
   cli.add_option("--world-scene", world_scene,
                  "scene file of the start-up world (default: the columns scene)");
@@ -74,6 +77,15 @@ int main(int argc, char** argv) {
       std::cerr << "gazecast-server: " << *e << "\n";
       return 2;
     }
+  }
+
+  if (!actions_dir.empty()) {
+    auto loaded = gazecast::loadActionsDir(actions_dir);
+    if (auto* e = std::get_if<std::string>(&loaded)) {
+      std::cerr << "gazecast-server: " << *e << "\n";
+      return 2;
+    }
+    options.service.actions = std::get<std::vector<gazecast::ActionTemplate>>(std::move(loaded));
   }
 
   // Signals are taken by sigwait below, so block them before any thread starts.

@@ -8,6 +8,7 @@ add_library(gazecast_core
   src/fixation.cpp
   src/attention_manager.cpp
   src/conversation.cpp
+  src/action.cpp
   src/controllers.cpp
   src/peripheral_controllers.cpp
   src/perception.cpp

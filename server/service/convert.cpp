@@ -6,6 +6,7 @@
 #include <google/protobuf/reflection.h>
 
 #include <algorithm>
+#include <cmath>
 
 namespace gazecast::convert {
 
@@ -192,10 +193,15 @@ Status toCore(const pb::ControllerSpec& in, ControllerSpec& out, const std::stri
     case pb::CONTROLLER_KIND_TAG:
       out.kind = ControllerKind::kTag;
       break;
+    case pb::CONTROLLER_KIND_REACT:
+      out.kind = ControllerKind::kReact;
+      break;
     default:
-      return Status::invalid(where + ": kind must be INTEREST, MOVING, PATH or TAG");
+      return Status::invalid(where + ": kind must be INTEREST, MOVING, PATH, TAG or REACT");
   }
   out.tag_name = in.tag_name();
+  out.action = in.action_id();
+  if (in.has_within_m()) out.within_m = in.within_m();
   if (in.overrides().has_traits() || in.overrides().has_look_rules()) {
     return Status::invalid(where +
                            ": overrides: traits and look_rules belong to a character's profile");
@@ -344,6 +350,10 @@ pb::Reason toProto(Reason reason) {
       return pb::REASON_PREEMPTED;
     case Reason::kConversationEnded:
       return pb::REASON_CONVERSATION_ENDED;
+    case Reason::kActionEnded:
+      return pb::REASON_ACTION_ENDED;
+    case Reason::kActionStopped:
+      return pb::REASON_ACTION_STOPPED;
   }
   return pb::REASON_UNSPECIFIED;
 }
@@ -368,6 +378,14 @@ pb::EventKind toProto(EventKind kind) {
       return pb::EVENT_KIND_MONITOR_REMOVED;
     case EventKind::kCancelled:
       return pb::EVENT_KIND_CANCELLED;
+    case EventKind::kActionStarted:
+      return pb::EVENT_KIND_ACTION_STARTED;
+    case EventKind::kPeriodStarted:
+      return pb::EVENT_KIND_PERIOD_STARTED;
+    case EventKind::kActionEnded:
+      return pb::EVENT_KIND_ACTION_ENDED;
+    case EventKind::kActionCancelled:
+      return pb::EVENT_KIND_ACTION_CANCELLED;
   }
   return pb::EVENT_KIND_UNSPECIFIED;
 }
@@ -452,6 +470,81 @@ void toProto(const Event& e, pb::RequestEvent* out) {
   out->set_reason(toProto(e.reason));
   if (e.kind == EventKind::kLockBusy) out->set_holder_request_id(e.holder);
   out->set_duplicate_submission(e.duplicate);
+  out->set_action_id(e.action);
+  out->set_period(e.period);
+}
+
+// R33: the template as sent; checkActionTemplate (in the core) judges it.
+Status toCore(const pb::ActionTemplate& in, ActionTemplate& out) {
+  out.name = in.name();
+  out.targets.assign(in.targets().begin(), in.targets().end());
+  if (in.has_duration_s()) out.duration_s = in.duration_s();
+  for (int i = 0; i < in.periods_size(); ++i) {
+    const pb::ActionPeriod& p = in.periods(i);
+    ActionPeriod period;
+    period.name = p.name();
+    if (p.has_at_s()) period.at_s = p.at_s();
+    period.keep_head_still = p.keep_head_still();
+    for (int j = 0; j < p.requests_size(); ++j) {
+      const pb::ActionRequest& r = p.requests(j);
+      const std::string where =
+          "action.periods[" + std::to_string(i) + "].requests[" + std::to_string(j) + "]";
+      ActionRequest request;
+      switch (r.kind()) {
+        case pb::ACTION_REQUEST_KIND_UNSPECIFIED:
+        case pb::ACTION_REQUEST_KIND_IMMEDIATE:
+          request.kind = ActionRequest::Kind::kImmediate;
+          break;
+        case pb::ACTION_REQUEST_KIND_MONITOR:
+          request.kind = ActionRequest::Kind::kMonitor;
+          break;
+        case pb::ACTION_REQUEST_KIND_PURGE:
+          request.kind = ActionRequest::Kind::kPurge;
+          break;
+        default:
+          return Status::invalid(where + ".kind: " + std::to_string(r.kind()) +
+                                 " is not an ActionRequestKind");
+      }
+      request.target = r.target();
+      if (Status s = toCore(r.glance(), request.glance, where + ".glance"); !s.ok()) return s;
+      request.keep_head_still = r.keep_head_still();
+      if (r.has_interval_s()) request.interval_s = r.interval_s();
+      if (r.has_max_times()) request.max_times = r.max_times();
+      if (r.has_min_distance_m()) request.min_distance_m = r.min_distance_m();
+      request.priority = r.priority();
+      if (r.has_length_s()) request.length_s = r.length_s();
+      period.requests.push_back(std::move(request));
+    }
+    out.periods.push_back(std::move(period));
+  }
+  return {};
+}
+
+void toProto(const ActionTemplate& in, pb::ActionTemplate* out) {
+  out->set_name(in.name);
+  for (const auto& t : in.targets) out->add_targets(t);
+  if (in.duration_s) out->set_duration_s(*in.duration_s);
+  for (const ActionPeriod& p : in.periods) {
+    pb::ActionPeriod* period = out->add_periods();
+    period->set_name(p.name);
+    if (p.at_s) period->set_at_s(*p.at_s);
+    period->set_keep_head_still(p.keep_head_still);
+    for (const ActionRequest& r : p.requests) {
+      pb::ActionRequest* request = period->add_requests();
+      request->set_kind(r.kind == ActionRequest::Kind::kMonitor ? pb::ACTION_REQUEST_KIND_MONITOR
+                        : r.kind == ActionRequest::Kind::kPurge
+                            ? pb::ACTION_REQUEST_KIND_PURGE
+                            : pb::ACTION_REQUEST_KIND_IMMEDIATE);
+      request->set_target(r.target);
+      request->set_glance(toProto(r.glance));
+      request->set_keep_head_still(r.keep_head_still);
+      request->set_interval_s(r.interval_s);
+      if (r.max_times) request->set_max_times(*r.max_times);
+      if (std::isfinite(r.min_distance_m)) request->set_min_distance_m(r.min_distance_m);
+      request->set_priority(r.priority);
+      if (r.length_s) request->set_length_s(*r.length_s);
+    }
+  }
 }
 
 void toProto(const AwarenessChange& a, pb::AwarenessChange* out) {

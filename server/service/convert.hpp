@@ -69,6 +69,13 @@ Converted<cmd::Purge> toCommand(const pb::PurgeRequest& in);
 Converted<cmd::StartConversation> toCommand(const pb::StartConversationRequest& in);
 Converted<cmd::SetSpeaker> toCommand(const pb::SetSpeakerRequest& in);
 Converted<cmd::EndConversation> toCommand(const pb::EndConversationRequest& in);
+Converted<cmd::DefineAction> toCommand(const pb::DefineActionRequest& in);
+Converted<cmd::StartAction> toCommand(const pb::StartActionRequest& in);
+Converted<cmd::AdvanceAction> toCommand(const pb::AdvanceActionRequest& in);
+Converted<cmd::StopAction> toCommand(const pb::StopActionRequest& in);
+/// R33: an action template, both ways (the core checks it).
+Status toCore(const pb::ActionTemplate& in, ActionTemplate& out);
+void toProto(const ActionTemplate& in, pb::ActionTemplate* out);
 
 /// A command as the call that applies it (ImmediateRequest for cmd::Immediate, ...): its
 /// RPC's name and request message.

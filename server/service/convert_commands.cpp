@@ -65,6 +65,11 @@ void toProto(const ControllerSpec& in, pb::ControllerSpec* out) {
     case ControllerKind::kTag:
       out->set_kind(pb::CONTROLLER_KIND_TAG);
       break;
+    case ControllerKind::kReact:
+      out->set_kind(pb::CONTROLLER_KIND_REACT);
+      out->set_action_id(in.action);
+      out->set_within_m(in.within_m);
+      break;
   }
   out->set_tag_name(in.tag_name);
   toProto(in.overrides, out->mutable_overrides());
@@ -197,6 +202,36 @@ Converted<cmd::EndConversation> toCommand(const pb::EndConversationRequest& in) 
   return cmd::EndConversation{in.conversation_id()};
 }
 
+Converted<cmd::DefineAction> toCommand(const pb::DefineActionRequest& in) {
+  cmd::DefineAction c;
+  if (Status s = toCore(in.action(), c.action); !s.ok()) return s;
+  return c;
+}
+
+Converted<cmd::StartAction> toCommand(const pb::StartActionRequest& in) {
+  cmd::StartAction c;
+  c.character = in.character_id();
+  c.action = in.action_id();
+  c.requester = in.requester();
+  // A map arrives in no particular order: sorted by name, so equal calls are equal commands.
+  for (const auto& [name, target] : in.bindings()) {
+    Target t;
+    if (Status s = toCore(target, t, "bindings['" + name.substr(0, 40) + "']"); !s.ok()) return s;
+    c.bindings.emplace_back(name, std::move(t));
+  }
+  std::sort(c.bindings.begin(), c.bindings.end(),
+            [](const auto& a, const auto& b) { return a.first < b.first; });
+  return c;
+}
+
+Converted<cmd::AdvanceAction> toCommand(const pb::AdvanceActionRequest& in) {
+  return cmd::AdvanceAction{in.character_id(), in.action_id()};
+}
+
+Converted<cmd::StopAction> toCommand(const pb::StopActionRequest& in) {
+  return cmd::StopAction{in.character_id(), in.action_id()};
+}
+
 Converted<cmd::Purge> toCommand(const pb::PurgeRequest& in) {
   cmd::Purge c{in.character_id(), {}};
   c.filter.purger = in.purger();
@@ -308,6 +343,32 @@ Call toCall(const Command& command, const std::string& world_id) {
           m.set_world_id(world_id);
           m.set_conversation_id(c.conversation);
           return call("EndConversation", std::move(m));
+        } else if constexpr (std::is_same_v<T, cmd::DefineAction>) {
+          pb::DefineActionRequest m;
+          m.set_world_id(world_id);
+          toProto(c.action, m.mutable_action());
+          return call("DefineAction", std::move(m));
+        } else if constexpr (std::is_same_v<T, cmd::StartAction>) {
+          pb::StartActionRequest m;
+          m.set_world_id(world_id);
+          m.set_character_id(c.character);
+          m.set_action_id(c.action);
+          m.set_requester(c.requester);
+          for (const auto& [name, target] : c.bindings)
+            toProto(target, &(*m.mutable_bindings())[name]);
+          return call("StartAction", std::move(m));
+        } else if constexpr (std::is_same_v<T, cmd::AdvanceAction>) {
+          pb::AdvanceActionRequest m;
+          m.set_world_id(world_id);
+          m.set_character_id(c.character);
+          m.set_action_id(c.action);
+          return call("AdvanceAction", std::move(m));
+        } else if constexpr (std::is_same_v<T, cmd::StopAction>) {
+          pb::StopActionRequest m;
+          m.set_world_id(world_id);
+          m.set_character_id(c.character);
+          m.set_action_id(c.action);
+          return call("StopAction", std::move(m));
         } else {
           static_assert(std::is_same_v<T, cmd::Purge>);
           pb::PurgeRequest m;

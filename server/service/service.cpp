@@ -66,6 +66,10 @@ GazecastService::GazecastService(boost::asio::io_context& io, ServiceOptions opt
   serve(&GazecastService::handleStartConversation);
   serve(&GazecastService::handleSetSpeaker);
   serve(&GazecastService::handleEndConversation);
+  serve(&GazecastService::handleDefineAction);
+  serve(&GazecastService::handleStartAction);
+  serve(&GazecastService::handleAdvanceAction);
+  serve(&GazecastService::handleStopAction);
   serve(&GazecastService::handleStep);
   MarkMethodRawCallback(
       methodIndex(pb::StreamSnapshotsRequest::descriptor()),
@@ -191,7 +195,16 @@ std::variant<std::pair<std::string, HostedWorld>, grpc::Status> GazecastService:
   std::string token = fixed_token.empty() ? newToken() : fixed_token;
   auto created = registry_.create(request.world_id(), request.seed(), tick_hz, clock, token);
   if (auto* refused = std::get_if<Status>(&created)) return *refused;
-  return std::pair(std::move(token), std::get<HostedWorld>(std::move(created)));
+  HostedWorld world = std::get<HostedWorld>(std::move(created));
+  if (!options_.actions.empty()) {
+    // R33: --actions-dir's templates, defined before any call reaches the world (its strand
+    // runs work in order). They were checked when the server loaded them.
+    world.host->post([host = world.host, &actions = options_.actions] {
+      for (const ActionTemplate& action : actions)
+        (void)host->world().apply(cmd::DefineAction{action});
+    });
+  }
+  return std::pair(std::move(token), std::move(world));
 }
 
 void GazecastService::handleCreateWorld(
@@ -293,6 +306,14 @@ void GazecastService::handleGetWorld(Call<pb::GetWorldRequest, pb::GetWorldRespo
       for (const auto& member : conversation.members) c->add_members(member);
       c->set_speaker(conversation.speaker);
     }
+    for (const auto& action : world.actions()) {  // R33
+      auto* a = response.add_actions();
+      a->set_character_id(action.character);
+      a->set_action_id(action.action);
+      a->set_period(action.period);
+      a->set_requester(action.requester);
+    }
+    for (const auto& name : world.actionNames()) response.add_action_names(name);
     return Status::OK;
   });
 }
@@ -420,7 +441,7 @@ void GazecastService::handlePurge(Call<pb::PurgeRequest, pb::PurgeResponse>& cal
 }
 
 template <typename Request, typename Response>
-void GazecastService::conversationCall(Call<Request, Response>& call) {
+void GazecastService::tickCall(Call<Request, Response>& call) {
   applyCommand(
       call, call.request.world_id(), convert::toCommand(call.request),
       [&call](const CommandResult& r, WorldHost&) { call.response.set_applies_at_tick(r.tick); });
@@ -428,16 +449,39 @@ void GazecastService::conversationCall(Call<Request, Response>& call) {
 
 void GazecastService::handleStartConversation(
     Call<pb::StartConversationRequest, pb::StartConversationResponse>& call) {
-  conversationCall(call);
+  tickCall(call);
 }
 
 void GazecastService::handleSetSpeaker(Call<pb::SetSpeakerRequest, pb::SetSpeakerResponse>& call) {
-  conversationCall(call);
+  tickCall(call);
 }
 
 void GazecastService::handleEndConversation(
     Call<pb::EndConversationRequest, pb::EndConversationResponse>& call) {
-  conversationCall(call);
+  tickCall(call);
+}
+
+void GazecastService::handleDefineAction(
+    Call<pb::DefineActionRequest, pb::DefineActionResponse>& call) {
+  applyCommand(call, call.request.world_id(), convert::toCommand(call.request),
+               [&call](const CommandResult& r, WorldHost&) {
+                 call.response.set_applies_at_tick(r.tick);
+                 call.response.set_replaced(std::get<DefineActionResult>(r.value).replaced);
+               });
+}
+
+void GazecastService::handleStartAction(
+    Call<pb::StartActionRequest, pb::StartActionResponse>& call) {
+  tickCall(call);
+}
+
+void GazecastService::handleAdvanceAction(
+    Call<pb::AdvanceActionRequest, pb::AdvanceActionResponse>& call) {
+  tickCall(call);
+}
+
+void GazecastService::handleStopAction(Call<pb::StopActionRequest, pb::StopActionResponse>& call) {
+  tickCall(call);
 }
 
 void GazecastService::handleStep(Call<pb::StepRequest, pb::StepResponse>& call) {

@@ -15,6 +15,7 @@
 #include <memory>
 #include <string>
 #include <variant>
+#include <vector>
 
 namespace gazecast::service {
 
@@ -26,6 +27,7 @@ struct ServiceOptions {
   std::size_t max_reply_bytes = 16 << 20;  ///< the largest reply (the server's message limit)
   CheckpointOptions checkpoints;           ///< --checkpoint-dir, --checkpoint-interval-s
   std::map<std::string, Profile> presets;  ///< extra presets by name (from profile files)
+  std::vector<ActionTemplate> actions;     ///< R33: defined in every new world (--actions-dir)
   std::shared_ptr<Metrics> metrics = std::make_shared<Metrics>();
 };
 
@@ -65,13 +67,18 @@ class GazecastService final : public pb::Gazecast::Service {
   void handleImmediate(Call<pb::ImmediateRequest, pb::ImmediateResponse>& call);
   void handleMonitor(Call<pb::MonitorRequest, pb::MonitorResponse>& call);
   void handlePurge(Call<pb::PurgeRequest, pb::PurgeResponse>& call);
-  /// R29: the three conversation calls, each answered with the tick it applies in.
+  /// Calls answered with the tick they apply in (conversations R29, actions R33).
   template <typename Request, typename Response>
-  void conversationCall(Call<Request, Response>& call);
+  void tickCall(Call<Request, Response>& call);
   void handleStartConversation(
       Call<pb::StartConversationRequest, pb::StartConversationResponse>& call);
   void handleSetSpeaker(Call<pb::SetSpeakerRequest, pb::SetSpeakerResponse>& call);
   void handleEndConversation(Call<pb::EndConversationRequest, pb::EndConversationResponse>& call);
+  // R33: actions.
+  void handleDefineAction(Call<pb::DefineActionRequest, pb::DefineActionResponse>& call);
+  void handleStartAction(Call<pb::StartActionRequest, pb::StartActionResponse>& call);
+  void handleAdvanceAction(Call<pb::AdvanceActionRequest, pb::AdvanceActionResponse>& call);
+  void handleStopAction(Call<pb::StopActionRequest, pb::StopActionResponse>& call);
   void handleStep(Call<pb::StepRequest, pb::StepResponse>& call);
   // The streaming ones, whose reactors parse each message they read.
   grpc::ServerReadReactor<grpc::ByteBuffer>* handleStreamSnapshots(

@@ -76,6 +76,7 @@ int main(int argc, char** argv) {
   std::string plot_path;
   bool summary_only = false;
   bool paper = false;
+  std::string actions_dir;
   app.add_option("scene", scene_path, "Scene file (JSON, see scenes/README.md)")->required();
   CLI::Option* seed_option = app.add_option("--seed", seed, "World seed (overrides the scene's)")
                                  ->check(nonNegativeInteger());
@@ -93,6 +94,8 @@ int main(int argc, char** argv) {
   app.add_flag("--paper", paper,
                "Every character with the paper's eyes (the paper preset over its profile: "
                "blinks, fixational movements and the other lifelike rules off)");
+  app.add_option("--actions-dir", actions_dir,
+                 "Directory of action template JSON files (R33), defined before the scene's own");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -105,7 +108,17 @@ int main(int argc, char** argv) {
     printError(error->message);
     return error->kind == gazecast::SceneFileError::Kind::kIo ? kExitIo : kExitUsage;
   }
-  const gazecast::Scene& scene = std::get<gazecast::Scene>(loaded);
+  gazecast::Scene& scene = std::get<gazecast::Scene>(loaded);
+  if (!actions_dir.empty()) {
+    auto actions = gazecast::loadActionsDir(actions_dir);
+    if (const auto* error = std::get_if<std::string>(&actions)) {
+      printError(*error);
+      return kExitUsage;
+    }
+    // Defined first, so a scene's action of the same name replaces the directory's.
+    auto& list = std::get<std::vector<gazecast::ActionTemplate>>(actions);
+    scene.actions.insert(scene.actions.begin(), list.begin(), list.end());
+  }
 
   gazecast::RunOptions options;
   if (seed_option->count() > 0) options.seed = seed;

@@ -95,6 +95,8 @@ OrderedJson eventToJson(const Event& event, double tick_hz) {
   if (event.reason != Reason::kNone) j["reason"] = std::string(toString(event.reason));
   if (event.kind == EventKind::kLockBusy) j["holder"] = event.holder;
   if (event.duplicate) j["duplicate"] = true;
+  if (!event.action.empty()) j["action"] = event.action;  // R33
+  if (!event.period.empty()) j["period"] = event.period;
   return j;
 }
 

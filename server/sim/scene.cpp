@@ -2,14 +2,19 @@
 #include "scene_json.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <cerrno>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
+#include <fstream>
 #include <initializer_list>
 #include <limits>
+#include <map>
 #include <set>
+#include <sstream>
 #include <utility>
 
 namespace gazecast {
@@ -93,7 +98,9 @@ Target parseTarget(const Node& node) {
 }
 
 Glance parseGlance(const Node& node) {
-  const std::string s = node.string();
+  std::string s = node.string();
+  std::transform(s.begin(), s.end(), s.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::toupper(c)); });
   if (s == "GLANCE") return Glance::kGlance;
   if (s == "GAZE") return Glance::kGaze;
   if (s == "DONT_CARE") return Glance::kDontCare;
@@ -163,7 +170,8 @@ double parseOverride(const Node& node, const std::string& name) {
 }
 
 std::vector<ControllerSpec> parseControllers(const Node& node) {
-  const std::initializer_list<std::string_view> kKinds = {"interest", "moving", "path", "tag"};
+  const std::initializer_list<std::string_view> kKinds = {"interest", "moving", "path", "tag",
+                                                          "react"};
   std::vector<ControllerSpec> out;
   for (const Node& entry : node.elements()) {
     if (!entry.json().is_object() || entry.json().size() != 1) {
@@ -177,18 +185,30 @@ std::vector<ControllerSpec> parseControllers(const Node& node) {
     if (!body.json().is_object()) body.failType("an object");
     for (const auto& [key, value] : body.json().items()) {
       const Node field = *body.find(key);
+      const bool react = spec.kind == ControllerKind::kReact;
       if (key == "name" && spec.kind == ControllerKind::kTag) {
         spec.tag_name = field.nonEmptyString();
+      } else if (react && key == "tag") {  // R34: {"tag", "action", "within_m"}
+        spec.tag_name = field.nonEmptyString();
+      } else if (react && key == "action") {
+        spec.action = field.nonEmptyString();
+      } else if (react && key == "within_m") {
+        spec.within_m = field.numberAbove(0.0);
+        if (spec.within_m > kMaxReactDistanceM) field.fail("must be at most 1000");
       } else {
         spec.overrides.emplace_back(key, parseOverride(field, key));
       }
     }
     if (spec.kind == ControllerKind::kTag && spec.tag_name.empty())
       body.fail("missing key \"name\"");
+    if (spec.kind == ControllerKind::kReact && spec.tag_name.empty())
+      body.fail("missing key \"tag\"");
+    if (spec.kind == ControllerKind::kReact && spec.action.empty())
+      body.fail("missing key \"action\"");
     for (const ControllerSpec& earlier : out) {
       if (earlier.name() == spec.name()) {
-        entry.fail(spec.kind == ControllerKind::kTag
-                       ? "duplicate tag controller " + inQuotes(spec.tag_name)
+        entry.fail(spec.kind == ControllerKind::kTag || spec.kind == ControllerKind::kReact
+                       ? "duplicate " + kind + " controller " + inQuotes(spec.tag_name)
                        : "duplicate controller " + inQuotes(kind));
       }
     }
@@ -368,19 +388,161 @@ Command parseConversationStep(std::string_view action, const Node& body,
   return cmd::EndConversation{body.get("conversation").nonEmptyString()};
 }
 
+// R33: {"immediate" | "monitor" | "purge": {...}} on one of `targets`.
+ActionRequest parseActionRequest(const Node& node, const std::vector<std::string>& targets) {
+  if (!node.json().is_object() || node.json().size() != 1)
+    node.failType("an object with one key (\"immediate\", \"monitor\" or \"purge\")");
+  node.requireObject({"immediate", "monitor", "purge"});
+  const std::string_view kind = node.oneOf({"immediate", "monitor", "purge"});
+  const Node body = node.get(kind);
+  ActionRequest r;
+  if (kind == "purge") {
+    r.kind = ActionRequest::Kind::kPurge;
+    body.requireObject({"target"});
+  } else if (kind == "monitor") {
+    r.kind = ActionRequest::Kind::kMonitor;
+    body.requireObject({"target", "glance", "keep_head_still", "interval_s", "max_times",
+                        "min_distance_m", "length_s"});
+  } else {
+    body.requireObject(
+        {"target", "glance", "keep_head_still", "min_distance_m", "priority", "length_s"});
+  }
+  if (std::optional<Node> target = body.find("target")) {
+    r.target = target->nonEmptyString();
+    if (std::find(targets.begin(), targets.end(), r.target) == targets.end())
+      target->fail("unknown target " + inQuotes(r.target) + " (not in the action's \"targets\")");
+  } else if (kind != "purge") {
+    body.fail("missing key \"target\"");
+  }
+  if (std::optional<Node> glance = body.find("glance")) r.glance = parseGlance(*glance);
+  r.keep_head_still = optionalBool(body, "keep_head_still", false);
+  if (std::optional<Node> interval = body.find("interval_s"))
+    r.interval_s = interval->numberAtLeast(0.0);
+  if (std::optional<Node> max_times = body.find("max_times"))
+    r.max_times = max_times->intIn(1, kMaxMonitorTimes);
+  r.min_distance_m = optionalNumber(body, "min_distance_m", r.min_distance_m);
+  if (std::optional<Node> priority = body.find("priority"))
+    r.priority = priority->intIn(-kMaxPriority, kMaxPriority);
+  if (std::optional<Node> length = body.find("length_s")) {
+    r.length_s = length->numberAbove(0.0);
+    if (*r.length_s > kMaxLookLengthS) length->fail("must be at most 3600");
+  }
+  return r;
+}
+
+// R33: {"name", "targets", "periods": [{"name", "at_s", "keep_head_still", "requests"}],
+// "duration_s"}; what the core would refuse is named here by its JSON pointer.
+ActionTemplate parseActionTemplate(const Node& node) {
+  node.requireObject({"name", "targets", "periods", "duration_s"});
+  ActionTemplate t;
+  t.name = node.get("name").nonEmptyString();
+  if (std::optional<Node> targets = node.find("targets")) {
+    for (const Node& target : targets->elements()) {
+      std::string name = target.nonEmptyString();
+      if (std::find(t.targets.begin(), t.targets.end(), name) != t.targets.end())
+        target.fail("target " + inQuotes(name) + " listed twice");
+      t.targets.push_back(std::move(name));
+    }
+  }
+  std::optional<double> last_at;
+  for (const Node& period_node : node.get("periods").elements()) {
+    period_node.requireObject({"name", "at_s", "keep_head_still", "requests"});
+    ActionPeriod p;
+    p.name = period_node.get("name").nonEmptyString();
+    for (const ActionPeriod& earlier : t.periods) {
+      if (earlier.name == p.name) period_node.get("name").fail("period name used twice");
+    }
+    if (std::optional<Node> at = period_node.find("at_s")) {
+      p.at_s = at->numberIn(0.0, kMaxActionTimeS);
+      if (last_at && *p.at_s < *last_at)
+        at->fail("before the period before it (periods are listed in the order they start)");
+      last_at = p.at_s;
+    }
+    p.keep_head_still = optionalBool(period_node, "keep_head_still", false);
+    if (std::optional<Node> requests = period_node.find("requests")) {
+      for (const Node& r : requests->elements())
+        p.requests.push_back(parseActionRequest(r, t.targets));
+    }
+    t.periods.push_back(std::move(p));
+  }
+  if (std::optional<Node> duration = node.find("duration_s")) {
+    t.duration_s = duration->numberAbove(0.0);
+    if (*t.duration_s > kMaxActionTimeS) duration->fail("must be at most 3600");
+    if (last_at && *t.duration_s < *last_at) duration->fail("ends before the last period starts");
+  }
+  if (Status s = checkActionTemplate(t); !s.ok()) node.fail(s.message());
+  return t;
+}
+
+// R33: "bindings": {"cup": "can", "companion": {"character": "ann"}}: a name is an object's
+// or, when a character has it, the character's; an object spells out any target.
+std::vector<std::pair<std::string, Target>> parseBindings(const Node& node,
+                                                          const std::set<std::string>& characters) {
+  std::vector<std::pair<std::string, Target>> bindings;
+  if (!node.json().is_object()) node.failType("an object of target name -> target");
+  for (const auto& [name, value] : node.json().items()) {
+    const Node binding = *node.find(name);
+    if (binding.json().is_string()) {
+      std::string id = binding.nonEmptyString();
+      bindings.emplace_back(name, characters.contains(id) ? Target::character(std::move(id))
+                                                          : Target::object(std::move(id)));
+    } else {
+      bindings.emplace_back(name, parseTarget(binding));
+    }
+  }
+  return bindings;
+}
+
+// R33: start_action {"action", "requester", "bindings"}; advance_action and stop_action
+// {"action"} or the action's name alone. "action_id" is taken for "action".
+Command parseActionStep(std::string_view kind, const Node& body, const std::string& character,
+                        const std::set<std::string>& characters) {
+  if (kind == "define_action") return cmd::DefineAction{parseActionTemplate(body)};
+  const auto nameOf = [](const Node& n) {
+    n.requireObject({"action", "action_id", "requester", "bindings"});
+    const std::string_view key = n.oneOf({"action", "action_id"});
+    return n.get(key).nonEmptyString();
+  };
+  if (kind == "start_action") {
+    body.requireObject({"action", "action_id", "requester", "bindings"});
+    cmd::StartAction c;
+    c.character = character;
+    c.action = nameOf(body);
+    if (std::optional<Node> requester = body.find("requester"))
+      c.requester = requester->nonEmptyString();
+    if (std::optional<Node> bindings = body.find("bindings"))
+      c.bindings = parseBindings(*bindings, characters);
+    return c;
+  }
+  std::string name;
+  if (body.json().is_string()) {
+    name = body.nonEmptyString();
+  } else {
+    body.requireObject({"action", "action_id"});
+    name = nameOf(body);
+  }
+  if (kind == "advance_action") return cmd::AdvanceAction{character, name};
+  return cmd::StopAction{character, name};
+}
+
 ScriptStep parseStep(const Node& node, std::size_t index, const std::set<std::string>& characters) {
   const std::initializer_list<std::string_view> kActions = {
-      "immediate", "monitor",         "purge",        "set_object",  "remove_object",
-      "set_body",  "set_controllers", "conversation", "set_speaker", "end_conversation"};
+      "immediate",     "monitor",         "purge",          "set_object",  "remove_object",
+      "set_body",      "set_controllers", "conversation",   "set_speaker", "end_conversation",
+      "define_action", "start_action",    "advance_action", "stop_action"};
   node.requireObject({"at_s", "character", "immediate", "monitor", "purge", "set_object",
                       "remove_object", "set_body", "set_controllers", "conversation", "set_speaker",
-                      "end_conversation"});
+                      "end_conversation", "define_action", "start_action", "advance_action",
+                      "stop_action"});
   ScriptStep step;
   step.file_index = index;
   step.at_s = node.get("at_s").numberAtLeast(0.0);
   const std::string_view action = node.oneOf(kActions);
   const Node body = node.get(action);
-  const bool needs_character = action == "immediate" || action == "monitor" || action == "purge";
+  const bool acts =
+      action == "start_action" || action == "advance_action" || action == "stop_action";
+  const bool needs_character =
+      action == "immediate" || action == "monitor" || action == "purge" || acts;
   std::string character;
   if (needs_character) {
     character = knownCharacter(node.get("character"), characters);
@@ -407,6 +569,8 @@ ScriptStep parseStep(const Node& node, std::size_t index, const std::set<std::st
     body.requireObject({"character", "controllers"});
     step.command = cmd::SetControllers{knownCharacter(body.get("character"), characters),
                                        parseControllers(body.get("controllers"))};
+  } else if (acts || action == "define_action") {
+    step.command = parseActionStep(action, body, character, characters);
   } else {
     step.command = parseConversationStep(action, body, characters);
   }
@@ -414,7 +578,8 @@ ScriptStep parseStep(const Node& node, std::size_t index, const std::set<std::st
 }
 
 Scene parseRoot(const Node& root) {
-  root.requireObject({"seed", "tick_hz", "duration_s", "objects", "characters", "script"});
+  root.requireObject(
+      {"seed", "tick_hz", "duration_s", "actions", "objects", "characters", "script"});
   Scene scene;
   if (std::optional<Node> seed = root.find("seed")) scene.world.seed = seed->unsignedInteger();
   if (std::optional<Node> hz = root.find("tick_hz")) {
@@ -424,6 +589,17 @@ Scene parseRoot(const Node& root) {
   if (std::optional<Node> duration = root.find("duration_s")) {
     if (duration->number() <= 0.0) duration->fail("must be > 0");
     scene.duration_s = duration->numberIn(0.0, kSceneMaxDurationS);
+  }
+
+  if (std::optional<Node> actions = root.find("actions")) {  // R33
+    for (const Node& node : actions->elements()) {
+      ActionTemplate action = parseActionTemplate(node);
+      for (const ActionTemplate& earlier : scene.actions) {
+        if (earlier.name == action.name)
+          node.get("name").fail("duplicate action " + inQuotes(action.name));
+      }
+      scene.actions.push_back(std::move(action));
+    }
   }
 
   std::set<std::string> object_ids;
@@ -504,8 +680,61 @@ std::string stepPlace(const Scene& scene, const ScriptStep& step) {
   return scene.source + ": /script/" + std::to_string(step.file_index);
 }
 
+std::variant<std::vector<ActionTemplate>, std::string> parseActionTemplates(
+    std::string_view json_text, std::string_view source_name) {
+  const std::string source(source_name);
+  std::variant<Json, std::string> document = parseStrict(json_text, source);
+  if (auto* error = std::get_if<std::string>(&document)) return std::move(*error);
+  try {
+    const Node root(std::get<Json>(document), "");
+    std::vector<ActionTemplate> list;
+    if (root.json().is_array()) {
+      for (const Node& node : root.elements()) list.push_back(parseActionTemplate(node));
+    } else {
+      list.push_back(parseActionTemplate(root));
+    }
+    return list;
+  } catch (const Failure& failure) {
+    return source + ": " + (failure.pointer.empty() ? "/" : failure.pointer) + ": " +
+           failure.problem;
+  }
+}
+
+std::variant<std::vector<ActionTemplate>, std::string> loadActionsDir(
+    const std::string& directory) {
+  std::error_code error;
+  std::vector<std::filesystem::path> files;
+  for (const auto& entry : std::filesystem::directory_iterator(directory, error)) {
+    if (entry.path().extension() == ".json") files.push_back(entry.path());
+  }
+  if (error) return "actions directory '" + directory + "': " + error.message();
+  std::sort(files.begin(), files.end());
+  std::vector<ActionTemplate> all;
+  std::map<std::string, std::string> defined_in;
+  for (const auto& path : files) {
+    std::ifstream in(path, std::ios::binary);
+    std::ostringstream text;
+    text << in.rdbuf();
+    if (!in && !in.eof()) return path.string() + ": cannot read";
+    auto parsed = parseActionTemplates(text.str(), path.string());
+    if (auto* e = std::get_if<std::string>(&parsed)) return std::move(*e);
+    for (ActionTemplate& action : std::get<std::vector<ActionTemplate>>(parsed)) {
+      const auto [it, fresh] = defined_in.emplace(action.name, path.string());
+      if (!fresh)
+        return path.string() + ": action " + inQuotes(action.name) + " is also defined in " +
+               it->second;
+      all.push_back(std::move(action));
+    }
+  }
+  return all;
+}
+
 std::vector<PlacedCommand> setupCommands(const Scene& scene) {
   std::vector<PlacedCommand> out;
+  for (std::size_t i = 0; i < scene.actions.size(); ++i) {  // R33: before the react controllers
+    out.push_back(
+        {scene.source + ": /actions/" + std::to_string(i), cmd::DefineAction{scene.actions[i]}});
+  }
   for (std::size_t i = 0; i < scene.objects.size(); ++i) {
     out.push_back({scene.source + ": /objects/" + std::to_string(i),
                    cmd::Snapshot::upserting(scene.objects[i])});

@@ -4,6 +4,7 @@
 /// scenes/README.md; the parser is strict (unknown keys, wrong types, out-of-range numbers
 /// and dangling references are errors that name the JSON pointer of the offending value).
 
+#include "gazecast/action.hpp"
 #include "gazecast/command.hpp"
 #include "gazecast/profile.hpp"
 #include "gazecast/types.hpp"
@@ -38,7 +39,8 @@ struct ScriptStep {
 struct Scene {
   std::string source;  ///< the name errors and warnings cite (usually the file path)
   WorldDef world;
-  double duration_s = 30.0;  ///< [Limit: > 0]
+  double duration_s = 30.0;             ///< [Limit: > 0]
+  std::vector<ActionTemplate> actions;  ///< R33: defined before anything else
   std::vector<ObjectState> objects;
   std::vector<CharacterDef> characters;
   std::vector<ScriptStep> script;  ///< sorted by (at_s, file_index)
@@ -58,6 +60,15 @@ struct SceneFileError {
 /// Reads and parses a scene file; errors cite the path as given.
 std::variant<Scene, SceneFileError> loadSceneFile(const std::string& path);
 
+/// R33: action templates from JSON text: one template object, or an array of them (the
+/// format of a scene's "actions"). Errors as parseScene's.
+std::variant<std::vector<ActionTemplate>, std::string> parseActionTemplates(
+    std::string_view json_text, std::string_view source_name);
+
+/// R33: every *.json file of `directory`, in name order, as parseActionTemplates reads it;
+/// a name defined twice is an error naming both files.
+std::variant<std::vector<ActionTemplate>, std::string> loadActionsDir(const std::string& directory);
+
 /// The place a script step came from, for messages: "SOURCE: /script/N".
 std::string stepPlace(const Scene& scene, const ScriptStep& step);
 
@@ -67,8 +78,8 @@ struct PlacedCommand {
   Command command;
 };
 
-/// The commands that build the scene's world before its first tick: one delta Snapshot per
-/// object, then one AddCharacter per character, in file order.
+/// The commands that build the scene's world before its first tick: one DefineAction per
+/// action, one delta Snapshot per object, then one AddCharacter per character, in file order.
 std::vector<PlacedCommand> setupCommands(const Scene& scene);
 
 }  // namespace gazecast

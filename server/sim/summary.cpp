@@ -15,7 +15,7 @@ constexpr double kHeadCentredDeg = 5.0;
 // The per-source and per-kind arrays of CharacterSummary are indexed by these enums.
 static_assert(static_cast<std::size_t>(Source::kPeripheral) + 1 ==
               std::tuple_size_v<decltype(CharacterSummary::seconds_per_source)>);
-static_assert(static_cast<std::size_t>(EventKind::kCancelled) + 1 ==
+static_assert(static_cast<std::size_t>(EventKind::kActionCancelled) + 1 ==
               std::tuple_size_v<decltype(CharacterSummary::events_per_kind)>);
 
 std::string targetName(const Frame& frame) {

@@ -29,11 +29,11 @@ struct CharacterSummary {
   std::vector<std::pair<std::string, int>> looks_per_target;
   /// Seconds of frames per source channel, in Source order (immediate .. peripheral).
   std::array<double, 4> seconds_per_source{};
-  LookLengths looks, glances, gazes;     ///< looks with a focus; a look cut by the end counts
-  std::array<int, 9> events_per_kind{};  ///< in EventKind order
-  double head_centred_fraction = 0.0;    ///< frames with |head yaw| < 5 deg
-  double gaze_pitch_mean_deg = 0.0;      ///< world pitch of gaze_dir
-  double gaze_pitch_sd_deg = 0.0;        ///< population standard deviation
+  LookLengths looks, glances, gazes;      ///< looks with a focus; a look cut by the end counts
+  std::array<int, 13> events_per_kind{};  ///< in EventKind order
+  double head_centred_fraction = 0.0;     ///< frames with |head yaw| < 5 deg
+  double gaze_pitch_mean_deg = 0.0;       ///< world pitch of gaze_dir
+  double gaze_pitch_sd_deg = 0.0;         ///< population standard deviation
 };
 
 /// Accumulates StepResults; characters keep the order they first appear in.
@@ -58,7 +58,7 @@ class Summary {
     std::int64_t frames = 0;
     std::map<std::uint64_t, Look> looks;  // by look_seq
     std::array<std::int64_t, 4> frames_per_source{};
-    std::array<int, 9> events_per_kind{};
+    std::array<int, 13> events_per_kind{};
     std::int64_t head_centred_frames = 0;
     // Welford's running mean and sum of squared deviations of the gaze pitch.
     double pitch_mean_deg = 0.0;

@@ -184,8 +184,29 @@ TEST(ShippedScenesTest, EveryRequestGetsExactlyOneTerminalEvent) {
       }
     }
     std::map<std::pair<std::string, std::string>, std::vector<Event>> by_request;
+    // R33: an action's own events, by (character, action): ACTION_STARTED first, exactly one
+    // terminal (ACTION_ENDED or ACTION_CANCELLED) last.
+    std::map<std::pair<std::string, std::string>, std::vector<EventKind>> by_action;
     for (const auto& s : r.steps) {
-      for (const auto& e : s.events) by_request[{e.character, e.request}].push_back(e);
+      for (const auto& e : s.events) {
+        if (!e.action.empty()) {
+          by_action[{e.character, e.action}].push_back(e.kind);
+          continue;
+        }
+        // An action's monitors are told apart by their removal.
+        if (e.kind == EventKind::kMonitorRemoved) monitors.insert({e.character, e.request});
+        by_request[{e.character, e.request}].push_back(e);
+      }
+    }
+    for (const auto& [key, kinds] : by_action) {
+      int terminals = 0;
+      for (EventKind k : kinds)
+        terminals += k == EventKind::kActionEnded || k == EventKind::kActionCancelled;
+      EXPECT_EQ(kinds.front(), EventKind::kActionStarted) << key.second;
+      EXPECT_EQ(terminals, 1) << key.second;
+      EXPECT_TRUE(kinds.back() == EventKind::kActionEnded ||
+                  kinds.back() == EventKind::kActionCancelled)
+          << key.second;
     }
     for (const auto& [key, events] : by_request) {
       if (events.front().reason == Reason::kUnknownRequest) continue;  // a purge's answer
@@ -264,7 +285,7 @@ TEST(DeterminismTest, GoldenStateHashOfLongColumnsRun) {
   EXPECT_NE(other.back(), first.back());
   std::uint64_t folded = 0xCBF29CE484222325ULL;
   for (std::uint64_t h : first) folded = (folded ^ h) * 0x100000001B3ULL;
-  EXPECT_EQ(folded, 0x9bf891e7c638a7ceULL) << std::hex << "0x" << folded;
+  EXPECT_EQ(folded, 0x57943adb1a40ba13ULL) << std::hex << "0x" << folded;
 }
 
 // The output format stays what it was: the JSON lines of the same long run, hashed. (The

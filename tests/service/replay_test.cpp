@@ -61,6 +61,19 @@ class ReplayTest : public ServiceTest {
       pb::EndConversationResponse r;
       unary(&pb::Gazecast::Stub::EndConversation,
             dynamic_cast<const pb::EndConversationRequest&>(m), &r);
+    } else if (call.rpc == "DefineAction") {
+      pb::DefineActionResponse r;
+      unary(&pb::Gazecast::Stub::DefineAction, dynamic_cast<const pb::DefineActionRequest&>(m), &r);
+    } else if (call.rpc == "StartAction") {
+      pb::StartActionResponse r;
+      unary(&pb::Gazecast::Stub::StartAction, dynamic_cast<const pb::StartActionRequest&>(m), &r);
+    } else if (call.rpc == "AdvanceAction") {
+      pb::AdvanceActionResponse r;
+      unary(&pb::Gazecast::Stub::AdvanceAction, dynamic_cast<const pb::AdvanceActionRequest&>(m),
+            &r);
+    } else if (call.rpc == "StopAction") {
+      pb::StopActionResponse r;
+      unary(&pb::Gazecast::Stub::StopAction, dynamic_cast<const pb::StopActionRequest&>(m), &r);
     } else if (call.rpc == "Step") {
       pb::StepResponse r;
       unary(&pb::Gazecast::Stub::Step, dynamic_cast<const pb::StepRequest&>(m), &r);

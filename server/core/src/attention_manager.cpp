@@ -131,7 +131,7 @@ Reason AttentionManager::checkRequest(const Request& request, const WorldView& v
       view.occluded(eye, *point, view.find(request.target.object_id))) {
     return Reason::kOccluded;
   }
-  if (request.keep_head_still) {
+  if (request.keep_head_still || head_holds_ > 0) {  // R33: a period may hold the head
     const double from_gaze = geom::angleBetweenDeg(motor_.gazeDirection(body_), *point - eye);
     const auto from_head = motor_.targetRelativeToHead(body_, *point);
     if (from_gaze > profile_.eye_only_range_deg ||
@@ -192,7 +192,7 @@ void AttentionManager::startLook(Source source, const Request& request, bool fro
   look.request_id = request.id;
   look.requester = request.requester;
   look.target = request.target;
-  look.keep_head_still = request.keep_head_still;
+  look.keep_head_still = request.keep_head_still || head_holds_ > 0;
   // R11: keep the preferred pitch with its probability (object targets only).
   look.keep_preferred_pitch =
       request.target.kind == TargetKind::kObject && rng_.bernoulli(profile_.p_keep_preferred_pitch);
@@ -321,6 +321,7 @@ void AttentionManager::markAwareOf(const Target& target, const WorldView& view,
 
 void AttentionManager::forget(std::uint32_t serial, const std::string& id, const Emitter& emit) {
   captured_.erase(serial);
+  reacted_.erase(serial);
   const auto it = aware_index_.find(serial);
   if (it == aware_index_.end()) return;
   // R19: what leaves the world leaves the list (which keeps its joining order).
@@ -468,6 +469,32 @@ void AttentionManager::endRequestsOf(const std::string& requester, Reason reason
     } else {
       ++i;
     }
+  }
+}
+
+int AttentionManager::removeMonitorsOf(const std::string& requester, const Target* target,
+                                       Reason reason, const Emitter& emit) {
+  int removed = 0;
+  for (std::size_t i = 0; i < monitors_.size();) {
+    const Request& r = monitors_[i].request;
+    if (r.requester == requester && (target == nullptr || r.target == *target)) {
+      removeMonitor(i, reason, emit);
+      ++removed;
+    } else {
+      ++i;
+    }
+  }
+  return removed;
+}
+
+void AttentionManager::holdHead(bool hold) {
+  if (!hold) {
+    head_holds_ = std::max(0, head_holds_ - 1);
+    return;
+  }
+  if (head_holds_++ == 0 && look_) {
+    motor_.holdHead();
+    look_->keep_head_still = true;
   }
 }
 
@@ -651,6 +678,7 @@ void AttentionManager::step(const WorldView& view, const Emitter& emit, Frame& f
   if (!look_) chooseNext(view, emit);
   fillFrame(view, frame);
   findCollisions(view, frame);
+  findReactions(view, frame);
 }
 
 void AttentionManager::fillFrame(const WorldView& view, Frame& frame) const {

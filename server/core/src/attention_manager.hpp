@@ -78,6 +78,28 @@ class AttentionManager {
   void endRequestsOf(const std::string& requester, Reason reason, const Emitter& emit);
   /// Every live request gets CANCELLED with the reason (R15).
   void cancelAll(Reason reason, const Emitter& emit);
+  /// A request of this id is waiting, looked at or monitored.
+  bool hasLive(const std::string& request_id) const { return isLive(request_id); }
+  /// The requester's monitors (on `target` only, when given) go with MONITOR_REMOVED and
+  /// the reason; returns how many.
+  int removeMonitorsOf(const std::string& requester, const Target* target, Reason reason,
+                       const Emitter& emit);
+  /// R33: while any hold lasts, every look keeps the head and shoulders still (R9 refuses
+  /// those that need them); taking the first hold stops them where they are.
+  void holdHead(bool hold);
+  int headHolds() const { return head_holds_; }
+
+  /// R34: a react controller found its object within reach on a collision course this
+  /// tick. The world starts the action and then calls markReacted, so one object starts
+  /// it once.
+  struct Reaction {
+    std::string controller;  ///< the controller's name, the action's requester
+    std::string action;
+    Target target;
+    std::uint32_t serial = 0;
+  };
+  const std::vector<Reaction>& reactions() const { return reactions_; }
+  void markReacted(std::uint32_t serial) { reacted_.insert(serial); }
 
   /// One tick: motion, arrival, R5 checks, perception (R16-R18), arbitration, awareness,
   /// collision courses, and the frame.
@@ -164,6 +186,7 @@ class AttentionManager {
   void submitPeripheralImmediate(const Imminent& imminent, const WorldView& view,
                                  const Emitter& emit);
   void findCollisions(const WorldView& view, Frame& frame) const;
+  void findReactions(const WorldView& view, const Frame& frame);
   /// The target's object, or its character when this one perceives characters (R27).
   void markAwareOf(const Target& target, const WorldView& view, const Emitter& emit);
   /// R19: an object or character that leaves the world leaves the awareness list.
@@ -201,8 +224,11 @@ class AttentionManager {
   std::unordered_set<std::uint32_t> captured_;  // R18: objects a controller already took up
   // Numbers the controllers' request ids, "CONTROLLER:OBJECT:monitor|immediate:N".
   std::uint64_t peripheral_requests_ = 0;
-  std::vector<std::uint32_t> candidates_;  // scratch: this tick's perceived objects
-  double threat_radius_m_ = 0.0;           // this tick's threat lane, around the eyes
+  int head_holds_ = 0;                         // R33: keep-head-still periods under way
+  std::unordered_set<std::uint32_t> reacted_;  // R34: objects that started a react action
+  std::vector<Reaction> reactions_;            // R34: this tick's, for the world
+  std::vector<std::uint32_t> candidates_;      // scratch: this tick's perceived objects
+  double threat_radius_m_ = 0.0;               // this tick's threat lane, around the eyes
 };
 
 }  // namespace gazecast

@@ -16,13 +16,15 @@ std::string_view toString(ControllerKind kind) {
       return "path";
     case ControllerKind::kTag:
       return "tag";
+    case ControllerKind::kReact:
+      return "react";
   }
   return "?";
 }
 
 std::optional<ControllerKind> controllerKindNamed(std::string_view name) {
   for (const auto kind : {ControllerKind::kInterest, ControllerKind::kMoving, ControllerKind::kPath,
-                          ControllerKind::kTag}) {
+                          ControllerKind::kTag, ControllerKind::kReact}) {
     if (toString(kind) == name) return kind;
   }
   return std::nullopt;
@@ -30,20 +32,26 @@ std::optional<ControllerKind> controllerKindNamed(std::string_view name) {
 
 std::string ControllerSpec::name() const {
   if (kind == ControllerKind::kTag) return "tag:" + tag_name;
+  if (kind == ControllerKind::kReact) return "react:" + tag_name;
   return std::string(toString(kind));
 }
 
 std::vector<ControllerSpec> defaultControllers() {
-  return {{ControllerKind::kInterest, {}, {}},
-          {ControllerKind::kMoving, {}, {}},
-          {ControllerKind::kPath, {}, {}}};
+  return {ControllerSpec(ControllerKind::kInterest), ControllerSpec(ControllerKind::kMoving),
+          ControllerSpec(ControllerKind::kPath)};
 }
 
 std::optional<std::string> validateControllers(const std::vector<ControllerSpec>& controllers) {
   std::set<std::string> names;
   for (const auto& c : controllers) {
-    if (c.kind == ControllerKind::kTag && c.tag_name.empty()) {
-      return "controller 'tag': a tag name is required";
+    const bool tagged = c.kind == ControllerKind::kTag || c.kind == ControllerKind::kReact;
+    if (tagged && c.tag_name.empty()) {
+      return "controller '" + std::string(toString(c.kind)) + "': a tag name is required";
+    }
+    if (c.kind == ControllerKind::kReact) {
+      if (c.action.empty()) return "controller '" + c.name() + "': an action is required";
+      if (!(c.within_m > 0.0 && c.within_m <= kMaxReactDistanceM))
+        return "controller '" + c.name() + "': within_m must be in (0, 1000]";
     }
     if (!names.insert(c.name()).second) return "controller '" + c.name() + "' is listed twice";
     Profile scratch;

@@ -44,6 +44,9 @@ class GazeMotor {
   static constexpr double kEyeSpeedLimitDegS = 700.0 * 0.995;
 
   /// R12: plans how head and shoulders take part in a new look and starts the saccade.
+  /// R33: the head and shoulders stop where they are for the rest of the look; the eyes
+  /// carry on alone.
+  void holdHead() { mode_ = HeadMode::kHold; }
   void beginLook(const BodyPose& body, const Vec3& target, bool keep_head_still,
                  const Profile& profile);
   /// R13, R14: advances every joint by dt toward the (possibly moving) target.

@@ -41,6 +41,7 @@ bool AttentionManager::selects(const Controller& c, const ObjectState& object) c
     case ControllerKind::kPath:
       return c.corridor && c.corridor->matches(object);
     case ControllerKind::kTag:
+    case ControllerKind::kReact:  // R34: first of all a tag controller
       return tagValue(object, c.spec.tag_name) >= 0.0;
   }
   return false;
@@ -165,9 +166,9 @@ void AttentionManager::perceive(const WorldView& view, const Emitter& emit) {
       if (best.object == nullptr || ttc_s < best.ttc_s) best = {&object, ttc_s, imminent_by};
     } else if (capture) {
       // R18: a monitor with its probability (a tag's value scales it), else awareness only.
-      const double tag = requesting->spec.kind == ControllerKind::kTag
-                             ? tagValue(object, requesting->spec.tag_name)
-                             : 1.0;
+      const bool tagged = requesting->spec.kind == ControllerKind::kTag ||
+                          requesting->spec.kind == ControllerKind::kReact;
+      const double tag = tagged ? tagValue(object, requesting->spec.tag_name) : 1.0;
       if (rng_.bernoulli(requesting->params.p_monitor_peripheral * tag)) {
         submitPeripheralMonitor(*requesting, object, view, emit);
       }
@@ -198,6 +199,23 @@ void AttentionManager::findCollisions(const WorldView& view, Frame& frame) const
   std::stable_sort(
       frame.collisions.begin(), frame.collisions.end(),
       [](const CollisionCourse& a, const CollisionCourse& b) { return a.ttc_s < b.ttc_s; });
+}
+
+// R34: a react controller's tagged object, aware and on a collision course (this tick's
+// collisions), within within_m of the body: the world starts the controller's action on it.
+void AttentionManager::findReactions(const WorldView& view, const Frame& frame) {
+  reactions_.clear();
+  for (const Controller& c : controllers_) {
+    if (c.spec.kind != ControllerKind::kReact) continue;
+    for (const CollisionCourse& course : frame.collisions) {
+      const ObjectState* object = view.findPerceived(course.object);
+      if (object == nullptr || tagValue(*object, c.spec.tag_name) < 0.0) continue;
+      const std::uint32_t serial = view.serialOf(*object);
+      if (reacted_.contains(serial)) continue;
+      if (timeToContact(body_, *object).distance_m > c.spec.within_m) continue;
+      reactions_.push_back({c.name, c.spec.action, targetOf(*object, view), serial});
+    }
+  }
 }
 
 }  // namespace gazecast

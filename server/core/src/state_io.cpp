@@ -10,14 +10,16 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <set>
 
 namespace gazecast {
 namespace {
 
 constexpr char kMagic[4] = {'G', 'Z', 'C', 'W'};
-// 2: the lifelike parameters (R20-R25); 3: R21-R25 state; 4: R27 presence, R29-R30
-constexpr std::uint32_t kFormatVersion = 4;
+// 2: the lifelike parameters (R20-R25); 3: R21-R25 state; 4: R27 presence, R29-R30;
+// 5: R33-R34 actions
+constexpr std::uint32_t kFormatVersion = 5;
 // A clock no world reaches (2^40 ticks: 35 years at 1000 Hz), so tick arithmetic never
 // overflows.
 constexpr std::int64_t kMaxRestoredTick = std::int64_t{1} << 40;
@@ -123,7 +125,11 @@ void AttentionManager::transfer(A& a) {
   std::sort(captured.begin(), captured.end());
   transfer(a, captured);
   transfer(a, peripheral_requests_);
+  std::vector<std::uint32_t> reacted(reacted_.begin(), reacted_.end());
+  std::sort(reacted.begin(), reacted.end());
+  fields(a, head_holds_, reacted);
   if constexpr (A::kReads) {
+    reacted_ = {reacted.begin(), reacted.end()};
     // What derives from the rest: controllers' parameters, the awareness index.
     setControllers(specs);
     aware_index_.clear();
@@ -171,6 +177,7 @@ std::optional<std::string> AttentionManager::restoredError(std::int64_t next_tic
   if (auto e = failed(checkId("lock holder", lock_holder_, true))) return e;
   if (auto e = failed(checkId("lock requester", lock_requester_, true))) return e;
   if (std::abs(lock_priority_) > kMaxPriority) return failed(Status::invalid("lock priority"));
+  if (head_holds_ < 0) return failed(Status::invalid("head holds out of range"));
   for (const AwareEntry& a : awareness_) {
     if (auto e = failed(checkId("aware object id", a.object_id))) return e;
     if (!std::isfinite(a.last_seen_t)) return failed(Status::invalid("awareness out of range"));
@@ -239,6 +246,12 @@ void Conversation::transfer(A& a) {
   }
 }
 
+template <typename A>
+void ActionRun::transfer(A& a) {
+  fields(a, character_, requester_, request_requester_, action_, bound_, start_tick_,
+         periods_started_, advances_, holding_head_, requests_, last_period_looks_);
+}
+
 // The payload: the definition, the clock, the objects, the characters, pending output.
 template <typename A>
 void transferWorld(A& a, World::Impl& w) {
@@ -270,6 +283,15 @@ void transferWorld(A& a, World::Impl& w) {
   } else {
     for (Conversation& c : w.conversations) c.transfer(a);
   }
+  // R33: templates in name order, then the actions under way.
+  std::vector<ActionTemplate> templates;
+  for (const auto& [name, action] : w.action_templates) templates.push_back(action);
+  transfer(a, templates);
+  if constexpr (A::kReads) {
+    w.action_templates.clear();
+    for (ActionTemplate& t : templates) w.action_templates.emplace(t.name, std::move(t));
+  }
+  sequence(a, w.actions, [&](ActionRun& run) { run.transfer(a); });
 }
 
 std::uint64_t checksum64(std::string_view bytes) { return fnv1a64(bytes); }
@@ -360,6 +382,31 @@ std::variant<World, Status> World::restore(std::string_view bytes) {
           return w.character_index.contains(m) && in_conversation.insert(m).second;
         });
     if (!well_formed) return Status::invalid("saved world: a conversation is malformed");
+  }
+  // R33: well-formed templates and runs, one run of a name per character, head holds that
+  // match the runs holding them.
+  for (const auto& [name, action] : w.action_templates) {
+    if (Status s = checkActionTemplate(action); !s.ok() || name != action.name)
+      return Status::invalid("saved world: a malformed action template");
+  }
+  std::map<std::string, int> holds;
+  std::set<std::pair<std::string, std::string>> runs;
+  for (const ActionRun& run : w.actions) {
+    if (auto e = run.restoredError(w.next_tick)) return Status::invalid("saved world: " + *e);
+    if (!w.character_index.contains(run.character()) ||
+        !runs.emplace(run.character(), run.name()).second) {
+      return Status::invalid("saved world: an action of an unknown character, or twice");
+    }
+    const std::string period = run.currentPeriod();
+    if (!period.empty()) {
+      for (const ActionPeriod& p : run.definition().periods)
+        holds[run.character()] += p.name == period && p.keep_head_still;
+    }
+  }
+  for (const AttentionManager& c : w.characters) {
+    const auto it = holds.find(c.id());
+    if (c.headHolds() != (it == holds.end() ? 0 : it->second))
+      return Status::invalid("saved world: character '" + c.id() + "': head holds out of step");
   }
   w.rebuildIdIndex();
   w.spatial_dirty = true;

@@ -82,9 +82,10 @@ constexpr Glance enumLast(Glance) { return Glance::kGaze; }
 constexpr Source enumLast(Source) { return Source::kPeripheral; }
 constexpr LookClass enumLast(LookClass) { return LookClass::kGaze; }
 constexpr Phase enumLast(Phase) { return Phase::kFixating; }
-constexpr EventKind enumLast(EventKind) { return EventKind::kCancelled; }
-constexpr Reason enumLast(Reason) { return Reason::kConversationEnded; }
-constexpr ControllerKind enumLast(ControllerKind) { return ControllerKind::kTag; }
+constexpr EventKind enumLast(EventKind) { return EventKind::kActionCancelled; }
+constexpr Reason enumLast(Reason) { return Reason::kActionStopped; }
+constexpr ControllerKind enumLast(ControllerKind) { return ControllerKind::kReact; }
+constexpr ActionRequest::Kind enumLast(ActionRequest::Kind) { return ActionRequest::Kind::kPurge; }
 constexpr PurgeFilter::By enumLast(PurgeFilter::By) { return PurgeFilter::By::kTarget; }
 constexpr LookRule::Match enumLast(LookRule::Match) { return LookRule::Match::kId; }
 
@@ -216,13 +217,29 @@ void transfer(A& a, ObjectState& o) {
 
 template <typename A>
 void transfer(A& a, ControllerSpec& c) {
-  fields(a, c.kind, c.tag_name, c.overrides);
+  fields(a, c.kind, c.tag_name, c.overrides, c.action, c.within_m);
 }
 
 template <typename A>
 void transfer(A& a, Event& e) {
   fields(a, e.tick, e.t, e.character, e.request, e.requester, e.kind, e.reason, e.holder,
-         e.duplicate);
+         e.duplicate, e.action, e.period);
+}
+
+template <typename A>
+void transfer(A& a, ActionRequest& r) {
+  fields(a, r.kind, r.target, r.glance, r.keep_head_still, r.interval_s, r.max_times,
+         r.min_distance_m, r.priority, r.length_s);
+}
+
+template <typename A>
+void transfer(A& a, ActionPeriod& p) {
+  fields(a, p.name, p.at_s, p.keep_head_still, p.requests);
+}
+
+template <typename A>
+void transfer(A& a, ActionTemplate& t) {
+  fields(a, t.name, t.targets, t.periods, t.duration_s);
 }
 
 template <typename A>

@@ -88,6 +88,14 @@ std::string_view toString(EventKind k) {
       return "MONITOR_REMOVED";
     case EventKind::kCancelled:
       return "CANCELLED";
+    case EventKind::kActionStarted:
+      return "ACTION_STARTED";
+    case EventKind::kPeriodStarted:
+      return "PERIOD_STARTED";
+    case EventKind::kActionEnded:
+      return "ACTION_ENDED";
+    case EventKind::kActionCancelled:
+      return "ACTION_CANCELLED";
   }
   return "?";
 }
@@ -124,6 +132,10 @@ std::string_view toString(Reason r) {
       return "PREEMPTED";
     case Reason::kConversationEnded:
       return "CONVERSATION_ENDED";
+    case Reason::kActionEnded:
+      return "ACTION_ENDED";
+    case Reason::kActionStopped:
+      return "ACTION_STOPPED";
     case Reason::kWorldDeleted:
       return "WORLD_DELETED";
   }

@@ -228,6 +228,24 @@ std::vector<World::ConversationInfo> World::conversations() const {
   return list;
 }
 
+std::vector<World::ActionInfo> World::actions() const {
+  std::vector<ActionInfo> list;
+  for (const auto& a : impl_->actions)
+    list.push_back({a.character(), a.name(), a.currentPeriod(), a.requester()});
+  return list;
+}
+
+std::vector<std::string> World::actionNames() const {
+  std::vector<std::string> names;
+  for (const auto& [name, action] : impl_->action_templates) names.push_back(name);
+  return names;
+}
+
+const ActionTemplate* World::findActionTemplate(const std::string& name) const {
+  const auto it = impl_->action_templates.find(name);
+  return it == impl_->action_templates.end() ? nullptr : &it->second;
+}
+
 std::vector<std::string> World::awareness(const std::string& character) const {
   const AttentionManager* c = impl_->find(character);
   return c == nullptr ? std::vector<std::string>{} : c->awareness();
@@ -253,9 +271,11 @@ const StepResult& World::step() {
   // R29: conversations ask for their members' next looks, which this tick then processes.
   for (auto& conversation : w.conversations)
     conversation.step(w.characters, w.character_index, w.view, emit);
+  w.stepActions(emit);  // R33: likewise the periods that begin now
   for (std::size_t i = 0; i < w.characters.size(); ++i) {
     w.characters[i].step(w.view, emit, r.frames[i]);
   }
+  w.startReactions(emit);  // R34
   w.updateMutualGaze(r);
   w.view.people_live_ = false;  // R27: stand-ins for this tick only, refreshed by the next
   // Dead reckoning to the next tick, so that what a client sets before a tick (a snapshot
@@ -277,6 +297,8 @@ StepResult World::end(Reason reason) {
   r.awareness.swap(w.pending_awareness);
   const Emitter emit{&r.events, &r.awareness, r.tick, r.t};
   for (auto& c : w.characters) c.cancelAll(reason, emit);
+  for (auto& action : w.actions) action.cancel(w.find(action.character()), reason, false, emit);
+  w.actions.clear();
   // R28: contact held to the end ends with the world.
   for (const auto& [a, b] : w.contacts) r.contacts.push_back({r.tick, r.t, a, b, false});
   w.contacts.clear();

@@ -176,6 +176,7 @@ class CommandApplier {
     if (auto e = validateProfile(profile)) return fail(Status::invalid(where + *e));
     const auto controllers = def.controllers.value_or(defaultControllers());
     if (Status s = checkControllers(controllers, def.id); !s.ok()) return fail(s);
+    if (Status s = checkReactActions(controllers, def.id); !s.ok()) return fail(s);
     for (const auto& object_id : def.aware_of) {
       if (w_.view.find(object_id) == nullptr) {
         return fail(Status::invalid(where + "aware_of names unknown object " + quoted(object_id)));
@@ -200,6 +201,7 @@ class CommandApplier {
     const std::size_t index = it->second;
     const std::uint32_t serial = w_.characters[index].personSerial();
     w_.characters[index].cancelAll(Reason::kCharacterRemoved, w_.betweenSteps());
+    w_.cancelActionsOf(c.character, Reason::kCharacterRemoved, w_.betweenSteps());  // R33
     w_.characters.erase(w_.characters.begin() + static_cast<std::ptrdiff_t>(index));
     w_.character_index.clear();
     for (std::size_t i = 0; i < w_.characters.size(); ++i) {
@@ -228,6 +230,7 @@ class CommandApplier {
     AttentionManager* character = w_.find(c.character);
     if (character == nullptr) return fail(notFound(c.character));
     if (Status s = checkControllers(c.controllers, c.character); !s.ok()) return fail(s);
+    if (Status s = checkReactActions(c.controllers, c.character); !s.ok()) return fail(s);
     character->setControllers(c.controllers);
     return done();
   }
@@ -346,6 +349,81 @@ class CommandApplier {
     return done();
   }
 
+  // R33: a new name, or a new definition of a known one (actions under way keep theirs).
+  CommandResult operator()(const cmd::DefineAction& c) {
+    if (Status s = checkActionTemplate(c.action); !s.ok()) return fail(s);
+    if (!w_.action_templates.contains(c.action.name) &&
+        w_.action_templates.size() >= kMaxActionTemplates) {
+      return fail(Status::exhausted("the world holds its limit of " +
+                                    std::to_string(kMaxActionTemplates) + " actions"));
+    }
+    const bool replaced = !w_.action_templates.insert_or_assign(c.action.name, c.action).second;
+    return done(DefineActionResult{replaced});
+  }
+
+  CommandResult operator()(const cmd::StartAction& c) {
+    AttentionManager* character = w_.find(c.character);
+    if (character == nullptr) return fail(notFound(c.character));
+    if (Status s = checkId("action name", c.action); !s.ok()) return fail(s);
+    const std::string where = characterPlace(c.character) + "action " + quoted(c.action) + ": ";
+    const auto it = w_.action_templates.find(c.action);
+    if (it == w_.action_templates.end())
+      return fail(Status::notFound(where + "no action of this name is defined"));
+    const ActionTemplate& action = it->second;
+    if (w_.findAction(c.character, c.action) != nullptr)
+      return fail(Status::alreadyExists(where + "already under way"));
+    if (Status s = checkId("requester", c.requester, true); !s.ok()) return fail(s.prefixed(where));
+    std::vector<std::optional<Target>> bound(action.targets.size());
+    for (const auto& [name, target] : c.bindings) {
+      const std::string place = where + "bindings: " + quoted(name) + ": ";
+      const auto at = std::find(action.targets.begin(), action.targets.end(), name);
+      if (at == action.targets.end())
+        return fail(
+            Status::invalid(place + "not a target of the action (" + targetList(action) + ")"));
+      std::optional<Target>& slot = bound[static_cast<std::size_t>(at - action.targets.begin())];
+      if (slot) return fail(Status::invalid(place + "bound twice"));
+      if (Status s = checkTarget(target, place); !s.ok()) return fail(s);
+      if (target.kind == TargetKind::kObject && w_.view.find(target.object_id) == nullptr)
+        return fail(Status::notFound(place + "object " + quoted(target.object_id) +
+                                     " is not in the world"));
+      if (target.kind == TargetKind::kCharacter) {
+        if (target.character_id == c.character)
+          return fail(Status::invalid(place + "a character cannot look at itself"));
+        if (w_.find(target.character_id) == nullptr)
+          return fail(notFound(target.character_id).prefixed(place));
+      }
+      slot = target;
+    }
+    std::vector<Target> targets;
+    for (std::size_t i = 0; i < bound.size(); ++i) {
+      if (!bound[i])
+        return fail(Status::invalid(where + "bindings: target " + quoted(action.targets[i]) +
+                                    " is not bound"));
+      targets.push_back(*bound[i]);
+    }
+    w_.startAction(c.character, action, c.requester, std::move(targets), w_.betweenSteps());
+    return done();
+  }
+
+  CommandResult operator()(const cmd::AdvanceAction& c) {
+    ActionRun* run = nullptr;
+    if (Status s = findRun(c.character, c.action, run); !s.ok()) return fail(s);
+    if (!run->canAdvance()) {
+      return fail(Status::invalid(characterPlace(c.character) + "action " + quoted(c.action) +
+                                  ": the advances before the next tick already end it"));
+    }
+    run->advance();
+    return done();
+  }
+
+  CommandResult operator()(const cmd::StopAction& c) {
+    ActionRun* run = nullptr;
+    if (Status s = findRun(c.character, c.action, run); !s.ok()) return fail(s);
+    run->cancel(w_.find(c.character), Reason::kActionStopped, true, w_.betweenSteps());
+    w_.actions.erase(w_.actions.begin() + (run - w_.actions.data()));
+    return done();
+  }
+
   CommandResult operator()(const cmd::Immediate& c) { return submit(c.character, c.request, true); }
   CommandResult operator()(const cmd::Monitor& c) { return submit(c.character, c.request, false); }
 
@@ -378,6 +456,40 @@ class CommandApplier {
     const Emitter emit = w_.betweenSteps();
     return done(immediate ? character->submitImmediate(request, w_.view, emit)
                           : character->submitMonitor(request, w_.view, emit));
+  }
+
+  Status findRun(const std::string& character, const std::string& action, ActionRun*& run) {
+    if (w_.find(character) == nullptr) return notFound(character);
+    if (Status s = checkId("action name", action); !s.ok()) return s;
+    run = w_.findAction(character, action);
+    if (run == nullptr) {
+      return Status::notFound(characterPlace(character) + "no action " + quoted(action) +
+                              " is under way");
+    }
+    return {};
+  }
+
+  // R34: a react controller names a defined action with a target to bind its object to.
+  Status checkReactActions(const std::vector<ControllerSpec>& list, const std::string& character) {
+    for (const ControllerSpec& c : list) {
+      if (c.kind != ControllerKind::kReact) continue;
+      const std::string where = characterPlace(character) + "controller " + quoted(c.name()) + ": ";
+      if (Status s = checkId("action name", c.action); !s.ok()) return s.prefixed(where);
+      const auto it = w_.action_templates.find(c.action);
+      if (it == w_.action_templates.end())
+        return Status::notFound(where + "action " + quoted(c.action) + " is not defined");
+      if (it->second.targets.empty())
+        return Status::invalid(where + "action " + quoted(c.action) + " has no target to bind");
+    }
+    return {};
+  }
+
+  static std::string targetList(const ActionTemplate& action) {
+    if (action.targets.empty()) return "it has none";
+    std::string list = "its targets: ";
+    for (std::size_t i = 0; i < action.targets.size(); ++i)
+      list += (i > 0 ? ", " : "") + action.targets[i];
+    return list;
   }
 
   static Status unknownConversation(const std::string& id) {

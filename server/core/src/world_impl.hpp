@@ -2,6 +2,7 @@
 // World's state, shared by world.cpp (stepping, reading, hashing) and world_commands.cpp
 // (checking and applying commands).
 
+#include "action.hpp"
 #include "attention_manager.hpp"
 #include "conversation.hpp"
 #include "world_view.hpp"
@@ -10,6 +11,7 @@
 
 #include <algorithm>
 #include <cstddef>
+#include <map>
 #include <string>
 #include <unordered_map>
 #include <vector>
@@ -33,6 +35,9 @@ struct World::Impl {
   bool people_stale = true;
   // R29: in order of starting.
   std::vector<Conversation> conversations;
+  // R33: the defined actions by name, and the actions under way in order of starting.
+  std::map<std::string, ActionTemplate> action_templates;
+  std::vector<ActionRun> actions;
   // R28: the pairs holding eye contact after the last tick (a < b), sorted.
   std::vector<std::pair<std::string, std::string>> contacts;
 
@@ -77,6 +82,24 @@ struct World::Impl {
   /// R29: a character left the world: its conversation goes on without it, or ends when
   /// fewer than two members remain.
   void leaveConversations(const std::string& character, const Emitter& emit);
+
+  ActionRun* findAction(const std::string& character, const std::string& name) {
+    const auto it = std::find_if(actions.begin(), actions.end(), [&](const ActionRun& a) {
+      return a.character() == character && a.name() == name;
+    });
+    return it == actions.end() ? nullptr : &*it;
+  }
+  /// R33: ACTION_STARTED now; its periods start from the next stepActions.
+  void startAction(const std::string& character, const ActionTemplate& action,
+                   const std::string& requester, std::vector<Target> bound, const Emitter& emit);
+  /// R33: each action's due periods start, and those that end go (before the characters
+  /// step, so this tick processes their requests).
+  void stepActions(const Emitter& emit);
+  /// R34: the actions the characters' react controllers asked for this tick start, and
+  /// their first periods with them.
+  void startReactions(const Emitter& emit);
+  /// R33: the character's actions are cancelled with the reason (it left the world).
+  void cancelActionsOf(const std::string& character, Reason reason, const Emitter& emit);
 
   /// R27: the characters as the others perceive them this tick, when any of them does.
   void refreshPeople();

@@ -113,8 +113,17 @@ struct Emitter {
 
   void event(const std::string& character, const std::string& request, const std::string& requester,
              EventKind kind, Reason reason = Reason::kNone, const std::string& holder = {}) const {
-    events->push_back({tick, t, character, request, requester, kind, reason, holder,
-                       reason == Reason::kDuplicateId});
+    events->push_back({tick,
+                       t,
+                       character,
+                       request,
+                       requester,
+                       kind,
+                       reason,
+                       holder,
+                       reason == Reason::kDuplicateId,
+                       {},
+                       {}});
   }
   void aware(const std::string& character, const std::string& object, bool is_aware) const {
     awareness->push_back({tick, t, character, object, is_aware});

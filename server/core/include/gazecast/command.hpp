@@ -4,6 +4,7 @@
 /// and range) and answers with a Status and, for some commands, a result. A command that
 /// fails changes nothing.
 
+#include "gazecast/action.hpp"
 #include "gazecast/controllers.hpp"
 #include "gazecast/profile.hpp"
 #include "gazecast/status.hpp"
@@ -150,6 +151,31 @@ struct EndConversation {
   std::string conversation;
 };
 
+/// R33: defines an action template in the world, or replaces the one of the same name
+/// (actions under way keep the definition they started with).
+struct DefineAction {
+  ActionTemplate action;
+};
+/// R33: starts a defined action on a character, every target bound exactly once (an object
+/// or a character of the world, a location or a direction). Its events go to `requester`
+/// (empty: "action:NAME"); one action of a name at a time per character.
+struct StartAction {
+  std::string character;
+  std::string action;
+  std::string requester;
+  std::vector<std::pair<std::string, Target>> bindings;  ///< target name -> target
+};
+/// R33: the action's next period starts at the next tick (after the last: the action ends).
+struct AdvanceAction {
+  std::string character;
+  std::string action;
+};
+/// R33: the action is cancelled (ACTION_CANCELLED, ACTION_STOPPED), its requests end.
+struct StopAction {
+  std::string character;
+  std::string action;
+};
+
 }  // namespace cmd
 
 inline constexpr std::size_t kMaxConversationMembers = 16;
@@ -159,7 +185,8 @@ inline constexpr std::size_t kMaxConversationIdBytes = kMaxIdBytes - 13;
 using Command =
     std::variant<cmd::AddCharacter, cmd::RemoveCharacter, cmd::SetProfile, cmd::SetControllers,
                  cmd::Snapshot, cmd::Immediate, cmd::Monitor, cmd::Purge, cmd::StartConversation,
-                 cmd::SetSpeaker, cmd::EndConversation>;
+                 cmd::SetSpeaker, cmd::EndConversation, cmd::DefineAction, cmd::StartAction,
+                 cmd::AdvanceAction, cmd::StopAction>;
 
 /// The answer to a submission (R3, R9): exactly one of these, at once.
 struct SubmitOutcome {
@@ -175,6 +202,9 @@ struct SnapshotResult {
 struct PurgeResult {
   int removed = 0;  ///< monitors removed
 };
+struct DefineActionResult {
+  bool replaced = false;  ///< a definition of the name existed (R33)
+};
 
 /// What World::apply returns: the status, the tick the command takes effect in, and the
 /// command's result when it has one and succeeded (Immediate, Monitor: SubmitOutcome;
@@ -182,7 +212,9 @@ struct PurgeResult {
 struct CommandResult {
   Status status;
   std::int64_t tick = 0;
-  std::variant<std::monostate, SubmitOutcome, SnapshotResult, PurgeResult, Profile> value;
+  std::variant<std::monostate, SubmitOutcome, SnapshotResult, PurgeResult, Profile,
+               DefineActionResult>
+      value;
 };
 
 }  // namespace gazecast

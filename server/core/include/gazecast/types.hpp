@@ -153,6 +153,11 @@ enum class EventKind : std::uint8_t {
   kSkipped,
   kMonitorRemoved,
   kCancelled,
+  // R33: an action's own events, to whoever started it.
+  kActionStarted,
+  kPeriodStarted,
+  kActionEnded,      ///< terminal: it ran to its end
+  kActionCancelled,  ///< terminal: stopped, its character removed, or its world ended
 };
 
 /// Why a request was refused, skipped, removed or ended.
@@ -173,6 +178,8 @@ enum class Reason : std::uint8_t {
   kWorldDeleted,       ///< CANCELLED: the world was deleted
   kPreempted,          ///< ENDED: a higher-priority immediate request took the lock (R31)
   kConversationEnded,  ///< ENDED, MONITOR_REMOVED: its conversation ended (R29)
+  kActionEnded,        ///< MONITOR_REMOVED: its action ended (R33)
+  kActionStopped,      ///< ENDED, MONITOR_REMOVED, ACTION_CANCELLED: StopAction (R33)
 };
 
 std::string_view toString(Source);
@@ -197,6 +204,9 @@ struct Event {
   /// A REJECTED (DUPLICATE_ID) answering a second submission that reused a live request's
   /// id: it ends that submission, not the live request of the same id.
   bool duplicate = false;
+  /// R33: the action of ACTION_STARTED, PERIOD_STARTED, ACTION_ENDED and ACTION_CANCELLED
+  /// (`request` is empty for them), and the period of PERIOD_STARTED.
+  std::string action, period;
 };
 
 /// An object joined or left a character's awareness list (R19).

@@ -123,6 +123,16 @@ class World {
     std::string speaker;  ///< empty: nobody speaks
   };
   std::vector<ConversationInfo> conversations() const;
+  /// R33: the actions under way, in the order they started.
+  struct ActionInfo {
+    std::string character, action;
+    std::string period;     ///< the period under way ("" before the first)
+    std::string requester;  ///< who hears its events
+  };
+  std::vector<ActionInfo> actions() const;
+  /// R33: the defined actions' names, sorted, and one definition (null: not defined).
+  std::vector<std::string> actionNames() const;
+  const ActionTemplate* findActionTemplate(const std::string& name) const;
 
  private:
   friend class CommandApplier;
