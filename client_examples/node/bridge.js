@@ -13,8 +13,12 @@
 //     (R32: "profile":{"traits":{"shyness":0.9}} sets a trait)
 //   {"type":"conversation","id":N,"action":"start|speaker|end","conversation":ID,
 //    "members":[...],"speaker":S}   (R29: StartConversation, SetSpeaker, EndConversation)
-// Bridge -> browser: "hello" (world, objects, characters), "state" (objects and bodies, a
-// few times a second), "tick" (frames, events, awareness), "reply" (to a request), "status".
+//   {"type":"action","id":N,"op":"start|advance|stop","character":C,"action":A,
+//    "target_name":T,"object":O,"bindings":{NAME:ID}}   (R33: StartAction with O bound to
+//    the target T and any others named in bindings, AdvanceAction, StopAction)
+// Bridge -> browser: "hello" (world, objects, characters, actions under way, action names),
+// "state" (the same, a few times a second), "tick" (frames, events, awareness), "reply" (to
+// a request), "status".
 
 import { createServer } from 'node:http';
 import { readFile, stat } from 'node:fs/promises';
@@ -39,7 +43,7 @@ const { values: options } = parseArgs({
     'state-hz': { type: 'string', default: '5' },
     requesters: {
       type: 'string',
-      default: 'viewer,menu,scene,navigation,interest,moving,path,conversation:viewer-chat',
+      default: 'viewer,menu,scene,navigation,interest,moving,path,conversation:viewer-chat,viewer-act',
     },
   },
 });
@@ -70,7 +74,10 @@ let upstream = 'connecting';
 
 async function readState() {
   const got = await gazecast.call('GetWorld', { world_id: world, include_state: true });
-  return { world: got.world, objects: got.objects, characters: got.characters };
+  return {
+    world: got.world, objects: got.objects, characters: got.characters,
+    actions: got.actions, action_names: got.action_names, // R33
+  };
 }
 
 function watch() {
@@ -78,6 +85,10 @@ function watch() {
   const requesters = options.requesters.split(',').filter(Boolean);
   readState()
     .then((state) => {
+      // R33: the looks of the actions defined by now (their requester is action:NAME).
+      for (const name of state.action_names ?? []) {
+        if (!requesters.includes(`action:${name}`)) requesters.push(`action:${name}`);
+      }
       hello = { type: 'hello', server: options.server, ...state };
       broadcast(hello);
       const stream = gazecast.watch({ world_id: world, requesters, rate_hz: rateHz });
@@ -159,6 +170,23 @@ const conversationCalls = {
   end: (m) => ['EndConversation', { world_id: world, conversation_id: m.conversation }],
 };
 
+// R33: the viewer's action controls. The action's own events go to 'viewer-act', which the
+// bridge watches; an id that is a character of the world binds that character (R26).
+const ACTION_REQUESTER = 'viewer-act';
+function actionTarget(id) {
+  const character = hello?.characters?.some((c) => c.character_id === id);
+  return character ? { character: { character_id: id } } : { object_id: id };
+}
+const actionCalls = {
+  start: (m) => {
+    const bindings = Object.fromEntries(Object.entries(m.bindings ?? {}).map(([name, id]) => [name, actionTarget(id)]));
+    if (m.target_name) bindings[m.target_name] = actionTarget(m.object);
+    return ['StartAction', { world_id: world, character_id: m.character, action_id: m.action, requester: ACTION_REQUESTER, bindings }];
+  },
+  advance: (m) => ['AdvanceAction', { world_id: world, character_id: m.character, action_id: m.action }],
+  stop: (m) => ['StopAction', { world_id: world, character_id: m.character, action_id: m.action }],
+};
+
 async function onBrowserMessage(ws, text) {
   let m;
   try {
@@ -182,6 +210,9 @@ async function onBrowserMessage(ws, text) {
     } else if (m.type === 'conversation' && conversationCalls[m.action]) {
       const [method, request] = conversationCalls[m.action](m);
       reply({ ok: true, kind: 'conversation', result: await gazecast.call(method, request) });
+    } else if (m.type === 'action' && actionCalls[m.op]) {
+      const [method, request] = actionCalls[m.op](m);
+      reply({ ok: true, kind: 'action', op: m.op, result: await gazecast.call(method, request) });
     } else {
       reply({ ok: false, error: `unknown message type '${m.type}' or kind '${m.kind}'` });
     }

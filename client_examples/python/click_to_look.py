@@ -18,12 +18,19 @@ Commands (an object is its number in the list or its id):
   talk ID ...          R29: a conversation of this character (speaking) and the others
   speaker ID           R29: a turn change ('-': nobody speaks)
   hush                 R29: end the conversation
+  define FILE.json     R33: define the action templates of a file (one, a list, or a
+                       scene's "actions")
+  act ACTION T=ID ...  R33: start a defined action on this character, each target T bound
+                       to ID (a character of the world, else an object: id or number)
+  advance ACTION       R33: start its next period now
+  stop ACTION          R33: cancel it
   now                  where the character looks at this moment
   character ID         select another character
   wait SEC             pause (for scripted use)
   help, quit
 """
 import argparse
+import json
 import math
 import sys
 import threading
@@ -31,11 +38,60 @@ import time
 
 import grpc
 
+from google.protobuf import json_format
+
 from gazecast_client import Client, describe_error, pb, short_name, types
 
 
 # R29: the menu's one conversation.
 CONVERSATION = "menu-chat"
+
+# R33: the keys of an action template file (the scene format), by level and request kind.
+TEMPLATE_KEYS = {"name", "targets", "periods", "duration_s"}
+PERIOD_KEYS = {"name", "at_s", "keep_head_still", "requests"}
+REQUEST_KEYS = {
+    "immediate": {"target", "glance", "keep_head_still", "min_distance_m", "priority", "length_s"},
+    "monitor": {"target", "glance", "keep_head_still", "interval_s", "max_times",
+                "min_distance_m", "length_s"},
+    "purge": {"target"},
+}
+
+
+def check_keys(where, value, allowed):
+    if not isinstance(value, dict):
+        raise ValueError(f"{where or '/'}: not an object")
+    unknown = sorted(set(value) - allowed)
+    if unknown:
+        raise ValueError(f"{where or '/'}: unknown key '{unknown[0]}'")
+
+
+def action_template(t, where):
+    """An ActionTemplate from the scene format's snake_case JSON (R33); `where` is its JSON
+    pointer, for the errors."""
+    check_keys(where, t, TEMPLATE_KEYS)
+    message = {k: t[k] for k in ("name", "targets", "duration_s") if k in t}
+    message["periods"] = []
+    for i, period in enumerate(t.get("periods", [])):
+        at = f"{where}/periods/{i}"
+        check_keys(at, period, PERIOD_KEYS)
+        p = {k: period[k] for k in ("name", "at_s", "keep_head_still") if k in period}
+        p["requests"] = []
+        for j, request in enumerate(period.get("requests", [])):
+            if not isinstance(request, dict) or len(request) != 1 or \
+                    next(iter(request)) not in REQUEST_KEYS:
+                raise ValueError(f"{at}/requests/{j}: not one of "
+                                 "{\"immediate\" | \"monitor\" | \"purge\": {...}}")
+            kind, body = next(iter(request.items()))
+            check_keys(f"{at}/requests/{j}/{kind}", body, REQUEST_KEYS[kind])
+            r = dict(body, kind="ACTION_REQUEST_KIND_" + kind.upper())
+            if "glance" in r:  # "gaze", "glance" or "dont_care", any case
+                r["glance"] = "GLANCE_" + str(r["glance"]).upper()
+            p["requests"].append(r)
+        message["periods"].append(p)
+    try:
+        return json_format.ParseDict(message, types.ActionTemplate())
+    except json_format.ParseError as error:
+        raise ValueError(f"{where or '/'}: {error}")
 
 
 class Menu:
@@ -47,6 +103,8 @@ class Menu:
         self.latest = None  # the newest CharacterFrame of the selected character
         self.lock = threading.Lock()
         self.stream = None
+        self.watched = []  # the requesters of the stream
+        self.actions = set()  # R33: actions whose requests' events to show
         self.select(character)
 
     # ---- the world -----------------------------------------------------------------------
@@ -77,21 +135,36 @@ class Menu:
             raise SystemExit(f"no character '{character}' in world '{self.world}' "
                              f"(it has {', '.join(ids)})")
         self.character = character or ids[0]
-        if self.stream is not None:
-            self.stream.cancel()
-        self.stream = self.client.watch(pb.WatchRequest(
-            world_id=self.world, character_ids=[self.character],
-            requesters=[self.requester, "conversation:" + CONVERSATION], rate_hz=10.0))
-        threading.Thread(target=self.follow, args=(self.stream,), daemon=True).start()
+        self.actions.update(world.action_names)
+        self.watch()
         print(f"character: {self.character} in world {self.world}")
 
-    def follow(self, stream):
+    def watch(self):
+        """(Re)starts the stream, and waits for its first message: events from then on
+        are never lost, so a call made after it is heard of."""
+        if self.stream is not None:
+            self.stream.cancel()
+        # R33: an action's own events go to the menu's requester, its looks' to action:NAME.
+        self.watched = [self.requester, "conversation:" + CONVERSATION,
+                        *("action:" + name for name in sorted(self.actions))]
+        self.stream = self.client.watch(pb.WatchRequest(
+            world_id=self.world, character_ids=[self.character], requesters=self.watched,
+            rate_hz=10.0))
+        ready = threading.Event()
+        threading.Thread(target=self.follow, args=(self.stream, ready), daemon=True).start()
+        ready.wait(5.0)
+
+    def follow(self, stream, ready):
         try:
             for message in stream:
+                ready.set()
                 for event in message.tick.events:
                     reason = (" " + short_name(types.Reason, event.reason, "REASON_")
                               if event.reason else "")
-                    print(f"  [{message.tick.t_s:7.2f}s] {event.request_id}: "
+                    # R33: an action's own events have no request id: ACTION/PERIOD instead.
+                    name = event.request_id or "/".join(filter(None, (event.action_id,
+                                                                      event.period)))
+                    print(f"  [{message.tick.t_s:7.2f}s] {name}: "
                           f"{short_name(types.EventKind, event.event, 'EVENT_KIND_')}{reason}",
                           flush=True)
                 for frame in message.tick.frames:
@@ -100,6 +173,8 @@ class Menu:
         except grpc.RpcError as error:
             if error.code() != grpc.StatusCode.CANCELLED:
                 print(f"watch ended: {describe_error(error)}", flush=True)
+        finally:
+            ready.set()
 
     # ---- the menu ------------------------------------------------------------------------
     def list(self):
@@ -192,6 +267,69 @@ class Menu:
             world_id=self.world, conversation_id=CONVERSATION))
         print(f"hush: {CONVERSATION} ended (tick {reply.applies_at_tick})")
 
+    def define(self, path):
+        with open(path) as f:
+            document = json.load(f)
+        # One template, a list of them, or a scene file's "actions"; all checked first.
+        if isinstance(document, dict) and "actions" in document:
+            templates, where = document["actions"], "/actions"
+        elif isinstance(document, list):
+            templates, where = document, ""
+        else:
+            templates, where = [document], None
+        if not isinstance(templates, list):
+            raise ValueError(f"{path}: {where}: not a list")
+        try:
+            messages = [action_template(t, "" if where is None else f"{where}/{i}")
+                        for i, t in enumerate(templates)]
+        except ValueError as error:
+            raise ValueError(f"{path}: {error}")
+        for action in messages:
+            reply = self.client.call("DefineAction", pb.DefineActionRequest(
+                world_id=self.world, action=action))
+            self.actions.add(action.name)
+            print(f"define {action.name}: {'replaced' if reply.replaced else 'defined'}, "
+                  f"targets {', '.join(action.targets) or 'none'}, "
+                  f"periods {', '.join(p.name for p in action.periods)} "
+                  f"(tick {reply.applies_at_tick})")
+
+    def binding(self, assignment, characters):
+        name, _, value = assignment.partition("=")
+        if not name or not value:
+            raise ValueError(f"'{assignment}' is not TARGET=ID")
+        if value in characters:  # R26: the character's eyes
+            return name, types.Target(character=types.CharacterTarget(character_id=value))
+        if value.isdigit():  # a list number
+            objects = self.objects()
+            if 1 <= int(value) <= len(objects):
+                value = objects[int(value) - 1].id
+        return name, types.Target(object_id=value)
+
+    def act(self, action, *assignments):
+        world = self.state()
+        bindings = dict(self.binding(a, set(world.character_ids)) for a in assignments)
+        # Hear of its looks too (a defined name only: a bad one would end the stream).
+        if action in world.action_names and "action:" + action not in self.watched:
+            self.actions.add(action)
+            self.watch()
+        reply = self.client.call("StartAction", pb.StartActionRequest(
+            world_id=self.world, character_id=self.character, action_id=action,
+            requester=self.requester, bindings=bindings))
+        bound = ", ".join(f"{n}={t.object_id or 'char ' + t.character.character_id}"
+                          for n, t in bindings.items())
+        print(f"act {action} on {self.character}: {bound or 'no targets'} "
+              f"(tick {reply.applies_at_tick})")
+
+    def advance(self, action):
+        reply = self.client.call("AdvanceAction", pb.AdvanceActionRequest(
+            world_id=self.world, character_id=self.character, action_id=action))
+        print(f"advance {action}: next period (tick {reply.applies_at_tick})")
+
+    def stop(self, action):
+        reply = self.client.call("StopAction", pb.StopActionRequest(
+            world_id=self.world, character_id=self.character, action_id=action))
+        print(f"stop {action}: stopped (tick {reply.applies_at_tick})")
+
     def now(self):
         with self.lock:
             f = self.latest
@@ -223,6 +361,10 @@ class Menu:
             "talk": (1, self.talk),
             "speaker": (1, self.speaker),
             "hush": (0, self.hush),
+            "define": (1, self.define),
+            "act": (1, self.act),
+            "advance": (1, self.advance),
+            "stop": (1, self.stop),
             "character": (1, self.select),
             "wait": (1, lambda seconds: time.sleep(float(seconds))),
         }
@@ -239,7 +381,7 @@ class Menu:
             command(*args)
         except grpc.RpcError as error:
             print(f"{verb}: {describe_error(error)}")
-        except ValueError as error:
+        except (ValueError, OSError) as error:
             print(f"{verb}: {error}")
         return True
 

@@ -73,6 +73,10 @@ def tick_records(tick, tick_hz):
             record["holder"] = e.holder_request_id
         if e.duplicate_submission:
             record["duplicate"] = True
+        if e.action_id:  # R33: an action's own events, as the simulator writes them
+            record["action"] = e.action_id
+        if e.period:
+            record["period"] = e.period
         yield record
     for a in tick.awareness:
         yield {"type": "aware", "tick": a.tick, "t": a.tick / tick_hz, "character": a.character_id,

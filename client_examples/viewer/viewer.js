@@ -6,6 +6,7 @@
 // +Z forward and +X to its left; yaw about +Y positive to the left, pitch positive up. In
 // three.js that is rotation.y = yaw and rotation.x = -pitch, in 'YXZ' order.
 import * as THREE from 'three';
+import { actionUnderWay, parseTargets, renderActions } from './actions.js';
 import { drawChart, recordSample } from './chart.js';
 import { SOURCE_COLORS, short } from './common.js';
 
@@ -58,6 +59,9 @@ const state = {
   history: {}, // character id -> samples of the last CHART_SECONDS, for the strip chart
   blinksSeen: {}, // character id -> blinks seen (lids more than half shut)
   contactsDrawn: {}, // character id -> the partner its eye-contact line joins, or null
+  actions: [], // R33: the actions under way (GetWorld's ActionState), in starting order
+  actionNames: [], // R33: the world's defined actions
+  actTargets: {}, // action -> the #act-target text last used with it
 };
 window.gazecast = state;
 
@@ -392,6 +396,7 @@ function selectCharacter(id) {
   $('character').value = id ?? '';
   buildSliders();
   renderEvents();
+  renderActions(state);
 }
 
 const fmt = (v) => (v ?? 0).toFixed(1);
@@ -543,6 +548,30 @@ state.talk = talk;
 $('talk-start').addEventListener('click', () => talk('start'));
 $('talk-speaker').addEventListener('click', () => talk('speaker'));
 $('talk-end').addEventListener('click', () => talk('end'));
+
+// R33: an action on the selected character (at its start the object fills the target named
+// first in `targets`); its own events go to viewer-act, which the bridge watches.
+async function act(op, action, object = null, targets = '') {
+  const message = { type: 'action', op, character: state.selected, action };
+  if (op === 'start') Object.assign(message, { object, ...parseTargets(targets) });
+  const reply = await send(message);
+  state.lastReply = reply;
+  const what = `${op} ${action}${object ? ` on ${object}` : ''}`;
+  const text = reply.ok ? `${what} (tick ${reply.result.applies_at_tick})` : `${what}: ${reply.error}`;
+  logEvents({ text, character: message.character, t: state.lastTick?.t_s });
+  return reply;
+}
+state.act = act;
+$('act-start').addEventListener('click', () => {
+  $('menu').hidden = true;
+  const [action, targets] = [$('act-action').value, $('act-target').value];
+  state.actTargets[action] = targets; // kept for the next start of this action
+  act('start', action, $('menu').dataset.object, targets);
+});
+$('act-action').addEventListener('change', () => ($('act-target').value = state.actTargets[$('act-action').value] ?? ''));
+// Advance and stop: the selected character's newest action under way, else the menu's.
+$('act-advance').addEventListener('click', () => act('advance', actionUnderWay(state) || $('act-action').value));
+$('act-stop').addEventListener('click', () => act('stop', actionUnderWay(state) || $('act-action').value));
 state.select = selectCharacter;
 
 function onMessage(m) {
@@ -553,6 +582,9 @@ function onMessage(m) {
     state.world = m.world;
     setObjects(m.objects, now);
     setCharacters(m.characters, now);
+    state.actions = m.actions ?? [];
+    state.actionNames = m.action_names ?? [];
+    renderActions(state);
   } else if (m.type === 'tick') {
     state.ticks += 1;
     state.lastTick = m;
@@ -568,8 +600,10 @@ function onMessage(m) {
     logEvents(
       ...m.events.map((e) => {
         const reason = e.reason !== 'REASON_UNSPECIFIED' ? ` ${short(e.reason, 'REASON_')}` : '';
+        // R33: an action's own events have no request id: ACTION or ACTION/PERIOD instead.
+        const name = e.request_id || [e.action_id, e.period].filter(Boolean).join('/');
         return {
-          text: `${e.request_id} ${short(e.event, 'EVENT_KIND_')}${reason}`,
+          text: `${name} ${short(e.event, 'EVENT_KIND_')}${reason}`,
           character: e.character_id,
           t: e.tick / (state.world?.tick_hz || 60),
           event: e,
