@@ -46,6 +46,38 @@ if "$probe" --address 127.0.0.1:1 --timeout-ms 500 >/dev/null; then
   echo "FAILED: the probe passed with no server" >&2; exit 1
 fi
 
+# action_avatar (R33): an avatar plays its own clips as the drink action's periods start,
+# in the shipped drink scene's world.
+scenes=$(cd "$(dirname "$0")/../../scenes" && pwd)
+start_server --world-scene "$scenes/drink.json" --world-id drink --world-token demo
+out=$("$examples/action_avatar" --server "127.0.0.1:$SERVER_PORT" --world drink --token demo \
+  --timeout-s 20)
+echo "$out" | tail -6
+expect "the action starts" "$out" '^play animation drink at tick [0-9]+'
+expect "its periods start in order" "$out" '^play animation drink/sip at tick [0-9]+'
+expect "its looks are reported" "$out" 'look action:drink:immediate:1: arrived'
+expect "it ends" "$out" '^action drink ended at tick [0-9]+'
+
+# --actions-dir: a world whose react controller names an action only the directory defines
+# starts; a malformed template stops the server with its file and place.
+actions=$(mktemp -d)
+echo '{"name": "catch", "targets": ["ball"], "duration_s": 1,
+       "periods": [{"name": "reach", "at_s": 0,
+                    "requests": [{"immediate": {"target": "ball", "glance": "gaze"}}]}]}' \
+  >"$actions/catch.json"
+sed 's/"actions": \[/"unused": [/' "$scenes/catch-react.json" | python3 -c '
+import json, sys
+scene = json.load(sys.stdin); scene.pop("unused"); print(json.dumps(scene))' >"$actions/scene.json.in"
+start_server --actions-dir "$actions" --world-scene "$actions/scene.json.in" --world-id catch
+expect "a react world on --actions-dir's action" "$("$probe" --address "127.0.0.1:$SERVER_PORT")" ': SERVING$'
+echo '{"name": "bad", "periods": [{"name": "p", "requests": [{"immediate": {"target": "x"}}]}]}' \
+  >"$actions/bad.json"
+if out=$("$GAZECAST_SERVER_BIN" --listen 127.0.0.1:0 --actions-dir "$actions" 2>&1); then
+  echo "FAILED: the server started with a bad template" >&2; exit 1
+fi
+expect "a bad template is named" "$out" 'bad.json: /periods/0/requests/0/immediate/target: unknown target'
+rm -rf "$actions"
+
 # Running an example again on the same server works (it deletes its world at the end).
 "$examples/navigate" --server "$address" >/dev/null
 echo "cpp clients: all passed"

@@ -60,4 +60,17 @@ if err=$(timeout 20 "$python" "$examples/click_to_look.py" --server "127.0.0.1:$
   echo "FAILED: a wrong token was accepted" >&2; exit 1
 fi
 expect "wrong token refused" "$err" 'PERMISSION_DENIED'
+# click_to_look's actions (R33) on the drink scene's world: started on the can and the
+# friend, its periods reported, stopped.
+scenes=$(cd "$(dirname "$0")/../../scenes" && pwd)
+start_server --world-scene "$scenes/drink.json" --world-id drink --world-token demo
+out=$(printf '%s\n' "act drink cup=can companion=friend" "wait 2.5" "stop drink" "wait 0.5" "quit" |
+  timeout 60 "$python" "$examples/click_to_look.py" --server "127.0.0.1:$SERVER_PORT" \
+    --world drink --token demo --character drinker)
+echo "$out" | tail -12
+expect "act starts the action" "$out" '^act drink on drinker: cup=can, companion=char friend'
+expect "its start is heard" "$out" '\] drink: action_started'
+expect "its periods are heard" "$out" '\] drink/lift: period_started'
+expect "its looks are heard" "$out" '\] action:drink:immediate:1: arrived'
+expect "stop cancels it" "$out" '\] drink: action_cancelled action_stopped'
 echo "python clients: all passed"

@@ -40,6 +40,13 @@ inline const std::string& baseWorld() {
     }
     (void)submitImmediate(world, "c0", objectRequest("i0", "o0"));
     (void)submitMonitor(world, "c1", objectRequest("m0", "o1"));
+    // R33: an action "look" (target "it"), under way on c1, waiting for AdvanceAction.
+    ActionRequest gaze;
+    gaze.target = "it";
+    ActionTemplate look{"look", {"it"}, {}, std::nullopt};
+    look.periods = {{"see", 0.0, false, {gaze}}, {"hold", std::nullopt, true, {gaze}}};
+    (void)world.apply(cmd::DefineAction{look});
+    (void)world.apply(cmd::StartAction{"c1", "look", "act", {{"it", Target::object("o3")}}});
     for (int tick = 0; tick < 5; ++tick) world.step();
     return world.save();
   }();
@@ -173,6 +180,42 @@ inline const std::vector<RequestPath>& requestPaths() {
       {"ExportWorld", [](const std::string& b) { parseOnly<pb::ExportWorldRequest>(b); }},
       {"Step", [](const std::string& b) { parseOnly<pb::StepRequest>(b); }},
       {"Watch", [](const std::string& b) { parseOnly<pb::WatchRequest>(b); }},
+      // Later additions go last, so the seeds' first bytes keep naming the same paths.
+      {"StartConversation",
+       [](const std::string& b) {
+         applyRequest<pb::StartConversationRequest>(
+             b, [](const pb::StartConversationRequest& r) { return convert::toCommand(r); });
+       }},
+      {"SetSpeaker",
+       [](const std::string& b) {
+         applyRequest<pb::SetSpeakerRequest>(
+             b, [](const pb::SetSpeakerRequest& r) { return convert::toCommand(r); });
+       }},
+      {"EndConversation",
+       [](const std::string& b) {
+         applyRequest<pb::EndConversationRequest>(
+             b, [](const pb::EndConversationRequest& r) { return convert::toCommand(r); });
+       }},
+      {"DefineAction",
+       [](const std::string& b) {
+         applyRequest<pb::DefineActionRequest>(
+             b, [](const pb::DefineActionRequest& r) { return convert::toCommand(r); });
+       }},
+      {"StartAction",
+       [](const std::string& b) {
+         applyRequest<pb::StartActionRequest>(
+             b, [](const pb::StartActionRequest& r) { return convert::toCommand(r); });
+       }},
+      {"AdvanceAction",
+       [](const std::string& b) {
+         applyRequest<pb::AdvanceActionRequest>(
+             b, [](const pb::AdvanceActionRequest& r) { return convert::toCommand(r); });
+       }},
+      {"StopAction",
+       [](const std::string& b) {
+         applyRequest<pb::StopActionRequest>(
+             b, [](const pb::StopActionRequest& r) { return convert::toCommand(r); });
+       }},
   };
   return all;
 }

@@ -124,6 +124,23 @@ int main(int argc, char** argv) {
   watch.set_rate_hz(30);
   seed("Watch", watch);
 
+  pb::StartActionRequest act;  // R33: the base world's "look" on c0
+  act.set_world_id("w");
+  act.set_character_id("c0");
+  act.set_action_id("look");
+  (*act.mutable_bindings())["it"].set_object_id("o2");
+  seed("StartAction", act);
+  pb::AdvanceActionRequest advance;
+  advance.set_world_id("w");
+  advance.set_character_id("c1");
+  advance.set_action_id("look");
+  seed("AdvanceAction", advance);
+  pb::StopActionRequest stop;
+  stop.set_world_id("w");
+  stop.set_character_id("c1");
+  stop.set_action_id("look");
+  seed("StopAction", stop);
+
   // A saved world: its payload for "restore", and as a checkpoint for ImportWorld.
   const std::string& saved = gazecast::fuzz::baseWorld();
   write(corpus / "request_fuzzer" / "restore-0",

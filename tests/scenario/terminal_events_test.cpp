@@ -26,7 +26,7 @@ struct RandomChoices {
 };
 
 TEST(TerminalEventsTest, EveryRequestEndsWithExactlyOneTerminalEventWhereverTheWorldEnds) {
-  int requests = 0, duplicates = 0, cut_short = 0;
+  int requests = 0, duplicates = 0, cut_short = 0, actions = 0;
   for (std::uint64_t seed = 1; seed <= 300; ++seed) {
     SCOPED_TRACE(seed);
     RandomChoices choices(seed);
@@ -35,11 +35,14 @@ TEST(TerminalEventsTest, EveryRequestEndsWithExactlyOneTerminalEventWhereverTheW
     requests += check.requests;
     duplicates += check.duplicate_events;
     cut_short += check.cut_short;
+    actions += check.actions;
   }
-  // The runs reach what they should: many requests, some duplicates, some cancelled.
+  // The runs reach what they should: many requests, some duplicates, some cancelled, and
+  // actions (R33) started, advanced, stopped and ended with the world.
   EXPECT_GT(requests, 3000);
   EXPECT_GT(duplicates, 50);
   EXPECT_GT(cut_short, 100);
+  EXPECT_GT(actions, 100);
 }
 
 // The case the property found first: a Purge's MONITOR_REMOVED made between ticks still

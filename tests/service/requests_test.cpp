@@ -187,5 +187,128 @@ TEST_F(ServiceTest, ConversationsOverTheService) {
             grpc::StatusCode::NOT_FOUND);
 }
 
+// R33-R34 over the wire: a template defined (and replaced), refused with what and where,
+// started with bindings, its events on the stream of Step with action_id and period,
+// listed by GetWorld, advanced, stopped; a react controller naming it.
+TEST_F(ServiceTest, ActionsOverTheService) {
+  const std::string t = createWorld("w");
+  ASSERT_TRUE(addCharacter("w", t, "ann", "", Vec3(0, 0, 0)).ok());
+  pb::PushSnapshotRequest snapshot;
+  snapshot.set_world_id("w");
+  auto* cup = snapshot.add_objects();
+  cup->set_id("cup");
+  cup->mutable_position_m()->set_y(1.3);
+  cup->mutable_position_m()->set_z(0.6);
+  cup->mutable_shape()->mutable_sphere()->set_radius_m(0.05);
+  pb::PushSnapshotResponse pushed;
+  ASSERT_TRUE(stub_->PushSnapshot(with(t).get(), snapshot, &pushed).ok());
+
+  pb::DefineActionRequest define;
+  define.set_world_id("w");
+  pb::ActionTemplate* drink = define.mutable_action();
+  drink->set_name("drink");
+  drink->add_targets("cup");
+  pb::ActionPeriod* lift = drink->add_periods();
+  lift->set_name("lift");
+  lift->set_at_s(0);
+  pb::ActionRequest* look = lift->add_requests();
+  look->set_kind(pb::ACTION_REQUEST_KIND_IMMEDIATE);
+  look->set_target("cup");
+  look->set_glance(pb::GLANCE_GAZE);
+  pb::ActionPeriod* sip = drink->add_periods();  // the client's to start
+  sip->set_name("sip");
+  sip->set_keep_head_still(true);
+  pb::DefineActionResponse defined;
+  ASSERT_TRUE(stub_->DefineAction(with(t).get(), define, &defined).ok());
+  EXPECT_FALSE(defined.replaced());
+  ASSERT_TRUE(stub_->DefineAction(with(t).get(), define, &defined).ok());
+  EXPECT_TRUE(defined.replaced());
+  pb::DefineActionRequest bad = define;
+  bad.mutable_action()->set_name("bad");
+  bad.mutable_action()->mutable_periods(0)->mutable_requests(0)->set_target("mug");
+  grpc::Status refused = stub_->DefineAction(with(t).get(), bad, &defined);
+  EXPECT_EQ(refused.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  EXPECT_NE(refused.error_message().find("unknown target 'mug'"), std::string::npos)
+      << refused.error_message();
+  bad = define;
+  bad.mutable_action()->mutable_periods(0)->mutable_requests(0)->set_kind(
+      static_cast<pb::ActionRequestKind>(9));
+  EXPECT_EQ(stub_->DefineAction(with(t).get(), bad, &defined).error_code(),
+            grpc::StatusCode::INVALID_ARGUMENT);
+
+  pb::StartActionRequest start;
+  start.set_world_id("w");
+  start.set_character_id("ann");
+  start.set_action_id("drink");
+  start.set_requester("avatar");
+  pb::StartActionResponse started;
+  refused = stub_->StartAction(with(t).get(), start, &started);
+  EXPECT_EQ(refused.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  EXPECT_NE(refused.error_message().find("target 'cup' is not bound"), std::string::npos);
+  (*start.mutable_bindings())["cup"].set_object_id("cup");
+  ASSERT_TRUE(stub_->StartAction(with(t).get(), start, &started).ok());
+  EXPECT_EQ(stub_->StartAction(with(t).get(), start, &started).error_code(),
+            grpc::StatusCode::ALREADY_EXISTS);
+
+  pb::GetWorldRequest get;
+  get.set_world_id("w");
+  get.set_include_state(true);
+  pb::GetWorldResponse world;
+  ASSERT_TRUE(stub_->GetWorld(with(t).get(), get, &world).ok());
+  ASSERT_EQ(world.actions_size(), 1);
+  EXPECT_EQ(world.actions(0).action_id(), "drink");
+  EXPECT_EQ(world.actions(0).requester(), "avatar");
+  ASSERT_EQ(world.action_names_size(), 1);
+
+  const auto kindsOf = [](const pb::StepResponse& r) {
+    std::vector<std::string> kinds;
+    for (const auto& tick : r.ticks()) {
+      for (const auto& e : tick.events()) {
+        if (!e.action_id().empty())
+          kinds.push_back(pb::EventKind_Name(e.event()) +
+                          (e.period().empty() ? "" : " " + e.period()));
+      }
+    }
+    return kinds;
+  };
+  EXPECT_EQ(
+      kindsOf(step("w", t, 30)),
+      (std::vector<std::string>{"EVENT_KIND_ACTION_STARTED", "EVENT_KIND_PERIOD_STARTED lift"}));
+  pb::AdvanceActionRequest advance;
+  advance.set_world_id("w");
+  advance.set_character_id("ann");
+  advance.set_action_id("drink");
+  pb::AdvanceActionResponse advanced;
+  ASSERT_TRUE(stub_->AdvanceAction(with(t).get(), advance, &advanced).ok());
+  EXPECT_EQ(kindsOf(step("w", t, 5)), (std::vector<std::string>{"EVENT_KIND_PERIOD_STARTED sip"}));
+  pb::StopActionRequest stop;
+  stop.set_world_id("w");
+  stop.set_character_id("ann");
+  stop.set_action_id("drink");
+  pb::StopActionResponse stopped;
+  ASSERT_TRUE(stub_->StopAction(with(t).get(), stop, &stopped).ok());
+  const pb::StepResponse last = step("w", t, 1);
+  EXPECT_EQ(kindsOf(last), (std::vector<std::string>{"EVENT_KIND_ACTION_CANCELLED"}));
+  EXPECT_EQ(last.ticks(0).events(last.ticks(0).events_size() - 1).reason(),
+            pb::REASON_ACTION_STOPPED);
+  EXPECT_EQ(stub_->StopAction(with(t).get(), stop, &stopped).error_code(),
+            grpc::StatusCode::NOT_FOUND);
+
+  // R34: a react controller must name a defined action.
+  pb::SetControllersRequest controllers;
+  controllers.set_world_id("w");
+  controllers.set_character_id("ann");
+  pb::ControllerSpec* react = controllers.add_controllers();
+  react->set_kind(pb::CONTROLLER_KIND_REACT);
+  react->set_tag_name("cup");
+  react->set_action_id("juggle");
+  pb::SetControllersResponse set;
+  EXPECT_EQ(stub_->SetControllers(with(t).get(), controllers, &set).error_code(),
+            grpc::StatusCode::NOT_FOUND);
+  react->set_action_id("drink");
+  react->set_within_m(2);
+  EXPECT_TRUE(stub_->SetControllers(with(t).get(), controllers, &set).ok());
+}
+
 }  // namespace
 }  // namespace gazecast

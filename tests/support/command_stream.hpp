@@ -58,6 +58,27 @@ CommandStream playCommandStream(Choices& choices, std::uint64_t seed, StreamShap
     (void)addCharacter(world, def);
     characters.push_back(def.id);
   }
+  // R33: two actions: one timed with a monitor and a duration, one client-driven that
+  // keeps the head still; started, advanced and stopped among the rest.
+  const std::vector<std::string> actions = {"grab", "peek"};
+  {
+    ActionRequest look;
+    look.target = "it";
+    look.glance = Glance::kGaze;
+    ActionRequest watch = look;
+    watch.kind = ActionRequest::Kind::kMonitor;
+    watch.interval_s = 0.5;
+    ActionRequest purge;
+    purge.kind = ActionRequest::Kind::kPurge;
+    ActionTemplate grab{"grab", {"it"}, {}, std::nullopt};
+    grab.periods = {{"reach", 0.0, false, {look, watch}},
+                    {"hold", std::nullopt, true, {look}},
+                    {"let-go", std::nullopt, false, {purge}}};
+    ActionTemplate peek{"peek", {"it"}, {}, 1.5};
+    peek.periods = {{"glance", 0.0, false, {watch}}, {"stare", 0.7, true, {look}}};
+    (void)world.apply(cmd::DefineAction{grab});
+    (void)world.apply(cmd::DefineAction{peek});
+  }
   // Every id submitted, by kind: for duplicates (an id is reused by its own kind only) and
   // purges.
   std::vector<std::string> ids, immediate_ids, monitor_ids;
@@ -108,7 +129,20 @@ CommandStream playCommandStream(Choices& choices, std::uint64_t seed, StreamShap
     } else if (pick < 0.68 && characters.size() > 1) {
       (void)world.apply(cmd::RemoveCharacter{character});
       std::erase(characters, character);
-    } else if (pick < 0.74) {
+    } else if (pick < 0.8) {
+      const std::string& action = actions[choices.index(actions.size())];
+      const double what = choices.uniform();
+      if (what < 0.5) {
+        const Target it = choices.bernoulli(0.7)
+                              ? Target::object(object)
+                              : Target::character(characters[choices.index(characters.size())]);
+        (void)world.apply(cmd::StartAction{character, action, "act", {{"it", it}}});
+      } else if (what < 0.8) {
+        (void)world.apply(cmd::AdvanceAction{character, action});
+      } else {
+        (void)world.apply(cmd::StopAction{character, action});
+      }
+    } else if (pick < 0.86) {
       // R29: conversations start (members may be taken or gone: refused), change speaker
       // and end, their requests keeping R15 like the rest.
       const std::string conversation = numbered("k", choices.index(3));
@@ -140,6 +174,7 @@ struct TerminalEventsCheck {
   int requests = 0;          // submissions seen, each ending with one terminal event
   int duplicate_events = 0;  // REJECTED DUPLICATE_ID of refused twins
   int cut_short = 0;         // CANCELLED by a removal or the world's end
+  int actions = 0;           // R33: actions started, each ending once
 };
 
 /// Every request's events arrive in tick order and end with exactly one terminal event,
@@ -151,10 +186,28 @@ inline TerminalEventsCheck checkTerminalEvents(const CommandStream& run) {
   };
   // (character, request id) -> its events, in the order they came.
   std::map<std::pair<std::string, std::string>, std::vector<const Event*>> by_request;
+  // R33: (character, action) -> its own events; a name may start again once it ended.
+  std::map<std::pair<std::string, std::string>, bool> action_open;
   std::int64_t last_tick = 0;
   for (const Event& e : run.events) {
     if (e.tick < last_tick) fail("events out of tick order at tick " + std::to_string(e.tick));
     last_tick = e.tick;
+    if (!e.action.empty()) {
+      bool& open = action_open[{e.character, e.action}];
+      const bool terminal =
+          e.kind == EventKind::kActionEnded || e.kind == EventKind::kActionCancelled;
+      if (e.kind == EventKind::kActionStarted) {
+        if (open) fail(e.character + " " + e.action + ": started twice");
+        open = true;
+        ++check.actions;
+      } else if (!open) {
+        fail(e.character + " " + e.action + ": " + std::string(toString(e.kind)) +
+             " outside the action");
+      } else if (terminal) {
+        open = false;
+      }
+      continue;
+    }
     if (e.reason == Reason::kUnknownRequest) continue;  // a Purge's answer, not a request
     if (e.duplicate != (e.reason == Reason::kDuplicateId)) fail("duplicate flag on " + e.request);
     if (e.duplicate) {  // the refused twin's own terminal event
@@ -177,6 +230,9 @@ inline TerminalEventsCheck checkTerminalEvents(const CommandStream& run) {
       check.cut_short += e->kind == EventKind::kCancelled;
     }
     if (open) fail(key.first + " " + key.second + ": no terminal event");
+  }
+  for (const auto& [key, open] : action_open) {
+    if (open) fail(key.first + " action " + key.second + ": no terminal event");
   }
   return check;
 }

@@ -65,6 +65,11 @@ test('a character turns its head to an object glanced at from the menu', { timeo
 
     const before = await measure(page, join(shots, 'viewer-before.png'));
     assert.ok(before.colours > 50, `the page draws something (${before.colours} colours)`);
+    // Gazes of 8 s on average, so the look is still on when the (slow, software-rendered)
+    // screenshot below is taken, however loaded the machine.
+    await page.locator('input[name="gaze_mean_s"]').fill('8');
+    await page.waitForFunction(() => window.gazecast.lastReply?.kind === 'profile', null, { timeout: 5000 });
+    await page.evaluate(() => { window.gazecast.lastReply = null; });
 
     // An object well to one side of the character, away from where it looks now: the head
     // must turn to look at it.
@@ -176,8 +181,10 @@ test('the face close-up blinks and the strip chart traces eyes, head and shoulde
     page.on('pageerror', (e) => errors.push(e.message));
     await page.goto(url);
     // R20: never 10 s without a blink at the default rate; the chart keeps 10 s.
-    await page.waitForFunction((c) => (window.gazecast.blinksSeen[c] ?? 0) >= 1 && window.gazecast.chart?.seconds > 3,
-      character, { timeout: 15000 });
+    // Six seconds of traces: enough looks that the eyes leave the head's centre line, where
+    // the head's trace would hide theirs.
+    await page.waitForFunction((c) => (window.gazecast.blinksSeen[c] ?? 0) >= 1 && window.gazecast.chart?.seconds > 6,
+      character, { timeout: 20000 });
     const frame = await page.evaluate((c) => window.gazecast.frames[c], character);
     assert.equal(frame.has_lids, true);
     assert.match(await page.textContent('#lids'), /^\d\.\d\d \/ \d\.\d\d$/);

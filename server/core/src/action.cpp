@@ -145,7 +145,10 @@ void ActionRun::startPeriod(AttentionManager& character, const WorldView& view,
       continue;
     }
     Request request;
-    request.id = request_requester_ + ":" + std::to_string(++requests_);
+    // "action:NAME:monitor:N", like the peripheral controllers' ids.
+    request.id = request_requester_ +
+                 (r.kind == ActionRequest::Kind::kMonitor ? ":monitor:" : ":immediate:") +
+                 std::to_string(++requests_);
     request.requester = request_requester_;
     request.target = *target;
     request.glance = r.glance;

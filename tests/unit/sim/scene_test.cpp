@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <fstream>
 #include <string>
 #include <variant>
 
@@ -512,6 +513,99 @@ TEST(ParseSceneTest, ShouldReadConversationSteps) {
   EXPECT_ERROR_STARTS(R"({"characters": [ {"id": "a", "position": [0, 0, 0]} ],
       "script": [ {"at_s": 0, "conversation": {"id": "c1", "members": ["a", "zed"]}} ]})",
                       "x.json: /script/0/conversation/members/1: unknown character");
+}
+
+// R33: action templates, the action steps and R34's react controller.
+TEST(ParseSceneTest, ShouldReadActionsTheirStepsAndReactControllers) {
+  const Scene scene = parseOk(R"({
+      "actions": [ {"name": "drink", "targets": ["cup", "companion"], "duration_s": 5,
+                    "periods": [ {"name": "lift", "at_s": 0, "requests": [
+                                   {"immediate": {"target": "cup", "glance": "gaze", "length_s": 2}},
+                                   {"monitor": {"target": "companion", "interval_s": 1, "max_times": 2}}]},
+                                 {"name": "sip", "keep_head_still": true,
+                                  "requests": [ {"purge": {}} ]} ]} ],
+      "objects": [ {"id": "can", "position": [0, 1, 1]} ],
+      "characters": [ {"id": "a", "position": [0, 0, 0],
+                       "controllers": [ {"react": {"tag": "ball", "action": "drink", "within_m": 2,
+                                                   "imminent_ttc_s": 1}} ]},
+                      {"id": "b", "position": [1, 0, 0]} ],
+      "script": [ {"at_s": 0, "character": "a", "start_action": {"action": "drink",
+                    "requester": "avatar", "bindings": {"cup": "can", "companion": "b"}}},
+                  {"at_s": 1, "character": "a", "advance_action": "drink"},
+                  {"at_s": 2, "character": "a", "stop_action": {"action_id": "drink"}} ]})");
+  ASSERT_EQ(scene.actions.size(), 1u);
+  const ActionTemplate& drink = scene.actions[0];
+  EXPECT_EQ(drink.targets, (std::vector<std::string>{"cup", "companion"}));
+  EXPECT_EQ(drink.duration_s, 5.0);
+  ASSERT_EQ(drink.periods.size(), 2u);
+  EXPECT_EQ(drink.periods[0].requests[0].glance, Glance::kGaze);
+  EXPECT_EQ(drink.periods[0].requests[0].length_s, 2.0);
+  EXPECT_EQ(drink.periods[0].requests[1].kind, ActionRequest::Kind::kMonitor);
+  EXPECT_EQ(drink.periods[0].requests[1].max_times, 2);
+  EXPECT_FALSE(drink.periods[1].at_s);
+  EXPECT_TRUE(drink.periods[1].keep_head_still);
+  EXPECT_EQ(drink.periods[1].requests[0].kind, ActionRequest::Kind::kPurge);
+  const ControllerSpec& react = scene.characters[0].controllers->at(0);
+  EXPECT_EQ(react.kind, ControllerKind::kReact);
+  EXPECT_EQ(react.name(), "react:ball");
+  EXPECT_EQ(react.action, "drink");
+  EXPECT_EQ(react.within_m, 2.0);
+  EXPECT_EQ(react.overrides.size(), 1u);
+  const auto& start = std::get<cmd::StartAction>(scene.script[0].command);
+  EXPECT_EQ(start.character, "a");
+  EXPECT_EQ(start.requester, "avatar");
+  EXPECT_EQ(start.bindings,
+            (std::vector<std::pair<std::string, Target>>{{"companion", Target::character("b")},
+                                                         {"cup", Target::object("can")}}));
+  EXPECT_EQ(std::get<cmd::AdvanceAction>(scene.script[1].command).action, "drink");
+  EXPECT_EQ(std::get<cmd::StopAction>(scene.script[2].command).action, "drink");
+  // The setup defines the actions before the characters that react with them.
+  EXPECT_TRUE(std::holds_alternative<cmd::DefineAction>(setupCommands(scene).front().command));
+}
+
+TEST(ParseSceneTest, ShouldNameWhatIsWrongWithAnAction) {
+  const auto with = [](std::string_view periods) {
+    return R"({"actions": [ {"name": "a", "targets": ["cup"], "periods": )" + std::string(periods) +
+           "} ]}";
+  };
+  EXPECT_ERROR_STARTS(
+      with(R"([{"name": "p", "requests": [{"immediate": {"target": "mug"}}]}])"),
+      "x.json: /actions/0/periods/0/requests/0/immediate/target: unknown target \"mug\"");
+  EXPECT_ERROR_STARTS(with(R"([{"name": "p", "at_s": 2}, {"name": "q", "at_s": 1}])"),
+                      "x.json: /actions/0/periods/1/at_s: before the period before it");
+  EXPECT_ERROR_STARTS(with(R"([{"name": "p"}, {"name": "p"}])"),
+                      "x.json: /actions/0/periods/1/name: period name used twice");
+  EXPECT_ERROR_STARTS(with(R"([{"name": "p", "requests": [{"wave": {}}]}])"),
+                      "x.json: /actions/0/periods/0/requests/0");
+  EXPECT_ERROR_STARTS(with(R"([])"), "x.json: /actions/0: action 'a': needs 1 to 64 periods");
+  EXPECT_ERROR_STARTS(R"({"characters": [ {"id": "c", "position": [0, 0, 0],
+                          "controllers": [ {"react": {"tag": "ball"}} ]} ]})",
+                      "x.json: /characters/0/controllers/0/react: missing key \"action\"");
+}
+
+TEST(ActionsDirTest, ShouldLoadEveryFileAndRefuseANameDefinedTwice) {
+  const auto dir = std::filesystem::temp_directory_path() / "gazecast-actions-dir-test";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  const auto write = [&](const char* name, const char* text) { std::ofstream(dir / name) << text; };
+  write("a.json", R"({"name": "wave", "periods": [{"name": "up", "at_s": 0}]})");
+  write("b.json", R"([{"name": "nod", "periods": [{"name": "down"}]},
+                     {"name": "shrug", "periods": [{"name": "up"}]}])");
+  write("notes.txt", "not a template");
+  auto loaded = loadActionsDir(dir.string());
+  ASSERT_TRUE(std::holds_alternative<std::vector<ActionTemplate>>(loaded))
+      << std::get<std::string>(loaded);
+  const auto& list = std::get<std::vector<ActionTemplate>>(loaded);
+  ASSERT_EQ(list.size(), 3u);
+  EXPECT_EQ(list[0].name, "wave");
+  EXPECT_EQ(list[2].name, "shrug");
+  write("c.json", R"({"name": "nod", "periods": [{"name": "x"}]})");
+  loaded = loadActionsDir(dir.string());
+  ASSERT_TRUE(std::holds_alternative<std::string>(loaded));
+  EXPECT_NE(std::get<std::string>(loaded).find("action \"nod\" is also defined in"),
+            std::string::npos)
+      << std::get<std::string>(loaded);
+  std::filesystem::remove_all(dir);
 }
 
 }  // namespace

@@ -59,7 +59,7 @@ struct ActionTemplate {
   bool operator==(const ActionTemplate&) const = default;
 };
 
-/// So that "action:NAME:N" (its requests' ids) is an id.
+/// So that "action:NAME:immediate:N" (its requests' ids) is an id.
 inline constexpr std::size_t kMaxActionNameBytes = 100;
 inline constexpr std::size_t kMaxActionTargets = 16;
 inline constexpr std::size_t kMaxActionPeriods = 64;
