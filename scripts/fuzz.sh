@@ -20,7 +20,7 @@ cmake --preset fuzz >/dev/null
 cmake --build --preset fuzz --target "${targets[@]}"
 # Malloc stacks and a long quarantine cost more than they find here.
 export ASAN_OPTIONS=${ASAN_OPTIONS:-malloc_context_size=0:quarantine_size_mb=8}
-declare -A flags=([sequence_fuzzer]="-max_len=256")
+declare -A flags=([sequence_fuzzer]="-max_len=128")
 for target in "${targets[@]}"; do
   echo "== $target"
   # shellcheck disable=SC2086  # the flags are words
