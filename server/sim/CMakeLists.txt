@@ -4,6 +4,7 @@
 # and the scenario tests.
 add_library(gazecast_scene
   scene.cpp
+  scene_actions.cpp
   scene_json.cpp
   runner.cpp
   script_player.cpp
