@@ -21,9 +21,10 @@ function(gazecast_fuzz_target name)
 endfunction()
 
 gazecast_fuzz_target(scene_fuzzer gazecast_scene)
-# Streams of up to 128 bytes (some 20 commands): long enough for every interleaving of two
-# or three requests, short enough for thousands of runs a second.
-gazecast_fuzz_target(sequence_fuzzer gazecast::core FLAGS -max_len=128)
+# Streams of up to 256 bytes (the setup takes some 50, each command 5-12): long enough for
+# every interleaving of two or three requests and actions, short enough for hundreds of
+# runs a second.
+gazecast_fuzz_target(sequence_fuzzer gazecast::core FLAGS -max_len=256)
 if(GAZECAST_BUILD_SERVICE)
   gazecast_fuzz_target(request_fuzzer gazecast_service)
 endif()

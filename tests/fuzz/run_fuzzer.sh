@@ -3,7 +3,8 @@
 # New inputs go to a scratch directory, never into the seed corpus in the tree. An input
 # that fails (crash, sanitizer report, broken invariant, timeout) is kept in
 # $GAZECAST_FUZZ_FINDINGS (default /tmp/gazecast-fuzz-findings) and fails the run; make it
-# a regression test. Prints the run's summary: executions, speed, corpus.
+# a regression test. Prints the run's summary: executions, speed, corpus. With
+# GAZECAST_FUZZ_KEEP=DIR the new inputs go to DIR and stay there.
 set -euo pipefail
 binary=$1 seconds=$2
 shift 2
@@ -14,10 +15,11 @@ findings=${GAZECAST_FUZZ_FINDINGS:-/tmp/gazecast-fuzz-findings}
 mkdir -p "$findings"
 scratch=$(mktemp -d)
 trap 'rm -rf "$scratch"' EXIT
-mkdir "$scratch/new"
+new=${GAZECAST_FUZZ_KEEP:-$scratch/new}
+mkdir -p "$new"
 status=0
 "$binary" -max_total_time="$seconds" -print_final_stats=1 -timeout=10 -rss_limit_mb=4096 \
-  -artifact_prefix="$findings/$(basename "$binary")-" "${flags[@]}" "$scratch/new" "${corpora[@]}" \
+  -artifact_prefix="$findings/$(basename "$binary")-" "${flags[@]}" "$new" "${corpora[@]}" \
   >"$scratch/log" 2>&1 || status=$?
 grep -E "INFO: seed corpus|^#[0-9]+[[:space:]]+DONE|^Done|stat::number_of_executed_units|stat::average_exec_per_sec|ERROR|SUMMARY|invariant violated|artifact" \
   "$scratch/log" || true

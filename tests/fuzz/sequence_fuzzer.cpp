@@ -12,14 +12,17 @@
 
 namespace {
 
-// The choices of a command stream, taken from the fuzzer's bytes.
+// The choices of a command stream, taken from the fuzzer's bytes: a byte or two each, so
+// that the world's setup (some 30 choices) leaves most of an input to the commands. (With
+// ConsumeProbability<double>, eight bytes a choice, the setup alone ate 128 bytes and no
+// command ever ran.)
 class FuzzChoices {
  public:
   FuzzChoices(const std::uint8_t* data, std::size_t size) : bytes_(data, size) {}
-  double uniform() { return bytes_.ConsumeProbability<double>(); }
-  double uniform(double lo, double hi) { return bytes_.ConsumeFloatingPointInRange(lo, hi); }
+  double uniform() { return bytes_.ConsumeIntegral<std::uint16_t>() / 65536.0; }
+  double uniform(double lo, double hi) { return lo + (hi - lo) * uniform(); }
   std::size_t index(std::size_t n) { return bytes_.ConsumeIntegralInRange<std::size_t>(0, n - 1); }
-  bool bernoulli(double p) { return uniform() < p; }
+  bool bernoulli(double p) { return bytes_.ConsumeIntegral<std::uint8_t>() < p * 256.0; }
   bool more() { return bytes_.remaining_bytes() > 0; }
 
  private:

@@ -354,6 +354,45 @@ TEST_F(ActionWorld, BadTemplatesAndBindingsAreRefusedWithWhatAndWhere) {
   EXPECT_NE(s.message().find("action 'juggle' is not defined"), std::string::npos) << s.message();
 }
 
+// A look that outlives its action (one ended by duration_s) keeps its id; running the action
+// again on the character numbers its look past it instead of colliding (DUPLICATE_ID). Found
+// by the sequence fuzzer (tests/fuzz/regressions/sequence_fuzzer).
+TEST_F(ActionWorld, ARestartedActionsLooksDoNotCollideWithTheLastRunsLiveLook) {
+  ActionTemplate point;
+  point.name = "point";
+  point.targets = {"at"};
+  point.duration_s = 0.1;
+  ActionPeriod now;
+  now.name = "now";
+  now.at_s = 0.0;
+  ActionRequest look;
+  look.target = "at";
+  look.length_s = 5.0;  // far longer than the action
+  now.requests = {look};
+  point.periods = {now};
+  ASSERT_TRUE(world_.apply(cmd::DefineAction{point}).status.ok());
+  const auto start_point = [&] {
+    return world_
+        .apply(cmd::StartAction{"drinker", "point", "me", {{"at", Target::location({3, 1.6, 2})}}})
+        .status;
+  };
+  ASSERT_TRUE(start_point().ok());
+  run(12);
+  ASSERT_TRUE(world_.actions().empty());  // ended by its duration, its look still live
+  ASSERT_TRUE(start_point().ok());
+  run(1);
+  std::map<std::string, std::vector<Event>> by_request;
+  for (const Event& e : events_)
+    if (e.requester == "action:point") by_request[e.request].push_back(e);
+  ASSERT_EQ(by_request.size(), 2u);
+  EXPECT_EQ(by_request["action:point:immediate:1"].front().kind, EventKind::kAccepted);
+  // The model's own answer to a look under the first one's lock (R3), not REJECTED.
+  const std::vector<Event>& second = by_request["action:point:immediate:2"];
+  ASSERT_EQ(second.size(), 1u);
+  EXPECT_EQ(second[0].kind, EventKind::kLockBusy);
+  EXPECT_EQ(second[0].holder, "action:point:immediate:1");
+}
+
 // A world saved in the middle of an action computes the same future.
 TEST_F(ActionWorld, AWorldSavedMidActionCarriesOnIdentically) {
   ASSERT_TRUE(start().ok());

@@ -145,10 +145,14 @@ void ActionRun::startPeriod(AttentionManager& character, const WorldView& view,
       continue;
     }
     Request request;
-    // "action:NAME:monitor:N", like the peripheral controllers' ids.
-    request.id = request_requester_ +
-                 (r.kind == ActionRequest::Kind::kMonitor ? ":monitor:" : ":immediate:") +
-                 std::to_string(++requests_);
+    // "action:NAME:monitor:N", like the peripheral controllers' ids. A look of an earlier
+    // run of this action that outlived it (one ended by duration_s or by an advance past
+    // its last period) may still be live under an id this run would number the same way:
+    // skip past it rather than collide with it (DUPLICATE_ID).
+    const char* kind = r.kind == ActionRequest::Kind::kMonitor ? ":monitor:" : ":immediate:";
+    do {
+      request.id = request_requester_ + kind + std::to_string(++requests_);
+    } while (character.hasLive(request.id));
     request.requester = request_requester_;
     request.target = *target;
     request.glance = r.glance;
