@@ -45,6 +45,7 @@ if(GAZECAST_FUZZ)
 endif()
 
 add_subdirectory(server/core)
+add_subdirectory(server/parallel)
 add_subdirectory(server/sim)
 if(GAZECAST_BUILD_SERVICE)
   # Debian ships no protobuf CMake config: the module must come before gRPC's config.

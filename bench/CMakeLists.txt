@@ -1,7 +1,8 @@
 find_package(benchmark CONFIG REQUIRED)
 
 add_executable(gazecast_bench world_step_bench.cpp)
-target_link_libraries(gazecast_bench PRIVATE gazecast::core benchmark::benchmark gazecast_options)
+target_link_libraries(gazecast_bench PRIVATE gazecast::core gazecast_parallel benchmark::benchmark
+                      gazecast_options)
 
 # The service load tool (needs the gRPC service).
 if(GAZECAST_BUILD_SERVICE)

@@ -6,6 +6,8 @@
 //   cmake --build build-bench -j2 --target gazecast_bench
 //   build-bench/bench/gazecast_bench --benchmark_format=json
 
+#include "task_pool.hpp"
+
 #include "gazecast/world.hpp"
 
 #include <benchmark/benchmark.h>
@@ -13,6 +15,7 @@
 #include <malloc.h>
 
 #include <cmath>
+#include <memory>
 #include <string>
 
 namespace gazecast {
@@ -142,6 +145,30 @@ void crowdArgs(benchmark::internal::Benchmark* b) {
 }
 
 BENCHMARK(BM_Crowd)->Apply(crowdArgs)->Unit(benchmark::kMillisecond)->Iterations(5);
+
+// One world stepped on 1 and 2 threads (World::setTaskRunner, the simulator's and the
+// server's --threads), by the wall clock: the speed-up of deterministic parallel stepping,
+// for the dense world and the street.
+void BM_Threads(benchmark::State& state) {
+  const int characters = static_cast<int>(state.range(0));
+  Layout layout;
+  layout.side_m = static_cast<double>(state.range(2));
+  World world = makeWorld(characters, static_cast<int>(state.range(1)), layout);
+  if (state.range(3) > 1)
+    world.setTaskRunner(std::make_shared<TaskPool>(static_cast<int>(state.range(3))));
+  for (int i = 0; i < 32; ++i) world.step();
+  stepAndReport(state, world, characters);
+}
+
+BENCHMARK(BM_Threads)
+    ->ArgNames({"characters", "objects", "side_m", "threads"})
+    ->Args({1000, 1000, 100, 1})
+    ->Args({1000, 1000, 100, 2})
+    ->Args({10000, 10000, 500, 1})
+    ->Args({10000, 10000, 500, 2})
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(10);
 
 }  // namespace
 }  // namespace gazecast

@@ -52,7 +52,9 @@ gazecast_test_tier(gazecast_scenario_tests scenario
   scenario/social_test.cpp
   scenario/soak_test.cpp
   scenario/statistics_test.cpp
-  scenario/terminal_events_test.cpp)
+  scenario/terminal_events_test.cpp
+  scenario/parallel_step_test.cpp)
+target_link_libraries(gazecast_scenario_tests PRIVATE gazecast_parallel)
 
 if(GAZECAST_BUILD_SERVICE)
   # Service tier: the adapter's units (convert, tick_wire) and a real server in-process on

@@ -24,7 +24,10 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   cli.add_option("--metrics-listen", options.metrics_listen,
                  "HOST:PORT serving Prometheus text at /metrics");
-  cli.add_option("--threads", options.threads, "threads running the worlds")
+  cli.add_option("--threads", options.threads,
+                 "threads running the worlds; each world's tick spreads its characters over "
+                 "as many (the same output for any number)")
+      ->capture_default_str()
       ->check(CLI::Range(1, 256));
   cli.add_option("--tls-cert", options.tls_cert_file, "PEM certificate (with --tls-key: TLS)");
   cli.add_option("--tls-key", options.tls_key_file, "PEM private key");

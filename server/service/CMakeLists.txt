@@ -27,7 +27,8 @@ add_library(gazecast_service
   world_registry.cpp)
 target_include_directories(gazecast_service PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(gazecast_service
-  PUBLIC gazecast::core gazecast_service_checkpoint gazecast_proto gazecast_reflection_v1_proto
+  PUBLIC gazecast::core gazecast_parallel gazecast_service_checkpoint gazecast_proto
+         gazecast_reflection_v1_proto
          gRPC::grpc++ Boost::system
          spdlog::spdlog
   PRIVATE gRPC::grpc++_reflection gazecast_options)

@@ -1,6 +1,7 @@
 #include "server.hpp"
 
 #include "log.hpp"
+#include "task_pool.hpp"
 
 #include <grpcpp/ext/proto_server_reflection_plugin.h>
 #include <grpcpp/health_check_service_interface.h>
@@ -47,6 +48,9 @@ std::optional<std::string> Server::start() {
     threads_.emplace_back([this] { io_.run(); });
   }
   ServiceOptions service = options_.service;
+  // The io threads step the worlds; each world's tick spreads its characters over as many
+  // (the stepping thread and threads - 1 workers shared by all worlds).
+  if (options_.threads > 1) service.step_runner = std::make_shared<TaskPool>(options_.threads);
   service.max_reply_bytes = options_.max_message_bytes;  // a Step reply must fit in one message
   service_ = std::make_unique<GazecastService>(io_, service);
 

@@ -17,9 +17,9 @@
 namespace gazecast::service {
 
 struct ServerOptions {
-  std::string listen = "0.0.0.0:50051";     ///< HOST:PORT; port 0 picks a free port
-  std::string metrics_listen;               ///< HOST:PORT serving GET /metrics; empty: none
-  int threads = 2;                          ///< io_context threads running the worlds
+  std::string listen = "0.0.0.0:50051";  ///< HOST:PORT; port 0 picks a free port
+  std::string metrics_listen;            ///< HOST:PORT serving GET /metrics; empty: none
+  int threads = 2;  ///< io_context threads running the worlds, and each world's tick's
   std::string tls_cert_file, tls_key_file;  ///< both empty: plaintext
   std::size_t max_message_bytes = 16 << 20;
   ServiceOptions service;

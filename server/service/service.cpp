@@ -48,7 +48,7 @@ void countOutcome(const SubmitOutcome& outcome, Metrics& metrics) {
 GazecastService::GazecastService(boost::asio::io_context& io, ServiceOptions options)
     : options_(std::move(options)),
       registry_(io, options_.max_worlds, options_.host, options_.metrics,
-                AdminToken(options_.admin_token), options_.checkpoints) {
+                AdminToken(options_.admin_token), options_.checkpoints, options_.step_runner) {
   serve(&GazecastService::handleCreateWorld);
   serve(&GazecastService::handleDeleteWorld);
   serve(&GazecastService::handleGetWorld);

@@ -23,11 +23,12 @@ struct ServiceOptions {
   std::string admin_token;  ///< empty: anyone may create worlds
   std::size_t max_worlds = 100;
   HostLimits host;
-  std::size_t max_event_backlog = 10000;   ///< per watcher, before RESOURCE_EXHAUSTED
-  std::size_t max_reply_bytes = 16 << 20;  ///< the largest reply (the server's message limit)
-  CheckpointOptions checkpoints;           ///< --checkpoint-dir, --checkpoint-interval-s
-  std::map<std::string, Profile> presets;  ///< extra presets by name (from profile files)
-  std::vector<ActionTemplate> actions;     ///< R33: defined in every new world (--actions-dir)
+  std::size_t max_event_backlog = 10000;    ///< per watcher, before RESOURCE_EXHAUSTED
+  std::size_t max_reply_bytes = 16 << 20;   ///< the largest reply (the server's message limit)
+  CheckpointOptions checkpoints;            ///< --checkpoint-dir, --checkpoint-interval-s
+  std::map<std::string, Profile> presets;   ///< extra presets by name (from profile files)
+  std::vector<ActionTemplate> actions;      ///< R33: defined in every new world (--actions-dir)
+  std::shared_ptr<TaskRunner> step_runner;  ///< each world's tick on these threads (--threads)
   std::shared_ptr<Metrics> metrics = std::make_shared<Metrics>();
 };
 

@@ -22,7 +22,9 @@ WorldHost::WorldHost(Strand strand, HostDef def, std::shared_ptr<Metrics> metric
       checkpoint_timer_(strand_),
       period_(std::chrono::duration_cast<std::chrono::steady_clock::duration>(
           std::chrono::duration<double>(1.0 / def_.world.tick_hz))),
-      world_(restored ? std::move(*restored) : World(def_.world)) {}
+      world_(restored ? std::move(*restored) : World(def_.world)) {
+  world_.setTaskRunner(def_.runner);
+}
 
 void WorldHost::start() {
   post([self = shared_from_this()] {
@@ -153,6 +155,7 @@ bool WorldHost::tryTicks(std::uint32_t ticks,
   for (std::uint32_t i = 0; i < ticks; ++i) results.push_back(world_.step());
   if (!accept(results)) {
     world_ = std::get<World>(World::restore(before));
+    world_.setTaskRunner(def_.runner);
     return false;
   }
   for (const StepResult& result : results) listener_->onTick(result);

@@ -56,6 +56,8 @@ struct HostDef {
   /// written (seconds of wall time, both clocks).
   std::string checkpoint_dir;
   double checkpoint_interval_s = 1.0;
+  /// Threads each tick's characters step on (the server's --threads; null: the strand's).
+  std::shared_ptr<TaskRunner> runner;
 };
 
 /// A snapshot of the host's counters, for GetWorld and ListWorlds.

@@ -10,13 +10,14 @@ namespace gazecast::service {
 
 WorldRegistry::WorldRegistry(boost::asio::io_context& io, std::size_t max_worlds, HostLimits limits,
                              std::shared_ptr<Metrics> metrics, AdminToken admin,
-                             CheckpointOptions checkpoints)
+                             CheckpointOptions checkpoints, std::shared_ptr<TaskRunner> runner)
     : io_(io),
       max_worlds_(max_worlds),
       limits_(limits),
       metrics_(std::move(metrics)),
       admin_(std::move(admin)),
-      checkpoints_(std::move(checkpoints)) {}
+      checkpoints_(std::move(checkpoints)),
+      runner_(std::move(runner)) {}
 
 std::variant<HostedWorld, grpc::Status> WorldRegistry::create(const std::string& id,
                                                               std::uint64_t seed, double tick_hz,
@@ -38,6 +39,7 @@ std::variant<HostedWorld, grpc::Status> WorldRegistry::create(const std::string&
   def.max_requests_per_s = limits_.max_requests_per_s;
   def.checkpoint_dir = checkpoints_.dir;
   def.checkpoint_interval_s = checkpoints_.interval_s;
+  def.runner = runner_;
   if (Status s = checkWorldDef(def.world); !s.ok()) {
     return grpc::Status(grpc::StatusCode::INVALID_ARGUMENT, s.message());
   }

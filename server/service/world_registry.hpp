@@ -43,7 +43,7 @@ class WorldRegistry {
  public:
   WorldRegistry(boost::asio::io_context& io, std::size_t max_worlds, HostLimits limits,
                 std::shared_ptr<Metrics> metrics, AdminToken admin,
-                CheckpointOptions checkpoints = {});
+                CheckpointOptions checkpoints = {}, std::shared_ptr<TaskRunner> runner = {});
 
   /// A new world, started; or why not (a bad id or tick rate, a taken id, the limit).
   /// `restored`: the world comes back from a checkpoint (its seed and rate are its own).
@@ -83,6 +83,7 @@ class WorldRegistry {
   const std::shared_ptr<Metrics> metrics_;
   const AdminToken admin_;
   const CheckpointOptions checkpoints_;
+  const std::shared_ptr<TaskRunner> runner_;  // lent to every world it creates
   mutable Mutex mutex_;
   std::map<std::string, HostedWorld> worlds_ GAZECAST_GUARDED_BY(mutex_);
   OpenCalls open_calls_;

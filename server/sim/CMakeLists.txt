@@ -17,4 +17,4 @@ target_link_libraries(gazecast_scene
   PRIVATE gazecast_options)
 
 add_executable(gazecast-sim main.cpp)
-target_link_libraries(gazecast-sim PRIVATE gazecast_scene CLI11::CLI11 gazecast_options)
+target_link_libraries(gazecast-sim PRIVATE gazecast_scene gazecast_parallel CLI11::CLI11 gazecast_options)

@@ -9,6 +9,7 @@
 #include "runner.hpp"
 #include "scene.hpp"
 #include "summary.hpp"
+#include "task_pool.hpp"
 
 #include <CLI/CLI.hpp>
 
@@ -21,6 +22,7 @@
 #include <fstream>
 #include <iomanip>
 #include <iostream>
+#include <memory>
 #include <sstream>
 #include <string>
 #include <variant>
@@ -77,6 +79,7 @@ int main(int argc, char** argv) {
   bool summary_only = false;
   bool paper = false;
   std::string actions_dir;
+  int threads = 1;
   app.add_option("scene", scene_path, "Scene file (JSON, see scenes/README.md)")->required();
   CLI::Option* seed_option = app.add_option("--seed", seed, "World seed (overrides the scene's)")
                                  ->check(nonNegativeInteger());
@@ -96,6 +99,10 @@ int main(int argc, char** argv) {
                "blinks, fixational movements and the other lifelike rules off)");
   app.add_option("--actions-dir", actions_dir,
                  "Directory of action template JSON files (R33), defined before the scene's own");
+  app.add_option("--threads", threads,
+                 "Threads stepping each tick's characters side by side (the output is the "
+                 "same for any number)")
+      ->check(CLI::Range(1, 64));
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -125,6 +132,7 @@ int main(int argc, char** argv) {
   if (duration_option->count() > 0) options.duration_s = duration_s;
   if (tick_option->count() > 0) options.tick_hz = tick_hz;
   options.paper = paper;
+  if (threads > 1) options.runner = std::make_shared<gazecast::TaskPool>(threads);
   options.warn = [](const std::string& message) { printError("warning: " + message); };
   std::variant<gazecast::RunSettings, std::string> settings =
       gazecast::resolveRunSettings(scene, options);

@@ -36,6 +36,7 @@ class SceneRun {
  public:
   SceneRun(const Scene& scene, const RunSettings& settings, const RunOptions& options)
       : scene_(scene), settings_(settings), world_(settings.world), inspect_(options.inspect) {
+    world_.setTaskRunner(options.runner);
     warn_ = options.warn ? options.warn : [](const std::string& message) {
       std::cerr << "warning: " << message << '\n';
     };

@@ -4,10 +4,12 @@
 
 #include "scene.hpp"
 
+#include "gazecast/task_runner.hpp"
 #include "gazecast/types.hpp"
 
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <optional>
 #include <string>
 #include <variant>
@@ -27,6 +29,8 @@ struct RunOptions {
   std::function<void(const std::string&)> warn;
   /// Called after every tick with the world as it stands (e.g. for World::stateHash).
   std::function<void(const World&)> inspect;
+  /// Threads for each tick's characters (`--threads`); the output is the same without.
+  std::shared_ptr<TaskRunner> runner;
 };
 
 /// The settings a run actually uses: the scene's, with the overrides applied.

@@ -16,6 +16,7 @@ namespace {
 
 namespace pb = ::gazecast::v1;
 using grpc::StatusCode;
+using testing::numbered;
 using testing::sphere;
 
 std::unique_ptr<grpc::ClientContext> as(const std::string& token) {
@@ -28,9 +29,10 @@ std::unique_ptr<grpc::ClientContext> as(const std::string& token) {
 // One in-process server and a stub, with the calls these tests make.
 class Replica {
  public:
-  explicit Replica(const std::string& checkpoint_dir = {}) {
+  explicit Replica(const std::string& checkpoint_dir = {}, int threads = 2) {
     service::ServerOptions options;
     options.listen = "127.0.0.1:0";
+    options.threads = threads;
     options.service.checkpoints.dir = checkpoint_dir;
     options.service.checkpoints.interval_s = 0.05;
     server_ = std::make_unique<service::Server>(options);
@@ -41,15 +43,20 @@ class Replica {
   }
   ~Replica() { server_->shutdown(); }
 
-  // A STEPPED world with a walker, a ball and a live monitor on it; its token.
-  std::string walkerWorld(const std::string& id) {
+  // A new STEPPED world; its token.
+  std::string steppedWorld(const std::string& id, std::uint64_t seed) {
     pb::CreateWorldRequest create;
     create.set_world_id(id);
-    create.set_seed(3);
+    create.set_seed(seed);
     create.set_clock(pb::CLOCK_MODE_STEPPED);
     pb::CreateWorldResponse created;
     EXPECT_TRUE(stub_->CreateWorld(as("").get(), create, &created).ok());
-    const std::string token = created.access_token();
+    return created.access_token();
+  }
+
+  // A STEPPED world with a walker, a ball and a live monitor on it; its token.
+  std::string walkerWorld(const std::string& id) {
+    const std::string token = steppedWorld(id, 3);
     pb::PushSnapshotRequest snapshot;
     snapshot.set_world_id(id);
     convert::toProto(sphere("ball", {1, 1.5, 6}), snapshot.add_objects());
@@ -75,6 +82,33 @@ class Replica {
     monitor.set_interval_s(0.5);
     pb::MonitorResponse monitored;
     EXPECT_TRUE(stub_->Monitor(as(token).get(), monitor, &monitored).ok());
+    return token;
+  }
+
+  // A STEPPED world of 150 walkers among 60 balls, enough for a tick to spread over the
+  // server's threads; its token.
+  std::string crowdWorld(const std::string& id) {
+    const std::string token = steppedWorld(id, 5);
+    pb::PushSnapshotRequest snapshot;
+    snapshot.set_world_id(id);
+    for (int i = 0; i < 60; ++i) {
+      ObjectState ball = sphere(numbered("ball", i), {i % 10 * 2.0, 1.5, i / 10 * 2.0 + 4});
+      ball.velocity_m_s = {i % 3 * 0.5 - 0.5, 0, 0};
+      convert::toProto(ball, snapshot.add_objects());
+    }
+    pb::PushSnapshotResponse pushed;
+    EXPECT_TRUE(stub_->PushSnapshot(as(token).get(), snapshot, &pushed).ok());
+    for (int i = 0; i < 150; ++i) {
+      pb::AddCharacterRequest add;
+      add.set_world_id(id);
+      add.set_character_id(numbered("c", i));
+      add.set_preset(i % 2 == 0 ? "looks-around" : "");
+      convert::toProto(Vec3{i % 15 * 1.5, 0, i / 15 * 1.5},
+                       add.mutable_body()->mutable_position_m());
+      add.mutable_body()->mutable_velocity_m_s()->set_z(i % 4 * 0.3);
+      pb::AddCharacterResponse added;
+      EXPECT_TRUE(stub_->AddCharacter(as(token).get(), add, &added).ok());
+    }
     return token;
   }
 
@@ -150,6 +184,21 @@ TEST(CheckpointTest, AnExportedWorldCarriesOnIdenticallyWhereItIsImported) {
   const grpc::Status garbage = to.stub().ImportWorld(as("").get(), import, &imported);
   EXPECT_EQ(garbage.error_code(), StatusCode::INVALID_ARGUMENT);
   EXPECT_NE(garbage.error_message().find("checkpoint:"), std::string::npos);
+}
+
+// The server's --threads spread each tick's characters over its threads: a crowd steps the
+// same, byte for byte, on one thread and on three.
+TEST(CheckpointTest, ACrowdStepsTheSameOnOneThreadAndOnThree) {
+  Replica one({}, 1), three({}, 3);
+  const std::string token_one = one.crowdWorld("crowd");
+  const std::string token_three = three.crowdWorld("crowd");
+  bool unused = false;
+  for (int round = 0; round < 3; ++round) {
+    const std::string on_one = bytesOf(one.step("crowd", token_one, 40), &unused);
+    const std::string on_three = bytesOf(three.step("crowd", token_three, 40), &unused);
+    EXPECT_GT(on_one.size(), 150u * 40u * 20u);  // every character's frame in every tick
+    ASSERT_TRUE(on_one == on_three) << "ticks " << round * 40 << "-" << round * 40 + 39;
+  }
 }
 
 // --checkpoint-dir: a graceful stop keeps the world (nothing cancelled); a server started on

@@ -3,7 +3,9 @@
 #include "geometry.hpp"
 #include "world_impl.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <iterator>
 
 namespace gazecast {
 
@@ -128,6 +130,38 @@ void World::Impl::refreshPeople() {
   }
   view.index_people_->rebuild(view.people_, false);
 }
+
+void World::Impl::stepCharacters(StepResult& r, const Emitter& emit) {
+  // A range of at least this many characters pays for its hand-over to another thread.
+  constexpr std::size_t kMinRange = 32;
+  const std::size_t n = characters.size();
+  const std::size_t threads = runner ? static_cast<std::size_t>(std::max(1, runner->threads())) : 1;
+  // A few ranges per thread, so one slow range does not leave the others idle.
+  const std::size_t ranges = std::min(n / kMinRange, 4 * threads);
+  if (threads == 1 || ranges < 2) {
+    for (std::size_t i = 0; i < n; ++i) characters[i].step(view, emit, r.frames[i]);
+    return;
+  }
+  if (range_outputs.size() < ranges) range_outputs.resize(ranges);
+  // Each range writes its own frames and buffers and reads the view, which no one writes
+  // during the characters' steps (each character's state is its own).
+  const auto step_range = [&](std::size_t k) {
+    RangeOutput& out = range_outputs[k];
+    const Emitter range_emit{&out.events, &out.awareness, emit.tick, emit.t};
+    for (std::size_t i = k * n / ranges; i < (k + 1) * n / ranges; ++i)
+      characters[i].step(view, range_emit, r.frames[i]);
+  };
+  runner->run(ranges, TaskFn(step_range));
+  for (std::size_t k = 0; k < ranges; ++k) {
+    RangeOutput& out = range_outputs[k];
+    std::move(out.events.begin(), out.events.end(), std::back_inserter(*emit.events));
+    std::move(out.awareness.begin(), out.awareness.end(), std::back_inserter(*emit.awareness));
+    out.events.clear();
+    out.awareness.clear();
+  }
+}
+
+void World::setTaskRunner(std::shared_ptr<TaskRunner> runner) { impl_->runner = std::move(runner); }
 
 const ObjectState* WorldView::findPerson(const std::string& id) const {
   if (!people_live_) return nullptr;
@@ -272,9 +306,7 @@ const StepResult& World::step() {
   for (auto& conversation : w.conversations)
     conversation.step(w.characters, w.character_index, w.view, emit);
   w.stepActions(emit);  // R33: likewise the periods that begin now
-  for (std::size_t i = 0; i < w.characters.size(); ++i) {
-    w.characters[i].step(w.view, emit, r.frames[i]);
-  }
+  w.stepCharacters(r, emit);
   w.startReactions(emit);  // R34
   w.updateMutualGaze(r);
   w.view.people_live_ = false;  // R27: stand-ins for this tick only, refreshed by the next

@@ -40,6 +40,14 @@ struct World::Impl {
   std::vector<ActionRun> actions;
   // R28: the pairs holding eye contact after the last tick (a < b), sorted.
   std::vector<std::pair<std::string, std::string>> contacts;
+  // Threads lent by the driver (World::setTaskRunner), and the events and awareness
+  // changes of each range of characters stepped on them, joined in character order.
+  std::shared_ptr<TaskRunner> runner;
+  struct RangeOutput {
+    std::vector<Event> events;
+    std::vector<AwarenessChange> awareness;
+  };
+  std::vector<RangeOutput> range_outputs;
 
   double tickSeconds() const { return 1.0 / def.tick_hz; }
   double timeOf(std::int64_t tick) const { return static_cast<double>(tick) / def.tick_hz; }
@@ -103,6 +111,9 @@ struct World::Impl {
 
   /// R27: the characters as the others perceive them this tick, when any of them does.
   void refreshPeople();
+  /// Every character's tick, on the runner's threads when it has more than one; events in
+  /// character order either way.
+  void stepCharacters(StepResult& r, const Emitter& emit);
 
   /// R28: looking_at, eye_contact and looked_at_by on this tick's frames, and the contact
   /// changes against the last tick's pairs (world.cpp).

@@ -1,13 +1,14 @@
 #pragma once
 /// The attention world: objects, characters and their attention managers, advanced in fixed
-/// ticks. Pure and deterministic: no clock, no threads, no I/O, no global state. The same
-/// definition, seed and sequence of commands give the same StepResults, bit for bit, and
-/// the same stateHash().
+/// ticks. Pure and deterministic: no clock, no threads of its own (a TaskRunner may lend it
+/// some), no I/O, no global state. The same definition, seed and sequence of commands give
+/// the same StepResults, bit for bit, and the same stateHash(), on any number of threads.
 
 #include "gazecast/command.hpp"
 #include "gazecast/controllers.hpp"
 #include "gazecast/profile.hpp"
 #include "gazecast/status.hpp"
+#include "gazecast/task_runner.hpp"
 #include "gazecast/types.hpp"
 
 #include <cstddef>
@@ -74,6 +75,11 @@ class World {
   /// velocities to the next tick (dead reckoning), so state set between steps is the state
   /// of the tick computed next, and findObject/findBody between steps show that state.
   const StepResult& step();
+
+  /// Lends the world threads for step(): its characters are stepped side by side on the
+  /// runner (null: on the caller's thread alone). Not part of the state: save() leaves it
+  /// out and a restored world has none until given one.
+  void setTaskRunner(std::shared_ptr<TaskRunner> runner);
 
   /// Ends the world (R15: every request gets its terminal event, even when its world is
   /// deleted or the service shuts down). Returns, as one last StepResult without frames,
