@@ -23,8 +23,8 @@ namespace {
 
 using namespace gazecast::testing;
 
-#ifdef GAZECAST_SANITIZED
-constexpr int kTicks = 120;  // the sanitizers' tenfold cost; the release tiers run 600
+#if defined(GAZECAST_SANITIZED) || !defined(NDEBUG)
+constexpr int kTicks = 120;  // sanitizers and -O0 cost tenfold; the optimised builds run 600
 #else
 constexpr int kTicks = 600;
 #endif
