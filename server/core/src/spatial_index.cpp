@@ -138,6 +138,14 @@ class GridIndex final : public SpatialIndex {
                        x1 = cellOf(std::max(a.x, b.x) + reach);
     const std::int64_t z0 = cellOf(std::min(a.z, b.z) - reach),
                        z1 = cellOf(std::max(a.z, b.z) + reach);
+    // A long segment's box can hold billions of cells (coordinates reach 1e6 m: one look
+    // across the world would stall it for hours). Past as many cells as there are objects,
+    // testing each object is cheaper, and the same answer.
+    if (static_cast<std::uint64_t>(x1 - x0 + 1) * static_cast<std::uint64_t>(z1 - z0 + 1) >
+        entries_.size()) {
+      return std::any_of(entries_.begin(), entries_.end(),
+                         [&](std::uint32_t i) { return blocks(objects_[i], a, b, target); });
+    }
     for (std::int64_t cx = x0; cx <= x1; ++cx) {
       for (std::int64_t cz = z0; cz <= z1; ++cz) {
         const double mid_x = (static_cast<double>(cx) + 0.5) * kCellSizeM;

@@ -80,5 +80,35 @@ TEST(SpatialIndexTest, GridAgreesWithBruteForceOnRandomWorlds) {
   EXPECT_LT(blocked, 3800);
 }
 
+// Segments and queries across the whole world (coordinates reach 1e6 m) answer as the brute
+// force does, and at once: a world-spanning segment's box holds some 6e10 cells, which the
+// grid once walked one by one, stalling a world for hours (found by the request fuzzer: an
+// object sent at 6.5 km/s). Unfixed, this test runs into ctest's timeout.
+TEST(SpatialIndexTest, WorldSpanningSegmentsAndQueriesAreAnsweredLikeTheBruteForce) {
+  Rng rng(11, "spatial-index-far");
+  auto objects = randomWorld(rng, 300);
+  objects[0].position_m = {-9e5, 1, 9e5};  // one far away, so the grid's cells spread out
+  objects[0].occluder = true;
+  auto grid = makeSpatialIndex(SpatialIndexKind::kGrid);
+  auto brute = makeSpatialIndex(SpatialIndexKind::kBruteForce);
+  grid->rebuild(objects, true);
+  brute->rebuild(objects, true);
+  const double far = kMaxCoordinateM;
+  int blocked = 0;
+  for (int q = 0; q < 50; ++q) {
+    const Vec3 from = q % 2 == 0 ? Vec3(-far, 1.6, -far) : randomPoint(rng);
+    const Vec3 to = {rng.uniform(-far, far), rng.uniform(0, 3), rng.uniform(-far, far)};
+    const bool g = grid->segmentBlocked(from, to, nullptr);
+    ASSERT_EQ(g, brute->segmentBlocked(from, to, nullptr)) << "segment " << q;
+    blocked += g;
+    std::vector<std::uint32_t> a, b;
+    const DiskQuery disk{from, 3e4, -1};  // the threat radius of an object at 1e4 m/s
+    grid->query(disk, a);
+    brute->query(disk, b);
+    ASSERT_EQ(a, b) << "disk query " << q;
+  }
+  EXPECT_GT(blocked, 0);  // from inside the crowd, some far segments cross an occluder
+}
+
 }  // namespace
 }  // namespace gazecast
