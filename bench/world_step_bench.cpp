@@ -14,9 +14,29 @@
 
 #include <malloc.h>
 
+#include <atomic>
 #include <cmath>
+#include <cstdlib>
 #include <memory>
+#include <new>
 #include <string>
+
+// Every heap allocation the process makes (operator new), for allocations per tick.
+namespace {
+std::atomic<std::uint64_t> g_allocations{0};
+}  // namespace
+
+void* operator new(std::size_t bytes) {
+  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  if (void* p = std::malloc(bytes == 0 ? 1 : bytes)) return p;
+  throw std::bad_alloc();
+}
+// GCC sees through the pair above and below and takes free() of new's memory for a mismatch.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+#pragma GCC diagnostic pop
 
 namespace gazecast {
 namespace {
@@ -24,10 +44,14 @@ namespace {
 // Heap in use: small chunks plus the large ones malloc maps directly.
 // Steps `world` once per benchmark iteration and reports the time per character-tick.
 void stepAndReport(benchmark::State& state, World& world, int characters) {
+  const std::uint64_t allocations_before = g_allocations.load();
   for (auto _ : state) {
     const StepResult& r = world.step();
     benchmark::DoNotOptimize(r.frames.data());
   }
+  state.counters["allocs_per_tick"] =
+      static_cast<double>(g_allocations.load() - allocations_before) /
+      static_cast<double>(state.iterations());
   state.counters["s_per_char_tick"] = benchmark::Counter(
       static_cast<double>(characters),
       benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
