@@ -282,7 +282,8 @@ int main(int argc, char** argv) {
       w->bytes_ = 0;
     }
     const auto& metrics = *options.service.metrics;
-    const std::uint64_t ticks_before = metrics.ticks, tick_ns_before = metrics.tick_nanoseconds;
+    const std::uint64_t ticks_before = metrics.ticks, tick_ns_before = metrics.tick_nanoseconds,
+                        step_ns_before = metrics.step_nanoseconds;
     const auto start = Clock::now();
     int probe = 0;
     while (Clock::now() - start < std::chrono::duration<double>(seconds)) {
@@ -312,6 +313,10 @@ int main(int argc, char** argv) {
     // Server time per tick (step, conversion, serialisation, fan-out), from its metrics.
     const double tick_ms =
         1e-6 * static_cast<double>(metrics.tick_nanoseconds - tick_ns_before) /
+        static_cast<double>(std::max<std::uint64_t>(1, metrics.ticks - ticks_before));
+    // Of that, World::step alone: the rest is the service's own cost.
+    const double step_ms =
+        1e-6 * static_cast<double>(metrics.step_nanoseconds - step_ns_before) /
         static_cast<double>(std::max<std::uint64_t>(1, metrics.ticks - ticks_before));
     std::uint64_t frames = 0, skipped = 0, messages = 0, bytes = 0;
     for (auto& w : all) {
@@ -355,11 +360,12 @@ int main(int argc, char** argv) {
         "\"skipped_ticks\":%llu,\"offered_messages_per_s\":%.0f,"
         "\"raw_limit_messages_per_s\":%.1f,\"delivered_over_min_offered_raw\":%.3f,"
         "\"immediate_to_frame_ms_p50\":%.2f,\"immediate_to_frame_ms_p99\":%.2f,\"probes\":%zu,"
-        "\"server_ms_per_tick\":%.2f}\n",
+        "\"server_ms_per_tick\":%.2f,\"step_ms_per_tick\":%.2f,\"tick_over_step\":%.3f}\n",
         characters, watchers, elapsed, size, delivered, static_cast<double>(frames) / elapsed,
         static_cast<unsigned long long>(skipped), offered, raw_per_s,
         delivered / std::min(offered, raw_per_s), percentile(latencies_ms, 0.5),
-        percentile(latencies_ms, 0.99), latencies_ms.size(), tick_ms);
+        percentile(latencies_ms, 0.99), latencies_ms.size(), tick_ms, step_ms,
+        tick_ms / std::max(step_ms, 1e-9));
     std::fflush(stdout);
   }
   raw_server->Shutdown();

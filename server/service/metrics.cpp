@@ -30,6 +30,11 @@ std::string Metrics::render() const {
       << "# TYPE gazecast_tick_seconds_total counter\n"
       << "gazecast_tick_seconds_total " << static_cast<double>(tick_nanoseconds.load()) * 1e-9
       << '\n';
+  out << "# HELP gazecast_step_seconds_total Of that time, in the model's step alone (the rest "
+         "is conversion and fan-out).\n"
+      << "# TYPE gazecast_step_seconds_total counter\n"
+      << "gazecast_step_seconds_total " << static_cast<double>(step_nanoseconds.load()) * 1e-9
+      << '\n';
   counter(out, "gazecast_late_ticks_total", "REALTIME ticks that ran late.", late_ticks.load());
   gauge(out, "gazecast_watchers", "Open Watch streams.", watchers.load());
   counter(out, "gazecast_frames_sent_total", "Character frames written to watchers.",

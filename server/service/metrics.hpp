@@ -18,6 +18,7 @@ namespace gazecast::service {
 struct Metrics {
   std::atomic<std::uint64_t> ticks{0};
   std::atomic<std::uint64_t> tick_nanoseconds{0};  // summed over ticks
+  std::atomic<std::uint64_t> step_nanoseconds{0};  // of that, in World::step alone
   std::atomic<std::uint64_t> late_ticks{0};
   std::atomic<std::int64_t> watchers{0};
   std::atomic<std::uint64_t> frames_sent{0};     // character frames written to watchers

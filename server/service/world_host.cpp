@@ -134,12 +134,9 @@ void WorldHost::runTicks(std::uint32_t ticks, const std::function<void(const Ste
   for (std::uint32_t i = 0; i < ticks && !closed_; ++i) {
     const auto started = std::chrono::steady_clock::now();
     const StepResult& result = world_.step();
+    const auto stepped = std::chrono::steady_clock::now();
     listener_->onTick(result);
-    metrics_->ticks += 1;
-    metrics_->tick_nanoseconds +=
-        static_cast<std::uint64_t>(std::chrono::duration_cast<std::chrono::nanoseconds>(
-                                       std::chrono::steady_clock::now() - started)
-                                       .count());
+    countTicks(1, started, stepped);
     if (each) each(result);
   }
 }
@@ -153,18 +150,26 @@ bool WorldHost::tryTicks(std::uint32_t ticks,
   results.reserve(ticks);
   const auto started = std::chrono::steady_clock::now();
   for (std::uint32_t i = 0; i < ticks; ++i) results.push_back(world_.step());
+  const auto stepped = std::chrono::steady_clock::now();
   if (!accept(results)) {
     world_ = std::get<World>(World::restore(before));
     world_.setTaskRunner(def_.runner);
     return false;
   }
   for (const StepResult& result : results) listener_->onTick(result);
-  metrics_->ticks += ticks;
-  metrics_->tick_nanoseconds +=
-      static_cast<std::uint64_t>(std::chrono::duration_cast<std::chrono::nanoseconds>(
-                                     std::chrono::steady_clock::now() - started)
-                                     .count());
+  countTicks(ticks, started, stepped);
   return true;
+}
+
+void WorldHost::countTicks(std::uint32_t ticks, std::chrono::steady_clock::time_point started,
+                           std::chrono::steady_clock::time_point stepped) {
+  const auto nanoseconds = [](auto d) {
+    return static_cast<std::uint64_t>(
+        std::chrono::duration_cast<std::chrono::nanoseconds>(d).count());
+  };
+  metrics_->ticks += ticks;
+  metrics_->step_nanoseconds += nanoseconds(stepped - started);
+  metrics_->tick_nanoseconds += nanoseconds(std::chrono::steady_clock::now() - started);
 }
 
 void WorldHost::close(Reason reason) {

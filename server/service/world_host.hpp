@@ -116,6 +116,9 @@ class WorldHost : public std::enable_shared_from_this<WorldHost> {
   void suspend();
 
  private:
+  // Metrics of `ticks` ticks begun at `started`, whose World::step calls ended at `stepped`.
+  void countTicks(std::uint32_t ticks, std::chrono::steady_clock::time_point started,
+                  std::chrono::steady_clock::time_point stepped);
   void scheduleTick();
   void onTimer();
   void scheduleCheckpoint();

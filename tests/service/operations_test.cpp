@@ -77,6 +77,15 @@ TEST_F(ServiceTest, MetricsCountRequestsAndTicks) {
   EXPECT_NE(page.find("gazecast_requests_total{outcome=\"rejected\"} 0\n"), std::string::npos);
   EXPECT_NE(page.find("gazecast_requests_total{outcome=\"invalid\"} 1\n"), std::string::npos);
   EXPECT_NE(page.find("gazecast_worlds 1\n"), std::string::npos);
+  // The model's step is timed apart, as a part of the tick's time.
+  const auto seconds = [&page](const std::string& name) {
+    const std::size_t at = page.find("\n" + name + " ");
+    EXPECT_NE(at, std::string::npos) << name;
+    return at == std::string::npos ? -1.0 : std::stod(page.substr(at + name.size() + 2));
+  };
+  const double step_s = seconds("gazecast_step_seconds_total");
+  EXPECT_GT(step_s, 0.0);
+  EXPECT_LE(step_s, seconds("gazecast_tick_seconds_total"));
   EXPECT_NE(httpGet(server_->metricsPort(), "/other").find("404"), std::string::npos);
 }
 
