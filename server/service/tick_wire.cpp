@@ -11,9 +11,13 @@ namespace {
 using google::protobuf::internal::WireFormatLite;
 
 TickData::Frames serialise(const pb::WorldTick& all, const CharacterSet& characters) {
+  if (characters.empty()) {  // every character: the frames as they are, without a copy
+    return {std::make_shared<const std::string>(all.SerializeAsString()),
+            static_cast<std::size_t>(all.frames_size())};
+  }
   pb::WorldTick subset;
   for (const auto& f : all.frames()) {
-    if (characters.empty() || characters.contains(f.character_id())) *subset.add_frames() = f;
+    if (characters.contains(f.character_id())) *subset.add_frames() = f;
   }
   return {std::make_shared<const std::string>(subset.SerializeAsString()),
           static_cast<std::size_t>(subset.frames_size())};
@@ -27,22 +31,46 @@ grpc::Slice sharedSlice(const std::shared_ptr<const std::string>& bytes) {
       [](void* user) { delete static_cast<std::shared_ptr<const std::string>*>(user); }, keep);
 }
 
+std::unique_ptr<google::protobuf::Arena> frameArena() {
+  google::protobuf::ArenaOptions options;
+  options.start_block_size = 64 << 10;  // some 150 frames
+  options.max_block_size = 1 << 20;
+  return std::make_unique<google::protobuf::Arena>(options);
+}
+
 }  // namespace
+
+TickData::TickData()
+    : arena(frameArena()),
+      frames(google::protobuf::Arena::CreateMessage<pb::WorldTick>(arena.get())) {}
+
+TickData::TickData(const TickData& other)
+    : tick(other.tick),
+      t_s(other.t_s),
+      arena(frameArena()),
+      frames(google::protobuf::Arena::CreateMessage<pb::WorldTick>(arena.get())),
+      frames_by_set(other.frames_by_set),
+      events(other.events),
+      awareness(other.awareness),
+      contacts(other.contacts) {
+  *frames = *other.frames;
+}
 
 TickData::Frames TickData::framesOf(const CharacterSet& characters) const {
   const auto it = frames_by_set.find(characters);
-  return it != frames_by_set.end() ? it->second : serialise(frames, characters);
+  return it != frames_by_set.end() ? it->second : serialise(*frames, characters);
 }
 
 TickPtr encodeTick(const StepResult& result, const std::vector<const CharacterSet*>& sets) {
   auto data = std::make_shared<TickData>();
   data->tick = result.tick;
   data->t_s = result.t;
-  for (const Frame& frame : result.frames) convert::toProto(frame, data->frames.add_frames());
-  data->frames_by_set.emplace(CharacterSet{}, serialise(data->frames, {}));
+  data->frames->mutable_frames()->Reserve(static_cast<int>(result.frames.size()));
+  for (const Frame& frame : result.frames) convert::toProto(frame, data->frames->add_frames());
+  data->frames_by_set.emplace(CharacterSet{}, serialise(*data->frames, {}));
   for (const CharacterSet* set : sets) {
     if (!data->frames_by_set.contains(*set))
-      data->frames_by_set.emplace(*set, serialise(data->frames, *set));
+      data->frames_by_set.emplace(*set, serialise(*data->frames, *set));
   }
   data->events.resize(result.events.size());
   for (std::size_t i = 0; i < result.events.size(); ++i) {
@@ -62,13 +90,13 @@ TickPtr encodeTick(const StepResult& result, const std::vector<const CharacterSe
 TickPtr withFrames(const TickPtr& tick, const CharacterSet& characters) {
   if (tick->frames_by_set.contains(characters)) return tick;
   auto copy = std::make_shared<TickData>(*tick);
-  copy->frames_by_set.emplace(characters, serialise(copy->frames, characters));
+  copy->frames_by_set.emplace(characters, serialise(*copy->frames, characters));
   return copy;
 }
 
 TickPtr closingTick(const TickPtr& last, const StepResult& end) {
   auto data = last ? std::make_shared<TickData>(*last) : std::make_shared<TickData>();
-  if (!last) data->frames_by_set.emplace(CharacterSet{}, serialise(data->frames, {}));
+  if (!last) data->frames_by_set.emplace(CharacterSet{}, serialise(*data->frames, {}));
   data->tick = end.tick;
   data->t_s = end.t;
   data->events.assign(end.events.size(), {});

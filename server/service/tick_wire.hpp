@@ -5,6 +5,7 @@
 #include "gazecast/v1/service.pb.h"
 #include "gazecast/world.hpp"
 
+#include <google/protobuf/arena.h>
 #include <grpcpp/support/byte_buffer.h>
 
 #include <cstdint>
@@ -24,10 +25,16 @@ using CharacterSet = std::set<std::string>;
 /// What one tick produced, converted once. Immutable once built: every subset of frames a
 /// watcher needs is serialised when the tick is built (on the world's strand), never later.
 struct TickData {
+  TickData();
+  TickData(const TickData& other);  ///< a copy on an arena of its own
+  TickData& operator=(const TickData&) = delete;
+
   std::int64_t tick = 0;
   double t_s = 0.0;
+  /// Holds `frames`: a few large blocks a tick instead of some ten allocations a frame.
+  std::unique_ptr<google::protobuf::Arena> arena;
   /// Every character's frame, in character order (only WorldTick.frames is set).
-  pb::WorldTick frames;
+  pb::WorldTick* frames;
   /// Frames on the wire (WorldTick field `frames`, repeated), by watched set; the empty
   /// set holds every character's.
   struct Frames {
