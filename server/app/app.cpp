@@ -14,14 +14,9 @@ namespace gazecast::app {
 
 std::optional<std::string> loadPresets(const std::string& directory,
                                        std::map<std::string, Profile>& presets) {
-  std::error_code error;
-  std::vector<std::filesystem::path> files;
-  for (const auto& entry : std::filesystem::directory_iterator(directory, error)) {
-    if (entry.path().extension() == ".json") files.push_back(entry.path());
-  }
-  if (error) return "profiles directory '" + directory + "': " + error.message();
-  std::sort(files.begin(), files.end());
-  for (const auto& path : files) {
+  auto listed = jsonFilesIn(directory, "profiles");
+  if (auto* error = std::get_if<std::string>(&listed)) return *error;
+  for (const auto& path : std::get<std::vector<std::filesystem::path>>(listed)) {
     std::ifstream in(path);
     std::ostringstream text;
     text << in.rdbuf();

@@ -11,6 +11,7 @@
 #include "gazecast/world.hpp"
 
 #include <cstddef>
+#include <filesystem>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -64,6 +65,11 @@ std::variant<Scene, SceneFileError> loadSceneFile(const std::string& path);
 /// format of a scene's "actions"). Errors as parseScene's.
 std::variant<std::vector<ActionTemplate>, std::string> parseActionTemplates(
     std::string_view json_text, std::string_view source_name);
+
+/// The *.json files of `directory`, in name order, or an error naming the `what` directory
+/// (--actions-dir, the server's --profiles-dir).
+std::variant<std::vector<std::filesystem::path>, std::string> jsonFilesIn(
+    const std::string& directory, std::string_view what);
 
 /// R33: every *.json file of `directory`, in name order, as parseActionTemplates reads it;
 /// a name defined twice is an error naming both files.

@@ -182,15 +182,23 @@ std::variant<std::vector<ActionTemplate>, std::string> parseActionTemplates(
   }
 }
 
-std::variant<std::vector<ActionTemplate>, std::string> loadActionsDir(
-    const std::string& directory) {
+std::variant<std::vector<std::filesystem::path>, std::string> jsonFilesIn(
+    const std::string& directory, std::string_view what) {
   std::error_code error;
   std::vector<std::filesystem::path> files;
   for (const auto& entry : std::filesystem::directory_iterator(directory, error)) {
     if (entry.path().extension() == ".json") files.push_back(entry.path());
   }
-  if (error) return "actions directory '" + directory + "': " + error.message();
+  if (error) return std::string(what) + " directory '" + directory + "': " + error.message();
   std::sort(files.begin(), files.end());
+  return files;
+}
+
+std::variant<std::vector<ActionTemplate>, std::string> loadActionsDir(
+    const std::string& directory) {
+  auto listed = jsonFilesIn(directory, "actions");
+  if (auto* error = std::get_if<std::string>(&listed)) return *error;
+  const auto& files = std::get<std::vector<std::filesystem::path>>(listed);
   std::vector<ActionTemplate> all;
   std::map<std::string, std::string> defined_in;
   for (const auto& path : files) {
