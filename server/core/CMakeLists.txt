@@ -7,6 +7,7 @@ add_library(gazecast_core
   src/eyelids.cpp
   src/fixation.cpp
   src/attention_manager.cpp
+  src/attention_requests.cpp
   src/conversation.cpp
   src/action.cpp
   src/controllers.cpp

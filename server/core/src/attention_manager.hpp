@@ -23,6 +23,12 @@
 
 namespace gazecast {
 
+// The immediate channel (R2, R3) carries clients' immediate requests and the peripheral
+// controllers' captures (R18).
+inline bool isImmediateChannel(Source source) {
+  return source == Source::kImmediate || source == Source::kPeripheral;
+}
+
 class StateReader;
 class StateWriter;
 
