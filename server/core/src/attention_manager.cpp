@@ -67,7 +67,8 @@ bool AttentionManager::isLive(const std::string& request_id) const {
 // pitch is fixated where that pitch meets its vertical extent at its horizontal distance,
 // or at the nearest point of the extent when the pitch cannot reach it.
 std::optional<Vec3> AttentionManager::resolvePoint(const Target& target, const WorldView& view,
-                                                   bool keep_preferred_pitch) const {
+                                                   bool keep_preferred_pitch,
+                                                   TargetHint& hint) const {
   const Vec3 eye = GazeMotor::eyeCentre(body_);
   switch (target.kind) {
     case TargetKind::kLocation:
@@ -79,7 +80,7 @@ std::optional<Vec3> AttentionManager::resolvePoint(const Target& target, const W
     case TargetKind::kCharacter: {
       // R26: the other character's live pose: the midpoint of its eyes, its head's centre
       // (behind the eyes) or its chest.
-      const BodyPose* other = view.findCharacterBody(target.character_id);
+      const BodyPose* other = view.findCharacterBody(target.character_id, hint);
       if (other == nullptr) return std::nullopt;
       const Vec3 eyes = GazeMotor::eyeCentre(*other);
       switch (target.part) {
@@ -93,7 +94,7 @@ std::optional<Vec3> AttentionManager::resolvePoint(const Target& target, const W
       return eyes;
     }
     case TargetKind::kObject: {
-      const ObjectState* object = view.find(target.object_id);
+      const ObjectState* object = view.find(target.object_id, hint);
       if (object == nullptr) return std::nullopt;
       Vec3 point = object->position_m;
       if (keep_preferred_pitch) {
@@ -190,7 +191,7 @@ void AttentionManager::startLook(Source source, const Request& request, bool fro
   // R11: keep the preferred pitch with its probability (object targets only).
   look.keep_preferred_pitch =
       request.target.kind == TargetKind::kObject && rng_.bernoulli(profile_.p_keep_preferred_pitch);
-  look.last_point = resolvePoint(look.target, view, look.keep_preferred_pitch).value();
+  look.last_point = resolvePoint(look.target, view, look.keep_preferred_pitch, look.hint).value();
   const LookRule* rule = lookRuleFor(request.target, view);  // R30
   look.look_class = chooseLookClass(request.glance, look.last_point,
                                     rule != nullptr ? rule->p_glance : std::nullopt);
@@ -204,7 +205,7 @@ void AttentionManager::startLook(Source source, const Request& request, bool fro
   }
   look.seq = ++look_seq_;
   if (const ObjectState* object = request.target.kind == TargetKind::kObject
-                                      ? view.find(request.target.object_id)
+                                      ? view.find(request.target.object_id, look.hint)
                                       : nullptr) {
     look.object_serial = view.serialOf(*object);
   }
@@ -216,7 +217,7 @@ void AttentionManager::startLook(Source source, const Request& request, bool fro
   fixation_.onLookStart(motor_.saccadeDurationS());  // R21: back on target with the saccade
   look_ = std::move(look);
   if (from_request) emit.event(id_, request.id, request.requester, EventKind::kStarted);
-  markAwareOf(request.target, view, emit);
+  markAwareOf(look_->target, view, look_->hint, emit);
 }
 
 void AttentionManager::releaseLockIf(const std::string& request_id) {
@@ -293,22 +294,23 @@ void AttentionManager::removeMonitor(std::size_t index, Reason reason, const Emi
 void AttentionManager::markAware(const ObjectState& object, const WorldView& view,
                                  const Emitter& emit) {
   const std::uint32_t serial = view.serialOf(object);
-  const auto [it, joined] = aware_index_.try_emplace(serial, awareness_.size());
+  const auto [index, joined] =
+      aware_index_.tryEmplace(serial, static_cast<std::uint32_t>(awareness_.size()));
   if (joined) {
     awareness_.push_back({object.id, serial, emit.t});
     emit.aware(id_, object.id, true);
   } else {
-    awareness_[it->second].last_seen_t = emit.t;
+    awareness_[*index].last_seen_t = emit.t;
   }
 }
 
-void AttentionManager::markAwareOf(const Target& target, const WorldView& view,
+void AttentionManager::markAwareOf(const Target& target, const WorldView& view, TargetHint& hint,
                                    const Emitter& emit) {
   const ObjectState* perceived = nullptr;
   if (target.kind == TargetKind::kObject) {
-    perceived = view.find(target.object_id);
+    perceived = view.find(target.object_id, hint);
   } else if (target.kind == TargetKind::kCharacter && profile_.perceive_characters != 0.0) {
-    perceived = view.findPerson(target.character_id);
+    perceived = view.findPerson(target.character_id, hint);
   }
   if (perceived != nullptr) markAware(*perceived, view, emit);
 }
@@ -316,12 +318,11 @@ void AttentionManager::markAwareOf(const Target& target, const WorldView& view,
 void AttentionManager::forget(std::uint32_t serial, const std::string& id, const Emitter& emit) {
   captured_.erase(serial);
   reacted_.erase(serial);
-  const auto it = aware_index_.find(serial);
-  if (it == aware_index_.end()) return;
+  const std::uint32_t* index = aware_index_.find(serial);
+  if (index == nullptr) return;
   // R19: what leaves the world leaves the list (which keeps its joining order).
-  awareness_.erase(awareness_.begin() + static_cast<std::ptrdiff_t>(it->second));
-  aware_index_.clear();
-  for (std::size_t i = 0; i < awareness_.size(); ++i) aware_index_.emplace(awareness_[i].serial, i);
+  awareness_.erase(awareness_.begin() + static_cast<std::ptrdiff_t>(*index));
+  indexAwareness();
   emit.aware(id_, id, false);
 }
 
@@ -352,7 +353,7 @@ void AttentionManager::updatePerceived(ObjectState& o) const {
 void AttentionManager::checkMonitors(const WorldView& view, const Emitter& emit) {
   for (std::size_t i = 0; i < monitors_.size();) {
     const Request& r = monitors_[i].request;
-    const auto point = resolvePoint(r.target, view, false);
+    const auto point = resolvePoint(r.target, view, false, monitors_[i].hint);
     if (!point) {
       removeMonitor(i, Reason::kObjectRemoved, emit);
     } else if (forwardDistance(*point) < r.min_distance_m) {
@@ -454,7 +455,7 @@ double AttentionManager::fixationalSpreadDeg(const WorldView& view) const {
     case TargetKind::kObject:
       break;
   }
-  const ObjectState* object = view.find(look_->target.object_id);
+  const ObjectState* object = view.find(look_->target.object_id, look_->hint);
   if (object == nullptr) return 0.0;
   const double distance = glm::length(object->position_m - GazeMotor::eyeCentre(body_));
   const double radius_deg =
@@ -471,12 +472,13 @@ void AttentionManager::step(const WorldView& view, const Emitter& emit, Frame& f
   // Motion over the tick that just passed (tick 0 is the initial state: nothing moves).
   const EyeAngles left_before = motor_.leftEye(), right_before = motor_.rightEye();
   if (look_ && view.tick > 0) {
-    if (const auto point = resolvePoint(look_->target, view, look_->keep_preferred_pitch)) {
+    if (const auto point =
+            resolvePoint(look_->target, view, look_->keep_preferred_pitch, look_->hint)) {
       look_->last_point = *point;
     }
     motor_.advance(body_, look_->last_point, profile_, view.dt);  // R13, R14
     if (!look_->arrived && motor_.settled()) arrive(view, emit);
-    markAwareOf(look_->target, view, emit);
+    markAwareOf(look_->target, view, look_->hint, emit);
   }
   lids_.advance(view.t, profile_);  // R20
   // R21: small saccades while the look fixates (arrived, no saccade under way), within what

@@ -12,13 +12,12 @@
 #include "gazecast/types.hpp"
 #include "gazecast/world.hpp"
 #include "rng.hpp"
+#include "serial_map.hpp"
 #include "spatial_index.hpp"
 #include "world_view.hpp"
 
 #include <optional>
 #include <string>
-#include <unordered_map>
-#include <unordered_set>
 #include <vector>
 
 namespace gazecast {
@@ -134,11 +133,13 @@ class AttentionManager {
     std::uint64_t seq = 0;
     Vec3 last_point{0.0};
     std::uint32_t object_serial = 0xFFFFFFFFu;  // for object targets: the object's serial
+    mutable TargetHint hint;                    // a cache: where the target was found last tick
   };
   struct Monitor {
     Request request;
     std::optional<double> last_chosen_t;  // empty: never chosen, due at once (R4)
     int times_looked = 0;
+    TargetHint hint;  // where R5's check found the target last tick
   };
   struct AwareEntry {
     std::string object_id;
@@ -162,7 +163,12 @@ class AttentionManager {
   void transfer(Archive& a);
   bool isLive(const std::string& request_id) const;
   std::optional<Vec3> resolvePoint(const Target& target, const WorldView& view,
-                                   bool keep_preferred_pitch) const;
+                                   bool keep_preferred_pitch) const {
+    TargetHint once;
+    return resolvePoint(target, view, keep_preferred_pitch, once);
+  }
+  std::optional<Vec3> resolvePoint(const Target& target, const WorldView& view,
+                                   bool keep_preferred_pitch, TargetHint& hint) const;
   double forwardDistance(const Vec3& point) const;
   Reason checkRequest(const Request& request, const WorldView& view) const;
   LookClass chooseLookClass(Glance glance, const Vec3& point, std::optional<double> p_glance);
@@ -194,7 +200,15 @@ class AttentionManager {
   void findCollisions(const WorldView& view, Frame& frame) const;
   void findReactions(const WorldView& view, const Frame& frame);
   /// The target's object, or its character when this one perceives characters (R27).
-  void markAwareOf(const Target& target, const WorldView& view, const Emitter& emit);
+  void markAwareOf(const Target& target, const WorldView& view, TargetHint& hint,
+                   const Emitter& emit);
+  /// aware_index_ from awareness_ (the first entry of a serial, should a restored list
+  /// hold one twice).
+  void indexAwareness() {
+    aware_index_.clear();
+    for (std::size_t i = 0; i < awareness_.size(); ++i)
+      aware_index_.tryEmplace(awareness_[i].serial, static_cast<std::uint32_t>(i));
+  }
   /// R19: an object or character that leaves the world leaves the awareness list.
   void forget(std::uint32_t serial, const std::string& id, const Emitter& emit);
   /// What a look at a perceived object or character aims at (R27: a character's eyes).
@@ -225,16 +239,16 @@ class AttentionManager {
   int lock_priority_ = 0;                       // R31: the holder's priority
   std::vector<Monitor> monitors_;               // R4: in order of submission
   std::vector<AwareEntry> awareness_;           // R19: in order of joining
-  std::unordered_map<std::uint32_t, std::size_t> aware_index_;  // serial -> awareness_ index
+  SerialMap aware_index_;                       // serial -> awareness_ index
   std::vector<Controller> controllers_;
-  std::unordered_set<std::uint32_t> captured_;  // R18: objects a controller already took up
+  SerialMap captured_;  // R18: objects a controller already took up
   // Numbers the controllers' request ids, "CONTROLLER:OBJECT:monitor|immediate:N".
   std::uint64_t peripheral_requests_ = 0;
-  int head_holds_ = 0;                         // R33: keep-head-still periods under way
-  std::unordered_set<std::uint32_t> reacted_;  // R34: objects that started a react action
-  std::vector<Reaction> reactions_;            // R34: this tick's, for the world
-  std::vector<std::uint32_t> candidates_;      // scratch: this tick's perceived objects
-  double threat_radius_m_ = 0.0;               // this tick's threat lane, around the eyes
+  int head_holds_ = 0;                     // R33: keep-head-still periods under way
+  SerialMap reacted_;                      // R34: objects that started a react action
+  std::vector<Reaction> reactions_;        // R34: this tick's, for the world
+  std::vector<std::uint32_t> candidates_;  // scratch: this tick's perceived objects
+  double threat_radius_m_ = 0.0;           // this tick's threat lane, around the eyes
 };
 
 }  // namespace gazecast

@@ -49,7 +49,7 @@ SubmitOutcome AttentionManager::submitMonitor(const Request& request, const Worl
     outcome = {EventKind::kRejected, Reason::kTooClose, {}, {}};  // R5 would remove it at once
   } else {
     outcome = {EventKind::kAccepted, Reason::kNone, {}, {}};
-    monitors_.push_back({request, std::nullopt, 0});  // R4: new, so due at once
+    monitors_.push_back({request, std::nullopt, 0, {}});  // R4: new, so due at once
   }
   emit.event(id_, request.id, request.requester, outcome.kind, outcome.reason);
   return outcome;

@@ -121,21 +121,19 @@ void AttentionManager::transfer(A& a) {
   std::vector<ControllerSpec> specs = controllers();
   transfer(a, specs);
   // An unordered set: saved in serial order, so equal states give equal bytes.
-  std::vector<std::uint32_t> captured(captured_.begin(), captured_.end());
-  std::sort(captured.begin(), captured.end());
+  std::vector<std::uint32_t> captured = captured_.sortedSerials();
   transfer(a, captured);
   transfer(a, peripheral_requests_);
-  std::vector<std::uint32_t> reacted(reacted_.begin(), reacted_.end());
-  std::sort(reacted.begin(), reacted.end());
+  std::vector<std::uint32_t> reacted = reacted_.sortedSerials();
   fields(a, head_holds_, reacted);
   if constexpr (A::kReads) {
-    reacted_ = {reacted.begin(), reacted.end()};
+    reacted_.clear();
+    for (const std::uint32_t serial : reacted) reacted_.insert(serial);
     // What derives from the rest: controllers' parameters, the awareness index.
     setControllers(specs);
-    aware_index_.clear();
-    for (std::size_t i = 0; i < awareness_.size(); ++i)
-      aware_index_.emplace(awareness_[i].serial, i);
-    captured_ = {captured.begin(), captured.end()};
+    indexAwareness();
+    captured_.clear();
+    for (const std::uint32_t serial : captured) captured_.insert(serial);
   }
 }
 std::optional<std::string> AttentionManager::restoredError(std::int64_t next_tick) const {
@@ -180,7 +178,8 @@ std::optional<std::string> AttentionManager::restoredError(std::int64_t next_tic
   if (head_holds_ < 0) return failed(Status::invalid("head holds out of range"));
   for (const AwareEntry& a : awareness_) {
     if (auto e = failed(checkId("aware object id", a.object_id))) return e;
-    if (!std::isfinite(a.last_seen_t)) return failed(Status::invalid("awareness out of range"));
+    if (!std::isfinite(a.last_seen_t) || a.serial == SerialMap::kEmpty)
+      return failed(Status::invalid("awareness out of range"));
   }
   return failed(checkControllers(controllers(), id_));
 }
@@ -352,6 +351,18 @@ std::variant<World, Status> World::restore(std::string_view bytes) {
     return Status::invalid("saved world is corrupt: its clock is out of range");
   if (w.view.serials_.size() != w.view.objects_.size())
     return Status::invalid("saved world is corrupt: objects and serials differ");
+  // Serials name one object (or character) each for its life: lookups trust them.
+  SerialMap serials;
+  for (const std::uint32_t serial : w.view.serials_) {
+    if (serial >= w.view.next_serial_ || (serial & WorldView::kPersonBit) != 0 ||
+        !serials.insert(serial))
+      return Status::invalid("saved world is corrupt: object serials out of range or repeated");
+  }
+  for (const AttentionManager& c : w.characters) {
+    if ((c.personSerial() & ~WorldView::kPersonBit) >= w.next_person_serial ||
+        !serials.insert(c.personSerial()))
+      return Status::invalid("saved world is corrupt: character serials out of range or repeated");
+  }
   for (const ObjectState& o : w.view.objects_) {
     if (Status s = checkObjectState(o); !s.ok()) return s.prefixed("saved world: ");
   }

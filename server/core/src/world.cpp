@@ -179,6 +179,27 @@ const BodyPose* WorldView::findCharacterBody(const std::string& id) const {
   const auto it = character_index_->find(id);
   return it == character_index_->end() ? nullptr : &(*characters_)[it->second].body();
 }
+
+std::size_t WorldView::characterIndex(const std::string& id, TargetHint& hint) const {
+  const std::vector<AttentionManager>& characters = *characters_;
+  if (hint.index < characters.size() && characters[hint.index].personSerial() == hint.serial)
+    return hint.index;
+  const auto it = character_index_->find(id);
+  if (it == character_index_->end()) return TargetHint::kNone;
+  hint = {static_cast<std::uint32_t>(it->second), characters[it->second].personSerial()};
+  return it->second;
+}
+
+const BodyPose* WorldView::findCharacterBody(const std::string& id, TargetHint& hint) const {
+  const std::size_t index = characterIndex(id, hint);
+  return index == TargetHint::kNone ? nullptr : &(*characters_)[index].body();
+}
+
+const ObjectState* WorldView::findPerson(const std::string& id, TargetHint& hint) const {
+  if (!people_live_) return nullptr;
+  const std::size_t index = characterIndex(id, hint);
+  return index == TargetHint::kNone ? nullptr : &people_[index];
+}
 World::~World() = default;
 World::World(World&&) noexcept = default;
 World& World::operator=(World&&) noexcept = default;

@@ -16,6 +16,15 @@ namespace gazecast {
 
 class AttentionManager;
 
+/// Where a look's or a monitor's target was last found in the world's arrays, so that a
+/// lookup repeated every tick skips hashing the target's id. Checked against the serial
+/// before use (unique for an object's or a character's life), so a stale hint only misses.
+struct TargetHint {
+  static constexpr std::uint32_t kNone = 0xFFFFFFFFu;
+  std::uint32_t index = kNone;
+  std::uint32_t serial = 0;
+};
+
 class WorldView {
  public:
   /// R26: another character's body as it stands this tick, or null (world.cpp).
@@ -26,6 +35,19 @@ class WorldView {
     const auto it = index_.find(id);
     return it == index_.end() ? nullptr : &objects_[it->second];
   }
+  /// The same, trying `hint` first and leaving it where the object was found.
+  const ObjectState* find(const std::string& id, TargetHint& hint) const {
+    if (hint.index < objects_.size() && serials_[hint.index] == hint.serial)
+      return &objects_[hint.index];
+    const auto it = index_.find(id);
+    if (it == index_.end()) return nullptr;
+    hint = {static_cast<std::uint32_t>(it->second), serials_[it->second]};
+    return &objects_[it->second];
+  }
+  /// R26: the same for another character's body (world.cpp).
+  const BodyPose* findCharacterBody(const std::string& id, TargetHint& hint) const;
+  /// R27: the same for a character's stand-in, during a tick.
+  const ObjectState* findPerson(const std::string& id, TargetHint& hint) const;
   std::span<const ObjectState> objects() const { return objects_; }
 
   /// R27: during a tick, the characters as the others perceive them, each an object-like
@@ -99,6 +121,8 @@ class WorldView {
   std::vector<ObjectState> people_;
   std::vector<std::uint32_t> people_serials_;
   double max_person_speed_ = 0.0;
+  // The index of the character named `id`, or TargetHint::kNone (world.cpp).
+  std::size_t characterIndex(const std::string& id, TargetHint& hint) const;
   // The world's characters and their index (World::Impl's, which outlives this view).
   const std::vector<AttentionManager>* characters_ = nullptr;
   const std::unordered_map<std::string, std::size_t>* character_index_ = nullptr;
