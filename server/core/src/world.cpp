@@ -182,17 +182,20 @@ const BodyPose* WorldView::findCharacterBody(const std::string& id) const {
 
 std::size_t WorldView::characterIndex(const std::string& id, TargetHint& hint) const {
   const std::vector<AttentionManager>& characters = *characters_;
-  if (hint.index < characters.size() && characters[hint.index].personSerial() == hint.serial)
-    return hint.index;
+  const auto serialAt = [&](std::size_t i) {
+    return poses_live_ ? poses_[i].serial : characters[i].personSerial();
+  };
+  if (hint.index < characters.size() && serialAt(hint.index) == hint.serial) return hint.index;
   const auto it = character_index_->find(id);
   if (it == character_index_->end()) return TargetHint::kNone;
-  hint = {static_cast<std::uint32_t>(it->second), characters[it->second].personSerial()};
+  hint = {static_cast<std::uint32_t>(it->second), serialAt(it->second)};
   return it->second;
 }
 
 const BodyPose* WorldView::findCharacterBody(const std::string& id, TargetHint& hint) const {
   const std::size_t index = characterIndex(id, hint);
-  return index == TargetHint::kNone ? nullptr : &(*characters_)[index].body();
+  if (index == TargetHint::kNone) return nullptr;
+  return poses_live_ ? &poses_[index].body : &(*characters_)[index].body();
 }
 
 const ObjectState* WorldView::findPerson(const std::string& id, TargetHint& hint) const {
@@ -314,6 +317,10 @@ const StepResult& World::step() {
   w.view.t = t;
   w.refreshSpatial();
   w.refreshPeople();
+  w.view.poses_.resize(w.characters.size());
+  for (std::size_t i = 0; i < w.characters.size(); ++i)
+    w.view.poses_[i] = {w.characters[i].body(), w.characters[i].personSerial()};
+  w.view.poses_live_ = true;
   StepResult& r = w.result;
   r.tick = tick;
   r.t = t;
@@ -331,6 +338,7 @@ const StepResult& World::step() {
   w.startReactions(emit);  // R34
   w.updateMutualGaze(r);
   w.view.people_live_ = false;  // R27: stand-ins for this tick only, refreshed by the next
+  w.view.poses_live_ = false;
   // Dead reckoning to the next tick, so that what a client sets before a tick (a snapshot
   // or a pose stamped with that tick's time) is exactly what that tick computes with.
   for (auto& o : w.view.objects_) o.position_m += o.velocity_m_s * w.view.dt;

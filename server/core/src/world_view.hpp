@@ -123,6 +123,15 @@ class WorldView {
   double max_person_speed_ = 0.0;
   // The index of the character named `id`, or TargetHint::kNone (world.cpp).
   std::size_t characterIndex(const std::string& id, TargetHint& hint) const;
+  // During a tick, the characters' bodies and serials side by side in their order: the
+  // monitors and looks on characters read them every tick, and the characters themselves
+  // are large and far apart in memory.
+  struct Pose {
+    BodyPose body;
+    std::uint32_t serial = 0;
+  };
+  bool poses_live_ = false;
+  std::vector<Pose> poses_;
   // The world's characters and their index (World::Impl's, which outlives this view).
   const std::vector<AttentionManager>* characters_ = nullptr;
   const std::unordered_map<std::string, std::size_t>* character_index_ = nullptr;
