@@ -102,7 +102,10 @@ class GridIndex final : public SpatialIndex {
     entries_.resize(count);
     fill_.assign(slot_start_.begin(), slot_start_.end() - 1);
     for (std::uint32_t i = 0; i < objects.size(); ++i) {
-      if (slot_of_[i] != kNotIndexed) entries_[fill_[slot_of_[i]]++] = i;
+      if (slot_of_[i] == kNotIndexed) continue;
+      const Vec3& p = objects[i].position_m;
+      entries_[fill_[slot_of_[i]]++] = {p.x, p.z, horizontalRadius(objects[i].shape), i,
+                                        sweepPhase(p)};
     }
   }
 
@@ -110,8 +113,8 @@ class GridIndex final : public SpatialIndex {
     const double reach = q.radius_m + max_radius_;
     const std::size_t first = out.size();
     visitCells(q.centre.x - reach, q.centre.x + reach, q.centre.z - reach, q.centre.z + reach,
-               q.phase, [&](std::uint32_t i) {
-                 if (q.matches(objects_[i])) out.push_back(i);
+               q.phase, [&](const Entry& e) {
+                 if (q.matches(e.x, e.z, e.radius_m, e.phase)) out.push_back(e.index);
                });
     sortUnique(out, first);
   }
@@ -122,8 +125,8 @@ class GridIndex final : public SpatialIndex {
     const std::size_t first = out.size();
     visitCells(std::min(q.origin.x, end.x) - reach, std::max(q.origin.x, end.x) + reach,
                std::min(q.origin.z, end.z) - reach, std::max(q.origin.z, end.z) + reach, -1,
-               [&](std::uint32_t i) {
-                 if (q.matches(objects_[i])) out.push_back(i);
+               [&](const Entry& e) {
+                 if (q.matches(e.x, e.z, e.radius_m)) out.push_back(e.index);
                });
     sortUnique(out, first);
   }
@@ -144,7 +147,7 @@ class GridIndex final : public SpatialIndex {
     if (static_cast<std::uint64_t>(x1 - x0 + 1) * static_cast<std::uint64_t>(z1 - z0 + 1) >
         entries_.size()) {
       return std::any_of(entries_.begin(), entries_.end(),
-                         [&](std::uint32_t i) { return blocks(objects_[i], a, b, target); });
+                         [&](const Entry& e) { return blocks(objects_[e.index], a, b, target); });
     }
     for (std::int64_t cx = x0; cx <= x1; ++cx) {
       for (std::int64_t cz = z0; cz <= z1; ++cz) {
@@ -153,7 +156,7 @@ class GridIndex final : public SpatialIndex {
         if (distanceToSegmentXZ(mid_x, mid_z, a, b) > reach + cell_half_diagonal) continue;
         const std::size_t s = slotOf(cx, cz);
         for (std::uint32_t k = slot_start_[s]; k < slot_start_[s + 1]; ++k) {
-          if (blocks(objects_[entries_[k]], a, b, target)) return true;
+          if (blocks(objects_[entries_[k].index], a, b, target)) return true;
         }
       }
     }
@@ -162,6 +165,14 @@ class GridIndex final : public SpatialIndex {
 
  private:
   static constexpr std::uint32_t kNotIndexed = 0xFFFFFFFFu;
+  // What the disk and corridor predicates read of an object, stored in the grid's order so
+  // that a cell's objects are tested from one run of memory, not from the objects' states.
+  struct Entry {
+    double x, z;      // the centre's horizontal position
+    double radius_m;  // horizontalRadius(shape)
+    std::uint32_t index;
+    int phase;  // sweepPhase(centre)
+  };
 
   std::uint32_t slotOf(std::int64_t cx, std::int64_t cz) const {
     const auto h = static_cast<std::uint64_t>(cx) * 0x9E3779B97F4A7C15ULL ^
@@ -183,7 +194,7 @@ class GridIndex final : public SpatialIndex {
     const auto columns = static_cast<std::size_t>((x1 - start_x) / step + 1);
     const auto rows = static_cast<std::size_t>((z1 - start_z) / step + 1);
     if (columns * rows > slot_start_.size()) {
-      for (const std::uint32_t i : entries_) visit(i);
+      for (const Entry& e : entries_) visit(e);
       return;
     }
     for (std::int64_t cx = start_x; cx <= x1; cx += step) {
@@ -201,7 +212,8 @@ class GridIndex final : public SpatialIndex {
   }
 
   std::span<const ObjectState> objects_;
-  std::vector<std::uint32_t> slot_start_, fill_, entries_, slot_of_;
+  std::vector<std::uint32_t> slot_start_, fill_, slot_of_;
+  std::vector<Entry> entries_;
   std::size_t mask_ = 63;
   double max_radius_ = 0.0;
 };
@@ -211,20 +223,12 @@ class GridIndex final : public SpatialIndex {
 int sweepPhase(const Vec3& position) { return phaseOfCell(cellOf(position.x), cellOf(position.z)); }
 
 bool DiskQuery::matches(const ObjectState& o) const {
-  if (phase >= 0 && sweepPhase(o.position_m) != phase) return false;
-  const double dx = o.position_m.x - centre.x, dz = o.position_m.z - centre.z;
-  const double reach = radius_m + horizontalRadius(o.shape);
-  return dx * dx + dz * dz <= reach * reach;
+  return matches(o.position_m.x, o.position_m.z, horizontalRadius(o.shape),
+                 phase >= 0 ? sweepPhase(o.position_m) : -1);
 }
 
 bool CorridorQuery::matches(const ObjectState& o) const {
-  const double rx = o.position_m.x - origin.x, rz = o.position_m.z - origin.z;
-  const double along = rx * direction.x + rz * direction.z;
-  const double across = rx * direction.z - rz * direction.x;
-  const double da = along - std::clamp(along, 0.0, length_m);
-  const double dc = across - std::clamp(across, -half_width_m, half_width_m);
-  const double r = horizontalRadius(o.shape);
-  return da * da + dc * dc <= r * r;
+  return matches(o.position_m.x, o.position_m.z, horizontalRadius(o.shape));
 }
 
 std::unique_ptr<SpatialIndex> makeSpatialIndex(SpatialIndexKind kind) {

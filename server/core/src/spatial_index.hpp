@@ -8,6 +8,7 @@
 #include "gazecast/types.hpp"
 #include "gazecast/world.hpp"
 
+#include <algorithm>
 #include <cstdint>
 #include <memory>
 #include <span>
@@ -32,6 +33,13 @@ struct DiskQuery {
   double radius_m = 0.0;
   int phase = -1;  ///< -1: every object; else only objects with sweepPhase(centre) == phase
   bool matches(const ObjectState& o) const;
+  /// The same predicate on an object's centre (x, z), horizontalRadius and sweepPhase.
+  bool matches(double x, double z, double object_radius_m, int object_phase) const {
+    if (phase >= 0 && object_phase != phase) return false;
+    const double dx = x - centre.x, dz = z - centre.z;
+    const double reach = radius_m + object_radius_m;
+    return dx * dx + dz * dz <= reach * reach;
+  }
 };
 
 /// A horizontal rectangle from `origin` along unit `direction` (the path corridor, R17).
@@ -41,6 +49,15 @@ struct CorridorQuery {
   double length_m = 0.0;
   double half_width_m = 0.0;
   bool matches(const ObjectState& o) const;
+  /// The same predicate on an object's centre (x, z) and horizontalRadius.
+  bool matches(double x, double z, double object_radius_m) const {
+    const double rx = x - origin.x, rz = z - origin.z;
+    const double along = rx * direction.x + rz * direction.z;
+    const double across = rx * direction.z - rz * direction.x;
+    const double da = along - std::clamp(along, 0.0, length_m);
+    const double dc = across - std::clamp(across, -half_width_m, half_width_m);
+    return da * da + dc * dc <= object_radius_m * object_radius_m;
+  }
 };
 
 class SpatialIndex {
