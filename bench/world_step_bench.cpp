@@ -134,18 +134,19 @@ BENCHMARK(BM_WorldStep)
 namespace gazecast {
 namespace {
 
-// Crowds: characters among 10,000 objects on a 500 m square (0.04 objects per square metre,
-// about 110 within the 30 m perception range), all still or one in five moving, with the
-// grid index and with the brute-force reference, so their ratio comes from one run.
-// Steady state after two full periphery sweeps. Also the heap held per object and per
-// character then.
+// Issue 14's worlds: crowds among 10,000 objects on a 500 m square (0.04 objects per square
+// metre, about 110 within the 30 m perception range), all still or one in five moving, and
+// the dense world (1,000 among 1,000 on 100 m, one in five moving); each with the grid index
+// and with the brute-force reference, so their ratio comes from one run. Steady state after
+// two full periphery sweeps. Also the heap held per object and per character then.
+// scripts/bench_summary.py prints them as the issue's table.
 void BM_Crowd(benchmark::State& state) {
   const int characters = static_cast<int>(state.range(0));
   const int objects = static_cast<int>(state.range(1));
   Layout layout;
-  layout.side_m = 500.0;
-  layout.moving_every = state.range(2) != 0 ? 5 : 0;
-  layout.index = state.range(3) != 0 ? SpatialIndexKind::kBruteForce : SpatialIndexKind::kGrid;
+  layout.side_m = static_cast<double>(state.range(2));
+  layout.moving_every = state.range(3) != 0 ? 5 : 0;
+  layout.index = state.range(4) != 0 ? SpatialIndexKind::kBruteForce : SpatialIndexKind::kGrid;
   const std::size_t heap_before = heapInUse();
   std::size_t heap_objects = 0;
   World world = makeWorld(characters, objects, layout, 11, &heap_objects);
@@ -159,16 +160,29 @@ void BM_Crowd(benchmark::State& state) {
 }
 
 void crowdArgs(benchmark::internal::Benchmark* b) {
-  b->ArgNames({"characters", "objects", "moving", "brute_force"});
-  for (const int characters : {1000, 10000}) {
-    for (const int moving : {0, 1}) {
-      b->Args({characters, 10000, moving, 0});
-      b->Args({characters, 10000, moving, 1});
-    }
+  b->ArgNames({"characters", "objects", "side_m", "moving", "brute_force"});
+  for (const int moving : {0, 1}) {
+    b->Args({1000, 10000, 500, moving, 0});
+    b->Args({1000, 10000, 500, moving, 1});
+    b->Args({10000, 10000, 500, moving, 0});
   }
+  b->Args({1000, 1000, 100, 1, 0});
+  b->Args({1000, 1000, 100, 1, 1});
+}
+
+// The brute force among 10,000 characters takes about four minutes a run (its 32 warm-up
+// ticks above all), so it runs once, whatever --benchmark_repetitions says.
+void slowCrowdArgs(benchmark::internal::Benchmark* b) {
+  b->ArgNames({"characters", "objects", "side_m", "moving", "brute_force"});
+  for (const int moving : {0, 1}) b->Args({10000, 10000, 500, moving, 1});
 }
 
 BENCHMARK(BM_Crowd)->Apply(crowdArgs)->Unit(benchmark::kMillisecond)->Iterations(5);
+BENCHMARK(BM_Crowd)
+    ->Apply(slowCrowdArgs)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(5)
+    ->Repetitions(1);
 
 // One world stepped on 1 and 2 threads (World::setTaskRunner, the simulator's and the
 // server's --threads), by the wall clock: the speed-up of deterministic parallel stepping,
