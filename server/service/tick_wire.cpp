@@ -52,8 +52,44 @@ TickData::TickData(const TickData& other)
       frames_by_set(other.frames_by_set),
       events(other.events),
       awareness(other.awareness),
-      contacts(other.contacts) {
+      contacts(other.contacts),
+      events_wire(other.events_wire),
+      awareness_wire(other.awareness_wire),
+      contacts_wire(other.contacts_wire) {
   *frames = *other.frames;
+}
+
+namespace {
+
+// Each message as a WorldTick entry of field `field`: tag, length, bytes.
+template <typename Message>
+WireItems entriesOf(const std::vector<Message>& messages, int field) {
+  WireItems items;
+  items.ends.reserve(messages.size());
+  const std::uint32_t tag =
+      WireFormatLite::MakeTag(field, WireFormatLite::WIRETYPE_LENGTH_DELIMITED);
+  std::uint8_t varints[10];
+  for (const Message& m : messages) {
+    const std::size_t size = m.ByteSizeLong();
+    std::uint8_t* end = google::protobuf::io::CodedOutputStream::WriteVarint32ToArray(tag, varints);
+    end = google::protobuf::io::CodedOutputStream::WriteVarint32ToArray(
+        static_cast<std::uint32_t>(size), end);
+    items.wire.append(reinterpret_cast<const char*>(varints),
+                      static_cast<std::size_t>(end - varints));
+    const std::size_t at = items.wire.size();
+    items.wire.resize(at + size);
+    m.SerializeWithCachedSizesToArray(reinterpret_cast<std::uint8_t*>(items.wire.data() + at));
+    items.ends.push_back(static_cast<std::uint32_t>(items.wire.size()));
+  }
+  return items;
+}
+
+}  // namespace
+
+void TickData::serialiseEntries() {
+  awareness_wire = entriesOf(awareness, pb::WorldTick::kAwarenessFieldNumber);
+  events_wire = entriesOf(events, pb::WorldTick::kEventsFieldNumber);
+  contacts_wire = entriesOf(contacts, pb::WorldTick::kContactsFieldNumber);
 }
 
 TickData::Frames TickData::framesOf(const CharacterSet& characters) const {
@@ -84,6 +120,7 @@ TickPtr encodeTick(const StepResult& result, const std::vector<const CharacterSe
   for (std::size_t i = 0; i < result.contacts.size(); ++i) {
     convert::toProto(result.contacts[i], &data->contacts[i]);
   }
+  data->serialiseEntries();
   return data;
 }
 
@@ -108,6 +145,7 @@ TickPtr closingTick(const TickPtr& last, const StepResult& end) {
   data->contacts.assign(end.contacts.size(), {});
   for (std::size_t i = 0; i < end.contacts.size(); ++i)
     convert::toProto(end.contacts[i], &data->contacts[i]);
+  data->serialiseEntries();
   return data;
 }
 
@@ -121,16 +159,14 @@ void toProto(const StepResult& result, pb::WorldTick* out) {
 }
 
 grpc::ByteBuffer watchMessage(const TickData& tick, const TickData::Frames& frames,
-                              std::vector<pb::AwarenessChange> awareness,
-                              std::vector<pb::RequestEvent> events, std::uint32_t skipped_ticks,
-                              bool initial_state, std::vector<pb::ContactChange> contacts) {
-  pb::WorldTick rest;
-  rest.set_tick(tick.tick);
-  rest.set_t_s(tick.t_s);
-  for (auto& a : awareness) *rest.add_awareness() = std::move(a);
-  for (auto& e : events) *rest.add_events() = std::move(e);
-  for (auto& c : contacts) *rest.add_contacts() = std::move(c);
-  const std::string rest_wire = rest.SerializeAsString();
+                              const WireBatch& batch, std::uint32_t skipped_ticks,
+                              bool initial_state) {
+  // The rest of the WorldTick in field order: tick, t_s, then the entries.
+  pb::WorldTick clock;
+  clock.set_tick(tick.tick);
+  clock.set_t_s(tick.t_s);
+  const std::string rest_wire =
+      clock.SerializeAsString() + batch.awareness + batch.events + batch.contacts;
   pb::WatchResponse trailer;
   trailer.set_skipped_ticks(skipped_ticks);
   trailer.set_initial_state(initial_state);

@@ -22,6 +22,33 @@ namespace pb = ::gazecast::v1;
 /// A set of watched characters; empty means all of them.
 using CharacterSet = std::set<std::string>;
 
+/// Repeated WorldTick entries (events, awareness changes or contacts) as they stand on the
+/// wire, each with its tag and length, one after another: serialised once per tick, so a
+/// watcher's message copies the bytes of the entries it takes instead of the messages.
+struct WireItems {
+  std::string wire;
+  std::vector<std::uint32_t> ends;  // entry i is wire[i ? ends[i - 1] : 0, ends[i])
+  std::size_t size() const { return ends.size(); }
+  void appendTo(std::string& out, std::size_t i) const {
+    const std::uint32_t begin = i == 0 ? 0 : ends[i - 1];
+    out.append(wire, begin, ends[i] - begin);
+  }
+};
+
+/// What one watcher's next message carries besides frames: WorldTick's awareness, events and
+/// contacts entries (field bytes, in that order on the wire), gathered over the ticks since
+/// its last message.
+struct WireBatch {
+  std::string awareness, events, contacts;
+  std::size_t count = 0;  // entries held, for the backlog limit
+  void clear() {
+    awareness.clear();
+    events.clear();
+    contacts.clear();
+    count = 0;
+  }
+};
+
 /// What one tick produced, converted once. Immutable once built: every subset of frames a
 /// watcher needs is serialised when the tick is built (on the world's strand), never later.
 struct TickData {
@@ -45,6 +72,9 @@ struct TickData {
   std::vector<pb::RequestEvent> events;
   std::vector<pb::AwarenessChange> awareness;
   std::vector<pb::ContactChange> contacts;  // R28
+  /// The same three, serialised (entry i of each is the i-th above).
+  WireItems events_wire, awareness_wire, contacts_wire;
+  void serialiseEntries();
 
   /// The serialised frames of `characters` (serialised now when the set is new to this
   /// tick, which only a caller building a copy should need).
@@ -64,10 +94,10 @@ TickPtr closingTick(const TickPtr& last, const StepResult& end);
 void toProto(const StepResult& result, pb::WorldTick* out);
 
 /// WatchResponse { tick = WorldTick { frames, tick, t_s, awareness, events, contacts },
-/// skipped_ticks, initial_state }, with `frames` the shared bytes.
+/// skipped_ticks, initial_state }, with `frames` the shared bytes and the rest of the tick
+/// from `batch`.
 grpc::ByteBuffer watchMessage(const TickData& tick, const TickData::Frames& frames,
-                              std::vector<pb::AwarenessChange> awareness,
-                              std::vector<pb::RequestEvent> events, std::uint32_t skipped_ticks,
-                              bool initial_state, std::vector<pb::ContactChange> contacts = {});
+                              const WireBatch& batch, std::uint32_t skipped_ticks,
+                              bool initial_state);
 
 }  // namespace gazecast::service

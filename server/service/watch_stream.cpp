@@ -61,16 +61,28 @@ void WatchStream::deliver(const TickPtr& tick) {
     // What earlier ticks left unsent: the backlog. One tick's own output never counts, so a
     // watcher that keeps up is never ended, however much a tick brings (R27: a crowd's
     // first tick makes every character aware of every other).
-    const std::size_t behind =
-        pending_events_.size() + pending_awareness_.size() + pending_contacts_.size();
-    for (const auto& e : tick->events) {
-      if (requesters_.contains(e.requester())) pending_events_.push_back(e);
+    const std::size_t behind = pending_.count;
+    for (std::size_t i = 0; i < tick->events.size(); ++i) {
+      if (!requesters_.contains(tick->events[i].requester())) continue;
+      tick->events_wire.appendTo(pending_.events, i);
+      ++pending_.count;
     }
-    for (const auto& a : tick->awareness) {
-      if (watches(a.character_id())) pending_awareness_.push_back(a);
-    }
-    for (const auto& c : tick->contacts) {
-      if (watches(c.a()) || watches(c.b())) pending_contacts_.push_back(c);
+    if (characters_.empty()) {  // every character's: the tick's bytes as they are
+      pending_.awareness += tick->awareness_wire.wire;
+      pending_.contacts += tick->contacts_wire.wire;
+      pending_.count += tick->awareness.size() + tick->contacts.size();
+    } else {
+      for (std::size_t i = 0; i < tick->awareness.size(); ++i) {
+        if (!watches(tick->awareness[i].character_id())) continue;
+        tick->awareness_wire.appendTo(pending_.awareness, i);
+        ++pending_.count;
+      }
+      for (std::size_t i = 0; i < tick->contacts.size(); ++i) {
+        const pb::ContactChange& c = tick->contacts[i];
+        if (!watches(c.a()) && !watches(c.b())) continue;
+        tick->contacts_wire.appendTo(pending_.contacts, i);
+        ++pending_.count;
+      }
     }
     if (behind > max_backlog_) {
       // Events are never dropped silently: end the stream; the client can watch again.
@@ -144,21 +156,15 @@ WatchStream::Action WatchStream::nextLocked() {
   const bool fresh = latest_->tick != last_sent_tick_;
   const bool due =
       fresh && (last_sent_tick_ < 0 || latest_->tick - last_sent_tick_ >= ticks_per_message_);
-  const bool flush_for_end =
-      end_status_ && (fresh || !pending_events_.empty() || !pending_awareness_.empty() ||
-                      !pending_contacts_.empty());
+  const bool flush_for_end = end_status_ && (fresh || pending_.count > 0);
   if (!due && !flush_for_end) return end_status_ ? finishLocked(*end_status_) : Action{};
 
   const TickData::Frames frames = latest_->framesOf(characters_);
   const auto skipped = last_sent_tick_ < 0 ? 0
                                            : static_cast<std::uint32_t>(std::max<std::int64_t>(
                                                  0, latest_->tick - last_sent_tick_ - 1));
-  buffer_ =
-      watchMessage(*latest_, frames, std::move(pending_awareness_), std::move(pending_events_),
-                   skipped, last_sent_tick_ < 0, std::move(pending_contacts_));
-  pending_awareness_.clear();
-  pending_contacts_.clear();
-  pending_events_.clear();
+  buffer_ = watchMessage(*latest_, frames, pending_, skipped, last_sent_tick_ < 0);
+  pending_.clear();
   host_->metrics().frames_sent += frames.count;
   host_->metrics().frames_skipped += skipped;
   last_sent_tick_ = latest_->tick;

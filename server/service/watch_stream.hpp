@@ -63,9 +63,7 @@ class WatchStream final : public grpc::ServerWriteReactor<grpc::ByteBuffer>,
 
   Mutex mutex_;
   TickPtr latest_ GAZECAST_GUARDED_BY(mutex_);
-  std::vector<pb::RequestEvent> pending_events_ GAZECAST_GUARDED_BY(mutex_);
-  std::vector<pb::AwarenessChange> pending_awareness_ GAZECAST_GUARDED_BY(mutex_);
-  std::vector<pb::ContactChange> pending_contacts_ GAZECAST_GUARDED_BY(mutex_);  // R28
+  WireBatch pending_ GAZECAST_GUARDED_BY(mutex_);  // entries not yet sent (R28: contacts too)
   std::int64_t last_sent_tick_ GAZECAST_GUARDED_BY(mutex_) = -1;
   grpc::ByteBuffer buffer_;  // the write in flight: set under the mutex while none is
   std::optional<grpc::Status> end_status_ GAZECAST_GUARDED_BY(mutex_);

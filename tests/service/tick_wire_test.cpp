@@ -68,7 +68,9 @@ TEST(TickWireTest, ANewSetMakesACopyAndLeavesTheSharedTickAlone) {
 TEST(TickWireTest, WatchMessageParsesAsAWatchResponse) {
   const CharacterSet pair_set{"ann", "cy"};
   const TickPtr tick = encodeTick(threeCharacters(), {&pair_set});
-  grpc::ByteBuffer buffer = watchMessage(*tick, tick->framesOf({"ann", "cy"}), {}, tick->events,
+  WireBatch batch;
+  batch.events = tick->events_wire.wire;
+  grpc::ByteBuffer buffer = watchMessage(*tick, tick->framesOf({"ann", "cy"}), batch,
                                          /*skipped_ticks=*/3, /*initial_state=*/true);
   grpc::Slice slice;
   ASSERT_TRUE(buffer.DumpToSingleSlice(&slice).ok());
@@ -82,6 +84,39 @@ TEST(TickWireTest, WatchMessageParsesAsAWatchResponse) {
   EXPECT_EQ(message.tick().events(0).requester(), "nav");
   EXPECT_EQ(message.skipped_ticks(), 3u);
   EXPECT_TRUE(message.initial_state());
+}
+
+// A watcher's message carries the tick's entries as serialised once for every watcher: it
+// reads back as the WatchResponse built as one message, entry for entry.
+TEST(TickWireTest, EntriesSerialisedOnceGiveTheSameBytesAsTheWholeMessage) {
+  StepResult r = threeCharacters();
+  r.awareness.push_back({r.tick, r.t, "bob", "ball", true});
+  r.awareness.push_back({r.tick, r.t, "cy", "ann", true});
+  r.contacts.push_back({r.tick, r.t, "ann", "cy", true});
+  Event second = r.events[0];
+  second.request = "i2";
+  second.kind = EventKind::kStarted;
+  r.events.push_back(second);
+  const TickPtr tick = encodeTick(r, {});
+  ASSERT_EQ(tick->awareness_wire.size(), 2u);
+  ASSERT_EQ(tick->events_wire.size(), 2u);
+  WireBatch batch;
+  tick->awareness_wire.appendTo(batch.awareness, 1);
+  tick->events_wire.appendTo(batch.events, 0);
+  tick->events_wire.appendTo(batch.events, 1);
+  batch.contacts = tick->contacts_wire.wire;
+  grpc::Slice slice;
+  ASSERT_TRUE(
+      watchMessage(*tick, tick->framesOf({}), batch, 0, false).DumpToSingleSlice(&slice).ok());
+
+  pb::WatchResponse expected;
+  pb::WorldTick& t = *expected.mutable_tick();
+  toProto(r, &t);
+  t.mutable_awareness()->DeleteSubrange(0, 1);  // the batch took the second only
+  pb::WatchResponse message;
+  ASSERT_TRUE(message.ParseFromArray(slice.begin(), static_cast<int>(slice.size())));
+  EXPECT_EQ(message.SerializeAsString(), expected.SerializeAsString());  // canonical order
+  EXPECT_EQ(message.tick().awareness(0).object_id(), "ann");
 }
 
 }  // namespace
