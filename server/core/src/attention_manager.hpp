@@ -213,9 +213,6 @@ class AttentionManager {
   void forget(std::uint32_t serial, const std::string& id, const Emitter& emit);
   /// What a look at a perceived object or character aims at (R27: a character's eyes).
   static Target targetOf(const ObjectState& perceived, const WorldView& view);
-  bool isAware(const ObjectState& object, const WorldView& view) const {
-    return aware_index_.contains(view.serialOf(object));
-  }
   void fillFrame(const WorldView& view, Frame& frame) const;
   double fixationalSpreadDeg(const WorldView& view) const;
 

@@ -132,9 +132,11 @@ void AttentionManager::perceive(const WorldView& view, const Emitter& emit) {
 
   Imminent best;
   for (const std::uint32_t index : candidates_) {
+    const WorldView::PerceivedPoint& point = view.point(index);
+    if (!periphery.contains(point.position_m)) continue;  // R16: outside, nothing captures
+    const std::uint32_t serial = point.serial;
+    if (serial == person_serial_) continue;  // R27: not itself
     const ObjectState& object = view.perceived(index);
-    if (!periphery.contains(object.position_m)) continue;   // R16: outside, nothing captures
-    if (view.serialOf(object) == person_serial_) continue;  // R27: not itself
     bool selected = false;
     const Controller* requesting = nullptr;  // the first controller that may ask for a look
     const Controller* imminent_by = nullptr;
@@ -154,7 +156,6 @@ void AttentionManager::perceive(const WorldView& view, const Emitter& emit) {
     if (!selected) continue;
     const bool busy = busyWith(object, view);
     const bool imminent = imminent_by != nullptr && !busy;
-    const std::uint32_t serial = view.serialOf(object);
     const bool capture = requesting != nullptr && !busy && !captured_.contains(serial);
     const bool unaware = !aware_index_.contains(serial);
     if (!imminent && !capture && !unaware) continue;  // nothing new: spare the ray test
@@ -184,13 +185,14 @@ void AttentionManager::findCollisions(const WorldView& view, Frame& frame) const
   frame.collisions.clear();
   const double reach = threat_radius_m_;
   for (const std::uint32_t index : candidates_) {
-    const ObjectState& object = view.perceived(index);
-    if (view.serialOf(object) == person_serial_) continue;
-    const double dx = object.position_m.x - body_.position_m.x;
-    const double dz = object.position_m.z - body_.position_m.z;
-    const double r = reach + horizontalRadius(object.shape);
+    const WorldView::PerceivedPoint& point = view.point(index);
+    if (point.serial == person_serial_) continue;
+    const double dx = point.position_m.x - body_.position_m.x;
+    const double dz = point.position_m.z - body_.position_m.z;
+    const double r = reach + point.horizontal_radius_m;
     if (dx * dx + dz * dz > r * r) continue;  // a sweep-lane object, too far to meet in time
-    if (!isAware(object, view)) continue;
+    if (!aware_index_.contains(point.serial)) continue;
+    const ObjectState& object = view.perceived(index);
     if (const auto t =
             collisionTime(body_, profile_.body_radius_m, object, profile_.collision_horizon_s)) {
       frame.collisions.push_back({object.id, *t});

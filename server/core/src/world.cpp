@@ -129,6 +129,7 @@ void World::Impl::refreshPeople() {
         std::max(view.max_person_speed_, glm::length(characters[i].body().velocity_m_s));
   }
   view.index_people_->rebuild(view.people_, false);
+  refreshPoints(view.people_, view.people_serials_, view.people_points_);
 }
 
 void World::Impl::stepCharacters(StepResult& r, const Emitter& emit) {

@@ -73,11 +73,20 @@ struct World::Impl {
     if (!spatial_dirty) return;
     view.index_all_->rebuild(view.objects_, false);
     view.index_occluders_->rebuild(view.objects_, true);
+    refreshPoints(view.objects_, view.serials_, view.object_points_);
     view.max_object_speed_ = 0.0;
     for (const auto& o : view.objects_) {
       view.max_object_speed_ = std::max(view.max_object_speed_, glm::length(o.velocity_m_s));
     }
     spatial_dirty = false;
+  }
+
+  static void refreshPoints(const std::vector<ObjectState>& perceived,
+                            const std::vector<std::uint32_t>& serials,
+                            std::vector<WorldView::PerceivedPoint>& points) {
+    points.resize(perceived.size());
+    for (std::size_t i = 0; i < perceived.size(); ++i)
+      points[i] = {perceived[i].position_m, horizontalRadius(perceived[i].shape), serials[i]};
   }
 
   Conversation* findConversation(const std::string& id) {

@@ -68,6 +68,17 @@ class WorldView {
   const ObjectState& perceived(std::uint32_t index) const {
     return (index & kPersonBit) != 0 ? people_[index & ~kPersonBit] : objects_[index];
   }
+  /// During a tick, where a perceived object or character stands, how far its shape reaches
+  /// horizontally and its serial, apart from its full state: the perception loop rejects
+  /// most candidates on these alone, reading one cache line instead of three.
+  struct PerceivedPoint {
+    Vec3 position_m;
+    double horizontal_radius_m = 0.0;  // horizontalRadius(shape)
+    std::uint32_t serial = 0;
+  };
+  const PerceivedPoint& point(std::uint32_t index) const {
+    return (index & kPersonBit) != 0 ? people_points_[index & ~kPersonBit] : object_points_[index];
+  }
 
   /// A number that names an object (or a character, R27) for as long as it is in the world
   /// (ids are strings; per-character bookkeeping keys on this, which is cheaper to hash).
@@ -114,6 +125,7 @@ class WorldView {
   std::uint32_t next_serial_ = 0;
   std::unordered_map<std::string, std::size_t> index_;
   std::unique_ptr<SpatialIndex> index_all_, index_occluders_, index_people_;
+  std::vector<PerceivedPoint> object_points_, people_points_;  // refreshed with the indices
   double max_object_speed_ = 0.0;
   // R27: refreshed at the start of every tick from the characters, in their order; live
   // during the tick only.
