@@ -80,14 +80,14 @@ std::optional<Vec3> AttentionManager::resolvePoint(const Target& target, const W
     case TargetKind::kCharacter: {
       // R26: the other character's live pose: the midpoint of its eyes, its head's centre
       // (behind the eyes) or its chest.
-      const BodyPose* other = view.findCharacterBody(target.character_id, hint);
-      if (other == nullptr) return std::nullopt;
-      const Vec3 eyes = GazeMotor::eyeCentre(*other);
+      const auto other = view.findCharacterPose(target.character_id, hint);
+      if (!other) return std::nullopt;
+      const Vec3 eyes = other->eyes();
       switch (target.part) {
         case CharacterPart::kEyes:
           return eyes;
         case CharacterPart::kHead:
-          return eyes - bodyForward(*other) * kEyesAheadOfHeadCentreM;
+          return eyes - geom::directionOf(other->heading_deg, 0.0) * kEyesAheadOfHeadCentreM;
         case CharacterPart::kBody:
           return eyes - Vec3(0.0, kChestBelowEyesM, 0.0);
       }
@@ -113,7 +113,11 @@ std::optional<Vec3> AttentionManager::resolvePoint(const Target& target, const W
 }
 
 double AttentionManager::forwardDistance(const Vec3& point) const {
-  return glm::dot(point - GazeMotor::eyeCentre(body_), bodyForward(body_));
+  if (!(forward_heading_deg_ == body_.heading_deg)) {  // R5 asks per monitor per tick
+    forward_ = bodyForward(body_);
+    forward_heading_deg_ = body_.heading_deg;
+  }
+  return glm::dot(point - GazeMotor::eyeCentre(body_), forward_);
 }
 
 // R9: the reasons a request cannot be looked at now, in the rule's order.

@@ -16,6 +16,7 @@
 #include "spatial_index.hpp"
 #include "world_view.hpp"
 
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -246,6 +247,9 @@ class AttentionManager {
   std::vector<Reaction> reactions_;        // R34: this tick's, for the world
   std::vector<std::uint32_t> candidates_;  // scratch: this tick's perceived objects
   double threat_radius_m_ = 0.0;           // this tick's threat lane, around the eyes
+  // A cache of bodyForward(body_) for forwardDistance, valid while the heading is this.
+  mutable double forward_heading_deg_ = std::numeric_limits<double>::quiet_NaN();
+  mutable Vec3 forward_{0.0};
 };
 
 }  // namespace gazecast

@@ -193,10 +193,18 @@ std::size_t WorldView::characterIndex(const std::string& id, TargetHint& hint) c
   return it->second;
 }
 
-const BodyPose* WorldView::findCharacterBody(const std::string& id, TargetHint& hint) const {
+namespace {
+WorldView::Pose poseOf(const AttentionManager& character) {
+  const BodyPose& body = character.body();
+  return {character.personSerial(), body.eye_height_m, body.position_m, body.heading_deg};
+}
+}  // namespace
+
+std::optional<WorldView::Pose> WorldView::findCharacterPose(const std::string& id,
+                                                            TargetHint& hint) const {
   const std::size_t index = characterIndex(id, hint);
-  if (index == TargetHint::kNone) return nullptr;
-  return poses_live_ ? &poses_[index].body : &(*characters_)[index].body();
+  if (index == TargetHint::kNone) return std::nullopt;
+  return poses_live_ ? poses_[index] : poseOf((*characters_)[index]);
 }
 
 const ObjectState* WorldView::findPerson(const std::string& id, TargetHint& hint) const {
@@ -319,8 +327,7 @@ const StepResult& World::step() {
   w.refreshSpatial();
   w.refreshPeople();
   w.view.poses_.resize(w.characters.size());
-  for (std::size_t i = 0; i < w.characters.size(); ++i)
-    w.view.poses_[i] = {w.characters[i].body(), w.characters[i].personSerial()};
+  for (std::size_t i = 0; i < w.characters.size(); ++i) w.view.poses_[i] = poseOf(w.characters[i]);
   w.view.poses_live_ = true;
   StepResult& r = w.result;
   r.tick = tick;

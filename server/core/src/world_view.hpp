@@ -7,6 +7,7 @@
 #include "spatial_index.hpp"
 
 #include <memory>
+#include <optional>
 #include <span>
 #include <string>
 #include <unordered_map>
@@ -44,8 +45,16 @@ class WorldView {
     hint = {static_cast<std::uint32_t>(it->second), serials_[it->second]};
     return &objects_[it->second];
   }
-  /// R26: the same for another character's body (world.cpp).
-  const BodyPose* findCharacterBody(const std::string& id, TargetHint& hint) const;
+  /// R26: what a look at another character needs of its body, and its serial.
+  struct Pose {
+    std::uint32_t serial = 0;
+    double eye_height_m = 0.0;
+    Vec3 position_m{0.0};
+    double heading_deg = 0.0;
+    Vec3 eyes() const { return position_m + Vec3(0.0, eye_height_m, 0.0); }  // eyeCentre
+  };
+  /// R26: the same for another character's pose (world.cpp).
+  std::optional<Pose> findCharacterPose(const std::string& id, TargetHint& hint) const;
   /// R27: the same for a character's stand-in, during a tick.
   const ObjectState* findPerson(const std::string& id, TargetHint& hint) const;
   std::span<const ObjectState> objects() const { return objects_; }
@@ -135,13 +144,9 @@ class WorldView {
   double max_person_speed_ = 0.0;
   // The index of the character named `id`, or TargetHint::kNone (world.cpp).
   std::size_t characterIndex(const std::string& id, TargetHint& hint) const;
-  // During a tick, the characters' bodies and serials side by side in their order: the
-  // monitors and looks on characters read them every tick, and the characters themselves
-  // are large and far apart in memory.
-  struct Pose {
-    BodyPose body;
-    std::uint32_t serial = 0;
-  };
+  // During a tick, the characters' poses side by side in their order: the monitors and
+  // looks on characters read them every tick, and the characters themselves are large and
+  // far apart in memory. Between ticks a pose is read from the character.
   bool poses_live_ = false;
   std::vector<Pose> poses_;
   // The world's characters and their index (World::Impl's, which outlives this view).
