@@ -192,7 +192,8 @@ class AttentionManager {
   bool chooseMonitor(const WorldView& view, const Emitter& emit);
   void undirected(const WorldView& view, const Emitter& emit);
   void perceive(const WorldView& view, const Emitter& emit);
-  bool selects(const Controller& c, const ObjectState& object) const;
+  bool selects(const Controller& c, const ObjectState& object,
+               const WorldView::PerceivedPoint& point) const;
   bool busyWith(const ObjectState& object, const WorldView& view) const;
   void submitPeripheralMonitor(const Controller& c, const ObjectState& object,
                                const WorldView& view, const Emitter& emit);

@@ -32,14 +32,16 @@ std::optional<CorridorQuery> pathCorridor(const BodyPose& body, const Profile& p
 }  // namespace
 
 // R17: which objects each controller finds relevant.
-bool AttentionManager::selects(const Controller& c, const ObjectState& object) const {
+bool AttentionManager::selects(const Controller& c, const ObjectState& object,
+                               const WorldView::PerceivedPoint& point) const {
   switch (c.spec.kind) {
     case ControllerKind::kInterest:
       return object.interest > 0.0;
     case ControllerKind::kMoving:
-      return glm::length(object.velocity_m_s) > c.params.moving_speed_threshold_m_s;
+      return point.speed_m_s > c.params.moving_speed_threshold_m_s;
     case ControllerKind::kPath:
-      return c.corridor && c.corridor->matches(object);
+      return c.corridor &&
+             c.corridor->matches(point.position_m.x, point.position_m.z, point.horizontal_radius_m);
     case ControllerKind::kTag:
     case ControllerKind::kReact:  // R34: first of all a tag controller
       return tagValue(object, c.spec.tag_name) >= 0.0;
@@ -143,7 +145,7 @@ void AttentionManager::perceive(const WorldView& view, const Emitter& emit) {
     double ttc_s = std::numeric_limits<double>::infinity();
     bool contact_known = false;
     for (const auto& c : controllers_) {
-      if (!selects(c, object)) continue;
+      if (!selects(c, object, point)) continue;
       selected = true;
       if (c.spec.kind == ControllerKind::kInterest) continue;  // awareness only
       if (requesting == nullptr) requesting = &c;

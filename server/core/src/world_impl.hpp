@@ -86,7 +86,8 @@ struct World::Impl {
                             std::vector<WorldView::PerceivedPoint>& points) {
     points.resize(perceived.size());
     for (std::size_t i = 0; i < perceived.size(); ++i)
-      points[i] = {perceived[i].position_m, horizontalRadius(perceived[i].shape), serials[i]};
+      points[i] = {perceived[i].position_m, horizontalRadius(perceived[i].shape),
+                   glm::length(perceived[i].velocity_m_s), serials[i]};
   }
 
   Conversation* findConversation(const std::string& id) {

@@ -83,6 +83,7 @@ class WorldView {
   struct PerceivedPoint {
     Vec3 position_m;
     double horizontal_radius_m = 0.0;  // horizontalRadius(shape)
+    double speed_m_s = 0.0;            // glm::length(velocity_m_s)
     std::uint32_t serial = 0;
   };
   const PerceivedPoint& point(std::uint32_t index) const {
