@@ -112,6 +112,13 @@ Ticks run(int threads) {
 TEST(ParallelStepTest, OneTwoAndFourThreadsComputeTheSameTicks) {
   const Ticks one = run(1);
   EXPECT_GT(one.events, 1000u);  // the ranges' buffers carry real traffic
+  // Golden: the first 120 ticks (every build runs them) and their state hashes, folded, as
+  // stepping the characters one after another in their order gave them. However the core
+  // orders or splits its work, a tick's output stays this. Update only for intended changes.
+  std::uint64_t folded = 0xCBF29CE484222325ULL;
+  for (std::size_t t = 0; t < 120; ++t) folded = (folded ^ one.ticks[t]) * 0x100000001B3ULL;
+  for (std::size_t h = 0; h < 12; ++h) folded = (folded ^ one.hashes[h]) * 0x100000001B3ULL;
+  EXPECT_EQ(folded, 0x3a1e86e8776c1b54ULL) << std::hex << "0x" << folded;
   for (const int threads : {2, 4}) {
     const Ticks many = run(threads);
     for (std::size_t t = 0; t < one.ticks.size(); ++t)
