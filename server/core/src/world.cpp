@@ -132,33 +132,80 @@ void World::Impl::refreshPeople() {
   refreshPoints(view.people_, view.people_serials_, view.people_points_);
 }
 
+void World::Impl::refreshStepOrder(std::int64_t tick) {
+  // Walkers cross a cell in seconds: sorting again every second keeps neighbours together.
+  constexpr std::int64_t kResortTicks = 60;
+  const std::size_t n = characters.size();
+  if (step_order.size() == n && tick - step_order_tick < kResortTicks && tick >= step_order_tick)
+    return;
+  struct Key {
+    std::int64_t row, column;
+    std::uint32_t index;
+    bool operator<(const Key& o) const {
+      return row != o.row ? row < o.row : column != o.column ? column < o.column : index < o.index;
+    }
+  };
+  std::vector<Key> keys(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec3& p = characters[i].body().position_m;
+    keys[i] = {static_cast<std::int64_t>(std::floor(p.z / kCellSizeM)),
+               static_cast<std::int64_t>(std::floor(p.x / kCellSizeM)),
+               static_cast<std::uint32_t>(i)};
+  }
+  std::sort(keys.begin(), keys.end());
+  step_order.resize(n);
+  step_position.resize(n);
+  for (std::size_t p = 0; p < n; ++p) {
+    step_order[p] = keys[p].index;
+    step_position[keys[p].index] = static_cast<std::uint32_t>(p);
+  }
+  step_order_tick = tick;
+}
+
 void World::Impl::stepCharacters(StepResult& r, const Emitter& emit) {
   // A range of at least this many characters pays for its hand-over to another thread.
   constexpr std::size_t kMinRange = 32;
   const std::size_t n = characters.size();
   const std::size_t threads = runner ? static_cast<std::size_t>(std::max(1, runner->threads())) : 1;
   // A few ranges per thread, so one slow range does not leave the others idle.
-  const std::size_t ranges = std::min(n / kMinRange, 4 * threads);
-  if (threads == 1 || ranges < 2) {
-    for (std::size_t i = 0; i < n; ++i) characters[i].step(view, emit, r.frames[i]);
-    return;
-  }
+  const std::size_t ranges =
+      threads == 1 ? 1 : std::max<std::size_t>(1, std::min(n / kMinRange, 4 * threads));
+  refreshStepOrder(emit.tick);
   if (range_outputs.size() < ranges) range_outputs.resize(ranges);
-  // Each range writes its own frames and buffers and reads the view, which no one writes
-  // during the characters' steps (each character's state is its own).
+  step_spans.resize(n);
+  // Each range writes its own frames, buffers and spans and reads the view, which no one
+  // writes during the characters' steps (each character's state is its own).
   const auto step_range = [&](std::size_t k) {
     RangeOutput& out = range_outputs[k];
     const Emitter range_emit{&out.events, &out.awareness, emit.tick, emit.t};
-    for (std::size_t i = k * n / ranges; i < (k + 1) * n / ranges; ++i)
+    for (std::size_t p = k * n / ranges; p < (k + 1) * n / ranges; ++p) {
+      const std::size_t i = step_order[p];
+      StepSpan& span = step_spans[p];
+      span.range = static_cast<std::uint32_t>(k);
+      span.events_begin = static_cast<std::uint32_t>(out.events.size());
+      span.awareness_begin = static_cast<std::uint32_t>(out.awareness.size());
       characters[i].step(view, range_emit, r.frames[i]);
+      span.events_end = static_cast<std::uint32_t>(out.events.size());
+      span.awareness_end = static_cast<std::uint32_t>(out.awareness.size());
+    }
   };
-  runner->run(ranges, TaskFn(step_range));
+  if (ranges == 1) {
+    step_range(0);
+  } else {
+    runner->run(ranges, TaskFn(step_range));
+  }
+  // In character order, as if each had stepped after the one before it.
+  for (std::size_t i = 0; i < n; ++i) {
+    const StepSpan& span = step_spans[step_position[i]];
+    RangeOutput& out = range_outputs[span.range];
+    std::move(out.events.begin() + span.events_begin, out.events.begin() + span.events_end,
+              std::back_inserter(*emit.events));
+    std::move(out.awareness.begin() + span.awareness_begin,
+              out.awareness.begin() + span.awareness_end, std::back_inserter(*emit.awareness));
+  }
   for (std::size_t k = 0; k < ranges; ++k) {
-    RangeOutput& out = range_outputs[k];
-    std::move(out.events.begin(), out.events.end(), std::back_inserter(*emit.events));
-    std::move(out.awareness.begin(), out.awareness.end(), std::back_inserter(*emit.awareness));
-    out.events.clear();
-    out.awareness.clear();
+    range_outputs[k].events.clear();
+    range_outputs[k].awareness.clear();
   }
 }
 

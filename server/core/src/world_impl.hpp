@@ -48,6 +48,20 @@ struct World::Impl {
     std::vector<AwarenessChange> awareness;
   };
   std::vector<RangeOutput> range_outputs;
+  // The characters are stepped in the order of where they stand (rows of grid cells), so
+  // that neighbours, who perceive the same objects and each other, step one after another
+  // and find them in cache. The order only changes speed: each character's events and
+  // awareness changes are kept apart and joined in character order.
+  std::vector<std::uint32_t> step_order;     // position -> character index
+  std::vector<std::uint32_t> step_position;  // character index -> position
+  std::int64_t step_order_tick = -1;         // when step_order was last sorted
+  struct StepSpan {                          // one character's part of its range's output
+    std::uint32_t range = 0;
+    std::uint32_t events_begin = 0, events_end = 0;
+    std::uint32_t awareness_begin = 0, awareness_end = 0;
+  };
+  std::vector<StepSpan> step_spans;  // by position
+  void refreshStepOrder(std::int64_t tick);
 
   double tickSeconds() const { return 1.0 / def.tick_hz; }
   double timeOf(std::int64_t tick) const { return static_cast<double>(tick) / def.tick_hz; }
