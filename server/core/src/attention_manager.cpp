@@ -295,17 +295,18 @@ void AttentionManager::removeMonitor(std::size_t index, Reason reason, const Emi
   emit.event(id_, request.id, request.requester, EventKind::kMonitorRemoved, reason);
 }
 
-void AttentionManager::markAware(const ObjectState& object, const WorldView& view,
-                                 const Emitter& emit) {
+std::uint32_t* AttentionManager::markAware(const ObjectState& object, const WorldView& view,
+                                           const Emitter& emit) {
   const std::uint32_t serial = view.serialOf(object);
-  const auto [index, joined] =
-      aware_index_.tryEmplace(serial, static_cast<std::uint32_t>(awareness_.size()));
+  const auto [entry, joined] =
+      aware_index_.tryEmplace(serial, static_cast<std::uint32_t>(awareness_.size()) << 1);
   if (joined) {
     awareness_.push_back({object.id, serial, emit.t});
     emit.aware(id_, object.id, true);
   } else {
-    awareness_[*index].last_seen_t = emit.t;
+    awareness_[*entry >> 1].last_seen_t = emit.t;
   }
+  return entry;
 }
 
 void AttentionManager::markAwareOf(const Target& target, const WorldView& view, TargetHint& hint,
@@ -320,13 +321,16 @@ void AttentionManager::markAwareOf(const Target& target, const WorldView& view, 
 }
 
 void AttentionManager::forget(std::uint32_t serial, const std::string& id, const Emitter& emit) {
-  captured_.erase(serial);
   reacted_.erase(serial);
-  const std::uint32_t* index = aware_index_.find(serial);
-  if (index == nullptr) return;
-  // R19: what leaves the world leaves the list (which keeps its joining order).
-  awareness_.erase(awareness_.begin() + static_cast<std::ptrdiff_t>(*index));
-  indexAwareness();
+  const std::uint32_t* entry = aware_index_.find(serial);
+  if (entry == nullptr) return;
+  // R19: what leaves the world leaves the list (which keeps its joining order); those after
+  // it move up one.
+  const std::size_t index = *entry >> 1;
+  aware_index_.erase(serial);
+  awareness_.erase(awareness_.begin() + static_cast<std::ptrdiff_t>(index));
+  for (std::size_t i = index; i < awareness_.size(); ++i)
+    *aware_index_.find(awareness_[i].serial) -= 2;
   emit.aware(id_, id, false);
 }
 

@@ -69,7 +69,8 @@ class AttentionManager {
   std::vector<std::string> awareness() const;
 
   /// R19: the object joins the awareness list (an AwarenessChange), or is seen again now.
-  void markAware(const ObjectState& object, const WorldView& view, const Emitter& emit);
+  /// R19. Returns the object's entry in aware_index_ (valid until the next change to it).
+  std::uint32_t* markAware(const ObjectState& object, const WorldView& view, const Emitter& emit);
 
   SubmitOutcome submitImmediate(const Request& request, const WorldView& view, const Emitter& emit);
   SubmitOutcome submitMonitor(const Request& request, const WorldView& view, const Emitter& emit);
@@ -204,12 +205,14 @@ class AttentionManager {
   /// The target's object, or its character when this one perceives characters (R27).
   void markAwareOf(const Target& target, const WorldView& view, TargetHint& hint,
                    const Emitter& emit);
-  /// aware_index_ from awareness_ (the first entry of a serial, should a restored list
-  /// hold one twice).
+  /// aware_index_ from a restored awareness_, none captured; a serial listed twice makes
+  /// the state malformed.
   void indexAwareness() {
     aware_index_.clear();
-    for (std::size_t i = 0; i < awareness_.size(); ++i)
-      aware_index_.tryEmplace(awareness_[i].serial, static_cast<std::uint32_t>(i));
+    for (std::size_t i = 0; i < awareness_.size(); ++i) {
+      if (!aware_index_.tryEmplace(awareness_[i].serial, static_cast<std::uint32_t>(i) << 1).second)
+        restored_awareness_malformed_ = true;
+    }
   }
   /// R19: an object or character that leaves the world leaves the awareness list.
   void forget(std::uint32_t serial, const std::string& id, const Emitter& emit);
@@ -238,9 +241,13 @@ class AttentionManager {
   int lock_priority_ = 0;                       // R31: the holder's priority
   std::vector<Monitor> monitors_;               // R4: in order of submission
   std::vector<AwareEntry> awareness_;           // R19: in order of joining
-  SerialMap aware_index_;                       // serial -> awareness_ index
+  // serial -> awareness_ index << 1, | kCaptured once a controller took the object up (R18;
+  // only what is on the list can have been), so perception asks both in one probe.
+  static constexpr std::uint32_t kCaptured = 1;
+  SerialMap aware_index_;
+  // A restored state listed an object twice, or captured one not on the list (restoredError).
+  bool restored_awareness_malformed_ = false;
   std::vector<Controller> controllers_;
-  SerialMap captured_;  // R18: objects a controller already took up
   // Numbers the controllers' request ids, "CONTROLLER:OBJECT:monitor|immediate:N".
   std::uint64_t peripheral_requests_ = 0;
   int head_holds_ = 0;                     // R33: keep-head-still periods under way

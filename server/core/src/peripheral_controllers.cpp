@@ -158,12 +158,14 @@ void AttentionManager::perceive(const WorldView& view, const Emitter& emit) {
     if (!selected) continue;
     const bool busy = busyWith(object, view);
     const bool imminent = imminent_by != nullptr && !busy;
-    const bool capture = requesting != nullptr && !busy && !captured_.contains(serial);
-    const bool unaware = !aware_index_.contains(serial);
+    const std::uint32_t* aware = aware_index_.find(serial);
+    const bool capture =
+        requesting != nullptr && !busy && (aware == nullptr || (*aware & kCaptured) == 0);
+    const bool unaware = aware == nullptr;
     if (!imminent && !capture && !unaware) continue;  // nothing new: spare the ray test
     if (view.occluded(eye, object.position_m, &object)) continue;  // R16: only what is seen
-    markAware(object, view, emit);                                 // R19
-    if (requesting != nullptr) captured_.insert(serial);
+    std::uint32_t* entry = markAware(object, view, emit);          // R19
+    if (requesting != nullptr) *entry |= kCaptured;
     if (imminent) {
       // R18: the most imminent of the tick becomes an immediate request.
       if (best.object == nullptr || ttc_s < best.ttc_s) best = {&object, ttc_s, imminent_by};

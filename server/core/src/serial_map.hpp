@@ -22,6 +22,9 @@ class SerialMap {
   bool empty() const { return size_ == 0; }
   bool contains(std::uint32_t serial) const { return find(serial) != nullptr; }
 
+  std::uint32_t* find(std::uint32_t serial) {
+    return const_cast<std::uint32_t*>(std::as_const(*this).find(serial));
+  }
   const std::uint32_t* find(std::uint32_t serial) const {
     if (slots_.empty() || serial == kEmpty) return nullptr;
     for (std::size_t i = home(serial);; i = (i + 1) & mask()) {
@@ -72,12 +75,16 @@ class SerialMap {
     size_ = 0;
   }
 
-  /// The serials held, ascending (for saving: equal maps give equal bytes).
+  /// The serials held, ascending (for saving: equal maps give equal bytes); only those
+  /// whose value `keep` accepts, when given.
   std::vector<std::uint32_t> sortedSerials() const {
+    return sortedSerials([](std::uint32_t) { return true; });
+  }
+  template <typename Keep>
+  std::vector<std::uint32_t> sortedSerials(Keep keep) const {
     std::vector<std::uint32_t> serials;
-    serials.reserve(size_);
     for (const Slot& s : slots_) {
-      if (s.key != kEmpty) serials.push_back(s.key);
+      if (s.key != kEmpty && keep(s.value)) serials.push_back(s.key);
     }
     std::sort(serials.begin(), serials.end());
     return serials;

@@ -121,7 +121,8 @@ void AttentionManager::transfer(A& a) {
   std::vector<ControllerSpec> specs = controllers();
   transfer(a, specs);
   // An unordered set: saved in serial order, so equal states give equal bytes.
-  std::vector<std::uint32_t> captured = captured_.sortedSerials();
+  std::vector<std::uint32_t> captured =
+      aware_index_.sortedSerials([](std::uint32_t entry) { return (entry & kCaptured) != 0; });
   transfer(a, captured);
   transfer(a, peripheral_requests_);
   std::vector<std::uint32_t> reacted = reacted_.sortedSerials();
@@ -131,9 +132,16 @@ void AttentionManager::transfer(A& a) {
     for (const std::uint32_t serial : reacted) reacted_.insert(serial);
     // What derives from the rest: controllers' parameters, the awareness index.
     setControllers(specs);
+    restored_awareness_malformed_ = false;
     indexAwareness();
-    captured_.clear();
-    for (const std::uint32_t serial : captured) captured_.insert(serial);
+    for (const std::uint32_t serial : captured) {
+      std::uint32_t* entry = aware_index_.find(serial);
+      if (entry == nullptr) {
+        restored_awareness_malformed_ = true;
+      } else {
+        *entry |= kCaptured;
+      }
+    }
   }
 }
 std::optional<std::string> AttentionManager::restoredError(std::int64_t next_tick) const {
@@ -176,6 +184,10 @@ std::optional<std::string> AttentionManager::restoredError(std::int64_t next_tic
   if (auto e = failed(checkId("lock requester", lock_requester_, true))) return e;
   if (std::abs(lock_priority_) > kMaxPriority) return failed(Status::invalid("lock priority"));
   if (head_holds_ < 0) return failed(Status::invalid("head holds out of range"));
+  if (restored_awareness_malformed_) {
+    return failed(Status::invalid(
+        "awareness lists an object twice, or a captured object (R18) is not on it"));
+  }
   for (const AwareEntry& a : awareness_) {
     if (auto e = failed(checkId("aware object id", a.object_id))) return e;
     if (!std::isfinite(a.last_seen_t) || a.serial == SerialMap::kEmpty)
