@@ -202,9 +202,13 @@ void AttentionManager::findCollisions(const WorldView& view, Frame& frame) const
       frame.collisions.push_back({object.id, *t});
     }
   }
-  std::stable_sort(
-      frame.collisions.begin(), frame.collisions.end(),
-      [](const CollisionCourse& a, const CollisionCourse& b) { return a.ttc_s < b.ttc_s; });
+  // Soonest first, ties in candidate order: an insertion sort, stable like std::stable_sort
+  // but without its temporary buffer (an allocation a character a tick; there are few).
+  auto& courses = frame.collisions;
+  for (std::size_t i = 1; i < courses.size(); ++i) {
+    for (std::size_t j = i; j > 0 && courses[j].ttc_s < courses[j - 1].ttc_s; --j)
+      std::swap(courses[j], courses[j - 1]);
+  }
 }
 
 // R34: a react controller's tagged object, aware and on a collision course (this tick's
