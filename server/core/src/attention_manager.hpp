@@ -73,7 +73,7 @@ class AttentionManager {
   std::uint32_t* markAware(const ObjectState& object, const WorldView& view, const Emitter& emit);
 
   SubmitOutcome submitImmediate(const Request& request, const WorldView& view, const Emitter& emit);
-  SubmitOutcome submitMonitor(const Request& request, const WorldView& view, const Emitter& emit);
+  SubmitOutcome submitMonitor(Request request, const WorldView& view, const Emitter& emit);
   int purge(const PurgeFilter& filter, const Emitter& emit);
   void onObjectRemoved(const std::string& object_id, std::uint32_t serial, const Emitter& emit);
   /// R26: another character left the world: monitors on it go, a look at it ends (both with

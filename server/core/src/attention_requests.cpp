@@ -37,10 +37,11 @@ SubmitOutcome AttentionManager::acceptImmediate(const Request& request, Source s
   return outcome;
 }
 
-SubmitOutcome AttentionManager::submitMonitor(const Request& request, const WorldView& view,
+SubmitOutcome AttentionManager::submitMonitor(Request request, const WorldView& view,
                                               const Emitter& emit) {
   SubmitOutcome outcome;
-  const auto point = resolvePoint(request.target, view, false);
+  TargetHint hint;
+  const auto point = resolvePoint(request.target, view, false, hint);
   if (isLive(request.id)) {
     outcome = {EventKind::kRejected, Reason::kDuplicateId, {}, {}};
   } else if (!point) {
@@ -49,7 +50,10 @@ SubmitOutcome AttentionManager::submitMonitor(const Request& request, const Worl
     outcome = {EventKind::kRejected, Reason::kTooClose, {}, {}};  // R5 would remove it at once
   } else {
     outcome = {EventKind::kAccepted, Reason::kNone, {}, {}};
-    monitors_.push_back({request, std::nullopt, 0, {}});  // R4: new, so due at once
+    monitors_.push_back({std::move(request), std::nullopt, 0, hint});  // R4: due at once
+    const Request& held = monitors_.back().request;
+    emit.event(id_, held.id, held.requester, outcome.kind, outcome.reason);
+    return outcome;
   }
   emit.event(id_, request.id, request.requester, outcome.kind, outcome.reason);
   return outcome;

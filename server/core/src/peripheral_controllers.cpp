@@ -72,12 +72,14 @@ bool AttentionManager::busyWith(const ObjectState& object, const WorldView& view
 void AttentionManager::submitPeripheralMonitor(const Controller& c, const ObjectState& object,
                                                const WorldView& view, const Emitter& emit) {
   Request request;
-  request.id = c.name + ":" + object.id + ":monitor:" + std::to_string(++peripheral_requests_);
+  const std::string serial = std::to_string(++peripheral_requests_);
+  request.id.reserve(c.name.size() + object.id.size() + serial.size() + 10);
+  request.id.append(c.name).append(":").append(object.id).append(":monitor:").append(serial);
   request.requester = c.name;
   request.target = targetOf(object, view);
   request.interval_s = c.params.peripheral_monitor_interval_s;
   request.min_distance_m = 0.0;  // stop monitoring once it is behind
-  submitMonitor(request, view, emit);
+  submitMonitor(std::move(request), view, emit);
 }
 
 void AttentionManager::submitPeripheralImmediate(const Imminent& imminent, const WorldView& view,
