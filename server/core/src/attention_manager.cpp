@@ -82,7 +82,7 @@ std::optional<Vec3> AttentionManager::resolvePoint(const Target& target, const W
       // (behind the eyes) or its chest.
       const auto other = view.findCharacterPose(target.character_id, hint);
       if (!other) return std::nullopt;
-      const Vec3 eyes = other->eyes();
+      const Vec3 eyes = GazeMotor::eyeCentre(other->position_m, other->eye_height_m);
       switch (target.part) {
         case CharacterPart::kEyes:
           return eyes;

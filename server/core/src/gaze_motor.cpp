@@ -75,10 +75,6 @@ void SmoothAxis::moveToward(double goal_deg, double max_speed_deg_s, double dt_s
   }
 }
 
-Vec3 GazeMotor::eyeCentre(const BodyPose& body) {
-  return body.position_m + Vec3(0.0, body.eye_height_m, 0.0);
-}
-
 Vec3 GazeMotor::headDirection(const BodyPose& body) const {
   return geom::directionOf(body.heading_deg + shoulder_yaw_.angle_deg + neck_yaw_.angle_deg,
                            neck_pitch_.angle_deg);

@@ -64,7 +64,12 @@ class GazeMotor {
   double shoulderYawDeg() const { return shoulder_yaw_.angle_deg; }
 
   /// World position midway between the eyes.
-  static Vec3 eyeCentre(const BodyPose& body);
+  static Vec3 eyeCentre(const BodyPose& body) {
+    return eyeCentre(body.position_m, body.eye_height_m);
+  }
+  static Vec3 eyeCentre(const Vec3& root, double eye_height_m) {
+    return root + Vec3(0.0, eye_height_m, 0.0);
+  }
   /// World direction of the cyclopean gaze (the mean of both eyes), the eyes turned further
   /// by the given offsets (R21's fixational movements are drawn on top of the motor's eyes).
   Vec3 gazeDirection(const BodyPose& body, double yaw_offset_deg = 0.0,

@@ -136,28 +136,21 @@ void World::Impl::refreshStepOrder(std::int64_t tick) {
   // Walkers cross a cell in seconds: sorting again every second keeps neighbours together.
   constexpr std::int64_t kResortTicks = 60;
   const std::size_t n = characters.size();
-  if (step_order.size() == n && tick - step_order_tick < kResortTicks && tick >= step_order_tick)
-    return;
-  struct Key {
-    std::int64_t row, column;
-    std::uint32_t index;
-    bool operator<(const Key& o) const {
-      return row != o.row ? row < o.row : column != o.column ? column < o.column : index < o.index;
-    }
-  };
-  std::vector<Key> keys(n);
+  if (step_order.size() == n && tick - step_order_tick < kResortTicks) return;
+  step_keys.resize(n);  // kept between sorts, so a sort allocates nothing once warm
   for (std::size_t i = 0; i < n; ++i) {
     const Vec3& p = characters[i].body().position_m;
-    keys[i] = {static_cast<std::int64_t>(std::floor(p.z / kCellSizeM)),
-               static_cast<std::int64_t>(std::floor(p.x / kCellSizeM)),
-               static_cast<std::uint32_t>(i)};
+    step_keys[i] = {static_cast<std::int64_t>(std::floor(p.z / kCellSizeM)),
+                    static_cast<std::int64_t>(std::floor(p.x / kCellSizeM)),
+                    static_cast<std::uint32_t>(i)};
   }
-  std::sort(keys.begin(), keys.end());
+  std::sort(step_keys.begin(), step_keys.end());  // rows, then columns, then character order
   step_order.resize(n);
   step_position.resize(n);
   for (std::size_t p = 0; p < n; ++p) {
-    step_order[p] = keys[p].index;
-    step_position[keys[p].index] = static_cast<std::uint32_t>(p);
+    const std::uint32_t i = std::get<2>(step_keys[p]);
+    step_order[p] = i;
+    step_position[i] = static_cast<std::uint32_t>(p);
   }
   step_order_tick = tick;
 }

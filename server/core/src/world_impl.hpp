@@ -13,6 +13,7 @@
 #include <cstddef>
 #include <map>
 #include <string>
+#include <tuple>
 #include <unordered_map>
 #include <vector>
 
@@ -61,6 +62,8 @@ struct World::Impl {
     std::uint32_t awareness_begin = 0, awareness_end = 0;
   };
   std::vector<StepSpan> step_spans;  // by position
+  std::vector<std::tuple<std::int64_t, std::int64_t, std::uint32_t>>
+      step_keys;  // row, column, index
   void refreshStepOrder(std::int64_t tick);
 
   double tickSeconds() const { return 1.0 / def.tick_hz; }

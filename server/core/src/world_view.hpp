@@ -51,7 +51,6 @@ class WorldView {
     double eye_height_m = 0.0;
     Vec3 position_m{0.0};
     double heading_deg = 0.0;
-    Vec3 eyes() const { return position_m + Vec3(0.0, eye_height_m, 0.0); }  // eyeCentre
   };
   /// R26: the same for another character's pose (world.cpp).
   std::optional<Pose> findCharacterPose(const std::string& id, TargetHint& hint) const;
