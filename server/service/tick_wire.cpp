@@ -3,6 +3,7 @@
 #include "convert.hpp"
 
 #include <google/protobuf/io/coded_stream.h>
+#include <google/protobuf/io/zero_copy_stream_impl_lite.h>
 #include <google/protobuf/wire_format_lite.h>
 
 namespace gazecast::service {
@@ -66,21 +67,15 @@ template <typename Message>
 WireItems entriesOf(const std::vector<Message>& messages, int field) {
   WireItems items;
   items.ends.reserve(messages.size());
-  const std::uint32_t tag =
-      WireFormatLite::MakeTag(field, WireFormatLite::WIRETYPE_LENGTH_DELIMITED);
-  std::uint8_t varints[10];
-  for (const Message& m : messages) {
-    const std::size_t size = m.ByteSizeLong();
-    std::uint8_t* end = google::protobuf::io::CodedOutputStream::WriteVarint32ToArray(tag, varints);
-    end = google::protobuf::io::CodedOutputStream::WriteVarint32ToArray(
-        static_cast<std::uint32_t>(size), end);
-    items.wire.append(reinterpret_cast<const char*>(varints),
-                      static_cast<std::size_t>(end - varints));
-    const std::size_t at = items.wire.size();
-    items.wire.resize(at + size);
-    m.SerializeWithCachedSizesToArray(reinterpret_cast<std::uint8_t*>(items.wire.data() + at));
-    items.ends.push_back(static_cast<std::uint32_t>(items.wire.size()));
-  }
+  {
+    google::protobuf::io::StringOutputStream stream(&items.wire);
+    google::protobuf::io::CodedOutputStream out(&stream);
+    for (const Message& m : messages) {
+      (void)m.ByteSizeLong();  // WriteMessage writes the cached size
+      WireFormatLite::WriteMessage(field, m, &out);
+      items.ends.push_back(static_cast<std::uint32_t>(out.ByteCount()));
+    }
+  }  // the streams hand the string back, cut to what was written
   return items;
 }
 
