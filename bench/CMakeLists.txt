@@ -1,6 +1,7 @@
 find_package(benchmark CONFIG REQUIRED)
 
 add_executable(gazecast_bench world_step_bench.cpp)
+target_include_directories(gazecast_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)  # counting_new.hpp
 target_link_libraries(gazecast_bench PRIVATE gazecast::core gazecast_parallel benchmark::benchmark
                       gazecast_options)
 

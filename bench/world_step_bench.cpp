@@ -6,6 +6,8 @@
 //   cmake --build build-bench -j2 --target gazecast_bench
 //   build-bench/bench/gazecast_bench --benchmark_format=json
 
+#include "counting_new.hpp"
+#include "plaza_scene.hpp"
 #include "task_pool.hpp"
 
 #include "gazecast/world.hpp"
@@ -21,36 +23,20 @@
 #include <new>
 #include <string>
 
-// Every heap allocation the process makes (operator new), for allocations per tick.
-namespace {
-std::atomic<std::uint64_t> g_allocations{0};
-}  // namespace
-
-void* operator new(std::size_t bytes) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(bytes == 0 ? 1 : bytes)) return p;
-  throw std::bad_alloc();
-}
-// GCC sees through the pair above and below and takes free() of new's memory for a mismatch.
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-#pragma GCC diagnostic pop
-
 namespace gazecast {
 namespace {
 
 // Heap in use: small chunks plus the large ones malloc maps directly.
 // Steps `world` once per benchmark iteration and reports the time per character-tick.
 void stepAndReport(benchmark::State& state, World& world, int characters) {
-  const std::uint64_t allocations_before = g_allocations.load();
+  counting_new::on = true;
+  const std::uint64_t allocations_before = counting_new::allocations.load();
   for (auto _ : state) {
     const StepResult& r = world.step();
     benchmark::DoNotOptimize(r.frames.data());
   }
   state.counters["allocs_per_tick"] =
-      static_cast<double>(g_allocations.load() - allocations_before) /
+      static_cast<double>(counting_new::allocations.load() - allocations_before) /
       static_cast<double>(state.iterations());
   state.counters["s_per_char_tick"] = benchmark::Counter(
       static_cast<double>(characters),
@@ -183,6 +169,35 @@ BENCHMARK(BM_Crowd)
     ->Unit(benchmark::kMillisecond)
     ->Iterations(5)
     ->Repetitions(1);
+
+// Issue 14's steady state (tests/support/plaza_scene.hpp): a crowd standing round a plaza
+// of objects, some moved round circles by the client every tick, after a 20 s warm-up. The
+// allocations counted are the step's alone (SteadyTickTest holds them at zero).
+void BM_Plaza(benchmark::State& state) {
+  Plaza plaza;
+  World& world = plaza.world();
+  for (int i = 0; i < 1200; ++i) {
+    plaza.moveCircling();
+    world.step();
+  }
+  counting_new::on = true;
+  std::uint64_t step_allocations = 0;
+  for (auto _ : state) {
+    state.PauseTiming();
+    plaza.moveCircling();
+    const std::uint64_t before = counting_new::allocations.load();
+    state.ResumeTiming();
+    benchmark::DoNotOptimize(world.step().frames.data());
+    step_allocations += counting_new::allocations.load() - before;
+  }
+  state.counters["allocs_per_tick"] =
+      static_cast<double>(step_allocations) / static_cast<double>(state.iterations());
+  state.counters["s_per_char_tick"] =
+      benchmark::Counter(Plaza::kCharacters, benchmark::Counter::kIsIterationInvariantRate |
+                                                 benchmark::Counter::kInvert);
+}
+
+BENCHMARK(BM_Plaza)->Unit(benchmark::kMicrosecond)->Iterations(600);
 
 // One world stepped on 1 and 2 threads (World::setTaskRunner, the simulator's and the
 // server's --threads), by the wall clock: the speed-up of deterministic parallel stepping,

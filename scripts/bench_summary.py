@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """Summarises a gazecast_bench JSON report (--benchmark_out) as issue 14's table: per world,
 the grid and the brute force side by side, their ratio, heap per character and per object,
-allocations per steady-state tick, and the 2-thread speed-up, each beside its goal.
+allocations per tick (walking crowds, whose awareness lists keep growing, and the
+steady-state plaza), and the 2-thread speed-up, each beside its goal.
 
     python3 scripts/bench_summary.py bench.json
 """
@@ -77,6 +78,11 @@ def main(path):
               f"{'%.1f' % brute_us if brute_us else '-'} | {ratio_text} | "
               f"{grid['bytes_per_character']:.0f} B (goal <= {HEAP_PER_CHARACTER_GOAL}) | "
               f"{grid['bytes_per_object']:.0f} B | {grid['allocs_per_tick']:.0f} (goal 0) |")
+    if "BM_Plaza/iterations:600" in runs:
+        plaza = runs["BM_Plaza/iterations:600"]
+        print(f"| steady state: 96 characters round a plaza of 120 objects, 24 moved every tick "
+              f"| {plaza['s_per_char_tick'] * 1e6:.2f} | - | - | - | - | - | "
+              f"{plaza['allocs_per_tick']:.0f} (goal 0) |")
     print()
     print("| world | 1 thread ms/tick | 2 threads | speed-up |")
     print("|---|---|---|---|")

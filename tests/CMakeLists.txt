@@ -56,6 +56,9 @@ gazecast_test_tier(gazecast_scenario_tests scenario
   scenario/terminal_events_test.cpp
   scenario/parallel_step_test.cpp)
 target_link_libraries(gazecast_scenario_tests PRIVATE gazecast_parallel)
+# Its own binary: it replaces the global operator new, to count a tick's allocations.
+gazecast_test_tier(gazecast_alloc_tests scenario scenario/steady_tick_alloc_test.cpp)
+target_link_libraries(gazecast_alloc_tests PRIVATE gazecast_parallel)
 
 if(GAZECAST_BUILD_SERVICE)
   # Service tier: the adapter's units (convert, tick_wire) and a real server in-process on

@@ -26,7 +26,23 @@ AttentionManager::AttentionManager(std::string id, const Profile& profile, const
       body_(body),
       rng_(world_seed, id_),
       lids_(world_seed, id_),
-      fixation_(world_seed, id_) {}
+      fixation_(world_seed, id_) {
+  // The strings a tick writes ids into get their buffers now, not in some later tick.
+  Look& look = look_.emplace();
+  for (std::string* s : {&look.request_id, &look.requester, &look.target.object_id,
+                         &look.target.character_id, &lock_holder_, &lock_requester_})
+    s->reserve(kIdBufferBytes);
+  look_.reset();
+  const auto reserved_request = [] {
+    Request request;
+    for (std::string* s :
+         {&request.id, &request.requester, &request.target.object_id, &request.target.character_id})
+      s->reserve(kIdBufferBytes);
+    return request;
+  };
+  spare_requests_.prime(reserved_request);
+  undirected_request_ = reserved_request();
+}
 
 void AttentionManager::setProfile(const Profile& profile) {
   profile_ = profile;
@@ -185,7 +201,7 @@ const LookRule* AttentionManager::lookRuleFor(const Target& target, const WorldV
 
 void AttentionManager::startLook(Source source, const Request& request, bool from_request,
                                  const WorldView& view, const Emitter& emit) {
-  Look look;
+  Look& look = look_.emplace();  // into the last look's buffers
   look.source = source;
   look.from_request = from_request;
   look.request_id = request.id;
@@ -219,9 +235,8 @@ void AttentionManager::startLook(Source source, const Request& request, bool fro
                     view.t, profile_);
   motor_.beginLook(body_, look.last_point, look.keep_head_still, profile_);
   fixation_.onLookStart(motor_.saccadeDurationS());  // R21: back on target with the saccade
-  look_ = std::move(look);
   if (from_request) emit.event(id_, request.id, request.requester, EventKind::kStarted);
-  markAwareOf(look_->target, view, look_->hint, emit);
+  markAwareOf(look.target, view, look.hint, emit);
 }
 
 void AttentionManager::releaseLockIf(const std::string& request_id) {
@@ -248,8 +263,8 @@ void AttentionManager::preemptLockHolder(const Emitter& emit) {
 // Ends the current look. A monitor that has now been looked at max_times leaves (R5).
 void AttentionManager::endLook(Reason reason, const Emitter& emit) {
   if (!look_) return;
-  Look ended = std::move(*look_);
   look_.reset();
+  const Look& ended = look_.last();
   if (!ended.from_request) return;
   emit.event(id_, ended.request_id, ended.requester, EventKind::kEnded, reason);
   if (isImmediateChannel(ended.source)) {
@@ -283,16 +298,17 @@ void AttentionManager::arrive(const WorldView& view, const Emitter& emit) {
 }
 
 void AttentionManager::removeMonitor(std::size_t index, Reason reason, const Emitter& emit) {
-  const Request request = monitors_[index].request;
+  Request request = std::move(monitors_[index].request);
   monitors_.erase(monitors_.begin() + static_cast<std::ptrdiff_t>(index));
   // A monitor removed while it is being looked at ends that look first.
   if (look_ && look_->from_request && look_->source == Source::kMonitor &&
       look_->request_id == request.id) {
-    Look ended = std::move(*look_);
     look_.reset();
+    const Look& ended = look_.last();
     emit.event(id_, ended.request_id, ended.requester, EventKind::kEnded, reason);
   }
   emit.event(id_, request.id, request.requester, EventKind::kMonitorRemoved, reason);
+  spare_requests_.keep(std::move(request));
 }
 
 std::uint32_t* AttentionManager::markAware(const ObjectState& object, const WorldView& view,
@@ -334,8 +350,16 @@ void AttentionManager::forget(std::uint32_t serial, const std::string& id, const
   emit.aware(id_, id, false);
 }
 
-Target AttentionManager::targetOf(const ObjectState& perceived, const WorldView& view) {
-  return view.isPerson(perceived) ? Target::character(perceived.id) : Target::object(perceived.id);
+void AttentionManager::aimAt(const ObjectState& perceived, const WorldView& view, Target& target) {
+  resetKeepingBuffers(target);  // as Target::character and Target::object make them
+  target.point = Vec3(0.0);
+  if (view.isPerson(perceived)) {
+    target.kind = TargetKind::kCharacter;
+    target.character_id = perceived.id;
+  } else {
+    target.kind = TargetKind::kObject;
+    target.object_id = perceived.id;
+  }
 }
 
 ObjectState AttentionManager::perceivedAs() const {
@@ -375,15 +399,16 @@ void AttentionManager::checkMonitors(const WorldView& view, const Emitter& emit)
 // R2: an accepted immediate request shifts attention in this tick, cutting the current
 // look short. Refused now (the world changed since submission): REJECTED, lock released.
 void AttentionManager::processImmediate(const WorldView& view, const Emitter& emit) {
-  const Request request = std::move(*pending_immediate_);
+  Request request = std::move(*pending_immediate_);
   pending_immediate_.reset();
   if (const Reason reason = checkRequest(request, view); reason != Reason::kNone) {
     emit.event(id_, request.id, request.requester, EventKind::kRejected, reason);
     releaseLockIf(request.id);
-    return;
+  } else {
+    if (look_) endLook(Reason::kInterrupted, emit);
+    startLook(pending_source_, request, true, view, emit);
   }
-  if (look_) endLook(Reason::kInterrupted, emit);
-  startLook(pending_source_, request, true, view, emit);
+  spare_requests_.keep(std::move(request));
 }
 
 // R4: of the monitors past their interval, the one furthest past it; a refused one is
@@ -406,21 +431,25 @@ bool AttentionManager::chooseMonitor(const WorldView& view, const Emitter& emit)
       emit.event(id_, best->request.id, best->request.requester, EventKind::kSkipped, reason);
       continue;
     }
-    const Request request = best->request;
-    startLook(Source::kMonitor, request, true, view, emit);
+    startLook(Source::kMonitor, best->request, true, view, emit);  // copies what it keeps
     return true;
   }
 }
 
 // R6-R8: undirected attention, when nothing else asks for the eyes.
 void AttentionManager::undirected(const WorldView& view, const Emitter& emit) {
-  Request request;
+  Request& request = undirected_request_;
+  resetKeepingBuffers(request);
   request.glance = Glance::kDontCare;
+  aimUndirected(view, request);
+  startLook(Source::kUndirected, request, false, view, emit);
+}
+
+void AttentionManager::aimUndirected(const WorldView& view, Request& request) {
   request.min_distance_m = kNoMinimumDistance;
   if (!rng_.bernoulli(profile_.p_look_around)) {
     // R6: the default direction, forward and pitched by the preferred angle, no variation.
     request.target = Target::local(geom::directionOf(0.0, profile_.preferred_pitch_deg));
-    startLook(Source::kUndirected, request, false, view, emit);
     return;
   }
   if (!rng_.bernoulli(profile_.p_random_location) && !awareness_.empty()) {
@@ -431,12 +460,10 @@ void AttentionManager::undirected(const WorldView& view, const Emitter& emit) {
       const AwareEntry& pick = awareness_[rng_.index(awareness_.size())];
       const ObjectState* object = view.findPerceived(pick.object_id);
       if (object == nullptr || !rng_.bernoulli(object->interest)) continue;
-      Request candidate = request;
-      candidate.target = targetOf(*object, view);
-      candidate.min_distance_m = kUndirectedMinDistanceM;
-      if (checkRequest(candidate, view) != Reason::kNone) continue;  // behind or hidden
-      startLook(Source::kUndirected, candidate, false, view, emit);
-      return;
+      aimAt(*object, view, request.target);
+      request.min_distance_m = kUndirectedMinDistanceM;
+      if (checkRequest(request, view) == Reason::kNone) return;
+      request.min_distance_m = kNoMinimumDistance;  // behind or hidden: try another
     }
   }
   // R8: a random direction in the front half, at the preferred pitch with its probability.
@@ -446,7 +473,6 @@ void AttentionManager::undirected(const WorldView& view, const Emitter& emit) {
           ? profile_.preferred_pitch_deg
           : rng_.uniform(profile_.random_pitch_min_deg, profile_.random_pitch_max_deg);
   request.target = Target::local(geom::directionOf(yaw, pitch));
-  startLook(Source::kUndirected, request, false, view, emit);
 }
 
 // R21: how far refixations may land from the look's target: an object's angular radius

@@ -11,6 +11,7 @@
 #include "gazecast/profile.hpp"
 #include "gazecast/types.hpp"
 #include "gazecast/world.hpp"
+#include "recycle.hpp"
 #include "rng.hpp"
 #include "serial_map.hpp"
 #include "spatial_index.hpp"
@@ -136,6 +137,10 @@ class AttentionManager {
     Vec3 last_point{0.0};
     std::uint32_t object_serial = 0xFFFFFFFFu;  // for object targets: the object's serial
     mutable TargetHint hint;                    // a cache: where the target was found last tick
+
+    friend void resetKeepingBuffers(Look& look) {
+      resetKeepingMembers(look, &Look::request_id, &Look::requester, &Look::target);
+    }
   };
   struct Monitor {
     Request request;
@@ -179,7 +184,7 @@ class AttentionManager {
 
   void startLook(Source source, const Request& request, bool from_request, const WorldView& view,
                  const Emitter& emit);
-  SubmitOutcome acceptImmediate(const Request& request, Source source, const WorldView& view,
+  SubmitOutcome acceptImmediate(Request request, Source source, const WorldView& view,
                                 const Emitter& emit);
   void endLook(Reason reason, const Emitter& emit);
   void arrive(const WorldView& view, const Emitter& emit);
@@ -192,6 +197,8 @@ class AttentionManager {
   void chooseNext(const WorldView& view, const Emitter& emit);
   bool chooseMonitor(const WorldView& view, const Emitter& emit);
   void undirected(const WorldView& view, const Emitter& emit);
+  /// R6-R8: what an undirected look aims at, written into `request`.
+  void aimUndirected(const WorldView& view, Request& request);
   void perceive(const WorldView& view, const Emitter& emit);
   bool selects(const Controller& c, const ObjectState& object,
                const WorldView::PerceivedPoint& point) const;
@@ -200,7 +207,7 @@ class AttentionManager {
                                const WorldView& view, const Emitter& emit);
   void submitPeripheralImmediate(const Imminent& imminent, const WorldView& view,
                                  const Emitter& emit);
-  void findCollisions(const WorldView& view, Frame& frame) const;
+  void findCollisions(const WorldView& view, Frame& frame);
   void findReactions(const WorldView& view, const Frame& frame);
   /// The target's object, or its character when this one perceives characters (R27).
   void markAwareOf(const Target& target, const WorldView& view, TargetHint& hint,
@@ -216,8 +223,14 @@ class AttentionManager {
   }
   /// R19: an object or character that leaves the world leaves the awareness list.
   void forget(std::uint32_t serial, const std::string& id, const Emitter& emit);
-  /// What a look at a perceived object or character aims at (R27: a character's eyes).
-  static Target targetOf(const ObjectState& perceived, const WorldView& view);
+  /// What a look at a perceived object or character aims at (R27: a character's eyes),
+  /// written into `target` (its strings' buffers kept).
+  static void aimAt(const ObjectState& perceived, const WorldView& view, Target& target);
+  static Target targetOf(const ObjectState& perceived, const WorldView& view) {
+    Target target;
+    aimAt(perceived, view, target);
+    return target;
+  }
   void fillFrame(const WorldView& view, Frame& frame) const;
   double fixationalSpreadDeg(const WorldView& view) const;
 
@@ -233,7 +246,7 @@ class AttentionManager {
   EyeLids lids_;                  // R20, its own random stream
   FixationalMovements fixation_;  // R21, its own random stream
 
-  std::optional<Look> look_;
+  Retained<Look> look_;  // the last look's strings kept for the next (no allocation a look)
   std::uint64_t look_seq_ = 0;
   std::optional<Request> pending_immediate_;    // accepted, processed at the next step (R2)
   Source pending_source_ = Source::kImmediate;  // kPeripheral for captures (R18)
@@ -254,7 +267,12 @@ class AttentionManager {
   SerialMap reacted_;                      // R34: objects that started a react action
   std::vector<Reaction> reactions_;        // R34: this tick's, for the world
   std::vector<std::uint32_t> candidates_;  // scratch: this tick's perceived objects
-  double threat_radius_m_ = 0.0;           // this tick's threat lane, around the eyes
+  // Scratch: requests that ended (removed monitors, processed immediates), kept with their
+  // strings' buffers for the controllers' next requests.
+  SpareValues<Request, 4> spare_requests_;
+  Request undirected_request_;              // scratch: R6-R8's next look, its buffers kept
+  SlotPool<CollisionCourse> course_slots_;  // scratch: the last frame's collision courses
+  double threat_radius_m_ = 0.0;            // this tick's threat lane, around the eyes
   // A cache of bodyForward(body_) for forwardDistance, valid while the heading is this.
   mutable double forward_heading_deg_ = std::numeric_limits<double>::quiet_NaN();
   mutable Vec3 forward_{0.0};

@@ -13,7 +13,7 @@ SubmitOutcome AttentionManager::submitImmediate(const Request& request, const Wo
   return acceptImmediate(request, Source::kImmediate, view, emit);
 }
 
-SubmitOutcome AttentionManager::acceptImmediate(const Request& request, Source source,
+SubmitOutcome AttentionManager::acceptImmediate(Request request, Source source,
                                                 const WorldView& view, const Emitter& emit) {
   SubmitOutcome outcome;
   if (isLive(request.id)) {
@@ -27,13 +27,17 @@ SubmitOutcome AttentionManager::acceptImmediate(const Request& request, Source s
   } else {
     if (!lock_holder_.empty()) preemptLockHolder(emit);  // R31: higher priority
     outcome = {EventKind::kAccepted, Reason::kNone, {}, {}};
-    pending_immediate_ = request;
     pending_source_ = source;
     lock_holder_ = request.id;
     lock_requester_ = request.requester;
     lock_priority_ = request.priority;
   }
   emit.event(id_, request.id, request.requester, outcome.kind, outcome.reason, outcome.holder);
+  if (outcome.kind == EventKind::kAccepted) {
+    pending_immediate_ = std::move(request);
+  } else {
+    spare_requests_.keep(std::move(request));
+  }
   return outcome;
 }
 
@@ -56,6 +60,7 @@ SubmitOutcome AttentionManager::submitMonitor(Request request, const WorldView& 
     return outcome;
   }
   emit.event(id_, request.id, request.requester, outcome.kind, outcome.reason);
+  spare_requests_.keep(std::move(request));
   return outcome;
 }
 

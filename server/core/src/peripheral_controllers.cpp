@@ -6,8 +6,11 @@
 #include "perception.hpp"
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
+#include <iterator>
 #include <limits>
+#include <string_view>
 
 namespace gazecast {
 namespace {
@@ -27,6 +30,14 @@ std::optional<CorridorQuery> pathCorridor(const BodyPose& body, const Profile& p
   return CorridorQuery{body.position_m,
                        Vec3(body.velocity_m_s.x / speed, 0.0, body.velocity_m_s.z / speed),
                        params.path_length_m, params.path_half_width_m};
+}
+
+// "CONTROLLER:OBJECT<kind>N" appended to `id`, with `kind` ":monitor:" or ":immediate:".
+void appendPeripheralId(std::string& id, const std::string& controller, const std::string& object,
+                        std::string_view kind, std::uint64_t n) {
+  char digits[20];
+  const auto end = std::to_chars(std::begin(digits), std::end(digits), n).ptr;
+  id.append(controller).append(":").append(object).append(kind).append(digits, end);
 }
 
 }  // namespace
@@ -69,14 +80,14 @@ bool AttentionManager::busyWith(const ObjectState& object, const WorldView& view
          (pending_immediate_ && aims(pending_immediate_->target));
 }
 
+// The controllers' requests are built in the buffers of ended ones (spare_requests_), their
+// ids "CONTROLLER:OBJECT:monitor|immediate:N" longer than a string holds without the heap.
 void AttentionManager::submitPeripheralMonitor(const Controller& c, const ObjectState& object,
                                                const WorldView& view, const Emitter& emit) {
-  Request request;
-  const std::string serial = std::to_string(++peripheral_requests_);
-  request.id.reserve(c.name.size() + object.id.size() + serial.size() + 10);
-  request.id.append(c.name).append(":").append(object.id).append(":monitor:").append(serial);
+  Request request = spare_requests_.take();
+  appendPeripheralId(request.id, c.name, object.id, ":monitor:", ++peripheral_requests_);
   request.requester = c.name;
-  request.target = targetOf(object, view);
+  aimAt(object, view, request.target);
   request.interval_s = c.params.peripheral_monitor_interval_s;
   request.min_distance_m = 0.0;  // stop monitoring once it is behind
   submitMonitor(std::move(request), view, emit);
@@ -84,13 +95,13 @@ void AttentionManager::submitPeripheralMonitor(const Controller& c, const Object
 
 void AttentionManager::submitPeripheralImmediate(const Imminent& imminent, const WorldView& view,
                                                  const Emitter& emit) {
-  Request request;
-  request.id = imminent.controller->name + ":" + imminent.object->id +
-               ":immediate:" + std::to_string(++peripheral_requests_);
+  Request request = spare_requests_.take();
+  appendPeripheralId(request.id, imminent.controller->name, imminent.object->id,
+                     ":immediate:", ++peripheral_requests_);
   request.requester = imminent.controller->name;
-  request.target = targetOf(*imminent.object, view);
+  aimAt(*imminent.object, view, request.target);
   request.min_distance_m = kNoMinimumDistance;  // whatever is about to hit, wherever it is
-  acceptImmediate(request, Source::kPeripheral, view, emit);
+  acceptImmediate(std::move(request), Source::kPeripheral, view, emit);
 }
 
 void AttentionManager::perceive(const WorldView& view, const Emitter& emit) {
@@ -187,8 +198,10 @@ void AttentionManager::perceive(const WorldView& view, const Emitter& emit) {
 
 // R19 output for navigation: aware objects among this tick's candidates (the threat lane
 // holds every object that can meet the body within the horizon) on a collision course.
-void AttentionManager::findCollisions(const WorldView& view, Frame& frame) const {
-  frame.collisions.clear();
+void AttentionManager::findCollisions(const WorldView& view, Frame& frame) {
+  auto& courses = frame.collisions;
+  course_slots_.reclaim(courses);  // written into the last tick's courses, buffers kept
+  course_slots_.trim(courses.capacity());
   const double reach = threat_radius_m_;
   for (const std::uint32_t index : candidates_) {
     const WorldView::PerceivedPoint& point = view.point(index);
@@ -201,12 +214,13 @@ void AttentionManager::findCollisions(const WorldView& view, Frame& frame) const
     const ObjectState& object = view.perceived(index);
     if (const auto t =
             collisionTime(body_, profile_.body_radius_m, object, profile_.collision_horizon_s)) {
-      frame.collisions.push_back({object.id, *t});
+      CollisionCourse& course = course_slots_.append(courses);
+      course.object = object.id;
+      course.ttc_s = *t;
     }
   }
   // Soonest first, ties in candidate order: an insertion sort, stable like std::stable_sort
   // but without its temporary buffer (an allocation a character a tick; there are few).
-  auto& courses = frame.collisions;
   for (std::size_t i = 1; i < courses.size(); ++i) {
     for (std::size_t j = i; j > 0 && courses[j].ttc_s < courses[j - 1].ttc_s; --j)
       std::swap(courses[j], courses[j - 1]);

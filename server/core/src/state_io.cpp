@@ -96,7 +96,7 @@ void AttentionManager::transfer(A& a) {
   transfer(a, has_look);
   if constexpr (A::kReads) {
     if (has_look)
-      look_ = Look{};
+      look_.emplace();
     else
       look_.reset();
   }

@@ -5,7 +5,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <compare>
 #include <iterator>
+#include <tuple>
+#include <utility>
 
 namespace gazecast {
 
@@ -48,43 +51,81 @@ World::World(WorldDef def) : impl_(std::make_unique<Impl>()) {
 }
 
 void World::Impl::updateMutualGaze(StepResult& r) {
-  r.contacts.clear();
+  const std::size_t n = r.frames.size();
   for (Frame& f : r.frames) {
-    f.looking_at = f.has_focus && f.focus_kind == TargetKind::kCharacter ? f.focus_character : "";
+    if (f.has_focus && f.focus_kind == TargetKind::kCharacter) {
+      f.looking_at = f.focus_character;
+    } else {
+      f.looking_at.clear();
+    }
     f.eye_contact.clear();
-    f.looked_at_by.clear();
+    looked_at_slots.reclaim(f.looked_at_by);
   }
-  std::vector<std::pair<std::string, std::string>> now;
-  for (std::size_t i = 0; i < r.frames.size(); ++i) {
+  // A character looks at one other at most: n slots serve every tick.
+  looked_at_slots.trim(n);
+  looked_at_slots.fill(n, [] {
+    std::string s;
+    s.reserve(kIdBufferBytes);
+    return s;
+  });
+  contacts_now.clear();
+  for (std::size_t i = 0; i < n; ++i) {
     Frame& f = r.frames[i];
     if (f.looking_at.empty()) continue;
     const auto it = character_index.find(f.looking_at);
     if (it == character_index.end()) continue;
-    Frame& other = r.frames[it->second];
-    other.looked_at_by.push_back(f.character);  // frames are in character order
+    const std::size_t j = it->second;
+    Frame& other = r.frames[j];
+    looked_at_slots.append(other.looked_at_by) = f.character;  // in character order
     // Both fixate within their tolerance of the other's eyes: once per pair, from the first.
-    if (other.looking_at != f.character || it->second < i) continue;
-    const auto fixates = [&](const Frame& from, std::size_t to) {
-      return glm::length(from.fixation - GazeMotor::eyeCentre(characters[to].body())) <=
-             characters[character_index.at(from.character)].profile().eye_contact_tolerance_m;
+    if (other.looking_at != f.character || j < i) continue;
+    const auto fixates = [&](std::size_t from, std::size_t to) {
+      return glm::length(r.frames[from].fixation - GazeMotor::eyeCentre(characters[to].body())) <=
+             characters[from].profile().eye_contact_tolerance_m;
     };
-    if (fixates(f, it->second) && fixates(other, i)) {
+    if (fixates(i, j) && fixates(j, i)) {
       f.eye_contact = other.character;
       other.eye_contact = f.character;
-      now.emplace_back(std::min(f.character, other.character),
-                       std::max(f.character, other.character));
+      contacts_now.emplace_back(f.character < other.character ? std::pair(i, j) : std::pair(j, i));
     }
   }
-  std::sort(now.begin(), now.end());
-  for (const auto& pair : contacts) {
-    if (!std::binary_search(now.begin(), now.end(), pair))
-      r.contacts.push_back({r.tick, r.t, pair.first, pair.second, false});
+  // R28: the pairs of now against those of the last tick, both sorted by their ids.
+  using Pair = std::pair<std::size_t, std::size_t>;
+  const auto ids = [&](const Pair& p) {
+    return std::tie(characters[p.first].id(), characters[p.second].id());
+  };
+  std::sort(contacts_now.begin(), contacts_now.end(),
+            [&](const Pair& p, const Pair& q) { return ids(p) < ids(q); });
+  const auto emit_contact = [&](const std::string& a, const std::string& b, bool started) {
+    ContactChange& c = contact_slots.append(r.contacts);
+    c.tick = r.tick;
+    c.t = r.t;
+    c.a = a;
+    c.b = b;
+    c.started = started;
+  };
+  const auto compare = [&](const std::pair<std::string, std::string>& held, const Pair& p) {
+    return std::tie(held.first, held.second) <=> ids(p);
+  };
+  // Those that ended (held, not now), then those that began (now, not held): merge walks.
+  std::size_t k = 0;
+  for (const auto& held : contacts) {
+    while (k < contacts_now.size() && compare(held, contacts_now[k]) > 0) ++k;
+    if (k == contacts_now.size() || compare(held, contacts_now[k]) != 0)
+      emit_contact(held.first, held.second, false);
   }
-  for (const auto& pair : now) {
-    if (!std::binary_search(contacts.begin(), contacts.end(), pair))
-      r.contacts.push_back({r.tick, r.t, pair.first, pair.second, true});
+  k = 0;
+  for (const Pair& p : contacts_now) {
+    while (k < contacts.size() && compare(contacts[k], p) < 0) ++k;
+    if (k == contacts.size() || compare(contacts[k], p) != 0)
+      emit_contact(characters[p.first].id(), characters[p.second].id(), true);
   }
-  contacts = std::move(now);
+  if (r.contacts.empty()) return;  // the same pairs as before
+  contacts.resize(contacts_now.size());
+  for (std::size_t c = 0; c < contacts_now.size(); ++c) {
+    contacts[c].first = characters[contacts_now[c].first].id();
+    contacts[c].second = characters[contacts_now[c].second].id();
+  }
 }
 
 void World::Impl::endConversation(const std::string& id, const Emitter& emit) {
@@ -170,7 +211,8 @@ void World::Impl::stepCharacters(StepResult& r, const Emitter& emit) {
   // writes during the characters' steps (each character's state is its own).
   const auto step_range = [&](std::size_t k) {
     RangeOutput& out = range_outputs[k];
-    const Emitter range_emit{&out.events, &out.awareness, emit.tick, emit.t};
+    const Emitter range_emit{&out.events, &out.awareness,   emit.tick,
+                             emit.t,      &out.event_slots, &out.awareness_slots};
     for (std::size_t p = k * n / ranges; p < (k + 1) * n / ranges; ++p) {
       const std::size_t i = step_order[p];
       StepSpan& span = step_spans[p];
@@ -187,18 +229,22 @@ void World::Impl::stepCharacters(StepResult& r, const Emitter& emit) {
   } else {
     runner->run(ranges, TaskFn(step_range));
   }
-  // In character order, as if each had stepped after the one before it.
+  // In character order, as if each had stepped after the one before it: copied into the
+  // result's slots, so that each range's slots (and their buffers) stay its own.
   for (std::size_t i = 0; i < n; ++i) {
     const StepSpan& span = step_spans[step_position[i]];
-    RangeOutput& out = range_outputs[span.range];
-    std::move(out.events.begin() + span.events_begin, out.events.begin() + span.events_end,
-              std::back_inserter(*emit.events));
-    std::move(out.awareness.begin() + span.awareness_begin,
-              out.awareness.begin() + span.awareness_end, std::back_inserter(*emit.awareness));
+    const RangeOutput& out = range_outputs[span.range];
+    for (std::uint32_t e = span.events_begin; e < span.events_end; ++e)
+      emit.event_slots->append(*emit.events) = out.events[e];
+    for (std::uint32_t a = span.awareness_begin; a < span.awareness_end; ++a)
+      emit.awareness_slots->append(*emit.awareness) = out.awareness[a];
   }
   for (std::size_t k = 0; k < ranges; ++k) {
-    range_outputs[k].events.clear();
-    range_outputs[k].awareness.clear();
+    RangeOutput& out = range_outputs[k];
+    out.event_slots.reclaim(out.events);
+    out.event_slots.trim(out.events.capacity());
+    out.awareness_slots.reclaim(out.awareness);
+    out.awareness_slots.trim(out.awareness.capacity());
   }
 }
 
@@ -372,12 +418,27 @@ const StepResult& World::step() {
   StepResult& r = w.result;
   r.tick = tick;
   r.t = t;
-  r.events.swap(w.pending_events);
-  r.awareness.swap(w.pending_awareness);
+  // The last result's events and changes go back to their pools; the commands' come first.
+  w.event_slots.reclaim(r.events);
+  w.event_slots.trim(r.events.capacity());
+  w.awareness_slots.reclaim(r.awareness);
+  w.awareness_slots.trim(r.awareness.capacity());
+  w.contact_slots.reclaim(r.contacts);
+  w.contact_slots.trim(r.contacts.capacity());
+  std::move(w.pending_events.begin(), w.pending_events.end(), std::back_inserter(r.events));
+  std::move(w.pending_awareness.begin(), w.pending_awareness.end(),
+            std::back_inserter(r.awareness));
   w.pending_events.clear();
   w.pending_awareness.clear();
+  const std::size_t framed = r.frames.size();
   r.frames.resize(w.characters.size());
-  const Emitter emit{&r.events, &r.awareness, tick, t};
+  for (std::size_t i = framed; i < r.frames.size(); ++i) {  // a new character's frame
+    Frame& f = r.frames[i];
+    for (std::string* s :
+         {&f.character, &f.focus_object, &f.focus_character, &f.looking_at, &f.eye_contact})
+      s->reserve(kIdBufferBytes);
+  }
+  const Emitter emit{&r.events, &r.awareness, tick, t, &w.event_slots, &w.awareness_slots};
   // R29: conversations ask for their members' next looks, which this tick then processes.
   for (auto& conversation : w.conversations)
     conversation.step(w.characters, w.character_index, w.view, emit);
@@ -404,7 +465,7 @@ StepResult World::end(Reason reason) {
   r.t = w.timeOf(r.tick);
   r.events.swap(w.pending_events);
   r.awareness.swap(w.pending_awareness);
-  const Emitter emit{&r.events, &r.awareness, r.tick, r.t};
+  const Emitter emit{&r.events, &r.awareness, r.tick, r.t, nullptr, nullptr};
   for (auto& c : w.characters) c.cancelAll(reason, emit);
   for (auto& action : w.actions) action.cancel(w.find(action.character()), reason, false, emit);
   w.actions.clear();

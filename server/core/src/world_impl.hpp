@@ -30,6 +30,11 @@ struct World::Impl {
   std::vector<Event> pending_events;
   std::vector<AwarenessChange> pending_awareness;
   StepResult result;
+  // The slots of the last result's events, awareness and contact changes, for the next
+  // step's (Emitter): their strings keep their buffers.
+  SlotPool<Event> event_slots;
+  SlotPool<AwarenessChange> awareness_slots;
+  SlotPool<ContactChange> contact_slots;
   // R27: numbers the characters' perception serials (WorldView::kPersonBit | n).
   std::uint32_t next_person_serial = 0;
   // R27: the stand-ins' ids, interests and tags must be rebuilt (characters came or went).
@@ -41,12 +46,18 @@ struct World::Impl {
   std::vector<ActionRun> actions;
   // R28: the pairs holding eye contact after the last tick (a < b), sorted.
   std::vector<std::pair<std::string, std::string>> contacts;
+  // Scratch of updateMutualGaze: this tick's pairs (character indices), and the strings of
+  // the last frames' looked_at_by lists.
+  std::vector<std::pair<std::size_t, std::size_t>> contacts_now;
+  SlotPool<std::string> looked_at_slots;
   // Threads lent by the driver (World::setTaskRunner), and the events and awareness
   // changes of each range of characters stepped on them, joined in character order.
   std::shared_ptr<TaskRunner> runner;
   struct RangeOutput {
     std::vector<Event> events;
     std::vector<AwarenessChange> awareness;
+    SlotPool<Event> event_slots;  // this range's own: its thread alone takes from them
+    SlotPool<AwarenessChange> awareness_slots;
   };
   std::vector<RangeOutput> range_outputs;
   // The characters are stepped in the order of where they stand (rows of grid cells), so
@@ -70,7 +81,7 @@ struct World::Impl {
   double timeOf(std::int64_t tick) const { return static_cast<double>(tick) / def.tick_hz; }
 
   Emitter betweenSteps() {
-    return {&pending_events, &pending_awareness, next_tick, timeOf(next_tick)};
+    return {&pending_events, &pending_awareness, next_tick, timeOf(next_tick), nullptr, nullptr};
   }
   AttentionManager* find(const std::string& id) {
     const auto it = character_index.find(id);

@@ -4,6 +4,7 @@
 
 #include "gazecast/types.hpp"
 #include "gazecast/world.hpp"
+#include "recycle.hpp"
 #include "spatial_index.hpp"
 
 #include <memory>
@@ -154,29 +155,40 @@ class WorldView {
   const std::unordered_map<std::string, std::size_t>* character_index_ = nullptr;
 };
 
-/// Collects a tick's events and awareness changes, stamped with the tick and time.
+/// Collects a tick's events and awareness changes, stamped with the tick and time. With
+/// slot pools (during a step), each is written into a slot of an earlier tick's, whose
+/// strings keep their buffers: a steady tick's events need no allocation.
 struct Emitter {
   std::vector<Event>* events = nullptr;
   std::vector<AwarenessChange>* awareness = nullptr;
   std::int64_t tick = 0;
   double t = 0.0;
+  SlotPool<Event>* event_slots = nullptr;
+  SlotPool<AwarenessChange>* awareness_slots = nullptr;
 
   void event(const std::string& character, const std::string& request, const std::string& requester,
              EventKind kind, Reason reason = Reason::kNone, const std::string& holder = {}) const {
-    events->push_back({tick,
-                       t,
-                       character,
-                       request,
-                       requester,
-                       kind,
-                       reason,
-                       holder,
-                       reason == Reason::kDuplicateId,
-                       {},
-                       {}});
+    Event& e = event_slots != nullptr ? event_slots->append(*events) : events->emplace_back();
+    e.tick = tick;
+    e.t = t;
+    e.character = character;
+    e.request = request;
+    e.requester = requester;
+    e.kind = kind;
+    e.reason = reason;
+    e.holder = holder;
+    e.duplicate = reason == Reason::kDuplicateId;
+    e.action.clear();
+    e.period.clear();
   }
   void aware(const std::string& character, const std::string& object, bool is_aware) const {
-    awareness->push_back({tick, t, character, object, is_aware});
+    AwarenessChange& a = awareness_slots != nullptr ? awareness_slots->append(*awareness)
+                                                    : awareness->emplace_back();
+    a.tick = tick;
+    a.t = t;
+    a.character = character;
+    a.object = object;
+    a.aware = is_aware;
   }
 };
 
