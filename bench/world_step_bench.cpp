@@ -174,12 +174,16 @@ BENCHMARK(BM_Crowd)
 // of objects, some moved round circles by the client every tick, after a 20 s warm-up. The
 // allocations counted are the step's alone (SteadyTickTest holds them at zero).
 void BM_Plaza(benchmark::State& state) {
+  const std::size_t heap_before = heapInUse();
   Plaza plaza;
   World& world = plaza.world();
   for (int i = 0; i < 1200; ++i) {
     plaza.moveCircling();
     world.step();
   }
+  // The whole world's heap (its 120 objects too) per character, after the warm-up.
+  state.counters["bytes_per_character"] =
+      static_cast<double>(heapInUse() - heap_before) / Plaza::kCharacters;
   counting_new::on = true;
   std::uint64_t step_allocations = 0;
   for (auto _ : state) {

@@ -81,7 +81,8 @@ def main(path):
     if "BM_Plaza/iterations:600" in runs:
         plaza = runs["BM_Plaza/iterations:600"]
         print(f"| steady state: 96 characters round a plaza of 120 objects, 24 moved every tick "
-              f"| {plaza['s_per_char_tick'] * 1e6:.2f} | - | - | - | - | - | "
+              f"| {plaza['s_per_char_tick'] * 1e6:.2f} | - | - | - | "
+              f"{plaza['bytes_per_character']:.0f} B, with the objects' | - | "
               f"{plaza['allocs_per_tick']:.0f} (goal 0) |")
     print()
     print("| world | 1 thread ms/tick | 2 threads | speed-up |")

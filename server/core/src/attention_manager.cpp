@@ -27,21 +27,19 @@ AttentionManager::AttentionManager(std::string id, const Profile& profile, const
       rng_(world_seed, id_),
       lids_(world_seed, id_),
       fixation_(world_seed, id_) {
-  // The strings a tick writes ids into get their buffers now, not in some later tick.
-  Look& look = look_.emplace();
-  for (std::string* s : {&look.request_id, &look.requester, &look.target.object_id,
-                         &look.target.character_id, &lock_holder_, &lock_requester_})
-    s->reserve(kIdBufferBytes);
+  // The request ids a tick copies get their buffers now, not in some later tick: the
+  // controllers' ids ("CONTROLLER:OBJECT:monitor:N") never fit in a string's own bytes.
+  look_.emplace().request_id.reserve(kIdBufferBytes);
   look_.reset();
-  const auto reserved_request = [] {
+  lock_holder_.reserve(kIdBufferBytes);
+  // R7's looks at objects and characters are rare for some; their first must not allocate.
+  undirected_request_.target.object_id.reserve(kIdBufferBytes);
+  undirected_request_.target.character_id.reserve(kIdBufferBytes);
+  spare_requests_.prime([] {
     Request request;
-    for (std::string* s :
-         {&request.id, &request.requester, &request.target.object_id, &request.target.character_id})
-      s->reserve(kIdBufferBytes);
+    request.id.reserve(kIdBufferBytes);
     return request;
-  };
-  spare_requests_.prime(reserved_request);
-  undirected_request_ = reserved_request();
+  });
 }
 
 void AttentionManager::setProfile(const Profile& profile) {

@@ -269,7 +269,7 @@ class AttentionManager {
   std::vector<std::uint32_t> candidates_;  // scratch: this tick's perceived objects
   // Scratch: requests that ended (removed monitors, processed immediates), kept with their
   // strings' buffers for the controllers' next requests.
-  SpareValues<Request, 4> spare_requests_;
+  SpareValues<Request, 2> spare_requests_;
   Request undirected_request_;              // scratch: R6-R8's next look, its buffers kept
   SlotPool<CollisionCourse> course_slots_;  // scratch: the last frame's collision courses
   double threat_radius_m_ = 0.0;            // this tick's threat lane, around the eyes

@@ -200,8 +200,7 @@ void AttentionManager::perceive(const WorldView& view, const Emitter& emit) {
 // holds every object that can meet the body within the horizon) on a collision course.
 void AttentionManager::findCollisions(const WorldView& view, Frame& frame) {
   auto& courses = frame.collisions;
-  course_slots_.reclaim(courses);  // written into the last tick's courses, buffers kept
-  course_slots_.trim(courses.capacity());
+  course_slots_.recycle(courses);  // written into the last tick's courses, buffers kept
   const double reach = threat_radius_m_;
   for (const std::uint32_t index : candidates_) {
     const WorldView::PerceivedPoint& point = view.point(index);

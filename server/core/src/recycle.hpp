@@ -7,6 +7,7 @@
 
 #include "gazecast/types.hpp"
 
+#include <algorithm>
 #include <cstddef>
 #include <string>
 #include <tuple>
@@ -25,8 +26,30 @@ class SlotPool {
     for (T& element : used) spare_.push_back(std::move(element));
     used.clear();
   }
-  /// Keeps at most `max` slots (the high-water mark of what they serve): a burst is not
-  /// held on to for ever.
+  /// Once a tick, for a pool that serves one vector: reclaims `used`, and keeps as many slots
+  /// as `used` held at most (a high-water mark) until that is a burst, more than eight times
+  /// the most of the last kWindow ticks (as when a world starts and every character sees
+  /// everything at once); then the mark falls to twice that, and the pool and `used` give
+  /// their room back.
+  void recycle(std::vector<T>& used) {
+    constexpr std::size_t kWindow = 256, kSlack = 64;
+    const std::size_t n = used.size();
+    reclaim(used);
+    peak_ = std::max(peak_, n);
+    window_peak_ = std::max(window_peak_, n);
+    if (++ticks_ == kWindow) {
+      if (peak_ > 8 * window_peak_ + kSlack) {
+        peak_ = 2 * window_peak_ + kSlack;
+        trim(peak_);
+        spare_.shrink_to_fit();
+        used.shrink_to_fit();
+      }
+      ticks_ = 0;
+      window_peak_ = 0;
+    }
+    trim(peak_);
+  }
+  /// Keeps at most `max` slots.
   void trim(std::size_t max) {
     if (spare_.size() > max)
       spare_.erase(spare_.begin(),
@@ -49,6 +72,7 @@ class SlotPool {
 
  private:
   std::vector<T> spare_;
+  std::size_t peak_ = 0, window_peak_ = 0, ticks_ = 0;  // recycle()'s high-water marks
 };
 
 /// Bytes reserved, when a character is added, in each string its ticks write ids into: ids

@@ -63,11 +63,15 @@ void World::Impl::updateMutualGaze(StepResult& r) {
   }
   // A character looks at one other at most: n slots serve every tick.
   looked_at_slots.trim(n);
-  looked_at_slots.fill(n, [] {
-    std::string s;
-    s.reserve(kIdBufferBytes);
-    return s;
-  });
+  if (looked_at_slots.size() < n) {  // characters came: slots that fit the longest id
+    std::size_t longest = 0;
+    for (const auto& c : characters) longest = std::max(longest, c.id().size());
+    looked_at_slots.fill(n, [longest] {
+      std::string s;
+      s.reserve(longest);
+      return s;
+    });
+  }
   contacts_now.clear();
   for (std::size_t i = 0; i < n; ++i) {
     Frame& f = r.frames[i];
@@ -211,8 +215,14 @@ void World::Impl::stepCharacters(StepResult& r, const Emitter& emit) {
   // writes during the characters' steps (each character's state is its own).
   const auto step_range = [&](std::size_t k) {
     RangeOutput& out = range_outputs[k];
-    const Emitter range_emit{&out.events, &out.awareness,   emit.tick,
-                             emit.t,      &out.event_slots, &out.awareness_slots};
+    // One range takes its slots from the result's pools and hands them back by moving;
+    // several have their own, their threads apart, and are copied.
+    const Emitter range_emit{&out.events,
+                             &out.awareness,
+                             emit.tick,
+                             emit.t,
+                             ranges == 1 ? emit.event_slots : &out.event_slots,
+                             ranges == 1 ? emit.awareness_slots : &out.awareness_slots};
     for (std::size_t p = k * n / ranges; p < (k + 1) * n / ranges; ++p) {
       const std::size_t i = step_order[p];
       StepSpan& span = step_spans[p];
@@ -229,22 +239,34 @@ void World::Impl::stepCharacters(StepResult& r, const Emitter& emit) {
   } else {
     runner->run(ranges, TaskFn(step_range));
   }
-  // In character order, as if each had stepped after the one before it: copied into the
-  // result's slots, so that each range's slots (and their buffers) stay its own.
+  // In character order, as if each had stepped after the one before it.
   for (std::size_t i = 0; i < n; ++i) {
     const StepSpan& span = step_spans[step_position[i]];
-    const RangeOutput& out = range_outputs[span.range];
-    for (std::uint32_t e = span.events_begin; e < span.events_end; ++e)
-      emit.event_slots->append(*emit.events) = out.events[e];
-    for (std::uint32_t a = span.awareness_begin; a < span.awareness_end; ++a)
-      emit.awareness_slots->append(*emit.awareness) = out.awareness[a];
+    RangeOutput& out = range_outputs[span.range];
+    for (std::uint32_t e = span.events_begin; e < span.events_end; ++e) {
+      if (ranges == 1) {
+        emit.events->push_back(std::move(out.events[e]));
+      } else {
+        emit.event_slots->append(*emit.events) = out.events[e];
+      }
+    }
+    for (std::uint32_t a = span.awareness_begin; a < span.awareness_end; ++a) {
+      if (ranges == 1) {
+        emit.awareness->push_back(std::move(out.awareness[a]));
+      } else {
+        emit.awareness_slots->append(*emit.awareness) = out.awareness[a];
+      }
+    }
   }
   for (std::size_t k = 0; k < ranges; ++k) {
     RangeOutput& out = range_outputs[k];
-    out.event_slots.reclaim(out.events);
-    out.event_slots.trim(out.events.capacity());
-    out.awareness_slots.reclaim(out.awareness);
-    out.awareness_slots.trim(out.awareness.capacity());
+    if (ranges == 1) {  // moved out: nothing left to keep
+      out.events.clear();
+      out.awareness.clear();
+    } else {
+      out.event_slots.recycle(out.events);
+      out.awareness_slots.recycle(out.awareness);
+    }
   }
 }
 
@@ -419,25 +441,15 @@ const StepResult& World::step() {
   r.tick = tick;
   r.t = t;
   // The last result's events and changes go back to their pools; the commands' come first.
-  w.event_slots.reclaim(r.events);
-  w.event_slots.trim(r.events.capacity());
-  w.awareness_slots.reclaim(r.awareness);
-  w.awareness_slots.trim(r.awareness.capacity());
-  w.contact_slots.reclaim(r.contacts);
-  w.contact_slots.trim(r.contacts.capacity());
+  w.event_slots.recycle(r.events);
+  w.awareness_slots.recycle(r.awareness);
+  w.contact_slots.recycle(r.contacts);
   std::move(w.pending_events.begin(), w.pending_events.end(), std::back_inserter(r.events));
   std::move(w.pending_awareness.begin(), w.pending_awareness.end(),
             std::back_inserter(r.awareness));
   w.pending_events.clear();
   w.pending_awareness.clear();
-  const std::size_t framed = r.frames.size();
   r.frames.resize(w.characters.size());
-  for (std::size_t i = framed; i < r.frames.size(); ++i) {  // a new character's frame
-    Frame& f = r.frames[i];
-    for (std::string* s :
-         {&f.character, &f.focus_object, &f.focus_character, &f.looking_at, &f.eye_contact})
-      s->reserve(kIdBufferBytes);
-  }
   const Emitter emit{&r.events, &r.awareness, tick, t, &w.event_slots, &w.awareness_slots};
   // R29: conversations ask for their members' next looks, which this tick then processes.
   for (auto& conversation : w.conversations)
