@@ -185,5 +185,41 @@ TEST(SaveRestoreTest, AClockOutOfRangeIsRefused) {
   }
 }
 
+// R19's awareness list keeps serials and the world's ids; a saved state carries both, and a
+// restored list must name by each serial the object the ids say. Every "ball" of the bytes
+// made "cube" in turn (the checksum made right): the one in the awareness list is refused
+// for it, the object's own for making two objects of one id.
+TEST(SaveRestoreTest, AnAwarenessListNamingAnotherObjectThanItsSerialIsRefused) {
+  World world;
+  CharacterDef def;
+  def.id = "c";
+  def.controllers = defaultControllers();
+  def.aware_of = {"ball"};
+  ASSERT_TRUE(testing::putObject(world, testing::sphereAt("ball", {0, 1.5, 5})).ok());
+  ASSERT_TRUE(testing::putObject(world, testing::sphereAt("cube", {0, 1.5, -5})).ok());
+  ASSERT_TRUE(testing::addCharacter(world, def).ok());
+  world.step();
+  ASSERT_EQ(world.awareness("c"), std::vector<std::string>{"ball"});
+  const std::string saved = world.save();
+  constexpr std::size_t kHeader = 16, kChecksum = 8;
+  int refused_for_awareness = 0, refused_for_ids = 0;
+  for (std::size_t at = saved.find("ball", kHeader); at != std::string::npos;
+       at = saved.find("ball", at + 1)) {
+    std::string corrupt = saved;
+    corrupt.replace(at, 4, "cube");
+    const std::string_view payload(corrupt.data() + kHeader, saved.size() - kHeader - kChecksum);
+    const std::uint64_t checksum = checksum64(payload);
+    std::memcpy(corrupt.data() + saved.size() - kChecksum, &checksum, kChecksum);
+    auto r = World::restore(corrupt);
+    if (const auto* status = std::get_if<Status>(&r)) {
+      refused_for_awareness +=
+          status->message().find("awareness names what is not in the world") != std::string::npos;
+      refused_for_ids += status->message() == "saved world: two objects of one id";
+    }
+  }
+  EXPECT_EQ(refused_for_awareness, 1);
+  EXPECT_EQ(refused_for_ids, 1);  // the object itself renamed: two "cube"s
+}
+
 }  // namespace
 }  // namespace gazecast

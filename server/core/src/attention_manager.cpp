@@ -63,10 +63,10 @@ void AttentionManager::setControllers(const std::vector<ControllerSpec>& control
   }
 }
 
-std::vector<std::string> AttentionManager::awareness() const {
+std::vector<std::string> AttentionManager::awareness(const WorldView& view) const {
   std::vector<std::string> ids;
   ids.reserve(awareness_.size());
-  for (const auto& entry : awareness_) ids.push_back(entry.object_id);
+  for (const auto& entry : awareness_) ids.push_back(*view.idOf(entry.serial));
   return ids;
 }
 
@@ -315,7 +315,7 @@ std::uint32_t* AttentionManager::markAware(const ObjectState& object, const Worl
   const auto [entry, joined] =
       aware_index_.tryEmplace(serial, static_cast<std::uint32_t>(awareness_.size()) << 1);
   if (joined) {
-    awareness_.push_back({object.id, serial, emit.t});
+    awareness_.push_back({serial, emit.t});
     emit.aware(id_, object.id, true);
   } else {
     awareness_[*entry >> 1].last_seen_t = emit.t;
@@ -456,7 +456,7 @@ void AttentionManager::aimUndirected(const WorldView& view, Request& request) {
     const int tries = static_cast<int>(profile_.max_object_tries);
     for (int attempt = 0; attempt < tries; ++attempt) {
       const AwareEntry& pick = awareness_[rng_.index(awareness_.size())];
-      const ObjectState* object = view.findPerceived(pick.object_id);
+      const ObjectState* object = view.findPerceived(pick.serial);
       if (object == nullptr || !rng_.bernoulli(object->interest)) continue;
       aimAt(*object, view, request.target);
       request.min_distance_m = kUndirectedMinDistanceM;

@@ -67,7 +67,8 @@ class AttentionManager {
   /// R17: the peripheral controllers, each with its own view of the parameters.
   void setControllers(const std::vector<ControllerSpec>& controllers);
   std::vector<ControllerSpec> controllers() const;
-  std::vector<std::string> awareness() const;
+  /// R19: the ids on the awareness list, in the order they joined it.
+  std::vector<std::string> awareness(const WorldView& view) const;
 
   /// R19: the object joins the awareness list (an AwarenessChange), or is seen again now.
   /// R19. Returns the object's entry in aware_index_ (valid until the next change to it).
@@ -115,11 +116,15 @@ class AttentionManager {
 
   /// Everything that decides the character's future (not per-tick scratch or derived
   /// indices), for World::save and World::stateHash; load rebuilds the derived parts.
-  void save(StateWriter& out) const;
+  /// `view` names the objects and characters on the awareness list, which keeps serials.
+  void save(StateWriter& out, const WorldView& view) const;
   void load(StateReader& in);
   /// What a restored state holds that no command could have made (a request no check would
-  /// pass, a look that arrived after now, a non-finite angle), or nothing.
-  std::optional<std::string> restoredError(std::int64_t next_tick) const;
+  /// pass, a look that arrived after now, a non-finite angle, an awareness list naming what
+  /// is not in `view` or not by its serial), or nothing.
+  std::optional<std::string> restoredError(std::int64_t next_tick, const WorldView& view) const;
+  /// After restoredError: the ids the saved awareness list carried are no longer needed.
+  void dropRestoredIds() { restored_aware_ids_ = {}; }
 
  private:
   struct Look {
@@ -148,8 +153,7 @@ class AttentionManager {
     int times_looked = 0;
     TargetHint hint;  // where R5's check found the target last tick
   };
-  struct AwareEntry {
-    std::string object_id;
+  struct AwareEntry {  // the object's (or character's) serial: its id is the world's
     std::uint32_t serial = 0;
     double last_seen_t = 0.0;
   };
@@ -167,7 +171,7 @@ class AttentionManager {
   };
 
   template <typename Archive>
-  void transfer(Archive& a);
+  void transfer(Archive& a, const WorldView* view);
   bool isLive(const std::string& request_id) const;
   std::optional<Vec3> resolvePoint(const Target& target, const WorldView& view,
                                    bool keep_preferred_pitch) const {
@@ -260,6 +264,9 @@ class AttentionManager {
   SerialMap aware_index_;
   // A restored state listed an object twice, or captured one not on the list (restoredError).
   bool restored_awareness_malformed_ = false;
+  // The ids a restored state gave its awareness list, checked against the serials by
+  // restoredError, then dropped.
+  std::vector<std::string> restored_aware_ids_;
   std::vector<Controller> controllers_;
   // Numbers the controllers' request ids, "CONTROLLER:OBJECT:monitor|immediate:N".
   std::uint64_t peripheral_requests_ = 0;

@@ -82,7 +82,7 @@ void GazeMotor::save(StateWriter& out) const { const_cast<GazeMotor*>(this)->tra
 void GazeMotor::load(StateReader& in) { transfer(in); }
 
 template <typename A>
-void AttentionManager::transfer(A& a) {
+void AttentionManager::transfer(A& a, const WorldView* view) {
   using gazecast::transfer;
   fields(a, id_, profile_, body_, interest_, tags_, person_serial_);
   if constexpr (A::kReads) {
@@ -117,7 +117,14 @@ void AttentionManager::transfer(A& a) {
          lock_priority_);
   sequence(a, monitors_,
            [&](Monitor& m) { fields(a, m.request, m.last_chosen_t, m.times_looked); });
-  sequence(a, awareness_, [&](AwareEntry& e) { fields(a, e.object_id, e.serial, e.last_seen_t); });
+  // The ids too, as before the list kept serials alone: restoring checks they agree.
+  if constexpr (A::kReads) restored_aware_ids_.clear();
+  sequence(a, awareness_, [&](AwareEntry& e) {
+    std::string id;
+    if constexpr (!A::kReads) id = *view->idOf(e.serial);  // the list names only what is here
+    fields(a, id, e.serial, e.last_seen_t);
+    if constexpr (A::kReads) restored_aware_ids_.push_back(std::move(id));
+  });
   std::vector<ControllerSpec> specs = controllers();
   transfer(a, specs);
   // An unordered set: saved in serial order, so equal states give equal bytes.
@@ -144,7 +151,8 @@ void AttentionManager::transfer(A& a) {
     }
   }
 }
-std::optional<std::string> AttentionManager::restoredError(std::int64_t next_tick) const {
+std::optional<std::string> AttentionManager::restoredError(std::int64_t next_tick,
+                                                           const WorldView& view) const {
   const auto failed = [this](const Status& s) -> std::optional<std::string> {
     if (s.ok()) return std::nullopt;
     return "character '" + id_ + "': " + s.message();
@@ -188,10 +196,13 @@ std::optional<std::string> AttentionManager::restoredError(std::int64_t next_tic
     return failed(Status::invalid(
         "awareness lists an object twice, or a captured object (R18) is not on it"));
   }
-  for (const AwareEntry& a : awareness_) {
-    if (auto e = failed(checkId("aware object id", a.object_id))) return e;
+  for (std::size_t i = 0; i < awareness_.size(); ++i) {
+    const AwareEntry& a = awareness_[i];
     if (!std::isfinite(a.last_seen_t) || a.serial == SerialMap::kEmpty)
       return failed(Status::invalid("awareness out of range"));
+    const std::string* id = view.idOf(a.serial);
+    if (i >= restored_aware_ids_.size() || id == nullptr || *id != restored_aware_ids_[i])
+      return failed(Status::invalid("awareness names what is not in the world"));
   }
   return failed(checkControllers(controllers(), id_));
 }
@@ -235,11 +246,11 @@ bool FixationalMovements::restoredWellFormed() const {
          duration_s_ >= 0.0 && std::isfinite(duration_s_);
 }
 
-void AttentionManager::save(StateWriter& out) const {
-  const_cast<AttentionManager*>(this)->transfer(out);
+void AttentionManager::save(StateWriter& out, const WorldView& view) const {
+  const_cast<AttentionManager*>(this)->transfer(out, &view);
 }
 void AttentionManager::load(StateReader& in) {
-  transfer(in);
+  transfer(in, nullptr);
   look_rules_ = effectiveLookRules(profile_);  // derived, not saved
 }
 
@@ -278,7 +289,7 @@ void transferWorld(A& a, World::Impl& w) {
       w.characters.back().load(a);
     }
   } else {
-    for (const AttentionManager& c : w.characters) c.save(a);
+    for (const AttentionManager& c : w.characters) c.save(a, w.view);
   }
   fields(a, w.pending_events, w.pending_awareness);
   sequence(a, w.contacts,
@@ -363,25 +374,31 @@ std::variant<World, Status> World::restore(std::string_view bytes) {
     return Status::invalid("saved world is corrupt: its clock is out of range");
   if (w.view.serials_.size() != w.view.objects_.size())
     return Status::invalid("saved world is corrupt: objects and serials differ");
-  // Serials name one object (or character) each for its life: lookups trust them.
-  SerialMap serials;
-  for (const std::uint32_t serial : w.view.serials_) {
+  // Serials name one object (or character) each for its life, and grow in the order of the
+  // objects (and of the characters): lookups trust them and search them.
+  for (std::size_t i = 0; i < w.view.serials_.size(); ++i) {
+    const std::uint32_t serial = w.view.serials_[i];
     if (serial >= w.view.next_serial_ || (serial & WorldView::kPersonBit) != 0 ||
-        !serials.insert(serial))
-      return Status::invalid("saved world is corrupt: object serials out of range or repeated");
+        (i > 0 && serial <= w.view.serials_[i - 1]))
+      return Status::invalid("saved world is corrupt: object serials out of range or order");
   }
-  for (const AttentionManager& c : w.characters) {
-    if ((c.personSerial() & ~WorldView::kPersonBit) >= w.next_person_serial ||
-        !serials.insert(c.personSerial()))
-      return Status::invalid("saved world is corrupt: character serials out of range or repeated");
+  for (std::size_t i = 0; i < w.characters.size(); ++i) {
+    const std::uint32_t serial = w.characters[i].personSerial();
+    if ((serial & WorldView::kPersonBit) == 0 ||
+        (serial & ~WorldView::kPersonBit) >= w.next_person_serial ||
+        (i > 0 && serial <= w.characters[i - 1].personSerial()))
+      return Status::invalid("saved world is corrupt: character serials out of range or order");
   }
   for (const ObjectState& o : w.view.objects_) {
     if (Status s = checkObjectState(o); !s.ok()) return s.prefixed("saved world: ");
   }
+  w.rebuildIdIndex();
+  if (w.view.index_.size() != w.view.objects_.size())
+    return Status::invalid("saved world: two objects of one id");
   for (const AttentionManager& c : w.characters) {
     if (Status s = checkBodyPose(c.body(), c.id()); !s.ok()) return s.prefixed("saved world: ");
     if (auto e = validateProfile(c.profile())) return Status::invalid("saved world: " + *e);
-    if (auto e = c.restoredError(w.next_tick)) return Status::invalid("saved world: " + *e);
+    if (auto e = c.restoredError(w.next_tick, w.view)) return Status::invalid("saved world: " + *e);
     const auto index = static_cast<std::size_t>(&c - w.characters.data());
     if (!w.character_index.emplace(c.id(), index).second)
       return Status::invalid("saved world: character '" + c.id() + "' twice");
@@ -431,7 +448,7 @@ std::variant<World, Status> World::restore(std::string_view bytes) {
     if (c.headHolds() != (it == holds.end() ? 0 : it->second))
       return Status::invalid("saved world: character '" + c.id() + "': head holds out of step");
   }
-  w.rebuildIdIndex();
+  for (AttentionManager& c : w.characters) c.dropRestoredIds();
   w.spatial_dirty = true;
   return world;
 }

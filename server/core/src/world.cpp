@@ -289,6 +289,41 @@ const BodyPose* WorldView::findCharacterBody(const std::string& id) const {
   return it == character_index_->end() ? nullptr : &(*characters_)[it->second].body();
 }
 
+std::size_t WorldView::objectIndexOf(std::uint32_t serial) const {
+  const auto it = std::lower_bound(serials_.begin(), serials_.end(), serial);
+  return it != serials_.end() && *it == serial ? static_cast<std::size_t>(it - serials_.begin())
+                                               : TargetHint::kNone;
+}
+
+std::size_t WorldView::characterIndexOf(std::uint32_t person_serial) const {
+  const std::vector<AttentionManager>& characters = *characters_;
+  const auto it = std::lower_bound(
+      characters.begin(), characters.end(), person_serial,
+      [](const AttentionManager& c, std::uint32_t serial) { return c.personSerial() < serial; });
+  return it != characters.end() && it->personSerial() == person_serial
+             ? static_cast<std::size_t>(it - characters.begin())
+             : TargetHint::kNone;
+}
+
+const std::string* WorldView::idOf(std::uint32_t serial) const {
+  if ((serial & kPersonBit) != 0) {
+    const std::size_t i = characterIndexOf(serial);
+    return i == TargetHint::kNone ? nullptr : &(*characters_)[i].id();
+  }
+  const std::size_t i = objectIndexOf(serial);
+  return i == TargetHint::kNone ? nullptr : &objects_[i].id;
+}
+
+const ObjectState* WorldView::findPerceived(std::uint32_t serial) const {
+  if ((serial & kPersonBit) != 0) {
+    if (!people_live_) return nullptr;
+    const std::size_t i = characterIndexOf(serial);
+    return i == TargetHint::kNone ? nullptr : &people_[i];
+  }
+  const std::size_t i = objectIndexOf(serial);
+  return i == TargetHint::kNone ? nullptr : &objects_[i];
+}
+
 std::size_t WorldView::characterIndex(const std::string& id, TargetHint& hint) const {
   const std::vector<AttentionManager>& characters = *characters_;
   const auto serialAt = [&](std::size_t i) {
@@ -423,7 +458,7 @@ const ActionTemplate* World::findActionTemplate(const std::string& name) const {
 
 std::vector<std::string> World::awareness(const std::string& character) const {
   const AttentionManager* c = impl_->find(character);
-  return c == nullptr ? std::vector<std::string>{} : c->awareness();
+  return c == nullptr ? std::vector<std::string>{} : c->awareness(impl_->view);
 }
 
 const StepResult& World::step() {

@@ -73,6 +73,13 @@ class WorldView {
     return findPerson(id);
   }
   const ObjectState* findPerson(const std::string& id) const;
+  /// R19: by serial, for lists that keep serials rather than ids (world.cpp). Serials grow
+  /// with each object (and each character) added, and both keep the order they were added
+  /// in, so a binary search finds them.
+  /// The id of the object or character of `serial`, or null when it is no longer here.
+  const std::string* idOf(std::uint32_t serial) const;
+  /// During a tick, the object or the character's stand-in of `serial`, or null.
+  const ObjectState* findPerceived(std::uint32_t serial) const;
   /// What a perception index (from query or queryPeople) names.
   const ObjectState& perceived(std::uint32_t index) const {
     return (index & kPersonBit) != 0 ? people_[index & ~kPersonBit] : objects_[index];
@@ -145,6 +152,10 @@ class WorldView {
   double max_person_speed_ = 0.0;
   // The index of the character named `id`, or TargetHint::kNone (world.cpp).
   std::size_t characterIndex(const std::string& id, TargetHint& hint) const;
+  // The index of the object, or of the character (a person serial), of `serial`, or
+  // TargetHint::kNone.
+  std::size_t objectIndexOf(std::uint32_t serial) const;
+  std::size_t characterIndexOf(std::uint32_t person_serial) const;
   // During a tick, the characters' poses side by side in their order: the monitors and
   // looks on characters read them every tick, and the characters themselves are large and
   // far apart in memory. Between ticks a pose is read from the character.
