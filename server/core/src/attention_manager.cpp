@@ -135,13 +135,17 @@ double AttentionManager::forwardDistance(const Vec3& point) const {
 }
 
 // R9: the reasons a request cannot be looked at now, in the rule's order.
-Reason AttentionManager::checkRequest(const Request& request, const WorldView& view) const {
-  const auto point = resolvePoint(request.target, view, false);
+Reason AttentionManager::checkRequest(const Request& request, const WorldView& view,
+                                      TargetHint& hint) const {
+  const auto point = resolvePoint(request.target, view, false, hint);
   if (!point) return Reason::kUnknownObject;
   if (forwardDistance(*point) < request.min_distance_m) return Reason::kTooClose;
   const Vec3 eye = GazeMotor::eyeCentre(body_);
-  if (request.target.kind != TargetKind::kLocal &&
-      view.occluded(eye, *point, view.find(request.target.object_id))) {
+  // The target itself does not hide itself (found again through the hint, at once).
+  const ObjectState* target = request.target.kind == TargetKind::kObject
+                                  ? view.find(request.target.object_id, hint)
+                                  : nullptr;
+  if (request.target.kind != TargetKind::kLocal && view.occluded(eye, *point, target)) {
     return Reason::kOccluded;
   }
   if (request.keep_head_still || head_holds_ > 0) {  // R33: a period may hold the head
@@ -425,7 +429,8 @@ bool AttentionManager::chooseMonitor(const WorldView& view, const Emitter& emit)
     }
     if (best == nullptr) return false;
     best->last_chosen_t = view.t;
-    if (const Reason reason = checkRequest(best->request, view); reason != Reason::kNone) {
+    if (const Reason reason = checkRequest(best->request, view, best->hint);
+        reason != Reason::kNone) {
       emit.event(id_, best->request.id, best->request.requester, EventKind::kSkipped, reason);
       continue;
     }

@@ -181,7 +181,12 @@ class AttentionManager {
   std::optional<Vec3> resolvePoint(const Target& target, const WorldView& view,
                                    bool keep_preferred_pitch, TargetHint& hint) const;
   double forwardDistance(const Vec3& point) const;
-  Reason checkRequest(const Request& request, const WorldView& view) const;
+  /// R9; `hint` caches where the target was found (a monitor's, or a scratch one).
+  Reason checkRequest(const Request& request, const WorldView& view, TargetHint& hint) const;
+  Reason checkRequest(const Request& request, const WorldView& view) const {
+    TargetHint once;
+    return checkRequest(request, view, once);
+  }
   LookClass chooseLookClass(Glance glance, const Vec3& point, std::optional<double> p_glance);
   /// R30: the first look rule matching the target, or null.
   const LookRule* lookRuleFor(const Target& target, const WorldView& view) const;
