@@ -211,6 +211,9 @@ class AttentionManager {
   void perceive(const WorldView& view, const Emitter& emit);
   bool selects(const Controller& c, const ObjectState& object,
                const WorldView::PerceivedPoint& point) const;
+  bool selects(const Controller& c,
+               const WorldView::PerceivedPoint& point) const;  // kMoving, kPath
+  bool mayAskFor(const WorldView::PerceivedPoint& point) const;
   bool busyWith(const ObjectState& object, const WorldView& view) const;
   void submitPeripheralMonitor(const Controller& c, const ObjectState& object,
                                const WorldView& view, const Emitter& emit);

@@ -49,13 +49,40 @@ bool AttentionManager::selects(const Controller& c, const ObjectState& object,
     case ControllerKind::kInterest:
       return object.interest > 0.0;
     case ControllerKind::kMoving:
-      return point.speed_m_s > c.params.moving_speed_threshold_m_s;
     case ControllerKind::kPath:
-      return c.corridor &&
-             c.corridor->matches(point.position_m.x, point.position_m.z, point.horizontal_radius_m);
+      return selects(c, point);
     case ControllerKind::kTag:
     case ControllerKind::kReact:  // R34: first of all a tag controller
       return tagValue(object, c.spec.tag_name) >= 0.0;
+  }
+  return false;
+}
+
+// The moving and path controllers decide on the point alone.
+bool AttentionManager::selects(const Controller& c, const WorldView::PerceivedPoint& point) const {
+  if (c.spec.kind == ControllerKind::kMoving)
+    return point.speed_m_s > c.params.moving_speed_threshold_m_s;
+  return c.corridor &&
+         c.corridor->matches(point.position_m.x, point.position_m.z, point.horizontal_radius_m);
+}
+
+// R17: whether a controller that asks for looks (all but kInterest's) may select the
+// object, from its point alone: false means none does. A tagged object may be a tag
+// controller's, which the full state decides.
+bool AttentionManager::mayAskFor(const WorldView::PerceivedPoint& point) const {
+  for (const auto& c : controllers_) {
+    switch (c.spec.kind) {
+      case ControllerKind::kInterest:
+        break;
+      case ControllerKind::kMoving:
+      case ControllerKind::kPath:
+        if (selects(c, point)) return true;
+        break;
+      case ControllerKind::kTag:
+      case ControllerKind::kReact:
+        if (point.has_tags) return true;
+        break;
+    }
   }
   return false;
 }
@@ -151,6 +178,10 @@ void AttentionManager::perceive(const WorldView& view, const Emitter& emit) {
     if (!periphery.contains(point.position_m)) continue;  // R16: outside, nothing captures
     const std::uint32_t serial = point.serial;
     if (serial == person_serial_) continue;  // R27: not itself
+    // What is on the list already can only be captured or grow imminent (R18) through a
+    // controller that asks for looks; most candidates are skipped here on their point.
+    const std::uint32_t* aware = aware_index_.find(serial);
+    if (aware != nullptr && !mayAskFor(point)) continue;
     const ObjectState& object = view.perceived(index);
     bool selected = false;
     const Controller* requesting = nullptr;  // the first controller that may ask for a look
@@ -171,7 +202,6 @@ void AttentionManager::perceive(const WorldView& view, const Emitter& emit) {
     if (!selected) continue;
     const bool busy = busyWith(object, view);
     const bool imminent = imminent_by != nullptr && !busy;
-    const std::uint32_t* aware = aware_index_.find(serial);
     const bool capture =
         requesting != nullptr && !busy && (aware == nullptr || (*aware & kCaptured) == 0);
     const bool unaware = aware == nullptr;

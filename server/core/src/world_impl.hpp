@@ -115,7 +115,7 @@ struct World::Impl {
     points.resize(perceived.size());
     for (std::size_t i = 0; i < perceived.size(); ++i)
       points[i] = {perceived[i].position_m, horizontalRadius(perceived[i].shape),
-                   glm::length(perceived[i].velocity_m_s), serials[i]};
+                   glm::length(perceived[i].velocity_m_s), serials[i], !perceived[i].tags.empty()};
   }
 
   Conversation* findConversation(const std::string& id) {

@@ -92,6 +92,7 @@ class WorldView {
     double horizontal_radius_m = 0.0;  // horizontalRadius(shape)
     double speed_m_s = 0.0;            // glm::length(velocity_m_s)
     std::uint32_t serial = 0;
+    bool has_tags = false;  // what tag controllers need to look further
   };
   const PerceivedPoint& point(std::uint32_t index) const {
     return (index & kPersonBit) != 0 ? people_points_[index & ~kPersonBit] : object_points_[index];
