@@ -73,7 +73,7 @@ class BruteForceIndex final : public SpatialIndex {
 
 // A compact spatial hash: objects sorted by the hash slot of their centre's cell (a counting
 // sort, so a rebuild is O(n) with no allocation once warm). Cells that share a slot only
-// cost extra predicate tests; results are sorted and deduplicated.
+// cost extra predicate tests, and may repeat an object in the results.
 class GridIndex final : public SpatialIndex {
  public:
   void rebuild(std::span<const ObjectState> objects, bool occluders_only) override {
@@ -111,24 +111,20 @@ class GridIndex final : public SpatialIndex {
 
   void query(const DiskQuery& q, std::vector<std::uint32_t>& out) const override {
     const double reach = q.radius_m + max_radius_;
-    const std::size_t first = out.size();
     visitCells(q.centre.x - reach, q.centre.x + reach, q.centre.z - reach, q.centre.z + reach,
                q.phase, [&](const Entry& e) {
                  if (q.matches(e.x, e.z, e.radius_m, e.phase)) out.push_back(e.index);
                });
-    sortUnique(out, first);
   }
 
   void query(const CorridorQuery& q, std::vector<std::uint32_t>& out) const override {
     const Vec3 end = q.origin + q.direction * q.length_m;
     const double reach = q.half_width_m + max_radius_;
-    const std::size_t first = out.size();
     visitCells(std::min(q.origin.x, end.x) - reach, std::max(q.origin.x, end.x) + reach,
                std::min(q.origin.z, end.z) - reach, std::max(q.origin.z, end.z) + reach, -1,
                [&](const Entry& e) {
                  if (q.matches(e.x, e.z, e.radius_m)) out.push_back(e.index);
                });
-    sortUnique(out, first);
   }
 
   bool segmentBlocked(const Vec3& a, const Vec3& b, const ObjectState* target) const override {
@@ -203,12 +199,6 @@ class GridIndex final : public SpatialIndex {
         for (std::uint32_t k = slot_start_[s]; k < slot_start_[s + 1]; ++k) visit(entries_[k]);
       }
     }
-  }
-
-  static void sortUnique(std::vector<std::uint32_t>& out, std::size_t first) {
-    const auto begin = out.begin() + static_cast<std::ptrdiff_t>(first);
-    std::sort(begin, out.end());
-    out.erase(std::unique(begin, out.end()), out.end());
   }
 
   std::span<const ObjectState> objects_;

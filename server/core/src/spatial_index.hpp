@@ -2,8 +2,9 @@
 // Spatial queries of the world (issue: perception at crowd scale). Every query is an exact
 // predicate on objects; an index only narrows down which objects it tests. GridIndex hashes
 // objects by the horizontal cell of their centre; BruteForceIndex tests every object and is
-// the reference the property tests compare the grid against. Both return object indices in
-// ascending order, so a world behaves the same, bit for bit, with either.
+// the reference the property tests compare the grid against. Both find the same set of
+// object indices, which their callers put in ascending order, so a world behaves the same,
+// bit for bit, with either.
 
 #include "gazecast/types.hpp"
 #include "gazecast/world.hpp"
@@ -65,7 +66,8 @@ class SpatialIndex {
   virtual ~SpatialIndex() = default;
   /// Indexes `objects` (the world's array; indices refer to it), keeping those selected.
   virtual void rebuild(std::span<const ObjectState> objects, bool occluders_only) = 0;
-  /// Appends the indices of matching objects, ascending and without repeats.
+  /// Appends the indices of matching objects, in no set order and maybe repeated: a caller
+  /// that asks several queries sorts and dedupes them all at once (perception, R16).
   virtual void query(const DiskQuery& q, std::vector<std::uint32_t>& out) const = 0;
   virtual void query(const CorridorQuery& q, std::vector<std::uint32_t>& out) const = 0;
   /// R9, R16: true when the segment a-b passes through an indexed object other than

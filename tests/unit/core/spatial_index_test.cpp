@@ -8,6 +8,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <vector>
 
 namespace gazecast {
@@ -30,6 +31,14 @@ std::vector<ObjectState> randomWorld(Rng& rng, int count) {
     objects.push_back(o);
   }
   return objects;
+}
+
+// A query's results as a set, in ascending order (the grid's come in cell order, repeated
+// when two cells share a slot; the brute force's ascending).
+std::vector<std::uint32_t> ascending(std::vector<std::uint32_t> v) {
+  std::sort(v.begin(), v.end());
+  v.erase(std::unique(v.begin(), v.end()), v.end());
+  return v;
 }
 
 Vec3 randomPoint(Rng& rng) {
@@ -55,7 +64,7 @@ TEST(SpatialIndexTest, GridAgreesWithBruteForceOnRandomWorlds) {
                            rng.bernoulli(0.5) ? static_cast<int>(rng.index(kSweepPhases)) : -1};
       grid->query(disk, a);
       brute->query(disk, b);
-      ASSERT_EQ(a, b) << "disk query " << q << " in world " << world;
+      ASSERT_EQ(ascending(a), b) << "disk query " << q << " in world " << world;
       non_empty += !a.empty();
 
       a.clear();
@@ -65,7 +74,7 @@ TEST(SpatialIndexTest, GridAgreesWithBruteForceOnRandomWorlds) {
                                    rng.uniform(0, 30), rng.uniform(0, 3)};
       grid->query(corridor, a);
       brute->query(corridor, b);
-      ASSERT_EQ(a, b) << "corridor query " << q << " in world " << world;
+      ASSERT_EQ(ascending(a), b) << "corridor query " << q << " in world " << world;
 
       const Vec3 from = randomPoint(rng), to = randomPoint(rng);
       const ObjectState* target = &objects[rng.index(objects.size())];
@@ -105,7 +114,7 @@ TEST(SpatialIndexTest, WorldSpanningSegmentsAndQueriesAreAnsweredLikeTheBruteFor
     const DiskQuery disk{from, 3e4, -1};  // the threat radius of an object at 1e4 m/s
     grid->query(disk, a);
     brute->query(disk, b);
-    ASSERT_EQ(a, b) << "disk query " << q;
+    ASSERT_EQ(ascending(a), b) << "disk query " << q;
   }
   EXPECT_GT(blocked, 0);  // from inside the crowd, some far segments cross an occluder
 }
