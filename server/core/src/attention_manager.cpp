@@ -108,18 +108,21 @@ std::optional<Vec3> AttentionManager::resolvePoint(const Target& target, const W
       return eyes;
     }
     case TargetKind::kObject: {
+      if (!keep_preferred_pitch) {
+        const Vec3* position = view.findPosition(target.object_id, hint);
+        return position != nullptr ? std::optional<Vec3>(*position) : std::nullopt;
+      }
       const ObjectState* object = view.find(target.object_id, hint);
       if (object == nullptr) return std::nullopt;
+      // R11: the point of its vertical extent nearest the preferred pitch.
       Vec3 point = object->position_m;
-      if (keep_preferred_pitch) {
-        double low_y = 0.0, high_y = 0.0;
-        geom::verticalExtent(object->shape, object->position_m, low_y, high_y);
-        const double horizontal =
-            std::hypot(object->position_m.x - eye.x, object->position_m.z - eye.z);
-        const double wanted_y =
-            eye.y + horizontal * std::tan(geom::toRad(profile_.preferred_pitch_deg));
-        point.y = std::clamp(wanted_y, low_y, high_y);
-      }
+      double low_y = 0.0, high_y = 0.0;
+      geom::verticalExtent(object->shape, object->position_m, low_y, high_y);
+      const double horizontal =
+          std::hypot(object->position_m.x - eye.x, object->position_m.z - eye.z);
+      const double wanted_y =
+          eye.y + horizontal * std::tan(geom::toRad(profile_.preferred_pitch_deg));
+      point.y = std::clamp(wanted_y, low_y, high_y);
       return point;
     }
   }

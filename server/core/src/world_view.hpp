@@ -37,6 +37,15 @@ class WorldView {
     const auto it = index_.find(id);
     return it == index_.end() ? nullptr : &objects_[it->second];
   }
+  /// Where the object named `id` stands, trying `hint` first (as find does): during a
+  /// tick from its perceived point, which R5's checks of every monitor read, not the
+  /// whole object.
+  const Vec3* findPosition(const std::string& id, TargetHint& hint) const {
+    if (!(hint.index < objects_.size() && serials_[hint.index] == hint.serial) &&
+        find(id, hint) == nullptr)
+      return nullptr;
+    return poses_live_ ? &object_points_[hint.index].position_m : &objects_[hint.index].position_m;
+  }
   /// The same, trying `hint` first and leaving it where the object was found.
   const ObjectState* find(const std::string& id, TargetHint& hint) const {
     if (hint.index < objects_.size() && serials_[hint.index] == hint.serial)
