@@ -34,6 +34,7 @@ gazecast_test_tier(gazecast_unit_tests unit
   unit/core/lifelike_motor_test.cpp
   unit/core/perception_test.cpp
   unit/core/profile_test.cpp
+  unit/core/recycle_test.cpp
   unit/core/serial_map_test.cpp
   unit/core/spatial_index_test.cpp
   unit/core/world_test.cpp

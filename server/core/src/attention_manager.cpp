@@ -451,11 +451,22 @@ void AttentionManager::undirected(const WorldView& view, const Emitter& emit) {
   startLook(Source::kUndirected, request, false, view, emit);
 }
 
+namespace {
+
+// Target::local(direction), written into `target` (its strings' buffers kept).
+void aimLocal(const Vec3& direction, Target& target) {
+  resetKeepingBuffers(target);
+  target.kind = TargetKind::kLocal;
+  target.point = direction;
+}
+
+}  // namespace
+
 void AttentionManager::aimUndirected(const WorldView& view, Request& request) {
   request.min_distance_m = kNoMinimumDistance;
   if (!rng_.bernoulli(profile_.p_look_around)) {
     // R6: the default direction, forward and pitched by the preferred angle, no variation.
-    request.target = Target::local(geom::directionOf(0.0, profile_.preferred_pitch_deg));
+    aimLocal(geom::directionOf(0.0, profile_.preferred_pitch_deg), request.target);
     return;
   }
   if (!rng_.bernoulli(profile_.p_random_location) && !awareness_.empty()) {
@@ -478,7 +489,7 @@ void AttentionManager::aimUndirected(const WorldView& view, Request& request) {
       rng_.bernoulli(profile_.p_keep_preferred_pitch)
           ? profile_.preferred_pitch_deg
           : rng_.uniform(profile_.random_pitch_min_deg, profile_.random_pitch_max_deg);
-  request.target = Target::local(geom::directionOf(yaw, pitch));
+  aimLocal(geom::directionOf(yaw, pitch), request.target);
 }
 
 // R21: how far refixations may land from the look's target: an object's angular radius

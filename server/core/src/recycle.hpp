@@ -1,9 +1,10 @@
 #pragma once
 // Reusing heap buffers across ticks, so that a steady-state tick allocates nothing (issue 14).
-// A std::string keeps its buffer when cleared, assigned into or moved (libstdc++ and libc++
-// move assignment hand the buffers over, or swap them); it frees only when destroyed. So the
-// values a tick makes and drops (events, looks, requests) are not destroyed but kept, and
-// the next ones are written into them.
+// A std::string keeps its buffer when cleared or copy-assigned into (while the value fits),
+// and a moved-to string takes the moved-from one's buffer; it frees when destroyed, and may
+// when moved onto (libc++ frees the old buffer, libstdc++ swaps it). So the values a tick
+// makes and drops (events, looks, requests) are not destroyed but kept, the next ones are
+// copied into them, and moves go only into fresh or emptied values.
 
 #include "gazecast/types.hpp"
 
@@ -80,7 +81,7 @@ class SlotPool {
 /// characters then never make a steady tick grow a buffer.
 inline constexpr std::size_t kIdBufferBytes = 48;
 
-/// `value` set to a default T, its strings emptied but keeping their buffers.
+/// A string emptied, its buffer kept.
 inline void resetKeepingBuffers(std::string& s) { s.clear(); }
 
 /// `value` set to T{}, except that the members named (pointers to members: strings, or
