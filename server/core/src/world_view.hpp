@@ -41,9 +41,7 @@ class WorldView {
   /// tick from its perceived point, which R5's checks of every monitor read, not the
   /// whole object.
   const Vec3* findPosition(const std::string& id, TargetHint& hint) const {
-    if (!(hint.index < objects_.size() && serials_[hint.index] == hint.serial) &&
-        find(id, hint) == nullptr)
-      return nullptr;
+    if (find(id, hint) == nullptr) return nullptr;  // leaves hint on the object
     return poses_live_ ? &object_points_[hint.index].position_m : &objects_[hint.index].position_m;
   }
   /// The same, trying `hint` first and leaving it where the object was found.
@@ -169,6 +167,8 @@ class WorldView {
   // During a tick, the characters' poses side by side in their order: the monitors and
   // looks on characters read them every tick, and the characters themselves are large and
   // far apart in memory. Between ticks a pose is read from the character.
+  // Also says the objects' points are current: they are refreshed at the tick's start and
+  // the objects move only after it ends, once poses_live_ is false again.
   bool poses_live_ = false;
   std::vector<Pose> poses_;
   // The world's characters and their index (World::Impl's, which outlives this view).
