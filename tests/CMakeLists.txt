@@ -66,6 +66,7 @@ if(GAZECAST_BUILD_SERVICE)
   # port 0 with real stubs, a file per subject.
   gazecast_test_tier(gazecast_service_tests service
     service/checkpoint_test.cpp
+    service/compact_watch_test.cpp
     service/contract_test.cpp
     service/convert_test.cpp
     service/memory_test.cpp
@@ -79,6 +80,9 @@ if(GAZECAST_BUILD_SERVICE)
     service/worlds_test.cpp)
   target_link_libraries(gazecast_service_tests
     PRIVATE gazecast_service gazecast_scene_calls gazecast_health_proto)
+  # The C++ client's compact-frame decoder, tested against the server's encoder.
+  target_include_directories(gazecast_service_tests
+    PRIVATE ${PROJECT_SOURCE_DIR}/client_examples/cpp)
 
   # The server as a process: flags, profile files, SIGTERM, reflection.
   gazecast_test_tier(gazecast_process_tests service service/process_test.cpp)

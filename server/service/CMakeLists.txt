@@ -10,6 +10,7 @@ target_link_libraries(gazecast_service_checkpoint
 
 add_library(gazecast_service
   auth.cpp
+  compact_frames.cpp
   convert.cpp
   convert_commands.cpp
   log.cpp

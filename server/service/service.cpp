@@ -537,6 +537,10 @@ grpc::ServerWriteReactor<grpc::ByteBuffer>* GazecastService::handleWatch(
   if (!(request.rate_hz() >= 0.0 && request.rate_hz() <= 1000.0)) {
     return new RefusedWatch(invalid("rate_hz must be in [0, 1000]"));
   }
+  if (!pb::FrameEncoding_IsValid(request.encoding())) {
+    return new RefusedWatch(invalid("encoding " + std::to_string(request.encoding()) +
+                                    " is not a FrameEncoding (FULL, COMPACT)"));
+  }
   const auto& world = std::get<HostedWorld>(found);
   return WatchStream::start(world.host, world.fanout, request, options_.max_event_backlog,
                             registry_.openCalls());

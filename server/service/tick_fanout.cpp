@@ -16,8 +16,12 @@ void TickFanout::onTick(const StepResult& result) {
   // Every distinct watched set is serialised here, once, so the tick is final when shared
   // (encodeTick skips the sets it has already; no set is copied).
   watched_sets_.clear();
-  for (const auto& w : watchers_) watched_sets_.push_back(&w->characters());
-  last_tick_ = encodeTick(result, watched_sets_);
+  bool any_compact = false;
+  for (const auto& w : watchers_) {
+    watched_sets_.push_back(&w->characters());
+    any_compact = any_compact || w->compact();
+  }
+  last_tick_ = encodeTick(result, watched_sets_, any_compact ? &keys_ : nullptr);
   for (const auto& watcher : watchers_) watcher->deliver(last_tick_);
 }
 
@@ -46,6 +50,7 @@ grpc::Status TickFanout::addWatcher(const std::shared_ptr<WatchSink>& sink) {
   if (last_tick_) {
     // A late joiner starts from the current state.
     last_tick_ = withFrames(last_tick_, sink->characters());
+    if (sink->compact()) last_tick_ = withQuantised(last_tick_, keys_);
     sink->deliver(last_tick_);
   }
   return grpc::Status::OK;

@@ -20,6 +20,8 @@ class WatchSink {
   virtual ~WatchSink() = default;
   /// The characters it watches (empty: all).
   virtual const CharacterSet& characters() const = 0;
+  /// Whether it sends compact frames (which need each tick's frames quantised).
+  virtual bool compact() const = 0;
   virtual void deliver(const TickPtr& tick) = 0;
   /// The world is going away (deleted, shutdown): send what is queued, then this status.
   virtual void end(grpc::Status status) = 0;
@@ -48,6 +50,7 @@ class TickFanout final : public TickListener {
   TickPtr last_tick_;
   std::vector<std::shared_ptr<WatchSink>> watchers_;
   std::vector<const CharacterSet*> watched_sets_;  // scratch of onTick, kept for its capacity
+  compact::Keys keys_;                             // the compact streams' keys for ids
 };
 
 }  // namespace gazecast::service

@@ -51,6 +51,7 @@ TickData::TickData(const TickData& other)
       arena(frameArena()),
       frames(google::protobuf::Arena::CreateMessage<pb::WorldTick>(arena.get())),
       frames_by_set(other.frames_by_set),
+      quantised(other.quantised),
       events(other.events),
       awareness(other.awareness),
       contacts(other.contacts),
@@ -92,7 +93,8 @@ TickData::Frames TickData::framesOf(const CharacterSet& characters) const {
   return it != frames_by_set.end() ? it->second : serialise(*frames, characters);
 }
 
-TickPtr encodeTick(const StepResult& result, const std::vector<const CharacterSet*>& sets) {
+TickPtr encodeTick(const StepResult& result, const std::vector<const CharacterSet*>& sets,
+                   compact::Keys* keys) {
   auto data = std::make_shared<TickData>();
   data->tick = result.tick;
   data->t_s = result.t;
@@ -102,6 +104,10 @@ TickPtr encodeTick(const StepResult& result, const std::vector<const CharacterSe
   for (const CharacterSet* set : sets) {
     if (!data->frames_by_set.contains(*set))
       data->frames_by_set.emplace(*set, serialise(*data->frames, *set));
+  }
+  if (keys != nullptr) {
+    data->quantised =
+        std::make_shared<const compact::TickFrames>(compact::quantise(*data->frames, *keys));
   }
   data->events.resize(result.events.size());
   for (std::size_t i = 0; i < result.events.size(); ++i) {
@@ -123,6 +129,14 @@ TickPtr withFrames(const TickPtr& tick, const CharacterSet& characters) {
   if (tick->frames_by_set.contains(characters)) return tick;
   auto copy = std::make_shared<TickData>(*tick);
   copy->frames_by_set.emplace(characters, serialise(*copy->frames, characters));
+  return copy;
+}
+
+TickPtr withQuantised(const TickPtr& tick, compact::Keys& keys) {
+  if (tick->quantised) return tick;
+  auto copy = std::make_shared<TickData>(*tick);
+  copy->quantised =
+      std::make_shared<const compact::TickFrames>(compact::quantise(*copy->frames, keys));
   return copy;
 }
 
@@ -155,7 +169,7 @@ void toProto(const StepResult& result, pb::WorldTick* out) {
 
 grpc::ByteBuffer watchMessage(const TickData& tick, const TickData::Frames& frames,
                               const WireBatch& batch, std::uint32_t skipped_ticks,
-                              bool initial_state) {
+                              bool initial_state, pb::CompactFrames* compact) {
   // The rest of the WorldTick in field order: tick, t_s, then the entries.
   pb::WorldTick clock;
   clock.set_tick(tick.tick);
@@ -165,6 +179,7 @@ grpc::ByteBuffer watchMessage(const TickData& tick, const TickData::Frames& fram
   pb::WatchResponse trailer;
   trailer.set_skipped_ticks(skipped_ticks);
   trailer.set_initial_state(initial_state);
+  if (compact != nullptr) trailer.mutable_compact()->Swap(compact);  // emptied: sent once
 
   // The `tick` field's tag and length, then its two parts: shared frames, then the rest.
   std::string head(2 * 5, '\0');  // two varint32s, 5 bytes at most each

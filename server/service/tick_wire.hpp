@@ -2,6 +2,7 @@
 // The tick on the wire: each tick converted once into a TickData shared (read-only) by
 // every watcher, and a Watch message assembled from its shared bytes without copying them.
 
+#include "compact_frames.hpp"
 #include "gazecast/v1/service.pb.h"
 #include "gazecast/world.hpp"
 
@@ -69,6 +70,8 @@ struct TickData {
     std::size_t count = 0;
   };
   std::map<CharacterSet, Frames> frames_by_set;
+  /// The frames quantised for compact streams (null while no compact stream watches).
+  std::shared_ptr<const compact::TickFrames> quantised;
   std::vector<pb::RequestEvent> events;
   std::vector<pb::AwarenessChange> awareness;
   std::vector<pb::ContactChange> contacts;  // R28
@@ -82,10 +85,14 @@ struct TickData {
 };
 using TickPtr = std::shared_ptr<const TickData>;
 
-/// One tick, with the frames of every set in `sets` serialised (each distinct set once).
-TickPtr encodeTick(const StepResult& result, const std::vector<const CharacterSet*>& sets);
+/// One tick, with the frames of every set in `sets` serialised (each distinct set once),
+/// and quantised with `keys` unless that is null (no compact stream watches).
+TickPtr encodeTick(const StepResult& result, const std::vector<const CharacterSet*>& sets,
+                   compact::Keys* keys = nullptr);
 /// `tick` with the frames of `characters` serialised too (a watcher joining with a new set).
 TickPtr withFrames(const TickPtr& tick, const CharacterSet& characters);
+/// `tick` with its frames quantised (a compact watcher joining).
+TickPtr withQuantised(const TickPtr& tick, compact::Keys& keys);
 /// The last message of a closing world: the last tick's frames (if any) with the events and
 /// awareness changes World::end returned, at its tick.
 TickPtr closingTick(const TickPtr& last, const StepResult& end);
@@ -94,10 +101,10 @@ TickPtr closingTick(const TickPtr& last, const StepResult& end);
 void toProto(const StepResult& result, pb::WorldTick* out);
 
 /// WatchResponse { tick = WorldTick { frames, tick, t_s, awareness, events, contacts },
-/// skipped_ticks, initial_state }, with `frames` the shared bytes and the rest of the tick
-/// from `batch`.
+/// skipped_ticks, initial_state, compact }, with `frames` the shared bytes (none for a
+/// compact stream, whose frames are `compact`) and the rest of the tick from `batch`.
 grpc::ByteBuffer watchMessage(const TickData& tick, const TickData::Frames& frames,
                               const WireBatch& batch, std::uint32_t skipped_ticks,
-                              bool initial_state);
+                              bool initial_state, pb::CompactFrames* compact = nullptr);
 
 }  // namespace gazecast::service

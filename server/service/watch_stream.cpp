@@ -37,6 +37,7 @@ WatchStream::WatchStream(std::shared_ptr<WorldHost> host, std::shared_ptr<TickFa
       host_(std::move(host)),
       fanout_(std::move(fanout)),
       characters_(request.character_ids().begin(), request.character_ids().end()),
+      compact_(request.encoding() == pb::FRAME_ENCODING_COMPACT),
       requesters_(request.requesters().begin(), request.requesters().end()),
       max_backlog_(max_backlog) {
   if (request.rate_hz() > 0.0) {
@@ -159,17 +160,38 @@ WatchStream::Action WatchStream::nextLocked() {
   const bool flush_for_end = end_status_ && (fresh || pending_.count > 0);
   if (!due && !flush_for_end) return end_status_ ? finishLocked(*end_status_) : Action{};
 
-  const TickData::Frames frames = latest_->framesOf(characters_);
+  static const TickData::Frames kNoFrames{std::make_shared<const std::string>(), 0};
+  const TickData::Frames frames = compact_ ? kNoFrames : latest_->framesOf(characters_);
+  const std::size_t frame_count = compact_ ? encodeCompactLocked() : frames.count;
   const auto skipped = last_sent_tick_ < 0 ? 0
                                            : static_cast<std::uint32_t>(std::max<std::int64_t>(
                                                  0, latest_->tick - last_sent_tick_ - 1));
-  buffer_ = watchMessage(*latest_, frames, pending_, skipped, last_sent_tick_ < 0);
+  buffer_ = watchMessage(*latest_, frames, pending_, skipped, last_sent_tick_ < 0,
+                         compact_ ? &compact_frames_ : nullptr);
   pending_.clear();
-  host_->metrics().frames_sent += frames.count;
+  host_->metrics().frames_sent += frame_count;
   host_->metrics().frames_skipped += skipped;
   last_sent_tick_ = latest_->tick;
   in_flight_ = true;
   return {true, std::nullopt};
+}
+
+std::size_t WatchStream::encodeCompactLocked() {
+  compact_frames_.Clear();
+  if (!latest_->quantised) return 0;  // a world closing before its first tick
+  const compact::TickFrames& tick = *latest_->quantised;
+  if (characters_.empty()) {
+    encoder_.encodeAll(tick, &compact_frames_);
+    return tick.frames.size();
+  }
+  indices_.clear();
+  const auto& frames = latest_->frames->frames();
+  for (int i = 0; i < frames.size(); ++i) {
+    if (characters_.contains(frames[i].character_id()))
+      indices_.push_back(static_cast<std::uint32_t>(i));
+  }
+  encoder_.encode(tick, indices_, {}, &compact_frames_);
+  return indices_.size();
 }
 
 }  // namespace gazecast::service

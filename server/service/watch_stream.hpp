@@ -29,6 +29,7 @@ class WatchStream final : public grpc::ServerWriteReactor<grpc::ByteBuffer>,
                             OpenCalls& open_calls);
 
   const CharacterSet& characters() const override { return characters_; }
+  bool compact() const override { return compact_; }
   void deliver(const TickPtr& tick) override GAZECAST_EXCLUDES(mutex_);
   void end(grpc::Status status) override GAZECAST_EXCLUDES(mutex_);
 
@@ -51,11 +52,15 @@ class WatchStream final : public grpc::ServerWriteReactor<grpc::ByteBuffer>,
   }
   Action finishLocked(grpc::Status status) GAZECAST_REQUIRES(mutex_);
   Action nextLocked() GAZECAST_REQUIRES(mutex_);
+  /// The latest tick's compact frames of the watched characters into compact_frames_;
+  /// returns how many.
+  std::size_t encodeCompactLocked() GAZECAST_REQUIRES(mutex_);
 
   OpenCalls::Scope open_call_;
   const std::shared_ptr<WorldHost> host_;
   const std::shared_ptr<TickFanout> fanout_;
   const CharacterSet characters_;
+  const bool compact_;
   const std::unordered_set<std::string> requesters_;
   const std::size_t max_backlog_;
   std::int64_t ticks_per_message_ = 1;
@@ -65,6 +70,9 @@ class WatchStream final : public grpc::ServerWriteReactor<grpc::ByteBuffer>,
   TickPtr latest_ GAZECAST_GUARDED_BY(mutex_);
   WireBatch pending_ GAZECAST_GUARDED_BY(mutex_);  // entries not yet sent (R28: contacts too)
   std::int64_t last_sent_tick_ GAZECAST_GUARDED_BY(mutex_) = -1;
+  compact::StreamEncoder encoder_ GAZECAST_GUARDED_BY(mutex_);
+  pb::CompactFrames compact_frames_ GAZECAST_GUARDED_BY(mutex_);    // scratch of nextLocked
+  std::vector<std::uint32_t> indices_ GAZECAST_GUARDED_BY(mutex_);  // likewise
   grpc::ByteBuffer buffer_;  // the write in flight: set under the mutex while none is
   std::optional<grpc::Status> end_status_ GAZECAST_GUARDED_BY(mutex_);
   bool in_flight_ GAZECAST_GUARDED_BY(mutex_) = false;

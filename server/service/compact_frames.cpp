@@ -1,0 +1,184 @@
+#include "compact_frames.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+namespace gazecast::service::compact {
+namespace {
+
+constexpr double kPerDegree = 100.0;  // hundredths of a degree
+constexpr double kPerMetre = 1000.0;  // millimetres
+constexpr double kPerClosure = 1000.0;
+constexpr double kPerSecond = 1000.0;  // a collision's time to contact in ms
+
+// Rounded to the nearest integer; the core's numbers are finite and far inside the clamp,
+// which only keeps llround defined.
+std::int64_t quantum(double value, double per_unit) {
+  if (!std::isfinite(value)) return 0;
+  return std::llround(std::clamp(value * per_unit, -1e15, 1e15));
+}
+
+constexpr double kDegrees = 180.0 / std::numbers::pi;
+
+}  // namespace
+
+std::uint32_t Keys::keyOf(const std::string& id) {
+  return keys_.try_emplace(id, static_cast<std::uint32_t>(keys_.size())).first->second;
+}
+
+const std::string& TickFrames::nameOf(std::uint32_t key) const {
+  const auto it =
+      std::lower_bound(names.begin(), names.end(), key,
+                       [](const auto& entry, std::uint32_t k) { return entry.first < k; });
+  return it->second;  // every key a frame of this tick uses is named
+}
+
+TickFrames quantise(const pb::WorldTick& tick, Keys& keys) {
+  TickFrames out;
+  out.character_keys.reserve(static_cast<std::size_t>(tick.frames_size()));
+  out.frames.resize(static_cast<std::size_t>(tick.frames_size()));
+  std::vector<std::pair<std::uint32_t, std::string>> names;
+  const auto keyOf = [&](const std::string& id) {
+    const std::uint32_t key = keys.keyOf(id);
+    names.emplace_back(key, id);
+    return key;
+  };
+  for (int i = 0; i < tick.frames_size(); ++i) {
+    const pb::CharacterFrame& f = tick.frames(i);
+    Quantised& q = out.frames[static_cast<std::size_t>(i)];
+    auto& v = q.values;
+    out.character_keys.push_back(keyOf(f.character_id()));
+    v[kLeftEyeYaw] = quantum(f.left_eye().yaw_deg(), kPerDegree);
+    v[kLeftEyePitch] = quantum(f.left_eye().pitch_deg(), kPerDegree);
+    v[kHeadYaw] = quantum(f.head().yaw_deg(), kPerDegree);
+    v[kHeadPitch] = quantum(f.head().pitch_deg(), kPerDegree);
+    const pb::Vec3& g = f.gaze_dir();
+    v[kGazeYaw] = quantum(std::atan2(g.x(), g.z()) * kDegrees, kPerDegree);
+    v[kGazePitch] = quantum(std::asin(std::clamp(g.y(), -1.0, 1.0)) * kDegrees, kPerDegree);
+    v[kRightEyeYawMinusLeft] = quantum(f.right_eye().yaw_deg(), kPerDegree) - v[kLeftEyeYaw];
+    v[kRightEyePitchMinusLeft] = quantum(f.right_eye().pitch_deg(), kPerDegree) - v[kLeftEyePitch];
+    v[kShoulderYaw] = quantum(f.shoulder_yaw_deg(), kPerDegree);
+    v[kFixationX] = quantum(f.fixation_m().x(), kPerMetre);
+    v[kFixationY] = quantum(f.fixation_m().y(), kPerMetre);
+    v[kFixationZ] = quantum(f.fixation_m().z(), kPerMetre);
+    v[kLeftLid] = quantum(f.left_lid_closure(), kPerClosure);
+    v[kRightLidMinusLeft] = quantum(f.right_lid_closure(), kPerClosure) - v[kLeftLid];
+    const pb::Focus& focus = f.focus();
+    v[kFocusX] = quantum(focus.point_m().x(), kPerMetre);
+    v[kFocusY] = quantum(focus.point_m().y(), kPerMetre);
+    v[kFocusZ] = quantum(focus.point_m().z(), kPerMetre);
+    v[kLookSeq] = static_cast<std::int64_t>(f.look_seq());
+    v[kState] = focus.kind() | f.source() << 3 | f.look() << 6 | f.phase() << 8 |
+                (f.has_lids() ? 1 : 0) << 10 | focus.part() << 11;
+    if (focus.kind() == pb::FOCUS_KIND_OBJECT) {
+      v[kFocusKey] = keyOf(focus.object_id()) + 1;
+    } else if (focus.kind() == pb::FOCUS_KIND_CHARACTER) {
+      v[kFocusKey] = keyOf(focus.character_id()) + 1;
+    }
+    if (!f.looking_at().empty()) v[kLookingAtKey] = keyOf(f.looking_at()) + 1;
+    if (!f.eye_contact().empty()) v[kEyeContactKey] = keyOf(f.eye_contact()) + 1;
+    for (const std::string& id : f.looked_at_by()) q.looked_at_by.push_back(keyOf(id));
+    for (const pb::CollisionCourse& c : f.collisions()) {
+      q.collisions.push_back(keyOf(c.object_id()));
+      q.collisions.push_back(quantum(c.ttc_s(), kPerSecond));
+    }
+  }
+  std::sort(names.begin(), names.end(),
+            [](const auto& a, const auto& b) { return a.first < b.first; });
+  names.erase(std::unique(names.begin(), names.end(),
+                          [](const auto& a, const auto& b) { return a.first == b.first; }),
+              names.end());
+  out.names = std::move(names);
+  return out;
+}
+
+void StreamEncoder::name(const TickFrames& tick, std::uint32_t key, pb::CompactFrames* out) {
+  if (key >= named_.size()) named_.resize(std::max<std::size_t>(key + 1, named_.size() * 2));
+  if (named_[key]) return;
+  named_[key] = true;
+  (*out->mutable_ids())[key] = tick.nameOf(key);
+}
+
+void StreamEncoder::name(const TickFrames& tick, std::int64_t key_plus_one,
+                         pb::CompactFrames* out) {
+  if (key_plus_one > 0) name(tick, static_cast<std::uint32_t>(key_plus_one - 1), out);
+}
+
+void StreamEncoder::record(const TickFrames& tick, std::uint32_t index, std::int64_t& last_key,
+                           pb::CompactFrames* out) {
+  const std::uint32_t key = tick.character_keys[index];
+  const Quantised& now = tick.frames[index];
+  Sent& sent = sent_[key];  // a character new to the stream starts from zeros
+  sent.epoch = epoch_;
+  Quantised& before = sent.frame;
+
+  std::int64_t mask = 0;
+  for (int f = 0; f < kScalarFields; ++f) {
+    if (now.values[f] != before.values[f]) mask |= std::int64_t{1} << f;
+  }
+  if (now.looked_at_by != before.looked_at_by) mask |= std::int64_t{1} << kLookedAtByBit;
+  if (now.collisions != before.collisions) mask |= std::int64_t{1} << kCollisionsBit;
+
+  name(tick, key, out);
+  auto& records = *out->mutable_records();
+  records.Add(static_cast<std::int64_t>(key) - last_key);
+  records.Add(mask);
+  last_key = key;
+  for (int f = 0; f < kScalarFields; ++f) {
+    if ((mask >> f & 1) == 0) continue;
+    records.Add(now.values[f] - before.values[f]);
+    if (f >= kFocusKey) name(tick, now.values[f], out);  // the three key fields
+    before.values[f] = now.values[f];
+  }
+  if (mask >> kLookedAtByBit & 1) {
+    records.Add(static_cast<std::int64_t>(now.looked_at_by.size()));
+    for (const std::int64_t k : now.looked_at_by) {
+      name(tick, static_cast<std::uint32_t>(k), out);
+      records.Add(k);
+    }
+    before.looked_at_by = now.looked_at_by;
+  }
+  if (mask >> kCollisionsBit & 1) {
+    records.Add(static_cast<std::int64_t>(now.collisions.size() / 2));
+    for (std::size_t i = 0; i < now.collisions.size(); i += 2) {
+      name(tick, static_cast<std::uint32_t>(now.collisions[i]), out);
+      records.Add(now.collisions[i]);
+      records.Add(now.collisions[i + 1]);
+    }
+    before.collisions = now.collisions;
+  }
+}
+
+void StreamEncoder::encode(const TickFrames& tick, std::span<const std::uint32_t> indices,
+                           std::span<const std::uint32_t> kept, pb::CompactFrames* out) {
+  ++epoch_;
+  std::int64_t last_key = -1;
+  for (const std::uint32_t i : indices) record(tick, i, last_key, out);
+  std::size_t seen = indices.size();
+  for (const std::uint32_t i : kept) {
+    if (const auto it = sent_.find(tick.character_keys[i]); it != sent_.end()) {
+      it->second.epoch = epoch_;
+      ++seen;
+    }
+  }
+  if (seen == sent_.size()) return;
+  for (auto it = sent_.begin(); it != sent_.end();) {
+    if (it->second.epoch == epoch_) {
+      ++it;
+      continue;
+    }
+    out->add_gone(it->first);
+    it = sent_.erase(it);
+  }
+  // gone in key order: the same state gives the same bytes
+  std::sort(out->mutable_gone()->begin(), out->mutable_gone()->end());
+}
+
+void StreamEncoder::encodeAll(const TickFrames& tick, pb::CompactFrames* out) {
+  std::vector<std::uint32_t> all(tick.frames.size());
+  for (std::uint32_t i = 0; i < all.size(); ++i) all[i] = i;
+  encode(tick, all, {}, out);
+}
+
+}  // namespace gazecast::service::compact
