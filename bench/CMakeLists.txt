@@ -10,6 +10,7 @@ if(GAZECAST_BUILD_SERVICE)
   gazecast_proto_library(gazecast_bench_proto ${CMAKE_CURRENT_SOURCE_DIR} gazecast_bench/raw.proto)
   add_executable(load_bench load_bench.cpp)
   target_link_libraries(load_bench PRIVATE gazecast_service gazecast_bench_proto CLI11::CLI11 gazecast_options)
+  target_include_directories(load_bench PRIVATE ${PROJECT_SOURCE_DIR}/client_examples/cpp)
   # GCC 12 at -O3 reports a false -Wrestrict inside std::string (GCC bug 105329).
   target_compile_options(load_bench PRIVATE -Wno-restrict)
 endif()

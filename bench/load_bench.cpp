@@ -8,8 +8,16 @@
 // as many connections as the watchers use (at most 10).
 // Prints one JSON object per configuration.
 //
-//   load_bench [--characters 1000] [--watchers 1,10,100] [--seconds 5]
+// Worlds: "grid", characters standing 2 m apart among 200 objects; "columns", the columns
+// crowd: the paper's walk (Figures 5-6) for a crowd, lanes of "looks-around" walkers at
+// 1.2 m/s between rows of columns. --encoding compact watches with FRAME_ENCODING_COMPACT;
+// --verify adds a full watcher beside the first and compares the decoded compact frames
+// with its frames at the ticks both received.
+//
+//   load_bench [--characters 1000] [--watchers 1,10,100] [--seconds 5] [--world grid|columns]
+//              [--encoding full|compact] [--verify]
 
+#include "compact_decoder.hpp"
 #include "gazecast_bench/raw.grpc.pb.h"
 #include "server.hpp"
 
@@ -22,6 +30,7 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <condition_variable>
 #include <cstdio>
 #include <map>
@@ -118,14 +127,18 @@ std::uint64_t countFrames(const grpc::ByteBuffer& buffer, std::uint32_t* skipped
 class Watcher final : public grpc::ClientReadReactor<grpc::ByteBuffer> {
  public:
   Watcher(const std::shared_ptr<grpc::Channel>& channel, const std::string& token,
-          const std::string& world, const std::string& requester)
+          const std::string& world, const std::string& requester, pb::FrameEncoding encoding)
       : context_(authorized(token)) {
     request_.set_world_id(world);
+    request_.set_encoding(encoding);
     if (!requester.empty()) request_.add_requesters(requester);
     static const grpc::internal::RpcMethod kWatch("/gazecast.v1.Gazecast/Watch",
                                                   grpc::internal::RpcMethod::SERVER_STREAMING);
     grpc::internal::ClientCallbackReaderFactory<grpc::ByteBuffer>::Create(
         channel.get(), kWatch, context_.get(), &request_, this);
+  }
+  /// After on_message_ is set, if it is: a compact stream is decoded from its first message.
+  void start() {
     StartRead(&message_);
     StartCall();
   }
@@ -138,9 +151,19 @@ class Watcher final : public grpc::ClientReadReactor<grpc::ByteBuffer> {
       pb::WatchResponse parsed;
       grpc::ProtoBufferReader reader(&message_);
       if (parsed.ParseFromZeroCopyStream(&reader)) {
-        frames_ += static_cast<std::uint64_t>(parsed.tick().frames_size());
+        frames_ += static_cast<std::uint64_t>(parsed.tick().frames_size()) +
+                   static_cast<std::uint64_t>(
+                       gazecast::examples::CompactDecoder::recordCount(parsed.compact()));
         skipped_ += parsed.skipped_ticks();
         on_message_(parsed, now);
+      }
+    } else if (request_.encoding() == pb::FRAME_ENCODING_COMPACT) {
+      pb::WatchResponse parsed;
+      grpc::ProtoBufferReader reader(&message_);
+      if (parsed.ParseFromZeroCopyStream(&reader)) {
+        frames_ += static_cast<std::uint64_t>(
+            gazecast::examples::CompactDecoder::recordCount(parsed.compact()));
+        skipped_ += parsed.skipped_ticks();
       }
     } else {
       std::uint32_t skipped = 0;
@@ -188,17 +211,126 @@ double percentile(std::vector<double> v, double p) {
   return v[static_cast<std::size_t>(p * static_cast<double>(v.size() - 1) + 0.5)];
 }
 
+// The grid: characters standing 2 m apart in rows of 50, among 200 objects.
+void gridWorld(const std::string& world, int characters, pb::PushSnapshotRequest& snapshot,
+               std::vector<pb::AddCharacterRequest>& adds) {
+  for (int i = 0; i < 200; ++i) {
+    auto* o = snapshot.add_objects();
+    o->set_id("o" + std::to_string(i));
+    o->mutable_position_m()->set_x((i % 20) * 5.0);
+    o->mutable_position_m()->set_y(1.0);
+    o->mutable_position_m()->set_z((i / 20) * 5.0 + 3.0);
+    o->set_interest(0.5);
+  }
+  for (int i = 0; i < characters; ++i) {
+    pb::AddCharacterRequest& add = adds.emplace_back();
+    add.set_world_id(world);
+    add.set_character_id("c" + std::to_string(i));
+    add.mutable_body()->mutable_position_m()->set_x((i % 50) * 2.0);
+    add.mutable_body()->mutable_position_m()->set_z((i / 50) * 2.0);
+  }
+}
+
+// The columns crowd: lanes 4 m apart, 50 walkers each 2 m apart, walking +Z at 1.2 m/s
+// ("looks-around", the paper's Figure 5 walker) between rows of columns every 3 m; one
+// column in eight is gold with a gold sphere on top.
+void columnsWorld(const std::string& world, int characters, pb::PushSnapshotRequest& snapshot,
+                  std::vector<pb::AddCharacterRequest>& adds) {
+  constexpr int kPerLane = 50;
+  const int lanes = (characters + kPerLane - 1) / kPerLane;
+  constexpr int kColumnsPerRow = 60;  // 180 m: the lanes' 100 m and 60 s of walking
+  for (int row = 0; row <= lanes; ++row) {
+    for (int k = 0; k < kColumnsPerRow; ++k) {
+      const bool gold = k % 8 == 4;
+      auto* o = snapshot.add_objects();
+      o->set_id((gold ? "gold-column-" : "column-") + std::to_string(row) + "-" +
+                std::to_string(k));
+      o->mutable_position_m()->set_x(row * 4.0 - 2.0);
+      o->mutable_position_m()->set_y(1.5);
+      o->mutable_position_m()->set_z(k * 3.0);
+      auto* box = o->mutable_shape()->mutable_box()->mutable_half_extents_m();
+      box->set_x(0.25);
+      box->set_y(1.5);
+      box->set_z(0.25);
+      o->set_occluder(true);
+      o->set_interest(gold ? 0.9 : 0.3);
+      if (gold) {
+        auto* sphere = snapshot.add_objects();
+        sphere->set_id("gold-sphere-" + std::to_string(row) + "-" + std::to_string(k));
+        sphere->mutable_position_m()->set_x(row * 4.0 - 2.0);
+        sphere->mutable_position_m()->set_y(3.3);
+        sphere->mutable_position_m()->set_z(k * 3.0);
+        sphere->mutable_shape()->mutable_sphere()->set_radius_m(0.25);
+        sphere->set_interest(1.0);
+        (*sphere->mutable_tags())["shiny"] = 1.0;
+      }
+    }
+  }
+  for (int i = 0; i < characters; ++i) {
+    pb::AddCharacterRequest& add = adds.emplace_back();
+    add.set_world_id(world);
+    add.set_character_id("walker-" + std::to_string(i));
+    add.set_preset("looks-around");
+    add.mutable_body()->mutable_position_m()->set_x((i / kPerLane) * 4.0);
+    add.mutable_body()->mutable_position_m()->set_z((i % kPerLane) * 2.0);
+    add.mutable_body()->mutable_velocity_m_s()->set_z(1.2);
+  }
+}
+
+// The largest differences between compact frames decoded and full frames of the same tick.
+struct Verification {
+  std::uint64_t frames = 0, mismatches = 0;  // mismatches: ids, enums, look_seq, lists
+  double angle_error_deg = 0.0, position_error_m = 0.0;
+  void compare(const pb::CharacterFrame& full, const pb::CharacterFrame& decoded) {
+    ++frames;
+    const auto angle = [&](double a, double b) {
+      angle_error_deg = std::max(angle_error_deg, std::abs(a - b));
+    };
+    angle(full.left_eye().yaw_deg(), decoded.left_eye().yaw_deg());
+    angle(full.left_eye().pitch_deg(), decoded.left_eye().pitch_deg());
+    angle(full.right_eye().yaw_deg(), decoded.right_eye().yaw_deg());
+    angle(full.right_eye().pitch_deg(), decoded.right_eye().pitch_deg());
+    angle(full.head().yaw_deg(), decoded.head().yaw_deg());
+    angle(full.head().pitch_deg(), decoded.head().pitch_deg());
+    angle(full.shoulder_yaw_deg(), decoded.shoulder_yaw_deg());
+    const auto position = [&](const pb::Vec3& a, const pb::Vec3& b) {
+      position_error_m = std::max({position_error_m, std::abs(a.x() - b.x()),
+                                   std::abs(a.y() - b.y()), std::abs(a.z() - b.z())});
+    };
+    position(full.fixation_m(), decoded.fixation_m());
+    position(full.focus().point_m(), decoded.focus().point_m());
+    const bool same =
+        full.character_id() == decoded.character_id() && full.look_seq() == decoded.look_seq() &&
+        full.focus().kind() == decoded.focus().kind() &&
+        full.focus().object_id() == decoded.focus().object_id() &&
+        full.focus().character_id() == decoded.focus().character_id() &&
+        full.focus().part() == decoded.focus().part() && full.source() == decoded.source() &&
+        full.look() == decoded.look() && full.phase() == decoded.phase() &&
+        full.looking_at() == decoded.looking_at() && full.eye_contact() == decoded.eye_contact() &&
+        full.looked_at_by_size() == decoded.looked_at_by_size() &&
+        full.collisions_size() == decoded.collisions_size();
+    if (!same) ++mismatches;
+  }
+};
+
 }  // namespace
 
 int main(int argc, char** argv) {
   int characters = 1000;
   std::vector<int> watcher_counts{1, 10, 100};
   double seconds = 5.0;
+  std::string world_kind = "grid", encoding_name = "full";
+  bool verify = false;
   CLI::App cli{"load_bench: gazecast Watch throughput and Immediate-to-frame latency"};
   cli.add_option("--characters", characters)->check(CLI::Range(1, 100000));
   cli.add_option("--watchers", watcher_counts)->delimiter(',');
   cli.add_option("--seconds", seconds)->check(CLI::Range(0.5, 600.0));
+  cli.add_option("--world", world_kind)->check(CLI::IsMember({"grid", "columns"}));
+  cli.add_option("--encoding", encoding_name)->check(CLI::IsMember({"full", "compact"}));
+  cli.add_flag("--verify", verify, "compare decoded compact frames with a full watcher's");
   CLI11_PARSE(cli, argc, argv);
+  const pb::FrameEncoding encoding =
+      encoding_name == "compact" ? pb::FRAME_ENCODING_COMPACT : pb::FRAME_ENCODING_FULL;
 
   gazecast::service::ServerOptions options;
   options.listen = "127.0.0.1:0";
@@ -233,22 +365,11 @@ int main(int argc, char** argv) {
     const std::string token = created.access_token();
     pb::PushSnapshotRequest snapshot;
     snapshot.set_world_id(world);
-    for (int i = 0; i < 200; ++i) {
-      auto* o = snapshot.add_objects();
-      o->set_id("o" + std::to_string(i));
-      o->mutable_position_m()->set_x((i % 20) * 5.0);
-      o->mutable_position_m()->set_y(1.0);
-      o->mutable_position_m()->set_z((i / 20) * 5.0 + 3.0);
-      o->set_interest(0.5);
-    }
+    std::vector<pb::AddCharacterRequest> adds;
+    (world_kind == "columns" ? columnsWorld : gridWorld)(world, characters, snapshot, adds);
     pb::PushSnapshotResponse pushed;
     if (!stub->PushSnapshot(authorized(token).get(), snapshot, &pushed).ok()) return 1;
-    for (int i = 0; i < characters; ++i) {
-      pb::AddCharacterRequest add;
-      add.set_world_id(world);
-      add.set_character_id("c" + std::to_string(i));
-      add.mutable_body()->mutable_position_m()->set_x((i % 50) * 2.0);
-      add.mutable_body()->mutable_position_m()->set_z((i / 50) * 2.0);
+    for (const auto& add : adds) {
       pb::AddCharacterResponse added;
       if (!stub->AddCharacter(authorized(token).get(), add, &added).ok()) return 1;
     }
@@ -261,10 +382,40 @@ int main(int argc, char** argv) {
     const auto watch_channels = connections(target, std::min(watchers, kMaxConnections));
     for (int w = 0; w < watchers; ++w) {
       all.push_back(std::make_unique<Watcher>(watch_channels[w % watch_channels.size()], token,
-                                              world, w == 0 ? "probe" : ""));
+                                              world, w == 0 ? "probe" : "", encoding));
+    }
+    // --verify: a full watcher beside the probe (not counted), and the frames of some
+    // ticks from both, compared when both have them.
+    std::unique_ptr<Watcher> reference;
+    std::map<std::int64_t, std::vector<pb::CharacterFrame>> full_ticks, decoded_ticks;
+    gazecast::examples::CompactDecoder decoder;
+    Verification verification;
+    const auto keep = [&](std::map<std::int64_t, std::vector<pb::CharacterFrame>>& into,
+                          std::int64_t tick, std::vector<pb::CharacterFrame> frames) {
+      if (tick % 15 != 0) return;
+      into[tick] = std::move(frames);
+      const auto& other = &into == &full_ticks ? decoded_ticks : full_ticks;
+      if (const auto it = other.find(tick); it != other.end()) {
+        const auto& full = &into == &full_ticks ? into[tick] : it->second;
+        const auto& decoded = &into == &full_ticks ? it->second : into[tick];
+        for (std::size_t i = 0; i < std::min(full.size(), decoded.size()); ++i)
+          verification.compare(full[i], decoded[i]);
+        verification.mismatches += full.size() != decoded.size();
+        full_ticks.erase(tick);
+        decoded_ticks.erase(tick);
+      }
+    };
+    if (verify && encoding == pb::FRAME_ENCODING_COMPACT) {
+      reference = std::make_unique<Watcher>(channel, token, world, "", pb::FRAME_ENCODING_FULL);
+      reference->on_message_ = [&](const pb::WatchResponse& m, Clock::time_point) {
+        std::lock_guard lock(probe_mutex);
+        keep(full_ticks, m.tick().tick(), {m.tick().frames().begin(), m.tick().frames().end()});
+      };
+      reference->start();
     }
     all[0]->on_message_ = [&](const pb::WatchResponse& m, Clock::time_point at) {
       std::lock_guard lock(probe_mutex);
+      if (reference) keep(decoded_ticks, m.tick().tick(), decoder.apply(m).frames);
       for (const auto& e : m.tick().events()) {
         if (e.event() != pb::EVENT_KIND_STARTED) continue;
         if (auto it = sent.find(e.request_id()); it != sent.end()) {
@@ -274,6 +425,7 @@ int main(int argc, char** argv) {
         }
       }
     };
+    for (auto& w : all) w->start();
     std::this_thread::sleep_for(std::chrono::milliseconds(300));  // let the watchers join
     for (auto& w : all) {
       w->frames_ = 0;
@@ -289,13 +441,16 @@ int main(int argc, char** argv) {
     while (Clock::now() - start < std::chrono::duration<double>(seconds)) {
       pb::ImmediateRequest request;
       request.set_world_id(world);
-      request.set_character_id("c" + std::to_string(probe % characters));
+      request.set_character_id(adds[static_cast<std::size_t>(probe % characters)].character_id());
       request.set_request_id("probe-" + std::to_string(probe));
       request.set_requester("probe");
-      request.mutable_target()->set_object_id("o" + std::to_string(probe % 200));
-      request.mutable_target()->Clear();
-      request.mutable_target()->mutable_location_m()->set_z(10.0);
+      // A point ahead of the character, where it walks in the columns crowd.
+      const auto& body = adds[static_cast<std::size_t>(probe % characters)].body();
+      const double walked_m =
+          body.velocity_m_s().z() * std::chrono::duration<double>(Clock::now() - start).count();
+      request.mutable_target()->mutable_location_m()->set_x(body.position_m().x() + 1.0);
       request.mutable_target()->mutable_location_m()->set_y(1.6);
+      request.mutable_target()->mutable_location_m()->set_z(body.position_m().z() + walked_m + 8.0);
       pb::ImmediateResponse response;
       {
         std::lock_guard lock(probe_mutex);
@@ -326,6 +481,7 @@ int main(int argc, char** argv) {
       bytes += w->bytes_;
     }
     for (auto& w : all) w->stop();
+    if (reference) reference->stop();
     pb::DeleteWorldRequest del;
     del.set_world_id(world);
     pb::DeleteWorldResponse deleted;
@@ -355,7 +511,19 @@ int main(int argc, char** argv) {
     const double offered = 60.0 * watchers;  // messages a second the watchers ask for
     const double delivered = static_cast<double>(messages) / elapsed;
     std::printf(
-        "{\"characters\":%d,\"watchers\":%d,\"seconds\":%.2f,\"message_bytes\":%u,"
+        "{\"world\":\"%s\",\"encoding\":\"%s\",\"bytes_per_character_frame\":%.1f,",
+        world_kind.c_str(), encoding_name.c_str(),
+        static_cast<double>(bytes) / static_cast<double>(std::max<std::uint64_t>(1, frames)));
+    if (reference) {
+      std::printf(
+          "\"verified_frames\":%llu,\"verify_mismatches\":%llu,\"max_angle_error_deg\":%.4f,"
+          "\"max_position_error_m\":%.5f,",
+          static_cast<unsigned long long>(verification.frames),
+          static_cast<unsigned long long>(verification.mismatches), verification.angle_error_deg,
+          verification.position_error_m);
+    }
+    std::printf(
+        "\"characters\":%d,\"watchers\":%d,\"seconds\":%.2f,\"message_bytes\":%u,"
         "\"delivered_messages_per_s\":%.1f,\"delivered_character_frames_per_s\":%.0f,"
         "\"skipped_ticks\":%llu,\"offered_messages_per_s\":%.0f,"
         "\"raw_limit_messages_per_s\":%.1f,\"delivered_over_min_offered_raw\":%.3f,"

@@ -34,7 +34,8 @@ const std::string& TickFrames::nameOf(std::uint32_t key) const {
   return it->second;  // every key a frame of this tick uses is named
 }
 
-TickFrames quantise(const pb::WorldTick& tick, Keys& keys) {
+TickFrames quantise(const pb::WorldTick& tick, const std::vector<pb::AwarenessChange>& awareness,
+                    Keys& keys) {
   TickFrames out;
   out.character_keys.reserve(static_cast<std::size_t>(tick.frames_size()));
   out.frames.resize(static_cast<std::size_t>(tick.frames_size()));
@@ -44,11 +45,15 @@ TickFrames quantise(const pb::WorldTick& tick, Keys& keys) {
     names.emplace_back(key, id);
     return key;
   };
+  for (const pb::CharacterFrame& f : tick.frames())
+    out.character_keys.push_back(keyOf(f.character_id()));
+  for (const pb::AwarenessChange& a : awareness) {
+    out.awareness.push_back({a.tick(), keyOf(a.character_id()), keyOf(a.object_id()), a.aware()});
+  }
   for (int i = 0; i < tick.frames_size(); ++i) {
     const pb::CharacterFrame& f = tick.frames(i);
     Quantised& q = out.frames[static_cast<std::size_t>(i)];
     auto& v = q.values;
-    out.character_keys.push_back(keyOf(f.character_id()));
     v[kLeftEyeYaw] = quantum(f.left_eye().yaw_deg(), kPerDegree);
     v[kLeftEyePitch] = quantum(f.left_eye().pitch_deg(), kPerDegree);
     v[kHeadYaw] = quantum(f.head().yaw_deg(), kPerDegree);
@@ -113,17 +118,17 @@ void StreamEncoder::record(const TickFrames& tick, std::uint32_t index, std::int
   sent.epoch = epoch_;
   Quantised& before = sent.frame;
 
-  std::int64_t mask = 0;
+  std::uint32_t mask = 0;
   for (int f = 0; f < kScalarFields; ++f) {
-    if (now.values[f] != before.values[f]) mask |= std::int64_t{1} << f;
+    if (now.values[f] != before.values[f]) mask |= 1u << f;
   }
-  if (now.looked_at_by != before.looked_at_by) mask |= std::int64_t{1} << kLookedAtByBit;
-  if (now.collisions != before.collisions) mask |= std::int64_t{1} << kCollisionsBit;
+  if (now.looked_at_by != before.looked_at_by) mask |= 1u << kLookedAtByBit;
+  if (now.collisions != before.collisions) mask |= 1u << kCollisionsBit;
 
   name(tick, key, out);
   auto& records = *out->mutable_records();
   records.Add(static_cast<std::int64_t>(key) - last_key);
-  records.Add(mask);
+  out->add_masks(static_cast<std::uint32_t>(mask));
   last_key = key;
   for (int f = 0; f < kScalarFields; ++f) {
     if ((mask >> f & 1) == 0) continue;
@@ -176,9 +181,23 @@ void StreamEncoder::encode(const TickFrames& tick, std::span<const std::uint32_t
 }
 
 void StreamEncoder::encodeAll(const TickFrames& tick, pb::CompactFrames* out) {
-  std::vector<std::uint32_t> all(tick.frames.size());
-  for (std::uint32_t i = 0; i < all.size(); ++i) all[i] = i;
-  encode(tick, all, {}, out);
+  all_.resize(tick.frames.size());
+  for (std::uint32_t i = 0; i < all_.size(); ++i) all_[i] = i;
+  encode(tick, all_, {}, out);
+}
+
+void StreamEncoder::queueAwareness(const TickFrames& tick, std::size_t i, pb::CompactFrames* out) {
+  const KeyedAwareness& a = tick.awareness[i];
+  name(tick, a.character, out);
+  name(tick, a.object, out);
+  out->add_awareness(a.tick);
+  out->add_awareness(a.character);
+  out->add_awareness(std::int64_t{a.object} * 2 + (a.aware ? 1 : 0));
+}
+
+void StreamEncoder::agesAt(std::int64_t message_tick, pb::CompactFrames* out) {
+  auto& entries = *out->mutable_awareness();
+  for (int i = 0; i < entries.size(); i += 3) entries[i] = message_tick - entries[i];
 }
 
 }  // namespace gazecast::service::compact

@@ -18,23 +18,23 @@ namespace pb = ::gazecast::v1;
 
 /// CompactFrames' integer fields 0-21, then the two lists' mask bits.
 enum Field : int {
+  kFixationX,
+  kFixationZ,
+  kFixationY,
+  kFocusX,
+  kFocusZ,
+  kFocusY,
   kLeftEyeYaw,
-  kLeftEyePitch,
   kHeadYaw,
-  kHeadPitch,
   kGazeYaw,
+  kLeftEyePitch,
+  kHeadPitch,
   kGazePitch,
   kRightEyeYawMinusLeft,
   kRightEyePitchMinusLeft,
   kShoulderYaw,
-  kFixationX,
-  kFixationY,
-  kFixationZ,
   kLeftLid,
   kRightLidMinusLeft,
-  kFocusX,
-  kFocusY,
-  kFocusZ,
   kLookSeq,
   kState,
   kFocusKey,
@@ -62,17 +62,28 @@ class Keys {
   std::unordered_map<std::string, std::uint32_t> keys_;
 };
 
-/// A tick's frames, quantised: shared, read-only, by every compact stream of the world.
+/// An awareness change (R19) by keys.
+struct KeyedAwareness {
+  std::int64_t tick = 0;
+  std::uint32_t character = 0, object = 0;
+  bool aware = false;
+};
+
+/// A tick's frames and awareness changes by keys: shared, read-only, by every compact
+/// stream of the world.
 struct TickFrames {
   std::vector<std::uint32_t> character_keys;  // frame i's character
   std::vector<Quantised> frames;              // in character order, as the tick's
-  /// Every key this tick's frames use, with its id, ascending by key.
+  std::vector<KeyedAwareness> awareness;      // entry i is the tick's awareness change i
+  /// Every key this tick uses, with its id, ascending by key.
   std::vector<std::pair<std::uint32_t, std::string>> names;
   const std::string& nameOf(std::uint32_t key) const;
 };
 
-/// The tick's frames (WorldTick.frames), quantised, with keys from `keys`.
-TickFrames quantise(const pb::WorldTick& frames, Keys& keys);
+/// The tick's frames (WorldTick.frames) quantised, and its awareness changes, with keys
+/// from `keys`. Characters get their keys first, so that records' key steps stay small.
+TickFrames quantise(const pb::WorldTick& frames, const std::vector<pb::AwarenessChange>& awareness,
+                    Keys& keys);
 
 /// One stream's memory of what it sent, so that each record carries only the changes.
 class StreamEncoder {
@@ -84,6 +95,11 @@ class StreamEncoder {
               std::span<const std::uint32_t> kept, pb::CompactFrames* out);
   /// Every frame of the tick, none held back.
   void encodeAll(const TickFrames& tick, pb::CompactFrames* out);
+  /// Queues the tick's awareness change `i` in `out` (the next message), with the tick it
+  /// happened at in place of its age: agesAt makes it one.
+  void queueAwareness(const TickFrames& tick, std::size_t i, pb::CompactFrames* out);
+  /// The queued awareness changes' ticks as their ages at `message_tick`.
+  static void agesAt(std::int64_t message_tick, pb::CompactFrames* out);
 
  private:
   struct Sent {
@@ -98,6 +114,7 @@ class StreamEncoder {
   std::vector<bool> named_;  // by key: already in an earlier message's `ids`
   std::unordered_map<std::uint32_t, Sent> sent_;
   std::uint64_t epoch_ = 0;
+  std::vector<std::uint32_t> all_;  // scratch of encodeAll
 };
 
 }  // namespace gazecast::service::compact

@@ -32,7 +32,7 @@ void TickFanout::onClose(const StepResult& last_events, Reason reason) {
       reason == Reason::kWorldDeleted
           ? grpc::Status(grpc::StatusCode::NOT_FOUND, "world '" + world_id_ + "' was deleted")
           : grpc::Status(grpc::StatusCode::UNAVAILABLE, "the server is shutting down");
-  const TickPtr last = closingTick(last_tick_, last_events);
+  const TickPtr last = closingTick(last_tick_, last_events, keys_);
   for (const auto& watcher : watchers_) watcher->deliver(withFrames(last, watcher->characters()));
   for (const auto& watcher : watchers_) watcher->end(status);
   metrics_->watchers -= static_cast<std::int64_t>(watchers_.size());

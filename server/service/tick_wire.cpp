@@ -105,10 +105,6 @@ TickPtr encodeTick(const StepResult& result, const std::vector<const CharacterSe
     if (!data->frames_by_set.contains(*set))
       data->frames_by_set.emplace(*set, serialise(*data->frames, *set));
   }
-  if (keys != nullptr) {
-    data->quantised =
-        std::make_shared<const compact::TickFrames>(compact::quantise(*data->frames, *keys));
-  }
   data->events.resize(result.events.size());
   for (std::size_t i = 0; i < result.events.size(); ++i) {
     convert::toProto(result.events[i], &data->events[i]);
@@ -122,6 +118,10 @@ TickPtr encodeTick(const StepResult& result, const std::vector<const CharacterSe
     convert::toProto(result.contacts[i], &data->contacts[i]);
   }
   data->serialiseEntries();
+  if (keys != nullptr) {
+    data->quantised = std::make_shared<const compact::TickFrames>(
+        compact::quantise(*data->frames, data->awareness, *keys));
+  }
   return data;
 }
 
@@ -135,12 +135,12 @@ TickPtr withFrames(const TickPtr& tick, const CharacterSet& characters) {
 TickPtr withQuantised(const TickPtr& tick, compact::Keys& keys) {
   if (tick->quantised) return tick;
   auto copy = std::make_shared<TickData>(*tick);
-  copy->quantised =
-      std::make_shared<const compact::TickFrames>(compact::quantise(*copy->frames, keys));
+  copy->quantised = std::make_shared<const compact::TickFrames>(
+      compact::quantise(*copy->frames, copy->awareness, keys));
   return copy;
 }
 
-TickPtr closingTick(const TickPtr& last, const StepResult& end) {
+TickPtr closingTick(const TickPtr& last, const StepResult& end, compact::Keys& keys) {
   auto data = last ? std::make_shared<TickData>(*last) : std::make_shared<TickData>();
   if (!last) data->frames_by_set.emplace(CharacterSet{}, serialise(*data->frames, {}));
   data->tick = end.tick;
@@ -155,6 +155,10 @@ TickPtr closingTick(const TickPtr& last, const StepResult& end) {
   for (std::size_t i = 0; i < end.contacts.size(); ++i)
     convert::toProto(end.contacts[i], &data->contacts[i]);
   data->serialiseEntries();
+  if (data->quantised) {  // the last tick's frames, with the closing awareness changes
+    data->quantised = std::make_shared<const compact::TickFrames>(
+        compact::quantise(*data->frames, data->awareness, keys));
+  }
   return data;
 }
 

@@ -94,8 +94,9 @@ TickPtr withFrames(const TickPtr& tick, const CharacterSet& characters);
 /// `tick` with its frames quantised (a compact watcher joining).
 TickPtr withQuantised(const TickPtr& tick, compact::Keys& keys);
 /// The last message of a closing world: the last tick's frames (if any) with the events and
-/// awareness changes World::end returned, at its tick.
-TickPtr closingTick(const TickPtr& last, const StepResult& end);
+/// awareness changes World::end returned, at its tick (quantised with `keys` when the last
+/// tick was).
+TickPtr closingTick(const TickPtr& last, const StepResult& end, compact::Keys& keys);
 
 /// The whole tick as a Step reply carries it.
 void toProto(const StepResult& result, pb::WorldTick* out);

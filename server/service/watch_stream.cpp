@@ -68,16 +68,22 @@ void WatchStream::deliver(const TickPtr& tick) {
       tick->events_wire.appendTo(pending_.events, i);
       ++pending_.count;
     }
-    if (characters_.empty()) {  // every character's: the tick's bytes as they are
+    if (compact_) {
+      queueCompactAwarenessLocked(*tick);
+    } else if (characters_.empty()) {  // every character's: the tick's bytes as they are
       pending_.awareness += tick->awareness_wire.wire;
-      pending_.contacts += tick->contacts_wire.wire;
-      pending_.count += tick->awareness.size() + tick->contacts.size();
+      pending_.count += tick->awareness.size();
     } else {
       for (std::size_t i = 0; i < tick->awareness.size(); ++i) {
         if (!watches(tick->awareness[i].character_id())) continue;
         tick->awareness_wire.appendTo(pending_.awareness, i);
         ++pending_.count;
       }
+    }
+    if (characters_.empty()) {
+      pending_.contacts += tick->contacts_wire.wire;
+      pending_.count += tick->contacts.size();
+    } else {
       for (std::size_t i = 0; i < tick->contacts.size(); ++i) {
         const pb::ContactChange& c = tick->contacts[i];
         if (!watches(c.a()) && !watches(c.b())) continue;
@@ -176,9 +182,20 @@ WatchStream::Action WatchStream::nextLocked() {
   return {true, std::nullopt};
 }
 
+void WatchStream::queueCompactAwarenessLocked(const TickData& tick) {
+  if (!tick.quantised) return;  // a world closing before its first tick has none
+  for (std::size_t i = 0; i < tick.awareness.size(); ++i) {
+    if (!watches(tick.awareness[i].character_id())) continue;
+    encoder_.queueAwareness(*tick.quantised, i, &compact_frames_);
+    ++pending_.count;
+  }
+}
+
+// compact_frames_ holds the ids and awareness changes queued since the last message; the
+// records join them.
 std::size_t WatchStream::encodeCompactLocked() {
-  compact_frames_.Clear();
-  if (!latest_->quantised) return 0;  // a world closing before its first tick
+  compact::StreamEncoder::agesAt(latest_->tick, &compact_frames_);
+  if (!latest_->quantised) return 0;
   const compact::TickFrames& tick = *latest_->quantised;
   if (characters_.empty()) {
     encoder_.encodeAll(tick, &compact_frames_);

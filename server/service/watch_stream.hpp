@@ -55,6 +55,7 @@ class WatchStream final : public grpc::ServerWriteReactor<grpc::ByteBuffer>,
   /// The latest tick's compact frames of the watched characters into compact_frames_;
   /// returns how many.
   std::size_t encodeCompactLocked() GAZECAST_REQUIRES(mutex_);
+  void queueCompactAwarenessLocked(const TickData& tick) GAZECAST_REQUIRES(mutex_);
 
   OpenCalls::Scope open_call_;
   const std::shared_ptr<WorldHost> host_;

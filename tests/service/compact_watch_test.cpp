@@ -113,7 +113,7 @@ TEST_F(CompactWatchTest, DecodedCompactFramesAreTheFullFramesWithinTheQuantum) {
   auto subset =
       watch(subset_context.get(), pb::FRAME_ENCODING_COMPACT, {"character-1", "character-2"});
   examples::CompactDecoder all_decoder, subset_decoder;
-  std::size_t full_bytes = 0, compact_bytes = 0, frames_compared = 0;
+  std::size_t full_bytes = 0, compact_bytes = 0, frames_compared = 0, awareness_compared = 0;
   bool saw_looking_at = false, saw_collision = false;
   constexpr int kTicks = 300;
   for (int tick = 1; tick <= kTicks; ++tick) {
@@ -127,7 +127,18 @@ TEST_F(CompactWatchTest, DecodedCompactFramesAreTheFullFramesWithinTheQuantum) {
     EXPECT_EQ(b.tick().frames_size(), 0);
     full_bytes += a.ByteSizeLong();
     compact_bytes += b.ByteSizeLong();
-    const auto decoded = all_decoder.apply(b.compact());
+    EXPECT_EQ(b.tick().awareness_size(), 0);
+    const auto [decoded, awareness] = all_decoder.apply(b);
+    ASSERT_EQ(static_cast<int>(awareness.size()), a.tick().awareness_size());
+    for (int i = 0; i < a.tick().awareness_size(); ++i) {
+      const pb::AwarenessChange& want = a.tick().awareness(i);
+      const pb::AwarenessChange& got = awareness[static_cast<std::size_t>(i)];
+      EXPECT_EQ(got.tick(), want.tick());
+      EXPECT_EQ(got.character_id(), want.character_id());
+      EXPECT_EQ(got.object_id(), want.object_id());
+      EXPECT_EQ(got.aware(), want.aware());
+      ++awareness_compared;
+    }
     ASSERT_EQ(static_cast<int>(decoded.size()), a.tick().frames_size());
     for (int i = 0; i < a.tick().frames_size(); ++i) {
       expectSameFrame(a.tick().frames(i), decoded[static_cast<std::size_t>(i)], a.tick().tick());
@@ -135,7 +146,7 @@ TEST_F(CompactWatchTest, DecodedCompactFramesAreTheFullFramesWithinTheQuantum) {
       saw_collision = saw_collision || a.tick().frames(i).collisions_size() > 0;
       ++frames_compared;
     }
-    const auto decoded_subset = subset_decoder.apply(c.compact());
+    const auto decoded_subset = subset_decoder.apply(c).frames;
     ASSERT_EQ(decoded_subset.size(), 2u);
     expectSameFrame(a.tick().frames(1), decoded_subset[0], a.tick().tick());
     expectSameFrame(a.tick().frames(2), decoded_subset[1], a.tick().tick());
@@ -143,8 +154,9 @@ TEST_F(CompactWatchTest, DecodedCompactFramesAreTheFullFramesWithinTheQuantum) {
     step("w", t, 1, false);
   }
   EXPECT_EQ(frames_compared, 6u * kTicks);
-  EXPECT_TRUE(saw_looking_at);  // R28's fields took part
-  EXPECT_TRUE(saw_collision);   // and the collision list
+  EXPECT_GT(awareness_compared, 6u);  // each character's first sweep at least
+  EXPECT_TRUE(saw_looking_at);        // R28's fields took part
+  EXPECT_TRUE(saw_collision);         // and the collision list
   // The compact stream is a fraction of the full one.
   EXPECT_LT(compact_bytes * 4, full_bytes) << compact_bytes << " vs " << full_bytes;
 }
@@ -165,11 +177,11 @@ TEST_F(CompactWatchTest, IdsAreNamedOnceAndARemovedCharacterIsGone) {
       EXPECT_FALSE(named.contains(key)) << "key " << key << " named twice";
       named[key] = id;
     }
-    EXPECT_EQ(decoder.apply(message.compact()).size(), 6u);
+    EXPECT_EQ(decoder.apply(message).frames.size(), 6u);
     step("w", t, 1, false);
   }
   ASSERT_TRUE(reader->Read(&message));  // the tick stepped last
-  decoder.apply(message.compact());
+  decoder.apply(message);
   std::uint32_t removed_key = 0;
   for (const auto& [key, id] : named) {
     if (id == "character-4") removed_key = key;
@@ -183,7 +195,7 @@ TEST_F(CompactWatchTest, IdsAreNamedOnceAndARemovedCharacterIsGone) {
   ASSERT_TRUE(reader->Read(&message));
   ASSERT_EQ(message.compact().gone_size(), 1);
   EXPECT_EQ(message.compact().gone(0), removed_key);
-  EXPECT_EQ(decoder.apply(message.compact()).size(), 5u);
+  EXPECT_EQ(decoder.apply(message).frames.size(), 5u);
   context->TryCancel();
 }
 
