@@ -17,8 +17,10 @@
 //    "target_name":T,"object":O,"bindings":{NAME:ID}}   (R33: StartAction with O bound to
 //    the target T and any others named in bindings, AdvanceAction, StopAction)
 // Bridge -> browser: "hello" (world, objects, characters, actions under way, action names),
-// "state" (the same, a few times a second), "tick" (frames, events, awareness), "reply" (to
-// a request), "status".
+// "state" (the same, a few times a second), "tick" (events, contacts, and with --encoding
+// compact, the default, the stream's `compact` changes for the browser to decode with
+// viewer/compact.js, or `resync`, the decoder state to restart from, and awareness; with
+// --encoding full, frames and awareness), "reply" (to a request), "status".
 
 import { createServer } from 'node:http';
 import { readFile, stat } from 'node:fs/promises';
@@ -27,8 +29,8 @@ import { fileURLToPath } from 'node:url';
 import { parseArgs } from 'node:util';
 import { WebSocketServer } from 'ws';
 
-import { fanOut } from './fanout.js';
-import { connect } from './gazecast.js';
+import { AWARENESS, SNAPSHOT, fanOut } from './fanout.js';
+import { CompactDecoder, connect } from './gazecast.js';
 
 const here = dirname(fileURLToPath(import.meta.url));
 
@@ -41,6 +43,7 @@ const { values: options } = parseArgs({
     viewer: { type: 'string', default: join(here, '..', 'viewer') },
     'rate-hz': { type: 'string', default: '30' },
     'state-hz': { type: 'string', default: '5' },
+    encoding: { type: 'string', default: 'compact' },
     requesters: {
       type: 'string',
       default: 'viewer,menu,scene,navigation,interest,moving,path,conversation:viewer-chat,viewer-act',
@@ -49,6 +52,10 @@ const { values: options } = parseArgs({
 });
 
 const rateHz = Number(options['rate-hz']);
+if (!['compact', 'full'].includes(options.encoding)) {
+  console.error('bridge: --encoding must be compact or full');
+  process.exit(2);
+}
 const stateHz = Number(options['state-hz']);
 if (!(rateHz > 0 && rateHz <= 1000) || !(stateHz > 0 && stateHz <= 60)) {
   console.error('bridge: --rate-hz must be in (0, 1000] and --state-hz in (0, 60]');
@@ -91,10 +98,27 @@ function watch() {
       }
       hello = { type: 'hello', server: options.server, ...state };
       broadcast(hello);
-      const stream = gazecast.watch({ world_id: world, requesters, rate_hz: rateHz });
+      const compact = options.encoding === 'compact';
+      const stream = gazecast.watch({
+        world_id: world,
+        requesters,
+        rate_hz: rateHz,
+        encoding: compact ? 'FRAME_ENCODING_COMPACT' : 'FRAME_ENCODING_FULL',
+      });
+      // A new stream names its keys afresh: every browser starts again from a resync.
+      const decoder = new CompactDecoder();
+      for (const ws of browsers) ws.needsResync = true;
       setStatus('watching');
       stream.on('data', (message) => {
-        fanOut(browsers, { type: 'tick', skipped: message.skipped_ticks, ...message.tick });
+        const tick = { type: 'tick', skipped: message.skipped_ticks, ...message.tick };
+        if (compact) {
+          // The browsers decode the changes; the bridge decodes them too, to hand its state
+          // to a browser that joins or falls behind.
+          tick.compact = message.compact;
+          tick[AWARENESS] = decoder.apply(message).awareness;
+          tick[SNAPSHOT] = () => decoder.snapshot();
+        }
+        fanOut(browsers, tick);
       });
       stream.on('error', (error) => {
         setStatus(`watch ended: ${error.details || error.message}`);
@@ -255,6 +279,7 @@ const http = createServer((request, response) => {
 });
 const sockets = new WebSocketServer({ server: http, path: '/ws' });
 sockets.on('connection', (ws) => {
+  ws.needsResync = true; // its first compact tick is the whole state
   browsers.add(ws);
   ws.send(JSON.stringify({ type: 'status', upstream }));
   if (hello) ws.send(JSON.stringify(hello));

@@ -6,6 +6,9 @@ import protoLoader from '@grpc/proto-loader';
 import { dirname, join } from 'node:path';
 import { fileURLToPath } from 'node:url';
 
+// FRAME_ENCODING_COMPACT streams: the decoder shared with the viewer.
+export { CompactDecoder, ENUMS } from '../viewer/compact.js';
+
 const protoRoot = join(dirname(fileURLToPath(import.meta.url)), '..', '..', 'proto');
 
 const definition = protoLoader.loadSync('gazecast/v1/service.proto', {

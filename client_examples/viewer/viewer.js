@@ -9,6 +9,7 @@ import * as THREE from 'three';
 import { actionUnderWay, parseTargets, renderActions } from './actions.js';
 import { drawChart, recordSample } from './chart.js';
 import { SOURCE_COLORS, short } from './common.js';
+import { CompactDecoder } from './compact.js';
 
 const DEG = Math.PI / 180;
 // The designer parameters of the paper's interface, with slider ranges inside the
@@ -574,6 +575,8 @@ $('act-advance').addEventListener('click', () => act('advance', actionUnderWay(s
 $('act-stop').addEventListener('click', () => act('stop', actionUnderWay(state) || $('act-action').value));
 state.select = selectCharacter;
 
+const decoder = new CompactDecoder();
+
 function onMessage(m) {
   const now = performance.now();
   if (m.type === 'status') {
@@ -588,11 +591,18 @@ function onMessage(m) {
   } else if (m.type === 'tick') {
     state.ticks += 1;
     state.lastTick = m;
-    for (const f of m.frames) {
+    // Compact ticks carry changes (or, after a gap, the bridge's whole decoder state).
+    let { frames = [], awareness = [] } = m;
+    if (m.resync) {
+      frames = decoder.restore(m.resync);
+    } else if (m.compact) {
+      ({ frames, awareness } = decoder.apply(m));
+    }
+    for (const f of frames) {
       state.frames[f.character_id] = f;
       recordSample(state, f, m.tick / (state.world?.tick_hz || 60));
     }
-    for (const a of m.awareness) {
+    for (const a of awareness) {
       const set = (state.awareness[a.character_id] ??= new Set());
       if (a.aware) set.add(a.object_id);
       else set.delete(a.object_id);

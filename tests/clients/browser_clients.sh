@@ -33,7 +33,8 @@ start_bridge() {
 
 start_server --world-token demo
 start_bridge demo
-(cd "$root/client_examples/node" && GAZECAST_BRIDGE_URL="ws://127.0.0.1:$BRIDGE_PORT/ws" node --test test/)
+(cd "$root/client_examples/node" && GAZECAST_BRIDGE_URL="ws://127.0.0.1:$BRIDGE_PORT/ws" \
+  GAZECAST_SERVER="127.0.0.1:$SERVER_PORT" GAZECAST_TOKEN=demo node --test test/)
 
 # The viewer, on a room where a character stands among objects (nothing moves, so what the
 # test aims at stays where it was when the test chose it).

@@ -55,6 +55,13 @@ expect "holder preempted" "$out" 'menu-gaze-[0-9]+: ended preempted'
 # conversation with a character the world does not have is refused, naming it.
 expect "traits set" "$out" '^traits: curiosity 0.20, shyness 1.00; p_look_around 0.32'
 expect "conversation refused" "$out" "^talk: NOT_FOUND.*nobody"
+# watch_compact: the start-up world's compact stream, decoded, is its full stream within
+# the quantum at every tick both delivered, in a fraction of the bytes.
+out=$(timeout 60 "$python" "$examples/watch_compact.py" --server "127.0.0.1:$SERVER_PORT" --token demo \
+  --seconds 4 --verify)
+echo "$out" | tail -3
+expect "compact frames decoded" "$out" '^t +[0-9.]+ s  [0-9]+ frames, [0-9.]+ B per character-frame; walker '
+expect "compact frames verified" "$out" '^verified [1-9][0-9]+ ticks: 0 differences'
 # A wrong token is told plainly.
 if err=$(timeout 20 "$python" "$examples/click_to_look.py" --server "127.0.0.1:$SERVER_PORT" --token wrong </dev/null 2>&1); then
   echo "FAILED: a wrong token was accepted" >&2; exit 1

@@ -3,16 +3,25 @@
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import WebSocket from 'ws';
+import { CompactDecoder } from '../../viewer/compact.js';
 
 const url = process.env.GAZECAST_BRIDGE_URL;
 
-// A socket whose messages can be awaited by predicate.
+// A socket whose messages can be awaited by predicate. Its ticks are decoded as the
+// viewer decodes them: compact changes, or after a gap the bridge's whole state.
 function open() {
   const ws = new WebSocket(url);
   const seen = [];
   const waiters = [];
+  const decoder = new CompactDecoder();
   ws.on('message', (data) => {
     const m = JSON.parse(data.toString());
+    if (m.type === 'tick' && m.resync) {
+      m.frames = decoder.restore(m.resync);
+      m.resynced = true;
+    } else if (m.type === 'tick' && m.compact) {
+      ({ frames: m.frames, awareness: m.awareness } = decoder.apply(m));
+    }
     seen.push(m);
     for (const w of [...waiters]) {
       if (w.match(m)) {
@@ -49,7 +58,11 @@ async function exercise(a, b) {
   assert.equal(hello.world.world_id, 'columns');
   assert.ok(hello.objects.some((o) => o.id === 'gold-sphere'));
   assert.ok(hello.characters.some((c) => c.character_id === 'walker'));
-  // Both browsers get ticks with every character's frame.
+  // Both browsers get ticks with every character's frame, the first one a resync (the
+  // bridge relays compact frames), then changes.
+  const first = await a.next((m) => m.type === 'tick', 'first tick');
+  assert.ok(first.resynced, 'a browser joining starts from the bridge\'s decoder state');
+  await a.next((m) => m.type === 'tick' && m.compact && m.frames.length > 0, 'compact tick');
   const tick = await a.next((m) => m.type === 'tick' && m.frames.length > 0, 'tick');
   assert.equal(tick.frames[0].character_id, 'walker');
   assert.ok(Number.isFinite(tick.frames[0].head.yaw_deg));
