@@ -76,6 +76,7 @@ if(GAZECAST_BUILD_SERVICE)
     service/shutdown_test.cpp
     service/tick_wire_test.cpp
     service/tls_test.cpp
+    service/watch_area_test.cpp
     service/watch_test.cpp
     service/worlds_test.cpp)
   target_link_libraries(gazecast_service_tests

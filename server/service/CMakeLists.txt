@@ -23,6 +23,7 @@ add_library(gazecast_service
   snapshot_stream.cpp
   tick_fanout.cpp
   tick_wire.cpp
+  watch_area.cpp
   watch_stream.cpp
   world_host.cpp
   world_registry.cpp)

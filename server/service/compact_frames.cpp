@@ -110,49 +110,93 @@ void StreamEncoder::name(const TickFrames& tick, std::int64_t key_plus_one,
   if (key_plus_one > 0) name(tick, static_cast<std::uint32_t>(key_plus_one - 1), out);
 }
 
+namespace {
+
+// The record of `now` against `before`: returns its mask and hands each value, in wire
+// order, to `value`, and each key the record refers to, to `uses`.
+template <typename Value, typename Uses>
+std::uint32_t diffRecord(const Quantised& now, const Quantised& before, Value value, Uses uses) {
+  std::uint32_t mask = 0;
+  for (int f = 0; f < kScalarFields; ++f) {
+    if (now.values[f] == before.values[f]) continue;
+    mask |= 1u << f;
+    value(now.values[f] - before.values[f]);
+    if (f >= kFocusKey && now.values[f] > 0) {  // the three key fields: key + 1
+      uses(static_cast<std::uint32_t>(now.values[f] - 1));
+    }
+  }
+  if (now.looked_at_by != before.looked_at_by) {
+    mask |= 1u << kLookedAtByBit;
+    value(static_cast<std::int64_t>(now.looked_at_by.size()));
+    for (const std::int64_t k : now.looked_at_by) {
+      uses(static_cast<std::uint32_t>(k));
+      value(k);
+    }
+  }
+  if (now.collisions != before.collisions) {
+    mask |= 1u << kCollisionsBit;
+    value(static_cast<std::int64_t>(now.collisions.size() / 2));
+    for (std::size_t i = 0; i < now.collisions.size(); i += 2) {
+      uses(static_cast<std::uint32_t>(now.collisions[i]));
+      value(now.collisions[i]);
+      value(now.collisions[i + 1]);
+    }
+  }
+  return mask;
+}
+
+std::size_t varintBytes(std::uint64_t v) {
+  std::size_t n = 1;
+  for (; v >= 0x80; v >>= 7) ++n;
+  return n;
+}
+
+std::size_t zigzagBytes(std::int64_t v) {
+  return varintBytes((static_cast<std::uint64_t>(v) << 1) ^ static_cast<std::uint64_t>(v >> 63));
+}
+
+// A map entry of `ids`: its tag and length, the key's and the value's tags, lengths, bytes.
+std::size_t idEntryBytes(std::uint32_t key, const std::string& id) {
+  return 4 + varintBytes(key) + varintBytes(id.size()) + id.size();
+}
+
+}  // namespace
+
 void StreamEncoder::record(const TickFrames& tick, std::uint32_t index, std::int64_t& last_key,
                            pb::CompactFrames* out) {
   const std::uint32_t key = tick.character_keys[index];
   const Quantised& now = tick.frames[index];
   Sent& sent = sent_[key];  // a character new to the stream starts from zeros
   sent.epoch = epoch_;
-  Quantised& before = sent.frame;
-
-  std::uint32_t mask = 0;
-  for (int f = 0; f < kScalarFields; ++f) {
-    if (now.values[f] != before.values[f]) mask |= 1u << f;
-  }
-  if (now.looked_at_by != before.looked_at_by) mask |= 1u << kLookedAtByBit;
-  if (now.collisions != before.collisions) mask |= 1u << kCollisionsBit;
-
   name(tick, key, out);
   auto& records = *out->mutable_records();
   records.Add(static_cast<std::int64_t>(key) - last_key);
-  out->add_masks(static_cast<std::uint32_t>(mask));
   last_key = key;
-  for (int f = 0; f < kScalarFields; ++f) {
-    if ((mask >> f & 1) == 0) continue;
-    records.Add(now.values[f] - before.values[f]);
-    if (f >= kFocusKey) name(tick, now.values[f], out);  // the three key fields
-    before.values[f] = now.values[f];
-  }
-  if (mask >> kLookedAtByBit & 1) {
-    records.Add(static_cast<std::int64_t>(now.looked_at_by.size()));
-    for (const std::int64_t k : now.looked_at_by) {
-      name(tick, static_cast<std::uint32_t>(k), out);
-      records.Add(k);
-    }
-    before.looked_at_by = now.looked_at_by;
-  }
-  if (mask >> kCollisionsBit & 1) {
-    records.Add(static_cast<std::int64_t>(now.collisions.size() / 2));
-    for (std::size_t i = 0; i < now.collisions.size(); i += 2) {
-      name(tick, static_cast<std::uint32_t>(now.collisions[i]), out);
-      records.Add(now.collisions[i]);
-      records.Add(now.collisions[i + 1]);
-    }
-    before.collisions = now.collisions;
-  }
+  const std::uint32_t mask = diffRecord(
+      now, sent.frame, [&](std::int64_t v) { records.Add(v); },
+      [&](std::uint32_t k) { name(tick, k, out); });
+  out->add_masks(mask);
+  Quantised& before = sent.frame;
+  before.values = now.values;
+  if (mask >> kLookedAtByBit & 1) before.looked_at_by = now.looked_at_by;
+  if (mask >> kCollisionsBit & 1) before.collisions = now.collisions;
+}
+
+std::size_t StreamEncoder::recordBytes(const TickFrames& tick, std::uint32_t index) const {
+  static const Quantised kNeverSent;
+  const std::uint32_t key = tick.character_keys[index];
+  const auto it = sent_.find(key);
+  const Quantised& before = it == sent_.end() ? kNeverSent : it->second.frame;
+  const auto unnamed = [&](std::uint32_t k) { return k >= named_.size() || !named_[k]; };
+  // The key's step from the record before it is at most the largest key of the tick.
+  std::size_t bytes = zigzagBytes(tick.names.empty() ? 0 : tick.names.back().first + 1);
+  if (unnamed(key)) bytes += idEntryBytes(key, tick.nameOf(key));
+  const std::uint32_t mask = diffRecord(
+      tick.frames[index], before, [&](std::int64_t v) { bytes += zigzagBytes(v); },
+      [&](std::uint32_t k) {
+        if (unnamed(k)) bytes += idEntryBytes(k, tick.nameOf(k));
+      });
+  return bytes + varintBytes(mask);
 }
 
 void StreamEncoder::encode(const TickFrames& tick, std::span<const std::uint32_t> indices,

@@ -93,6 +93,9 @@ class StreamEncoder {
   /// are neither here nor in `kept` (still watched, held back this time).
   void encode(const TickFrames& tick, std::span<const std::uint32_t> indices,
               std::span<const std::uint32_t> kept, pb::CompactFrames* out);
+  /// An upper bound of what frame `index`'s record would add to the next message (a byte
+  /// budget's estimate; nothing changes).
+  std::size_t recordBytes(const TickFrames& tick, std::uint32_t index) const;
   /// Every frame of the tick, none held back.
   void encodeAll(const TickFrames& tick, pb::CompactFrames* out);
   /// Queues the tick's awareness change `i` in `out` (the next message), with the tick it

@@ -71,6 +71,7 @@ GazecastService::GazecastService(boost::asio::io_context& io, ServiceOptions opt
   serve(&GazecastService::handleAdvanceAction);
   serve(&GazecastService::handleStopAction);
   serve(&GazecastService::handleStep);
+  serve(&GazecastService::handleUpdateWatch);
   MarkMethodRawCallback(
       methodIndex(pb::StreamSnapshotsRequest::descriptor()),
       new grpc::internal::CallbackClientStreamingHandler<grpc::ByteBuffer, grpc::ByteBuffer>(
@@ -541,9 +542,51 @@ grpc::ServerWriteReactor<grpc::ByteBuffer>* GazecastService::handleWatch(
     return new RefusedWatch(invalid("encoding " + std::to_string(request.encoding()) +
                                     " is not a FrameEncoding (FULL, COMPACT)"));
   }
+  std::optional<AreaOfInterest> area;
+  if (request.has_area()) {
+    auto checked = areaOf(request.area(), "area");
+    if (auto* status = std::get_if<Status>(&checked)) return new RefusedWatch(*status);
+    area = std::get<AreaOfInterest>(std::move(checked));
+  }
+  if (Status budget = checkBudget(request.max_bytes_per_s(), "max_bytes_per_s"); !budget.ok()) {
+    return new RefusedWatch(budget);
+  }
   const auto& world = std::get<HostedWorld>(found);
-  return WatchStream::start(world.host, world.fanout, request, options_.max_event_backlog,
-                            registry_.openCalls());
+  return WatchStream::start(world.host, world.fanout, request, std::move(area),
+                            options_.max_event_backlog, registry_.openCalls());
+}
+
+void GazecastService::handleUpdateWatch(
+    Call<pb::UpdateWatchRequest, pb::UpdateWatchResponse>& call) {
+  const pb::UpdateWatchRequest& request = call.request;
+  std::optional<AreaOfInterest> area;
+  if (request.has_area()) {
+    auto checked = areaOf(request.area(), "area");
+    if (auto* status = std::get_if<Status>(&checked)) return call.finish(*status);
+    area = std::get<AreaOfInterest>(std::move(checked));
+  }
+  std::optional<double> budget;
+  if (request.has_max_bytes_per_s()) {
+    if (Status checked = checkBudget(request.max_bytes_per_s(), "max_bytes_per_s"); !checked.ok()) {
+      return call.finish(checked);
+    }
+    budget = request.max_bytes_per_s();
+  }
+  onWorld(call, request.world_id(), [&call, area, budget](const HostedWorld& world) {
+    const std::string& id = call.request.watch_id();
+    WatchSink* watch = world.fanout->findWatcher(id);
+    if (watch == nullptr) {
+      return Status(StatusCode::NOT_FOUND,
+                    "watch_id: no watch '" + id + "' on world '" + world.host->id() + "'");
+    }
+    if (area && !area->character.empty() &&
+        world.host->world().findBody(area->character) == nullptr) {
+      return Status(StatusCode::NOT_FOUND, "area.character_id: character '" + area->character +
+                                               "' is not in world '" + world.host->id() + "'");
+    }
+    watch->update(area, budget);
+    return Status::OK;
+  });
 }
 
 }  // namespace gazecast::service

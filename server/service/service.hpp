@@ -81,6 +81,7 @@ class GazecastService final : public pb::Gazecast::Service {
   void handleAdvanceAction(Call<pb::AdvanceActionRequest, pb::AdvanceActionResponse>& call);
   void handleStopAction(Call<pb::StopActionRequest, pb::StopActionResponse>& call);
   void handleStep(Call<pb::StepRequest, pb::StepResponse>& call);
+  void handleUpdateWatch(Call<pb::UpdateWatchRequest, pb::UpdateWatchResponse>& call);
   // The streaming ones, whose reactors parse each message they read.
   grpc::ServerReadReactor<grpc::ByteBuffer>* handleStreamSnapshots(
       grpc::CallbackServerContext* context, grpc::ByteBuffer* reply);

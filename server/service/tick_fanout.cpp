@@ -16,12 +16,14 @@ void TickFanout::onTick(const StepResult& result) {
   // Every distinct watched set is serialised here, once, so the tick is final when shared
   // (encodeTick skips the sets it has already; no set is copied).
   watched_sets_.clear();
-  bool any_compact = false;
+  TickNeeds needs;
   for (const auto& w : watchers_) {
     watched_sets_.push_back(&w->characters());
-    any_compact = any_compact || w->compact();
+    const TickNeeds own = needsOf(*w);
+    if (own.keys != nullptr) needs.keys = own.keys;
+    needs.frame_entries = needs.frame_entries || own.frame_entries;
   }
-  last_tick_ = encodeTick(result, watched_sets_, any_compact ? &keys_ : nullptr);
+  last_tick_ = encodeTick(result, watched_sets_, needs);
   for (const auto& watcher : watchers_) watcher->deliver(last_tick_);
 }
 
@@ -50,7 +52,7 @@ grpc::Status TickFanout::addWatcher(const std::shared_ptr<WatchSink>& sink) {
   if (last_tick_) {
     // A late joiner starts from the current state.
     last_tick_ = withFrames(last_tick_, sink->characters());
-    if (sink->compact()) last_tick_ = withQuantised(last_tick_, keys_);
+    last_tick_ = withNeeds(last_tick_, needsOf(*sink));
     sink->deliver(last_tick_);
   }
   return grpc::Status::OK;
@@ -60,6 +62,14 @@ void TickFanout::removeWatcher(const WatchSink* sink) {
   assertOnStrand(strand_);
   metrics_->watchers -= static_cast<std::int64_t>(
       std::erase_if(watchers_, [&](const auto& w) { return w.get() == sink; }));
+}
+
+WatchSink* TickFanout::findWatcher(const std::string& watch_id) const {
+  assertOnStrand(strand_);
+  for (const auto& w : watchers_) {
+    if (w->watchId() == watch_id) return w.get();
+  }
+  return nullptr;
 }
 
 std::size_t TickFanout::watcherCount() const {

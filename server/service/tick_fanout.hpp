@@ -4,6 +4,7 @@
 // to every watcher; when the world ends, it sends the closing events and ends every watcher.
 
 #include "tick_wire.hpp"
+#include "watch_area.hpp"
 #include "world_host.hpp"
 
 #include <grpcpp/support/status.h>
@@ -22,6 +23,13 @@ class WatchSink {
   virtual const CharacterSet& characters() const = 0;
   /// Whether it sends compact frames (which need each tick's frames quantised).
   virtual bool compact() const = 0;
+  /// Whether it chooses frames by area or budget (which needs keys, positions, and for
+  /// full frames each frame's bytes).
+  virtual bool selective() const = 0;
+  /// Names it to UpdateWatch.
+  virtual const std::string& watchId() const = 0;
+  /// UpdateWatch: the new area (none: every watched character) and, when given, budget.
+  virtual void update(std::optional<AreaOfInterest> area, std::optional<double> budget) = 0;
   virtual void deliver(const TickPtr& tick) = 0;
   /// The world is going away (deleted, shutdown): send what is queued, then this status.
   virtual void end(grpc::Status status) = 0;
@@ -39,6 +47,8 @@ class TickFanout final : public TickListener {
   /// why not (UNAVAILABLE once closed, RESOURCE_EXHAUSTED at the watcher limit).
   grpc::Status addWatcher(const std::shared_ptr<WatchSink>& sink);
   void removeWatcher(const WatchSink* sink);
+  /// The watcher of that watch id, or null.
+  WatchSink* findWatcher(const std::string& watch_id) const;
   std::size_t watcherCount() const;
 
  private:
@@ -51,6 +61,12 @@ class TickFanout final : public TickListener {
   std::vector<std::shared_ptr<WatchSink>> watchers_;
   std::vector<const CharacterSet*> watched_sets_;  // scratch of onTick, kept for its capacity
   compact::Keys keys_;                             // the compact streams' keys for ids
+  /// What the ticks must hold for `sink`: keys for compact or choosing streams, each
+  /// frame's bytes for full ones that choose.
+  TickNeeds needsOf(const WatchSink& sink) {
+    return {sink.compact() || sink.selective() ? &keys_ : nullptr,
+            !sink.compact() && sink.selective()};
+  }
 };
 
 }  // namespace gazecast::service

@@ -52,6 +52,8 @@ TickData::TickData(const TickData& other)
       frames(google::protobuf::Arena::CreateMessage<pb::WorldTick>(arena.get())),
       frames_by_set(other.frames_by_set),
       quantised(other.quantised),
+      frame_entries(other.frame_entries),
+      positions(other.positions),
       events(other.events),
       awareness(other.awareness),
       contacts(other.contacts),
@@ -64,14 +66,14 @@ TickData::TickData(const TickData& other)
 namespace {
 
 // Each message as a WorldTick entry of field `field`: tag, length, bytes.
-template <typename Message>
-WireItems entriesOf(const std::vector<Message>& messages, int field) {
+template <typename Messages>
+WireItems entriesOf(const Messages& messages, int field) {
   WireItems items;
   items.ends.reserve(messages.size());
   {
     google::protobuf::io::StringOutputStream stream(&items.wire);
     google::protobuf::io::CodedOutputStream out(&stream);
-    for (const Message& m : messages) {
+    for (const auto& m : messages) {
       (void)m.ByteSizeLong();  // WriteMessage writes the cached size
       WireFormatLite::WriteMessage(field, m, &out);
       items.ends.push_back(static_cast<std::uint32_t>(out.ByteCount()));
@@ -94,12 +96,16 @@ TickData::Frames TickData::framesOf(const CharacterSet& characters) const {
 }
 
 TickPtr encodeTick(const StepResult& result, const std::vector<const CharacterSet*>& sets,
-                   compact::Keys* keys) {
+                   TickNeeds needs) {
   auto data = std::make_shared<TickData>();
   data->tick = result.tick;
   data->t_s = result.t;
   data->frames->mutable_frames()->Reserve(static_cast<int>(result.frames.size()));
-  for (const Frame& frame : result.frames) convert::toProto(frame, data->frames->add_frames());
+  data->positions.reserve(result.frames.size());
+  for (const Frame& frame : result.frames) {
+    convert::toProto(frame, data->frames->add_frames());
+    data->positions.push_back(frame.body_position);
+  }
   data->frames_by_set.emplace(CharacterSet{}, serialise(*data->frames, {}));
   for (const CharacterSet* set : sets) {
     if (!data->frames_by_set.contains(*set))
@@ -118,9 +124,12 @@ TickPtr encodeTick(const StepResult& result, const std::vector<const CharacterSe
     convert::toProto(result.contacts[i], &data->contacts[i]);
   }
   data->serialiseEntries();
-  if (keys != nullptr) {
+  if (needs.keys != nullptr) {
     data->quantised = std::make_shared<const compact::TickFrames>(
-        compact::quantise(*data->frames, data->awareness, *keys));
+        compact::quantise(*data->frames, data->awareness, *needs.keys));
+  }
+  if (needs.frame_entries) {
+    data->frame_entries = entriesOf(data->frames->frames(), pb::WorldTick::kFramesFieldNumber);
   }
   return data;
 }
@@ -132,11 +141,19 @@ TickPtr withFrames(const TickPtr& tick, const CharacterSet& characters) {
   return copy;
 }
 
-TickPtr withQuantised(const TickPtr& tick, compact::Keys& keys) {
-  if (tick->quantised) return tick;
+TickPtr withNeeds(const TickPtr& tick, TickNeeds needs) {
+  const bool quantise = needs.keys != nullptr && !tick->quantised;
+  const bool entries =
+      needs.frame_entries && tick->frame_entries.size() == 0 && tick->frames->frames_size() > 0;
+  if (!quantise && !entries) return tick;
   auto copy = std::make_shared<TickData>(*tick);
-  copy->quantised = std::make_shared<const compact::TickFrames>(
-      compact::quantise(*copy->frames, copy->awareness, keys));
+  if (quantise) {
+    copy->quantised = std::make_shared<const compact::TickFrames>(
+        compact::quantise(*copy->frames, copy->awareness, *needs.keys));
+  }
+  if (entries) {
+    copy->frame_entries = entriesOf(copy->frames->frames(), pb::WorldTick::kFramesFieldNumber);
+  }
   return copy;
 }
 
@@ -173,7 +190,8 @@ void toProto(const StepResult& result, pb::WorldTick* out) {
 
 grpc::ByteBuffer watchMessage(const TickData& tick, const TickData::Frames& frames,
                               const WireBatch& batch, std::uint32_t skipped_ticks,
-                              bool initial_state, pb::CompactFrames* compact) {
+                              bool initial_state, pb::CompactFrames* compact,
+                              const std::string& watch_id) {
   // The rest of the WorldTick in field order: tick, t_s, then the entries.
   pb::WorldTick clock;
   clock.set_tick(tick.tick);
@@ -184,6 +202,7 @@ grpc::ByteBuffer watchMessage(const TickData& tick, const TickData::Frames& fram
   trailer.set_skipped_ticks(skipped_ticks);
   trailer.set_initial_state(initial_state);
   if (compact != nullptr) trailer.mutable_compact()->Swap(compact);  // emptied: sent once
+  trailer.set_watch_id(watch_id);
 
   // The `tick` field's tag and length, then its two parts: shared frames, then the rest.
   std::string head(2 * 5, '\0');  // two varint32s, 5 bytes at most each

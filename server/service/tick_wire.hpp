@@ -30,6 +30,7 @@ struct WireItems {
   std::string wire;
   std::vector<std::uint32_t> ends;  // entry i is wire[i ? ends[i - 1] : 0, ends[i])
   std::size_t size() const { return ends.size(); }
+  std::size_t sizeOf(std::size_t i) const { return ends[i] - (i == 0 ? 0 : ends[i - 1]); }
   void appendTo(std::string& out, std::size_t i) const {
     const std::uint32_t begin = i == 0 ? 0 : ends[i - 1];
     out.append(wire, begin, ends[i] - begin);
@@ -70,8 +71,14 @@ struct TickData {
     std::size_t count = 0;
   };
   std::map<CharacterSet, Frames> frames_by_set;
-  /// The frames quantised for compact streams (null while no compact stream watches).
+  /// The frames quantised for compact streams and areas of interest (null while none
+  /// watches).
   std::shared_ptr<const compact::TickFrames> quantised;
+  /// Each frame as a WorldTick `frames` entry, for full streams that choose frames by area
+  /// or budget (empty while none watches).
+  WireItems frame_entries;
+  /// Where each frame's character stands (Frame::body_position), in frame order.
+  std::vector<Vec3> positions;
   std::vector<pb::RequestEvent> events;
   std::vector<pb::AwarenessChange> awareness;
   std::vector<pb::ContactChange> contacts;  // R28
@@ -85,14 +92,20 @@ struct TickData {
 };
 using TickPtr = std::shared_ptr<const TickData>;
 
+/// What the watchers of a tick need besides their sets' frames.
+struct TickNeeds {
+  compact::Keys* keys = nullptr;  ///< quantise with these (compact or choosing streams)
+  bool frame_entries = false;     ///< full streams choosing frames by area or budget
+};
+
 /// One tick, with the frames of every set in `sets` serialised (each distinct set once),
-/// and quantised with `keys` unless that is null (no compact stream watches).
+/// and what `needs` asks for.
 TickPtr encodeTick(const StepResult& result, const std::vector<const CharacterSet*>& sets,
-                   compact::Keys* keys = nullptr);
+                   TickNeeds needs = {});
 /// `tick` with the frames of `characters` serialised too (a watcher joining with a new set).
 TickPtr withFrames(const TickPtr& tick, const CharacterSet& characters);
-/// `tick` with its frames quantised (a compact watcher joining).
-TickPtr withQuantised(const TickPtr& tick, compact::Keys& keys);
+/// `tick` with what `needs` asks for too (a watcher joining).
+TickPtr withNeeds(const TickPtr& tick, TickNeeds needs);
 /// The last message of a closing world: the last tick's frames (if any) with the events and
 /// awareness changes World::end returned, at its tick (quantised with `keys` when the last
 /// tick was).
@@ -102,10 +115,12 @@ TickPtr closingTick(const TickPtr& last, const StepResult& end, compact::Keys& k
 void toProto(const StepResult& result, pb::WorldTick* out);
 
 /// WatchResponse { tick = WorldTick { frames, tick, t_s, awareness, events, contacts },
-/// skipped_ticks, initial_state, compact }, with `frames` the shared bytes (none for a
-/// compact stream, whose frames are `compact`) and the rest of the tick from `batch`.
+/// skipped_ticks, initial_state, compact, watch_id }, with `frames` the shared bytes (none
+/// for a compact stream, whose frames are `compact`, emptied) and the rest of the tick from
+/// `batch`.
 grpc::ByteBuffer watchMessage(const TickData& tick, const TickData::Frames& frames,
                               const WireBatch& batch, std::uint32_t skipped_ticks,
-                              bool initial_state, pb::CompactFrames* compact = nullptr);
+                              bool initial_state, pb::CompactFrames* compact = nullptr,
+                              const std::string& watch_id = "");
 
 }  // namespace gazecast::service

@@ -1,17 +1,30 @@
 #include "watch_stream.hpp"
 
+#include "auth.hpp"
 #include "log.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace gazecast::service {
 
+namespace {
+
+std::int64_t ticksPerMessage(double tick_hz, double rate_hz) {
+  if (rate_hz <= 0.0) return 1;
+  return std::max<std::int64_t>(1, static_cast<std::int64_t>(std::ceil(tick_hz / rate_hz - 1e-9)));
+}
+
+}  // namespace
+
 WatchStream* WatchStream::start(std::shared_ptr<WorldHost> host, std::shared_ptr<TickFanout> fanout,
-                                const pb::WatchRequest& request, std::size_t max_backlog,
-                                OpenCalls& open_calls) {
-  auto stream = std::make_shared<WatchStream>(host, fanout, request, max_backlog, open_calls);
+                                const pb::WatchRequest& request, std::optional<AreaOfInterest> area,
+                                std::size_t max_backlog, OpenCalls& open_calls) {
+  auto stream = std::make_shared<WatchStream>(host, fanout, request, std::move(area), max_backlog,
+                                              open_calls);
   stream->self_ = stream;
-  host->post([host, fanout, stream] {
+  const std::string centre = request.area().character_id();
+  host->post([host, fanout, stream, centre] {
     if (host->closed()) {
       stream->end({grpc::StatusCode::UNAVAILABLE, "world '" + host->id() + "' is closed"});
       return;
@@ -23,6 +36,11 @@ WatchStream* WatchStream::start(std::shared_ptr<WorldHost> host, std::shared_ptr
         return;
       }
     }
+    if (!centre.empty() && host->world().findBody(centre) == nullptr) {
+      stream->end({grpc::StatusCode::NOT_FOUND, "area.character_id: character '" + centre +
+                                                    "' is not in world '" + host->id() + "'"});
+      return;
+    }
     if (grpc::Status refused = fanout->addWatcher(stream); !refused.ok()) {
       stream->end(refused);
     }
@@ -31,20 +49,28 @@ WatchStream* WatchStream::start(std::shared_ptr<WorldHost> host, std::shared_ptr
 }
 
 WatchStream::WatchStream(std::shared_ptr<WorldHost> host, std::shared_ptr<TickFanout> fanout,
-                         const pb::WatchRequest& request, std::size_t max_backlog,
-                         OpenCalls& open_calls)
+                         const pb::WatchRequest& request, std::optional<AreaOfInterest> area,
+                         std::size_t max_backlog, OpenCalls& open_calls)
     : open_call_(open_calls),
       host_(std::move(host)),
       fanout_(std::move(fanout)),
       characters_(request.character_ids().begin(), request.character_ids().end()),
       compact_(request.encoding() == pb::FRAME_ENCODING_COMPACT),
+      watch_id_(newToken()),
+      selective_(area.has_value() || request.max_bytes_per_s() > 0.0),
       requesters_(request.requesters().begin(), request.requesters().end()),
-      max_backlog_(max_backlog) {
-  if (request.rate_hz() > 0.0) {
-    ticks_per_message_ = std::max<std::int64_t>(
-        1,
-        static_cast<std::int64_t>(std::ceil(host_->worldDef().tick_hz / request.rate_hz() - 1e-9)));
-  }
+      max_backlog_(max_backlog),
+      ticks_per_message_(ticksPerMessage(host_->worldDef().tick_hz, request.rate_hz())),
+      selector_(ticks_per_message_, host_->worldDef().tick_hz) {
+  selector_.setArea(std::move(area));
+  selector_.setBudget(request.max_bytes_per_s());
+}
+
+void WatchStream::update(std::optional<AreaOfInterest> area, std::optional<double> budget) {
+  MutexLock lock(mutex_);
+  selector_.setArea(std::move(area));
+  if (budget) selector_.setBudget(*budget);
+  selective_ = selector_.selective();
 }
 
 void WatchStream::perform(const Action& action) {
@@ -70,12 +96,13 @@ void WatchStream::deliver(const TickPtr& tick) {
     }
     if (compact_) {
       queueCompactAwarenessLocked(*tick);
-    } else if (characters_.empty()) {  // every character's: the tick's bytes as they are
+    } else if (characters_.empty() && !selector_.hasArea()) {
+      // Every character's: the tick's bytes as they are.
       pending_.awareness += tick->awareness_wire.wire;
       pending_.count += tick->awareness.size();
     } else {
       for (std::size_t i = 0; i < tick->awareness.size(); ++i) {
-        if (!watches(tick->awareness[i].character_id())) continue;
+        if (!watchesAwarenessLocked(*tick, i)) continue;
         tick->awareness_wire.appendTo(pending_.awareness, i);
         ++pending_.count;
       }
@@ -166,14 +193,46 @@ WatchStream::Action WatchStream::nextLocked() {
   const bool flush_for_end = end_status_ && (fresh || pending_.count > 0);
   if (!due && !flush_for_end) return end_status_ ? finishLocked(*end_status_) : Action{};
 
+  // By area or budget (once the tick has what that needs: a watch updated to choose
+  // starts with the next tick).
+  const bool choosing =
+      selective_ && latest_->quantised &&
+      (compact_ || latest_->frame_entries.size() == latest_->quantised->frames.size());
+  const bool with_frames = !choosing || chooseLocked();
+  if (!with_frames && !end_status_) return {};  // the budget says wait
+
   static const TickData::Frames kNoFrames{std::make_shared<const std::string>(), 0};
-  const TickData::Frames frames = compact_ ? kNoFrames : latest_->framesOf(characters_);
-  const std::size_t frame_count = compact_ ? encodeCompactLocked() : frames.count;
+  TickData::Frames frames = kNoFrames;
+  std::size_t frame_count = 0;
+  if (compact_) {
+    compact::StreamEncoder::agesAt(latest_->tick, &compact_frames_);
+    if (with_frames) frame_count = encodeCompactLocked(choosing);
+  } else if (choosing && with_frames) {
+    auto chosen = std::make_shared<std::string>();
+    for (const std::uint32_t i : choice_.send) latest_->frame_entries.appendTo(*chosen, i);
+    frames = {std::move(chosen), choice_.send.size()};
+    frame_count = choice_.send.size();
+  } else if (!choosing) {
+    frames = latest_->framesOf(characters_);
+    frame_count = frames.count;
+  }
   const auto skipped = last_sent_tick_ < 0 ? 0
                                            : static_cast<std::uint32_t>(std::max<std::int64_t>(
                                                  0, latest_->tick - last_sent_tick_ - 1));
-  buffer_ = watchMessage(*latest_, frames, pending_, skipped, last_sent_tick_ < 0,
-                         compact_ ? &compact_frames_ : nullptr);
+  const bool first = last_sent_tick_ < 0;
+  buffer_ = watchMessage(*latest_, frames, pending_, skipped, first,
+                         compact_ ? &compact_frames_ : nullptr, first ? watch_id_ : "");
+  if (choosing) {
+    if (!with_frames) choice_ = {};
+    selector_.sent(*latest_, choice_, buffer_.Length());
+    area_members_.clear();
+    for (const auto* list : {&choice_.send, &choice_.kept}) {
+      for (const std::uint32_t i : *list) {
+        area_members_.push_back(latest_->quantised->character_keys[i]);
+      }
+    }
+    std::sort(area_members_.begin(), area_members_.end());
+  }
   pending_.clear();
   host_->metrics().frames_sent += frame_count;
   host_->metrics().frames_skipped += skipped;
@@ -185,30 +244,61 @@ WatchStream::Action WatchStream::nextLocked() {
 void WatchStream::queueCompactAwarenessLocked(const TickData& tick) {
   if (!tick.quantised) return;  // a world closing before its first tick has none
   for (std::size_t i = 0; i < tick.awareness.size(); ++i) {
-    if (!watches(tick.awareness[i].character_id())) continue;
+    if (!watchesAwarenessLocked(tick, i)) continue;
     encoder_.queueAwareness(*tick.quantised, i, &compact_frames_);
     ++pending_.count;
   }
 }
 
-// compact_frames_ holds the ids and awareness changes queued since the last message; the
-// records join them.
-std::size_t WatchStream::encodeCompactLocked() {
-  compact::StreamEncoder::agesAt(latest_->tick, &compact_frames_);
-  if (!latest_->quantised) return 0;
-  const compact::TickFrames& tick = *latest_->quantised;
-  if (characters_.empty()) {
-    encoder_.encodeAll(tick, &compact_frames_);
-    return tick.frames.size();
-  }
+bool WatchStream::watchesAwarenessLocked(const TickData& tick, std::size_t i) const {
+  if (!watches(tick.awareness[i].character_id())) return false;
+  // With an area, the characters in it at the last message (those sent or held back).
+  return !selector_.hasArea() ||
+         (tick.quantised && std::binary_search(area_members_.begin(), area_members_.end(),
+                                               tick.quantised->awareness[i].character));
+}
+
+const std::vector<std::uint32_t>* WatchStream::watchedLocked() {
+  if (characters_.empty()) return nullptr;
   indices_.clear();
   const auto& frames = latest_->frames->frames();
   for (int i = 0; i < frames.size(); ++i) {
     if (characters_.contains(frames[i].character_id()))
       indices_.push_back(static_cast<std::uint32_t>(i));
   }
-  encoder_.encode(tick, indices_, {}, &compact_frames_);
-  return indices_.size();
+  return &indices_;
+}
+
+bool WatchStream::chooseLocked() {
+  // What the message holds besides frames: its framing (at most this much), the queued
+  // entries, and a compact stream's queued ids and awareness changes.
+  constexpr std::size_t kFramingBytes = 96;
+  const std::size_t fixed = kFramingBytes + pending_.awareness.size() + pending_.events.size() +
+                            pending_.contacts.size() +
+                            (compact_ ? compact_frames_.ByteSizeLong() : 0);
+  const TickData& tick = *latest_;
+  const auto cost = [&](std::uint32_t i) -> std::size_t {
+    return compact_ ? encoder_.recordBytes(*tick.quantised, i) : tick.frame_entries.sizeOf(i);
+  };
+  return selector_.choose(tick, watchedLocked(), cost, fixed, pending_.count > 0, choice_);
+}
+
+// compact_frames_ holds the ids and awareness changes queued since the last message; the
+// records join them: the chosen ones, or every watched character's.
+std::size_t WatchStream::encodeCompactLocked(bool chosen) {
+  if (!latest_->quantised) return 0;
+  const compact::TickFrames& tick = *latest_->quantised;
+  if (chosen) {
+    encoder_.encode(tick, choice_.send, choice_.kept, &compact_frames_);
+    return choice_.send.size();
+  }
+  const std::vector<std::uint32_t>* watched = watchedLocked();
+  if (watched == nullptr) {
+    encoder_.encodeAll(tick, &compact_frames_);
+    return tick.frames.size();
+  }
+  encoder_.encode(tick, *watched, {}, &compact_frames_);
+  return watched->size();
 }
 
 }  // namespace gazecast::service

@@ -11,6 +11,7 @@
 
 #include <grpcpp/support/server_callback.h>
 
+#include <atomic>
 #include <memory>
 #include <optional>
 #include <unordered_set>
@@ -24,12 +25,17 @@ class WatchStream final : public grpc::ServerWriteReactor<grpc::ByteBuffer>,
  public:
   /// Makes the stream and registers it with the world's fan-out; it owns itself until
   /// OnDone, like every reactor of the service.
+  /// `area` is the request's, checked.
   static WatchStream* start(std::shared_ptr<WorldHost> host, std::shared_ptr<TickFanout> fanout,
-                            const pb::WatchRequest& request, std::size_t max_backlog,
-                            OpenCalls& open_calls);
+                            const pb::WatchRequest& request, std::optional<AreaOfInterest> area,
+                            std::size_t max_backlog, OpenCalls& open_calls);
 
   const CharacterSet& characters() const override { return characters_; }
   bool compact() const override { return compact_; }
+  bool selective() const override { return selective_; }
+  const std::string& watchId() const override { return watch_id_; }
+  void update(std::optional<AreaOfInterest> area, std::optional<double> budget) override
+      GAZECAST_EXCLUDES(mutex_);
   void deliver(const TickPtr& tick) override GAZECAST_EXCLUDES(mutex_);
   void end(grpc::Status status) override GAZECAST_EXCLUDES(mutex_);
 
@@ -38,7 +44,8 @@ class WatchStream final : public grpc::ServerWriteReactor<grpc::ByteBuffer>,
   void OnDone() override;
 
   WatchStream(std::shared_ptr<WorldHost> host, std::shared_ptr<TickFanout> fanout,
-              const pb::WatchRequest& request, std::size_t max_backlog, OpenCalls& open_calls);
+              const pb::WatchRequest& request, std::optional<AreaOfInterest> area,
+              std::size_t max_backlog, OpenCalls& open_calls);
 
  private:
   // What to ask of gRPC once the mutex is released.
@@ -52,19 +59,28 @@ class WatchStream final : public grpc::ServerWriteReactor<grpc::ByteBuffer>,
   }
   Action finishLocked(grpc::Status status) GAZECAST_REQUIRES(mutex_);
   Action nextLocked() GAZECAST_REQUIRES(mutex_);
-  /// The latest tick's compact frames of the watched characters into compact_frames_;
-  /// returns how many.
-  std::size_t encodeCompactLocked() GAZECAST_REQUIRES(mutex_);
+  /// The latest tick's compact frames into compact_frames_ (those of choice_ when
+  /// `chosen`, else every watched character's); returns how many.
+  std::size_t encodeCompactLocked(bool chosen) GAZECAST_REQUIRES(mutex_);
+  /// The watched characters' frame indices in the latest tick into indices_ (all: null).
+  const std::vector<std::uint32_t>* watchedLocked() GAZECAST_REQUIRES(mutex_);
+  /// By area and budget: the frames of the next message into choice_; false: wait.
+  bool chooseLocked() GAZECAST_REQUIRES(mutex_);
   void queueCompactAwarenessLocked(const TickData& tick) GAZECAST_REQUIRES(mutex_);
+  /// Whether the tick's awareness change `i` is this watcher's: of a watched character,
+  /// in the area when there is one.
+  bool watchesAwarenessLocked(const TickData& tick, std::size_t i) const GAZECAST_REQUIRES(mutex_);
 
   OpenCalls::Scope open_call_;
   const std::shared_ptr<WorldHost> host_;
   const std::shared_ptr<TickFanout> fanout_;
   const CharacterSet characters_;
   const bool compact_;
+  const std::string watch_id_;
+  std::atomic<bool> selective_;  // read by the fan-out on the strand, set under mutex_
   const std::unordered_set<std::string> requesters_;
   const std::size_t max_backlog_;
-  std::int64_t ticks_per_message_ = 1;
+  const std::int64_t ticks_per_message_;
   std::shared_ptr<WatchStream> self_;  // set by start(), released in OnDone
 
   Mutex mutex_;
@@ -72,8 +88,12 @@ class WatchStream final : public grpc::ServerWriteReactor<grpc::ByteBuffer>,
   WireBatch pending_ GAZECAST_GUARDED_BY(mutex_);  // entries not yet sent (R28: contacts too)
   std::int64_t last_sent_tick_ GAZECAST_GUARDED_BY(mutex_) = -1;
   compact::StreamEncoder encoder_ GAZECAST_GUARDED_BY(mutex_);
-  pb::CompactFrames compact_frames_ GAZECAST_GUARDED_BY(mutex_);    // scratch of nextLocked
-  std::vector<std::uint32_t> indices_ GAZECAST_GUARDED_BY(mutex_);  // likewise
+  // The next message's compact part: the ids and awareness changes queued since the last.
+  pb::CompactFrames compact_frames_ GAZECAST_GUARDED_BY(mutex_);
+  std::vector<std::uint32_t> indices_ GAZECAST_GUARDED_BY(mutex_);  // scratch of nextLocked
+  FrameSelector selector_ GAZECAST_GUARDED_BY(mutex_);
+  FrameSelector::Choice choice_ GAZECAST_GUARDED_BY(mutex_);
+  std::vector<std::uint32_t> area_members_ GAZECAST_GUARDED_BY(mutex_);  // keys, ascending
   grpc::ByteBuffer buffer_;  // the write in flight: set under the mutex while none is
   std::optional<grpc::Status> end_status_ GAZECAST_GUARDED_BY(mutex_);
   bool in_flight_ GAZECAST_GUARDED_BY(mutex_) = false;

@@ -163,7 +163,7 @@ TEST_F(ContractTest, BytesThatAreNotTheRequestAreInvalidArgumentForEveryUnaryMet
     EXPECT_TRUE(says(status, "are not a " + method->input_type()->full_name()))
         << path << ": " << status.error_message();
   }
-  EXPECT_EQ(unary, 22);
+  EXPECT_EQ(unary, 23);
 }
 
 TEST_F(ContractTest, AStringThatIsNotUtf8IsInvalidArgument) {

@@ -569,6 +569,7 @@ void AttentionManager::fillFrame(const WorldView& view, Frame& frame) const {
   frame.tick = view.tick;
   frame.t = view.t;
   frame.character = id_;
+  frame.body_position = body_.position_m;
   frame.has_focus = look_.has_value();
   const Vec3 eye = GazeMotor::eyeCentre(body_);
   frame.gaze_dir = motor_.gazeDirection(body_, fixation_.yawDeg(), fixation_.pitchDeg());

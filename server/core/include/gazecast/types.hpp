@@ -269,6 +269,9 @@ struct Frame {
   /// without lids (the `paper` preset), whose closures stay 0.
   bool has_lids = false;
   double left_lid_closure = 0.0, right_lid_closure = 0.0;
+  /// Where the body stands at this tick (not a field of the simulator's frame line: the
+  /// service's areas of interest measure distances from it).
+  Vec3 body_position{0.0};
 };
 
 /// Everything one World::step() produced, in a deterministic order.

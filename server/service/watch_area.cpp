@@ -1,0 +1,184 @@
+#include "watch_area.hpp"
+
+#include "convert.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace gazecast::service {
+namespace {
+
+constexpr double kMaxDistanceM = 1e6;
+
+grpc::Status invalid(const std::string& what) { return {grpc::StatusCode::INVALID_ARGUMENT, what}; }
+
+bool finiteIn(double v, double lo, double hi) { return std::isfinite(v) && v >= lo && v <= hi; }
+
+double groundDistance(const Vec3& a, const Vec3& b) { return std::hypot(a.x - b.x, a.z - b.z); }
+
+}  // namespace
+
+std::variant<AreaOfInterest, grpc::Status> areaOf(const pb::AreaOfInterest& in,
+                                                  const std::string& where) {
+  AreaOfInterest area;
+  switch (in.center_case()) {
+    case pb::AreaOfInterest::kPointM: {
+      const pb::Vec3& p = in.point_m();
+      for (const double v : {p.x(), p.y(), p.z()}) {
+        if (!finiteIn(v, -kMaxDistanceM, kMaxDistanceM)) {
+          return invalid(where + ".point_m must be finite, within 1e6 m of the origin");
+        }
+      }
+      area.point = convert::toCore(p);
+      break;
+    }
+    case pb::AreaOfInterest::kCharacterId:
+      if (in.character_id().empty()) return invalid(where + ".character_id is empty");
+      area.character = in.character_id();
+      break;
+    case pb::AreaOfInterest::CENTER_NOT_SET:
+      return invalid(where + " needs a centre: point_m or character_id");
+  }
+  if (!finiteIn(in.radius_m(), 0.0, kMaxDistanceM) || in.radius_m() == 0.0) {
+    return invalid(where + ".radius_m must be in (0, 1e6]");
+  }
+  if (!finiteIn(in.full_rate_radius_m(), 0.0, kMaxDistanceM)) {
+    return invalid(where + ".full_rate_radius_m must be in [0, 1e6]");
+  }
+  area.radius_m = in.radius_m();
+  area.max_characters = in.max_characters();
+  area.full_rate_radius_m = in.full_rate_radius_m();
+  return area;
+}
+
+grpc::Status checkBudget(double bytes_per_s, const std::string& where) {
+  if (bytes_per_s == 0.0 || finiteIn(bytes_per_s, 100.0, 1e9)) return grpc::Status::OK;
+  return invalid(where + " must be 0 (no budget) or in [100, 1e9] bytes a second");
+}
+
+std::optional<Vec3> FrameSelector::centre(const TickData& tick) {
+  if (area_->point) return area_->point;
+  const auto& frames = tick.frames->frames();
+  const auto is_centre = [&](std::uint32_t i) {
+    return i < static_cast<std::uint32_t>(frames.size()) &&
+           frames[static_cast<int>(i)].character_id() == area_->character;
+  };
+  if (!centre_index_ || !is_centre(*centre_index_)) {
+    centre_index_.reset();
+    for (std::uint32_t i = 0; i < static_cast<std::uint32_t>(frames.size()); ++i) {
+      if (is_centre(i)) centre_index_ = i;
+    }
+  }
+  // A centre character removed from the world: the area stays where it last stood.
+  if (centre_index_) last_centre_ = tick.positions[*centre_index_];
+  return last_centre_;
+}
+
+void FrameSelector::candidates(const TickData& tick, const std::vector<std::uint32_t>* watched) {
+  scratch_.clear();
+  const auto& keys = tick.quantised->character_keys;
+  const auto add = [&](std::uint32_t i, double distance) {
+    const auto it = last_sent_.find(keys[i]);
+    scratch_.push_back({i, distance, it == last_sent_.end() ? -1 : it->second});
+  };
+  const std::uint32_t count = watched ? static_cast<std::uint32_t>(watched->size())
+                                      : static_cast<std::uint32_t>(keys.size());
+  const auto indexAt = [&](std::uint32_t k) { return watched ? (*watched)[k] : k; };
+  if (!area_) {
+    for (std::uint32_t k = 0; k < count; ++k) add(indexAt(k), 0.0);
+  } else if (const std::optional<Vec3> c = centre(tick)) {
+    for (std::uint32_t k = 0; k < count; ++k) {
+      const std::uint32_t i = indexAt(k);
+      const double d = groundDistance(tick.positions[i], *c);
+      if (d <= area_->radius_m) add(i, d);
+    }
+  }
+  // Nearest first; at the same distance the longest unsent (never sent first), then
+  // character order.
+  const auto before = [](const Candidate& a, const Candidate& b) {
+    if (a.distance_m != b.distance_m) return a.distance_m < b.distance_m;
+    if (a.last_sent != b.last_sent) return a.last_sent < b.last_sent;
+    return a.index < b.index;
+  };
+  if (area_ && area_->max_characters > 0 && scratch_.size() > area_->max_characters) {
+    std::nth_element(scratch_.begin(), scratch_.begin() + area_->max_characters, scratch_.end(),
+                     before);
+    scratch_.resize(area_->max_characters);
+  }
+  std::sort(scratch_.begin(), scratch_.end(), before);
+}
+
+bool FrameSelector::due(const Candidate& c, std::int64_t tick) const {
+  if (c.last_sent < 0) return true;
+  double interval = static_cast<double>(ticks_per_message_);
+  if (area_ && area_->full_rate_radius_m > 0.0 && c.distance_m > area_->full_rate_radius_m) {
+    interval *= c.distance_m / area_->full_rate_radius_m;  // rate ~ 1 / distance beyond it
+  }
+  return static_cast<double>(tick - c.last_sent) >= interval - 1e-9;
+}
+
+bool FrameSelector::choose(const TickData& tick, const std::vector<std::uint32_t>* watched,
+                           const std::function<std::size_t(std::uint32_t)>& cost,
+                           std::size_t fixed_bytes, bool has_entries, Choice& out) {
+  out.send.clear();
+  out.kept.clear();
+  if (!tick.quantised) return has_entries;  // no frames this tick (a closing world)
+  candidates(tick, watched);
+
+  double room = std::numeric_limits<double>::infinity();
+  if (budget_ > 0.0) {
+    // One message's time earns at most one message's share: no second of messages can
+    // exceed the budget.
+    const double share = budget_ * static_cast<double>(ticks_per_message_) / tick_hz_;
+    allowance_ = refilled_at_s_ < 0.0
+                     ? share
+                     : std::min(share, allowance_ + budget_ * (tick.t_s - refilled_at_s_));
+    refilled_at_s_ = tick.t_s;
+    const bool full = allowance_ >= share - 1e-9;
+    if (static_cast<double>(fixed_bytes) > allowance_) {
+      // Events and awareness never wait for ever: with a full allowance they go alone.
+      if (!(full && has_entries)) return false;
+      for (const Candidate& c : scratch_) out.kept.push_back(c.index);
+      std::sort(out.kept.begin(), out.kept.end());
+      return true;
+    }
+    room = allowance_ - static_cast<double>(fixed_bytes);
+  }
+  // In priority order, each due frame that still fits: one too large for what is left
+  // waits, and smaller ones behind it use the rest.
+  for (const Candidate& c : scratch_) {
+    if (room > 0.0 && due(c, tick.tick)) {
+      const auto bytes = static_cast<double>(cost(c.index));
+      if (bytes <= room) {
+        room -= bytes;
+        out.send.push_back(c.index);
+        continue;
+      }
+    }
+    out.kept.push_back(c.index);
+  }
+  if (out.send.empty() && !has_entries) return false;
+  std::sort(out.send.begin(), out.send.end());
+  std::sort(out.kept.begin(), out.kept.end());
+  return true;
+}
+
+void FrameSelector::sent(const TickData& tick, const Choice& choice, std::size_t bytes) {
+  if (budget_ > 0.0) allowance_ -= static_cast<double>(bytes);
+  if (!tick.quantised) return;
+  for (const std::uint32_t i : choice.send)
+    last_sent_[tick.quantised->character_keys[i]] = tick.tick;
+  // Characters that left the area are forgotten: back in it, they are due at once.
+  if (last_sent_.size() > 2 * (choice.send.size() + choice.kept.size()) + 64) {
+    std::unordered_map<std::uint32_t, std::int64_t> in_area;
+    for (const auto* list : {&choice.send, &choice.kept}) {
+      for (const std::uint32_t i : *list) {
+        const std::uint32_t key = tick.quantised->character_keys[i];
+        if (const auto it = last_sent_.find(key); it != last_sent_.end()) in_area.emplace(*it);
+      }
+    }
+    last_sent_ = std::move(in_area);
+  }
+}
+
+}  // namespace gazecast::service
