@@ -35,6 +35,7 @@
 #include <cstdio>
 #include <map>
 #include <mutex>
+#include <set>
 #include <thread>
 
 namespace {
@@ -127,11 +128,8 @@ std::uint64_t countFrames(const grpc::ByteBuffer& buffer, std::uint32_t* skipped
 class Watcher final : public grpc::ClientReadReactor<grpc::ByteBuffer> {
  public:
   Watcher(const std::shared_ptr<grpc::Channel>& channel, const std::string& token,
-          const std::string& world, const std::string& requester, pb::FrameEncoding encoding)
-      : context_(authorized(token)) {
-    request_.set_world_id(world);
-    request_.set_encoding(encoding);
-    if (!requester.empty()) request_.add_requesters(requester);
+          pb::WatchRequest request)
+      : context_(authorized(token)), request_(std::move(request)) {
     static const grpc::internal::RpcMethod kWatch("/gazecast.v1.Gazecast/Watch",
                                                   grpc::internal::RpcMethod::SERVER_STREAMING);
     grpc::internal::ClientCallbackReaderFactory<grpc::ByteBuffer>::Create(
@@ -172,7 +170,10 @@ class Watcher final : public grpc::ClientReadReactor<grpc::ByteBuffer> {
     }
     StartRead(&message_);
   }
-  void OnDone(const grpc::Status&) override {
+  void OnDone(const grpc::Status& status) override {
+    if (!status.ok() && status.error_code() != grpc::StatusCode::CANCELLED) {
+      std::fprintf(stderr, "load_bench: a watch ended: %s\n", status.error_message().c_str());
+    }
     std::lock_guard lock(done_mutex_);
     done_ = true;
     done_cv_.notify_all();
@@ -203,6 +204,17 @@ std::vector<std::shared_ptr<grpc::Channel>> connections(const std::string& targe
     channels.push_back(grpc::CreateCustomChannel(target, grpc::InsecureChannelCredentials(), args));
   }
   return channels;
+}
+
+// This process's resident memory, in MiB.
+double residentMb() {
+  std::FILE* f = std::fopen("/proc/self/statm", "r");
+  long size = 0, resident = 0;
+  if (f != nullptr) {
+    if (std::fscanf(f, "%ld %ld", &size, &resident) != 2) resident = 0;
+    std::fclose(f);
+  }
+  return static_cast<double>(resident) * 4096.0 / (1024.0 * 1024.0);
 }
 
 double percentile(std::vector<double> v, double p) {
@@ -321,6 +333,9 @@ int main(int argc, char** argv) {
   double seconds = 5.0;
   std::string world_kind = "grid", encoding_name = "full";
   bool verify = false;
+  std::uint32_t nearest = 0, check_nearest = 50;
+  double rate_hz = 0.0, budget = 0.0, warm_up_s = 0.0;
+  bool omit_awareness = false;
   CLI::App cli{"load_bench: gazecast Watch throughput and Immediate-to-frame latency"};
   cli.add_option("--characters", characters)->check(CLI::Range(1, 100000));
   cli.add_option("--watchers", watcher_counts)->delimiter(',');
@@ -328,6 +343,17 @@ int main(int argc, char** argv) {
   cli.add_option("--world", world_kind)->check(CLI::IsMember({"grid", "columns"}));
   cli.add_option("--encoding", encoding_name)->check(CLI::IsMember({"full", "compact"}));
   cli.add_flag("--verify", verify, "compare decoded compact frames with a full watcher's");
+  cli.add_option("--nearest", nearest,
+                 "each watcher an area: its N nearest characters around a character's place");
+  cli.add_option("--check-nearest", check_nearest,
+                 "how many of the first watcher's nearest must be in each of its messages");
+  cli.add_option("--rate-hz", rate_hz, "each watcher's rate (0: every tick)")
+      ->check(CLI::Range(0.0, 1000.0));
+  cli.add_option("--budget", budget, "each watcher's max_bytes_per_s (0: none)");
+  cli.add_flag("--omit-awareness", omit_awareness, "watch frames and events only");
+  cli.add_option("--warm-up", warm_up_s,
+                 "seconds the world runs before the watchers join (past its first sweeps)")
+      ->check(CLI::Range(0.0, 60.0));
   CLI11_PARSE(cli, argc, argv);
   const pb::FrameEncoding encoding =
       encoding_name == "compact" ? pb::FRAME_ENCODING_COMPACT : pb::FRAME_ENCODING_FULL;
@@ -374,16 +400,55 @@ int main(int argc, char** argv) {
       if (!stub->AddCharacter(authorized(token).get(), add, &added).ok()) return 1;
     }
 
+    std::this_thread::sleep_for(std::chrono::duration<double>(warm_up_s));
     // Latency probe: its own watcher, watching the requester "probe".
     std::mutex probe_mutex;
     std::map<std::string, Clock::time_point> sent;
     std::vector<double> latencies_ms;
     std::vector<std::unique_ptr<Watcher>> all;
     const auto watch_channels = connections(target, std::min(watchers, kMaxConnections));
+    // --nearest: watcher w's area is centred near character w * 7919's place (off the grid's
+    // nodes, so no two characters are at the same distance from it).
+    const auto centreOf = [&](int w) {
+      const auto& p = adds[static_cast<std::size_t>(w) * 7919 % adds.size()].body().position_m();
+      pb::Vec3 c;
+      c.set_x(p.x() + 0.37);
+      c.set_z(p.z() + 0.61);
+      return c;
+    };
     for (int w = 0; w < watchers; ++w) {
-      all.push_back(std::make_unique<Watcher>(watch_channels[w % watch_channels.size()], token,
-                                              world, w == 0 ? "probe" : "", encoding));
+      pb::WatchRequest request;
+      request.set_world_id(world);
+      request.set_encoding(encoding);
+      if (w == 0) request.add_requesters("probe");
+      request.set_rate_hz(rate_hz);
+      request.set_max_bytes_per_s(budget);
+      request.set_omit_awareness(omit_awareness);
+      if (nearest > 0) {
+        *request.mutable_area()->mutable_point_m() = centreOf(w);
+        request.mutable_area()->set_radius_m(1e6);
+        request.mutable_area()->set_max_characters(nearest);
+      }
+      all.push_back(
+          std::make_unique<Watcher>(watch_channels[w % watch_channels.size()], token, request));
     }
+    // With --nearest: the first watcher's nearest characters (the world must stand still),
+    // and the bytes of its messages by world time, to check them against --budget.
+    std::set<std::string> nearest_ids;
+    if (nearest > 0) {
+      const pb::Vec3 c = centreOf(0);
+      std::vector<std::pair<double, std::string>> by_distance;
+      for (const auto& add : adds) {
+        const auto& p = add.body().position_m();
+        by_distance.emplace_back(std::hypot(p.x() - c.x(), p.z() - c.z()), add.character_id());
+      }
+      std::sort(by_distance.begin(), by_distance.end());
+      const std::size_t checked =
+          std::min<std::size_t>(std::min(nearest, check_nearest), by_distance.size());
+      for (std::size_t i = 0; i < checked; ++i) nearest_ids.insert(by_distance[i].second);
+    }
+    std::vector<std::pair<double, std::size_t>> first_watcher_bytes;  // (t_s, bytes)
+    std::uint64_t nearest_missing = 0;
     // --verify: a full watcher beside the probe (not counted), and the frames of some
     // ticks from both, compared when both have them.
     std::unique_ptr<Watcher> reference;
@@ -406,7 +471,10 @@ int main(int argc, char** argv) {
       }
     };
     if (verify && encoding == pb::FRAME_ENCODING_COMPACT) {
-      reference = std::make_unique<Watcher>(channel, token, world, "", pb::FRAME_ENCODING_FULL);
+      pb::WatchRequest full;
+      full.set_world_id(world);
+      full.set_encoding(pb::FRAME_ENCODING_FULL);
+      reference = std::make_unique<Watcher>(channel, token, full);
       reference->on_message_ = [&](const pb::WatchResponse& m, Clock::time_point) {
         std::lock_guard lock(probe_mutex);
         keep(full_ticks, m.tick().tick(), {m.tick().frames().begin(), m.tick().frames().end()});
@@ -415,7 +483,20 @@ int main(int argc, char** argv) {
     }
     all[0]->on_message_ = [&](const pb::WatchResponse& m, Clock::time_point at) {
       std::lock_guard lock(probe_mutex);
-      if (reference) keep(decoded_ticks, m.tick().tick(), decoder.apply(m).frames);
+      if (reference || nearest > 0) {
+        std::vector<pb::CharacterFrame> frames =
+            encoding == pb::FRAME_ENCODING_COMPACT
+                ? decoder.apply(m).frames
+                : std::vector<pb::CharacterFrame>(m.tick().frames().begin(),
+                                                  m.tick().frames().end());
+        if (nearest > 0) {
+          first_watcher_bytes.emplace_back(m.tick().t_s(), m.ByteSizeLong());
+          std::size_t present = 0;
+          for (const auto& f : frames) present += nearest_ids.contains(f.character_id());
+          nearest_missing += present < nearest_ids.size();
+        }
+        if (reference) keep(decoded_ticks, m.tick().tick(), std::move(frames));
+      }
       for (const auto& e : m.tick().events()) {
         if (e.event() != pb::EVENT_KIND_STARTED) continue;
         if (auto it = sent.find(e.request_id()); it != sent.end()) {
@@ -433,6 +514,12 @@ int main(int argc, char** argv) {
       w->messages_ = 0;
       w->bytes_ = 0;
     }
+    {
+      std::lock_guard lock(probe_mutex);
+      first_watcher_bytes.clear();
+      nearest_missing = 0;
+    }
+    const double rss_start_mb = residentMb();
     const auto& metrics = *options.service.metrics;
     const std::uint64_t ticks_before = metrics.ticks, tick_ns_before = metrics.tick_nanoseconds,
                         step_ns_before = metrics.step_nanoseconds;
@@ -480,8 +567,25 @@ int main(int argc, char** argv) {
       messages += w->messages_;
       bytes += w->bytes_;
     }
+    const double rss_end_mb = residentMb();
     for (auto& w : all) w->stop();
     if (reference) reference->stop();
+    // The first watcher's most bytes in any second of world time, and its messages.
+    double max_bytes_per_s = 0.0;
+    std::size_t first_messages = 0;
+    {
+      std::lock_guard lock(probe_mutex);
+      first_messages = first_watcher_bytes.size();
+      std::size_t begin = 0;
+      double in_window = 0.0;
+      for (const auto& [t, b] : first_watcher_bytes) {
+        in_window += static_cast<double>(b);
+        while (first_watcher_bytes[begin].first <= t - 1.0 + 1e-9) {
+          in_window -= static_cast<double>(first_watcher_bytes[begin++].second);
+        }
+        max_bytes_per_s = std::max(max_bytes_per_s, in_window);
+      }
+    }
     pb::DeleteWorldRequest del;
     del.set_world_id(world);
     pb::DeleteWorldResponse deleted;
@@ -508,12 +612,26 @@ int main(int argc, char** argv) {
     }
     for (auto& t : readers) t.join();
     const double raw_per_s = static_cast<double>(raw_messages.load()) / raw_seconds;
-    const double offered = 60.0 * watchers;  // messages a second the watchers ask for
+    // Messages a second the watchers ask for.
+    const double offered = std::min(rate_hz > 0.0 ? rate_hz : 60.0, 60.0) * watchers;
     const double delivered = static_cast<double>(messages) / elapsed;
     std::printf(
         "{\"world\":\"%s\",\"encoding\":\"%s\",\"bytes_per_character_frame\":%.1f,",
         world_kind.c_str(), encoding_name.c_str(),
         static_cast<double>(bytes) / static_cast<double>(std::max<std::uint64_t>(1, frames)));
+    if (nearest > 0) {
+      const double per_s = std::min(rate_hz > 0.0 ? rate_hz : 60.0, 60.0);
+      const double due = static_cast<double>(watchers) * nearest * per_s;
+      std::printf(
+          "\"nearest\":%u,\"checked_nearest\":%zu,\"rate_hz\":%.0f,\"budget_bytes_per_s\":%.0f,"
+          "\"due_character_frames_per_s\":%.0f,\"delivered_over_due\":%.3f,"
+          "\"first_watcher_max_bytes_per_s\":%.0f,\"first_watcher_messages\":%zu,"
+          "\"first_watcher_messages_missing_a_nearest\":%llu,",
+          nearest, nearest_ids.size(), per_s, budget, due,
+          static_cast<double>(frames) / elapsed / due, max_bytes_per_s, first_messages,
+          static_cast<unsigned long long>(nearest_missing));
+    }
+    std::printf("\"rss_mb_start\":%.1f,\"rss_mb_end\":%.1f,", rss_start_mb, rss_end_mb);
     if (reference) {
       std::printf(
           "\"verified_frames\":%llu,\"verify_mismatches\":%llu,\"max_angle_error_deg\":%.4f,"

@@ -2,12 +2,15 @@
 // the server's start-up "columns" world), then watches both for a few seconds and prints
 // where each one looks, a few lines a second. With --talk-with, the added character starts
 // a conversation with that one (R29), speaking, and the last column says whom each looks
-// at and whether they hold eye contact (R28).
+// at and whether they hold eye contact (R28). With --compact it watches compact frames
+// (FRAME_ENCODING_COMPACT, decoded with compact_decoder.hpp) and says how many bytes a
+// character-frame took; with --near and --radius, only the characters around one.
 //
 //   watch_demo --server 127.0.0.1:50051 --world columns --token TOKEN --seconds 5
-//              [--talk-with walker]
+//              [--talk-with walker] [--compact] [--near walker --radius 3]
 
 #include "client.hpp"
+#include "compact_decoder.hpp"
 
 #include <CLI/CLI.hpp>
 
@@ -22,7 +25,9 @@ using gazecast::examples::sourceName;
 
 int main(int argc, char** argv) {
   std::string server = "127.0.0.1:50051", world = "columns", token, visitor = "visitor", talk_with;
-  double seconds = 5.0, rate_hz = 4.0;
+  double seconds = 5.0, rate_hz = 4.0, radius_m = 0.0;
+  bool compact = false;
+  std::string near;
   CLI::App cli{"watch_demo: print a few seconds of live gaze from a gazecast server"};
   cli.add_option("--server", server, "HOST:PORT of gazecast-server")->capture_default_str();
   cli.add_option("--world", world, "world to watch")->capture_default_str();
@@ -32,6 +37,9 @@ int main(int argc, char** argv) {
   cli.add_option("--talk-with", talk_with, "a character the added one talks to (R29)");
   cli.add_option("--seconds", seconds, "how long to watch")->check(CLI::Range(0.1, 3600.0));
   cli.add_option("--rate-hz", rate_hz, "messages per second")->check(CLI::Range(0.1, 1000.0));
+  cli.add_flag("--compact", compact, "watch compact frames");
+  cli.add_option("--near", near, "only the characters around this one (with --radius)");
+  cli.add_option("--radius", radius_m, "the area's radius in metres")->check(CLI::Range(0.01, 1e6));
   CLI11_PARSE(cli, argc, argv);
 
   gazecast::examples::Client client(server);
@@ -72,6 +80,13 @@ int main(int argc, char** argv) {
   pb::WatchRequest request;
   request.set_world_id(world);
   request.set_rate_hz(rate_hz);
+  if (compact) request.set_encoding(pb::FRAME_ENCODING_COMPACT);
+  if (!near.empty()) {
+    request.mutable_area()->set_character_id(near);
+    request.mutable_area()->set_radius_m(radius_m > 0.0 ? radius_m : 5.0);
+  }
+  gazecast::examples::CompactDecoder decoder;
+  std::size_t wire_bytes = 0, frame_count = 0;
   auto context = client.context(std::chrono::seconds(static_cast<long>(seconds) + 5));
   auto reader = client.stub().Watch(context.get(), request);
   const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
@@ -79,7 +94,13 @@ int main(int argc, char** argv) {
   std::printf("%8s  %-13s %-14s %-10s %-6s %8s %8s %9s %5s  %s\n", "t (s)", "character", "looks at",
               "source", "look", "head yaw", "eyes yaw", "shoulders", "lids", "social");
   while (std::chrono::steady_clock::now() < until && reader->Read(&message)) {
-    for (const auto& f : message.tick().frames()) {
+    const std::vector<pb::CharacterFrame> frames =
+        compact ? decoder.apply(message).frames
+                : std::vector<pb::CharacterFrame>(message.tick().frames().begin(),
+                                                  message.tick().frames().end());
+    wire_bytes += message.ByteSizeLong();
+    frame_count += frames.size();
+    for (const auto& f : frames) {
       // R20: the lids' closure (0 open, 1 shut); "-" for a character without lids.
       char lids[8] = "-";
       if (f.has_lids()) {
@@ -97,6 +118,10 @@ int main(int argc, char** argv) {
                   lids, social.c_str());
     }
   }
+  std::printf(
+      "%zu frames, %.1f bytes per character-frame on the wire (%s)\n", frame_count,
+      static_cast<double>(wire_bytes) / static_cast<double>(std::max<std::size_t>(1, frame_count)),
+      compact ? "compact" : "full");
   context->TryCancel();
   const grpc::Status status = reader->Finish();
   if (!status.ok() && status.error_code() != grpc::StatusCode::CANCELLED) {

@@ -49,7 +49,10 @@ TickFrames quantise(const pb::WorldTick& tick, const std::vector<pb::AwarenessCh
     out.character_keys.push_back(keyOf(f.character_id()));
   for (const pb::AwarenessChange& a : awareness) {
     out.awareness.push_back({a.tick(), keyOf(a.character_id()), keyOf(a.object_id()), a.aware()});
+    out.awareness_by_character.emplace_back(out.awareness.back().character,
+                                            static_cast<std::uint32_t>(out.awareness.size() - 1));
   }
+  std::sort(out.awareness_by_character.begin(), out.awareness_by_character.end());
   for (int i = 0; i < tick.frames_size(); ++i) {
     const pb::CharacterFrame& f = tick.frames(i);
     Quantised& q = out.frames[static_cast<std::size_t>(i)];

@@ -75,6 +75,9 @@ struct TickFrames {
   std::vector<std::uint32_t> character_keys;  // frame i's character
   std::vector<Quantised> frames;              // in character order, as the tick's
   std::vector<KeyedAwareness> awareness;      // entry i is the tick's awareness change i
+  /// (character key, entry index) of every awareness change, ascending: an area's
+  /// characters' changes found without reading the others'.
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> awareness_by_character;
   /// Every key this tick uses, with its id, ascending by key.
   std::vector<std::pair<std::uint32_t, std::string>> names;
   const std::string& nameOf(std::uint32_t key) const;

@@ -14,7 +14,10 @@ grpc::Status invalid(const std::string& what) { return {grpc::StatusCode::INVALI
 
 bool finiteIn(double v, double lo, double hi) { return std::isfinite(v) && v >= lo && v <= hi; }
 
-double groundDistance(const Vec3& a, const Vec3& b) { return std::hypot(a.x - b.x, a.z - b.z); }
+double groundDistanceSquared(const Vec3& a, const Vec3& b) {
+  const double dx = a.x - b.x, dz = a.z - b.z;
+  return dx * dx + dz * dz;
+}
 
 }  // namespace
 
@@ -87,10 +90,12 @@ void FrameSelector::candidates(const TickData& tick, const std::vector<std::uint
   if (!area_) {
     for (std::uint32_t k = 0; k < count; ++k) add(indexAt(k), 0.0);
   } else if (const std::optional<Vec3> c = centre(tick)) {
+    // Squared distances while choosing (the order is the same); roots for those kept.
+    const double r2 = area_->radius_m * area_->radius_m;
     for (std::uint32_t k = 0; k < count; ++k) {
       const std::uint32_t i = indexAt(k);
-      const double d = groundDistance(tick.positions[i], *c);
-      if (d <= area_->radius_m) add(i, d);
+      const double d2 = groundDistanceSquared(tick.positions[i], *c);
+      if (d2 <= r2) add(i, d2);
     }
   }
   // Nearest first; at the same distance the longest unsent (never sent first), then
@@ -106,6 +111,9 @@ void FrameSelector::candidates(const TickData& tick, const std::vector<std::uint
     scratch_.resize(area_->max_characters);
   }
   std::sort(scratch_.begin(), scratch_.end(), before);
+  if (area_) {
+    for (Candidate& c : scratch_) c.distance_m = std::sqrt(c.distance_m);
+  }
 }
 
 bool FrameSelector::due(const Candidate& c, std::int64_t tick) const {
@@ -134,10 +142,10 @@ bool FrameSelector::choose(const TickData& tick, const std::vector<std::uint32_t
                      ? share
                      : std::min(share, allowance_ + budget_ * (tick.t_s - refilled_at_s_));
     refilled_at_s_ = tick.t_s;
-    const bool full = allowance_ >= share - 1e-9;
     if (static_cast<double>(fixed_bytes) > allowance_) {
-      // Events and awareness never wait for ever: with a full allowance they go alone.
-      if (!(full && has_entries)) return false;
+      // Events and awareness changes are never held back: they go alone, and frames wait
+      // until the budget is repaid.
+      if (!has_entries) return false;
       for (const Candidate& c : scratch_) out.kept.push_back(c.index);
       std::sort(out.kept.begin(), out.kept.end());
       return true;
@@ -148,7 +156,7 @@ bool FrameSelector::choose(const TickData& tick, const std::vector<std::uint32_t
   // waits, and smaller ones behind it use the rest.
   for (const Candidate& c : scratch_) {
     if (room > 0.0 && due(c, tick.tick)) {
-      const auto bytes = static_cast<double>(cost(c.index));
+      const double bytes = budget_ > 0.0 ? static_cast<double>(cost(c.index)) : 0.0;
       if (bytes <= room) {
         room -= bytes;
         out.send.push_back(c.index);

@@ -54,8 +54,8 @@ class FrameSelector {
   /// The frames of `tick` (its quantised keys needed) for the next message, from `watched`
   /// (frame indices, ascending; null: every frame). `cost(i)` is frame i's bytes in the
   /// message, `fixed_bytes` the rest of it (events, awareness, framing). False: the
-  /// message should wait for the budget (or would carry nothing); nothing changes then
-  /// but the budget's refill.
+  /// message would carry nothing (no frame due or within the budget, no entries); nothing
+  /// changes then but the budget's refill.
   bool choose(const TickData& tick, const std::vector<std::uint32_t>* watched,
               const std::function<std::size_t(std::uint32_t)>& cost, std::size_t fixed_bytes,
               bool has_entries, Choice& out);

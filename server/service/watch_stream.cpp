@@ -57,6 +57,7 @@ WatchStream::WatchStream(std::shared_ptr<WorldHost> host, std::shared_ptr<TickFa
       characters_(request.character_ids().begin(), request.character_ids().end()),
       compact_(request.encoding() == pb::FRAME_ENCODING_COMPACT),
       watch_id_(newToken()),
+      omit_awareness_(request.omit_awareness()),
       selective_(area.has_value() || request.max_bytes_per_s() > 0.0),
       requesters_(request.requesters().begin(), request.requesters().end()),
       max_backlog_(max_backlog),
@@ -94,15 +95,16 @@ void WatchStream::deliver(const TickPtr& tick) {
       tick->events_wire.appendTo(pending_.events, i);
       ++pending_.count;
     }
-    if (compact_) {
+    if (omit_awareness_) {
+      // frames and events only
+    } else if (compact_) {
       queueCompactAwarenessLocked(*tick);
     } else if (characters_.empty() && !selector_.hasArea()) {
       // Every character's: the tick's bytes as they are.
       pending_.awareness += tick->awareness_wire.wire;
       pending_.count += tick->awareness.size();
     } else {
-      for (std::size_t i = 0; i < tick->awareness.size(); ++i) {
-        if (!watchesAwarenessLocked(*tick, i)) continue;
+      for (const std::uint32_t i : awarenessOfLocked(*tick)) {
         tick->awareness_wire.appendTo(pending_.awareness, i);
         ++pending_.count;
       }
@@ -124,8 +126,20 @@ void WatchStream::deliver(const TickPtr& tick) {
           grpc::Status(grpc::StatusCode::RESOURCE_EXHAUSTED,
                        "watcher fell behind by more than " + std::to_string(max_backlog_) +
                            " events; watch again to resume from the current state"));
-    } else {
-      action = nextLocked();
+    } else if (!in_flight_ && !scheduled_) {
+      // The message is built and written off the strand: the next tick need not wait for
+      // a thousand watchers' encoding and writes. Ticks arriving meanwhile only replace
+      // latest_.
+      scheduled_ = true;
+      host_->postOffStrand([self = shared_from_this()] {
+        Action next;
+        {
+          MutexLock relock(self->mutex_);
+          self->scheduled_ = false;
+          next = self->nextLocked();
+        }
+        self->perform(next);
+      });
     }
   }
   perform(action);
@@ -199,7 +213,7 @@ WatchStream::Action WatchStream::nextLocked() {
       selective_ && latest_->quantised &&
       (compact_ || latest_->frame_entries.size() == latest_->quantised->frames.size());
   const bool with_frames = !choosing || chooseLocked();
-  if (!with_frames && !end_status_) return {};  // the budget says wait
+  if (!with_frames && !end_status_) return {};  // nothing to send: no frame due or affordable
 
   static const TickData::Frames kNoFrames{std::make_shared<const std::string>(), 0};
   TickData::Frames frames = kNoFrames;
@@ -243,19 +257,35 @@ WatchStream::Action WatchStream::nextLocked() {
 
 void WatchStream::queueCompactAwarenessLocked(const TickData& tick) {
   if (!tick.quantised) return;  // a world closing before its first tick has none
-  for (std::size_t i = 0; i < tick.awareness.size(); ++i) {
-    if (!watchesAwarenessLocked(tick, i)) continue;
+  for (const std::uint32_t i : awarenessOfLocked(tick)) {
     encoder_.queueAwareness(*tick.quantised, i, &compact_frames_);
     ++pending_.count;
   }
 }
 
-bool WatchStream::watchesAwarenessLocked(const TickData& tick, std::size_t i) const {
-  if (!watches(tick.awareness[i].character_id())) return false;
-  // With an area, the characters in it at the last message (those sent or held back).
-  return !selector_.hasArea() ||
-         (tick.quantised && std::binary_search(area_members_.begin(), area_members_.end(),
-                                               tick.quantised->awareness[i].character));
+const std::vector<std::uint32_t>& WatchStream::awarenessOfLocked(const TickData& tick) {
+  awareness_indices_.clear();
+  if (selector_.hasArea()) {
+    // The characters in the area at the last message (those sent or held back), each
+    // one's changes found by key, then put back in order of occurrence.
+    if (!tick.quantised) return awareness_indices_;
+    const auto& by_character = tick.quantised->awareness_by_character;
+    for (const std::uint32_t member : area_members_) {
+      auto it = std::lower_bound(by_character.begin(), by_character.end(),
+                                 std::pair<std::uint32_t, std::uint32_t>{member, 0});
+      for (; it != by_character.end() && it->first == member; ++it) {
+        if (watches(tick.awareness[it->second].character_id()))
+          awareness_indices_.push_back(it->second);
+      }
+    }
+    std::sort(awareness_indices_.begin(), awareness_indices_.end());
+    return awareness_indices_;
+  }
+  for (std::size_t i = 0; i < tick.awareness.size(); ++i) {
+    if (watches(tick.awareness[i].character_id()))
+      awareness_indices_.push_back(static_cast<std::uint32_t>(i));
+  }
+  return awareness_indices_;
 }
 
 const std::vector<std::uint32_t>* WatchStream::watchedLocked() {

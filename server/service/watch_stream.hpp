@@ -67,9 +67,10 @@ class WatchStream final : public grpc::ServerWriteReactor<grpc::ByteBuffer>,
   /// By area and budget: the frames of the next message into choice_; false: wait.
   bool chooseLocked() GAZECAST_REQUIRES(mutex_);
   void queueCompactAwarenessLocked(const TickData& tick) GAZECAST_REQUIRES(mutex_);
-  /// Whether the tick's awareness change `i` is this watcher's: of a watched character,
-  /// in the area when there is one.
-  bool watchesAwarenessLocked(const TickData& tick, std::size_t i) const GAZECAST_REQUIRES(mutex_);
+  /// The tick's awareness changes that are this watcher's, by index in order: of watched
+  /// characters, in the area when there is one.
+  const std::vector<std::uint32_t>& awarenessOfLocked(const TickData& tick)
+      GAZECAST_REQUIRES(mutex_);
 
   OpenCalls::Scope open_call_;
   const std::shared_ptr<WorldHost> host_;
@@ -77,6 +78,7 @@ class WatchStream final : public grpc::ServerWriteReactor<grpc::ByteBuffer>,
   const CharacterSet characters_;
   const bool compact_;
   const std::string watch_id_;
+  const bool omit_awareness_;
   std::atomic<bool> selective_;  // read by the fan-out on the strand, set under mutex_
   const std::unordered_set<std::string> requesters_;
   const std::size_t max_backlog_;
@@ -93,10 +95,12 @@ class WatchStream final : public grpc::ServerWriteReactor<grpc::ByteBuffer>,
   std::vector<std::uint32_t> indices_ GAZECAST_GUARDED_BY(mutex_);  // scratch of nextLocked
   FrameSelector selector_ GAZECAST_GUARDED_BY(mutex_);
   FrameSelector::Choice choice_ GAZECAST_GUARDED_BY(mutex_);
-  std::vector<std::uint32_t> area_members_ GAZECAST_GUARDED_BY(mutex_);  // keys, ascending
+  std::vector<std::uint32_t> area_members_ GAZECAST_GUARDED_BY(mutex_);       // keys, ascending
+  std::vector<std::uint32_t> awareness_indices_ GAZECAST_GUARDED_BY(mutex_);  // scratch
   grpc::ByteBuffer buffer_;  // the write in flight: set under the mutex while none is
   std::optional<grpc::Status> end_status_ GAZECAST_GUARDED_BY(mutex_);
   bool in_flight_ GAZECAST_GUARDED_BY(mutex_) = false;
+  bool scheduled_ GAZECAST_GUARDED_BY(mutex_) = false;  // a nextLocked posted off the strand
   bool finishing_ GAZECAST_GUARDED_BY(mutex_) = false;
   bool done_ GAZECAST_GUARDED_BY(mutex_) = false;
 };

@@ -28,6 +28,13 @@ out=$("$examples/watch_demo" --server "127.0.0.1:$SERVER_PORT" --world columns -
 echo "$out" | tail -4
 expect "watch_demo prints frames" "$out" '^ +[0-9.]+  walker '
 expect "the visitor talks to the walker" "$out" '^ +[0-9.]+  visitor +char walker +immediate .* at walker'
+expect "full frames measured" "$out" '^[0-9]+ frames, [0-9.]+ bytes per character-frame on the wire \(full\)'
+# The same with compact frames, in an area around the walker (itself at its centre).
+out=$("$examples/watch_demo" --server "127.0.0.1:$SERVER_PORT" --world columns --token demo \
+  --add-character "" --compact --near walker --radius 3 --seconds 2)
+echo "$out" | tail -3
+expect "compact frames decoded" "$out" '^ +[0-9.]+  walker '
+expect "compact frames measured" "$out" '^[0-9]+ frames, [0-9.]+ bytes per character-frame on the wire \(compact\)'
 
 # navigate: Immediate on the collision course, the look happens, the body steps round.
 out=$("$examples/navigate" --server "$address")
