@@ -126,20 +126,8 @@ void WatchStream::deliver(const TickPtr& tick) {
           grpc::Status(grpc::StatusCode::RESOURCE_EXHAUSTED,
                        "watcher fell behind by more than " + std::to_string(max_backlog_) +
                            " events; watch again to resume from the current state"));
-    } else if (!in_flight_ && !scheduled_) {
-      // The message is built and written off the strand: the next tick need not wait for
-      // a thousand watchers' encoding and writes. Ticks arriving meanwhile only replace
-      // latest_.
-      scheduled_ = true;
-      host_->postOffStrand([self = shared_from_this()] {
-        Action next;
-        {
-          MutexLock relock(self->mutex_);
-          self->scheduled_ = false;
-          next = self->nextLocked();
-        }
-        self->perform(next);
-      });
+    } else {
+      action = nextLocked();
     }
   }
   perform(action);

@@ -100,7 +100,6 @@ class WatchStream final : public grpc::ServerWriteReactor<grpc::ByteBuffer>,
   grpc::ByteBuffer buffer_;  // the write in flight: set under the mutex while none is
   std::optional<grpc::Status> end_status_ GAZECAST_GUARDED_BY(mutex_);
   bool in_flight_ GAZECAST_GUARDED_BY(mutex_) = false;
-  bool scheduled_ GAZECAST_GUARDED_BY(mutex_) = false;  // a nextLocked posted off the strand
   bool finishing_ GAZECAST_GUARDED_BY(mutex_) = false;
   bool done_ GAZECAST_GUARDED_BY(mutex_) = false;
 };

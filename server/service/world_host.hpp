@@ -84,12 +84,6 @@ class WorldHost : public std::enable_shared_from_this<WorldHost> {
   void post(F&& work) {
     boost::asio::post(strand_, std::forward<F>(work));
   }
-  /// Runs `work` on any of the server's threads, off the strand (a watcher's message, built
-  /// and written while the world goes on).
-  template <typename F>
-  void postOffStrand(F&& work) {
-    boost::asio::post(strand_.get_inner_executor(), std::forward<F>(work));
-  }
   /// Starts ticking (REALTIME worlds).
   void start();
 
