@@ -188,6 +188,29 @@ TEST_F(WatchAreaTest, ABudgetIsNeverExceededAndTheNearestComeFirst) {
   w.context->TryCancel();
 }
 
+// Full frames under a budget: each message holds the nearest frames that fit, whole.
+TEST_F(WatchAreaTest, ABudgetChoosesWholeFullFramesNearestFirst) {
+  const std::string t = lineWorld(10);
+  step("w", t, 300, false);  // past the first sweeps' awareness changes
+  pb::WatchRequest request;
+  *request.mutable_area() = around(0.0, 100.0);
+  request.set_max_bytes_per_s(60 * 700.0);  // 700 bytes a tick: three or so full frames
+  request.set_omit_awareness(true);
+  Watching w = watch(t, request);
+  for (int i = 0; i < 30; ++i) {
+    pb::WatchResponse message;
+    const Ids ids = w.next(&message);
+    EXPECT_LE(message.ByteSizeLong(), 700u);
+    ASSERT_GE(ids.size(), 2u);
+    EXPECT_EQ(ids[0], "c0");  // nearest first, in character order
+    EXPECT_EQ(ids[1], "c1");
+    EXPECT_LT(ids.size(), 10u);
+    EXPECT_EQ(message.tick().awareness_size(), 0);
+    step("w", t, 1, false);
+  }
+  w.context->TryCancel();
+}
+
 TEST_F(WatchAreaTest, BadAreasBudgetsAndWatchIdsAreRefusedNamingThem) {
   const std::string t = lineWorld(2);
   const auto refused = [&](pb::WatchRequest request) {
