@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 namespace gazecast::service {
 
@@ -150,8 +151,12 @@ void WatchStream::OnWriteDone(bool ok) {
   {
     MutexLock lock(mutex_);
     in_flight_ = false;
-    action = ok ? nextLocked()
-                : finishLocked(grpc::Status(grpc::StatusCode::CANCELLED, "stream closed"));
+    if (deferred_finish_) {
+      action = finishLocked(*std::exchange(deferred_finish_, std::nullopt));
+    } else {
+      action = ok ? nextLocked()
+                  : finishLocked(grpc::Status(grpc::StatusCode::CANCELLED, "stream closed"));
+    }
   }
   perform(action);
 }
@@ -177,6 +182,12 @@ void WatchStream::OnDone() {
 
 WatchStream::Action WatchStream::finishLocked(grpc::Status status) {
   if (finishing_) return {};
+  if (in_flight_) {
+    // A write is in flight, or about to start on another thread (perform runs unlocked):
+    // Finish must not overtake its StartWrite. OnWriteDone finishes.
+    if (!deferred_finish_) deferred_finish_ = std::move(status);
+    return {};
+  }
   finishing_ = true;
   if (status.error_code() == grpc::StatusCode::RESOURCE_EXHAUSTED) {
     log::warn("watcher ended", {{"world", host_->id()}, {"status", status.error_message()}});

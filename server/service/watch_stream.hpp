@@ -2,8 +2,9 @@
 // WatchStream: the reactor of one Watch call. The fan-out delivers ticks on the world's
 // strand; gRPC calls OnWriteDone and OnCancel on its own threads; one mutex orders them,
 // and gRPC is only called (StartWrite, Finish) with it released, since a reaction may run
-// inline. One write in flight: each tick replaces the frames waiting to go (latest-wins),
-// events and awareness changes accumulate until sent.
+// inline; so Finish waits for the write in flight (it must not overtake its StartWrite).
+// One write in flight: each tick replaces the frames waiting to go (latest-wins), events
+// and awareness changes accumulate until sent.
 
 #include "open_calls.hpp"
 #include "thread_annotations.hpp"
@@ -99,6 +100,8 @@ class WatchStream final : public grpc::ServerWriteReactor<grpc::ByteBuffer>,
   std::vector<std::uint32_t> awareness_indices_ GAZECAST_GUARDED_BY(mutex_);  // scratch
   grpc::ByteBuffer buffer_;  // the write in flight: set under the mutex while none is
   std::optional<grpc::Status> end_status_ GAZECAST_GUARDED_BY(mutex_);
+  // A Finish asked for while a write was in flight: OnWriteDone issues it.
+  std::optional<grpc::Status> deferred_finish_ GAZECAST_GUARDED_BY(mutex_);
   bool in_flight_ GAZECAST_GUARDED_BY(mutex_) = false;
   bool finishing_ GAZECAST_GUARDED_BY(mutex_) = false;
   bool done_ GAZECAST_GUARDED_BY(mutex_) = false;
