@@ -195,6 +195,43 @@ class Watcher final : public grpc::ClientReadReactor<grpc::ByteBuffer> {
   bool done_ = false;
 };
 
+// One raw stream read with the callback API, counting its messages: a watcher's twin.
+class RawReader final : public grpc::ClientReadReactor<gazecast_bench::RawChunk> {
+ public:
+  RawReader(gazecast_bench::RawStream::Stub& stub, std::uint32_t bytes, double seconds,
+            std::atomic<std::uint64_t>& messages)
+      : messages_(messages) {
+    request_.set_payload_bytes(bytes);
+    request_.set_seconds(seconds);
+    stub.async()->Stream(&context_, &request_, this);
+    StartRead(&chunk_);
+    StartCall();
+  }
+  void OnReadDone(bool ok) override {
+    if (!ok) return;
+    ++messages_;
+    StartRead(&chunk_);
+  }
+  void OnDone(const grpc::Status&) override {
+    std::lock_guard lock(mutex_);
+    done_ = true;
+    cv_.notify_all();
+  }
+  void wait() {
+    std::unique_lock lock(mutex_);
+    cv_.wait(lock, [&] { return done_; });
+  }
+
+ private:
+  std::atomic<std::uint64_t>& messages_;
+  grpc::ClientContext context_;
+  gazecast_bench::RawRequest request_;
+  gazecast_bench::RawChunk chunk_;
+  std::mutex mutex_;
+  std::condition_variable cv_;
+  bool done_ = false;
+};
+
 // `count` separate connections to `target` (a channel arg keeps gRPC from sharing one).
 std::vector<std::shared_ptr<grpc::Channel>> connections(const std::string& target, int count) {
   std::vector<std::shared_ptr<grpc::Channel>> channels;
@@ -612,6 +649,21 @@ int main(int argc, char** argv) {
     }
     for (auto& t : readers) t.join();
     const double raw_per_s = static_cast<double>(raw_messages.load()) / raw_seconds;
+    // And with as many raw streams as watchers, on the same connections: gRPC's own cost
+    // of that many streams.
+    std::atomic<std::uint64_t> raw_all_messages{0};
+    {
+      std::vector<std::unique_ptr<gazecast_bench::RawStream::Stub>> stubs;
+      for (const auto& raw_channel : raw_channels)
+        stubs.push_back(gazecast_bench::RawStream::NewStub(raw_channel));
+      std::vector<std::unique_ptr<RawReader>> raw_readers;
+      for (int w = 0; w < watchers; ++w) {
+        raw_readers.push_back(std::make_unique<RawReader>(*stubs[w % stubs.size()], size,
+                                                          raw_seconds, raw_all_messages));
+      }
+      for (auto& r : raw_readers) r->wait();
+    }
+    const double raw_all_per_s = static_cast<double>(raw_all_messages.load()) / raw_seconds;
     // Messages a second the watchers ask for.
     const double offered = std::min(rate_hz > 0.0 ? rate_hz : 60.0, 60.0) * watchers;
     const double delivered = static_cast<double>(messages) / elapsed;
@@ -644,11 +696,12 @@ int main(int argc, char** argv) {
         "\"characters\":%d,\"watchers\":%d,\"seconds\":%.2f,\"message_bytes\":%u,"
         "\"delivered_messages_per_s\":%.1f,\"delivered_character_frames_per_s\":%.0f,"
         "\"skipped_ticks\":%llu,\"offered_messages_per_s\":%.0f,"
-        "\"raw_limit_messages_per_s\":%.1f,\"delivered_over_min_offered_raw\":%.3f,"
+        "\"raw_limit_messages_per_s\":%.1f,\"raw_limit_one_stream_per_watcher_messages_per_s\":%."
+        "1f,\"delivered_over_min_offered_raw\":%.3f,"
         "\"immediate_to_frame_ms_p50\":%.2f,\"immediate_to_frame_ms_p99\":%.2f,\"probes\":%zu,"
         "\"server_ms_per_tick\":%.2f,\"step_ms_per_tick\":%.2f,\"tick_over_step\":%.3f}\n",
         characters, watchers, elapsed, size, delivered, static_cast<double>(frames) / elapsed,
-        static_cast<unsigned long long>(skipped), offered, raw_per_s,
+        static_cast<unsigned long long>(skipped), offered, raw_per_s, raw_all_per_s,
         delivered / std::min(offered, raw_per_s), percentile(latencies_ms, 0.5),
         percentile(latencies_ms, 0.99), latencies_ms.size(), tick_ms, step_ms,
         tick_ms / std::max(step_ms, 1e-9));
