@@ -41,7 +41,11 @@ class FrameSelector {
   FrameSelector(std::int64_t ticks_per_message, double tick_hz)
       : ticks_per_message_(ticks_per_message), tick_hz_(tick_hz) {}
 
-  void setArea(std::optional<AreaOfInterest> area) { area_ = std::move(area); }
+  void setArea(std::optional<AreaOfInterest> area) {
+    area_ = std::move(area);
+    centre_index_.reset();  // a new centre is looked for afresh
+    last_centre_.reset();
+  }
   void setBudget(double bytes_per_s) { budget_ = bytes_per_s; }
   /// Whether it chooses at all: without an area or a budget every watched frame goes.
   bool selective() const { return area_.has_value() || budget_ > 0.0; }

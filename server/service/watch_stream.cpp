@@ -306,8 +306,9 @@ bool WatchStream::chooseLocked() {
                             pending_.contacts.size() +
                             (compact_ ? compact_frames_.ByteSizeLong() : 0);
   const TickData& tick = *latest_;
+  const compact::StreamEncoder* encoder = &encoder_;  // the lambda runs with the mutex held
   const auto cost = [&](std::uint32_t i) -> std::size_t {
-    return compact_ ? encoder_.recordBytes(*tick.quantised, i) : tick.frame_entries.sizeOf(i);
+    return compact_ ? encoder->recordBytes(*tick.quantised, i) : tick.frame_entries.sizeOf(i);
   };
   return selector_.choose(tick, watchedLocked(), cost, fixed, pending_.count > 0, choice_);
 }
