@@ -18,9 +18,9 @@
 //    the target T and any others named in bindings, AdvanceAction, StopAction)
 // Bridge -> browser: "hello" (world, objects, characters, actions under way, action names),
 // "state" (the same, a few times a second), "tick" (events, contacts, and with --encoding
-// compact, the default, the stream's `compact` changes for the browser to decode with
-// viewer/compact.js, or `resync`, the decoder state to restart from, and awareness; with
-// --encoding full, frames and awareness), "reply" (to a request), "status".
+// full, the default, frames and awareness; with --encoding compact, the stream's `compact`
+// changes for the browser to decode with viewer/compact.js, or `resync`, the decoder state
+// to restart from, and awareness), "reply" (to a request), "status".
 
 import { createServer } from 'node:http';
 import { readFile, stat } from 'node:fs/promises';
@@ -43,7 +43,7 @@ const { values: options } = parseArgs({
     viewer: { type: 'string', default: join(here, '..', 'viewer') },
     'rate-hz': { type: 'string', default: '30' },
     'state-hz': { type: 'string', default: '5' },
-    encoding: { type: 'string', default: 'compact' },
+    encoding: { type: 'string', default: 'full' },
     requesters: {
       type: 'string',
       default: 'viewer,menu,scene,navigation,interest,moving,path,conversation:viewer-chat,viewer-act',

@@ -13,13 +13,13 @@ for dir in node viewer; do
   [[ -d $root/client_examples/$dir/node_modules ]] || { echo "run scripts/setup.sh first (npm packages of client_examples/$dir)" >&2; exit 1; }
 done
 
-# start_bridge TOKEN [WORLD]: a bridge on a free port; sets BRIDGE_PORT.
+# start_bridge TOKEN [WORLD] [ENCODING]: a bridge on a free port; sets BRIDGE_PORT.
 start_bridge() {
   local log
   log=$(mktemp)
   server_logs+=("$log")
   node "$root/client_examples/node/bridge.js" --server "127.0.0.1:$SERVER_PORT" --token "$1" \
-    --world "${2:-columns}" --listen 127.0.0.1:0 >"$log" 2>&1 &
+    --world "${2:-columns}" --encoding "${3:-full}" --listen 127.0.0.1:0 >"$log" 2>&1 &
   node_pids+=($!)
   BRIDGE_PORT=$(wait_for_listening "$log" "${node_pids[-1]}")
   for _ in $(seq 200); do
@@ -32,7 +32,7 @@ start_bridge() {
 }
 
 start_server --world-token demo
-start_bridge demo
+start_bridge demo columns compact  # the bridge relays compact frames; the test decodes them
 (cd "$root/client_examples/node" && GAZECAST_BRIDGE_URL="ws://127.0.0.1:$BRIDGE_PORT/ws" \
   GAZECAST_SERVER="127.0.0.1:$SERVER_PORT" GAZECAST_TOKEN=demo node --test test/)
 
