@@ -579,10 +579,11 @@ void GazecastService::handleUpdateWatch(
       return Status(StatusCode::NOT_FOUND,
                     "watch_id: no watch '" + id + "' on world '" + world.host->id() + "'");
     }
-    if (area && !area->character.empty() &&
-        world.host->world().findBody(area->character) == nullptr) {
-      return Status(StatusCode::NOT_FOUND, "area.character_id: character '" + area->character +
-                                               "' is not in world '" + world.host->id() + "'");
+    if (area) {
+      if (Status missing = checkCentre(*area, world.host->world(), world.host->id());
+          !missing.ok()) {
+        return missing;
+      }
     }
     watch->update(area, budget);
     return Status::OK;

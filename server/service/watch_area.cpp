@@ -54,6 +54,13 @@ std::variant<AreaOfInterest, grpc::Status> areaOf(const pb::AreaOfInterest& in,
   return area;
 }
 
+grpc::Status checkCentre(const AreaOfInterest& area, const World& world,
+                         const std::string& world_id) {
+  if (area.character.empty() || world.findBody(area.character) != nullptr) return grpc::Status::OK;
+  return {grpc::StatusCode::NOT_FOUND, "area.character_id: character '" + area.character +
+                                           "' is not in world '" + world_id + "'"};
+}
+
 grpc::Status checkBudget(double bytes_per_s, const std::string& where) {
   if (bytes_per_s == 0.0 || finiteIn(bytes_per_s, 100.0, 1e9)) return grpc::Status::OK;
   return invalid(where + " must be 0 (no budget) or in [100, 1e9] bytes a second");

@@ -32,6 +32,10 @@ struct AreaOfInterest {
 /// centre's character exists is the caller's to check (on the world's strand).
 std::variant<AreaOfInterest, grpc::Status> areaOf(const pb::AreaOfInterest& in,
                                                   const std::string& where);
+/// OK, or NOT_FOUND when the area's centre is a character `world` does not have. On the
+/// world's strand.
+grpc::Status checkCentre(const AreaOfInterest& area, const World& world,
+                         const std::string& world_id);
 /// OK, or INVALID_ARGUMENT naming `where`: 0, or [100, 1e9] bytes a second.
 grpc::Status checkBudget(double bytes_per_s, const std::string& where);
 

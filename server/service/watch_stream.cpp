@@ -21,11 +21,9 @@ std::int64_t ticksPerMessage(double tick_hz, double rate_hz) {
 WatchStream* WatchStream::start(std::shared_ptr<WorldHost> host, std::shared_ptr<TickFanout> fanout,
                                 const pb::WatchRequest& request, std::optional<AreaOfInterest> area,
                                 std::size_t max_backlog, OpenCalls& open_calls) {
-  auto stream = std::make_shared<WatchStream>(host, fanout, request, std::move(area), max_backlog,
-                                              open_calls);
+  auto stream = std::make_shared<WatchStream>(host, fanout, request, area, max_backlog, open_calls);
   stream->self_ = stream;
-  const std::string centre = request.area().character_id();
-  host->post([host, fanout, stream, centre] {
+  host->post([host, fanout, stream, area = std::move(area)] {
     if (host->closed()) {
       stream->end({grpc::StatusCode::UNAVAILABLE, "world '" + host->id() + "' is closed"});
       return;
@@ -37,10 +35,11 @@ WatchStream* WatchStream::start(std::shared_ptr<WorldHost> host, std::shared_ptr
         return;
       }
     }
-    if (!centre.empty() && host->world().findBody(centre) == nullptr) {
-      stream->end({grpc::StatusCode::NOT_FOUND, "area.character_id: character '" + centre +
-                                                    "' is not in world '" + host->id() + "'"});
-      return;
+    if (area) {
+      if (grpc::Status missing = checkCentre(*area, host->world(), host->id()); !missing.ok()) {
+        stream->end(missing);
+        return;
+      }
     }
     if (grpc::Status refused = fanout->addWatcher(stream); !refused.ok()) {
       stream->end(refused);
