@@ -39,6 +39,8 @@
 #include <set>
 #include <thread>
 
+#include <sys/resource.h>
+
 namespace {
 
 namespace pb = gazecast::v1;
@@ -255,6 +257,17 @@ double residentMb() {
   return static_cast<double>(resident) * 4096.0 / (1024.0 * 1024.0);
 }
 
+// This process's CPU time so far (user and system, every thread), in seconds: the server's
+// and the clients' together, as the raw limit's are.
+double cpuSeconds() {
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  const auto seconds = [](const timeval& t) {
+    return static_cast<double>(t.tv_sec) + 1e-6 * static_cast<double>(t.tv_usec);
+  };
+  return seconds(usage.ru_utime) + seconds(usage.ru_stime);
+}
+
 double percentile(std::vector<double> v, double p) {
   if (v.empty()) return 0.0;
   std::sort(v.begin(), v.end());
@@ -457,6 +470,7 @@ int main(int argc, char** argv) {
       nearest_missing = 0;
     }
     const double rss_start_mb = residentMb();
+    const double cpu_start_s = cpuSeconds();
     const auto& metrics = *options.service.metrics;
     const std::uint64_t ticks_before = metrics.ticks, tick_ns_before = metrics.tick_nanoseconds,
                         step_ns_before = metrics.step_nanoseconds;
@@ -505,6 +519,7 @@ int main(int argc, char** argv) {
       bytes += w->bytes_;
     }
     const double rss_end_mb = residentMb();
+    const double cpu_s = cpuSeconds() - cpu_start_s;
     for (auto& w : all) w->stop();
     if (reference) reference->stop();
     // The first watcher's most bytes in any second of world time, and its messages.
@@ -552,6 +567,7 @@ int main(int argc, char** argv) {
     // And with as many raw streams as watchers, on the same connections: gRPC's own cost
     // of that many streams.
     std::atomic<std::uint64_t> raw_all_messages{0};
+    const double raw_cpu_start_s = cpuSeconds();
     {
       std::vector<std::unique_ptr<gazecast_bench::RawStream::Stub>> stubs;
       for (const auto& raw_channel : raw_channels)
@@ -564,6 +580,7 @@ int main(int argc, char** argv) {
       for (auto& r : raw_readers) r->wait();
     }
     const double raw_all_per_s = static_cast<double>(raw_all_messages.load()) / raw_seconds;
+    const double raw_cpu_s = cpuSeconds() - raw_cpu_start_s;
     // Messages a second the watchers ask for.
     const double offered = std::min(rate_hz > 0.0 ? rate_hz : 60.0, 60.0) * watchers;
     const double delivered = static_cast<double>(messages) / elapsed;
@@ -584,6 +601,12 @@ int main(int argc, char** argv) {
           static_cast<unsigned long long>(nearest_missing));
     }
     std::printf("\"rss_mb_start\":%.1f,\"rss_mb_end\":%.1f,", rss_start_mb, rss_end_mb);
+    // CPU per message, the process's (server and clients) against the raw streams': less
+    // at the mercy of a shared machine than messages a second.
+    std::printf(
+        "\"cpu_cores\":%.2f,\"cpu_us_per_message\":%.1f,\"raw_cpu_us_per_message\":%.1f,",
+        cpu_s / elapsed, 1e6 * cpu_s / static_cast<double>(std::max<std::uint64_t>(1, messages)),
+        1e6 * raw_cpu_s / static_cast<double>(std::max<std::uint64_t>(1, raw_all_messages.load())));
     if (reference) {
       std::printf(
           "\"verified_frames\":%llu,\"verify_mismatches\":%llu,\"max_angle_error_deg\":%.4f,"

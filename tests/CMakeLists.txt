@@ -69,6 +69,7 @@ if(GAZECAST_BUILD_SERVICE)
     service/compact_watch_test.cpp
     service/contract_test.cpp
     service/convert_test.cpp
+    service/ground_grid_test.cpp
     service/memory_test.cpp
     service/operations_test.cpp
     service/replay_test.cpp

@@ -13,6 +13,7 @@ add_library(gazecast_service
   compact_frames.cpp
   convert.cpp
   convert_commands.cpp
+  ground_grid.cpp
   log.cpp
   metrics.cpp
   open_calls.cpp

@@ -5,11 +5,30 @@
 namespace gazecast::service {
 
 TickFanout::TickFanout(Strand strand, std::string world_id, std::size_t max_watchers,
-                       std::shared_ptr<Metrics> metrics)
+                       std::shared_ptr<Metrics> metrics, std::shared_ptr<TaskRunner> runner)
     : strand_(std::move(strand)),
       world_id_(std::move(world_id)),
       max_watchers_(max_watchers),
-      metrics_(std::move(metrics)) {}
+      metrics_(std::move(metrics)),
+      runner_(std::move(runner)) {}
+
+void TickFanout::deliverToAll(const TickPtr& tick) {
+  // Below this many watchers a tick's fan-out is cheaper than waking another thread.
+  constexpr std::size_t kWatchersPerTask = 16;
+  if (!runner_ || runner_->threads() < 2 || watchers_.size() < 2 * kWatchersPerTask) {
+    for (const auto& watcher : watchers_) watcher->deliver(tick);
+    return;
+  }
+  // Contiguous slices, a few per thread so that a slow one (a large write) is evened out.
+  const std::size_t tasks = std::min(watchers_.size() / kWatchersPerTask,
+                                     static_cast<std::size_t>(runner_->threads()) * 4);
+  const auto slice = [&](std::size_t task) {
+    const std::size_t begin = watchers_.size() * task / tasks;
+    const std::size_t end = watchers_.size() * (task + 1) / tasks;
+    for (std::size_t i = begin; i < end; ++i) watchers_[i]->deliver(tick);
+  };
+  runner_->run(tasks, TaskFn(slice));
+}
 
 void TickFanout::onTick(const StepResult& result) {
   assertOnStrand(strand_);
@@ -24,7 +43,7 @@ void TickFanout::onTick(const StepResult& result) {
     needs.frame_entries = needs.frame_entries || own.frame_entries;
   }
   last_tick_ = encodeTick(result, watched_sets_, needs);
-  for (const auto& watcher : watchers_) watcher->deliver(last_tick_);
+  deliverToAll(last_tick_);
 }
 
 void TickFanout::onClose(const StepResult& last_events, Reason reason) {

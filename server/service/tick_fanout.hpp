@@ -2,6 +2,9 @@
 // TickFanout: a world's watchers. It hears the host's ticks on the world's strand, converts
 // each once (tick_wire) with the frames every watched set needs, and hands the shared tick
 // to every watcher; when the world ends, it sends the closing events and ends every watcher.
+// A tick's watchers are served on the server's step threads when it has them (--threads):
+// each watcher's message is chosen, encoded and written independently of the others', and
+// the strand waits for them all, so a watcher still gets its ticks one at a time, in order.
 
 #include "tick_wire.hpp"
 #include "watch_area.hpp"
@@ -15,7 +18,8 @@
 
 namespace gazecast::service {
 
-/// The fan-out's side of a Watch stream. Called on the world's strand.
+/// The fan-out's side of a Watch stream. Called on the world's strand, except deliver:
+/// different sinks' may run at once on the step threads while the strand waits for them.
 class WatchSink {
  public:
   virtual ~WatchSink() = default;
@@ -37,8 +41,9 @@ class WatchSink {
 
 class TickFanout final : public TickListener {
  public:
+  /// `runner`: the threads a tick's watchers are served on (null: the strand alone).
   TickFanout(Strand strand, std::string world_id, std::size_t max_watchers,
-             std::shared_ptr<Metrics> metrics);
+             std::shared_ptr<Metrics> metrics, std::shared_ptr<TaskRunner> runner = {});
 
   // On the strand only.
   void onTick(const StepResult& result) override;
@@ -56,11 +61,14 @@ class TickFanout final : public TickListener {
   std::string world_id_;
   std::size_t max_watchers_;
   std::shared_ptr<Metrics> metrics_;
+  std::shared_ptr<TaskRunner> runner_;
   bool closed_ = false;
   TickPtr last_tick_;
   std::vector<std::shared_ptr<WatchSink>> watchers_;
   std::vector<const CharacterSet*> watched_sets_;  // scratch of onTick, kept for its capacity
   compact::Keys keys_;                             // the compact streams' keys for ids
+  /// Delivers `tick` to every watcher, on the runner's threads when there are enough.
+  void deliverToAll(const TickPtr& tick);
   /// What the ticks must hold for `sink`: keys for compact or choosing streams, each
   /// frame's bytes for full ones that choose.
   TickNeeds needsOf(const WatchSink& sink) {

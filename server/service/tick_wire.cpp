@@ -54,6 +54,7 @@ TickData::TickData(const TickData& other)
       quantised(other.quantised),
       frame_entries(other.frame_entries),
       positions(other.positions),
+      ground(other.ground),
       events(other.events),
       awareness(other.awareness),
       contacts(other.contacts),
@@ -127,6 +128,7 @@ TickPtr encodeTick(const StepResult& result, const std::vector<const CharacterSe
   if (needs.keys != nullptr) {
     data->quantised = std::make_shared<const compact::TickFrames>(
         compact::quantise(*data->frames, data->awareness, *needs.keys));
+    data->ground = std::make_shared<const GroundGrid>(data->positions);
   }
   if (needs.frame_entries) {
     data->frame_entries = entriesOf(data->frames->frames(), pb::WorldTick::kFramesFieldNumber);
@@ -150,6 +152,7 @@ TickPtr withNeeds(const TickPtr& tick, TickNeeds needs) {
   if (quantise) {
     copy->quantised = std::make_shared<const compact::TickFrames>(
         compact::quantise(*copy->frames, copy->awareness, *needs.keys));
+    copy->ground = std::make_shared<const GroundGrid>(copy->positions);
   }
   if (entries) {
     copy->frame_entries = entriesOf(copy->frames->frames(), pb::WorldTick::kFramesFieldNumber);
@@ -201,7 +204,6 @@ grpc::ByteBuffer watchMessage(const TickData& tick, const TickData::Frames& fram
   pb::WatchResponse trailer;
   trailer.set_skipped_ticks(skipped_ticks);
   trailer.set_initial_state(initial_state);
-  if (compact != nullptr) trailer.mutable_compact()->Swap(compact);  // emptied: sent once
   trailer.set_watch_id(watch_id);
 
   // The `tick` field's tag and length, then its two parts: shared frames, then the rest.
@@ -214,7 +216,25 @@ grpc::ByteBuffer watchMessage(const TickData& tick, const TickData::Frames& fram
   end = google::protobuf::io::CodedOutputStream::WriteVarint32ToArray(
       static_cast<std::uint32_t>(frames.wire->size() + rest_wire.size()), end);
   head.resize(static_cast<std::size_t>(end - reinterpret_cast<std::uint8_t*>(head.data())));
-  const std::string tail = rest_wire + trailer.SerializeAsString();
+  std::string tail = rest_wire + trailer.SerializeAsString();
+  if (compact != nullptr) {
+    // Field `compact` written here, and then emptied (sent once) but not freed: the
+    // stream's next message reuses its arrays.
+    const std::size_t size = compact->ByteSizeLong();
+    std::uint8_t field_head[10];
+    auto* field_end = google::protobuf::io::CodedOutputStream::WriteVarint32ToArray(
+        WireFormatLite::MakeTag(pb::WatchResponse::kCompactFieldNumber,
+                                WireFormatLite::WIRETYPE_LENGTH_DELIMITED),
+        field_head);
+    field_end = google::protobuf::io::CodedOutputStream::WriteVarint32ToArray(
+        static_cast<std::uint32_t>(size), field_end);
+    tail.append(reinterpret_cast<const char*>(field_head),
+                static_cast<std::size_t>(field_end - field_head));
+    const std::size_t at = tail.size();
+    tail.resize(at + size);
+    compact->SerializeWithCachedSizesToArray(reinterpret_cast<std::uint8_t*>(tail.data() + at));
+    compact->Clear();
+  }
   grpc::Slice slices[3] = {grpc::Slice(head), sharedSlice(frames.wire), grpc::Slice(tail)};
   return grpc::ByteBuffer(slices, 3);
 }

@@ -5,6 +5,7 @@
 #include "compact_frames.hpp"
 #include "gazecast/v1/service.pb.h"
 #include "gazecast/world.hpp"
+#include "ground_grid.hpp"
 
 #include <google/protobuf/arena.h>
 #include <grpcpp/support/byte_buffer.h>
@@ -79,6 +80,8 @@ struct TickData {
   WireItems frame_entries;
   /// Where each frame's character stands (Frame::body_position), in frame order.
   std::vector<Vec3> positions;
+  /// The positions bucketed for areas of interest (with `quantised`, else null).
+  std::shared_ptr<const GroundGrid> ground;
   std::vector<pb::RequestEvent> events;
   std::vector<pb::AwarenessChange> awareness;
   std::vector<pb::ContactChange> contacts;  // R28

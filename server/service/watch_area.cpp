@@ -87,23 +87,46 @@ std::optional<Vec3> FrameSelector::centre(const TickData& tick) {
 void FrameSelector::candidates(const TickData& tick, const std::vector<std::uint32_t>* watched) {
   scratch_.clear();
   const auto& keys = tick.quantised->character_keys;
-  const auto add = [&](std::uint32_t i, double distance) {
-    const auto it = last_sent_.find(keys[i]);
-    scratch_.push_back({i, distance, it == last_sent_.end() ? -1 : it->second});
-  };
   const std::uint32_t count = watched ? static_cast<std::uint32_t>(watched->size())
                                       : static_cast<std::uint32_t>(keys.size());
   const auto indexAt = [&](std::uint32_t k) { return watched ? (*watched)[k] : k; };
   if (!area_) {
-    for (std::uint32_t k = 0; k < count; ++k) add(indexAt(k), 0.0);
+    for (std::uint32_t k = 0; k < count; ++k) scratch_.push_back({indexAt(k), 0.0, -1});
   } else if (const std::optional<Vec3> c = centre(tick)) {
     // Squared distances while choosing (the order is the same); roots for those kept.
-    const double r2 = area_->radius_m * area_->radius_m;
-    for (std::uint32_t k = 0; k < count; ++k) {
-      const std::uint32_t i = indexAt(k);
-      const double d2 = groundDistanceSquared(tick.positions[i], *c);
-      if (d2 <= r2) add(i, d2);
+    if (!watched && tick.ground && tick.ground->usable()) {
+      // Every character watched: the tick's grid finds those near the centre.
+      hits_.clear();
+      tick.ground->gather(*c, area_->radius_m, area_->max_characters, hits_);
+      for (const auto& [d2, i] : hits_) scratch_.push_back({i, d2, -1});
+    } else {
+      const double r2 = area_->radius_m * area_->radius_m;
+      for (std::uint32_t k = 0; k < count; ++k) {
+        const std::uint32_t i = indexAt(k);
+        const double d2 = groundDistanceSquared(tick.positions[i], *c);
+        if (d2 <= r2) scratch_.push_back({i, d2, -1});
+      }
     }
+  }
+  const std::size_t limit =
+      area_ && area_->max_characters > 0 ? area_->max_characters : scratch_.size();
+  if (scratch_.size() > limit) {
+    // The nearest `limit` by distance alone, and whoever ties with the farthest of them:
+    // only those need their last time sent, to break the ties below.
+    const auto nearer = [](const Candidate& a, const Candidate& b) {
+      return a.distance_m < b.distance_m;
+    };
+    std::nth_element(scratch_.begin(), scratch_.begin() + static_cast<std::ptrdiff_t>(limit - 1),
+                     scratch_.end(), nearer);
+    const double farthest = scratch_[limit - 1].distance_m;
+    scratch_.erase(
+        std::partition(scratch_.begin() + static_cast<std::ptrdiff_t>(limit), scratch_.end(),
+                       [&](const Candidate& c) { return c.distance_m <= farthest; }),
+        scratch_.end());
+  }
+  for (Candidate& c : scratch_) {
+    const auto it = last_sent_.find(keys[c.index]);
+    if (it != last_sent_.end()) c.last_sent = it->second;
   }
   // Nearest first; at the same distance the longest unsent (never sent first), then
   // character order.
@@ -112,12 +135,8 @@ void FrameSelector::candidates(const TickData& tick, const std::vector<std::uint
     if (a.last_sent != b.last_sent) return a.last_sent < b.last_sent;
     return a.index < b.index;
   };
-  if (area_ && area_->max_characters > 0 && scratch_.size() > area_->max_characters) {
-    std::nth_element(scratch_.begin(), scratch_.begin() + area_->max_characters, scratch_.end(),
-                     before);
-    scratch_.resize(area_->max_characters);
-  }
   std::sort(scratch_.begin(), scratch_.end(), before);
+  scratch_.resize(std::min(scratch_.size(), limit));
   if (area_) {
     for (Candidate& c : scratch_) c.distance_m = std::sqrt(c.distance_m);
   }

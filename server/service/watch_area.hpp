@@ -91,6 +91,7 @@ class FrameSelector {
   std::optional<Vec3> last_centre_;            // kept while its character is gone
   std::unordered_map<std::uint32_t, std::int64_t> last_sent_;  // by character key
   std::vector<Candidate> scratch_;
+  std::vector<GroundGrid::Hit> hits_;  // scratch of candidates
 };
 
 }  // namespace gazecast::service

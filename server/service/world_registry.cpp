@@ -56,7 +56,8 @@ std::variant<HostedWorld, grpc::Status> WorldRegistry::create(const std::string&
     }
     // The host and its fan-out share one strand: the fan-out runs inside the host's ticks.
     Strand strand = boost::asio::make_strand(io_);
-    world.fanout = std::make_shared<TickFanout>(strand, id, limits_.max_watchers, metrics_);
+    world.fanout =
+        std::make_shared<TickFanout>(strand, id, limits_.max_watchers, metrics_, runner_);
     world.host =
         std::make_shared<WorldHost>(strand, def, metrics_, world.fanout, std::move(restored));
     worlds_.emplace(id, world);

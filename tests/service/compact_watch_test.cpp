@@ -8,6 +8,8 @@
 
 #include <cmath>
 #include <map>
+#include <memory>
+#include <vector>
 
 namespace gazecast {
 namespace {
@@ -159,6 +161,70 @@ TEST_F(CompactWatchTest, DecodedCompactFramesAreTheFullFramesWithinTheQuantum) {
   EXPECT_TRUE(saw_collision);         // and the collision list
   // The compact stream is a fraction of the full one.
   EXPECT_LT(compact_bytes * 4, full_bytes) << compact_bytes << " vs " << full_bytes;
+}
+
+// A world with many watchers serves them side by side on the server's step threads
+// (ServerOptions.threads, 2 here): each still gets every tick once, in order, and decodes to
+// the same frames as every other.
+TEST_F(CompactWatchTest, ManyWatchersServedSideBySideEachGetEveryTickInOrder) {
+  const std::string t = ringWorld();
+  step("w", t, 1, false);
+  constexpr int kFull = 20, kCompact = 20, kNearest = 8;  // over the 32 a slice needs
+  std::vector<std::unique_ptr<grpc::ClientContext>> contexts;
+  std::vector<std::unique_ptr<grpc::ClientReader<pb::WatchResponse>>> readers;
+  for (int w = 0; w < kFull + kCompact + kNearest; ++w) {
+    contexts.push_back(with(t));
+    contexts.back()->set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(60));
+    pb::WatchRequest request;
+    request.set_world_id("w");
+    request.set_encoding(w < kFull ? pb::FRAME_ENCODING_FULL : pb::FRAME_ENCODING_COMPACT);
+    if (w >= kFull + kCompact) {
+      // The 3 nearest of a point beside character-0 (at 0, 0, 2): 0, then 1 and 5.
+      request.mutable_area()->mutable_point_m()->set_z(2.2);
+      request.mutable_area()->set_radius_m(100);
+      request.mutable_area()->set_max_characters(3);
+    }
+    readers.push_back(stub_->Watch(contexts.back().get(), request));
+  }
+  std::vector<examples::CompactDecoder> decoders(readers.size());
+  constexpr int kTicks = 40;
+  for (int tick = 1; tick <= kTicks; ++tick) {
+    std::vector<pb::CharacterFrame> reference;
+    std::int64_t at = -1;
+    for (std::size_t w = 0; w < readers.size(); ++w) {
+      SCOPED_TRACE("watcher " + std::to_string(w) + ", message " + std::to_string(tick));
+      pb::WatchResponse message;
+      ASSERT_TRUE(readers[w]->Read(&message));
+      if (at < 0) at = message.tick().tick();
+      ASSERT_EQ(message.tick().tick(), at);  // every watcher at the same tick
+      EXPECT_EQ(message.skipped_ticks(), 0u);
+      if (w < kFull) {
+        if (reference.empty()) {
+          reference.assign(message.tick().frames().begin(), message.tick().frames().end());
+          ASSERT_EQ(reference.size(), 6u);
+        }
+        ASSERT_EQ(message.tick().frames_size(), 6);
+        for (int i = 0; i < 6; ++i) {
+          EXPECT_EQ(message.tick().frames(i).SerializeAsString(),
+                    reference[static_cast<std::size_t>(i)].SerializeAsString());
+        }
+        continue;
+      }
+      const auto decoded = decoders[w].apply(message).frames;
+      if (w < kFull + kCompact) {
+        ASSERT_EQ(decoded.size(), 6u);
+        for (std::size_t i = 0; i < 6; ++i) expectSameFrame(reference[i], decoded[i], at);
+      } else {
+        ASSERT_EQ(decoded.size(), 3u);
+        expectSameFrame(reference[0], decoded[0], at);
+        expectSameFrame(reference[1], decoded[1], at);
+        expectSameFrame(reference[5], decoded[2], at);
+      }
+    }
+    if (HasFatalFailure()) return;
+    step("w", t, 1, false);
+  }
+  for (auto& context : contexts) context->TryCancel();
 }
 
 // Ids are named once per stream; a removed character is listed in `gone`, and the decoder
