@@ -92,35 +92,59 @@ std::unique_ptr<grpc::ClientContext> authorized(const std::string& token) {
 }
 
 // Counts the frames of a serialised WatchResponse by walking its wire format, without
-// building messages: its `tick` is a WorldTick whose `frames` repeat.
+// building messages: its `tick` is a WorldTick whose `frames` repeat; a compact stream's
+// `compact` holds one mask (packed, a varint each) per record.
 std::uint64_t countFrames(const grpc::ByteBuffer& buffer, std::uint32_t* skipped) {
   using google::protobuf::internal::WireFormatLite;
   constexpr auto kLengthDelimited = WireFormatLite::WIRETYPE_LENGTH_DELIMITED;
   static const std::uint32_t kTick =
       WireFormatLite::MakeTag(pb::WatchResponse::kTickFieldNumber, kLengthDelimited);
+  static const std::uint32_t kCompact =
+      WireFormatLite::MakeTag(pb::WatchResponse::kCompactFieldNumber, kLengthDelimited);
   static const std::uint32_t kSkipped = WireFormatLite::MakeTag(
       pb::WatchResponse::kSkippedTicksFieldNumber, WireFormatLite::WIRETYPE_VARINT);
   static const std::uint32_t kFrame =
       WireFormatLite::MakeTag(pb::WorldTick::kFramesFieldNumber, kLengthDelimited);
+  static const std::uint32_t kMasks =
+      WireFormatLite::MakeTag(pb::CompactFrames::kMasksFieldNumber, kLengthDelimited);
   grpc::Slice slice;
   if (!buffer.DumpToSingleSlice(&slice).ok()) return 0;
   google::protobuf::io::CodedInputStream in(slice.begin(), static_cast<int>(slice.size()));
   std::uint64_t frames = 0;
-  for (std::uint32_t tag = in.ReadTag(); tag != 0; tag = in.ReadTag()) {
-    if (tag == kTick) {
-      std::uint32_t length = 0;
-      if (!in.ReadVarint32(&length)) return frames;
-      const auto limit = in.PushLimit(static_cast<int>(length));
-      for (std::uint32_t inner = in.ReadTag(); inner != 0; inner = in.ReadTag()) {
-        if (inner == kFrame) ++frames;
-        if (!WireFormatLite::SkipField(&in, inner)) return frames;
-      }
-      in.PopLimit(limit);
-    } else if (tag == kSkipped) {
-      in.ReadVarint32(skipped);
-    } else if (!WireFormatLite::SkipField(&in, tag)) {
-      return frames;
+  // Calls each(inner tag) for the fields of the length-delimited field at `in`.
+  const auto inside = [&](const auto& each) {
+    std::uint32_t length = 0;
+    if (!in.ReadVarint32(&length)) return false;
+    const auto limit = in.PushLimit(static_cast<int>(length));
+    for (std::uint32_t inner = in.ReadTag(); inner != 0; inner = in.ReadTag()) {
+      if (!each(inner)) return false;
     }
+    in.PopLimit(limit);
+    return true;
+  };
+  for (std::uint32_t tag = in.ReadTag(); tag != 0; tag = in.ReadTag()) {
+    bool ok = true;
+    if (tag == kTick) {
+      ok = inside([&](std::uint32_t inner) {
+        frames += inner == kFrame;
+        return WireFormatLite::SkipField(&in, inner);
+      });
+    } else if (tag == kCompact) {
+      ok = inside([&](std::uint32_t inner) {
+        if (inner != kMasks) return WireFormatLite::SkipField(&in, inner);
+        std::uint32_t length = 0;
+        if (!in.ReadVarint32(&length)) return false;
+        const auto limit = in.PushLimit(static_cast<int>(length));
+        for (std::uint32_t mask = 0; in.BytesUntilLimit() > 0 && in.ReadVarint32(&mask);) ++frames;
+        in.PopLimit(limit);
+        return true;
+      });
+    } else if (tag == kSkipped) {
+      ok = in.ReadVarint32(skipped);
+    } else {
+      ok = WireFormatLite::SkipField(&in, tag);
+    }
+    if (!ok) return frames;
   }
   return frames;
 }
@@ -157,14 +181,6 @@ class Watcher final : public grpc::ClientReadReactor<grpc::ByteBuffer> {
                        gazecast::examples::CompactDecoder::recordCount(parsed.compact()));
         skipped_ += parsed.skipped_ticks();
         on_message_(parsed, now);
-      }
-    } else if (request_.encoding() == pb::FRAME_ENCODING_COMPACT) {
-      pb::WatchResponse parsed;
-      grpc::ProtoBufferReader reader(&message_);
-      if (parsed.ParseFromZeroCopyStream(&reader)) {
-        frames_ += static_cast<std::uint64_t>(
-            gazecast::examples::CompactDecoder::recordCount(parsed.compact()));
-        skipped_ += parsed.skipped_ticks();
       }
     } else {
       std::uint32_t skipped = 0;
@@ -476,7 +492,11 @@ int main(int argc, char** argv) {
                         step_ns_before = metrics.step_nanoseconds;
     const auto start = Clock::now();
     int probe = 0;
+    std::vector<double> rss_each_second_mb;  // memory through the window: flat, or growing
     while (Clock::now() - start < std::chrono::duration<double>(seconds)) {
+      if (Clock::now() - start >= std::chrono::seconds(rss_each_second_mb.size() + 1)) {
+        rss_each_second_mb.push_back(residentMb());
+      }
       pb::ImmediateRequest request;
       request.set_world_id(world);
       request.set_character_id(adds[static_cast<std::size_t>(probe % characters)].character_id());
@@ -600,7 +620,11 @@ int main(int argc, char** argv) {
           static_cast<double>(frames) / elapsed / due, max_bytes_per_s, first_messages,
           static_cast<unsigned long long>(nearest_missing));
     }
-    std::printf("\"rss_mb_start\":%.1f,\"rss_mb_end\":%.1f,", rss_start_mb, rss_end_mb);
+    std::printf("\"rss_mb_start\":%.1f,\"rss_mb_end\":%.1f,\"rss_mb_each_second\":[", rss_start_mb,
+                rss_end_mb);
+    for (std::size_t i = 0; i < rss_each_second_mb.size(); ++i)
+      std::printf("%s%.0f", i == 0 ? "" : ",", rss_each_second_mb[i]);
+    std::printf("],");
     // CPU per message, the process's (server and clients) against the raw streams': less
     // at the mercy of a shared machine than messages a second.
     std::printf(

@@ -27,6 +27,20 @@ std::uint32_t Keys::keyOf(const std::string& id) {
   return keys_.try_emplace(id, static_cast<std::uint32_t>(keys_.size())).first->second;
 }
 
+void Keys::countListChanges(std::uint32_t key, Quantised& q) {
+  Lists& last = lists_[key];
+  if (q.looked_at_by != last.looked_at_by) {
+    last.looked_at_by = q.looked_at_by;
+    ++last.looked_at_by_changes;
+  }
+  if (q.collisions != last.collisions) {
+    last.collisions = q.collisions;
+    ++last.collisions_changes;
+  }
+  q.looked_at_by_changes = last.looked_at_by_changes;
+  q.collisions_changes = last.collisions_changes;
+}
+
 const std::string& TickFrames::nameOf(std::uint32_t key) const {
   const auto it =
       std::lower_bound(names.begin(), names.end(), key,
@@ -91,6 +105,7 @@ TickFrames quantise(const pb::WorldTick& tick, const std::vector<pb::AwarenessCh
       q.collisions.push_back(keyOf(c.object_id()));
       q.collisions.push_back(quantum(c.ttc_s(), kPerSecond));
     }
+    keys.countListChanges(out.character_keys[static_cast<std::size_t>(i)], q);
   }
   std::sort(names.begin(), names.end(),
             [](const auto& a, const auto& b) { return a.first < b.first; });
@@ -128,7 +143,8 @@ std::uint32_t diffRecord(const Quantised& now, const Quantised& before, Value va
       uses(static_cast<std::uint32_t>(now.values[f] - 1));
     }
   }
-  if (now.looked_at_by != before.looked_at_by) {
+  // The lists by their change counts: `before` is a stream's memory of what it sent.
+  if (now.looked_at_by_changes != before.looked_at_by_changes) {
     mask |= 1u << kLookedAtByBit;
     value(static_cast<std::int64_t>(now.looked_at_by.size()));
     for (const std::int64_t k : now.looked_at_by) {
@@ -136,7 +152,7 @@ std::uint32_t diffRecord(const Quantised& now, const Quantised& before, Value va
       value(k);
     }
   }
-  if (now.collisions != before.collisions) {
+  if (now.collisions_changes != before.collisions_changes) {
     mask |= 1u << kCollisionsBit;
     value(static_cast<std::int64_t>(now.collisions.size() / 2));
     for (std::size_t i = 0; i < now.collisions.size(); i += 2) {
@@ -179,10 +195,11 @@ void StreamEncoder::record(const TickFrames& tick, std::uint32_t index, std::int
       now, sent.frame, [&](std::int64_t v) { records.Add(v); },
       [&](std::uint32_t k) { name(tick, k, out); });
   out->add_masks(mask);
+  // What the stream now holds: the values, and the lists' change counts (not the lists).
   Quantised& before = sent.frame;
   before.values = now.values;
-  if (mask >> kLookedAtByBit & 1) before.looked_at_by = now.looked_at_by;
-  if (mask >> kCollisionsBit & 1) before.collisions = now.collisions;
+  before.looked_at_by_changes = now.looked_at_by_changes;
+  before.collisions_changes = now.collisions_changes;
 }
 
 std::size_t StreamEncoder::recordBytes(const TickFrames& tick, std::uint32_t index) const {

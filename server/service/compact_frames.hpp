@@ -50,6 +50,9 @@ struct Quantised {
   std::array<std::int64_t, kScalarFields> values{};
   std::vector<std::int64_t> looked_at_by;  // keys
   std::vector<std::int64_t> collisions;    // object key, ttc in ms, ...
+  /// How often each list has changed, the character's own count (0: never, empty): equal
+  /// counts mean equal lists, so a stream compares two numbers, not two lists.
+  std::uint64_t looked_at_by_changes = 0, collisions_changes = 0;
 };
 
 /// Keys for the ids frames use, world-wide: given on first use and kept for the world's
@@ -57,9 +60,17 @@ struct Quantised {
 class Keys {
  public:
   std::uint32_t keyOf(const std::string& id);
+  /// Counts a change of the lists in `q` against character `key`'s last ones, and stamps
+  /// `q` with its counts.
+  void countListChanges(std::uint32_t key, Quantised& q);
 
  private:
   std::unordered_map<std::string, std::uint32_t> keys_;
+  struct Lists {
+    std::vector<std::int64_t> looked_at_by, collisions;
+    std::uint64_t looked_at_by_changes = 0, collisions_changes = 0;
+  };
+  std::unordered_map<std::uint32_t, Lists> lists_;  // by character key
 };
 
 /// An awareness change (R19) by keys.
