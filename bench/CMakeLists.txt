@@ -13,4 +13,8 @@ if(GAZECAST_BUILD_SERVICE)
   target_include_directories(load_bench PRIVATE ${PROJECT_SOURCE_DIR}/client_examples/cpp)
   # GCC 12 at -O3 reports a false -Wrestrict inside std::string (GCC bug 105329).
   target_compile_options(load_bench PRIVATE -Wno-restrict)
+  # The fan-out's own CPU per message, without gRPC.
+  add_executable(fanout_bench fanout_bench.cpp)
+  target_link_libraries(fanout_bench PRIVATE gazecast_service benchmark::benchmark gazecast_options)
+  target_compile_options(fanout_bench PRIVATE -Wno-restrict)  # as load_bench
 endif()

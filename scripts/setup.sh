@@ -14,6 +14,7 @@ packages=(
   # The gRPC service (server/service, server/app) and its clients.
   libgrpc++-dev protobuf-compiler-grpc libprotobuf-dev protobuf-compiler grpc-proto
   libboost-dev libboost-system-dev
+  libabsl-dev            # flat hash maps of the watch streams (also what gRPC builds on)
   libspdlog-dev          # structured logs of the server
   openssl                # test certificates for the TLS test
   # The Python client examples (stubs generated at build time by grpc_python_plugin).

@@ -33,5 +33,5 @@ target_link_libraries(gazecast_service
   PUBLIC gazecast::core gazecast_parallel gazecast_service_checkpoint gazecast_proto
          gazecast_reflection_v1_proto
          gRPC::grpc++ Boost::system
-         spdlog::spdlog
+         spdlog::spdlog absl::flat_hash_map
   PRIVATE gRPC::grpc++_reflection gazecast_options)

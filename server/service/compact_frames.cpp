@@ -132,8 +132,8 @@ namespace {
 
 // The record of `now` against `before`: returns its mask and hands each value, in wire
 // order, to `value`, and each key the record refers to, to `uses`.
-template <typename Value, typename Uses>
-std::uint32_t diffRecord(const Quantised& now, const Quantised& before, Value value, Uses uses) {
+template <typename Value, typename Uses, typename Before>
+std::uint32_t diffRecord(const Quantised& now, const Before& before, Value value, Uses uses) {
   std::uint32_t mask = 0;
   for (int f = 0; f < kScalarFields; ++f) {
     if (now.values[f] == before.values[f]) continue;
@@ -192,21 +192,19 @@ void StreamEncoder::record(const TickFrames& tick, std::uint32_t index, std::int
   records.Add(static_cast<std::int64_t>(key) - last_key);
   last_key = key;
   const std::uint32_t mask = diffRecord(
-      now, sent.frame, [&](std::int64_t v) { records.Add(v); },
+      now, sent, [&](std::int64_t v) { records.Add(v); },
       [&](std::uint32_t k) { name(tick, k, out); });
   out->add_masks(mask);
-  // What the stream now holds: the values, and the lists' change counts (not the lists).
-  Quantised& before = sent.frame;
-  before.values = now.values;
-  before.looked_at_by_changes = now.looked_at_by_changes;
-  before.collisions_changes = now.collisions_changes;
+  sent.values = now.values;
+  sent.looked_at_by_changes = now.looked_at_by_changes;
+  sent.collisions_changes = now.collisions_changes;
 }
 
 std::size_t StreamEncoder::recordBytes(const TickFrames& tick, std::uint32_t index) const {
-  static const Quantised kNeverSent;
+  static const Sent kNeverSent;
   const std::uint32_t key = tick.character_keys[index];
   const auto it = sent_.find(key);
-  const Quantised& before = it == sent_.end() ? kNeverSent : it->second.frame;
+  const Sent& before = it == sent_.end() ? kNeverSent : it->second;
   const auto unnamed = [&](std::uint32_t k) { return k >= named_.size() || !named_[k]; };
   // The key's step from the record before it is at most the largest key of the tick.
   std::size_t bytes = zigzagBytes(tick.names.empty() ? 0 : tick.names.back().first + 1);
@@ -238,7 +236,7 @@ void StreamEncoder::encode(const TickFrames& tick, std::span<const std::uint32_t
       continue;
     }
     out->add_gone(it->first);
-    it = sent_.erase(it);
+    sent_.erase(it++);  // a flat map's erase leaves the next iterator valid
   }
   // gone in key order: the same state gives the same bytes
   std::sort(out->mutable_gone()->begin(), out->mutable_gone()->end());

@@ -5,6 +5,8 @@
 
 #include "gazecast/v1/service.pb.h"
 
+#include <absl/container/flat_hash_map.h>
+
 #include <array>
 #include <cstdint>
 #include <span>
@@ -119,8 +121,11 @@ class StreamEncoder {
   static void agesAt(std::int64_t message_tick, pb::CompactFrames* out);
 
  private:
+  /// What the stream last sent of a character: its values, and its lists' change counts
+  /// (enough to tell whether they changed since).
   struct Sent {
-    Quantised frame;
+    std::array<std::int64_t, kScalarFields> values{};
+    std::uint64_t looked_at_by_changes = 0, collisions_changes = 0;
     std::uint64_t epoch = 0;  // the encode that last saw the character
   };
   void name(const TickFrames& tick, std::int64_t key_plus_one, pb::CompactFrames* out);
@@ -128,8 +133,8 @@ class StreamEncoder {
   void record(const TickFrames& tick, std::uint32_t index, std::int64_t& last_key,
               pb::CompactFrames* out);
 
-  std::vector<bool> named_;  // by key: already in an earlier message's `ids`
-  std::unordered_map<std::uint32_t, Sent> sent_;
+  std::vector<bool> named_;                        // by key: already in an earlier message's `ids`
+  absl::flat_hash_map<std::uint32_t, Sent> sent_;  // by character key
   std::uint64_t epoch_ = 0;
   std::vector<std::uint32_t> all_;  // scratch of encodeAll
 };

@@ -204,7 +204,7 @@ void FrameSelector::sent(const TickData& tick, const Choice& choice, std::size_t
     last_sent_[tick.quantised->character_keys[i]] = tick.tick;
   // Characters that left the area are forgotten: back in it, they are due at once.
   if (last_sent_.size() > 2 * (choice.send.size() + choice.kept.size()) + 64) {
-    std::unordered_map<std::uint32_t, std::int64_t> in_area;
+    absl::flat_hash_map<std::uint32_t, std::int64_t> in_area;
     for (const auto* list : {&choice.send, &choice.kept}) {
       for (const std::uint32_t i : *list) {
         const std::uint32_t key = tick.quantised->character_keys[i];

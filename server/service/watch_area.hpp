@@ -8,6 +8,7 @@
 #include "gazecast/world.hpp"
 #include "tick_wire.hpp"
 
+#include <absl/container/flat_hash_map.h>
 #include <grpcpp/support/status.h>
 
 #include <cstdint>
@@ -89,7 +90,7 @@ class FrameSelector {
   double refilled_at_s_ = -1;  // world time of the last refill; < 0: never (starts full)
   std::optional<std::uint32_t> centre_index_;  // the centre character's frame, last found
   std::optional<Vec3> last_centre_;            // kept while its character is gone
-  std::unordered_map<std::uint32_t, std::int64_t> last_sent_;  // by character key
+  absl::flat_hash_map<std::uint32_t, std::int64_t> last_sent_;  // by character key
   std::vector<Candidate> scratch_;
   std::vector<GroundGrid::Hit> hits_;  // scratch of candidates
 };
