@@ -395,8 +395,10 @@ int main(int argc, char** argv) {
         request.mutable_area()->set_radius_m(1e6);
         request.mutable_area()->set_max_characters(nearest);
       }
-      all.push_back(
-          std::make_unique<Watcher>(watch_channels[w % watch_channels.size()], token, request));
+      // The probe watches on the connection its Immediates go on, as an avatar client
+      // would; the other watchers share kMaxConnections between them.
+      all.push_back(std::make_unique<Watcher>(
+          w == 0 ? channel : watch_channels[w % watch_channels.size()], token, request));
     }
     // With --nearest: the first watcher's nearest characters (the world must stand still),
     // and the bytes of its messages by world time, to check them against --budget.

@@ -75,6 +75,7 @@ if(GAZECAST_BUILD_SERVICE)
     service/replay_test.cpp
     service/requests_test.cpp
     service/shutdown_test.cpp
+    service/tick_fanout_test.cpp
     service/tick_wire_test.cpp
     service/tls_test.cpp
     service/watch_area_test.cpp

@@ -13,19 +13,27 @@ TickFanout::TickFanout(Strand strand, std::string world_id, std::size_t max_watc
       runner_(std::move(runner)) {}
 
 void TickFanout::deliverToAll(const TickPtr& tick) {
+  later_.clear();
+  for (const auto& watcher : watchers_) {
+    if (!tick->events.empty() && watcher->awaits(*tick)) {
+      watcher->deliver(tick);
+    } else {
+      later_.push_back(watcher.get());
+    }
+  }
   // Below this many watchers a tick's fan-out is cheaper than waking another thread.
   constexpr std::size_t kWatchersPerTask = 16;
-  if (!runner_ || runner_->threads() < 2 || watchers_.size() < 2 * kWatchersPerTask) {
-    for (const auto& watcher : watchers_) watcher->deliver(tick);
+  if (!runner_ || runner_->threads() < 2 || later_.size() < 2 * kWatchersPerTask) {
+    for (WatchSink* watcher : later_) watcher->deliver(tick);
     return;
   }
   // Contiguous slices, a few per thread so that a slow one (a large write) is evened out.
-  const std::size_t tasks = std::min(watchers_.size() / kWatchersPerTask,
-                                     static_cast<std::size_t>(runner_->threads()) * 4);
+  const std::size_t tasks =
+      std::min(later_.size() / kWatchersPerTask, static_cast<std::size_t>(runner_->threads()) * 4);
   const auto slice = [&](std::size_t task) {
-    const std::size_t begin = watchers_.size() * task / tasks;
-    const std::size_t end = watchers_.size() * (task + 1) / tasks;
-    for (std::size_t i = begin; i < end; ++i) watchers_[i]->deliver(tick);
+    const std::size_t begin = later_.size() * task / tasks;
+    const std::size_t end = later_.size() * (task + 1) / tasks;
+    for (std::size_t i = begin; i < end; ++i) later_[i]->deliver(tick);
   };
   runner_->run(tasks, TaskFn(slice));
 }

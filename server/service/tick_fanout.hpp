@@ -5,6 +5,8 @@
 // A tick's watchers are served on the server's step threads when it has them (--threads):
 // each watcher's message is chosen, encoded and written independently of the others', and
 // the strand waits for them all, so a watcher still gets its ticks one at a time, in order.
+// Watchers whose requesters have events in the tick go first: a client waiting for its
+// Immediate's answer does not wait behind a thousand others' frames.
 
 #include "tick_wire.hpp"
 #include "watch_area.hpp"
@@ -34,6 +36,9 @@ class WatchSink {
   virtual const std::string& watchId() const = 0;
   /// UpdateWatch: the new area (none: every watched character) and, when given, budget.
   virtual void update(std::optional<AreaOfInterest> area, std::optional<double> budget) = 0;
+  /// Whether `tick` has events for its requesters (an Immediate's STARTED, say): such a
+  /// watcher is served before the others.
+  virtual bool awaits(const TickData& tick) const = 0;
   virtual void deliver(const TickPtr& tick) = 0;
   /// The world is going away (deleted, shutdown): send what is queued, then this status.
   virtual void end(grpc::Status status) = 0;
@@ -66,6 +71,7 @@ class TickFanout final : public TickListener {
   TickPtr last_tick_;
   std::vector<std::shared_ptr<WatchSink>> watchers_;
   std::vector<const CharacterSet*> watched_sets_;  // scratch of onTick, kept for its capacity
+  std::vector<WatchSink*> later_;                  // scratch of deliverToAll
   compact::Keys keys_;                             // the compact streams' keys for ids
   /// Delivers `tick` to every watcher, on the runner's threads when there are enough.
   void deliverToAll(const TickPtr& tick);

@@ -79,6 +79,12 @@ void WatchStream::perform(const Action& action) {
   if (action.finish) Finish(*action.finish);
 }
 
+bool WatchStream::awaits(const TickData& tick) const {
+  return std::any_of(tick.events.begin(), tick.events.end(), [&](const pb::RequestEvent& e) {
+    return requesters_.contains(e.requester());
+  });
+}
+
 void WatchStream::deliver(const TickPtr& tick) {
   const auto keep = shared_from_this();
   Action action;

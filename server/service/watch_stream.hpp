@@ -37,6 +37,7 @@ class WatchStream final : public grpc::ServerWriteReactor<grpc::ByteBuffer>,
   const std::string& watchId() const override { return watch_id_; }
   void update(std::optional<AreaOfInterest> area, std::optional<double> budget) override
       GAZECAST_EXCLUDES(mutex_);
+  bool awaits(const TickData& tick) const override;
   void deliver(const TickPtr& tick) override GAZECAST_EXCLUDES(mutex_);
   void end(grpc::Status status) override GAZECAST_EXCLUDES(mutex_);
 

@@ -1,0 +1,127 @@
+// TickFanout: every watcher gets every tick once, in order (on the step threads when there
+// are many of them, on the strand when few), and the watchers a tick has events for first.
+
+#include "tick_fanout.hpp"
+#include "task_pool.hpp"
+
+#include <gtest/gtest.h>
+
+#include <boost/asio/io_context.hpp>
+#include <boost/asio/post.hpp>
+
+#include <map>
+#include <mutex>
+#include <thread>
+#include <vector>
+
+namespace gazecast::service {
+namespace {
+
+// Records the ticks it is given, and in what order across sinks.
+class RecordingSink final : public WatchSink {
+ public:
+  RecordingSink(std::string requester, std::mutex& mutex, std::vector<const WatchSink*>& order)
+      : requester_(std::move(requester)), mutex_(mutex), order_(order) {}
+  const CharacterSet& characters() const override { return all_; }
+  bool compact() const override { return false; }
+  bool selective() const override { return false; }
+  const std::string& watchId() const override { return requester_; }
+  void update(std::optional<AreaOfInterest>, std::optional<double>) override {}
+  bool awaits(const TickData& tick) const override {
+    for (const auto& e : tick.events) {
+      if (e.requester() == requester_) return true;
+    }
+    return false;
+  }
+  void deliver(const TickPtr& tick) override {
+    std::lock_guard lock(mutex_);
+    ticks.push_back(tick->tick);
+    threads[std::this_thread::get_id()] += 1;
+    order_.push_back(this);
+  }
+  void end(grpc::Status) override {}
+
+  std::vector<std::int64_t> ticks;
+  std::map<std::thread::id, int> threads;
+
+ private:
+  const CharacterSet all_;
+  const std::string requester_;
+  std::mutex& mutex_;
+  std::vector<const WatchSink*>& order_;
+};
+
+StepResult tickWithEventFor(std::int64_t tick, const std::string& requester) {
+  StepResult r;
+  r.tick = tick;
+  r.t = static_cast<double>(tick) / 60.0;
+  Frame f;
+  f.tick = tick;
+  f.character = "ann";
+  r.frames.push_back(f);
+  Event e;
+  e.tick = tick;
+  e.character = "ann";
+  e.request = "i" + std::to_string(tick);
+  e.requester = requester;
+  r.events.push_back(e);
+  return r;
+}
+
+TEST(TickFanoutTest, ManyWatchersEachGetEveryTickOnceTheAwaitedFirst) {
+  boost::asio::io_context io;
+  const Strand strand = boost::asio::make_strand(io);
+  auto pool = std::make_shared<TaskPool>(2);
+  TickFanout fanout(strand, "w", 1000, std::make_shared<Metrics>(), pool);
+  std::mutex mutex;
+  std::vector<const WatchSink*> order;
+  std::vector<std::shared_ptr<RecordingSink>> sinks;
+  for (int i = 0; i < 200; ++i) {
+    sinks.push_back(
+        std::make_shared<RecordingSink>("requester-" + std::to_string(i), mutex, order));
+  }
+  constexpr int kTicks = 30;
+  boost::asio::post(strand, [&] {
+    for (const auto& s : sinks) ASSERT_TRUE(fanout.addWatcher(s).ok());
+    for (int tick = 1; tick <= kTicks; ++tick) {
+      // Tick t has an event for watcher (7 t) mod 200, somewhere in the list.
+      order.clear();
+      const auto& awaited = sinks[static_cast<std::size_t>(7 * tick % 200)];
+      fanout.onTick(tickWithEventFor(tick, awaited->watchId()));
+      ASSERT_EQ(order.size(), sinks.size()) << "tick " << tick;
+      EXPECT_EQ(order.front(), awaited.get()) << "tick " << tick;
+    }
+  });
+  io.run();
+  std::vector<std::int64_t> every_tick;
+  for (int tick = 1; tick <= kTicks; ++tick) every_tick.push_back(tick);
+  for (const auto& s : sinks) EXPECT_EQ(s->ticks, every_tick);
+}
+
+TEST(TickFanoutTest, FewWatchersAreServedOnTheStrand) {
+  boost::asio::io_context io;
+  const Strand strand = boost::asio::make_strand(io);
+  TickFanout fanout(strand, "w", 1000, std::make_shared<Metrics>(), std::make_shared<TaskPool>(2));
+  std::mutex mutex;
+  std::vector<const WatchSink*> order;
+  std::vector<std::shared_ptr<RecordingSink>> sinks;
+  for (int i = 0; i < 5; ++i) {
+    sinks.push_back(std::make_shared<RecordingSink>("r" + std::to_string(i), mutex, order));
+  }
+  std::thread::id strand_thread;
+  boost::asio::post(strand, [&] {
+    strand_thread = std::this_thread::get_id();
+    for (const auto& s : sinks) ASSERT_TRUE(fanout.addWatcher(s).ok());
+    fanout.onTick(tickWithEventFor(1, "r3"));
+    EXPECT_EQ(order.front(), sinks[3].get());
+  });
+  io.run();
+  for (const auto& s : sinks) {
+    EXPECT_EQ(s->ticks, std::vector<std::int64_t>{1});
+    EXPECT_EQ(s->threads.size(), 1u);
+    EXPECT_TRUE(s->threads.contains(strand_thread));
+  }
+}
+
+}  // namespace
+}  // namespace gazecast::service
