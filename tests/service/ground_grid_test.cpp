@@ -67,7 +67,7 @@ TEST(GroundGridTest, GathersWhatMeasuringEveryPositionWouldFind) {
     for (int trial = 0; trial < 60; ++trial) {
       const Vec3 centre{anywhere(random) * (trial % 4 == 0 ? 10.0 : 1.0), 0.0, anywhere(random)};
       for (const double radius : {0.7, 5.0, 30.0, 1e6}) {
-        for (const std::size_t at_least : {0, 1, 7, 50, 5000}) {
+        for (const std::size_t at_least : std::vector<std::size_t>{0, 1, 7, 50, 5000}) {
           expectGathered(*positions, centre, radius, at_least);
         }
       }
