@@ -115,13 +115,15 @@ void WatchStream::deliver(const TickPtr& tick) {
         ++pending_.count;
       }
     }
-    if (characters_.empty()) {
+    if (characters_.empty() && !selector_.hasArea()) {
       pending_.contacts += tick->contacts_wire.wire;
       pending_.count += tick->contacts.size();
     } else {
       for (std::size_t i = 0; i < tick->contacts.size(); ++i) {
         const pb::ContactChange& c = tick->contacts[i];
         if (!watches(c.a()) && !watches(c.b())) continue;
+        if (selector_.hasArea() && !inAreaLocked(*tick, c.a()) && !inAreaLocked(*tick, c.b()))
+          continue;
         tick->contacts_wire.appendTo(pending_.contacts, i);
         ++pending_.count;
       }
@@ -290,6 +292,20 @@ const std::vector<std::uint32_t>& WatchStream::awarenessOfLocked(const TickData&
       awareness_indices_.push_back(static_cast<std::uint32_t>(i));
   }
   return awareness_indices_;
+}
+
+bool WatchStream::inAreaLocked(const TickData& tick, const std::string& character) const {
+  if (!tick.quantised) return false;
+  // The area's characters at the last message, by key; their ids from this tick's names
+  // (one that has left the world is in none of them).
+  const auto& names = tick.quantised->names;
+  for (const std::uint32_t member : area_members_) {
+    const auto it =
+        std::lower_bound(names.begin(), names.end(), member,
+                         [](const auto& entry, std::uint32_t key) { return entry.first < key; });
+    if (it != names.end() && it->first == member && it->second == character) return true;
+  }
+  return false;
 }
 
 const std::vector<std::uint32_t>* WatchStream::watchedLocked() {

@@ -73,6 +73,9 @@ class WatchStream final : public grpc::ServerWriteReactor<grpc::ByteBuffer>,
   /// characters, in the area when there is one.
   const std::vector<std::uint32_t>& awarenessOfLocked(const TickData& tick)
       GAZECAST_REQUIRES(mutex_);
+  /// Whether `character` was in the area at the last message (R28: its contacts are sent).
+  bool inAreaLocked(const TickData& tick, const std::string& character) const
+      GAZECAST_REQUIRES(mutex_);
 
   OpenCalls::Scope open_call_;
   const std::shared_ptr<WorldHost> host_;

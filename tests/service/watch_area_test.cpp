@@ -121,6 +121,53 @@ TEST_F(WatchAreaTest, AnAreaAroundACharacterWithFullFrames) {
   w.context->TryCancel();
 }
 
+// R28 with an area: eye contact is sent when one of its two characters is in the area (at
+// the last message), as awareness changes are; a full watcher gets every pair's.
+TEST_F(WatchAreaTest, AnAreaGetsTheEyeContactOfItsCharactersOnly) {
+  const std::string t = createWorld("w");
+  // Two facing pairs 100 m apart, each told to look at the other.
+  const auto add = [&](const std::string& id, double x, double z, double heading) {
+    pb::AddCharacterRequest request;
+    request.set_world_id("w");
+    request.set_character_id(id);
+    request.mutable_body()->mutable_position_m()->set_x(x);
+    request.mutable_body()->mutable_position_m()->set_z(z);
+    request.mutable_body()->set_heading_deg(heading);
+    pb::AddCharacterResponse response;
+    EXPECT_TRUE(stub_->AddCharacter(with(t).get(), request, &response).ok());
+  };
+  add("ann", 0, 0, 0);
+  add("bob", 0.4, 2.5, 180);
+  add("cy", 100, 0, 0);
+  add("dee", 100.4, 2.5, 180);
+  step("w", t, 1, false);
+  pb::WatchRequest near_ann;
+  *near_ann.mutable_area() = around(0, 10);
+  near_ann.set_encoding(pb::FRAME_ENCODING_COMPACT);
+  Watching area = watch(t, near_ann), everyone = watch(t, pb::WatchRequest());
+  area.next();
+  everyone.next();
+  for (const auto& [who, whom] : std::vector<std::pair<std::string, std::string>>{
+           {"ann", "bob"}, {"bob", "ann"}, {"cy", "dee"}, {"dee", "cy"}}) {
+    pb::Target target;
+    target.mutable_character()->set_character_id(whom);
+    EXPECT_EQ(immediate("w", t, who, who + "-looks", target).outcome(), pb::OUTCOME_ACCEPTED);
+  }
+  std::set<std::string> seen_by_area, seen_by_everyone;
+  for (int tick = 0; tick < 40; ++tick) {
+    step("w", t, 1, false);
+    pb::WatchResponse a, e;
+    area.next(&a);
+    everyone.next(&e);
+    for (const auto& c : a.tick().contacts()) seen_by_area.insert(c.a() + "+" + c.b());
+    for (const auto& c : e.tick().contacts()) seen_by_everyone.insert(c.a() + "+" + c.b());
+  }
+  EXPECT_EQ(seen_by_everyone, (std::set<std::string>{"ann+bob", "cy+dee"}));
+  EXPECT_EQ(seen_by_area, (std::set<std::string>{"ann+bob"}));
+  area.context->TryCancel();
+  everyone.context->TryCancel();
+}
+
 // The rate falls with distance: a character d metres away, beyond full_rate_radius_m,
 // comes every d / full_rate_radius_m ticks.
 TEST_F(WatchAreaTest, TheRateFallsWithDistance) {
