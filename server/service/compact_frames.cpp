@@ -41,11 +41,15 @@ void Keys::countListChanges(std::uint32_t key, Quantised& q) {
   q.collisions_changes = last.collisions_changes;
 }
 
-const std::string& TickFrames::nameOf(std::uint32_t key) const {
+const std::string* TickFrames::findName(std::uint32_t key) const {
   const auto it =
       std::lower_bound(names.begin(), names.end(), key,
                        [](const auto& entry, std::uint32_t k) { return entry.first < k; });
-  return it->second;  // every key a frame of this tick uses is named
+  return it != names.end() && it->first == key ? &it->second : nullptr;
+}
+
+const std::string& TickFrames::nameOf(std::uint32_t key) const {
+  return *findName(key);  // every key a frame of this tick uses is named
 }
 
 TickFrames quantise(const pb::WorldTick& tick, const std::vector<pb::AwarenessChange>& awareness,

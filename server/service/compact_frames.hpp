@@ -94,6 +94,8 @@ struct TickFrames {
   /// Every key this tick uses, with its id, ascending by key.
   std::vector<std::pair<std::uint32_t, std::string>> names;
   const std::string& nameOf(std::uint32_t key) const;
+  /// The id of `key` if this tick uses it, else null.
+  const std::string* findName(std::uint32_t key) const;
 };
 
 /// The tick's frames (WorldTick.frames) quantised, and its awareness changes, with keys

@@ -66,6 +66,24 @@ TickData::TickData(const TickData& other)
 
 namespace {
 
+// What compact streams and areas of interest read: the frames quantised, the positions
+// bucketed.
+void quantiseFrames(TickData& data, compact::Keys& keys) {
+  data.quantised = std::make_shared<const compact::TickFrames>(
+      compact::quantise(*data.frames, data.awareness, keys));
+  data.ground = std::make_shared<const GroundGrid>(data.positions);
+}
+
+// A length-delimited field's tag and length, `size` bytes of it to follow.
+void appendFieldHead(std::string& out, int field, std::size_t size) {
+  std::uint8_t bytes[10];  // two varint32s, 5 bytes at most each
+  auto* end = google::protobuf::io::CodedOutputStream::WriteVarint32ToArray(
+      WireFormatLite::MakeTag(field, WireFormatLite::WIRETYPE_LENGTH_DELIMITED), bytes);
+  end = google::protobuf::io::CodedOutputStream::WriteVarint32ToArray(
+      static_cast<std::uint32_t>(size), end);
+  out.append(reinterpret_cast<const char*>(bytes), static_cast<std::size_t>(end - bytes));
+}
+
 // Each message as a WorldTick entry of field `field`: tag, length, bytes.
 template <typename Messages>
 WireItems entriesOf(const Messages& messages, int field) {
@@ -126,9 +144,7 @@ TickPtr encodeTick(const StepResult& result, const std::vector<const CharacterSe
   }
   data->serialiseEntries();
   if (needs.keys != nullptr) {
-    data->quantised = std::make_shared<const compact::TickFrames>(
-        compact::quantise(*data->frames, data->awareness, *needs.keys));
-    data->ground = std::make_shared<const GroundGrid>(data->positions);
+    quantiseFrames(*data, *needs.keys);
   }
   if (needs.frame_entries) {
     data->frame_entries = entriesOf(data->frames->frames(), pb::WorldTick::kFramesFieldNumber);
@@ -150,9 +166,7 @@ TickPtr withNeeds(const TickPtr& tick, TickNeeds needs) {
   if (!quantise && !entries) return tick;
   auto copy = std::make_shared<TickData>(*tick);
   if (quantise) {
-    copy->quantised = std::make_shared<const compact::TickFrames>(
-        compact::quantise(*copy->frames, copy->awareness, *needs.keys));
-    copy->ground = std::make_shared<const GroundGrid>(copy->positions);
+    quantiseFrames(*copy, *needs.keys);
   }
   if (entries) {
     copy->frame_entries = entriesOf(copy->frames->frames(), pb::WorldTick::kFramesFieldNumber);
@@ -207,29 +221,15 @@ grpc::ByteBuffer watchMessage(const TickData& tick, const TickData::Frames& fram
   trailer.set_watch_id(watch_id);
 
   // The `tick` field's tag and length, then its two parts: shared frames, then the rest.
-  std::string head(2 * 5, '\0');  // two varint32s, 5 bytes at most each
-  auto* end = reinterpret_cast<std::uint8_t*>(head.data());
-  end = google::protobuf::io::CodedOutputStream::WriteVarint32ToArray(
-      WireFormatLite::MakeTag(pb::WatchResponse::kTickFieldNumber,
-                              WireFormatLite::WIRETYPE_LENGTH_DELIMITED),
-      end);
-  end = google::protobuf::io::CodedOutputStream::WriteVarint32ToArray(
-      static_cast<std::uint32_t>(frames.wire->size() + rest_wire.size()), end);
-  head.resize(static_cast<std::size_t>(end - reinterpret_cast<std::uint8_t*>(head.data())));
+  std::string head;
+  appendFieldHead(head, pb::WatchResponse::kTickFieldNumber,
+                  frames.wire->size() + rest_wire.size());
   std::string tail = rest_wire + trailer.SerializeAsString();
   if (compact != nullptr) {
     // Field `compact` written here, and then emptied (sent once) but not freed: the
     // stream's next message reuses its arrays.
     const std::size_t size = compact->ByteSizeLong();
-    std::uint8_t field_head[10];
-    auto* field_end = google::protobuf::io::CodedOutputStream::WriteVarint32ToArray(
-        WireFormatLite::MakeTag(pb::WatchResponse::kCompactFieldNumber,
-                                WireFormatLite::WIRETYPE_LENGTH_DELIMITED),
-        field_head);
-    field_end = google::protobuf::io::CodedOutputStream::WriteVarint32ToArray(
-        static_cast<std::uint32_t>(size), field_end);
-    tail.append(reinterpret_cast<const char*>(field_head),
-                static_cast<std::size_t>(field_end - field_head));
+    appendFieldHead(tail, pb::WatchResponse::kCompactFieldNumber, size);
     const std::size_t at = tail.size();
     tail.resize(at + size);
     compact->SerializeWithCachedSizesToArray(reinterpret_cast<std::uint8_t*>(tail.data() + at));

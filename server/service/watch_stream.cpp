@@ -298,14 +298,10 @@ bool WatchStream::inAreaLocked(const TickData& tick, const std::string& characte
   if (!tick.quantised) return false;
   // The area's characters at the last message, by key; their ids from this tick's names
   // (one that has left the world is in none of them).
-  const auto& names = tick.quantised->names;
-  for (const std::uint32_t member : area_members_) {
-    const auto it =
-        std::lower_bound(names.begin(), names.end(), member,
-                         [](const auto& entry, std::uint32_t key) { return entry.first < key; });
-    if (it != names.end() && it->first == member && it->second == character) return true;
-  }
-  return false;
+  return std::any_of(area_members_.begin(), area_members_.end(), [&](std::uint32_t member) {
+    const std::string* id = tick.quantised->findName(member);
+    return id != nullptr && *id == character;
+  });
 }
 
 const std::vector<std::uint32_t>* WatchStream::watchedLocked() {
