@@ -1,31 +1,50 @@
-# The containerized test rig: a gRPC router hashing on the world id, two gazecast-server
-# replicas, the Node bridge with the viewer, and a client driving the columns scene.
-#   docker compose -f docker/compose.yaml up --build
+# The containerized rig: a gRPC router hashing on the world id, two gazecast-server
+# replicas that checkpoint their worlds to a volume each, the Node bridge with the viewer,
+# and a client driving the columns scene through the router.
+#   bash scripts/build_images.sh                   (or add --build to `up`)
+#   podman-compose -f docker/compose.yaml up -d    (or: docker compose -f docker/compose.yaml up -d)
 #   then open http://localhost:8080/?character=looks-ahead
-# tests/clients/router.sh runs the same topology without containers, on loopback.
+# The host ports are variables: GAZECAST_ROUTER_PORT (50051), GAZECAST_VIEWER_PORT (8080),
+# and each replica's own port for an operator's direct look, GAZECAST_REPLICA_1_PORT (50061)
+# and GAZECAST_REPLICA_2_PORT (50062), published on 127.0.0.1 only.
+# tests/containers/rig.sh runs and checks this file; tests/clients/router.sh runs the same
+# topology without containers, on loopback.
 name: gazecast-rig
 
 x-replica: &replica
+  image: gazecast-server:${GAZECAST_IMAGE_TAG:-latest}
   build: { context: .., dockerfile: docker/Dockerfile, target: server }
-  # Worlds are created through the router; a replica starts with none.
-  command: ["--no-world", "--admin-token", "${GAZECAST_ADMIN_TOKEN:-rig-admin}"]
+  # Worlds are created through the router; a replica starts with none, then with those its
+  # checkpoint volume holds (each world written every second and at SIGTERM).
+  command: ["--no-world", "--admin-token", "${GAZECAST_ADMIN_TOKEN:-rig-admin}",
+            "--checkpoint-dir", "/var/lib/gazecast/checkpoints"]
+  # Health: the image's HEALTHCHECK (grpc.health.v1), which depends_on below waits for.
   restart: unless-stopped
 
 services:
-  gazecast-1: *replica
-  gazecast-2: *replica
+  gazecast-1:
+    <<: *replica
+    volumes: ["checkpoints-1:/var/lib/gazecast"]
+    ports: ["127.0.0.1:${GAZECAST_REPLICA_1_PORT:-50061}:50051"]
+  gazecast-2:
+    <<: *replica
+    volumes: ["checkpoints-2:/var/lib/gazecast"]
+    ports: ["127.0.0.1:${GAZECAST_REPLICA_2_PORT:-50062}:50051"]
 
   router:
+    image: gazecast-router:${GAZECAST_IMAGE_TAG:-latest}
     build: { context: .., dockerfile: docker/Dockerfile, target: router }
     environment:
       GAZECAST_REPLICAS: "gazecast-1:50051 gazecast-2:50051"
     depends_on:
       gazecast-1: { condition: service_healthy }
       gazecast-2: { condition: service_healthy }
-    ports: ["50051:8080"]
+    ports: ["${GAZECAST_ROUTER_PORT:-50051}:8080"]
+    restart: unless-stopped
 
   # Creates the world "columns-walk" through the router and walks two characters in it.
   driver:
+    image: gazecast-driver:${GAZECAST_IMAGE_TAG:-latest}
     build: { context: .., dockerfile: docker/Dockerfile, target: driver }
     command: ["--server", "router:8080", "--world", "columns-walk",
               "--admin-token", "${GAZECAST_ADMIN_TOKEN:-rig-admin}", "--seconds", "86400"]
@@ -33,8 +52,14 @@ services:
     restart: on-failure
 
   bridge:
+    image: gazecast-bridge:${GAZECAST_IMAGE_TAG:-latest}
     build: { context: .., dockerfile: docker/Dockerfile, target: bridge }
     command: ["--server", "router:8080", "--world", "columns-walk",
               "--token", "${GAZECAST_ADMIN_TOKEN:-rig-admin}"]
     depends_on: [router, driver]
-    ports: ["8080:8080"]
+    ports: ["${GAZECAST_VIEWER_PORT:-8080}:8080"]
+    restart: unless-stopped
+
+volumes:
+  checkpoints-1:
+  checkpoints-2:

@@ -118,6 +118,18 @@ if(GAZECAST_BUILD_SERVICE)
   add_test(NAME clients.docker_recipe
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/clients/docker_recipe.sh ${PROJECT_BINARY_DIR})
   set_tests_properties(clients.docker_recipe PROPERTIES LABELS clients TIMEOUT 60)
+
+  # Containers tier: the images built and the rig (docker/compose.yaml) and the Kubernetes
+  # manifests (deploy/kubernetes) run in containers. Skipped (77) without a container
+  # engine; alone, since building the images takes both cores for minutes.
+  add_test(NAME containers.rig
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/containers/rig.sh
+      ${PROJECT_BINARY_DIR}/client_examples/python/gen ${PROJECT_BINARY_DIR}/screenshots)
+  add_test(NAME containers.kube
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/containers/kube.sh)
+  set_tests_properties(containers.rig containers.kube PROPERTIES
+    LABELS containers TIMEOUT 2400 RUN_SERIAL ON SKIP_RETURN_CODE 77)
+  set_tests_properties(containers.kube PROPERTIES DEPENDS containers.rig)
 endif()
 
 if(GAZECAST_FUZZ)

@@ -69,14 +69,22 @@ class Client {
     return c;
   }
 
+  template <typename Request, typename Response>
+  using Method = grpc::Status (pb::Gazecast::Stub::*)(grpc::ClientContext*, const Request&,
+                                                      Response*);
+
+  /// Calls a unary RPC and returns its status, for a caller that handles some failures.
+  template <typename Request, typename Response>
+  grpc::Status tryCall(Method<Request, Response> method, const Request& request,
+                       Response* response) {
+    return (stub_.get()->*method)(context().get(), request, response);
+  }
+
   /// Calls a unary RPC; throws with the call's name and status when it fails.
   template <typename Request, typename Response>
-  Response call(const char* name,
-                grpc::Status (pb::Gazecast::Stub::*method)(grpc::ClientContext*, const Request&,
-                                                           Response*),
-                const Request& request) {
+  Response call(const char* name, Method<Request, Response> method, const Request& request) {
     Response response;
-    const grpc::Status status = (stub_.get()->*method)(context().get(), request, &response);
+    const grpc::Status status = tryCall(method, request, &response);
     if (!status.ok()) {
       throw std::runtime_error(std::string(name) + ": " + status.error_message() + " (code " +
                                std::to_string(status.error_code()) + ")");

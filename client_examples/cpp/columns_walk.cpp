@@ -5,7 +5,8 @@
 // one line a second of what each looked at during that second. They walk up and down the
 // rows, turning at each end. With --token it joins an existing world instead (such as the
 // server's start-up columns world) and only adds its walkers, which is how the demo drives
-// the viewer.
+// the viewer. With --admin-token, a world that already exists is joined with that token.
+// If the stream breaks it exits with an error and leaves the world, for a restart to join.
 //
 //   columns_walk --server 127.0.0.1:50051 [--seconds 20] [--admin-token T]
 //   columns_walk --world columns --token demo --seconds 3600
@@ -100,9 +101,28 @@ int main(int argc, char** argv) {
   try {
     double tick_hz = 0.0;
     if (token.empty()) {
-      tick_hz = client.createWorld(world, 7, pb::CLOCK_MODE_REALTIME, admin_token).tick_hz();
-      client.call("PushSnapshot", &pb::Gazecast::Stub::PushSnapshot, columns(world));
-    } else {
+      pb::CreateWorldRequest create;
+      create.set_world_id(world);
+      create.set_seed(7);
+      create.set_clock(pb::CLOCK_MODE_REALTIME);
+      client.useWorld(world, admin_token);
+      pb::CreateWorldResponse created;
+      const grpc::Status status =
+          client.tryCall(&pb::Gazecast::Stub::CreateWorld, create, &created);
+      if (status.error_code() == grpc::ALREADY_EXISTS && !admin_token.empty()) {
+        // A replica restored the world from its checkpoint, or an earlier run left it (a
+        // restarted driver): walk in it again, with the admin token.
+        token = admin_token;
+        std::cerr << "columns_walk: world '" << world << "' exists; joining it\n";
+      } else if (!status.ok()) {
+        throw std::runtime_error("CreateWorld: " + status.error_message());
+      } else {
+        tick_hz = created.world().tick_hz();
+        client.useWorld(world, created.access_token());
+        client.call("PushSnapshot", &pb::Gazecast::Stub::PushSnapshot, columns(world));
+      }
+    }
+    if (!token.empty()) {
       client.useWorld(world, token);
       pb::GetWorldRequest get;
       get.set_world_id(world);
@@ -161,6 +181,7 @@ int main(int argc, char** argv) {
     Tally tally;
     int second = -1;
     double first_t_s = -1.0;
+    bool walked_all = false;
     while (reader->Read(&message)) {
       const double t_s = message.tick().t_s();
       if (first_t_s < 0.0) first_t_s = t_s;
@@ -169,7 +190,8 @@ int main(int argc, char** argv) {
         if (second >= 0) printSecond(second, tally, tick_hz);
         tally.clear();
         second = now;
-        if (now >= seconds) break;
+        walked_all = now >= seconds;
+        if (walked_all) break;
       }
       for (const auto& f : message.tick().frames()) {
         tally[f.character_id()][ex::focusName(f.focus())] +=
@@ -178,8 +200,14 @@ int main(int argc, char** argv) {
     }
     walking = false;
     context->TryCancel();
-    reader->Finish();
+    const grpc::Status watched = reader->Finish();
     poses.join();
+    if (!walked_all) {
+      // The stream broke (its replica went away, say): leave the world as it is, for a
+      // restarted driver to join.
+      throw std::runtime_error("Watch ended: " + watched.error_message() + " (code " +
+                               std::to_string(watched.error_code()) + ")");
+    }
     if (token.empty()) {
       pb::DeleteWorldRequest remove;
       remove.set_world_id(world);

@@ -245,7 +245,7 @@ async function onBrowserMessage(ws, text) {
   }
 }
 
-// ---- HTTP: the viewer's files and three.js ------------------------------------------------
+// ---- HTTP: the viewer's files, three.js and /healthz ----------------------------------------
 
 const viewerRoot = resolve(options.viewer);
 const routes = {
@@ -256,6 +256,12 @@ const types = { '.html': 'text/html', '.js': 'text/javascript', '.css': 'text/cs
 
 async function serveFile(request, response) {
   const path = new URL(request.url, 'http://localhost').pathname;
+  if (path === '/healthz') {
+    // For container health checks: the bridge serves; `upstream` says whether it is watching.
+    response.writeHead(200, { 'content-type': 'application/json' });
+    response.end(JSON.stringify({ serving: true, upstream, world }) + '\n');
+    return;
+  }
   if (path === '/favicon.ico') {
     response.writeHead(204);
     response.end();

@@ -2,16 +2,32 @@
 # gazecast-router: renders the router template from the environment and runs nginx.
 #   GAZECAST_REPLICAS  the replicas, space-separated HOST:PORT (e.g. "gazecast-1:50051 gazecast-2:50051")
 #   GAZECAST_ROUTER_LISTEN  the address to listen on (default 0.0.0.0:8080)
+#   GAZECAST_ROUTER_RESOLVE_S  seconds between looks at the replicas' addresses (default 2)
+#   GAZECAST_ROUTER_FAILOVER  0 (default): a replica that is down keeps its worlds, whose
+#     calls are UNAVAILABLE until it is back (replicas that checkpoint to a volume);
+#     1: its worlds' calls go to the other replicas for 30 s, where clients create them again
+# nginx resolves the replicas' names once, when it loads its configuration, but a replica
+# that restarts comes back at a new address (a container's or a pod's). So this script
+# waits until every name resolves, runs nginx, and reloads it whenever an address changes.
 set -eu
 : "${GAZECAST_REPLICAS:?name the replicas, e.g. GAZECAST_REPLICAS='gazecast-1:50051 gazecast-2:50051'}"
+replicas=$GAZECAST_REPLICAS
+if [ "${GAZECAST_ROUTER_FAILOVER:-0}" = 1 ]; then
+  peer="max_fails=1 fail_timeout=30s"
+  export GAZECAST_ROUTER_UNAVAILABLE="the gazecast replica serving this world is unavailable; create the world again to place it on a live replica"
+else
+  peer="max_fails=0"
+  export GAZECAST_ROUTER_UNAVAILABLE="the gazecast replica serving this world is unavailable; retry: the world comes back from its checkpoint when the replica restarts"
+fi
 servers=""
-for replica in $GAZECAST_REPLICAS; do
-  servers="$servers server $replica max_fails=1 fail_timeout=30s;"
+for replica in $replicas; do
+  servers="$servers server $replica $peer;"
 done
 export GAZECAST_REPLICAS="$servers"
 export GAZECAST_ROUTER_LISTEN="${GAZECAST_ROUTER_LISTEN:-0.0.0.0:8080}"
 export GAZECAST_ROUTER_ACCESS_LOG=/dev/stdout
-envsubst '${GAZECAST_REPLICAS} ${GAZECAST_ROUTER_LISTEN} ${GAZECAST_ROUTER_ACCESS_LOG}' \
+resolve_every=${GAZECAST_ROUTER_RESOLVE_S:-2}
+envsubst '${GAZECAST_REPLICAS} ${GAZECAST_ROUTER_LISTEN} ${GAZECAST_ROUTER_ACCESS_LOG} ${GAZECAST_ROUTER_UNAVAILABLE}' \
   </etc/gazecast/gazecast.conf.template >/tmp/gazecast.conf
 cat >/tmp/nginx.conf <<CONF
 worker_processes auto;
@@ -27,4 +43,31 @@ http {
   include /tmp/gazecast.conf;
 }
 CONF
+
+# The replicas' addresses, one "name address" line each; false while any name is unknown.
+addresses() {
+  for replica in $replicas; do
+    name=${replica%:*}
+    address=$(getent ahostsv4 "$name" | awk 'NR == 1 { print $1 }')
+    [ -n "$address" ] || return 1
+    echo "$name $address"
+  done
+}
+
+until known=$(addresses); do
+  echo "gazecast-router: waiting for the replicas' names to resolve ($replicas)" >&2
+  sleep "$resolve_every"
+done
+# The watcher reloads nginx (this process, once exec'd) with SIGHUP. A name that does not
+# resolve (a replica that is down) keeps the last addresses: calls for that replica's worlds
+# fail as UNAVAILABLE until it is back.
+(
+  while sleep "$resolve_every" && kill -0 $$ 2>/dev/null; do
+    if now=$(addresses) && [ "$now" != "$known" ]; then
+      echo "gazecast-router: replica addresses changed, reloading:" $now >&2
+      known=$now
+      kill -HUP $$ || exit 0
+    fi
+  done
+) &
 exec nginx -c /tmp/nginx.conf -g 'daemon off;'

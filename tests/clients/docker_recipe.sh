@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
-# No Docker engine runs here, so this checks what can be checked of docker/ without one:
-# the build stage's steps are CI's own (scripts/setup.sh, the CMake presets); here, every
-# file the later stages copy out of the build exists after that build, every package they
-# install exists in Debian 12, every compose target is a stage, and the router's entrypoint
-# renders a configuration that nginx accepts.
+# What can be checked of docker/ without a container engine (the containers tier,
+# tests/containers/rig.sh, builds and runs the images where there is one): the build stage
+# installs only the C++ build's packages and builds the image preset's targets that the
+# run-time stages copy; every source file a stage copies exists; every package a run-time
+# stage installs exists in Debian 12; every compose target is a stage; and the router's
+# entrypoint renders configurations, pinned and failover, that nginx accepts.
 #   docker_recipe.sh BUILD_DIR
 set -euo pipefail
 build=$(cd "$1" && pwd)
@@ -12,20 +13,22 @@ dockerfile=$root/docker/Dockerfile
 failed=0
 fail() { echo "FAILED: $*" >&2; failed=1; }
 
-grep -q 'RUN bash scripts/setup.sh' "$dockerfile" || fail "the build stage does not run scripts/setup.sh"
-grep -q 'cmake --build --preset image' "$dockerfile" || fail "the build stage does not build the image preset"
-
-# COPY --from=build /src/gazecast/PATH: build/... from the build tree, the rest from the sources.
-while read -r path; do
-  case $path in
-    build/*) [[ -e $build/${path#build/} ]] || fail "copied but not built: $path" ;;
-    *) [[ -e $root/$path ]] || fail "copied but not in the sources: $path" ;;
-  esac
-  echo "ok: $path"
-done < <(sed -n 's|^COPY --from=build /src/gazecast/\([^ ]*\) .*|\1|p' "$dockerfile")
-while read -r path; do
-  [[ -e $root/$path ]] || fail "COPY of a missing file: $path"
-done < <(sed -n 's|^COPY \(docker/[^ ]*\) .*|\1|p' "$dockerfile")
+grep -q 'RUN bash scripts/setup.sh --build-only' "$dockerfile" || fail "the build stage does not install the build's packages with scripts/setup.sh --build-only"
+built=$(sed -n 's|.*cmake --build --preset image --target \(.*\) \\$|\1|p' "$dockerfile")
+[[ -n $built ]] || fail "the build stage does not build targets of the image preset"
+# COPY --from=build /out/NAME...: each a target the build stage builds, and built here.
+for name in $(sed -n 's|^COPY --from=build \(.*\) /usr/local/bin/$|\1|p' "$dockerfile"); do
+  name=${name#/out/}
+  grep -qw -- "$name" <<<"$built" || fail "copied out of the build stage but not built there: $name"
+  [[ -n $(find "$build" -name "$name" -type f -perm -u+x -print -quit) ]] || fail "not built here: $name"
+  echo "ok: /out/$name"
+done
+# COPY SOURCE... DEST from the build context: every source there, in git's files.
+while read -r -a words; do
+  for source in "${words[@]:1:${#words[@]}-2}"; do
+    compgen -G "$root/$source" >/dev/null || fail "COPY of a missing file: $source"
+  done
+done < <(grep -E '^COPY [^-]' "$dockerfile" | sed 's/ \\$//')
 
 # apt-get install lines of the runtime stages.
 for package in $(sed -n 's|.*apt-get install -y -q --no-install-recommends \(.*\) \\$|\1|p' "$dockerfile"); do
@@ -51,11 +54,19 @@ STUB
 chmod +x "$work/bin/nginx"
 sed -e "s|/tmp/|$work/|g" -e "s|/etc/gazecast|$work/etc/gazecast|g" \
   "$root/docker/router/entrypoint.sh" >"$work/entrypoint.sh"
-if out=$(PATH="$work/bin:$PATH" GAZECAST_REPLICAS="127.0.0.1:50051 127.0.0.1:50052" \
-    GAZECAST_ROUTER_LISTEN=127.0.0.1:18080 sh "$work/entrypoint.sh" 2>&1); then
-  grep -q "server 127.0.0.1:50052 max_fails=1" "$work/gazecast.conf" || fail "replicas not rendered"
-  echo "ok: router configuration accepted by nginx -t"
-else
-  fail "nginx refused the rendered router configuration: $out"
-fi
+render() {  # render FAILOVER: the entrypoint's configuration, checked by nginx -t
+  PATH="$work/bin:$PATH" GAZECAST_REPLICAS="127.0.0.1:50051 localhost:50052" \
+    GAZECAST_ROUTER_LISTEN=127.0.0.1:18080 GAZECAST_ROUTER_FAILOVER=$1 GAZECAST_ROUTER_RESOLVE_S=0.1 \
+    sh "$work/entrypoint.sh" 2>&1
+}
+for mode in 0 1; do
+  if out=$(render $mode); then
+    expected="server localhost:50052 max_fails=$mode"
+    grep -q "$expected" "$work/gazecast.conf" || fail "replicas not rendered as '$expected'"
+    grep -q 'grpc-message "the gazecast replica serving' "$work/gazecast.conf" || fail "no UNAVAILABLE message rendered"
+    echo "ok: router configuration (failover $mode) accepted by nginx -t"
+  else
+    fail "nginx refused the rendered router configuration (failover $mode): $out"
+  fi
+done
 exit $failed

@@ -30,6 +30,7 @@ for r in "${replicas[@]}"; do servers+="server $r max_fails=1 fail_timeout=60s; 
 mkdir -p "$work/temp"
 sed -e "s|\${GAZECAST_REPLICAS}|$servers|" -e "s|\${GAZECAST_ROUTER_LISTEN}|127.0.0.1:$router_port|" \
   -e "s|\${GAZECAST_ROUTER_ACCESS_LOG}|$work/access.log|" \
+  -e "s|\${GAZECAST_ROUTER_UNAVAILABLE}|the gazecast replica serving this world is unavailable; create the world again to place it on a live replica|" \
   "$root/docker/router/gazecast.conf.template" >"$work/gazecast.conf"
 {
   [[ $(id -u) -eq 0 ]] && echo "user root;"

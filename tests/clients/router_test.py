@@ -7,66 +7,13 @@ import collections
 import os
 import signal
 import subprocess
-import sys
 import time
 
-sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "..", "client_examples", "python"))
-import grpc  # noqa: E402
-from gazecast_client import describe_error, pb, service_pb2_grpc, types  # noqa: E402
+from routing import RoutedClient, check, describe_error, pb, same_world, where_worlds_live
+import grpc
 
 WORLDS = [f"room-{n}" for n in range(12)]
-
-
-def check(condition, message):
-    if not condition:
-        sys.exit(f"FAILED: {message}")
-    print(f"ok: {message}")
-
-
-class RoutedClient:
-    """Calls through the router, each with the world id as routing metadata."""
-
-    def __init__(self, router):
-        self.stub = service_pb2_grpc.GazecastStub(grpc.insecure_channel(router))
-        self.tokens = {}
-
-    def call(self, name, world, request, token=None):
-        metadata = [("x-gazecast-world", world)]
-        token = token if token is not None else self.tokens.get(world)
-        if token:
-            metadata.append(("authorization", "Bearer " + token))
-        return getattr(self.stub, name)(request, metadata=metadata, timeout=10)
-
-    def create(self, world):
-        reply = self.call("CreateWorld", world, pb.CreateWorldRequest(
-            world_id=world, seed=3, clock=pb.CLOCK_MODE_STEPPED), token="admin")
-        self.tokens[world] = reply.access_token
-
-    def use(self, world):
-        """A few calls of every kind a client makes on its world."""
-        self.call("PushSnapshot", world, pb.PushSnapshotRequest(world_id=world, objects=[
-            types.ObjectState(id="lamp", position_m=types.Vec3(x=1, y=1.6, z=4),
-                              shape=types.Shape(sphere=types.Sphere(radius_m=0.2)), interest=0.8)]))
-        self.call("AddCharacter", world, pb.AddCharacterRequest(world_id=world, character_id="ann"))
-        self.call("Step", world, pb.StepRequest(world_id=world, ticks=5))
-        outcome = self.call("Immediate", world, pb.ImmediateRequest(
-            world_id=world, character_id="ann", request_id="look", requester="test",
-            target=types.Target(object_id="lamp"))).outcome
-        check(outcome.outcome == pb.OUTCOME_ACCEPTED, f"{world}: Immediate accepted through the router")
-        self.call("Step", world, pb.StepRequest(world_id=world, ticks=5, return_frames=True))
-        return self.call("GetWorld", world, pb.GetWorldRequest(world_id=world))
-
-
-def where_worlds_live(replicas):
-    """world id -> the replicas that have it, asked of each replica directly."""
-    found = collections.defaultdict(list)
-    for address in replicas:
-        stub = service_pb2_grpc.GazecastStub(grpc.insecure_channel(address))
-        listed = stub.ListWorlds(pb.ListWorldsRequest(),
-                                 metadata=[("authorization", "Bearer admin")], timeout=10)
-        for w in listed.worlds:
-            found[w.world_id].append(address)
-    return found
+ADMIN = "admin"
 
 
 def routed_calls(path):
@@ -93,12 +40,12 @@ def main():
     pids = dict(zip(replicas, map(int, args.pids.split(","))))
     checkpoint_dirs = dict(zip(replicas, args.checkpoint_dirs.split(",")))
 
-    client = RoutedClient(args.router)
+    client = RoutedClient(args.router, ADMIN)
     for world in WORLDS:
         client.create(world)
         client.use(world)
 
-    placed = where_worlds_live(replicas)
+    placed = where_worlds_live(replicas, ADMIN)
     check(all(len(placed[w]) == 1 for w in WORLDS), "each world exists on exactly one replica")
     spread = collections.Counter(placed[w][0] for w in WORLDS)
     check(len(spread) >= 2, f"worlds spread across replicas: {dict(spread)}")
@@ -129,7 +76,7 @@ def main():
     got = client.use(WORLDS[0])
     check(got.world.world_id == WORLDS[0], "after re-creating its world the client succeeds")
     live = [r for r in replicas if r != victim]
-    now = where_worlds_live(live)
+    now = where_worlds_live(live, ADMIN)
     check(len(now[WORLDS[0]]) == 1, f"{WORLDS[0]} now lives on {now[WORLDS[0]][0]}")
     rolling_restart(client, live, pids, checkpoint_dirs, args.server_bin)
     print("router: all passed")
@@ -138,7 +85,7 @@ def main():
 def rolling_restart(client, live, pids, checkpoint_dirs, server_bin):
     """SIGTERM a live replica holding worlds, start it again on its checkpoint directory and
     address: every world it held answers again through the router, with its state."""
-    placed = where_worlds_live(live)
+    placed = where_worlds_live(live, ADMIN)
     held = collections.defaultdict(list)
     for world, (address,) in placed.items():
         held[address].append(world)
@@ -163,9 +110,7 @@ def rolling_restart(client, live, pids, checkpoint_dirs, server_bin):
                 break
         for world, old in before.items():
             now = client.call("GetWorld", world, pb.GetWorldRequest(world_id=world, include_state=True))
-            check(now.world.next_tick == old.world.next_tick
-                  and [c.character_id for c in now.characters] == [c.character_id for c in old.characters]
-                  and [o.id for o in now.objects] == [o.id for o in old.objects],
+            check(same_world(now, old),
                   f"{world} answers after the rolling restart of {replica}, "
                   f"at tick {now.world.next_tick} with its characters and objects")
         check(len(before) >= 1, f"{len(before)} worlds came back on {replica}")

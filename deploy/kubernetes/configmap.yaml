@@ -1,0 +1,13 @@
+# Settings shared by the replicas and the router. The admin token is in secret.yaml.
+apiVersion: v1
+kind: ConfigMap
+metadata:
+  name: gazecast-config
+  labels: { app.kubernetes.io/name: gazecast }
+data:
+  # The router hashes each call's x-gazecast-world over these, the StatefulSet's stable
+  # addresses (pod.headless-service). Scaling the StatefulSet means listing its pods here and
+  # restarting the router: worlds then move only from or to the replicas added or removed.
+  GAZECAST_REPLICAS: "gazecast-0.gazecast:50051 gazecast-1.gazecast:50051"
+  GAZECAST_CHECKPOINT_INTERVAL_S: "1"
+  GAZECAST_LOG_LEVEL: "info"

@@ -1,0 +1,60 @@
+#!/usr/bin/env bash
+# The fleet recipe (deploy/kubernetes) under `podman kube play`: the manifests parse, name
+# only the recipe's images and hang together (kube_play.py, which also writes the
+# StatefulSet and Deployment as the Pods podman plays); the pods start; each container's
+# liveness probe (grpc.health.v1 for the replicas) passes; and from another container on
+# the pods' network, grpc.health.v1 answers SERVING at each replica's stable name and
+# through the router.
+#   kube.sh
+# Exits 77 (ctest: skipped) with the reason where podman cannot run.
+set -euo pipefail
+here=$(cd "$(dirname "$0")" && pwd)
+root=$(cd "$here/../.." && pwd)
+cd "$root"
+source scripts/container_engine.sh
+# podman kube play: podman only.
+GAZECAST_ENGINE=podman gazecast_engine_or_skip
+
+bash scripts/build_images.sh server router
+work=$(mktemp -d)
+/usr/bin/python3 "$here/kube_play.py" deploy/kubernetes "$work/played.yaml"
+network=gazecast-kube-test
+finish() {
+  local status=$?
+  if ((status != 0)); then
+    for pod in gazecast-0 gazecast-1 gazecast-router; do
+      echo "---- $pod's logs (the test failed) ----" >&2
+      podman pod logs --tail 50 "$pod" >&2 2>&1 || true
+    done
+  fi
+  podman kube down "$work/played.yaml" >/dev/null 2>&1 || true
+  podman volume rm -f checkpoints-gazecast-0 checkpoints-gazecast-1 >/dev/null 2>&1 || true
+  podman network rm -f "$network" >/dev/null 2>&1 || true
+  rm -rf "$work"
+  exit "$status"
+}
+trap finish EXIT
+podman kube down "$work/played.yaml" >/dev/null 2>&1 || true  # what a stopped run left
+podman network exists "$network" || podman network create "$network" >/dev/null
+podman kube play --network "$network" "$work/played.yaml"
+
+# The containers podman made of the pods: POD-CONTAINER.
+for container in gazecast-0-gazecast-server gazecast-1-gazecast-server gazecast-router-router; do
+  for _ in $(seq 120); do
+    podman healthcheck run "$container" >/dev/null 2>&1 && break
+    sleep 0.5
+  done
+  podman healthcheck run "$container" >/dev/null 2>&1 ||
+    { echo "FAILED: $container never passed its liveness probe" >&2; exit 1; }
+  echo "ok: $container passes its liveness probe"
+done
+
+probe() {  # probe ADDRESS: grpc.health.v1 from a container on the pods' network
+  podman run --rm --no-healthcheck --network "$network" --entrypoint gazecast-health-probe \
+    gazecast-server:latest --address "$1" --timeout-ms 5000
+}
+for address in gazecast-0:50051 gazecast-1:50051 gazecast-router:8080; do
+  out=$(probe "$address" 2>&1) || { echo "FAILED: grpc.health.v1 at $address: $out" >&2; exit 1; }
+  echo "ok: grpc.health.v1 at $address: $out"
+done
+echo "kube: all passed"
