@@ -108,3 +108,11 @@ async function exercise(a, b) {
   a.ws.send(JSON.stringify({ type: 'request', id: 13, kind: 'purge', character: 'walker', object: 'gold-column' }));
   assert.equal((await a.next((m) => m.id === 13, 'reply 13')).result.removed, 1);
 }
+
+test('the bridge answers /healthz with whether it watches its world', { timeout: 15000 }, async () => {
+  assert.ok(url, 'GAZECAST_BRIDGE_URL must name the bridge');
+  const health = new URL('/healthz', url.replace(/^ws/, 'http'));
+  const response = await fetch(health);
+  assert.equal(response.status, 200);
+  assert.deepEqual(await response.json(), { serving: true, upstream: 'watching', world: 'columns' });
+});
