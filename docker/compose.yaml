@@ -1,12 +1,15 @@
 # The containerized rig: a gRPC router hashing on the world id, two gazecast-server
 # replicas that checkpoint their worlds to a volume each, the Node bridge with the viewer,
 # and a client driving the columns scene through the router.
-#   bash scripts/build_images.sh                   (or add --build to `up`)
+#   bash scripts/build_images.sh
 #   podman-compose -f docker/compose.yaml up -d    (or: docker compose -f docker/compose.yaml up -d)
 #   then open http://localhost:8080/?character=looks-ahead
-# The host ports are variables: GAZECAST_ROUTER_PORT (50051), GAZECAST_VIEWER_PORT (8080),
-# and each replica's own port for an operator's direct look, GAZECAST_REPLICA_1_PORT (50061)
-# and GAZECAST_REPLICA_2_PORT (50062), published on 127.0.0.1 only.
+# Build with build_images.sh rather than `up --build`: podman-compose would build without
+# the docker format (so without HEALTHCHECK) and without the npm CA-bundle secret.
+# Host ports: GAZECAST_ROUTER_PORT (50051) and GAZECAST_VIEWER_PORT (8080), on
+# GAZECAST_BIND (127.0.0.1; 0.0.0.0 opens them to the network, with GAZECAST_ADMIN_TOKEN
+# set to a secret of yours); each replica's own port for an operator's direct look,
+# GAZECAST_REPLICA_1_PORT (50061) and GAZECAST_REPLICA_2_PORT (50062), on 127.0.0.1 only.
 # tests/containers/rig.sh runs and checks this file; tests/clients/router.sh runs the same
 # topology without containers, on loopback.
 name: gazecast-rig
@@ -20,6 +23,8 @@ x-replica: &replica
             "--checkpoint-dir", "/var/lib/gazecast/checkpoints"]
   # Health: the image's HEALTHCHECK (grpc.health.v1), which depends_on below waits for.
   restart: unless-stopped
+  # SIGTERM checkpoints every world before the server exits.
+  stop_grace_period: 30s
 
 services:
   gazecast-1:
@@ -39,7 +44,7 @@ services:
     depends_on:
       gazecast-1: { condition: service_healthy }
       gazecast-2: { condition: service_healthy }
-    ports: ["${GAZECAST_ROUTER_PORT:-50051}:8080"]
+    ports: ["${GAZECAST_BIND:-127.0.0.1}:${GAZECAST_ROUTER_PORT:-50051}:8080"]
     restart: unless-stopped
 
   # Creates the world "columns-walk" through the router and walks two characters in it.
@@ -57,7 +62,7 @@ services:
     command: ["--server", "router:8080", "--world", "columns-walk",
               "--token", "${GAZECAST_ADMIN_TOKEN:-rig-admin}"]
     depends_on: [router, driver]
-    ports: ["${GAZECAST_VIEWER_PORT:-8080}:8080"]
+    ports: ["${GAZECAST_BIND:-127.0.0.1}:${GAZECAST_VIEWER_PORT:-8080}:8080"]
     restart: unless-stopped
 
 volumes:

@@ -11,7 +11,8 @@ cd "$(dirname "$0")/.."
 bash scripts/setup.sh
 # The containers tier's engine: podman, set up by the machine's shared script where there is
 # one; without an engine that tier skips, and says why.
-bash scripts/container_engine.sh --prepare
+bash scripts/container_engine.sh --prepare ||
+  echo "test: no container engine could be prepared; the containers tier will say why it skips"
 bash scripts/check_format.sh
 cmake --preset ci >/dev/null
 cmake --build --preset ci

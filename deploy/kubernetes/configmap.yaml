@@ -1,4 +1,5 @@
-# Settings shared by the replicas and the router. The admin token is in secret.yaml.
+# Settings shared by the replicas and the router. The admin token is the Secret
+# gazecast-admin (example/admin-token.yaml says how to make it).
 apiVersion: v1
 kind: ConfigMap
 metadata:

@@ -8,7 +8,7 @@ metadata:
   labels: { app.kubernetes.io/name: gazecast, app.kubernetes.io/component: replica }
 spec:
   # Headless: gives each pod the DNS name gazecast-N.gazecast. Not-ready pods keep their
-  # names, so the router starts while a replica is still restoring its worlds.
+  # names, so the router (which starts once every name resolves) does not wait for them.
   clusterIP: None
   publishNotReadyAddresses: true
   selector: { app.kubernetes.io/name: gazecast, app.kubernetes.io/component: replica }
@@ -32,7 +32,12 @@ spec:
     metadata:
       labels: { app.kubernetes.io/name: gazecast, app.kubernetes.io/component: replica }
     spec:
-      securityContext: { runAsNonRoot: true, runAsUser: 10001, runAsGroup: 10001, fsGroup: 10001 }
+      securityContext:
+        runAsNonRoot: true
+        runAsUser: 10001
+        runAsGroup: 10001
+        fsGroup: 10001  # the checkpoint volume is writable by the server
+        seccompProfile: { type: RuntimeDefault }
       # SIGTERM checkpoints every world before the server exits.
       terminationGracePeriodSeconds: 30
       containers:
@@ -53,15 +58,22 @@ spec:
           ports:
             - { name: grpc, containerPort: 50051 }
             - { name: metrics, containerPort: 9100 }
+          securityContext:
+            allowPrivilegeEscalation: false
+            capabilities: { drop: ["ALL"] }
           # grpc.health.v1 through the image's probe (Kubernetes 1.27+ can use its own
-          # `grpc: { port: 50051 }` probe instead).
+          # `grpc: { port: 50051 }` probe instead). The server answers once its checkpoints
+          # are restored; startupProbe gives that up to two minutes.
+          startupProbe:
+            exec: { command: ["gazecast-health-probe", "--address", "127.0.0.1:50051", "--timeout-ms", "2000"] }
+            periodSeconds: 2
+            failureThreshold: 60
           readinessProbe:
             exec: { command: ["gazecast-health-probe", "--address", "127.0.0.1:50051", "--timeout-ms", "2000"] }
             periodSeconds: 5
             timeoutSeconds: 3
           livenessProbe:
             exec: { command: ["gazecast-health-probe", "--address", "127.0.0.1:50051", "--timeout-ms", "2000"] }
-            initialDelaySeconds: 5
             periodSeconds: 10
             timeoutSeconds: 3
             failureThreshold: 3

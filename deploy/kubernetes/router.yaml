@@ -14,7 +14,11 @@ spec:
       labels: { app.kubernetes.io/name: gazecast, app.kubernetes.io/component: router }
     spec:
       # www-data, as in the image.
-      securityContext: { runAsNonRoot: true, runAsUser: 33, runAsGroup: 33 }
+      securityContext:
+        runAsNonRoot: true
+        runAsUser: 33
+        runAsGroup: 33
+        seccompProfile: { type: RuntimeDefault }
       containers:
         - name: router
           image: gazecast-router:latest
@@ -24,14 +28,21 @@ spec:
               valueFrom: { configMapKeyRef: { name: gazecast-config, key: GAZECAST_REPLICAS } }
           ports:
             - { name: grpc, containerPort: 8080 }
+          securityContext:
+            allowPrivilegeEscalation: false
+            capabilities: { drop: ["ALL"] }
           # nginx accepts connections on its gRPC port: the image's health check (an exec
           # probe rather than tcpSocket, which podman plays as `nc`, not in the image).
+          # nginx starts once every replica's name resolves: startupProbe waits for that.
+          startupProbe:
+            exec: { command: ["gazecast-router-health"] }
+            periodSeconds: 2
+            failureThreshold: 60
           readinessProbe:
             exec: { command: ["gazecast-router-health"] }
             periodSeconds: 5
           livenessProbe:
             exec: { command: ["gazecast-router-health"] }
-            initialDelaySeconds: 5
             periodSeconds: 10
           resources:
             requests: { cpu: 100m, memory: 64Mi }

@@ -30,7 +30,10 @@ resolve_every=${GAZECAST_ROUTER_RESOLVE_S:-2}
 envsubst '${GAZECAST_REPLICAS} ${GAZECAST_ROUTER_LISTEN} ${GAZECAST_ROUTER_ACCESS_LOG} ${GAZECAST_ROUTER_UNAVAILABLE}' \
   </etc/gazecast/gazecast.conf.template >/tmp/gazecast.conf
 cat >/tmp/nginx.conf <<CONF
-worker_processes auto;
+# A fixed count: "auto" would count the host's cores, not the container's share.
+worker_processes ${GAZECAST_ROUTER_WORKERS:-2};
+# After a reload, old workers close their streams (Watch stays open for hours) within this.
+worker_shutdown_timeout 30s;
 pid /tmp/nginx.pid;
 error_log /dev/stderr warn;
 events {}
@@ -54,20 +57,26 @@ addresses() {
   done
 }
 
+# PID 1 until nginx takes over: a stop must not wait out the engine's grace period.
+trap 'exit 143' TERM INT
 until known=$(addresses); do
   echo "gazecast-router: waiting for the replicas' names to resolve ($replicas)" >&2
   sleep "$resolve_every"
 done
-# The watcher reloads nginx (this process, once exec'd) with SIGHUP. A name that does not
-# resolve (a replica that is down) keeps the last addresses: calls for that replica's worlds
-# fail as UNAVAILABLE until it is back.
+# The watcher reloads nginx (this process, once exec'd) with SIGHUP, once nginx itself
+# accepts the configuration with the new addresses (else it tries again). nginx needs every
+# name to resolve: while a replica is down its name does not, the last addresses stay, and
+# calls for its worlds fail as UNAVAILABLE until it is back.
 (
+  trap - TERM INT
   while sleep "$resolve_every" && kill -0 $$ 2>/dev/null; do
-    if now=$(addresses) && [ "$now" != "$known" ]; then
+    if now=$(addresses) && [ "$now" != "$known" ] &&
+      nginx -t -q -c /tmp/nginx.conf 2>/dev/null; then
       echo "gazecast-router: replica addresses changed, reloading:" $now >&2
       known=$now
       kill -HUP $$ || exit 0
     fi
   done
 ) &
+trap - TERM INT
 exec nginx -c /tmp/nginx.conf -g 'daemon off;'

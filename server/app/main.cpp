@@ -98,25 +98,22 @@ int main(int argc, char** argv) {
   sigaddset(&signals, SIGINT);
   pthread_sigmask(SIG_BLOCK, &signals, nullptr);
 
-  gazecast::service::Server server(options);
-  if (auto e = server.start()) {
-    std::cerr << "gazecast-server: " << *e << "\n";
-    return 1;
-  }
-  if (!options.service.checkpoints.dir.empty()) {
-    std::error_code error;
-    std::filesystem::create_directories(options.service.checkpoints.dir, error);
-    if (error) {
-      std::cerr << "gazecast-server: --checkpoint-dir '" << options.service.checkpoints.dir
-                << "': " << error.message() << "\n";
-      return 2;
+  // The checkpoint directory's worlds, then the start-up world, before the port opens.
+  std::string created_token;
+  const auto prepare =
+      [&](gazecast::service::GazecastService& service) -> std::optional<std::string> {
+    if (!options.service.checkpoints.dir.empty()) {
+      std::error_code error;
+      std::filesystem::create_directories(options.service.checkpoints.dir, error);
+      if (error) {
+        return "--checkpoint-dir '" + options.service.checkpoints.dir + "': " + error.message();
+      }
     }
-  }
-  // Worlds of the checkpoint directory come back first; a refused file is logged, not fatal.
-  for (const std::string& line : server.service().registry().restoreAll()) {
-    gazecast::service::log::info("checkpoint", {{"result", line}});
-  }
-  if (!no_world && !server.service().registry().find(world_id)) {
+    // A refused checkpoint file is logged, not fatal.
+    for (const std::string& line : service.registry().restoreAll()) {
+      gazecast::service::log::info("checkpoint", {{"result", line}});
+    }
+    if (no_world || service.registry().find(world_id)) return std::nullopt;
     auto scene = world_scene.empty() ? gazecast::parseScene(gazecast::app::defaultSceneJson(),
                                                             "columns.json (embedded)")
                                      : [&]() -> std::variant<gazecast::Scene, std::string> {
@@ -124,18 +121,23 @@ int main(int argc, char** argv) {
       if (auto* e = std::get_if<gazecast::SceneFileError>(&loaded)) return e->message;
       return std::get<gazecast::Scene>(std::move(loaded));
     }();
-    if (auto* e = std::get_if<std::string>(&scene)) {
-      std::cerr << "gazecast-server: " << *e << "\n";
-      return 2;
-    }
-    auto created = gazecast::app::createWorldFromScene(
-        server.service(), std::get<gazecast::Scene>(scene), world_id, stepped, world_token);
+    if (auto* e = std::get_if<std::string>(&scene)) return *e;
+    auto created = gazecast::app::createWorldFromScene(service, std::get<gazecast::Scene>(scene),
+                                                       world_id, stepped, world_token);
     if (const auto* refused = std::get_if<grpc::Status>(&created)) {
-      std::cerr << "gazecast-server: start-up world: " << refused->error_message() << "\n";
-      return 2;
+      return "start-up world: " + refused->error_message();
     }
+    created_token = std::get<std::string>(created);
+    return std::nullopt;
+  };
+  gazecast::service::Server server(options);
+  if (auto e = server.start(prepare)) {
+    std::cerr << "gazecast-server: " << *e << "\n";
+    return 2;
+  }
+  if (!created_token.empty()) {
     std::cout << "{\"event\":\"world_created\",\"world_id\":\"" << world_id
-              << "\",\"access_token\":\"" << std::get<std::string>(created) << "\"}" << std::endl;
+              << "\",\"access_token\":\"" << created_token << "\"}" << std::endl;
   }
   std::cout << "{\"event\":\"listening\",\"address\":\"" << options.listen
             << "\",\"port\":" << server.port() << "}" << std::endl;

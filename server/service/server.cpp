@@ -32,7 +32,7 @@ Server::Server(ServerOptions options) : options_(std::move(options)) {}
 
 Server::~Server() { shutdown(std::chrono::milliseconds(500)); }
 
-std::optional<std::string> Server::start() {
+std::optional<std::string> Server::start(const BeforeServing& before_serving) {
   std::shared_ptr<grpc::ServerCredentials> credentials = grpc::InsecureServerCredentials();
   if (!options_.tls_cert_file.empty() || !options_.tls_key_file.empty()) {
     const auto cert = readFile(options_.tls_cert_file);
@@ -53,6 +53,14 @@ std::optional<std::string> Server::start() {
   if (options_.threads > 1) service.step_runner = std::make_shared<TaskPool>(options_.threads);
   service.max_reply_bytes = options_.max_message_bytes;  // a Step reply must fit in one message
   service_ = std::make_unique<GazecastService>(io_, service);
+  // Before any call can arrive: a CreateWorld racing a checkpoint's restore would win and
+  // the checkpoint would be refused (then overwritten).
+  if (before_serving) {
+    if (auto e = before_serving(*service_)) {
+      shutdown();
+      return e;
+    }
+  }
 
   grpc::EnableDefaultHealthCheckService(true);
   grpc::reflection::InitProtoReflectionServerBuilderPlugin();

@@ -9,6 +9,7 @@
 #include <grpcpp/server.h>
 
 #include <chrono>
+#include <functional>
 #include <memory>
 #include <string>
 #include <thread>
@@ -30,8 +31,12 @@ class Server {
   explicit Server(ServerOptions options);
   ~Server();
 
+  /// What runs once the service exists and before the port accepts a call (restoring
+  /// checkpoints, the start-up world): an error message stops the start.
+  using BeforeServing = std::function<std::optional<std::string>(GazecastService&)>;
+
   /// Binds and starts serving; an error message when it cannot.
-  std::optional<std::string> start();
+  std::optional<std::string> start(const BeforeServing& before_serving = {});
   int port() const { return port_; }
   int metricsPort() const { return metrics_ ? metrics_->port() : 0; }
   GazecastService& service() { return *service_; }

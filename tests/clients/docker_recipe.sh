@@ -23,12 +23,13 @@ for name in $(sed -n 's|^COPY --from=build \(.*\) /usr/local/bin/$|\1|p' "$docke
   [[ -n $(find "$build" -name "$name" -type f -perm -u+x -print -quit) ]] || fail "not built here: $name"
   echo "ok: /out/$name"
 done
-# COPY SOURCE... DEST from the build context: every source there, in git's files.
+# COPY SOURCE... DEST from the build context (continued lines joined): every source in the
+# sources.
 while read -r -a words; do
   for source in "${words[@]:1:${#words[@]}-2}"; do
     compgen -G "$root/$source" >/dev/null || fail "COPY of a missing file: $source"
   done
-done < <(grep -E '^COPY [^-]' "$dockerfile" | sed 's/ \\$//')
+done < <(sed -e ':join' -e '/\\$/{N; s/\\\n//; b join' -e '}' "$dockerfile" | grep -E '^COPY [^-]')
 
 # apt-get install lines of the runtime stages.
 for package in $(sed -n 's|.*apt-get install -y -q --no-install-recommends \(.*\) \\$|\1|p' "$dockerfile"); do

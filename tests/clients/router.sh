@@ -26,7 +26,7 @@ done
 # A free port for the router: bind to 0 and read it back, then let nginx take it.
 router_port=$(/usr/bin/python3 -c 'import socket; s = socket.socket(); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1])')
 servers=""
-for r in "${replicas[@]}"; do servers+="server $r max_fails=1 fail_timeout=60s; "; done
+for r in "${replicas[@]}"; do servers+="server $r max_fails=1 fail_timeout=30s; "; done
 mkdir -p "$work/temp"
 sed -e "s|\${GAZECAST_REPLICAS}|$servers|" -e "s|\${GAZECAST_ROUTER_LISTEN}|127.0.0.1:$router_port|" \
   -e "s|\${GAZECAST_ROUTER_ACCESS_LOG}|$work/access.log|" \

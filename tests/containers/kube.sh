@@ -16,9 +16,9 @@ source scripts/container_engine.sh
 GAZECAST_ENGINE=podman gazecast_engine_or_skip
 
 bash scripts/build_images.sh server router
-work=$(mktemp -d)
-/usr/bin/python3 "$here/kube_play.py" deploy/kubernetes "$work/played.yaml"
 network=gazecast-kube-test
+claims=(checkpoints-gazecast-0 checkpoints-gazecast-1)
+work=$(mktemp -d)
 finish() {
   local status=$?
   if ((status != 0)); then
@@ -27,14 +27,20 @@ finish() {
       podman pod logs --tail 50 "$pod" >&2 2>&1 || true
     done
   fi
-  podman kube down "$work/played.yaml" >/dev/null 2>&1 || true
-  podman volume rm -f checkpoints-gazecast-0 checkpoints-gazecast-1 >/dev/null 2>&1 || true
-  podman network rm -f "$network" >/dev/null 2>&1 || true
+  clean
   rm -rf "$work"
   exit "$status"
 }
+clean() {
+  podman pod rm -f gazecast-0 gazecast-1 gazecast-router >/dev/null 2>&1 || true
+  podman volume rm -f "${claims[@]}" >/dev/null 2>&1 || true
+  podman network rm -f "$network" >/dev/null 2>&1 || true
+}
 trap finish EXIT
-podman kube down "$work/played.yaml" >/dev/null 2>&1 || true  # what a stopped run left
+clean  # what a run that was stopped left behind
+# The manifests, and the example Secret (a real cluster's token is made with kubectl).
+/usr/bin/python3 "$here/kube_play.py" "$work/played.yaml" deploy/kubernetes/*.yaml \
+  deploy/kubernetes/example/*.yaml
 podman network exists "$network" || podman network create "$network" >/dev/null
 podman kube play --network "$network" "$work/played.yaml"
 

@@ -10,10 +10,10 @@ the Secret's values put in place, $(VAR) in args expanded as Kubernetes does, no
 containerPorts (podman would publish them on the host), and the replicas' stable names
 without the headless Service's domain (podman's network resolves pod names, not
 pod.service).
-    kube_play.py MANIFEST_DIR OUTPUT.yaml     prints what was converted and what was left out
+    kube_play.py OUTPUT.yaml MANIFEST.yaml...    prints what was converted and what was left out
 """
+import base64
 import copy
-import glob
 import os
 import re
 import sys
@@ -32,9 +32,9 @@ def containers(pod_spec):
 
 
 def main():
-    manifest_dir, output = sys.argv[1:]
+    output, *manifests = sys.argv[1:]
     docs = []
-    for path in sorted(glob.glob(os.path.join(manifest_dir, "*.yaml"))):
+    for path in manifests:
         with open(path) as f:
             docs += [(os.path.basename(path), d) for d in yaml.safe_load_all(f) if d]
     by_kind = {}
@@ -47,14 +47,21 @@ def main():
         f"{kind} {'/'.join(sorted(named))}" for kind, named in sorted(by_kind.items())))
 
     config_maps = by_kind.get("ConfigMap", {})
-    secrets = {n: dict(d.get("stringData", {})) for n, d in by_kind.get("Secret", {}).items()}
+    secrets = {n: {**{k: base64.b64decode(v).decode() for k, v in d.get("data", {}).items()},
+                   **d.get("stringData", {})}
+               for n, d in by_kind.get("Secret", {}).items()}
     workloads = list(by_kind.get("StatefulSet", {}).values()) + list(by_kind.get("Deployment", {}).values())
     for workload in workloads:
         spec = workload["spec"]["template"]["spec"]
         labels = workload["spec"]["template"]["metadata"]["labels"]
         if workload["spec"]["selector"]["matchLabels"].items() - labels.items():
             fail(f"{workload['metadata']['name']}: its selector does not select its own pods")
+        volumes = {v["name"] for v in spec.get("volumes", [])} | {
+            t["metadata"]["name"] for t in workload["spec"].get("volumeClaimTemplates", [])}
         for c in containers(spec):
+            for mount in c.get("volumeMounts", []):
+                if mount["name"] not in volumes:
+                    fail(f"{c['name']}: mounts {mount['name']}, which is no volume or claim template")
             if c["image"] not in IMAGES:
                 fail(f"{workload['metadata']['name']}: image {c['image']} is not one the recipe builds")
             for ref in c.get("envFrom", []):
@@ -69,7 +76,7 @@ def main():
                         source["configMapKeyRef"]["name"], {}).get("data", {}):
                     fail(f"{c['name']}: no ConfigMap key {source['configMapKeyRef']}")
         print(f"ok: {workload['kind']} {workload['metadata']['name']} names only the recipe's images "
-              f"({', '.join(c['image'] for c in containers(spec))}) and defined config")
+              f"({', '.join(c['image'] for c in containers(spec))}), defined config and volumes")
     pod_labels = [w["spec"]["template"]["metadata"]["labels"] for w in workloads]
     for name, service in by_kind.get("Service", {}).items():
         selector = service["spec"]["selector"]

@@ -21,8 +21,10 @@ bash scripts/build_images.sh
 free_port() {
   /usr/bin/python3 -c 'import socket; s = socket.socket(); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1])'
 }
-export GAZECAST_ROUTER_PORT=$(free_port) GAZECAST_VIEWER_PORT=$(free_port)
-export GAZECAST_REPLICA_1_PORT=$(free_port) GAZECAST_REPLICA_2_PORT=$(free_port)
+for port in GAZECAST_ROUTER_PORT GAZECAST_VIEWER_PORT GAZECAST_REPLICA_1_PORT GAZECAST_REPLICA_2_PORT; do
+  printf -v "$port" %s "$(free_port)"
+  export "${port?}"
+done
 export GAZECAST_ADMIN_TOKEN=rig-test-admin
 project=gazecast-rig-test
 compose() { "${COMPOSE[@]}" -p "$project" -f docker/compose.yaml "$@"; }
@@ -44,7 +46,7 @@ compose up -d
 # container SERVICE: the name of the service's container.
 container() {
   "$ENGINE" ps -a --filter "label=com.docker.compose.project=$project" \
-    --filter "label=com.docker.compose.service=$1" --format '{{.Names}}' | head -n 1
+    --filter "label=com.docker.compose.service=$1" --format '{{.Names}}' | awk 'NR == 1'
 }
 # healthy CONTAINER: true once its image's (or compose's) health check passes.
 healthy() {
@@ -70,11 +72,8 @@ node "$here/viewer_walkers.mjs" "http://127.0.0.1:$GAZECAST_VIEWER_PORT/?charact
 
 replica_args=()
 for n in 1 2; do
-  name=$(container "gazecast-$n")
-  volume=$("$ENGINE" inspect --format '{{range .Mounts}}{{.Name}}{{end}}' "$name")
-  mountpoint=$("$ENGINE" volume inspect --format '{{.Mountpoint}}' "$volume")
   port_var=GAZECAST_REPLICA_${n}_PORT
-  replica_args+=(--replica "127.0.0.1:${!port_var}=$name=$mountpoint/checkpoints")
+  replica_args+=(--replica "127.0.0.1:${!port_var}=$(container "gazecast-$n")")
 done
 /usr/bin/python3 "$here/rig_test.py" --router "127.0.0.1:$GAZECAST_ROUTER_PORT" \
   --admin-token "$GAZECAST_ADMIN_TOKEN" --engine "$ENGINE" "${replica_args[@]}"

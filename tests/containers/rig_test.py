@@ -14,10 +14,12 @@ from routing import RoutedClient, check, describe_error, pb, same_world, where_w
 import grpc  # noqa: E402
 
 WORLDS = [f"rig-room-{n}" for n in range(8)]
+CHECKPOINTS = "/var/lib/gazecast/checkpoints"  # the replicas' --checkpoint-dir, on their volume
 
 
 def until(what, attempt, seconds):
-    """Calls attempt() until it returns a true value or `seconds` pass; fails the test then."""
+    """Calls attempt() until it returns a true value or `seconds` pass, retrying it while
+    it fails UNAVAILABLE (a replica or the router still starting); fails the test then."""
     deadline = time.monotonic() + seconds
     last = None
     while time.monotonic() < deadline:
@@ -26,6 +28,8 @@ def until(what, attempt, seconds):
             if result:
                 return result
         except grpc.RpcError as error:
+            if error.code() != grpc.StatusCode.UNAVAILABLE:
+                raise
             last = describe_error(error)
         time.sleep(0.2)
     check(False, f"{what} within {seconds} s (last error: {last})")
@@ -35,19 +39,25 @@ def engine(*args):
     return subprocess.run(args, check=True, capture_output=True, text=True).stdout.strip()
 
 
+def checkpointed_since(engine_name, container, worlds, since):
+    """Whether each world's checkpoint file in the container is newer than `since` (asked
+    inside the container, so it works wherever the engine keeps its volumes)."""
+    paths = [f"{CHECKPOINTS}/{w}.gzcw" for w in worlds]
+    found = subprocess.run([engine_name, "exec", container, "stat", "-c", "%.9Y", *paths],
+                           capture_output=True, text=True)
+    times = found.stdout.split()
+    return found.returncode == 0 and len(times) == len(worlds) and all(float(t) > since for t in times)
+
+
 def main():
     parser = argparse.ArgumentParser()
     parser.add_argument("--router", required=True)
     parser.add_argument("--admin-token", required=True)
     parser.add_argument("--engine", required=True, help="podman or docker")
     parser.add_argument("--replica", action="append", required=True,
-                        help="ADDRESS=CONTAINER=CHECKPOINT_DIR of a replica: its published "
-                             "address, its container and its checkpoint volume on this host")
+                        help="ADDRESS=CONTAINER of a replica: its published address, its container")
     args = parser.parse_args()
-    replicas = {}
-    for spec in args.replica:
-        address, container, checkpoints = spec.split("=")
-        replicas[address] = (container, checkpoints)
+    replicas = dict(spec.split("=") for spec in args.replica)
 
     client = RoutedClient(args.router, args.admin_token)
     # The replicas may still be starting: the first CreateWorld waits for them.
@@ -68,11 +78,10 @@ def main():
               for w in lost}
     # Each world's checkpoint on the victim's volume is written after its last change
     # (every second), so killing the container after this loses nothing.
-    container, checkpoints = replicas[victim]
+    container = replicas[victim]
     changed = time.time()
-    until(f"{container} checkpoints its worlds to its volume", lambda: all(
-        os.path.exists(p := os.path.join(checkpoints, w + ".gzcw")) and os.path.getmtime(p) > changed
-        for w in lost), 30)
+    until(f"{container} checkpoints its worlds to its volume",
+          lambda: checkpointed_since(args.engine, container, lost, changed), 30)
 
     engine(args.engine, "kill", container)
     for world in lost:

@@ -36,8 +36,12 @@ class Replica {
     options.service.checkpoints.dir = checkpoint_dir;
     options.service.checkpoints.interval_s = 0.05;
     server_ = std::make_unique<service::Server>(options);
-    EXPECT_FALSE(server_->start());
-    restored_ = server_->service().registry().restoreAll();
+    // As gazecast-server does: the checkpoints come back before the port opens.
+    EXPECT_FALSE(server_->start([this](service::GazecastService& service) {
+      port_when_restored_ = server_->port();
+      restored_ = service.registry().restoreAll();
+      return std::optional<std::string>{};
+    }));
     stub_ = pb::Gazecast::NewStub(grpc::CreateChannel(
         "127.0.0.1:" + std::to_string(server_->port()), grpc::InsecureChannelCredentials()));
   }
@@ -126,11 +130,14 @@ class Replica {
   service::Server& server() { return *server_; }
   pb::Gazecast::Stub& stub() { return *stub_; }
   const std::vector<std::string>& restored() const { return restored_; }
+  /// The port when the checkpoints were restored: 0, no call could arrive yet.
+  int portWhenRestored() const { return port_when_restored_; }
 
  private:
   std::unique_ptr<service::Server> server_;
   std::unique_ptr<pb::Gazecast::Stub> stub_;
   std::vector<std::string> restored_;
+  int port_when_restored_ = -1;
 };
 
 // Ticks as bytes, and whether the monitor m1 looked (STARTED) among them.
@@ -230,6 +237,8 @@ TEST(CheckpointTest, AWorldSurvivesARestartOnItsCheckpointDirectory) {
   // A file that is not a checkpoint is refused with its name; the world still restores.
   std::ofstream(dir / "broken.gzcw") << "not a checkpoint";
   Replica second(dir.string());
+  // Restored before the port opened: a CreateWorld of the same id cannot race the restore.
+  EXPECT_EQ(second.portWhenRestored(), 0);
   ASSERT_EQ(second.restored().size(), 2u);
   EXPECT_NE(second.restored()[0].find("broken.gzcw' refused: not a gazecast checkpoint"),
             std::string::npos)
