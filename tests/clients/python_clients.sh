@@ -35,7 +35,7 @@ expect "bad scene refused" "$err" 'bad.json: /script/0/set_body/heading: unknown
 # click_to_look: the menu on the server's start-up columns world.
 start_server --world-token demo
 out=$(printf '%s\n' "gaze gold-sphere" "wait 2" "glance 3" "monitor gold-column 1" "wait 2.5" \
-  "purge gold-column" "glance nothing-here" "now" "gaze gold-sphere" "gaze 3 5" "wait 1" \
+  "purge gold-column" "glance nothing-here" "now" "gaze col-right-3" "gaze 3 5" "wait 1" \
   "traits shyness=1 curiosity=0.2" "talk nobody" "quit" |
   timeout 60 "$python" "$examples/click_to_look.py" --server "127.0.0.1:$SERVER_PORT" --token demo)
 echo "$out"
@@ -48,7 +48,10 @@ expect "monitor looks" "$out" 'menu-monitor-3: started'
 expect "purge removes it" "$out" '^purge gold-column: removed 1'
 expect "unknown object named" "$out" "no object 'nothing-here'"
 expect "current look" "$out" '^walker looks at '
-# R31: a priority 5 gaze takes the look from the priority 0 one before it arrives.
+# R31: a priority 5 gaze takes the look from the priority 0 one before it arrives. The
+# first looks far from where the monitor left the eyes (col-right-3 ahead on the right, the
+# gold column ahead on the left), so it is still on its way when the second arrives; a
+# target next to the gold column (the gold sphere) could arrive in its first tick.
 expect "priority accepted" "$out" '^gaze col-left-3: accepted \(menu-gaze-[0-9]+'
 expect "holder preempted" "$out" 'menu-gaze-[0-9]+: ended preempted'
 # R32: traits set over UpdateProfile (curiosity 0.2: p_look_around 0.32); R29: a
