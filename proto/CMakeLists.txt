@@ -1,6 +1,11 @@
-# The wire contract, generated into its own target; included as "gazecast/v1/....pb.h".
-gazecast_proto_library(gazecast_proto ${CMAKE_CURRENT_SOURCE_DIR}
+# The wire contract, generated into an object library (included as "gazecast/v1/....pb.h")
+# that the C++ client library ships inside it (gazecast::client, client_examples/cpp/lib);
+# the project's own targets link it through gazecast_proto, as a user's code would.
+gazecast_proto_library(gazecast_proto_objects ${CMAKE_CURRENT_SOURCE_DIR}
   gazecast/v1/types.proto gazecast/v1/service.proto)
+set(GAZECAST_PROTO_GEN_DIR ${CMAKE_CURRENT_BINARY_DIR}/gen CACHE INTERNAL "generated gazecast.v1 code")
+add_library(gazecast_proto INTERFACE)
+target_link_libraries(gazecast_proto INTERFACE gazecast_client)
 
 # Client stubs for protos of Debian's grpc-proto package (outside the source tree, so
 # protoc is run directly to keep their grpc/... include layout).

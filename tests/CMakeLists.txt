@@ -83,9 +83,15 @@ if(GAZECAST_BUILD_SERVICE)
     service/worlds_test.cpp)
   target_link_libraries(gazecast_service_tests
     PRIVATE gazecast_service gazecast_scene_calls gazecast_health_proto)
-  # The C++ client's compact-frame decoder, tested against the server's encoder.
-  target_include_directories(gazecast_service_tests
-    PRIVATE ${PROJECT_SOURCE_DIR}/client_examples/cpp)
+  # The C++ client library (its compact-frame decoder, tested against the server's encoder).
+  target_link_libraries(gazecast_service_tests PRIVATE gazecast::client)
+
+  # The C++ client library's own units: the frame player (R35) on the shared test vectors.
+  add_executable(gazecast_client_tests client/frame_player_test.cpp)
+  target_compile_definitions(gazecast_client_tests PRIVATE GAZECAST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  target_link_libraries(gazecast_client_tests
+    PRIVATE gazecast::client nlohmann_json::nlohmann_json GTest::gtest_main gazecast_options)
+  gtest_discover_tests(gazecast_client_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 
   # The server as a process: flags, profile files, SIGTERM, reflection.
   gazecast_test_tier(gazecast_process_tests service service/process_test.cpp)
@@ -101,10 +107,12 @@ if(GAZECAST_BUILD_SERVICE)
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/clients/cpp_clients.sh
       $<TARGET_FILE:gazecast-server> $<TARGET_FILE_DIR:navigate>)
   set_tests_properties(clients.cpp PROPERTIES LABELS clients TIMEOUT 120)
+  # The gazecast Python package pip-installed into a fresh venv, its unit tests, and the
+  # Python examples run with it.
   add_test(NAME clients.python
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/clients/python_clients.sh
       $<TARGET_FILE:gazecast-server> $<TARGET_FILE:gazecast-sim>
-      ${PROJECT_BINARY_DIR}/client_examples/python/gen $<TARGET_FILE:gazecast-scene-calls>)
+      $<TARGET_FILE:gazecast-scene-calls>)
   set_tests_properties(clients.python PROPERTIES LABELS clients TIMEOUT 180)
   add_test(NAME clients.browser
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/clients/browser_clients.sh
@@ -112,8 +120,7 @@ if(GAZECAST_BUILD_SERVICE)
   set_tests_properties(clients.browser PROPERTIES LABELS clients TIMEOUT 240)
   # The containerized rig's topology on loopback: nginx routing to three replicas.
   add_test(NAME clients.router
-    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/clients/router.sh
-      $<TARGET_FILE:gazecast-server> ${PROJECT_BINARY_DIR}/client_examples/python/gen)
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/clients/router.sh $<TARGET_FILE:gazecast-server>)
   set_tests_properties(clients.router PROPERTIES LABELS clients TIMEOUT 120)
   add_test(NAME clients.docker_recipe
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/clients/docker_recipe.sh ${PROJECT_BINARY_DIR})
@@ -123,8 +130,7 @@ if(GAZECAST_BUILD_SERVICE)
   # manifests (deploy/kubernetes) run in containers. Skipped (77) without a container
   # engine; alone, since building the images takes both cores for minutes.
   add_test(NAME containers.rig
-    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/containers/rig.sh
-      ${PROJECT_BINARY_DIR}/client_examples/python/gen ${PROJECT_BINARY_DIR}/screenshots)
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/containers/rig.sh ${PROJECT_BINARY_DIR}/screenshots)
   add_test(NAME containers.kube
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/containers/kube.sh)
   set_tests_properties(containers.rig containers.kube PROPERTIES

@@ -9,7 +9,7 @@
 //   action_avatar --server 127.0.0.1:50051 --world drink --token demo --character drinker
 //                 --cup can --companion friend [--requester avatar] [--timeout-s 15]
 
-#include "client.hpp"
+#include <gazecast/client/client.hpp>
 
 #include <CLI/CLI.hpp>
 
@@ -17,7 +17,7 @@
 #include <cstdio>
 #include <iostream>
 
-namespace ex = gazecast::examples;
+namespace ex = gazecast::client;
 namespace pb = gazecast::v1;
 
 namespace {

@@ -11,7 +11,7 @@
 //   columns_walk --server 127.0.0.1:50051 [--seconds 20] [--admin-token T]
 //   columns_walk --world columns --token demo --seconds 3600
 
-#include "client.hpp"
+#include <gazecast/client/client.hpp>
 
 #include <CLI/CLI.hpp>
 
@@ -22,7 +22,7 @@
 #include <map>
 #include <thread>
 
-namespace ex = gazecast::examples;
+namespace ex = gazecast::client;
 namespace pb = gazecast::v1;
 
 namespace {

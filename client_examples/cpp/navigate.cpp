@@ -7,7 +7,7 @@
 //
 //   navigate --server 127.0.0.1:50051 [--admin-token T]
 
-#include "client.hpp"
+#include <gazecast/client/client.hpp>
 
 #include <CLI/CLI.hpp>
 
@@ -16,7 +16,7 @@
 #include <iostream>
 #include <numbers>
 
-namespace ex = gazecast::examples;
+namespace ex = gazecast::client;
 namespace pb = gazecast::v1;
 
 namespace {

@@ -3,14 +3,14 @@
 // where each one looks, a few lines a second. With --talk-with, the added character starts
 // a conversation with that one (R29), speaking, and the last column says whom each looks
 // at and whether they hold eye contact (R28). With --compact it watches compact frames
-// (FRAME_ENCODING_COMPACT, decoded with compact_decoder.hpp) and says how many bytes a
-// character-frame took; with --near and --radius, only the characters around one.
+// (FRAME_ENCODING_COMPACT, decoded with gazecast/client/compact_decoder.hpp) and says how many
+// bytes a character-frame took; with --near and --radius, only the characters around one.
 //
 //   watch_demo --server 127.0.0.1:50051 --world columns --token TOKEN --seconds 5
 //              [--talk-with walker] [--compact] [--near walker --radius 3]
 
-#include "client.hpp"
-#include "compact_decoder.hpp"
+#include <gazecast/client/client.hpp>
+#include <gazecast/client/compact_decoder.hpp>
 
 #include <CLI/CLI.hpp>
 
@@ -20,8 +20,8 @@
 #include <iostream>
 
 namespace pb = gazecast::v1;
-using gazecast::examples::focusName;
-using gazecast::examples::sourceName;
+using gazecast::client::focusName;
+using gazecast::client::sourceName;
 
 int main(int argc, char** argv) {
   std::string server = "127.0.0.1:50051", world = "columns", token, visitor = "visitor", talk_with;
@@ -42,7 +42,7 @@ int main(int argc, char** argv) {
   cli.add_option("--radius", radius_m, "the area's radius in metres")->check(CLI::Range(0.01, 1e6));
   CLI11_PARSE(cli, argc, argv);
 
-  gazecast::examples::Client client(server);
+  gazecast::client::Client client(server);
   client.useWorld(world, token);
 
   if (!visitor.empty()) {
@@ -85,7 +85,7 @@ int main(int argc, char** argv) {
     request.mutable_area()->set_character_id(near);
     request.mutable_area()->set_radius_m(radius_m > 0.0 ? radius_m : 5.0);
   }
-  gazecast::examples::CompactDecoder decoder;
+  gazecast::client::CompactDecoder decoder;
   std::size_t wire_bytes = 0, frame_count = 0;
   auto context = client.context(std::chrono::seconds(static_cast<long>(seconds) + 5));
   auto reader = client.stub().Watch(context.get(), request);

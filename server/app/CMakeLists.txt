@@ -27,3 +27,5 @@ target_link_libraries(gazecast-server PRIVATE gazecast_app CLI11::CLI11 gazecast
 # The container health check: a grpc.health.v1 Check, exit 0 when SERVING.
 add_executable(gazecast-health-probe health_probe.cpp)
 target_link_libraries(gazecast-health-probe PRIVATE gazecast_health_proto CLI11::CLI11 gazecast_options)
+include(GNUInstallDirs)
+install(TARGETS gazecast-server gazecast-health-probe RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

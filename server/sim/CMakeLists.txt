@@ -1,3 +1,4 @@
+include(GNUInstallDirs)
 # The offline simulator: scene files in, JSON lines or a summary out.
 
 # Scene parsing, the runner, JSON-lines output, the run summary and the trace plot: shared by gazecast-sim
@@ -18,3 +19,4 @@ target_link_libraries(gazecast_scene
 
 add_executable(gazecast-sim main.cpp)
 target_link_libraries(gazecast-sim PRIVATE gazecast_scene gazecast_parallel CLI11::CLI11 gazecast_options)
+install(TARGETS gazecast-sim RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -1,7 +1,8 @@
-// FRAME_ENCODING_COMPACT: a compact stream decoded (client_examples/cpp/compact_decoder.hpp)
-// gives the full stream's frames within the quantum, tick for tick, and is smaller.
+// FRAME_ENCODING_COMPACT: a compact stream decoded
+// (client_examples/cpp/lib/include/gazecast/client/compact_decoder.hpp) gives the full stream's
+// frames within the quantum, tick for tick, and is smaller.
 
-#include "compact_decoder.hpp"
+#include <gazecast/client/compact_decoder.hpp>
 #include "service_fixture.hpp"
 
 #include <gtest/gtest.h>
@@ -114,7 +115,7 @@ TEST_F(CompactWatchTest, DecodedCompactFramesAreTheFullFramesWithinTheQuantum) {
   auto compact = watch(compact_context.get(), pb::FRAME_ENCODING_COMPACT);
   auto subset =
       watch(subset_context.get(), pb::FRAME_ENCODING_COMPACT, {"character-1", "character-2"});
-  examples::CompactDecoder all_decoder, subset_decoder;
+  gazecast::client::CompactDecoder all_decoder, subset_decoder;
   std::size_t full_bytes = 0, compact_bytes = 0, frames_compared = 0, awareness_compared = 0;
   bool saw_looking_at = false, saw_collision = false;
   constexpr int kTicks = 300;
@@ -186,7 +187,7 @@ TEST_F(CompactWatchTest, ManyWatchersServedSideBySideEachGetEveryTickInOrder) {
     }
     readers.push_back(stub_->Watch(contexts.back().get(), request));
   }
-  std::vector<examples::CompactDecoder> decoders(readers.size());
+  std::vector<gazecast::client::CompactDecoder> decoders(readers.size());
   constexpr int kTicks = 40;
   for (int tick = 1; tick <= kTicks; ++tick) {
     std::vector<pb::CharacterFrame> reference;
@@ -234,7 +235,7 @@ TEST_F(CompactWatchTest, IdsAreNamedOnceAndARemovedCharacterIsGone) {
   step("w", t, 1, false);
   auto context = with(t);
   auto reader = watch(context.get(), pb::FRAME_ENCODING_COMPACT);
-  examples::CompactDecoder decoder;
+  gazecast::client::CompactDecoder decoder;
   std::map<std::uint32_t, std::string> named;
   pb::WatchResponse message;
   for (int tick = 1; tick <= 60; ++tick) {

@@ -1,7 +1,7 @@
 // Areas of interest and byte budgets (WatchRequest.area, max_bytes_per_s; UpdateWatch):
 // which characters a Watch message carries, and how many bytes.
 
-#include "compact_decoder.hpp"
+#include <gazecast/client/compact_decoder.hpp>
 #include "service_fixture.hpp"
 
 #include <gtest/gtest.h>
@@ -42,7 +42,7 @@ class WatchAreaTest : public ServiceTest {
   struct Watching {
     std::unique_ptr<grpc::ClientContext> context;
     std::unique_ptr<grpc::ClientReader<pb::WatchResponse>> reader;
-    examples::CompactDecoder decoder;
+    gazecast::client::CompactDecoder decoder;
     std::string watch_id;
     /// The next message's characters, decoded (compact) or as sent (full).
     std::vector<std::string> next(pb::WatchResponse* out = nullptr) {

@@ -16,7 +16,7 @@
 #include <unordered_map>
 #include <vector>
 
-namespace gazecast::examples {
+namespace gazecast::client {
 
 class CompactDecoder {
  public:
@@ -149,4 +149,4 @@ class CompactDecoder {
   std::unordered_map<std::uint32_t, State> state_;
 };
 
-}  // namespace gazecast::examples
+}  // namespace gazecast::client

@@ -1,6 +1,6 @@
 #pragma once
-// What every C++ example shares: a stub with the world's token on each call, and names for
-// the streamed enums.
+// The channel and token helper of gazecast::client: a stub that carries the world's token and
+// routing key on each call, and names for the streamed enums.
 
 #include "gazecast/v1/service.grpc.pb.h"
 
@@ -12,7 +12,7 @@
 #include <stdexcept>
 #include <string>
 
-namespace gazecast::examples {
+namespace gazecast::client {
 
 namespace pb = gazecast::v1;
 
@@ -120,4 +120,4 @@ inline pb::Vec3 vec(double x, double y, double z) {
   return v;
 }
 
-}  // namespace gazecast::examples
+}  // namespace gazecast::client

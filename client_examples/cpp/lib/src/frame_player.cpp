@@ -1,0 +1,289 @@
+// R35, the frame player: docs/frame_player.md, step for step (the Python and JavaScript
+// players follow the same steps and the same test vectors).
+#include "gazecast/client/frame_player.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace gazecast::client {
+
+namespace {
+
+constexpr double kDefaultDelayTicks = 2.0;
+constexpr double kDelayBeforeTicksS = 0.1;  // until two ticks give the interval
+constexpr double kOffsetSmoothing = 0.05;   // the offset estimate's moving average
+constexpr int kOutliersForNewLatency = 30;
+constexpr double kDeadBandOfDelay = 0.1;      // the offset in use moves past a tenth of the delay
+constexpr double kMaxClockSlew = 0.1;         // the render clock runs at 0.9-1.1 of local time
+constexpr double kClockSnapS = 1.0;           // further behind than this, it jumps forward
+constexpr double kKeepS = 1.0;                // ticks kept behind the render time
+constexpr std::size_t kTicksRemembered = 64;  // distinct t_s kept to tell a tick seen before
+constexpr double kMaxEyeSpeedDegS = 700.0 * 0.999;
+constexpr double kSameTimeS = 1e-9;  // a render time this close to a tick's is that tick
+
+using Values = FramePlayer::Values;
+
+bool isYaw(int field) {
+  return field == FramePlayer::kLeftEyeYaw || field == FramePlayer::kRightEyeYaw ||
+         field == FramePlayer::kHeadYaw || field == FramePlayer::kShoulderYaw;
+}
+
+// A difference of two values of a field; yaws the short way round, into [-180, 180).
+double difference(int field, double to, double from) {
+  const double d = to - from;
+  return isYaw(field) ? d - 360.0 * std::floor((d + 180.0) / 360.0) : d;
+}
+
+Values valuesOf(const v1::CharacterFrame& f) {
+  Values v{};
+  v[FramePlayer::kLeftEyeYaw] = f.left_eye().yaw_deg();
+  v[FramePlayer::kLeftEyePitch] = f.left_eye().pitch_deg();
+  v[FramePlayer::kRightEyeYaw] = f.right_eye().yaw_deg();
+  v[FramePlayer::kRightEyePitch] = f.right_eye().pitch_deg();
+  v[FramePlayer::kHeadYaw] = f.head().yaw_deg();
+  v[FramePlayer::kHeadPitch] = f.head().pitch_deg();
+  v[FramePlayer::kShoulderYaw] = f.shoulder_yaw_deg();
+  v[FramePlayer::kLeftLid] = f.left_lid_closure();
+  v[FramePlayer::kRightLid] = f.right_lid_closure();
+  v[FramePlayer::kGazeX] = f.gaze_dir().x();
+  v[FramePlayer::kGazeY] = f.gaze_dir().y();
+  v[FramePlayer::kGazeZ] = f.gaze_dir().z();
+  v[FramePlayer::kFixationX] = f.fixation_m().x();
+  v[FramePlayer::kFixationY] = f.fixation_m().y();
+  v[FramePlayer::kFixationZ] = f.fixation_m().z();
+  return v;
+}
+
+// Lids stay closures, the gaze a unit direction (yaws are not wrapped: only differences).
+void normalise(Values& v) {
+  v[FramePlayer::kLeftLid] = std::clamp(v[FramePlayer::kLeftLid], 0.0, 1.0);
+  v[FramePlayer::kRightLid] = std::clamp(v[FramePlayer::kRightLid], 0.0, 1.0);
+  const double length =
+      std::hypot(v[FramePlayer::kGazeX], v[FramePlayer::kGazeY], v[FramePlayer::kGazeZ]);
+  if (length > 0.0) {
+    for (int f : {FramePlayer::kGazeX, FramePlayer::kGazeY, FramePlayer::kGazeZ}) v[f] /= length;
+  }
+}
+
+// `from` moved by `scale` times the change from `a` to `b`.
+Values advanced(const Values& from, const Values& a, const Values& b, double scale) {
+  Values v{};
+  for (int f = 0; f < FramePlayer::kFieldCount; ++f)
+    v[f] = from[f] + scale * difference(f, b[f], a[f]);
+  return v;
+}
+
+void writeValues(const Values& v, v1::CharacterFrame& f) {
+  f.mutable_left_eye()->set_yaw_deg(v[FramePlayer::kLeftEyeYaw]);
+  f.mutable_left_eye()->set_pitch_deg(v[FramePlayer::kLeftEyePitch]);
+  f.mutable_right_eye()->set_yaw_deg(v[FramePlayer::kRightEyeYaw]);
+  f.mutable_right_eye()->set_pitch_deg(v[FramePlayer::kRightEyePitch]);
+  f.mutable_head()->set_yaw_deg(v[FramePlayer::kHeadYaw]);
+  f.mutable_head()->set_pitch_deg(v[FramePlayer::kHeadPitch]);
+  f.set_shoulder_yaw_deg(v[FramePlayer::kShoulderYaw]);
+  f.set_left_lid_closure(v[FramePlayer::kLeftLid]);
+  f.set_right_lid_closure(v[FramePlayer::kRightLid]);
+  auto* gaze = f.mutable_gaze_dir();
+  gaze->set_x(v[FramePlayer::kGazeX]);
+  gaze->set_y(v[FramePlayer::kGazeY]);
+  gaze->set_z(v[FramePlayer::kGazeZ]);
+  auto* fixation = f.mutable_fixation_m();
+  fixation->set_x(v[FramePlayer::kFixationX]);
+  fixation->set_y(v[FramePlayer::kFixationY]);
+  fixation->set_z(v[FramePlayer::kFixationZ]);
+}
+
+// Step 4: an eye's change from the last output scaled down to what 700 deg/s allows.
+void limitEyeSpeed(Values& v, const Values& last, double dt_s) {
+  const double max_step = kMaxEyeSpeedDegS * dt_s;
+  for (const auto& [yaw, pitch] :
+       {std::pair{FramePlayer::kLeftEyeYaw, FramePlayer::kLeftEyePitch},
+        std::pair{FramePlayer::kRightEyeYaw, FramePlayer::kRightEyePitch}}) {
+    const double d_yaw = difference(yaw, v[yaw], last[yaw]), d_pitch = v[pitch] - last[pitch];
+    const double step = std::hypot(d_yaw, d_pitch);
+    if (step > max_step) {
+      const double scale = max_step / step;
+      v[yaw] = last[yaw] + d_yaw * scale;
+      v[pitch] = last[pitch] + d_pitch * scale;
+    }
+  }
+}
+
+}  // namespace
+
+FramePlayer::FramePlayer(Options options) : options_(options) {
+  if (options_.delay_s && !(std::isfinite(*options_.delay_s) && *options_.delay_s > 0.0)) {
+    throw std::invalid_argument("FramePlayer: delay_s must be positive and finite");
+  }
+  if (!(std::isfinite(options_.max_extrapolation_s) && options_.max_extrapolation_s >= 0.0)) {
+    throw std::invalid_argument("FramePlayer: max_extrapolation_s must be >= 0 and finite");
+  }
+}
+
+double FramePlayer::delayS() const {
+  if (options_.delay_s) return *options_.delay_s;
+  return tick_interval_s_ > 0.0 ? kDefaultDelayTicks * tick_interval_s_ : kDelayBeforeTicksS;
+}
+
+// The clock learns from each tick once: the other characters' frames of a tick already seen
+// change nothing (or a crowd would count one stall's burst many times over).
+void FramePlayer::observeArrival(double t_s, double arrival_s) {
+  auto& seen = ticks_seen_;
+  const auto at = std::lower_bound(seen.begin(), seen.end(), t_s);
+  if (at != seen.end() && *at == t_s) return;
+  if (at == seen.begin() && seen.size() == kTicksRemembered) return;  // older than all
+  for (const auto& neighbour : {at == seen.begin() ? seen.end() : at - 1, at}) {
+    if (neighbour == seen.end()) continue;
+    const double interval = std::abs(t_s - *neighbour);
+    if (tick_interval_s_ == 0.0 || interval < tick_interval_s_) tick_interval_s_ = interval;
+  }
+  seen.insert(at, t_s);
+  if (seen.size() > kTicksRemembered) seen.pop_front();
+
+  const double offset = arrival_s - t_s;
+  if (!has_offset_) {
+    offset_estimate_s_ = offset_used_s_ = offset;
+    has_offset_ = true;
+    return;
+  }
+  if (offset > offset_estimate_s_ + delayS()) {
+    // A stall's burst, unless it goes on: then the latency really changed.
+    if (++outliers_in_a_row_ >= kOutliersForNewLatency) {
+      offset_estimate_s_ = offset;
+      outliers_in_a_row_ = 0;
+    }
+  } else {
+    outliers_in_a_row_ = 0;
+    offset_estimate_s_ += kOffsetSmoothing * (offset - offset_estimate_s_);
+  }
+  if (std::abs(offset_estimate_s_ - offset_used_s_) > kDeadBandOfDelay * delayS()) {
+    offset_used_s_ = offset_estimate_s_;
+  }
+}
+
+bool FramePlayer::push(const v1::CharacterFrame& frame, double t_s, double arrival_s) {
+  if (!std::isfinite(t_s) || !std::isfinite(arrival_s)) return false;
+  observeArrival(t_s, arrival_s);
+  Track& track = tracks_[frame.character_id()];
+  auto& ticks = track.ticks;
+  auto at = std::lower_bound(ticks.begin(), ticks.end(), t_s,
+                             [](const Tick& tick, double t) { return tick.t_s < t; });
+  if (at != ticks.end() && at->t_s == t_s) {
+    at->values = valuesOf(frame);
+    at->frame = frame;
+  } else {
+    ticks.insert(at, Tick{t_s, valuesOf(frame), frame});
+  }
+  dropOld(track);
+  return true;
+}
+
+void FramePlayer::dropOld(Track& track) const {
+  if (!std::isfinite(render_s_)) return;
+  while (track.ticks.size() > 2 && track.ticks.front().t_s < render_s_ - kKeepS) {
+    track.ticks.pop_front();
+  }
+}
+
+void FramePlayer::advanceClock(double now_s) {
+  const double target = now_s - offset_used_s_ - delayS();
+  if (!std::isfinite(render_s_)) {
+    render_s_ = target;
+    last_now_s_ = now_s;
+    return;
+  }
+  const double elapsed = now_s - last_now_s_;
+  if (elapsed <= 0.0) return;  // the same display frame, or time given out of order
+  last_now_s_ = now_s;
+  const double free = render_s_ + elapsed;
+  const double error = target - free;
+  const double next = error > kClockSnapS ? target
+                                          : free + std::clamp(error, -kMaxClockSlew * elapsed,
+                                                              kMaxClockSlew * elapsed);
+  render_s_ = std::max(render_s_, next);
+}
+
+const FramePlayer::Tick& FramePlayer::truthAt(const Track& track, Values& truth,
+                                              bool& extrapolating) const {
+  const auto& ticks = track.ticks;
+  const double r = render_s_;
+  // The tick at or before the render time (rounding error never picks the one before it).
+  const auto after = std::upper_bound(ticks.begin(), ticks.end(), r + kSameTimeS,
+                                      [](double t, const Tick& tick) { return t < tick.t_s; });
+  extrapolating = false;
+  if (after == ticks.begin()) {
+    truth = ticks.front().values;
+    return ticks.front();
+  }
+  const Tick& a = *(after - 1);
+  if (after == ticks.end()) {
+    // Ticks stopped (or the next is late): go on at the last velocity, then hold.
+    extrapolating = r > a.t_s + kSameTimeS;
+    truth = a.values;
+    if (ticks.size() >= 2) {
+      const Tick& before = ticks[ticks.size() - 2];
+      const double lead = std::clamp(r - a.t_s, 0.0, options_.max_extrapolation_s);
+      truth = advanced(a.values, before.values, a.values, lead / (a.t_s - before.t_s));
+      normalise(truth);
+    }
+    return a;
+  }
+  const Tick& b = *after;
+  truth = advanced(a.values, a.values, b.values, std::max(0.0, r - a.t_s) / (b.t_s - a.t_s));
+  normalise(truth);
+  return a;
+}
+
+bool FramePlayer::sampleInto(const std::string& character_id, double now_s,
+                             v1::CharacterFrame& out) {
+  const auto found = tracks_.find(character_id);
+  if (found == tracks_.end() || found->second.ticks.empty() || !std::isfinite(now_s)) return false;
+  Track& track = found->second;
+  advanceClock(now_s);
+  dropOld(track);
+
+  Values output{};
+  bool extrapolating = false;
+  const Tick& source = truthAt(track, output, extrapolating);
+  const double delay = delayS();
+  // Step 3: ticks resumed after a gap; blend the difference from what was shown away.
+  if (track.has_output && track.extrapolating && !extrapolating) {
+    for (int f = 0; f < kFieldCount; ++f)
+      track.rejoin_error[f] = difference(f, track.output[f], output[f]);
+    track.rejoin_start_s = now_s;
+    track.rejoining = true;
+  }
+  if (track.rejoining) {
+    const double weight = (track.rejoin_start_s + delay - now_s) / delay;
+    if (weight <= 0.0) {
+      track.rejoining = false;
+    } else {
+      output = advanced(output, Values{}, track.rejoin_error, std::min(weight, 1.0));
+      normalise(output);
+    }
+  }
+  // Step 4: no eye faster than 700 deg/s, whatever the clock or the rejoin did.
+  if (track.has_output && now_s > track.output_now_s) {
+    limitEyeSpeed(output, track.output, now_s - track.output_now_s);
+  }
+  if (!track.has_output || now_s >= track.output_now_s) {
+    track.output = output;
+    track.output_now_s = now_s;
+    track.has_output = true;
+    track.extrapolating = extrapolating;
+  }
+
+  out.CopyFrom(source.frame);
+  writeValues(output, out);
+  return true;
+}
+
+std::optional<v1::CharacterFrame> FramePlayer::sample(const std::string& character_id,
+                                                      double now_s) {
+  std::optional<v1::CharacterFrame> out(std::in_place);
+  if (!sampleInto(character_id, now_s, *out)) return std::nullopt;
+  return out;
+}
+
+}  // namespace gazecast::client
