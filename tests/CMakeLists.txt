@@ -109,6 +109,12 @@ if(GAZECAST_BUILD_SERVICE)
   set_tests_properties(clients.cpp PROPERTIES LABELS clients TIMEOUT 120)
   # The gazecast Python package pip-installed into a fresh venv, its unit tests, and the
   # Python examples run with it.
+  # The C++ client library installed (cmake --install) and used by a separate project.
+  set(_consumer_flags $<$<BOOL:${GAZECAST_SANITIZE}>:-fsanitize=address,undefined>)
+  add_test(NAME clients.cpp_install
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/cpp_install.sh ${PROJECT_BINARY_DIR}
+      $<TARGET_FILE:gazecast-server> ${CMAKE_CXX_COMPILER} "${_consumer_flags}")
+  set_tests_properties(clients.cpp_install PROPERTIES LABELS clients TIMEOUT 300)
   add_test(NAME clients.python
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/clients/python_clients.sh
       $<TARGET_FILE:gazecast-server> $<TARGET_FILE:gazecast-sim>
