@@ -25,8 +25,10 @@ test_packages=(
   libgtest-dev libgmock-dev
   libbenchmark-dev
   openssl                # test certificates for the TLS test
-  # The Python client examples (stubs generated at build time by grpc_python_plugin).
+  # The gazecast Python package, pip-installed offline into a venv by its tests (its stubs
+  # generated when it is built, by protobuf-compiler-grpc's grpc_python_plugin).
   python3 python3-grpcio python3-protobuf
+  python3-pip python3-venv python3-setuptools python3-wheel
   # The viewer's browser test (headless, driven by playwright-core from npm).
   chromium
   nginx-light            # the gRPC router of the rig and of its loopback test

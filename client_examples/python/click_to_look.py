@@ -40,7 +40,8 @@ import grpc
 
 from google.protobuf import json_format
 
-from gazecast_client import Client, describe_error, pb, short_name, types
+from gazecast import Client, describe_error, short_name
+from gazecast.v1 import service_pb2 as pb, types_pb2 as types
 
 
 # R29: the menu's one conversation.

@@ -24,7 +24,8 @@ import sys
 import grpc
 from google.protobuf import json_format
 
-from gazecast_client import Client, describe_error, pb, short_name, types
+from gazecast import Client, describe_error, short_name
+from gazecast.v1 import service_pb2 as pb, types_pb2 as types
 
 _HERE = os.path.dirname(os.path.abspath(__file__))
 

@@ -13,7 +13,8 @@ import sys
 import threading
 import time
 
-from gazecast_client import Client, CompactDecoder, describe_error, pb, short_name, types
+from gazecast import Client, CompactDecoder, describe_error, short_name
+from gazecast.v1 import service_pb2 as pb, types_pb2 as types
 
 import grpc
 

@@ -1,17 +1,23 @@
 #!/usr/bin/env bash
-# The Python client examples against a real gazecast-server, with Debian's python3:
-#   python_clients.sh GAZECAST_SERVER_BIN GAZECAST_SIM_BIN PYTHON_STUBS_DIR SCENE_CALLS_BIN
+# The gazecast Python package (R35) pip-installed into a fresh venv over Debian's python3,
+# its unit tests (the frame player on the shared vectors, the compact decoder), and the
+# Python client examples run with it against a real gazecast-server:
+#   python_clients.sh GAZECAST_SERVER_BIN GAZECAST_SIM_BIN SCENE_CALLS_BIN
 GAZECAST_SERVER_BIN=$1
 sim=$2
-export GAZECAST_PYTHON_STUBS=$3
-scene_calls=$4
+scene_calls=$3
 here=$(cd "$(dirname "$0")" && pwd)
 examples=$here/../../client_examples/python
 scenes=$here/../../scenes
 source "$here/lib.sh"
-python=/usr/bin/python3
+source "$here/python_env.sh"
 work=$(mktemp -d)
 trap 'cleanup_servers; rm -rf "$work"' EXIT
+gazecast_python_env "$work/venv"
+python=$GAZECAST_PYTHON
+"$python" -c 'import gazecast, sys; assert gazecast.__file__.startswith(sys.prefix), gazecast.__file__'
+echo "ok: gazecast installed into a fresh venv"
+"$python" -m unittest discover -s "$examples/tests"
 
 # record_stepped: every shipped scene recorded through the service equals the simulator's
 # run of it, record for record: requests, purges, object changes, set_body and

@@ -1,15 +1,16 @@
 #!/usr/bin/env bash
 # The containerized rig's topology without containers: nginx as the gRPC router (the same
 # docker/router template) in front of three gazecast-server replicas, all on loopback.
-#   router.sh GAZECAST_SERVER_BIN PYTHON_STUBS_DIR
+#   router.sh GAZECAST_SERVER_BIN
 GAZECAST_SERVER_BIN=$1
-export GAZECAST_PYTHON_STUBS=$2
 here=$(cd "$(dirname "$0")" && pwd)
 root=$here/../..
 source "$here/lib.sh"
+source "$here/python_env.sh"
 work=$(mktemp -d)
 nginx_pid=""
 trap '[[ -n $nginx_pid ]] && kill "$nginx_pid" 2>/dev/null; cleanup_servers; rm -rf "$work"' EXIT
+gazecast_python_env "$work/venv"
 
 replicas=()
 pids=()
@@ -57,7 +58,7 @@ for _ in $(seq 100); do
   sleep 0.05
 done
 
-/usr/bin/python3 "$here/router_test.py" --router "127.0.0.1:$router_port" \
+"$GAZECAST_PYTHON" "$here/router_test.py" --router "127.0.0.1:$router_port" \
   --replicas "$(IFS=,; echo "${replicas[*]}")" --pids "$(IFS=,; echo "${pids[*]}")" \
   --access-log "$work/access.log" --server-bin "$GAZECAST_SERVER_BIN" \
   --checkpoint-dirs "$(IFS=,; echo "${dirs[*]}")"

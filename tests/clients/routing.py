@@ -1,13 +1,13 @@
 """What the router tests share: calls through a router with the world id as routing
 metadata, and where each world lives, asked of each replica directly. Used by
-tests/clients/router_test.py (loopback) and tests/containers/rig_test.py (containers)."""
+tests/clients/router_test.py (loopback) and tests/containers/rig_test.py (containers), with
+the gazecast package installed (tests/clients/python_env.sh)."""
 import collections
-import os
 import sys
 
-sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "..", "client_examples", "python"))
-import grpc  # noqa: E402
-from gazecast_client import describe_error, pb, service_pb2_grpc, types  # noqa: E402,F401
+import grpc
+from gazecast import describe_error, service_pb2_grpc  # noqa: F401
+from gazecast.v1 import service_pb2 as pb, types_pb2 as types  # noqa: F401
 
 
 def check(condition, message):

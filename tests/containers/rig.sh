@@ -5,16 +5,20 @@
 # Chromium showing the driver's walkers; calls through the router; a killed replica's
 # worlds UNAVAILABLE while the other's answer; and its worlds back from its checkpoint
 # volume once its container starts again (tests/containers/rig_test.py).
-#   rig.sh PYTHON_STUBS_DIR [SCREENSHOT_DIR]
+#   rig.sh [SCREENSHOT_DIR]
 # Exits 77 (ctest: skipped) with the reason where no container engine can run.
 set -euo pipefail
-export GAZECAST_PYTHON_STUBS=$1
-shots=${2:-$(mktemp -d)}
+shots=${1:-$(mktemp -d)}
 here=$(cd "$(dirname "$0")" && pwd)
 root=$(cd "$here/../.." && pwd)
 cd "$root"
 source scripts/container_engine.sh
 gazecast_engine_or_skip compose
+# rig_test.py's Python: the gazecast package in a fresh venv.
+source tests/clients/python_env.sh
+venv=$(mktemp -d)
+trap 'rm -rf "$venv"' EXIT  # until finish (below) takes over
+gazecast_python_env "$venv"
 
 bash scripts/build_images.sh
 
@@ -37,6 +41,7 @@ finish() {
   fi
   compose down -v >/dev/null 2>&1 || true
   "$ENGINE" network rm "${project}_default" >/dev/null 2>&1 || true  # podman-compose leaves it
+  rm -rf "$venv"
   exit "$status"
 }
 compose down -v >/dev/null 2>&1 || true  # what a run that was stopped left behind
@@ -75,6 +80,6 @@ for n in 1 2; do
   port_var=GAZECAST_REPLICA_${n}_PORT
   replica_args+=(--replica "127.0.0.1:${!port_var}=$(container "gazecast-$n")")
 done
-/usr/bin/python3 "$here/rig_test.py" --router "127.0.0.1:$GAZECAST_ROUTER_PORT" \
+"$GAZECAST_PYTHON" "$here/rig_test.py" --router "127.0.0.1:$GAZECAST_ROUTER_PORT" \
   --admin-token "$GAZECAST_ADMIN_TOKEN" --engine "$ENGINE" "${replica_args[@]}"
 echo "containers: all passed"
