@@ -184,14 +184,12 @@ class FramePlayerVectorsTest(unittest.TestCase):
                 if s.probe not in eligible or abs(s.render - ticks[s.probe]["t_s"]) > 1e-9:
                     continue  # the clock was slewing: it did not reach the tick exactly
                 probed.add(s.probe)
-                # Within 1e-9 below t_k the earlier tick's discrete fields rightly show.
-                shown = s.probe if s.render >= ticks[s.probe]["t_s"] else s.probe - 1
                 for c in self.data["characters"]:
                     tick = ticks[s.probe]["frames"][c]
                     self.assert_close(s.frames[c], tick,
                                       f"{rate} Hz, {c} at t_s {ticks[s.probe]['t_s']}")
                     self.assertEqual(discrete_only(s.frames[c]),
-                                     discrete_only(ticks[shown]["frames"][c]),
+                                     discrete_only(tick),
                                      f"{rate} Hz, {c}: discrete fields at {s.render}")
             self.assertGreaterEqual(len(probed), 0.9 * len(eligible),
                                     f"{rate} Hz: {len(probed)} of {len(eligible)} ticks probed")
@@ -390,6 +388,14 @@ class FramePlayerSurfaceTest(unittest.TestCase):
         player.push(b, 0.1, 0.1)  # both at offset 0: the render clock is now - 0.1
         halfway = player.sample("ann", 0.15).head.yaw_deg
         self.assertAlmostEqual(wrap(halfway), -180.0)
+
+    def test_a_render_time_a_rounding_below_a_tick_is_that_tick(self):
+        player = FramePlayer(delay_s=0.1)
+        a, b = self.frame(), self.frame()
+        b.look_seq = 2
+        for t, f in ((0.0, a), (0.1, b)):
+            player.push(f, t, t)
+        self.assertEqual(player.sample("ann", 0.2 - 1e-12).look_seq, 2)
 
     def test_lids_stay_shut_and_gaze_stays_unit_length(self):
         player = FramePlayer(delay_s=0.1)

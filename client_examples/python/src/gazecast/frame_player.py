@@ -17,6 +17,7 @@ RESYNC_S = 1.0               # a render time further behind than this jumps (a p
 TICKS_REMEMBERED = 64        # distinct t_s kept to tell a tick seen before
 # Sampling.
 KEEP_S = 1.0                 # frames older than the render time less this are dropped
+SAME_TICK_S = 1e-9           # a render time this close to a tick's t_s counts as that tick
 MAX_EYE_SPEED_DEG_S = 700.0
 EYE_SPEED_MARGIN = 0.999
 
@@ -189,6 +190,10 @@ class _Track:
         at render time r."""
         times, values = self.times, self.values
         newest = len(times) - 1
+        # Rounding must not take the discrete fields from the tick before.
+        near = bisect.bisect_left(times, r - SAME_TICK_S)
+        if near <= newest and times[near] <= r + SAME_TICK_S:
+            r = times[near]
         if r <= times[0]:
             return self.frames[0], list(values[0]), False
         if r >= times[newest]:
