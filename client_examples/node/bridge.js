@@ -1,7 +1,8 @@
 #!/usr/bin/env node
 // gazecast bridge: watches one gazecast world over gRPC and re-publishes it to browsers
 // over WebSocket, the way a web-based multi-user world would consume gazecast. It also
-// serves the viewer (client_examples/viewer) and three.js from the viewer's node_modules.
+// serves the viewer (client_examples/viewer), and three.js, three-vrm and gazecast-client
+// from the viewer's node_modules.
 //
 //   node bridge.js --server 127.0.0.1:50051 --world columns --token demo --listen 127.0.0.1:8080
 //
@@ -19,8 +20,9 @@
 // Bridge -> browser: "hello" (world, objects, characters, actions under way, action names),
 // "state" (the same, a few times a second), "tick" (events, contacts, and with --encoding
 // full, the default, frames and awareness; with --encoding compact, the stream's `compact`
-// changes for the browser to decode with viewer/compact.js, or `resync`, the decoder state
-// to restart from, and awareness), "reply" (to a request), "status".
+// changes for the browser to decode with gazecast-client's CompactDecoder, or `resync`, the
+// decoder state to restart from, and awareness), "reply" (to a request), "status".
+// gazecast-client's connectBridge (client_examples/js) is the browser side of all this.
 
 import { createServer } from 'node:http';
 import { readFile, stat } from 'node:fs/promises';
@@ -245,14 +247,32 @@ async function onBrowserMessage(ws, text) {
   }
 }
 
-// ---- HTTP: the viewer's files, three.js and /healthz ----------------------------------------
+// ---- HTTP: the viewer's files, its packages and /healthz ------------------------------------
 
 const viewerRoot = resolve(options.viewer);
 const routes = {
   '/vendor/three.module.js': join(viewerRoot, 'node_modules/three/build/three.module.js'),
   '/vendor/three.core.js': join(viewerRoot, 'node_modules/three/build/three.core.js'),
+  '/vendor/three-vrm.module.js': join(viewerRoot, 'node_modules/@pixiv/three-vrm/lib/three-vrm.module.js'),
+};
+// Whole folders under a prefix: gazecast-client's modules import one another by relative path.
+const folderRoutes = {
+  '/vendor/gazecast-client/': join(viewerRoot, 'node_modules/gazecast-client/src'),
 };
 const types = { '.html': 'text/html', '.js': 'text/javascript', '.css': 'text/css', '.png': 'image/png' };
+
+// The file a path names, or null for one outside what the bridge serves: the viewer's own
+// files (not its node_modules) and the routes above.
+function fileFor(path) {
+  if (routes[path]) return routes[path];
+  for (const [prefix, root] of Object.entries(folderRoutes)) {
+    if (!path.startsWith(prefix)) continue;
+    const file = normalize(join(root, path.slice(prefix.length)));
+    return file.startsWith(root + '/') ? file : null;
+  }
+  const file = normalize(join(viewerRoot, path === '/' ? 'index.html' : path));
+  return file.startsWith(viewerRoot + '/') && !file.includes('/node_modules/') ? file : null;
+}
 
 async function serveFile(request, response) {
   const path = new URL(request.url, 'http://localhost').pathname;
@@ -267,10 +287,9 @@ async function serveFile(request, response) {
     response.end();
     return;
   }
-  const file = routes[path] ?? normalize(join(viewerRoot, path === '/' ? 'index.html' : path));
-  const inside = file.startsWith(viewerRoot + '/') && !file.includes('/node_modules/');
+  const file = fileFor(path);
   try {
-    if (!routes[path] && !inside) throw new Error('outside the viewer');
+    if (!file) throw new Error('outside the viewer');
     if (!(await stat(file)).isFile()) throw new Error('not a file');
     response.writeHead(200, { 'content-type': types[extname(file)] ?? 'application/octet-stream' });
     response.end(await readFile(file));

@@ -6,8 +6,9 @@ import protoLoader from '@grpc/proto-loader';
 import { dirname, join } from 'node:path';
 import { fileURLToPath } from 'node:url';
 
-// FRAME_ENCODING_COMPACT streams: the decoder shared with the viewer.
-export { CompactDecoder, ENUMS } from '../viewer/compact.js';
+// FRAME_ENCODING_COMPACT streams: the decoder of the gazecast-client package, which the
+// viewer uses too (its compact.js alone: the package's index also loads the browser parts).
+export { CompactDecoder, ENUMS } from 'gazecast-client/compact.js';
 
 const protoRoot = join(dirname(fileURLToPath(import.meta.url)), '..', '..', 'proto');
 

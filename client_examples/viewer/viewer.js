@@ -9,7 +9,7 @@ import * as THREE from 'three';
 import { actionUnderWay, parseTargets, renderActions } from './actions.js';
 import { drawChart, recordSample } from './chart.js';
 import { SOURCE_COLORS, short } from './common.js';
-import { CompactDecoder } from './compact.js';
+import { connectBridge } from 'gazecast-client';
 
 const DEG = Math.PI / 180;
 // The designer parameters of the paper's interface, with slider ranges inside the
@@ -486,21 +486,13 @@ function renderEvents() {
 
 // ---- talking to the bridge -----------------------------------------------------------------
 
-let socket = null;
-let nextId = 1;
-const pending = new Map();
-
-function send(message) {
-  const id = nextId++;
-  return new Promise((resolve) => {
-    pending.set(id, resolve);
-    socket.send(JSON.stringify({ ...message, id }));
-  });
-}
+// gazecast-client's client of the bridge's protocol: it decodes the ticks (compact or full)
+// and gives each request's reply as a promise. It reconnects a second after a close.
+const bridge = connectBridge(`${location.protocol === 'https:' ? 'wss' : 'ws'}://${location.host}/ws`, { reconnectMs: 1000 });
 
 // A request from the menu (glance, gaze, monitor, purge) for a character and an object.
 async function request(kind, character, object) {
-  const reply = await send({ type: 'request', kind, character, object });
+  const reply = await bridge.request({ kind, character, object });
   state.lastReply = reply;
   let text;
   if (!reply.ok) text = `${kind} ${object}: ${reply.error}`;
@@ -517,13 +509,13 @@ async function request(kind, character, object) {
 state.request = request;
 // R26: a look at another character's eyes (for tests and the console).
 state.lookAtCharacter = async (kind, character, other) => {
-  const reply = await send({ type: 'request', kind, character, target_character: other });
+  const reply = await bridge.request({ kind, character, target_character: other });
   state.lastReply = reply;
   return reply;
 };
 
 async function setProfile(character, profile) {
-  const reply = await send({ type: 'profile', character, profile });
+  const reply = await bridge.profile({ character, profile });
   state.lastReply = reply;
   if (reply.ok) state.profiles[character] = reply.result.profile;
   else logEvents({ text: `profile: ${reply.error}`, character });
@@ -535,8 +527,8 @@ state.setProfile = setProfile;
 // the requester conversation:viewer-chat, which the bridge watches.
 const CONVERSATION = 'viewer-chat';
 async function talk(action) {
-  const reply = await send({
-    type: 'conversation', action, conversation: CONVERSATION,
+  const reply = await bridge.conversation({
+    action, conversation: CONVERSATION,
     members: Object.keys(state.frames), speaker: state.selected,
   });
   state.lastReply = reply;
@@ -553,9 +545,9 @@ $('talk-end').addEventListener('click', () => talk('end'));
 // R33: an action on the selected character (at its start the object fills the target named
 // first in `targets`); its own events go to viewer-act, which the bridge watches.
 async function act(op, action, object = null, targets = '') {
-  const message = { type: 'action', op, character: state.selected, action };
+  const message = { op, character: state.selected, action };
   if (op === 'start') Object.assign(message, { object, ...parseTargets(targets) });
-  const reply = await send(message);
+  const reply = await bridge.action(message);
   state.lastReply = reply;
   const what = `${op} ${action}${object ? ` on ${object}` : ''}`;
   const text = reply.ok ? `${what} (tick ${reply.result.applies_at_tick})` : `${what}: ${reply.error}`;
@@ -575,8 +567,6 @@ $('act-advance').addEventListener('click', () => act('advance', actionUnderWay(s
 $('act-stop').addEventListener('click', () => act('stop', actionUnderWay(state) || $('act-action').value));
 state.select = selectCharacter;
 
-const decoder = new CompactDecoder();
-
 function onMessage(m) {
   const now = performance.now();
   if (m.type === 'status') {
@@ -591,13 +581,7 @@ function onMessage(m) {
   } else if (m.type === 'tick') {
     state.ticks += 1;
     state.lastTick = m;
-    // Compact ticks carry changes (or, after a gap, the bridge's whole decoder state).
-    let { frames = [], awareness = [] } = m;
-    if (m.resync) {
-      frames = decoder.restore(m.resync);
-    } else if (m.compact) {
-      ({ frames, awareness } = decoder.apply(m));
-    }
+    const { frames, awareness } = m; // decoded by the bridge client, compact or full
     for (const f of frames) {
       state.frames[f.character_id] = f;
       recordSample(state, f, m.tick / (state.world?.tick_hz || 60));
@@ -621,23 +605,19 @@ function onMessage(m) {
       }),
     );
     renderPanel();
-  } else if (m.type === 'reply') {
-    pending.get(m.id)?.(m);
-    pending.delete(m.id);
   }
   const world = state.world ? `${state.world.world_id} · tick ${state.lastTick?.tick ?? '–'}` : '';
   $('status').textContent = `${state.connected ? 'connected' : 'disconnected'} · ${state.upstream} ${world ? '· ' + world : ''}`;
 }
 
-function connectSocket() {
-  socket = new WebSocket(`${location.protocol === 'https:' ? 'wss' : 'ws'}://${location.host}/ws`);
-  socket.onopen = () => (state.connected = true);
-  socket.onmessage = (event) => onMessage(JSON.parse(event.data));
-  socket.onclose = () => {
+function listenToBridge() {
+  bridge.on('open', () => (state.connected = true));
+  for (const type of ['status', 'hello', 'state', 'tick']) bridge.on(type, onMessage);
+  bridge.on('error', (error) => logEvents({ text: `bridge: ${error.message}` }));
+  bridge.on('close', () => {
     state.connected = false;
     $('status').textContent = 'disconnected from the bridge; retrying…';
-    setTimeout(connectSocket, 1000);
-  };
+  });
 }
 
 // ---- clicking objects: the paper's menu ----------------------------------------------------
@@ -706,5 +686,5 @@ $('menu').addEventListener('click', (e) => {
 });
 $('character').addEventListener('change', (e) => selectCharacter(e.target.value));
 
-connectSocket();
+listenToBridge();
 requestAnimationFrame(render);

@@ -3,7 +3,7 @@
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import WebSocket from 'ws';
-import { CompactDecoder } from '../../viewer/compact.js';
+import { CompactDecoder } from 'gazecast-client/compact.js';
 
 const url = process.env.GAZECAST_BRIDGE_URL;
 
@@ -115,4 +115,22 @@ test('the bridge answers /healthz with whether it watches its world', { timeout:
   const response = await fetch(health);
   assert.equal(response.status, 200);
   assert.deepEqual(await response.json(), { serving: true, upstream: 'watching', world: 'columns' });
+});
+
+test('the bridge serves the viewer\'s packages, and nothing beside them', { timeout: 15000 }, async () => {
+  assert.ok(url, 'GAZECAST_BRIDGE_URL must name the bridge');
+  const get = (path) => fetch(new URL(path, url.replace(/^ws/, 'http')));
+  for (const path of ['/vendor/gazecast-client/index.js', '/vendor/gazecast-client/frame_player.js', '/vendor/three-vrm.module.js']) {
+    const response = await get(path);
+    assert.equal(response.status, 200, path);
+    assert.equal(response.headers.get('content-type'), 'text/javascript', path);
+  }
+  assert.match(await (await get('/vendor/gazecast-client/index.js')).text(), /export \{ FramePlayer \}/);
+  // The package's folder is the limit: its package.json, the tree above it, the viewer's
+  // node_modules are not served, however the path is spelled.
+  for (const path of ['/vendor/gazecast-client/../package.json', '/vendor/gazecast-client/%2e%2e/package.json',
+    '/vendor/gazecast-client/..%2fpackage.json', '/vendor/gazecast-client/', '/node_modules/gazecast-client/package.json',
+    '/vendor/gazecast-client/../../node/bridge.js']) {
+    assert.equal((await get(path)).status, 404, path);
+  }
 });

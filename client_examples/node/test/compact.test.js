@@ -1,26 +1,15 @@
-// The compact decoder (viewer/compact.js) against a running gazecast-server: a world's
+// The compact decoder (gazecast-client's src/compact.js) against a running gazecast-server: a world's
 // compact stream, decoded, gives its full stream's frames within the quantum at every tick
 // both streams delivered. Needs GAZECAST_SERVER (HOST:PORT) and GAZECAST_TOKEN for the
 // server's start-up world "columns"; skipped without them.
+// (The decoder's own tests, its enums against types.proto among them, are the package's:
+// client_examples/js/test/compact.test.js.)
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import protoLoader from '@grpc/proto-loader';
-import { dirname, join } from 'node:path';
-import { fileURLToPath } from 'node:url';
-import { CompactDecoder, ENUMS, connect } from '../gazecast.js';
+import { CompactDecoder, connect } from '../gazecast.js';
 
 const server = process.env.GAZECAST_SERVER;
 const token = process.env.GAZECAST_TOKEN;
-
-test('the decoder names every enum as types.proto does', () => {
-  const root = join(dirname(fileURLToPath(import.meta.url)), '..', '..', '..', 'proto');
-  const definition = protoLoader.loadSync('gazecast/v1/service.proto', { includeDirs: [root] });
-  for (const [name, names] of Object.entries(ENUMS)) {
-    const values = definition[`gazecast.v1.${name}`].type.value;
-    assert.deepEqual(names, values.map((v) => v.name), name);
-    values.forEach((v) => assert.equal(names[v.number], v.name));
-  }
-});
 
 const near = (a, b, tolerance, what) =>
   assert.ok(Math.abs(a - b) <= tolerance, `${what}: ${a} vs ${b} (tolerance ${tolerance})`);
