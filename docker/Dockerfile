@@ -42,6 +42,8 @@ RUN apt-get update -q \
  && apt-get install -y -q --no-install-recommends nodejs npm ca-certificates \
  && apt-get clean && rm -rf /var/lib/apt/lists/*
 WORKDIR /opt/gazecast
+# Both depend on gazecast-client (file:../js), which npm links in: it reads its package.json.
+COPY client_examples/js/package.json client_examples/js/
 COPY client_examples/node/package.json client_examples/node/package-lock.json client_examples/node/
 COPY client_examples/viewer/package.json client_examples/viewer/package-lock.json client_examples/viewer/
 RUN --mount=type=secret,id=ca,required=false \
@@ -99,6 +101,9 @@ RUN apt-get update -q \
  && apt-get clean && rm -rf /var/lib/apt/lists/*
 WORKDIR /opt/gazecast
 COPY proto proto
+# gazecast-client, where the links in the node_modules below point (../../js).
+COPY client_examples/js/package.json client_examples/js/
+COPY client_examples/js/src client_examples/js/src
 COPY client_examples/node/*.js client_examples/node/package.json client_examples/node/
 COPY client_examples/viewer/*.js client_examples/viewer/*.html client_examples/viewer/*.css \
      client_examples/viewer/package.json client_examples/viewer/

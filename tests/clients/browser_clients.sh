@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# The Node bridge and the viewer against a real gazecast-server:
+# gazecast-client's own tests, then the Node bridge and the viewer against a real
+# gazecast-server:
 #   browser_clients.sh GAZECAST_SERVER_BIN [SCREENSHOT_DIR]
 # The bridge test talks WebSocket to the bridge; the viewer test loads the page in headless
 # Chromium (Debian's /usr/bin/chromium, driven by playwright-core).
@@ -12,6 +13,11 @@ trap 'for p in "${node_pids[@]}"; do kill "$p" 2>/dev/null || true; done; cleanu
 for dir in node viewer; do
   [[ -d $root/client_examples/$dir/node_modules ]] || { echo "run scripts/setup.sh first (npm packages of client_examples/$dir)" >&2; exit 1; }
 done
+
+# gazecast-client (client_examples/js), no server needed: the frame player on the shared
+# vectors (tests/vectors), the bridge client and the decoder on made-up messages, and npm
+# installs of the package into a scratch folder.
+(cd "$root/client_examples/js" && node --test test/)
 
 # start_bridge TOKEN [WORLD] [ENCODING]: a bridge on a free port; sets BRIDGE_PORT.
 start_bridge() {

@@ -31,6 +31,20 @@ while read -r -a words; do
   done
 done < <(sed -e ':join' -e '/\\$/{N; s/\\\n//; b join' -e '}' "$dockerfile" | grep -E '^COPY [^-]')
 
+# The JavaScript packages' folder dependencies (gazecast-client, file:../js): npm links them
+# in, so the stage that installs the packages needs their package.json and the bridge stage
+# the folder itself, or the links dangle.
+stage() { sed -n "/ AS $1\$/,/^FROM /p" "$dockerfile"; }
+for dir in node viewer; do
+  for dep in $(sed -n 's|.*"file:\.\./\([a-z0-9_-]*\)".*|\1|p' "$root/client_examples/$dir/package.json"); do
+    stage node-packages | grep -q "^COPY client_examples/$dep/package.json " ||
+      fail "the node-packages stage does not copy client_examples/$dep/package.json (client_examples/$dir depends on it)"
+    stage bridge | grep -q "^COPY client_examples/$dep/src " ||
+      fail "the bridge stage does not copy client_examples/$dep/src (client_examples/$dir depends on it)"
+    echo "ok: client_examples/$dep in the images, for client_examples/$dir"
+  done
+done
+
 # apt-get install lines of the runtime stages.
 for package in $(sed -n 's|.*apt-get install -y -q --no-install-recommends \(.*\) \\$|\1|p' "$dockerfile"); do
   candidate=$(apt-cache policy "$package" | sed -n 's/ *Candidate: //p')
