@@ -10,9 +10,11 @@ if(GAZECAST_BUILD_SERVICE)
   gazecast_proto_library(gazecast_bench_proto ${CMAKE_CURRENT_SOURCE_DIR} gazecast_bench/raw.proto)
   add_executable(load_bench load_bench.cpp)
   target_link_libraries(load_bench PRIVATE gazecast_service gazecast_bench_proto CLI11::CLI11 gazecast_options)
-  target_include_directories(load_bench PRIVATE ${PROJECT_SOURCE_DIR}/client_examples/cpp)
   # GCC 12 at -O3 reports a false -Wrestrict inside std::string (GCC bug 105329).
   target_compile_options(load_bench PRIVATE -Wno-restrict)
+  # R35: the C++ client library's FramePlayer, 1,000 characters sampled at 120 Hz.
+  add_executable(frame_player_bench frame_player_bench.cpp)
+  target_link_libraries(frame_player_bench PRIVATE gazecast::client benchmark::benchmark gazecast_options)
   # The fan-out's own CPU per message, without gRPC.
   add_executable(fanout_bench fanout_bench.cpp)
   target_link_libraries(fanout_bench PRIVATE gazecast_service benchmark::benchmark gazecast_options)

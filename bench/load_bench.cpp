@@ -17,7 +17,7 @@
 //   load_bench [--characters 1000] [--watchers 1,10,100] [--seconds 5] [--world grid|columns]
 //              [--encoding full|compact] [--verify]
 
-#include "compact_decoder.hpp"
+#include <gazecast/client/compact_decoder.hpp>
 #include "gazecast_bench/raw.grpc.pb.h"
 #include "load_worlds.hpp"
 #include "server.hpp"
@@ -178,7 +178,7 @@ class Watcher final : public grpc::ClientReadReactor<grpc::ByteBuffer> {
       if (parsed.ParseFromZeroCopyStream(&reader)) {
         frames_ += static_cast<std::uint64_t>(parsed.tick().frames_size()) +
                    static_cast<std::uint64_t>(
-                       gazecast::examples::CompactDecoder::recordCount(parsed.compact()));
+                       gazecast::client::CompactDecoder::recordCount(parsed.compact()));
         skipped_ += parsed.skipped_ticks();
         on_message_(parsed, now);
       }
@@ -421,7 +421,7 @@ int main(int argc, char** argv) {
     // ticks from both, compared when both have them.
     std::unique_ptr<Watcher> reference;
     std::map<std::int64_t, std::vector<pb::CharacterFrame>> full_ticks, decoded_ticks;
-    gazecast::examples::CompactDecoder decoder;
+    gazecast::client::CompactDecoder decoder;
     load_bench::Verification verification;
     const auto keep = [&](std::map<std::int64_t, std::vector<pb::CharacterFrame>>& into,
                           std::int64_t tick, std::vector<pb::CharacterFrame> frames) {

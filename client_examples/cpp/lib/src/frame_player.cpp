@@ -59,8 +59,9 @@ Values valuesOf(const v1::CharacterFrame& f) {
 void normalise(Values& v) {
   v[FramePlayer::kLeftLid] = std::clamp(v[FramePlayer::kLeftLid], 0.0, 1.0);
   v[FramePlayer::kRightLid] = std::clamp(v[FramePlayer::kRightLid], 0.0, 1.0);
-  const double length =
-      std::hypot(v[FramePlayer::kGazeX], v[FramePlayer::kGazeY], v[FramePlayer::kGazeZ]);
+  const double length = std::sqrt(v[FramePlayer::kGazeX] * v[FramePlayer::kGazeX] +
+                                  v[FramePlayer::kGazeY] * v[FramePlayer::kGazeY] +
+                                  v[FramePlayer::kGazeZ] * v[FramePlayer::kGazeZ]);
   if (length > 0.0) {
     for (int f : {FramePlayer::kGazeX, FramePlayer::kGazeY, FramePlayer::kGazeZ}) v[f] /= length;
   }
@@ -101,7 +102,7 @@ void limitEyeSpeed(Values& v, const Values& last, double dt_s) {
        {std::pair{FramePlayer::kLeftEyeYaw, FramePlayer::kLeftEyePitch},
         std::pair{FramePlayer::kRightEyeYaw, FramePlayer::kRightEyePitch}}) {
     const double d_yaw = difference(yaw, v[yaw], last[yaw]), d_pitch = v[pitch] - last[pitch];
-    const double step = std::hypot(d_yaw, d_pitch);
+    const double step = std::sqrt(d_yaw * d_yaw + d_pitch * d_pitch);
     if (step > max_step) {
       const double scale = max_step / step;
       v[yaw] = last[yaw] + d_yaw * scale;
@@ -172,18 +173,31 @@ bool FramePlayer::push(const v1::CharacterFrame& frame, double t_s, double arriv
   if (at != ticks.end() && at->t_s == t_s) {
     at->values = valuesOf(frame);
     at->frame = frame;
-  } else {
-    ticks.insert(at, Tick{t_s, valuesOf(frame), frame});
+    return true;
   }
+  // A tick too old to keep lends its frame's storage to the new one: a steady stream
+  // allocates nothing (a frame's copy would otherwise allocate each of its messages).
+  Tick tick;
+  if (at == ticks.end() && droppable(track)) {
+    tick = std::move(track.ticks.front());
+    ticks.pop_front();
+    at = ticks.end();
+  }
+  tick.t_s = t_s;
+  tick.values = valuesOf(frame);
+  tick.frame = frame;
+  ticks.insert(at, std::move(tick));
   dropOld(track);
   return true;
 }
 
+bool FramePlayer::droppable(const Track& track) const {
+  return std::isfinite(render_s_) && track.ticks.size() > 2 &&
+         track.ticks.front().t_s < render_s_ - kKeepS;
+}
+
 void FramePlayer::dropOld(Track& track) const {
-  if (!std::isfinite(render_s_)) return;
-  while (track.ticks.size() > 2 && track.ticks.front().t_s < render_s_ - kKeepS) {
-    track.ticks.pop_front();
-  }
+  while (droppable(track)) track.ticks.pop_front();
 }
 
 void FramePlayer::advanceClock(double now_s) {
@@ -204,19 +218,19 @@ void FramePlayer::advanceClock(double now_s) {
   render_s_ = std::max(render_s_, next);
 }
 
-const FramePlayer::Tick& FramePlayer::truthAt(const Track& track, Values& truth,
-                                              bool& extrapolating) const {
-  const auto& ticks = track.ticks;
+FramePlayer::Tick& FramePlayer::truthAt(Track& track, Values& truth, bool& extrapolating) const {
+  auto& ticks = track.ticks;
   const double r = render_s_;
-  // The tick at or before the render time (rounding error never picks the one before it).
-  const auto after = std::upper_bound(ticks.begin(), ticks.end(), r + kSameTimeS,
-                                      [](double t, const Tick& tick) { return t < tick.t_s; });
+  // The tick at or before the render time (rounding error never picks the one before it),
+  // looked for from the newest: the render time is a delay behind it, a few ticks.
+  auto after = ticks.end();
+  while (after != ticks.begin() && (after - 1)->t_s > r + kSameTimeS) --after;
   extrapolating = false;
   if (after == ticks.begin()) {
     truth = ticks.front().values;
     return ticks.front();
   }
-  const Tick& a = *(after - 1);
+  Tick& a = *(after - 1);
   if (after == ticks.end()) {
     // Ticks stopped (or the next is late): go on at the last velocity, then hold.
     extrapolating = r > a.t_s + kSameTimeS;
@@ -235,22 +249,24 @@ const FramePlayer::Tick& FramePlayer::truthAt(const Track& track, Values& truth,
   return a;
 }
 
-bool FramePlayer::sampleInto(const std::string& character_id, double now_s,
-                             v1::CharacterFrame& out) {
+const v1::CharacterFrame* FramePlayer::sampleView(const std::string& character_id, double now_s) {
   const auto found = tracks_.find(character_id);
-  if (found == tracks_.end() || found->second.ticks.empty() || !std::isfinite(now_s)) return false;
+  if (found == tracks_.end() || found->second.ticks.empty() || !std::isfinite(now_s)) {
+    return nullptr;
+  }
   Track& track = found->second;
   advanceClock(now_s);
   dropOld(track);
 
   Values output{};
   bool extrapolating = false;
-  const Tick& source = truthAt(track, output, extrapolating);
+  Tick& source = truthAt(track, output, extrapolating);
   const double delay = delayS();
   // Step 3: ticks resumed after a gap; blend the difference from what was shown away.
   if (track.has_output && track.extrapolating && !extrapolating) {
-    for (int f = 0; f < kFieldCount; ++f)
+    for (int f = 0; f < kFieldCount; ++f) {
       track.rejoin_error[f] = difference(f, track.output[f], output[f]);
+    }
     track.rejoin_start_s = now_s;
     track.rejoining = true;
   }
@@ -264,26 +280,33 @@ bool FramePlayer::sampleInto(const std::string& character_id, double now_s,
     }
   }
   // Step 4: no eye faster than 700 deg/s, whatever the clock or the rejoin did.
-  if (track.has_output && now_s > track.output_now_s) {
-    limitEyeSpeed(output, track.output, now_s - track.output_now_s);
+  // (A second sample at the same `now` keeps the eyes where the first put them.)
+  if (track.has_output) {
+    limitEyeSpeed(output, track.output, std::max(0.0, now_s - track.output_now_s));
   }
-  if (!track.has_output || now_s >= track.output_now_s) {
-    track.output = output;
-    track.output_now_s = now_s;
-    track.has_output = true;
-    track.extrapolating = extrapolating;
-  }
+  track.output = output;
+  track.output_now_s = now_s;
+  track.has_output = true;
+  track.extrapolating = extrapolating;
 
-  out.CopyFrom(source.frame);
-  writeValues(output, out);
-  return true;
+  // Step 5: the tick's own frame carries the discrete fields; its continuous ones are the
+  // output's (the tick's own values are kept apart, in `values`), so nothing is copied.
+  writeValues(output, source.frame);
+  return &source.frame;
+}
+
+bool FramePlayer::sampleInto(const std::string& character_id, double now_s,
+                             v1::CharacterFrame& out) {
+  const v1::CharacterFrame* shown = sampleView(character_id, now_s);
+  if (shown) out.CopyFrom(*shown);
+  return shown != nullptr;
 }
 
 std::optional<v1::CharacterFrame> FramePlayer::sample(const std::string& character_id,
                                                       double now_s) {
-  std::optional<v1::CharacterFrame> out(std::in_place);
-  if (!sampleInto(character_id, now_s, *out)) return std::nullopt;
-  return out;
+  const v1::CharacterFrame* shown = sampleView(character_id, now_s);
+  if (!shown) return std::nullopt;
+  return *shown;
 }
 
 }  // namespace gazecast::client

@@ -50,6 +50,11 @@ class FramePlayer {
   /// untouched, before the character's first frame.
   bool sampleInto(const std::string& character_id, double now_s, v1::CharacterFrame& out);
 
+  /// The same without a copy: the player's own frame, valid until the next call on the
+  /// player; nullptr before the character's first frame. The fastest of the three (a
+  /// render loop that reads the angles off it copies nothing).
+  const v1::CharacterFrame* sampleView(const std::string& character_id, double now_s);
+
   /// Forgets a character (it left the world).
   void forget(const std::string& character_id) { tracks_.erase(character_id); }
 
@@ -81,9 +86,11 @@ class FramePlayer {
 
  private:
   struct Tick {
-    double t_s;
-    Values values;
-    v1::CharacterFrame frame;  // its discrete fields are what a sample copies
+    double t_s = 0.0;
+    Values values{};  // its continuous fields as pushed
+    // Its discrete fields go out with a sample; the continuous ones hold the last sample's
+    // output when it was the tick rendered (sampleView hands out this frame).
+    v1::CharacterFrame frame;
   };
   struct Track {
     std::deque<Tick> ticks;     // sorted by t_s
@@ -100,7 +107,8 @@ class FramePlayer {
   void dropOld(Track& track) const;
   void advanceClock(double now_s);
   // The truth at the render time and the tick whose discrete fields go with it.
-  const Tick& truthAt(const Track& track, Values& truth, bool& extrapolating) const;
+  Tick& truthAt(Track& track, Values& truth, bool& extrapolating) const;
+  bool droppable(const Track& track) const;
 
   Options options_;
   std::unordered_map<std::string, Track> tracks_;
