@@ -258,8 +258,13 @@ const routes = {
 // Whole folders under a prefix: gazecast-client's modules import one another by relative path.
 const folderRoutes = {
   '/vendor/gazecast-client/': join(viewerRoot, 'node_modules/gazecast-client/src'),
+  // three's addons (the viewer's GLTFLoader, which loads VRM avatars, and what it imports).
+  '/vendor/three/addons/': join(viewerRoot, 'node_modules/three/examples/jsm'),
 };
-const types = { '.html': 'text/html', '.js': 'text/javascript', '.css': 'text/css', '.png': 'image/png' };
+const types = {
+  '.html': 'text/html', '.js': 'text/javascript', '.css': 'text/css', '.png': 'image/png',
+  '.vrm': 'model/gltf-binary', '.glb': 'model/gltf-binary', // avatars (VRM files are GLB)
+};
 
 // The file a path names, or null for one outside what the bridge serves: the viewer's own
 // files (not its node_modules) and the routes above.

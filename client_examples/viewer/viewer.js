@@ -1,12 +1,14 @@
 // gazecast viewer: one world drawn from above and in perspective, from the bridge's
-// WebSocket (client_examples/node/bridge.js). Each character is a body, shoulders, a head
-// and two eyes, rotated by the streamed angles down the chain (shoulders relative to the
+// WebSocket (client_examples/node/bridge.js). Each character is a VRM avatar posed by
+// gazecast-client's VrmGaze, or with ?avatar=rig a capsule body, shoulders, head and two
+// eyes (avatars.js), turned by the streamed angles down the chain (shoulders relative to the
 // heading, head relative to the shoulders, eyes relative to the head), with a gaze ray to
 // its fixation point. Conventions (attention-model.md): right-handed, +Y up, a character's
 // +Z forward and +X to its left; yaw about +Y positive to the left, pitch positive up. In
 // three.js that is rotation.y = yaw and rotation.x = -pitch, in 'YXZ' order.
 import * as THREE from 'three';
 import { actionUnderWay, parseTargets, renderActions } from './actions.js';
+import { Avatars, avatarChoice } from './avatars.js';
 import { drawChart, recordSample } from './chart.js';
 import { SOURCE_COLORS, short } from './common.js';
 import { connectBridge } from 'gazecast-client';
@@ -115,6 +117,10 @@ const orbit = { yaw: 145 * DEG, pitch: 20 * DEG, distance: 5.5 };
 
 const objectMeshes = new Map(); // id -> mesh
 const characterRigs = new Map(); // id -> rig
+// Issue 28: the characters' figures: VRM avatars (?avatar=URL, the panel's file picker, the
+// sample by default) or the capsule rig (?avatar=rig).
+const avatars = new Avatars(state, avatarChoice(location.search));
+state.avatarOf = (id) => characterRigs.get(id)?.figure.vrm ?? null;
 
 function objectMaterial(o) {
   const gold = o.interest >= 0.9 || (o.tags && Object.keys(o.tags).length > 0);
@@ -155,49 +161,10 @@ function setObjects(objects, at) {
   for (const o of objects) upsertObject(o, at);
 }
 
-function part(geometry, color, parent, position = [0, 0, 0]) {
-  const mesh = new THREE.Mesh(geometry, new THREE.MeshStandardMaterial({ color, roughness: 0.7 }));
-  mesh.position.set(...position);
-  parent.add(mesh);
-  return mesh;
-}
-
-// Root (position, heading) > shoulders (yaw) > head (yaw, pitch) > eyes (yaw, pitch).
+// Root (position, heading) > the figure, which the frames pose (avatars.js).
 function makeRig(id, body) {
   const root = new THREE.Group();
-  const eyeHeight = body.eye_height_m || 1.65;
-  const ipd = body.ipd_m || 0.064;
-  part(new THREE.CapsuleGeometry(0.2, eyeHeight - 0.75, 6, 16), 0x4f6d8f, root, [0, (eyeHeight - 0.35) / 2 + 0.05, 0]);
-  const shoulders = new THREE.Group();
-  shoulders.position.y = eyeHeight - 0.27;
-  root.add(shoulders);
-  part(new THREE.BoxGeometry(0.5, 0.1, 0.18), 0x6a8bb0, shoulders);
-  part(new THREE.BoxGeometry(0.08, 0.06, 0.08), 0xf0b080, shoulders, [0, 0.02, 0.1]); // chest mark
-  const head = new THREE.Group();
-  head.rotation.order = 'YXZ';
-  head.position.y = 0.27;
-  shoulders.add(head);
-  part(new THREE.SphereGeometry(0.11, 24, 16), 0xe8c4a0, head);
-  part(new THREE.ConeGeometry(0.028, 0.07, 12), 0xd9a988, head, [0, -0.025, 0.12]).rotation.x = Math.PI / 2;
-  const eyes = [+1, -1].map((side) => {
-    const eye = new THREE.Group();
-    eye.rotation.order = 'YXZ';
-    eye.position.set((side * ipd) / 2, 0.01, 0.085);
-    head.add(eye);
-    part(new THREE.SphereGeometry(0.026, 16, 12), 0xffffff, eye);
-    part(new THREE.SphereGeometry(0.013, 12, 8), 0x1b3a5c, eye, [0, 0, 0.019]);
-    return eye;
-  });
-  // R20: an upper lid over each eye, a skin-coloured cap a little larger than the eyeball,
-  // swung down over the front as the lid closes (setLid).
-  const lids = eyes.map((eye) => {
-    const lid = new THREE.Group();
-    lid.position.copy(eye.position);
-    head.add(lid);
-    part(new THREE.SphereGeometry(0.0285, 18, 10, 0, 2 * Math.PI, 0, Math.PI / 2), 0xd9a988, lid)
-      .material.side = THREE.DoubleSide;
-    return lid;
-  });
+  const figure = avatars.makeFigure(root, body, id);
   const rayMaterial = new THREE.LineBasicMaterial({ color: SOURCE_COLORS.undirected });
   const ray = new THREE.Line(new THREE.BufferGeometry().setFromPoints([new THREE.Vector3(), new THREE.Vector3()]), rayMaterial);
   ray.frustumCulled = false;
@@ -225,7 +192,7 @@ function makeRig(id, body) {
   );
   contactLine.frustumCulled = false;
   scene.add(contactLine);
-  const rig = { id, root, shoulders, head, eyes, lids, ray, fixation, awareLines, halo, contactLine };
+  const rig = { id, root, figure, ray, fixation, awareLines, halo, contactLine };
   characterRigs.set(id, rig);
   return rig;
 }
@@ -235,6 +202,7 @@ function setCharacters(characters, at) {
   for (const [id, rig] of characterRigs) {
     if (seen.has(id)) continue;
     for (const o of [rig.root, rig.ray, rig.fixation, rig.awareLines, rig.contactLine]) scene.remove(o);
+    rig.figure.dispose();
     characterRigs.delete(id);
     delete state.bodies[id];
     delete state.frames[id];
@@ -267,17 +235,9 @@ function updateRig(rig, now) {
   rig.halo.visible = rig.id === state.selected;
   const f = state.frames[rig.id];
   if (!f) return;
-  rig.shoulders.rotation.y = f.shoulder_yaw_deg * DEG;
-  rig.head.rotation.set(-f.head.pitch_deg * DEG, f.head.yaw_deg * DEG, 0);
-  const eyeAngles = [f.left_eye, f.right_eye];
-  rig.eyes.forEach((eye, i) => eye.rotation.set(-eyeAngles[i].pitch_deg * DEG, eyeAngles[i].yaw_deg * DEG, 0));
-  // Open, the cap sits tilted back over the top of the eye; shut, it covers the front.
-  const closures = [f.left_lid_closure ?? 0, f.right_lid_closure ?? 0];
-  rig.lids.forEach((lid, i) => (lid.rotation.x = (-70 + 160 * closures[i]) * DEG));
+  rig.figure.pose(f, now);
   const color = SOURCE_COLORS[short(f.source, 'SOURCE_')] ?? SOURCE_COLORS.unspecified;
-  const from = new THREE.Vector3();
-  rig.eyes[0].getWorldPosition(from);
-  from.add(rig.eyes[1].getWorldPosition(new THREE.Vector3())).multiplyScalar(0.5);
+  const from = rig.figure.eyeMidpoint(new THREE.Vector3());
   const to = new THREE.Vector3(f.fixation_m.x, f.fixation_m.y, f.fixation_m.z);
   rig.ray.geometry.setFromPoints([from, to]);
   const partner = f.eye_contact ? characterRigs.get(f.eye_contact) : null;
@@ -285,8 +245,8 @@ function updateRig(rig, now) {
   if (rig.contactLine.visible) {
     // Over the two heads, so the gaze rays (which join the same eyes) do not hide it.
     const mine = new THREE.Vector3(), other = new THREE.Vector3();
-    rig.head.getWorldPosition(mine);
-    partner.head.getWorldPosition(other);
+    rig.figure.faceCentre(mine);
+    partner.figure.faceCentre(other);
     const above = new THREE.Vector3(0, 0.2, 0);
     rig.contactLine.geometry.setFromPoints([mine.add(above), other.add(above)]);
   }
@@ -351,14 +311,14 @@ function placeCameras() {
 }
 
 // The face close-up: a camera 0.6 m in front of the selected character's shoulders (so the
-// head is seen turning), at eye height, looking at the face.
+// head is seen turning), at eye height, looking at the face (the avatar's eyes; the rig's
+// head).
 const faceView = makeView('face', new THREE.PerspectiveCamera(28, 1, 0.05, 50));
 function placeFaceCamera() {
   const rig = characterRigs.get(state.selected);
   if (!rig) return;
-  const eyes = new THREE.Vector3();
-  rig.head.getWorldPosition(eyes);
-  const heading = rig.root.rotation.y + rig.shoulders.rotation.y;
+  const eyes = rig.figure.faceCentre(new THREE.Vector3());
+  const heading = rig.root.rotation.y + rig.figure.shoulderYaw();
   faceView.camera.position.set(eyes.x + 0.6 * Math.sin(heading), eyes.y + 0.04, eyes.z + 0.6 * Math.cos(heading));
   faceView.camera.lookAt(eyes.x, eyes.y - 0.01, eyes.z);
 }
