@@ -107,6 +107,8 @@ COPY client_examples/js/src client_examples/js/src
 COPY client_examples/node/*.js client_examples/node/package.json client_examples/node/
 COPY client_examples/viewer/*.js client_examples/viewer/*.html client_examples/viewer/*.css \
      client_examples/viewer/package.json client_examples/viewer/
+# The viewer's default avatar (issue 28), drawn for every character.
+COPY client_examples/viewer/avatars/sample.vrm client_examples/viewer/avatars/
 COPY --from=node-packages /opt/gazecast/client_examples/node/node_modules client_examples/node/node_modules
 COPY --from=node-packages /opt/gazecast/client_examples/viewer/node_modules client_examples/viewer/node_modules
 USER gazecast
