@@ -59,7 +59,6 @@ if(GAZECAST_BUILD_SERVICE)
   add_subdirectory(server/service)
   add_subdirectory(server/app)
   add_subdirectory(client_examples/cpp)
-  add_subdirectory(client_examples/python)
 endif()
 
 if(GAZECAST_BUILD_TESTS)

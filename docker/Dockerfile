@@ -25,7 +25,6 @@ COPY scenes scenes
 COPY proto proto
 COPY server server
 COPY client_examples/cpp client_examples/cpp
-COPY client_examples/python client_examples/python
 # Only what the images ship, stripped of their debug information.
 RUN cmake --preset image \
  && cmake --build --preset image --target gazecast-server gazecast-health-probe columns_walk \
