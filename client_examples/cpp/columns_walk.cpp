@@ -1,8 +1,9 @@
 // columns_walk: the paper's walk between two rows of columns (its Figures 5 and 6), driven
 // the way a game client drives gazecast. It creates a REALTIME world with the columns, adds
-// two walkers side by side, one per preset ("looks-around" and "looks-ahead"), pushes their
-// body poses every tick over StreamSnapshots as they walk, watches the stream, and prints
-// one line a second of what each looked at during that second. They walk up and down the
+// two walkers in lanes of their own, one per preset ("looks-around" and "looks-ahead"),
+// pushes their body poses every tick over StreamSnapshots as they walk, watches the stream,
+// and prints one line a second of what each looked at during that second, and at the end how
+// close the world's characters came to each other. They walk up and down the
 // rows, turning at each end. With --token it joins an existing world instead (such as the
 // server's start-up columns world) and only adds its walkers, which is how the demo drives
 // the viewer. With --admin-token, a world that already exists is joined with that token.
@@ -57,7 +58,9 @@ pb::PushSnapshotRequest columns(const std::string& world) {
   return snapshot;
 }
 
-double walkerX(int i) { return i == 0 ? -0.4 : 0.4; }
+// Each walker its own lane, a metre either side of the middle one (where the server's start-up
+// walker goes): people in a corridor keep apart, and nobody walks through anybody.
+double walkerX(int i) { return i == 0 ? -1.0 : 1.0; }
 
 // Up the row along +Z, then back down, and again.
 pb::BodyPose walkingPose(int i, double t_s) {
@@ -72,6 +75,27 @@ pb::BodyPose walkingPose(int i, double t_s) {
 
 // Seconds each character spent on each focus within the current second.
 using Tally = std::map<std::string, std::map<std::string, int>>;
+
+// How close the world's characters come: the nearest two bodies now, and the nearest two
+// lanes (walkers keep their x), for the closing line.
+struct Spacing {
+  double closest_m = INFINITY, closest_lanes_m = INFINITY;
+  std::string pair;
+  void measure(const pb::GetWorldResponse& world) {
+    const auto& c = world.characters();
+    for (int i = 0; i < c.size(); ++i) {
+      for (int j = i + 1; j < c.size(); ++j) {
+        const auto &a = c[i].body().position_m(), &b = c[j].body().position_m();
+        const double d = std::hypot(a.x() - b.x(), a.z() - b.z());
+        closest_lanes_m = std::min(closest_lanes_m, std::abs(a.x() - b.x()));
+        if (d < closest_m) {
+          closest_m = d;
+          pair = c[i].character_id() + " and " + c[j].character_id();
+        }
+      }
+    }
+  }
+};
 
 void printSecond(int second, const Tally& tally, double tick_hz) {
   std::printf("t=%3ds", second);
@@ -179,6 +203,7 @@ int main(int argc, char** argv) {
     auto reader = client.stub().Watch(context.get(), watch);
     pb::WatchResponse message;
     Tally tally;
+    Spacing spacing;
     int second = -1;
     double first_t_s = -1.0;
     bool walked_all = false;
@@ -188,6 +213,10 @@ int main(int argc, char** argv) {
       const int now = static_cast<int>(t_s - first_t_s);
       if (now != second) {
         if (second >= 0) printSecond(second, tally, tick_hz);
+        pb::GetWorldRequest get;
+        get.set_world_id(world);
+        get.set_include_state(true);
+        spacing.measure(client.call("GetWorld", &pb::Gazecast::Stub::GetWorld, get));
         tally.clear();
         second = now;
         walked_all = now >= seconds;
@@ -208,6 +237,8 @@ int main(int argc, char** argv) {
       throw std::runtime_error("Watch ended: " + watched.error_message() + " (code " +
                                std::to_string(watched.error_code()) + ")");
     }
+    std::printf("closest: %.2f m (%s), lanes %.2f m apart at least\n", spacing.closest_m,
+                spacing.pair.c_str(), spacing.closest_lanes_m);
     if (token.empty()) {
       pb::DeleteWorldRequest remove;
       remove.set_world_id(world);

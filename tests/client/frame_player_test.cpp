@@ -279,6 +279,9 @@ TEST(FramePlayerTest, NothingBeforeTheFirstFrameAndBadTimesIgnored) {
   EXPECT_FALSE(player.sample("ann", 1.0).has_value());
   EXPECT_TRUE(player.push(f, 0.0, 1.0));
   EXPECT_TRUE(player.sample("ann", 1.0).has_value());
+  EXPECT_EQ(player.sampleView("bob", 1.0), nullptr);
+  ASSERT_NE(player.sampleView("ann", 1.0), nullptr);
+  EXPECT_EQ(player.sampleView("ann", 1.0)->character_id(), "ann");
   EXPECT_THROW(FramePlayer(FramePlayer::Options{.delay_s = 0.0, .max_extrapolation_s = 0.1}),
                std::invalid_argument);
   EXPECT_THROW(FramePlayer(FramePlayer::Options{.delay_s = {}, .max_extrapolation_s = -1.0}),

@@ -20,6 +20,13 @@ expect "looks-around looks at columns" "$out" 'looks-around:.* col-'
 start_server --world-token demo
 out=$("$examples/columns_walk" --server "127.0.0.1:$SERVER_PORT" --world columns --token demo --seconds 2)
 expect "joined the columns world" "$out" '^t=  1s \| looks-ahead: .* \| looks-around: .* \| walker: '
+# The demo's three characters (the start-up walker and these two) keep lanes a metre apart
+# and never come within 0.5 m of each other.
+closest=$(sed -n 's/^closest: \([0-9.]*\) m .*lanes \([0-9.]*\) m apart.*/\1 \2/p' <<<"$out")
+[[ -n $closest ]] || { echo "FAILED: no closing 'closest:' line in: $out" >&2; exit 1; }
+awk -v c="$closest" 'BEGIN { split(c, d, " "); exit !(d[1] >= 0.5 && d[2] >= 0.5) }' ||
+  { echo "FAILED: the demo's characters came too close: $closest" >&2; exit 1; }
+echo "ok: the demo's characters keep apart ($closest m: closest, lanes)"
 
 # watch_demo: a visitor joins and talks with the walker (R29), speaking: it looks at the
 # walker by the conversation's requests (R28's social column).

@@ -10,9 +10,11 @@
 #include "world_fixture.hpp"
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <cmath>
+#include <fstream>
 #include <map>
 #include <vector>
 
@@ -98,6 +100,55 @@ TEST(PassedObjectsTest, AnUndirectedLookEndsWhenItsObjectFallsBehind) {
   const Scene scene = loadScene("columns.json");
   EXPECT_EQ(looksBackAtPassedObjects(scene), 0);
   EXPECT_GT(looksBackAtPassedObjects(withPaperEyes(scene)), 0);
+}
+
+// The columns walk with three walkers abreast, `x_m` apart, the middle one looks-around and
+// the outer two one of each preset (the demo's walkers; its old lanes were 0.4 m apart).
+Scene threeAbreast(double x_m) {
+  std::ifstream in(std::string(GAZECAST_SOURCE_DIR) + "/scenes/columns.json");
+  auto json = nlohmann::json::parse(in);
+  json["characters"] = nlohmann::json::array();
+  const std::tuple<const char*, const char*, double> walkers[] = {{"walker", "looks-around", 0.0},
+                                                                  {"left", "looks-around", -x_m},
+                                                                  {"right", "looks-ahead", x_m}};
+  for (const auto& [id, preset, x] : walkers) {
+    json["characters"].push_back({{"id", id},
+                                  {"preset", preset},
+                                  {"position", {x, 0.0, 0.0}},
+                                  {"heading_deg", 0.0},
+                                  {"velocity", {0.0, 0.0, 1.2}}});
+  }
+  auto parsed = parseScene(json.dump(), "three abreast");
+  if (const auto* error = std::get_if<std::string>(&parsed)) ADD_FAILURE() << *error;
+  return std::get<Scene>(std::move(parsed));
+}
+
+// R24: walkers do not look back over the shoulder. No undirected look turns head and
+// shoulders more than 90 deg from the walking direction (it did, by up to 98 deg, when a
+// look's eye-head split, set from the look before, had the head lead a passing column).
+TEST(PassedObjectsTest, NoUndirectedLookTurnsTheHeadBeyond90Deg) {
+  int undirected = 0;
+  double widest = 0.0;
+  for (const double lane_m : {0.4, 1.0}) {
+    const Scene scene = threeAbreast(lane_m);
+    for (std::uint64_t seed = 1; seed <= 10; ++seed) {
+      RunOptions options;
+      options.seed = seed;
+      const auto error = runScene(scene, options, [&](const StepResult& step) {
+        for (const Frame& f : step.frames) {
+          if (!f.has_focus || f.source != Source::kUndirected) continue;
+          ++undirected;
+          const double head_in_body = f.shoulder_yaw_deg + f.head_yaw_deg;
+          widest = std::max(widest, std::abs(head_in_body));
+          EXPECT_LE(std::abs(head_in_body), 90.0 + 1e-9)
+              << f.character << " seed " << seed << " at " << f.t << " s";
+        }
+      });
+      ASSERT_FALSE(error) << *error;
+    }
+  }
+  EXPECT_GT(undirected, 10000);
+  EXPECT_GT(widest, 80.0) << "the walk must turn heads far for the check to mean anything";
 }
 
 }  // namespace

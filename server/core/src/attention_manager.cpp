@@ -10,6 +10,9 @@ namespace {
 constexpr double kNoMinimumDistance = -std::numeric_limits<double>::infinity();
 // Undirected looks at objects refuse, like a default request, what is not in front.
 constexpr double kUndirectedMinDistanceM = 0.3;
+// R24: walkers do not look back over the shoulder: an undirected look turns head and
+// shoulders at most this far from the body's heading (the eyes may go further).
+constexpr double kUndirectedMaxHeadYawDeg = 90.0;
 // R26: the parts of another character, from the midpoint of its eyes.
 constexpr double kEyesAheadOfHeadCentreM = 0.09;
 constexpr double kChestBelowEyesM = 0.35;
@@ -527,7 +530,11 @@ void AttentionManager::step(const WorldView& view, const Emitter& emit, Frame& f
             resolvePoint(look_->target, view, look_->keep_preferred_pitch, look_->hint)) {
       look_->last_point = *point;
     }
-    motor_.advance(body_, look_->last_point, profile_, view.dt);  // R13, R14
+    const bool over_the_shoulder_barred =
+        profile_.drop_passed_objects != 0.0 && look_->source == Source::kUndirected;  // R24
+    motor_.advance(body_, look_->last_point, profile_, view.dt,                       // R13, R14
+                   over_the_shoulder_barred ? kUndirectedMaxHeadYawDeg
+                                            : std::numeric_limits<double>::infinity());
     if (!look_->arrived && motor_.settled()) arrive(view, emit);
     markAwareOf(look_->target, view, look_->hint, emit);
   }

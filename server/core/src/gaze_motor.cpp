@@ -245,7 +245,7 @@ void GazeMotor::beginLook(const BodyPose& body, const Vec3& target, bool keep_he
 }
 
 void GazeMotor::advance(const BodyPose& body, const Vec3& target, const Profile& profile,
-                        double dt_s) {
+                        double dt_s, double max_head_yaw_deg) {
   const auto t = targetRelativeToBody(body, target);
   updateHeadGoal(t.yaw_deg, t.pitch_deg, profile);
 
@@ -259,8 +259,10 @@ void GazeMotor::advance(const BodyPose& body, const Vec3& target, const Profile&
     shoulder_yaw_.moveToward(shoulder_goal_deg_, shoulderSpeed(profile), dt_s);
     shoulders_at_goal = std::abs(shoulder_goal_deg_ - shoulder_yaw_.angle_deg) < kHeadOnTargetDeg;
     // Neck goal relative to the shoulders, within the neck limits.
+    const double head_goal_yaw =
+        std::clamp(head_goal_yaw_deg_, -max_head_yaw_deg, max_head_yaw_deg);
     const double neck_yaw_goal =
-        std::clamp(geom::wrapDeg(head_goal_yaw_deg_ - shoulder_yaw_.angle_deg),
+        std::clamp(geom::wrapDeg(head_goal_yaw - shoulder_yaw_.angle_deg),
                    -profile.head_range_yaw_deg, profile.head_range_yaw_deg);
     const double neck_pitch_goal = std::clamp(head_goal_pitch_deg_, -profile.head_range_pitch_deg,
                                               profile.head_range_pitch_deg);

@@ -12,6 +12,7 @@
 #include "geometry.hpp"
 
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 namespace gazecast {
@@ -49,8 +50,11 @@ class GazeMotor {
   void holdHead() { mode_ = HeadMode::kHold; }
   void beginLook(const BodyPose& body, const Vec3& target, bool keep_head_still,
                  const Profile& profile);
-  /// R13, R14: advances every joint by dt toward the (possibly moving) target.
-  void advance(const BodyPose& body, const Vec3& target, const Profile& profile, double dt_s);
+  /// R13, R14: advances every joint by dt toward the (possibly moving) target. The head's
+  /// goal stays within `max_head_yaw_deg` of the body's heading (shoulders and neck
+  /// together; R24 for undirected looks), the eyes taking the rest.
+  void advance(const BodyPose& body, const Vec3& target, const Profile& profile, double dt_s,
+               double max_head_yaw_deg = std::numeric_limits<double>::infinity());
   /// Eyes and head are on target (or as near as their limits allow) and at rest.
   bool settled() const { return settled_; }
   /// A saccade is under way (R13); its duration, main sequence, when it started.
