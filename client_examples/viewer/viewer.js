@@ -6,12 +6,18 @@
 // its fixation point. Conventions (attention-model.md): right-handed, +Y up, a character's
 // +Z forward and +X to its left; yaw about +Y positive to the left, pitch positive up. In
 // three.js that is rotation.y = yaw and rotation.x = -pitch, in 'YXZ' order.
+//
+// R35: what is drawn (the figures, the gaze rays, the focus glow, the eye-contact line) is
+// each character's frame at display time from gazecast-client's FramePlayer, which
+// interpolates between the ticks a little behind the newest; ?player=off draws the newest
+// tick instead (for comparison). The side panel and the strip chart are readouts of the
+// ticks as they arrive.
 import * as THREE from 'three';
 import { actionUnderWay, parseTargets, renderActions } from './actions.js';
 import { Avatars, avatarChoice } from './avatars.js';
 import { drawChart, recordSample } from './chart.js';
 import { SOURCE_COLORS, short } from './common.js';
-import { connectBridge } from 'gazecast-client';
+import { FramePlayer, connectBridge } from 'gazecast-client';
 
 const DEG = Math.PI / 180;
 // The designer parameters of the paper's interface, with slider ranges inside the
@@ -52,7 +58,11 @@ const state = {
   ticks: 0,
   lastTick: null,
   selected: null,
-  frames: {}, // character id -> newest CharacterFrame
+  frames: {}, // character id -> newest CharacterFrame (as the tick brought it)
+  drawn: {}, // character id -> the frame drawn in the last display frame (R35: the player's)
+  player: null, // R35: the FramePlayer the figures are drawn through (null with ?player=off)
+  drawnFrames: 0, // display frames drawn
+  drawnAtS: null, // the local time (performance.now() / 1000) the last one was drawn for
   bodies: {}, // character id -> { pose, at }
   profiles: {},
   awareness: {}, // character id -> Set of object ids
@@ -67,6 +77,12 @@ const state = {
   actTargets: {}, // action -> the #act-target text last used with it
 };
 window.gazecast = state;
+
+// R35: one player per stream of ticks; a new one at each hello (a new stream, perhaps from a
+// restarted server whose clock begins again).
+const usePlayer = new URLSearchParams(location.search).get('player') !== 'off';
+const newPlayer = () => (state.player = usePlayer ? new FramePlayer() : null);
+newPlayer();
 
 // ---- the scene ---------------------------------------------------------------------------
 
@@ -206,7 +222,9 @@ function setCharacters(characters, at) {
     characterRigs.delete(id);
     delete state.bodies[id];
     delete state.frames[id];
+    delete state.drawn[id];
     delete state.history[id];
+    state.player?.forget(id);
   }
   for (const c of characters) {
     state.bodies[c.character_id] = { pose: c.body, at };
@@ -227,14 +245,21 @@ function reckon(position, velocity, at, now) {
   );
 }
 
+// The frame to draw for a character at local time `now` [ms]: the player's (R35), or with
+// ?player=off the newest tick's.
+function frameToDraw(id, now) {
+  return state.player ? state.player.sample(id, now / 1000) : (state.frames[id] ?? null);
+}
+
 function updateRig(rig, now) {
   const body = state.bodies[rig.id];
   if (!body) return;
   rig.root.position.copy(reckon(body.pose.position_m, body.pose.velocity_m_s, body.at, now));
   rig.root.rotation.y = body.pose.heading_deg * DEG;
   rig.halo.visible = rig.id === state.selected;
-  const f = state.frames[rig.id];
+  const f = frameToDraw(rig.id, now);
   if (!f) return;
+  state.drawn[rig.id] = f;
   rig.figure.pose(f, now);
   const color = SOURCE_COLORS[short(f.source, 'SOURCE_')] ?? SOURCE_COLORS.unspecified;
   const from = rig.figure.eyeMidpoint(new THREE.Vector3());
@@ -261,11 +286,22 @@ function updateRig(rig, now) {
     const mesh = objectMeshes.get(id);
     if (mesh) points.push(from, mesh.position);
   }
-  rig.awareLines.geometry.setFromPoints(points);
+  setLinePoints(rig.awareLines, points);
+}
+
+// three's setFromPoints writes into the geometry's buffer, which keeps its size (more points
+// are cut off with a console warning, fewer leave the old ones drawn): a line whose number of
+// points changes gets a new geometry.
+function setLinePoints(line, points) {
+  if (line.geometry.getAttribute('position')?.count !== points.length) {
+    line.geometry.dispose();
+    line.geometry = new THREE.BufferGeometry();
+  }
+  line.geometry.setFromPoints(points);
 }
 
 function updateObjects(now) {
-  const focus = state.frames[state.selected];
+  const focus = state.drawn[state.selected]; // the focus glow goes with the drawn gaze ray
   const focusId = focus?.focus?.kind === 'FOCUS_KIND_OBJECT' ? focus.focus.object_id : null;
   const aware = state.awareness[state.selected] ?? new Set();
   const focusColor = SOURCE_COLORS[short(focus?.source, 'SOURCE_')] ?? 0;
@@ -324,14 +360,17 @@ function placeFaceCamera() {
 }
 
 function render() {
-  const now = performance.now();
+  const now = performance.now(); // the same for every character (the player's clock, R35)
   for (const rig of characterRigs.values()) updateRig(rig, now);
+  state.drawnFrames += 1;
+  state.drawnAtS = now / 1000;
   updateObjects(now);
   placeCameras();
   placeFaceCamera();
   topView.renderer.render(scene, topCamera);
   perspectiveView.renderer.render(scene, perspectiveView.camera);
   faceView.renderer.render(scene, faceView.camera);
+  // The chart: the ticks as they arrived (a readout, not the player's frames).
   state.chart = drawChart($('chart'), state.history[state.selected] ?? []) ?? state.chart;
   requestAnimationFrame(render);
 }
@@ -362,6 +401,7 @@ function selectCharacter(id) {
 
 const fmt = (v) => (v ?? 0).toFixed(1);
 
+// The panel reads the newest tick (a readout of the data; the views draw the player's frames).
 function renderPanel() {
   const f = state.frames[state.selected];
   if (!f) return;
@@ -532,6 +572,7 @@ function onMessage(m) {
   if (m.type === 'status') {
     state.upstream = m.upstream;
   } else if (m.type === 'hello' || m.type === 'state') {
+    if (m.type === 'hello') newPlayer();
     state.world = m.world;
     setObjects(m.objects, now);
     setCharacters(m.characters, now);
@@ -542,9 +583,12 @@ function onMessage(m) {
     state.ticks += 1;
     state.lastTick = m;
     const { frames, awareness } = m; // decoded by the bridge client, compact or full
+    // R35: the player takes each frame with its tick's server time and its arrival here.
+    const tS = Number.isFinite(m.t_s) ? m.t_s : m.tick / (state.world?.tick_hz || 60);
     for (const f of frames) {
       state.frames[f.character_id] = f;
-      recordSample(state, f, m.tick / (state.world?.tick_hz || 60));
+      state.player?.push(f, tS, now / 1000);
+      recordSample(state, f, tS);
     }
     for (const a of awareness) {
       const set = (state.awareness[a.character_id] ??= new Set());

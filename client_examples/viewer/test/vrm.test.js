@@ -5,6 +5,8 @@
 // and its blink expressions and lid morphs the frame's lid closures; the face close-up shows
 // the avatar's face. Also: ?avatar=rig draws the capsule rig, a missing ?avatar=URL falls
 // back to it, and the file picker puts a VRM 0.x avatar (which faces -Z) on every character.
+// And R35: the avatar is drawn through gazecast-client's FramePlayer (?player=off: the newest
+// tick), its render time never stepping back and its eyes never faster than 700 deg/s.
 import { after, before, test } from 'node:test';
 import assert from 'node:assert/strict';
 import { mkdirSync } from 'node:fs';
@@ -125,6 +127,26 @@ function measureAvatar(page, { seconds, minSamples = 8, maxSeconds = 30, lidSeen
   }, { id: character, seconds, minSamples, maxSeconds, lidSeen, facing });
 }
 
+// Sends the character a gaze at the object furthest to one side of it (35 to 90 deg), so its
+// head turns; returns { id, bearing }.
+async function gazeToOneSide(page) {
+  const target = await page.evaluate((c) => {
+    const s = window.gazecast;
+    const pose = s.bodies[c].pose;
+    let best = null;
+    for (const [id, o] of Object.entries(s.objects)) {
+      const dx = o.state.position_m.x - pose.position_m.x, dz = o.state.position_m.z - pose.position_m.z;
+      const bearing = ((((Math.atan2(dx, dz) * 180) / Math.PI - pose.heading_deg) % 360) + 540) % 360 - 180;
+      if (Math.abs(bearing) > 35 && Math.abs(bearing) < 90 && (!best || Math.abs(bearing) > Math.abs(best.bearing))) best = { id, bearing };
+    }
+    return best;
+  }, character);
+  assert.ok(target, 'an object 35 to 90 deg to one side of the character');
+  const gaze = await page.evaluate(([c, o]) => window.gazecast.request('gaze', c, o), [character, target.id]);
+  assert.equal(gaze.ok, true, JSON.stringify(gaze));
+  return target;
+}
+
 function checkMeasurement(result, what) {
   const { samples } = result;
   const newFrames = samples.filter((s) => s.newFrame).length;
@@ -186,20 +208,7 @@ test('the sample VRM avatar follows the live frames: eye bones, neck + head, che
       const reply = await page.evaluate((c) => window.gazecast.setProfile(c, { blink_rate_per_min: 40 }), character);
       assert.equal(reply.ok, true, JSON.stringify(reply));
       // A gaze at an object well to one side, so the head turns (and the neck with it).
-      const target = await page.evaluate((c) => {
-        const s = window.gazecast;
-        const pose = s.bodies[c].pose;
-        let best = null;
-        for (const [id, o] of Object.entries(s.objects)) {
-          const dx = o.state.position_m.x - pose.position_m.x, dz = o.state.position_m.z - pose.position_m.z;
-          const bearing = ((((Math.atan2(dx, dz) * 180) / Math.PI - pose.heading_deg) % 360) + 540) % 360 - 180;
-          if (Math.abs(bearing) > 35 && Math.abs(bearing) < 90 && (!best || Math.abs(bearing) > Math.abs(best.bearing))) best = { id, bearing };
-        }
-        return best;
-      }, character);
-      assert.ok(target, 'an object 35 to 90 deg to one side of the character');
-      const gaze = await page.evaluate(([c, o]) => window.gazecast.request('gaze', c, o), [character, target.id]);
-      assert.equal(gaze.ok, true, JSON.stringify(gaze));
+      const target = await gazeToOneSide(page);
       await page.waitForFunction((c) => Math.abs(window.gazecast.posed[c].frame.head.yaw_deg) > 10, character, { timeout: 10000 });
       const result = await measureAvatar(page, { seconds: 2, maxSeconds: 20, lidSeen: 0.3 });
       checkMeasurement(result, 'sample avatar');
@@ -229,6 +238,126 @@ test('the sample VRM avatar follows the live frames: eye bones, neck + head, che
       if (blinkRate != null) await page.evaluate(([c, rate]) => window.gazecast.setProfile(c, { blink_rate_per_min: rate }), [character, blinkRate]);
     } finally {
       await page.close();
+    }
+  });
+
+// Records, in the page, `draws` display frames (a number of frames, not a time: software
+// WebGL on a loaded machine may draw only a few a second), up to `maxSeconds`: for each, the
+// local time it was drawn for, the player's render time, the newest tick's t_s, the eye
+// angles and head yaw on the character's avatar, and the ticks' head yaw interpolated at the
+// render time (from the strip chart's history, which keeps every tick that arrived).
+function recordDraws(page, { draws, maxSeconds }) {
+  return page.evaluate(async ({ id, draws, maxSeconds }) => {
+    const s = window.gazecast;
+    // The chart's head trace is shoulder + head yaw relative to the body.
+    // { at: the value at t, ticks: the two ticks' values }, or null when t is not between two
+    // ticks held.
+    const interpolatedHead = (t) => {
+      const h = s.history[id] ?? [];
+      for (let i = h.length - 1; i > 0; i--) {
+        if (h[i - 1].t <= t && t <= h[i].t) {
+          const a = h[i].t > h[i - 1].t ? (t - h[i - 1].t) / (h[i].t - h[i - 1].t) : 0;
+          const ticks = [h[i - 1].head[0], h[i].head[0]];
+          return { at: ticks[0] + a * (ticks[1] - ticks[0]), ticks };
+        }
+      }
+      return null;
+    };
+    const records = [];
+    const start = performance.now();
+    let drawn = s.drawnFrames;
+    while (records.length < draws && performance.now() - start < maxSeconds * 1000) {
+      await new Promise((resolve) => requestAnimationFrame(resolve));
+      if (s.drawnFrames === drawn) continue;
+      const consecutive = s.drawnFrames === drawn + 1;
+      drawn = s.drawnFrames;
+      const f = s.posed[id]?.frame;
+      if (!f) continue;
+      const renderS = s.player ? s.player.renderTimeS() : null;
+      records.push({
+        consecutive,
+        nowS: s.drawnAtS,
+        renderS,
+        newestS: s.lastTick.t_s,
+        delayS: s.player?.delayS() ?? null,
+        posedIsDrawn: f === s.drawn[id],
+        posedIsNewestTick: f === s.frames[id],
+        eyes: [[f.left_eye.yaw_deg, f.left_eye.pitch_deg], [f.right_eye.yaw_deg, f.right_eye.pitch_deg]],
+        head: (f.shoulder_yaw_deg ?? 0) + f.head.yaw_deg,
+        ticksHead: renderS == null ? null : interpolatedHead(renderS),
+      });
+    }
+    return records;
+  }, { id: character, draws, maxSeconds });
+}
+
+test('R35: the avatar is drawn through the frame player: render time never steps back, eyes within 700 deg/s, the head between ticks; ?player=off draws the newest tick',
+  { timeout: 150000 }, async () => {
+    const { page, problems } = await openViewer('');
+    try {
+      await page.waitForFunction((c) => window.gazecast?.avatar?.loaded.includes(c) && window.gazecast.posed[c] && window.gazecast.ticks > 10,
+        character, { timeout: 40000 });
+      assert.ok(await page.evaluate(() => window.gazecast.player?.constructor.name === 'FramePlayer'), 'window.gazecast.player');
+      await gazeToOneSide(page); // the head turns while frames are recorded
+      const records = await recordDraws(page, { draws: 40, maxSeconds: 60 });
+      assert.ok(records.length >= 20, `${records.length} display frames drawn`);
+      let worstEyeSpeed = 0, worstHeadError = 0, headChecked = 0, headBetween = 0, extrapolated = 0;
+      // A frame after ticks stopped (render time past the newest) and its rejoin (delayS of
+      // local time from the first frame back between ticks) are not the ticks' interpolation.
+      // Before the first frame recorded the player may have been rejoining already.
+      let rejoinUntilS = records[0].nowS + records[0].delayS;
+      for (const [i, r] of records.entries()) {
+        assert.ok(r.posedIsDrawn && !r.posedIsNewestTick, `frame ${i}: the avatar wears the player's frame`);
+        if (i > 0) {
+          const before = records[i - 1];
+          const dt = r.nowS - before.nowS;
+          assert.ok(r.renderS >= before.renderS, `frame ${i}: render time ${before.renderS} -> ${r.renderS}`);
+          for (const side of [0, 1]) {
+            const step = Math.hypot(r.eyes[side][0] - before.eyes[side][0], r.eyes[side][1] - before.eyes[side][1]);
+            if (dt > 0) worstEyeSpeed = Math.max(worstEyeSpeed, step / dt);
+            assert.ok(step <= 700 * dt + 1e-6, `frame ${i}: eye ${side} moved ${step.toFixed(2)} deg in ${(dt * 1000).toFixed(1)} ms`);
+          }
+        }
+        const extrapolating = r.renderS > r.newestS + 1e-9;
+        if (extrapolating) {
+          extrapolated += 1;
+          rejoinUntilS = Infinity;
+        } else if (rejoinUntilS === Infinity || !r.consecutive) {
+          rejoinUntilS = r.nowS + r.delayS;
+        } else if (r.nowS > rejoinUntilS + 1e-6 && r.ticksHead != null) {
+          headChecked += 1;
+          worstHeadError = Math.max(worstHeadError, Math.abs(r.head - r.ticksHead.at));
+          // Drawn between two ticks' values: neither tick's step (when the head moves).
+          if (Math.min(...r.ticksHead.ticks.map((v) => Math.abs(r.head - v))) > 0.01) headBetween += 1;
+        }
+      }
+      const last = records[records.length - 1];
+      console.log(`frame player: ${records.length} frames over ${(last.nowS - records[0].nowS).toFixed(1)} s, render time ` +
+        `${(last.renderS - records[0].renderS).toFixed(2)} s on, ${(last.newestS - last.renderS).toFixed(3)} s behind the newest tick ` +
+        `(delay ${last.delayS.toFixed(3)} s), ${extrapolated} extrapolated; eyes up to ${worstEyeSpeed.toFixed(0)} deg/s; ` +
+        `head off the ticks' interpolation by up to ${worstHeadError.toExponential(1)} deg over ${headChecked} frames ` +
+        `(${headBetween} of them between two ticks' values)`);
+      assert.ok(last.renderS > records[0].renderS, 'the render time advanced');
+      // The head drawn is the ticks' interpolated at the render time: it moves between ticks
+      // rather than in their steps.
+      assert.ok(headChecked >= 5, `${headChecked} frames between ticks checked for the head`);
+      assert.ok(worstHeadError <= 0.05, `the head is the ticks' interpolation (off by up to ${worstHeadError} deg)`);
+      assert.deepEqual(problems, []);
+    } finally {
+      await page.close();
+    }
+    // ?player=off: no player; the avatar wears the newest tick itself.
+    const off = await openViewer('player=off');
+    try {
+      await off.page.waitForFunction((c) => window.gazecast?.avatar?.loaded.includes(c) && window.gazecast.posed[c] && window.gazecast.ticks > 10,
+        character, { timeout: 40000 });
+      assert.equal(await off.page.evaluate(() => window.gazecast.player), null);
+      const records = await recordDraws(off.page, { draws: 5, maxSeconds: 30 });
+      assert.ok(records.length >= 3 && records.every((r) => r.posedIsDrawn && r.posedIsNewestTick),
+        `with ?player=off the avatar wears the newest tick: ${JSON.stringify(records.map((r) => r.posedIsNewestTick))}`);
+      assert.deepEqual(off.problems, []);
+    } finally {
+      await off.page.close();
     }
   });
 
@@ -271,7 +400,7 @@ test('the file picker puts a VRM 0.x avatar (facing -Z) on every character, pose
       const vrm = s.avatarOf(c);
       const head = vrm.humanoid.getRawBoneNode('head').getWorldPosition(vrm.scene.position.clone());
       const eye = vrm.humanoid.getRawBoneNode('leftEye').getWorldPosition(vrm.scene.position.clone());
-      const f = s.frames[c];
+      const f = s.posed[c].frame; // the frame the avatar was drawn with
       const heading = (s.bodies[c].pose.heading_deg + f.shoulder_yaw_deg + f.head.yaw_deg) * Math.PI / 180;
       return (eye.x - head.x) * Math.sin(heading) + (eye.z - head.z) * Math.cos(heading);
     }, character);
