@@ -200,7 +200,9 @@ TEST(FramePlayerTest, AtEachTicksOwnTimeTheOutputIsThatTick) {
   });
   // Two characters per tick; nearly every eligible tick is met while the clock is settled.
   EXPECT_GE(probes.size(), 2 * eligible * 9 / 10) << "of " << eligible << " ticks";
-  for (const auto& [t, s] : probes) {
+  for (const auto& probe : probes) {
+    const double t = probe.first;  // (not a structured binding: Clang 14 cannot capture one)
+    const Sample& s = probe.second;
     const auto truth = truthOf(s.character);
     const auto it = std::find_if(truth.begin(), truth.end(),
                                  [&](const auto& e) { return std::abs(e.first - t) < 1e-9; });
