@@ -24,10 +24,15 @@ constexpr double kSameTimeS = 1e-9;  // a render time this close to a tick's is 
 
 using Values = FramePlayer::Values;
 
-bool isYaw(int field) {
-  return field == FramePlayer::kLeftEyeYaw || field == FramePlayer::kRightEyeYaw ||
-         field == FramePlayer::kHeadYaw || field == FramePlayer::kShoulderYaw;
-}
+constexpr std::array<bool, FramePlayer::kFieldCount> kIsYaw = [] {
+  std::array<bool, FramePlayer::kFieldCount> yaw{};
+  for (const int f : {FramePlayer::kLeftEyeYaw, FramePlayer::kRightEyeYaw, FramePlayer::kHeadYaw,
+                      FramePlayer::kShoulderYaw}) {
+    yaw[f] = true;
+  }
+  return yaw;
+}();
+bool isYaw(int field) { return kIsYaw[field]; }
 
 // A difference of two values of a field; yaws the short way round, into [-180, 180).
 double difference(int field, double to, double from) {
@@ -255,8 +260,8 @@ const v1::CharacterFrame* FramePlayer::sampleView(const std::string& character_i
     return nullptr;
   }
   Track& track = found->second;
+  // (Old ticks go at the next push, which reuses their storage: docs/frame_player.md.)
   advanceClock(now_s);
-  dropOld(track);
 
   Values output{};
   bool extrapolating = false;
