@@ -41,8 +41,10 @@ RUN apt-get update -q \
  && apt-get install -y -q --no-install-recommends nodejs npm ca-certificates \
  && apt-get clean && rm -rf /var/lib/apt/lists/*
 WORKDIR /opt/gazecast
-# Both depend on gazecast-client (file:../js), which npm links in: it reads its package.json.
+# Both depend on gazecast-client (file:../js). Debian's npm 9 installs a folder dependency as
+# a copy of the package (install-links), not a link: the package must be whole here.
 COPY client_examples/js/package.json client_examples/js/
+COPY client_examples/js/src client_examples/js/src
 COPY client_examples/node/package.json client_examples/node/package-lock.json client_examples/node/
 COPY client_examples/viewer/package.json client_examples/viewer/package-lock.json client_examples/viewer/
 RUN --mount=type=secret,id=ca,required=false \

@@ -48,5 +48,5 @@ start_server --world-scene "$here/viewer_room.json" --world-id room --world-toke
 start_bridge demo room
 (cd "$root/client_examples/viewer" &&
   GAZECAST_VIEWER_URL="http://127.0.0.1:$BRIDGE_PORT/?character=ann" \
-  GAZECAST_VIEWER_CHARACTER=ann GAZECAST_SCREENSHOTS="${2:-$(mktemp -d)}" node --test test/)
+  GAZECAST_VIEWER_CHARACTER=ann GAZECAST_SCREENSHOTS="${2:-$(mktemp -d)}" node --test test/*.test.js)
 echo "browser clients: all passed"

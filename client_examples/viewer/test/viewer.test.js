@@ -7,7 +7,7 @@ import assert from 'node:assert/strict';
 import { mkdirSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
-import { chromium } from 'playwright-core';
+import { countPixels, launchChromium } from './browser.js';
 
 const url = process.env.GAZECAST_VIEWER_URL;
 const shots = process.env.GAZECAST_SCREENSHOTS ?? tmpdir();
@@ -19,36 +19,25 @@ const character = process.env.GAZECAST_VIEWER_CHARACTER ?? 'ann';
 async function measure(page, path) {
   const png = await page.screenshot({ path });
   const panelLeft = await page.evaluate(() => document.getElementById('panel').getBoundingClientRect().left);
-  return page.evaluate(async ({ b64, panelLeft }) => {
-    const image = new Image();
-    image.src = `data:image/png;base64,${b64}`;
-    await image.decode();
-    const canvas = Object.assign(document.createElement('canvas'), { width: image.width, height: image.height });
-    const context = canvas.getContext('2d');
-    context.drawImage(image, 0, 0);
-    const data = context.getImageData(0, 0, image.width, image.height).data;
+  return countPixels(page, png, (data, width, panelLeft) => {
     const colours = new Set();
     let immediate = 0;
     for (let i = 0; i < data.length; i += 4) {
       const [r, g, b] = [data[i], data[i + 1], data[i + 2]];
       if (i % 28 === 0) colours.add((r << 16) | (g << 8) | b);
-      const x = (i / 4) % image.width;
+      const x = (i / 4) % width;
       // Red, as the immediate channel is drawn (lit, blended): not the orange of monitors,
       // the gold of objects or the skin of heads, which all have far more green.
       if (x < panelLeft && r > 150 && g < 140 && r > g + 70 && r > b + 70) immediate += 1;
     }
     return { colours: colours.size, immediate };
-  }, { b64: png.toString('base64'), panelLeft });
+  }, panelLeft);
 }
 
-// Headless Chromium (Debian's, or $CHROMIUM) drawing WebGL in software.
 async function launch() {
   assert.ok(url, 'GAZECAST_VIEWER_URL must name the bridge');
   mkdirSync(shots, { recursive: true });
-  return chromium.launch({
-    executablePath: process.env.CHROMIUM ?? '/usr/bin/chromium',
-    args: ['--no-sandbox', '--use-angle=swiftshader', '--enable-unsafe-swiftshader', '--ignore-gpu-blocklist'],
-  });
+  return launchChromium();
 }
 
 test('a character turns its head to an object glanced at from the menu', { timeout: 90000 }, async () => {
@@ -151,14 +140,7 @@ test('a character turns its head to an object glanced at from the menu', { timeo
 // (skin-like, however lit) pixels and its distinct colours.
 async function colourCounts(page, selector, path, wanted) {
   const png = await page.locator(selector).screenshot({ path });
-  return page.evaluate(async ({ b64, wanted }) => {
-    const image = new Image();
-    image.src = `data:image/png;base64,${b64}`;
-    await image.decode();
-    const canvas = Object.assign(document.createElement('canvas'), { width: image.width, height: image.height });
-    const context = canvas.getContext('2d');
-    context.drawImage(image, 0, 0);
-    const data = context.getImageData(0, 0, image.width, image.height).data;
+  return countPixels(page, png, (data, width, wanted) => {
     const counts = Object.fromEntries(Object.keys(wanted).map((k) => [k, 0]));
     const colours = new Set();
     let warm = 0;
@@ -170,7 +152,7 @@ async function colourCounts(page, selector, path, wanted) {
       }
     }
     return { ...counts, warm, colours: colours.size };
-  }, { b64: png.toString('base64'), wanted });
+  }, wanted);
 }
 
 test('the face close-up blinks and the strip chart traces eyes, head and shoulders', { timeout: 90000 }, async () => {

@@ -12,7 +12,7 @@ import assert from 'node:assert/strict';
 import { mkdirSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
-import { chromium } from 'playwright-core';
+import { countPixels, launchChromium } from './browser.js';
 import { buildSampleAvatar } from '../avatars/make_sample_avatar.mjs';
 
 const url = process.env.GAZECAST_VIEWER_URL;
@@ -28,10 +28,7 @@ let browser;
 before(async () => {
   assert.ok(url, 'GAZECAST_VIEWER_URL must name the bridge');
   mkdirSync(shots, { recursive: true });
-  browser = await chromium.launch({
-    executablePath: process.env.CHROMIUM ?? '/usr/bin/chromium',
-    args: ['--no-sandbox', '--use-angle=swiftshader', '--enable-unsafe-swiftshader', '--ignore-gpu-blocklist'],
-  });
+  browser = await launchChromium();
 });
 after(() => browser?.close());
 
@@ -165,14 +162,7 @@ function checkMeasurement(result, what) {
 // The face close-up's pixels: skin (warm, however lit), iris (dark blue) and background.
 async function facePixels(page, name) {
   const png = await page.locator('#face').screenshot({ path: join(shots, name) });
-  return page.evaluate(async (b64) => {
-    const image = new Image();
-    image.src = `data:image/png;base64,${b64}`;
-    await image.decode();
-    const canvas = Object.assign(document.createElement('canvas'), { width: image.width, height: image.height });
-    const context = canvas.getContext('2d');
-    context.drawImage(image, 0, 0);
-    const data = context.getImageData(0, 0, image.width, image.height).data;
+  return countPixels(page, png, (data) => {
     let skin = 0, iris = 0, background = 0;
     for (let i = 0; i < data.length; i += 4) {
       const [r, g, b] = [data[i], data[i + 1], data[i + 2]];
@@ -182,7 +172,7 @@ async function facePixels(page, name) {
       if (Math.abs(r - 0x15) + Math.abs(g - 0x18) + Math.abs(b - 0x1d) < 12) background += 1;
     }
     return { pixels: data.length / 4, skin, iris, background };
-  }, png.toString('base64'));
+  });
 }
 
 test('the sample VRM avatar follows the live frames: eye bones, neck + head, chest, blinks; the close-up shows its face',
