@@ -61,9 +61,10 @@ int main(int argc, char** argv) {
   }
   context->TryCancel();
   reader->Finish();
-  std::printf("consumer: %d ticks, %zu characters, %d samples, delay %.3f s, last: %s head yaw "
-              "%.1f deg at server time %.3f s\n",
-              ticks, characters.size(), samples, player.delayS(), shown.character_id().c_str(),
-              shown.head().yaw_deg(), player.renderTimeS());
+  std::printf(
+      "consumer: %d ticks, %zu characters, %d samples, delay %.3f s, last: %s head yaw "
+      "%.1f deg at server time %.3f s\n",
+      ticks, characters.size(), samples, player.delayS(), shown.character_id().c_str(),
+      shown.head().yaw_deg(), player.renderTimeS());
   return ticks > 0 && samples > 0 ? 0 : 1;
 }
