@@ -115,7 +115,10 @@ test('a character turns its head to an object glanced at from the menu', { timeo
       `head yaw ${yawBefore.toFixed(1)} -> ${yawAfter.toFixed(1)} toward a bearing of ${target.bearing.toFixed(1)}`);
     assert.equal(await page.textContent('#source'), 'immediate');
     assert.equal(await page.textContent('#focus'), target.id);
-    // The screenshot shows it too: the immediate channel's colour appears in the views.
+    // The screenshot shows it too: the immediate channel's colour appears in the views, once
+    // the frame player (R35), a delay behind the newest tick, draws the look (a slow software
+    // renderer handles ticks in bursts, which can put the drawn frame well behind).
+    await page.waitForFunction((c) => window.gazecast.drawn?.[c]?.source === 'SOURCE_IMMEDIATE', character, { timeout: 10000 });
     console.log(`screenshots: ${before.colours} colours, ${before.immediate} immediate-coloured pixels before`);
     const shown = await measure(page, join(shots, 'viewer-after.png'));
     console.log(`screenshots: ${shown.colours} colours, ${shown.immediate} immediate-coloured pixels after`);
