@@ -139,18 +139,19 @@ void FramePlayer::observeArrival(double t_s, double arrival_s) {
   const auto at = std::lower_bound(seen.begin(), seen.end(), t_s);
   if (at != seen.end() && *at == t_s) return;
   if (at == seen.begin() && seen.size() == kTicksRemembered) return;  // older than all
-  for (const auto& neighbour : {at == seen.begin() ? seen.end() : at - 1, at}) {
-    if (neighbour == seen.end()) continue;
-    const double interval = std::abs(t_s - *neighbour);
+  // The tick interval: the shortest gap between remembered ticks.
+  const auto shorterInterval = [&](double interval) {
     if (tick_interval_s_ == 0.0 || interval < tick_interval_s_) tick_interval_s_ = interval;
-  }
+  };
+  if (at != seen.begin()) shorterInterval(t_s - *(at - 1));
+  if (at != seen.end()) shorterInterval(*at - t_s);
+  const bool first = seen.empty();
   seen.insert(at, t_s);
   if (seen.size() > kTicksRemembered) seen.pop_front();
 
   const double offset = arrival_s - t_s;
-  if (!has_offset_) {
+  if (first) {
     offset_estimate_s_ = offset_used_s_ = offset;
-    has_offset_ = true;
     return;
   }
   if (offset > offset_estimate_s_ + delayS()) {

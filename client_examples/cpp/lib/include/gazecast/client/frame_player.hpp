@@ -113,10 +113,9 @@ class FramePlayer {
   Options options_;
   std::unordered_map<std::string, Track> tracks_;
   // The clock (one server, one clock): docs/frame_player.md, "The clock".
-  bool has_offset_ = false;
   double offset_estimate_s_ = 0.0, offset_used_s_ = 0.0;
   int outliers_in_a_row_ = 0;
-  std::deque<double> ticks_seen_;  // the newest distinct t_s, sorted
+  std::deque<double> ticks_seen_;  // the newest distinct t_s, sorted (empty: no offset yet)
   double tick_interval_s_ = 0.0;   // 0: not yet measured
   double render_s_ = std::numeric_limits<double>::quiet_NaN();
   double last_now_s_ = 0.0;
