@@ -83,6 +83,8 @@ if(GAZECAST_BUILD_SERVICE)
     service/worlds_test.cpp)
   target_link_libraries(gazecast_service_tests
     PRIVATE gazecast_service gazecast_scene_calls gazecast_health_proto)
+  # GCC 12 at -O3 reports a false -Wrestrict inside std::string (GCC bug 105329), as load_bench.
+  target_compile_options(gazecast_service_tests PRIVATE $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict>)
   # The C++ client library (its compact-frame decoder, tested against the server's encoder).
   target_link_libraries(gazecast_service_tests PRIVATE gazecast::client)
 
