@@ -3,7 +3,7 @@
 // gazecast-client's VrmGaze, or with ?avatar=rig a capsule body, shoulders, head and two
 // eyes (avatars.js), turned by the streamed angles down the chain (shoulders relative to the
 // heading, head relative to the shoulders, eyes relative to the head), with a gaze ray to
-// its fixation point. Conventions (attention-model.md): right-handed, +Y up, a character's
+// its fixation point. Conventions (docs/model.md): right-handed, +Y up, a character's
 // +Z forward and +X to its left; yaw about +Y positive to the left, pitch positive up. In
 // three.js that is rotation.y = yaw and rotation.x = -pitch, in 'YXZ' order.
 //

@@ -1,5 +1,5 @@
 // VrmGaze: a gazecast frame on a VRM avatar loaded by @pixiv/three-vrm (VRM 1.0 and 0.x), as
-// R35's "VRM avatars" asks (avatars-and-vr.md):
+// R35's "VRM avatars" asks (docs/model.md):
 //
 //   VrmGaze.apply(vrm, frame);  // each render, with the frame the FramePlayer gives
 //   vrm.update(delta);          // three-vrm moves the raw bones and the expressions
