@@ -123,6 +123,7 @@ TEST(PerceiveCharactersTest, AMovingControllerCapturesARunner) {
   CharacterDef watcher;
   watcher.id = "watcher";
   watcher.profile.p_monitor_peripheral = 0.0;  // awareness only, until it is imminent
+  watcher.profile.perception_hz = 0.0;         // R18 to the tick: perceiving every tick (R41)
   ASSERT_TRUE(addCharacter(world, watcher).ok());
   CharacterDef runner = personAt("runner", {0, 0, 12}, 180);
   runner.body.velocity_m_s = Vec3(0, 0, -4);

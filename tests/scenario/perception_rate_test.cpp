@@ -10,9 +10,14 @@
 #include "scene.hpp"
 #include "shipped_scenes.hpp"
 
+#include "gazecast/world.hpp"
+
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <filesystem>
 #include <map>
 #include <sstream>
@@ -50,9 +55,20 @@ std::vector<std::string> shippedSceneNames() {
   return names;
 }
 
+// Every profile of the scene, its characters' and its script's, perceiving at `hz`.
+Scene withPerceptionHz(Scene scene, double hz) {
+  for (CharacterDef& c : scene.characters) c.profile.perception_hz = hz;
+  for (ScriptStep& step : scene.script) {
+    if (auto* set = std::get_if<cmd::SetProfile>(&step.command); set && set->base) {
+      set->base->perception_hz = hz;
+    }
+  }
+  return scene;
+}
+
 struct GoldenHashes {
   std::uint64_t paper = 0;     // with --paper
-  std::uint64_t lifelike = 0;  // the scene's own profiles, before R41 existed
+  std::uint64_t lifelike = 0;  // the scene's own profiles before R41 (perception_hz = tick rate)
 };
 
 // Recorded from the build before R41 (commit d78e145), scene by scene, over each scene's
@@ -84,7 +100,8 @@ TEST(PerceptionRateTest, ShippedScenesAreUnchangedWhenPerceivingEveryTick) {
     RunOptions paper;
     paper.paper = true;
     const std::uint64_t paper_hash = fnv1a(jsonLines(scene, paper));
-    const std::uint64_t lifelike_hash = fnv1a(jsonLines(scene, RunOptions()));
+    const std::uint64_t lifelike_hash =
+        fnv1a(jsonLines(withPerceptionHz(scene, scene.world.tick_hz), RunOptions()));
     const auto golden = kBeforeR41.find(name);
     if (golden == kBeforeR41.end()) {
       ADD_FAILURE() << "no golden hashes: {\"" << name << "\", {0x" << std::hex << paper_hash
@@ -94,6 +111,70 @@ TEST(PerceptionRateTest, ShippedScenesAreUnchangedWhenPerceivingEveryTick) {
     EXPECT_EQ(paper_hash, golden->second.paper) << std::hex << "0x" << paper_hash;
     EXPECT_EQ(lifelike_hash, golden->second.lifelike) << std::hex << "0x" << lifelike_hash;
   }
+}
+
+// Ticks from an object's first tick in the world to the tick the character became aware of
+// it (R19), or -1 if not within 2 s. The object moves across the character's periphery,
+// far from any collision, so that only the sweep lane can capture it (R16-R18).
+std::int64_t captureTicks(double perception_hz, int trial) {
+  World world(WorldDef{static_cast<std::uint64_t>(1000 + trial), 60.0});
+  CharacterDef def;
+  def.id = "watcher-" + std::to_string(trial);  // a phase of its own (R41)
+  def.profile.perception_hz = perception_hz;
+  def.profile.p_look_around = 0.0;  // looks ahead (R6), so the ball stays in the periphery
+  if (!world.apply(cmd::AddCharacter{def, {}, {}}).status.ok()) return -2;
+  // Deterministic spread of positions and start ticks across trials.
+  const double u = std::fmod(trial * 0.6180339887498949, 1.0);
+  const double v = std::fmod(trial * 0.7548776662466927, 1.0);
+  const std::int64_t start = trial % 60;
+  for (std::int64_t i = 0; i < start; ++i) world.step();
+  const double bearing = (u - 0.5) * 1.2;  // within about 34 deg of straight ahead
+  const double range_m = 6.0 + 18.0 * v;
+  ObjectState ball;
+  ball.id = "ball";
+  ball.position_m = {range_m * std::sin(bearing), 1.2, range_m * std::cos(bearing)};
+  ball.velocity_m_s = {std::cos(bearing), 0.0, -std::sin(bearing)};  // across the line of sight
+  ball.shape = Sphere{0.2};
+  ball.interest = 0.8;
+  if (!world.apply(cmd::Snapshot::upserting(ball)).status.ok()) return -2;
+  for (std::int64_t n = 0; n < 120; ++n) {
+    const StepResult& r = world.step();
+    for (const AwarenessChange& a : r.awareness) {
+      if (a.object == "ball" && a.aware) return n;
+    }
+  }
+  return -1;
+}
+
+// R41: perceiving at 20 Hz in 60 Hz ticks (one tick in three) adds at most 50 ms plus one
+// tick to peripheral capture. Each trial pairs the same world at both rates: no pair is
+// further apart than that, and the mean extra, plus four standard errors, is within it.
+// (A perception sweeps the phases of the ticks since the last, so it is at most k - 1 = 2
+// ticks later, and earlier when one of those phases was the object's before it came.)
+TEST(PerceptionRateTest, CaptureAt20HzComesAtMost50MsPlusOneTickLater) {
+  constexpr int kTrials = 400;
+  constexpr double kTickS = 1.0 / 60.0;
+  double sum = 0.0, sum2 = 0.0, sum_every = 0.0, sum_20 = 0.0;
+  int worst = 0;
+  for (int trial = 0; trial < kTrials; ++trial) {
+    const std::int64_t every_tick = captureTicks(0.0, trial);
+    const std::int64_t at_20 = captureTicks(20.0, trial);
+    ASSERT_GE(every_tick, 0) << "trial " << trial;
+    ASSERT_GE(at_20, 0) << "trial " << trial;
+    const double extra = static_cast<double>(at_20 - every_tick);
+    sum += extra;
+    sum2 += extra * extra;
+    sum_every += static_cast<double>(every_tick);
+    sum_20 += static_cast<double>(at_20);
+    worst = std::max(worst, static_cast<int>(at_20 - every_tick));
+  }
+  const double mean = sum / kTrials;
+  const double sd = std::sqrt(std::max(0.0, sum2 / kTrials - mean * mean));
+  const double standard_error = sd / std::sqrt(static_cast<double>(kTrials));
+  std::printf("capture: %.2f ticks every tick, %.2f at 20 Hz; extra %.2f +- %.2f ticks, worst %d\n",
+              sum_every / kTrials, sum_20 / kTrials, mean, standard_error, worst);
+  EXPECT_LE((mean + 4.0 * standard_error) * kTickS, 0.050 + kTickS);
+  EXPECT_LE(worst * kTickS, 0.050 + kTickS + 1e-9);
 }
 
 }  // namespace

@@ -183,8 +183,11 @@ TEST_F(NoteOnlyTest, UnattendedApproachingObjectBecomesImmediate) {
   }
   ASSERT_GE(noticed, 0);
   ASSERT_GE(imminent_tick, 0);
-  EXPECT_LT(noticed + 60 * 5, imminent_tick);    // noted long before it was imminent
-  EXPECT_EQ(firstStart("cart"), imminent_tick);  // and looked at the tick it became so
+  EXPECT_LT(noticed + 60 * 5, imminent_tick);  // noted long before it was imminent
+  // and looked at the first tick the character perceived once it was so: perceiving at
+  // 20 Hz in 60 Hz ticks, within three ticks (R41)
+  EXPECT_GE(firstStart("cart"), imminent_tick);
+  EXPECT_LT(firstStart("cart"), imminent_tick + 3);
   for (const auto& e : events_) EXPECT_EQ(e.request.find(":monitor:"), std::string::npos);
 }
 

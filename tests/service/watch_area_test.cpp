@@ -200,9 +200,10 @@ TEST_F(WatchAreaTest, ABudgetIsNeverExceededAndTheNearestComeFirst) {
         addCharacter("w", t, "c" + std::to_string(i), "", Vec3{2.0 * (i % 20), 0, 2.0 * (i / 20)})
             .ok());
   }
-  // Past the first sweeps, in which every character becomes aware of the others (R19,
-  // R27): those awareness changes alone would take the budget of several seconds.
-  step("w", t, 600, false);
+  // Past the first 20 s, in which every character becomes aware of the others (R19, R27;
+  // perceiving at 20 Hz, R41, 10 s no longer covers them): those awareness changes
+  // alone would take the budget of several seconds.
+  step("w", t, 1200, false);
   constexpr double kBudget = 30000;  // 500 bytes a tick at 60 Hz
   pb::WatchRequest request;
   request.set_encoding(pb::FRAME_ENCODING_COMPACT);

@@ -32,7 +32,10 @@ AttentionManager::AttentionManager(std::string id, const Profile& profile, const
       fixation_(world_seed, id_) {
   // The request ids a tick copies get their buffers now, not in some later tick: the
   // controllers' ids ("CONTROLLER:OBJECT:monitor:N") never fit in a string's own bytes.
-  look_.emplace().request_id.reserve(kIdBufferBytes);
+  Look& first = look_.emplace();
+  first.request_id.reserve(kIdBufferBytes);
+  first.target.object_id.reserve(kIdBufferBytes);  // and a first look at a character (R26)
+  first.target.character_id.reserve(kIdBufferBytes);
   look_.reset();
   lock_holder_.reserve(kIdBufferBytes);
   // R7's looks at objects and characters are rare for some; their first must not allocate.
@@ -557,9 +560,15 @@ void AttentionManager::step(const WorldView& view, const Emitter& emit, Frame& f
     endLook(Reason::kNone, emit);
   }
   checkMonitors(view, emit);
-  // R16-R18: may take the immediate channel for an imminent object; with blinks_occlude,
-  // shut lids see nothing (R20).
-  if (profile_.blinks_occlude == 0.0 || !lids_.shut(view.t, profile_)) perceive(view, emit);
+  // R16-R18: may take the immediate channel for an imminent object, on the ticks the
+  // character perceives (R41); with blinks_occlude, shut lids see nothing (R20). Otherwise
+  // only the threat lane is gathered, for the collision courses (R19).
+  if (perceivesThisTick(view) &&
+      (profile_.blinks_occlude == 0.0 || !lids_.shut(view.t, profile_))) {
+    perceive(view, emit);
+  } else {
+    refreshThreatLane(view);
+  }
   if (pending_immediate_) processImmediate(view, emit);
   // R10: a look lasts its length from arrival, then the next request is chosen this tick.
   if (look_ && look_->arrived &&

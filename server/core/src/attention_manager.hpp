@@ -209,6 +209,13 @@ class AttentionManager {
   /// R6-R8: what an undirected look aims at, written into `request`.
   void aimUndirected(const WorldView& view, Request& request);
   void perceive(const WorldView& view, const Emitter& emit);
+  /// R41: ticks between two perceptions (1: every tick), and whether this is one of them.
+  int perceptionPeriodTicks(const WorldView& view) const;
+  bool perceivesThisTick(const WorldView& view) const;
+  /// The threat lane alone into candidates_ (unsorted); whether characters are in it.
+  bool gatherThreatLane(const WorldView& view);
+  /// On a tick without perception: the threat lane, sorted, for the collision courses.
+  void refreshThreatLane(const WorldView& view);
   bool selects(const Controller& c, const ObjectState& object,
                const WorldView::PerceivedPoint& point) const;
   bool selects(const Controller& c,

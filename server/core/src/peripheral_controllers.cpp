@@ -131,26 +131,32 @@ void AttentionManager::submitPeripheralImmediate(const Imminent& imminent, const
   acceptImmediate(std::move(request), Source::kPeripheral, view, emit);
 }
 
-void AttentionManager::perceive(const WorldView& view, const Emitter& emit) {
-  candidates_.clear();
-  if (controllers_.empty()) return;
-  const Vec3 eye = GazeMotor::eyeCentre(body_);
-  const Vec3 vision = motor_.gazeDirection(body_);  // R16: the current centre of vision
-  const double body_speed = glm::length(body_.velocity_m_s);
-  const Periphery periphery(eye, vision, profile_.peripheral_half_angle_deg,
-                            profile_.perception_range_m);
-  for (auto& c : controllers_) {
-    c.corridor =
-        c.spec.kind == ControllerKind::kPath ? pathCorridor(body_, c.params) : std::nullopt;
-  }
+// R41 Perception rate: a character perceives on one tick in k, k the tick rate over
+// perception_hz (every tick at 0), on the ticks where (tick + phase) % k == 0, its phase a
+// fixed hash of its id so that each tick perceives about 1/k of the characters.
+int AttentionManager::perceptionPeriodTicks(const WorldView& view) const {
+  if (profile_.perception_hz <= 0.0) return 1;
+  return std::max(1, static_cast<int>(std::lround(1.0 / (view.dt * profile_.perception_hz))));
+}
 
-  // Threat lane, every tick: all that could be imminent or meet the body within the
-  // collision horizon, so an imminent object never waits for the sweep (R18).
+bool AttentionManager::perceivesThisTick(const WorldView& view) const {
+  const int k = perceptionPeriodTicks(view);
+  const auto phase = static_cast<std::int64_t>(fnv1a64(id_) % static_cast<std::uint64_t>(k));
+  return (view.tick + phase) % k == 0;
+}
+
+// Threat lane: all that could be imminent or meet the body within the collision horizon
+// (R18), objects and, with R27, the other characters (their stand-ins indexed apart). It is
+// gathered every tick, perceiving or not, for the collision courses (R19).
+bool AttentionManager::gatherThreatLane(const WorldView& view) {
+  candidates_.clear();
+  if (controllers_.empty()) return false;
+  const Vec3 eye = GazeMotor::eyeCentre(body_);
+  const double body_speed = glm::length(body_.velocity_m_s);
   double horizon_s = profile_.collision_horizon_s;
   for (const auto& c : controllers_) horizon_s = std::max(horizon_s, c.params.imminent_ttc_s);
   threat_radius_m_ = (view.maxObjectSpeed() + body_speed) * horizon_s + profile_.body_radius_m;
   view.query(DiskQuery{eye, threat_radius_m_, -1}, candidates_);
-  // R27: the other characters, in the same lanes (their stand-ins are indexed apart).
   const bool people = profile_.perceive_characters != 0.0 && view.hasPeople();
   if (people) {
     const double person_reach =
@@ -158,17 +164,40 @@ void AttentionManager::perceive(const WorldView& view, const Emitter& emit) {
     view.queryPeople(DiskQuery{eye, person_reach, -1}, candidates_);
     threat_radius_m_ = std::max(threat_radius_m_, person_reach);
   }
-  // Path lane, every tick: the corridor along the body's velocity (R17).
-  for (const auto& c : controllers_) {
+  return people;
+}
+
+void AttentionManager::refreshThreatLane(const WorldView& view) {
+  gatherThreatLane(view);
+  std::sort(candidates_.begin(), candidates_.end());
+  candidates_.erase(std::unique(candidates_.begin(), candidates_.end()), candidates_.end());
+}
+
+void AttentionManager::perceive(const WorldView& view, const Emitter& emit) {
+  const bool people = gatherThreatLane(view);
+  if (controllers_.empty()) return;
+  const Vec3 eye = GazeMotor::eyeCentre(body_);
+  const Vec3 vision = motor_.gazeDirection(body_);  // R16: the current centre of vision
+  const Periphery periphery(eye, vision, profile_.peripheral_half_angle_deg,
+                            profile_.perception_range_m);
+  // Path lane: the corridor along the body's velocity (R17).
+  for (auto& c : controllers_) {
+    c.corridor =
+        c.spec.kind == ControllerKind::kPath ? pathCorridor(body_, c.params) : std::nullopt;
     if (!c.corridor) continue;
     view.query(*c.corridor, candidates_);
     if (people) view.queryPeople(*c.corridor, candidates_);
   }
-  // Sweep lane: one phase of the whole periphery a tick, all of it every kSweepPhases ticks.
-  const DiskQuery sweep{eye, profile_.perception_range_m,
-                        static_cast<int>(view.tick % kSweepPhases)};
-  view.query(sweep, candidates_);
-  if (people) view.queryPeople(sweep, candidates_);
+  // Sweep lane: one phase of the whole periphery a tick, all of it every kSweepPhases ticks;
+  // perceiving on one tick in k (R41), the phases of the k ticks since it last perceived.
+  const int period = perceptionPeriodTicks(view);
+  for (int back = 0; back < std::min(period, kSweepPhases) && back <= view.tick; ++back) {
+    const int phase =
+        period >= kSweepPhases ? -1 : static_cast<int>((view.tick - back) % kSweepPhases);
+    const DiskQuery sweep{eye, profile_.perception_range_m, phase};
+    view.query(sweep, candidates_);
+    if (people) view.queryPeople(sweep, candidates_);
+  }
   std::sort(candidates_.begin(), candidates_.end());
   candidates_.erase(std::unique(candidates_.begin(), candidates_.end()), candidates_.end());
 

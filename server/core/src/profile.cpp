@@ -111,17 +111,20 @@ constexpr std::array kParameters = {
                   "1: eyes, head and shoulders shift as one movement, pursuit capped (R23, R25)"},
     ParameterInfo{"perceive_characters", &Profile::perceive_characters, 0, 1, true,
                   "1: other characters are perceived like objects (R27)"},
+    ParameterInfo{"perception_hz", &Profile::perception_hz, 0, 1000, false,
+                  "peripheral perception a second, staggered; 0: every tick (R41)"},
 };
 
 // A preset: the default profile with a few parameters changed.
 struct Preset {
   std::string_view name;
-  std::array<std::pair<double Profile::*, double>, 10> changes;
+  std::array<std::pair<double Profile::*, double>, 11> changes;
   std::size_t count;
 };
 
-// What the `paper` preset changes: the values that switch R20-R25 and R27 off.
-constexpr std::array<std::pair<double Profile::*, double>, 10> kPaperChanges = {{
+// What the `paper` preset changes: the values that switch R20-R25 and R27 off, and R41's
+// perception every tick.
+constexpr std::array<std::pair<double Profile::*, double>, 11> kPaperChanges = {{
     {&Profile::blink_rate_per_min, 0},
     {&Profile::p_gaze_evoked_blink, 0},
     {&Profile::lid_pitch_follow, 0},
@@ -132,6 +135,7 @@ constexpr std::array<std::pair<double Profile::*, double>, 10> kPaperChanges = {
     {&Profile::blinks_occlude, 0},
     {&Profile::coordinated_shifts, 0},
     {&Profile::perceive_characters, 0},
+    {&Profile::perception_hz, 0},
 }};
 
 constexpr std::array kPresets = {

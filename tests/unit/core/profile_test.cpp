@@ -18,9 +18,11 @@ TEST(ProfileTest, DefaultsMatchTheDesignTable) {
   EXPECT_EQ(p.preferred_pitch_deg, -10);
   EXPECT_EQ(p.head_speed_deg_s, 180);
   EXPECT_EQ(p.peripheral_monitor_interval_s, 3);
-  // The table, two extensions, R20-R25's thirteen and R28's tolerance (beyond-the-paper.md).
+  // The table, two extensions, R20-R25's thirteen, R28's tolerance and R41's rate
+  // (docs/model.md).
   EXPECT_EQ(p.coordinated_shifts, 1);
-  EXPECT_EQ(profileParameters().size(), 50u);
+  EXPECT_EQ(p.perception_hz, 20);  // R41 Perception rate
+  EXPECT_EQ(profileParameters().size(), 51u);
   EXPECT_EQ(p.blink_rate_per_min, 17);
   EXPECT_EQ(p.blink_duration_s, 0.2);
   EXPECT_EQ(p.gaze_evoked_blink_deg, 30);
@@ -70,6 +72,7 @@ TEST(ProfileTest, ThePaperPresetSwitchesTheLifelikeRulesOff) {
   EXPECT_EQ(paper->head_alignment, 1);
   EXPECT_EQ(paper->drop_passed_objects, 0);
   EXPECT_EQ(paper->coordinated_shifts, 0);
+  EXPECT_EQ(paper->perception_hz, 0);  // R41: the paper's characters perceive every tick
   EXPECT_EQ(paper->gaze_mean_s, Profile{}.gaze_mean_s);
   Profile around = *presetProfile("looks-around");
   ASSERT_TRUE(overlayPreset(around, "paper"));

@@ -95,6 +95,7 @@ struct Profile {
   double eye_contact_tolerance_m = 0.1;  ///< R28 fixation this near the other's eyes [0..2]
   double coordinated_shifts = 1;   ///< R23, R25 1: eyes, head, shoulders as one movement [0, 1]
   double perceive_characters = 1;  ///< R27 1: other characters are perceived like objects [0, 1]
+  double perception_hz = 20;       ///< R41 peripheral perception a second; 0: every tick [0..1000]
   /// R30: the profile's own look rules, tried before the one its traits make.
   std::vector<LookRule> look_rules;
   /// R32: the traits the profile was made with (their parameters are already set above).
