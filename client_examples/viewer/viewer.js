@@ -45,6 +45,8 @@ const SLIDERS = [
   ['eye_margin_deg', 0, 30, 1],
   ['pursuit_max_deg_s', 10, 400, 5],
   ['coordinated_shifts', 0, 1, 1],
+  // R41 Perception rate: peripheral perception a second (0: every tick, the paper's).
+  ['perception_hz', 0, 60, 1],
 ];
 
 const $ = (id) => document.getElementById(id);

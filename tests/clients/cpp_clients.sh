@@ -8,8 +8,10 @@ start_server --no-world
 address=127.0.0.1:$SERVER_PORT
 
 # columns_walk: both presets walk; a line a second naming each, and the looks-around walker
-# looks at columns while the looks-ahead one mostly keeps its default direction.
-out=$("$examples/columns_walk" --server "$address" --seconds 4)
+# looks at columns while the looks-ahead one mostly keeps its default direction. 8 s: the
+# looks-around walker may spend its first 4 s on random directions (R7, R8), as it does with
+# this world's seed since R41 changed which ticks draw from the walkers' random streams.
+out=$("$examples/columns_walk" --server "$address" --seconds 8)
 echo "$out"
 expect "a line a second" "$out" '^t=  3s'
 expect "both walkers on each line" "$out" '^t=  1s \| looks-ahead: .* \| looks-around: '

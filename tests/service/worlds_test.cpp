@@ -90,6 +90,16 @@ TEST_F(ServiceTest, CharactersAreValidated) {
   ASSERT_TRUE(stub_->UpdateProfile(with(t).get(), update, &updated).ok());
   EXPECT_EQ(updated.profile().gaze_mean_s(), 2.5);
   EXPECT_EQ(updated.profile().p_look_around(), 0.15);  // still looks-ahead otherwise
+  EXPECT_EQ(updated.profile().perception_hz(), 20);    // R41's default perception rate
+  // R41: the rate over the wire, checked against its range like every parameter.
+  update.mutable_profile()->Clear();
+  update.mutable_profile()->set_perception_hz(30);
+  ASSERT_TRUE(stub_->UpdateProfile(with(t).get(), update, &updated).ok());
+  EXPECT_EQ(updated.profile().perception_hz(), 30);
+  update.mutable_profile()->set_perception_hz(-1);
+  status = stub_->UpdateProfile(with(t).get(), update, &updated);
+  EXPECT_EQ(status.error_code(), StatusCode::INVALID_ARGUMENT);
+  EXPECT_NE(status.error_message().find("perception_hz"), std::string::npos);
 
   pb::RemoveCharacterRequest remove;
   remove.set_world_id("w");

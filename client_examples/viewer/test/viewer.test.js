@@ -133,6 +133,13 @@ test('a character turns its head to an object glanced at from the menu', { timeo
     const profile = await page.evaluate(() => window.gazecast.lastReply);
     assert.equal(profile.ok, true, JSON.stringify(profile));
     assert.equal(profile.result.profile.gaze_mean_s, 3.5);
+    // R41: the perception rate slider likewise.
+    await page.evaluate(() => { window.gazecast.lastReply = null; });
+    await page.locator('input[name="perception_hz"]').fill('10');
+    await page.waitForFunction(() => window.gazecast.lastReply?.kind === 'profile', null, { timeout: 5000 });
+    const rate = await page.evaluate(() => window.gazecast.lastReply);
+    assert.equal(rate.ok, true, JSON.stringify(rate));
+    assert.equal(rate.result.profile.perception_hz, 10);
     assert.deepEqual(errors, []);
   } finally {
     await browser.close();

@@ -90,6 +90,7 @@ TEST(ParseSceneTest, ShouldReadEveryFieldOfTheExample) {
   EXPECT_EQ(walker.profile.p_look_around, 0.9);
   EXPECT_EQ(walker.profile.preferred_pitch_deg, preset.preferred_pitch_deg);
   EXPECT_EQ(walker.profile.p_glance_far, preset.p_glance_far);
+  EXPECT_EQ(walker.profile.perception_hz, 20);  // R41's default
   EXPECT_EQ(walker.body.velocity_m_s, Vec3(0, 0, 1.2));
   EXPECT_EQ(walker.body.eye_height_m, 1.65);
   EXPECT_EQ(walker.body.ipd_m, 0.064);
@@ -347,6 +348,10 @@ TEST(ParseSceneTest, ShouldReportProfileErrorsAtTheParameter) {
   EXPECT_ERROR_STARTS(R"({"characters": [ {"id": "c", "position": [0, 0, 0],
                                           "profile": {"p_look_around": "high"}} ]})",
                       "x.json: /characters/0/profile/p_look_around: expected a number");
+  // R41: the perception rate is a profile key like the others.
+  EXPECT_ERROR_STARTS(R"({"characters": [ {"id": "c", "position": [0, 0, 0],
+                                          "profile": {"perception_hz": 1001}} ]})",
+                      "x.json: /characters/0/profile/perception_hz: ");
   // Relations between parameters hold for the whole set, whatever the order of the keys:
   // the maximum below the default minimum is fine together with a lower minimum...
   const Scene scene = parseOk(R"({"characters": [ {"id": "c", "position": [0, 0, 0],
