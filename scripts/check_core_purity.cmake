@@ -1,12 +1,12 @@
 # Fails when a file under server/core includes a header that is neither the standard
-# library, GLM, nor the core's own ("gazecast/..." or a local "name.hpp").
+# library, GLM, nor the core's own ("gazecast/...", or "room/name.hpp" under src/).
 file(GLOB_RECURSE _files "${CORE_DIR}/*.hpp" "${CORE_DIR}/*.cpp")
 set(_bad "")
 foreach(_f IN LISTS _files)
   file(STRINGS "${_f}" _includes REGEX "^[ \t]*#[ \t]*include")
   foreach(_inc IN LISTS _includes)
     string(REGEX REPLACE "^[ \t]*#[ \t]*include[ \t]*" "" _name "${_inc}")
-    if(_name MATCHES "^<glm/" OR _name MATCHES "^\"gazecast/" OR _name MATCHES "^\"[a-z_]+\\.hpp\"")
+    if(_name MATCHES "^<glm/" OR _name MATCHES "^\"gazecast/" OR _name MATCHES "^\"([a-z_]+/)?[a-z_]+\\.hpp\"")
       continue()
     endif()
     # Standard library headers have no directory and no extension: <vector>, <cmath>.

@@ -1,22 +1,25 @@
 # The attention core: GLM and the standard library only (checked by core_purity_check).
+# src/ has a folder per job: world (the facade and commands), attention (requests, channels,
+# arbitration), perception, motor (gaze, fixation, lids), social, actions, state (save,
+# restore, hash) and common (geometry, randomness, profiles, names, recycled buffers).
 add_library(gazecast_core
-  src/types.cpp
-  src/profile.cpp
-  src/geometry.cpp
-  src/gaze_motor.cpp
-  src/eyelids.cpp
-  src/fixation.cpp
-  src/attention_manager.cpp
-  src/attention_requests.cpp
-  src/conversation.cpp
-  src/action.cpp
-  src/controllers.cpp
-  src/peripheral_controllers.cpp
-  src/perception.cpp
-  src/spatial_index.cpp
-  src/world.cpp
-  src/world_commands.cpp
-  src/state_io.cpp)
+  src/actions/action.cpp
+  src/attention/attention_manager.cpp
+  src/attention/attention_requests.cpp
+  src/attention/controllers.cpp
+  src/common/geometry.cpp
+  src/common/profile.cpp
+  src/common/types.cpp
+  src/motor/eyelids.cpp
+  src/motor/fixation.cpp
+  src/motor/gaze_motor.cpp
+  src/perception/perception.cpp
+  src/perception/peripheral_controllers.cpp
+  src/perception/spatial_index.cpp
+  src/social/conversation.cpp
+  src/state/state_io.cpp
+  src/world/world.cpp
+  src/world/world_commands.cpp)
 add_library(gazecast::core ALIAS gazecast_core)
 target_include_directories(gazecast_core PUBLIC include PRIVATE src)
 target_link_libraries(gazecast_core PUBLIC glm::glm PRIVATE gazecast_options)

@@ -1,8 +1,8 @@
 #include "measures.hpp"
 
 #include "commands.hpp"
-#include "gaze_motor.hpp"
-#include "geometry.hpp"
+#include "common/geometry.hpp"
+#include "motor/gaze_motor.hpp"
 #include "runner.hpp"
 #include "scene.hpp"
 

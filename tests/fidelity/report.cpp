@@ -1,9 +1,9 @@
 // The fidelity report: every R20-R25 measure beside its human reference.
 
 #include "commands.hpp"
-#include "gaze_motor.hpp"
-#include "geometry.hpp"
+#include "common/geometry.hpp"
 #include "measures.hpp"
+#include "motor/gaze_motor.hpp"
 #include "runner.hpp"
 #include "scene.hpp"
 

@@ -4,8 +4,8 @@
 // ImportWorld of it; for the sequence fuzzer, random byte strings of a few lengths.
 //   seed_writer SCENES_DIR CORPUS_DIR
 
+#include "common/rng.hpp"
 #include "request_paths.hpp"
-#include "rng.hpp"
 #include "scene_calls.hpp"
 
 #include <filesystem>

@@ -1,7 +1,7 @@
 // The paper's Figures 5-7 on the shipped columns scenes, the motor limits over whole runs,
 // the R15 terminal-event contract over every shipped scene, and the determinism hash.
 
-#include "geometry.hpp"
+#include "common/geometry.hpp"
 #include "looks.hpp"
 #include "output.hpp"
 #include "runner.hpp"

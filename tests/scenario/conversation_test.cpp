@@ -2,7 +2,7 @@
 // and R15's one terminal event for every conversational request.
 
 #include "commands.hpp"
-#include "geometry.hpp"
+#include "common/geometry.hpp"
 #include "looks.hpp"
 #include "world_fixture.hpp"
 

@@ -2,7 +2,7 @@
 // passed; and the `paper` preset, which switches them off. Statistical checks use fixed
 // seeds; their tolerances are stated next to each.
 
-#include "geometry.hpp"
+#include "common/geometry.hpp"
 #include "measures.hpp"
 #include "runner.hpp"
 #include "scene.hpp"

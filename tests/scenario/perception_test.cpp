@@ -2,11 +2,11 @@
 // paper's catching example; and the whole world giving the same frames with the grid index
 // as with the brute-force reference.
 
-#include "perception.hpp"
-#include "geometry.hpp"
+#include "perception/perception.hpp"
+#include "common/geometry.hpp"
+#include "common/rng.hpp"
 #include "lockstep.hpp"
 #include "output.hpp"
-#include "rng.hpp"
 #include "runner.hpp"
 #include "scene.hpp"
 #include "world_fixture.hpp"

@@ -1,14 +1,14 @@
 // World::save and World::restore: a restored world computes the same future, bit for bit;
 // bytes that are not a saved world are refused with the reason.
 
+#include "common/rng.hpp"
 #include "lockstep.hpp"
 #include "output.hpp"
-#include "rng.hpp"
 #include "runner.hpp"
 #include "scene.hpp"
 #include "script_player.hpp"
 #include "shipped_scenes.hpp"
-#include "state_io.hpp"
+#include "state/state_io.hpp"
 #include "world_fixture.hpp"
 
 #include <gtest/gtest.h>

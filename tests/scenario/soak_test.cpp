@@ -4,8 +4,8 @@
 // nothing after it; and the heap flat once the world has warmed up.
 
 #include "commands.hpp"
-#include "geometry.hpp"
-#include "rng.hpp"
+#include "common/geometry.hpp"
+#include "common/rng.hpp"
 #include "world_fixture.hpp"
 
 #include <gtest/gtest.h>

@@ -1,7 +1,7 @@
 // Social gaze (beyond-the-paper.md R26-R32) over whole scenes.
 
 #include "commands.hpp"
-#include "gaze_motor.hpp"
+#include "motor/gaze_motor.hpp"
 #include "runner.hpp"
 #include "scene.hpp"
 #include "shipped_scenes.hpp"

@@ -2,8 +2,8 @@
 // from the sample size (binomial standard errors, chi-square and Kolmogorov-Smirnov
 // critical values at alpha = 0.001).
 
+#include "common/geometry.hpp"
 #include "gazecast/world.hpp"
-#include "geometry.hpp"
 #include "looks.hpp"
 #include "world_fixture.hpp"
 

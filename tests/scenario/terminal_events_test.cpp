@@ -3,7 +3,7 @@
 // with exactly one terminal event, nothing after it.
 
 #include "command_stream.hpp"
-#include "rng.hpp"
+#include "common/rng.hpp"
 
 #include <gtest/gtest.h>
 

@@ -1,7 +1,7 @@
 // Rule tests for the attention manager, through the public World API. Each test cites the
 // rule of attention-model.md it checks.
 
-#include "spatial_index.hpp"
+#include "perception/spatial_index.hpp"
 #include "world_fixture.hpp"
 
 #include <cmath>

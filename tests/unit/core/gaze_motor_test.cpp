@@ -2,7 +2,7 @@
 // points at the target, joints at fixed speeds). The lifelike motor (R22, R23, R25) is
 // tested in lifelike_motor_test.cpp.
 
-#include "gaze_motor.hpp"
+#include "motor/gaze_motor.hpp"
 #include "gazecast/profile.hpp"
 
 #include <gtest/gtest.h>

@@ -2,9 +2,9 @@
 // movement with ARRIVED on target, R25 pursuit at most pursuit_max_deg_s and no eye faster
 // than 700 deg/s. Default profile throughout; the paper's motor is gaze_motor_test.cpp's.
 
-#include "gaze_motor.hpp"
 #include "gazecast/profile.hpp"
 #include "measures.hpp"
+#include "motor/gaze_motor.hpp"
 
 #include <gtest/gtest.h>
 

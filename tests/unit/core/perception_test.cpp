@@ -1,6 +1,6 @@
 // R16, R18, R19: the periphery test, time to contact and the collision-course test.
 
-#include "perception.hpp"
+#include "perception/perception.hpp"
 
 #include <gtest/gtest.h>
 

@@ -1,7 +1,7 @@
 // The buffer recycling behind the steady tick's zero allocations (recycle.hpp): what a pool
 // keeps, and that resets keep strings' buffers.
 
-#include "recycle.hpp"
+#include "common/recycle.hpp"
 
 #include <gtest/gtest.h>
 

@@ -1,9 +1,9 @@
 // Property test: SerialMap answers like std::map under random inserts, erases (which shift
 // probe runs back) and clears, with serials clustered so that probe runs wrap and collide.
 
-#include "serial_map.hpp"
+#include "common/serial_map.hpp"
 
-#include "rng.hpp"
+#include "common/rng.hpp"
 
 #include <gtest/gtest.h>
 

@@ -1,10 +1,10 @@
 // Property test: the grid index answers every query exactly as the brute-force reference,
 // on random worlds (negative coordinates, large and small shapes, occluders).
 
-#include "spatial_index.hpp"
+#include "perception/spatial_index.hpp"
 #include "commands.hpp"
 
-#include "rng.hpp"
+#include "common/rng.hpp"
 
 #include <gtest/gtest.h>
 

@@ -10,6 +10,7 @@
 #include "gazecast/status.hpp"
 #include "gazecast/task_runner.hpp"
 #include "gazecast/types.hpp"
+#include "gazecast/world_def.hpp"
 
 #include <cstddef>
 #include <cstdint>
@@ -21,32 +22,6 @@
 #include <vector>
 
 namespace gazecast {
-
-/// How spatial queries find objects: a uniform grid (the default), or by testing every
-/// object (the reference implementation, for tests and benchmarks). Both give identical
-/// results.
-enum class SpatialIndexKind : std::uint8_t { kGrid, kBruteForce };
-
-inline constexpr double kMinTickHz = 1.0;
-inline constexpr double kMaxTickHz = 1000.0;
-
-/// Sizes a world refuses to grow past (StatusCode::kExhausted).
-struct WorldLimits {
-  std::size_t max_characters = std::numeric_limits<std::size_t>::max();
-  std::size_t max_objects = std::numeric_limits<std::size_t>::max();
-};
-
-struct WorldDef {
-  std::uint64_t seed = 1;  ///< world seed; each character's generator mixes it with its id
-  double tick_hz = 60.0;   ///< [Limit: kMinTickHz..kMaxTickHz]
-  SpatialIndexKind spatial_index = SpatialIndexKind::kGrid;
-  WorldLimits limits = {};
-};
-
-inline WorldDef defaultWorldDef() { return {}; }
-
-/// kInvalid naming tick_hz when it is out of its range; World's constructor needs an ok def.
-Status checkWorldDef(const WorldDef& def);
 
 /// FNV-1a (64 bit) of `bytes`: the checksum World::save writes, for envelopes around it.
 std::uint64_t checksum64(std::string_view bytes);
@@ -142,7 +117,7 @@ class World {
 
  private:
   friend class CommandApplier;
-  struct Impl;
+  using Impl = WorldImpl;
   template <typename A>
   friend void transferWorld(A& a, Impl& w);
   std::unique_ptr<Impl> impl_;

@@ -4,18 +4,19 @@
 // chosen request (R9-R11), drives the GazeMotor (R12-R14), reports R15 events and keeps the
 // awareness list with the default interest controller (R17, R19).
 
-#include "eyelids.hpp"
-#include "fixation.hpp"
-#include "gaze_motor.hpp"
+#include "common/recycle.hpp"
+#include "common/rng.hpp"
+#include "common/serial_map.hpp"
+#include "gazecast/command.hpp"
 #include "gazecast/controllers.hpp"
 #include "gazecast/profile.hpp"
 #include "gazecast/types.hpp"
-#include "gazecast/world.hpp"
-#include "recycle.hpp"
-#include "rng.hpp"
-#include "serial_map.hpp"
-#include "spatial_index.hpp"
-#include "world_view.hpp"
+#include "gazecast/world_def.hpp"
+#include "motor/eyelids.hpp"
+#include "motor/fixation.hpp"
+#include "motor/gaze_motor.hpp"
+#include "perception/spatial_index.hpp"
+#include "world/world_view.hpp"
 
 #include <limits>
 #include <optional>

@@ -2,7 +2,7 @@
 // removals of objects and characters, the ends that requesters and actions ask for (R29,
 // R33), and R15's cancellation of everything.
 
-#include "attention_manager.hpp"
+#include "attention/attention_manager.hpp"
 
 #include <algorithm>
 

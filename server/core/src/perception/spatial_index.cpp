@@ -1,6 +1,6 @@
-#include "spatial_index.hpp"
+#include "perception/spatial_index.hpp"
 
-#include "geometry.hpp"
+#include "common/geometry.hpp"
 
 #include <algorithm>
 #include <cmath>

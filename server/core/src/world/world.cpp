@@ -1,7 +1,7 @@
 #include "gazecast/world.hpp"
 
-#include "geometry.hpp"
-#include "world_impl.hpp"
+#include "common/geometry.hpp"
+#include "world/world_impl.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -50,7 +50,7 @@ World::World(WorldDef def) : impl_(std::make_unique<Impl>()) {
   impl_->view.character_index_ = &impl_->character_index;
 }
 
-void World::Impl::updateMutualGaze(StepResult& r) {
+void WorldImpl::updateMutualGaze(StepResult& r) {
   const std::size_t n = r.frames.size();
   for (Frame& f : r.frames) {
     if (f.has_focus && f.focus_kind == TargetKind::kCharacter) {
@@ -132,7 +132,7 @@ void World::Impl::updateMutualGaze(StepResult& r) {
   }
 }
 
-void World::Impl::endConversation(const std::string& id, const Emitter& emit) {
+void WorldImpl::endConversation(const std::string& id, const Emitter& emit) {
   Conversation* conversation = findConversation(id);
   for (const auto& member : conversation->members()) {
     if (AttentionManager* c = find(member))
@@ -141,7 +141,7 @@ void World::Impl::endConversation(const std::string& id, const Emitter& emit) {
   conversations.erase(conversations.begin() + (conversation - conversations.data()));
 }
 
-void World::Impl::leaveConversations(const std::string& character, const Emitter& emit) {
+void WorldImpl::leaveConversations(const std::string& character, const Emitter& emit) {
   for (std::size_t i = 0; i < conversations.size(); ++i) {
     Conversation& conversation = conversations[i];
     if (!conversation.hasMember(character)) continue;
@@ -151,7 +151,7 @@ void World::Impl::leaveConversations(const std::string& character, const Emitter
   }
 }
 
-void World::Impl::refreshPeople() {
+void WorldImpl::refreshPeople() {
   view.people_live_ =
       characters.size() >= 2 &&
       std::any_of(characters.begin(), characters.end(),
@@ -177,7 +177,7 @@ void World::Impl::refreshPeople() {
   refreshPoints(view.people_, view.people_serials_, view.people_points_);
 }
 
-void World::Impl::refreshStepOrder(std::int64_t tick) {
+void WorldImpl::refreshStepOrder(std::int64_t tick) {
   // Walkers cross a cell in seconds: sorting again every second keeps neighbours together.
   constexpr std::int64_t kResortTicks = 60;
   const std::size_t n = characters.size();
@@ -200,7 +200,7 @@ void World::Impl::refreshStepOrder(std::int64_t tick) {
   step_order_tick = tick;
 }
 
-void World::Impl::stepCharacters(StepResult& r, const Emitter& emit) {
+void WorldImpl::stepCharacters(StepResult& r, const Emitter& emit) {
   // A range of at least this many characters pays for its hand-over to another thread.
   constexpr std::size_t kMinRange = 32;
   const std::size_t n = characters.size();
@@ -363,7 +363,7 @@ const WorldDef& World::def() const { return impl_->def; }
 std::int64_t World::nextTick() const { return impl_->next_tick; }
 double World::tickSeconds() const { return impl_->tickSeconds(); }
 
-void World::Impl::upsertObject(const ObjectState& object) {
+void WorldImpl::upsertObject(const ObjectState& object) {
   if (const auto it = view.index_.find(object.id); it != view.index_.end()) {
     view.objects_[it->second] = object;
   } else {
@@ -374,7 +374,7 @@ void World::Impl::upsertObject(const ObjectState& object) {
   spatial_dirty = true;
 }
 
-bool World::Impl::removeObject(const std::string& id) {
+bool WorldImpl::removeObject(const std::string& id) {
   const auto it = view.index_.find(id);
   if (it == view.index_.end()) return false;
   const std::uint32_t serial = view.serials_[it->second];

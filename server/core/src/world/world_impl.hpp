@@ -2,10 +2,10 @@
 // World's state, shared by world.cpp (stepping, reading, hashing) and world_commands.cpp
 // (checking and applying commands).
 
-#include "action.hpp"
-#include "attention_manager.hpp"
-#include "conversation.hpp"
-#include "world_view.hpp"
+#include "actions/action.hpp"
+#include "attention/attention_manager.hpp"
+#include "social/conversation.hpp"
+#include "world/world_view.hpp"
 
 #include "gazecast/world.hpp"
 
@@ -19,7 +19,7 @@
 
 namespace gazecast {
 
-struct World::Impl {
+struct WorldImpl {
   WorldDef def;
   std::int64_t next_tick = 0;
   WorldView view;

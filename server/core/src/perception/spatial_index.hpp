@@ -7,7 +7,7 @@
 // bit for bit, with either.
 
 #include "gazecast/types.hpp"
-#include "gazecast/world.hpp"
+#include "gazecast/world_def.hpp"
 
 #include <algorithm>
 #include <cstdint>

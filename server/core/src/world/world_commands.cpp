@@ -1,7 +1,7 @@
 // World::apply: every command is checked whole (ids, numbers, ranges, references, limits)
 // before anything changes, so a refused command leaves the world as it was.
 
-#include "world_impl.hpp"
+#include "world/world_impl.hpp"
 
 #include <algorithm>
 #include <cctype>
@@ -153,7 +153,7 @@ Status checkControllers(const std::vector<ControllerSpec>& list, const std::stri
 // One handler per command; each checks everything first, then changes the world.
 class CommandApplier {
  public:
-  explicit CommandApplier(World::Impl& w) : w_(w) {}
+  explicit CommandApplier(WorldImpl& w) : w_(w) {}
 
   CommandResult operator()(const cmd::AddCharacter& c) {
     const CharacterDef& def = c.def;
@@ -501,7 +501,7 @@ class CommandApplier {
     return {Status{}, w_.next_tick, std::move(value)};
   }
 
-  World::Impl& w_;
+  WorldImpl& w_;
 };
 
 CommandResult World::apply(const Command& command) {

@@ -1,12 +1,12 @@
 // World::save, World::restore and World::stateHash, and the transfer of each part's state:
 // one description of the state serves all three, so what is hashed is what is saved.
 
-#include "state_io.hpp"
+#include "state/state_io.hpp"
 
-#include "attention_manager.hpp"
-#include "gaze_motor.hpp"
-#include "rng.hpp"
-#include "world_impl.hpp"
+#include "attention/attention_manager.hpp"
+#include "common/rng.hpp"
+#include "motor/gaze_motor.hpp"
+#include "world/world_impl.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -276,7 +276,7 @@ void ActionRun::transfer(A& a) {
 
 // The payload: the definition, the clock, the objects, the characters, pending output.
 template <typename A>
-void transferWorld(A& a, World::Impl& w) {
+void transferWorld(A& a, WorldImpl& w) {
   transferDef(a, w.def);
   fields(a, w.next_tick, w.view.objects_, w.view.serials_, w.view.next_serial_,
          w.next_person_serial);
@@ -368,7 +368,7 @@ std::variant<World, Status> World::restore(std::string_view bytes) {
   StateReader all(payload);
   transferWorld(all, *world.impl_);
   if (!all.ok() || !all.atEnd()) return Status::invalid("saved world is corrupt");
-  World::Impl& w = *world.impl_;
+  WorldImpl& w = *world.impl_;
   // What a well-formed world cannot hold is refused, however it got into the bytes.
   if (w.next_tick < 0 || w.next_tick > kMaxRestoredTick)
     return Status::invalid("saved world is corrupt: its clock is out of range");

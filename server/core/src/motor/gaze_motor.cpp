@@ -1,4 +1,4 @@
-#include "gaze_motor.hpp"
+#include "motor/gaze_motor.hpp"
 
 #include <algorithm>
 #include <cmath>

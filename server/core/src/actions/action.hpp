@@ -3,8 +3,8 @@
 // the client advances it), each submitting its tagged requests on the bound targets, and
 // it ends once, with ACTION_ENDED or ACTION_CANCELLED.
 
-#include "attention_manager.hpp"
-#include "world_view.hpp"
+#include "attention/attention_manager.hpp"
+#include "world/world_view.hpp"
 
 #include "gazecast/action.hpp"
 

@@ -2,8 +2,8 @@
 // character can see (R16), capture what matters by time to contact (R18), keep the awareness
 // list (R19), and report aware objects on a collision course.
 
-#include "attention_manager.hpp"
-#include "perception.hpp"
+#include "attention/attention_manager.hpp"
+#include "perception/perception.hpp"
 
 #include <algorithm>
 #include <charconv>

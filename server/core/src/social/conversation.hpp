@@ -7,9 +7,9 @@
 // The policy is a pair of alternating phases per member (at a partner, away), each an
 // immediate request of the requester "conversation:ID" whose look lasts the phase.
 
-#include "attention_manager.hpp"
-#include "rng.hpp"
-#include "world_view.hpp"
+#include "attention/attention_manager.hpp"
+#include "common/rng.hpp"
+#include "world/world_view.hpp"
 
 #include <cstdint>
 #include <string>

@@ -1,4 +1,4 @@
-#include "eyelids.hpp"
+#include "motor/eyelids.hpp"
 
 #include <algorithm>
 #include <cmath>

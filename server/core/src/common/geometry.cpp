@@ -1,4 +1,4 @@
-#include "geometry.hpp"
+#include "common/geometry.hpp"
 
 #include <algorithm>
 #include <variant>

@@ -1,6 +1,6 @@
-#include "fixation.hpp"
+#include "motor/fixation.hpp"
 
-#include "gaze_motor.hpp"  // mainSequenceS, saccadeProgress
+#include "motor/gaze_motor.hpp"  // mainSequenceS, saccadeProgress
 
 #include <algorithm>
 #include <cmath>

@@ -1,6 +1,6 @@
-#include "action.hpp"
+#include "actions/action.hpp"
 
-#include "world_impl.hpp"
+#include "world/world_impl.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -231,14 +231,14 @@ std::optional<std::string> ActionRun::restoredError(std::int64_t next_tick) cons
   return std::nullopt;
 }
 
-void World::Impl::startAction(const std::string& character, const ActionTemplate& action,
-                              const std::string& requester, std::vector<Target> bound,
-                              const Emitter& emit) {
+void WorldImpl::startAction(const std::string& character, const ActionTemplate& action,
+                            const std::string& requester, std::vector<Target> bound,
+                            const Emitter& emit) {
   actions.emplace_back(character, action, requester, std::move(bound), emit.tick);
   actions.back().announce(emit);
 }
 
-void World::Impl::stepActions(const Emitter& emit) {
+void WorldImpl::stepActions(const Emitter& emit) {
   for (std::size_t i = 0; i < actions.size();) {
     AttentionManager* character = find(actions[i].character());
     if (character != nullptr && actions[i].step(*character, view, emit, def.tick_hz)) {
@@ -249,7 +249,7 @@ void World::Impl::stepActions(const Emitter& emit) {
   }
 }
 
-void World::Impl::startReactions(const Emitter& emit) {
+void WorldImpl::startReactions(const Emitter& emit) {
   for (AttentionManager& character : characters) {
     for (const AttentionManager::Reaction& reaction : character.reactions()) {
       const auto it = action_templates.find(reaction.action);
@@ -264,8 +264,7 @@ void World::Impl::startReactions(const Emitter& emit) {
   }
 }
 
-void World::Impl::cancelActionsOf(const std::string& character, Reason reason,
-                                  const Emitter& emit) {
+void WorldImpl::cancelActionsOf(const std::string& character, Reason reason, const Emitter& emit) {
   for (std::size_t i = 0; i < actions.size();) {
     if (actions[i].character() == character) {
       actions[i].cancel(nullptr, reason, false, emit);

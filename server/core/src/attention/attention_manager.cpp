@@ -1,4 +1,4 @@
-#include "attention_manager.hpp"
+#include "attention/attention_manager.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -7,9 +7,9 @@
 // target) and R25 (pursuit at most pursuit_max_deg_s, no eye faster than 700 deg/s). With
 // the paper preset (head_alignment 1, coordinated_shifts 0) every angle is the paper's.
 
+#include "common/geometry.hpp"
 #include "gazecast/profile.hpp"
 #include "gazecast/types.hpp"
-#include "geometry.hpp"
 
 #include <cmath>
 #include <limits>

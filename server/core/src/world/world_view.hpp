@@ -2,10 +2,10 @@
 // What a character's attention manager may see of its world during a tick: the objects,
 // occlusion tests and the clock of the tick being computed. Owned by World.
 
+#include "common/recycle.hpp"
 #include "gazecast/types.hpp"
-#include "gazecast/world.hpp"
-#include "recycle.hpp"
-#include "spatial_index.hpp"
+#include "gazecast/world_def.hpp"
+#include "perception/spatial_index.hpp"
 
 #include <memory>
 #include <optional>
@@ -143,8 +143,9 @@ class WorldView {
 
  private:
   friend class World;
+  friend struct WorldImpl;
   template <typename A>
-  friend void transferWorld(A& a, World::Impl& w);
+  friend void transferWorld(A& a, WorldImpl& w);
   std::vector<ObjectState> objects_;
   std::vector<std::uint32_t> serials_;  // parallel to objects_
   std::uint32_t next_serial_ = 0;
@@ -171,7 +172,7 @@ class WorldView {
   // the objects move only after it ends, once poses_live_ is false again.
   bool poses_live_ = false;
   std::vector<Pose> poses_;
-  // The world's characters and their index (World::Impl's, which outlives this view).
+  // The world's characters and their index (WorldImpl's, which outlives this view).
   const std::vector<AttentionManager>* characters_ = nullptr;
   const std::unordered_map<std::string, std::size_t>* character_index_ = nullptr;
 };

@@ -6,8 +6,8 @@
 // the focus, the look's length, the events, the lock and every decision (which reads the
 // motor's eyes) are the same with them or without.
 
+#include "common/rng.hpp"
 #include "gazecast/profile.hpp"
-#include "rng.hpp"
 
 #include <string_view>
 

@@ -4,8 +4,8 @@
 // shifts, and lids that follow the eyes' pitch. Its own random stream, so R1-R19's
 // decisions never depend on it; it never changes the focus.
 
+#include "common/rng.hpp"
 #include "gazecast/profile.hpp"
-#include "rng.hpp"
 
 #include <string_view>
 

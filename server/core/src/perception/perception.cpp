@@ -1,7 +1,7 @@
-#include "perception.hpp"
+#include "perception/perception.hpp"
 
-#include "geometry.hpp"
-#include "spatial_index.hpp"
+#include "common/geometry.hpp"
+#include "perception/spatial_index.hpp"
 
 #include <algorithm>
 #include <cmath>

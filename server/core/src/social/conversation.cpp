@@ -1,7 +1,7 @@
-#include "conversation.hpp"
+#include "social/conversation.hpp"
 
-#include "gaze_motor.hpp"
-#include "geometry.hpp"
+#include "common/geometry.hpp"
+#include "motor/gaze_motor.hpp"
 
 #include <algorithm>
 #include <limits>
