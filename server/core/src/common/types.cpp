@@ -1,4 +1,5 @@
 #include "gazecast/types.hpp"
+#include "gazecast/status.hpp"
 
 #include <algorithm>
 #include <cctype>
@@ -140,6 +141,22 @@ std::string_view toString(Reason r) {
       return "WORLD_DELETED";
   }
   return "?";
+}
+
+std::string_view toString(StatusCode code) {
+  switch (code) {
+    case StatusCode::kOk:
+      return "OK";
+    case StatusCode::kInvalid:
+      return "INVALID";
+    case StatusCode::kNotFound:
+      return "NOT_FOUND";
+    case StatusCode::kAlreadyExists:
+      return "ALREADY_EXISTS";
+    case StatusCode::kExhausted:
+      return "EXHAUSTED";
+  }
+  return "UNKNOWN";
 }
 
 }  // namespace gazecast

@@ -16,22 +16,6 @@ bool WorldView::occluded(const Vec3& from, const Vec3& to, const ObjectState* ta
   return index_occluders_->segmentBlocked(from, to, target);
 }
 
-std::string_view toString(StatusCode code) {
-  switch (code) {
-    case StatusCode::kOk:
-      return "OK";
-    case StatusCode::kInvalid:
-      return "INVALID";
-    case StatusCode::kNotFound:
-      return "NOT_FOUND";
-    case StatusCode::kAlreadyExists:
-      return "ALREADY_EXISTS";
-    case StatusCode::kExhausted:
-      return "EXHAUSTED";
-  }
-  return "UNKNOWN";
-}
-
 Status checkWorldDef(const WorldDef& def) {
   if (!(std::isfinite(def.tick_hz) && def.tick_hz >= kMinTickHz && def.tick_hz <= kMaxTickHz)) {
     return Status::invalid("tick_hz must be in [1, 1000]");
