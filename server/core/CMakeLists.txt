@@ -7,19 +7,25 @@ add_library(gazecast_core
   src/attention/attention_manager.cpp
   src/attention/attention_requests.cpp
   src/attention/controllers.cpp
+  src/attention/tick.cpp
+  src/attention/undirected.cpp
   src/common/geometry.cpp
   src/common/profile.cpp
   src/common/types.cpp
   src/motor/eyelids.cpp
   src/motor/fixation.cpp
   src/motor/gaze_motor.cpp
+  src/perception/awareness.cpp
   src/perception/perception.cpp
   src/perception/peripheral_controllers.cpp
   src/perception/spatial_index.cpp
   src/social/conversation.cpp
+  src/social/mutual_gaze.cpp
   src/state/state_io.cpp
+  src/world/command_checks.cpp
   src/world/world.cpp
-  src/world/world_commands.cpp)
+  src/world/world_commands.cpp
+  src/world/world_view.cpp)
 add_library(gazecast::core ALIAS gazecast_core)
 target_include_directories(gazecast_core PUBLIC include PRIVATE src)
 target_link_libraries(gazecast_core PUBLIC glm::glm PRIVATE gazecast_options)

@@ -128,6 +128,16 @@ class AttentionManager {
   void dropRestoredIds() { restored_aware_ids_ = {}; }
 
  private:
+  static constexpr double kNoMinimumDistance = -std::numeric_limits<double>::infinity();
+  // Undirected looks at objects refuse, like a default request, what is not in front.
+  static constexpr double kUndirectedMinDistanceM = 0.3;
+  // R24 Passed objects: walkers do not look back over the shoulder: an undirected look
+  // turns head and shoulders at most this far from the body's heading (the eyes may go
+  // further).
+  static constexpr double kUndirectedMaxHeadYawDeg = 90.0;
+  // R26 Characters as targets: the parts of another character, from its eyes' midpoint.
+  static constexpr double kEyesAheadOfHeadCentreM = 0.09;
+  static constexpr double kChestBelowEyesM = 0.35;
   struct Look {
     Source source = Source::kUndirected;
     bool from_request = false;  // immediate or monitor: its requester hears of it

@@ -15,8 +15,6 @@
 namespace gazecast {
 namespace {
 
-constexpr double kNoMinimumDistance = -std::numeric_limits<double>::infinity();
-
 double tagValue(const ObjectState& object, const std::string& tag) {
   for (const auto& [name, value] : object.tags) {
     if (name == tag) return value;

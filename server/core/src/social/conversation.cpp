@@ -1,5 +1,7 @@
 #include "social/conversation.hpp"
 
+#include "world/world_impl.hpp"
+
 #include "common/geometry.hpp"
 #include "motor/gaze_motor.hpp"
 
@@ -117,6 +119,26 @@ void Conversation::step(std::vector<AttentionManager>& characters,
     if (!m.due && view.t < m.phase_end_t) continue;
     const auto it = index.find(m.id);
     if (it != index.end()) beginPhase(m, characters[it->second], index, characters, view, emit);
+  }
+}
+
+// R29 Conversation gaze: the world's side, ending a conversation and leaving one.
+void WorldImpl::endConversation(const std::string& id, const Emitter& emit) {
+  Conversation* conversation = findConversation(id);
+  for (const auto& member : conversation->members()) {
+    if (AttentionManager* c = find(member))
+      c->endRequestsOf(conversation->requester(), Reason::kConversationEnded, emit);
+  }
+  conversations.erase(conversations.begin() + (conversation - conversations.data()));
+}
+
+void WorldImpl::leaveConversations(const std::string& character, const Emitter& emit) {
+  for (std::size_t i = 0; i < conversations.size(); ++i) {
+    Conversation& conversation = conversations[i];
+    if (!conversation.hasMember(character)) continue;
+    conversation.removeMember(character);
+    if (conversation.members().size() < 2) endConversation(conversation.id(), emit);
+    return;  // one conversation at a time
   }
 }
 

@@ -12,10 +12,6 @@
 
 namespace gazecast {
 
-bool WorldView::occluded(const Vec3& from, const Vec3& to, const ObjectState* target) const {
-  return index_occluders_->segmentBlocked(from, to, target);
-}
-
 Status checkWorldDef(const WorldDef& def) {
   if (!(std::isfinite(def.tick_hz) && def.tick_hz >= kMinTickHz && def.tick_hz <= kMaxTickHz)) {
     return Status::invalid("tick_hz must be in [1, 1000]");
@@ -32,107 +28,6 @@ World::World(WorldDef def) : impl_(std::make_unique<Impl>()) {
   impl_->view.index_people_ = makeSpatialIndex(def.spatial_index);
   impl_->view.characters_ = &impl_->characters;
   impl_->view.character_index_ = &impl_->character_index;
-}
-
-void WorldImpl::updateMutualGaze(StepResult& r) {
-  const std::size_t n = r.frames.size();
-  for (Frame& f : r.frames) {
-    if (f.has_focus && f.focus_kind == TargetKind::kCharacter) {
-      f.looking_at = f.focus_character;
-    } else {
-      f.looking_at.clear();
-    }
-    f.eye_contact.clear();
-    looked_at_slots.reclaim(f.looked_at_by);
-  }
-  // A character looks at one other at most: n slots serve every tick.
-  looked_at_slots.trim(n);
-  if (looked_at_slots.size() < n) {  // characters came: slots that fit the longest id
-    std::size_t longest = 0;
-    for (const auto& c : characters) longest = std::max(longest, c.id().size());
-    looked_at_slots.fill(n, [longest] {
-      std::string s;
-      s.reserve(longest);
-      return s;
-    });
-  }
-  contacts_now.clear();
-  for (std::size_t i = 0; i < n; ++i) {
-    Frame& f = r.frames[i];
-    if (f.looking_at.empty()) continue;
-    const auto it = character_index.find(f.looking_at);
-    if (it == character_index.end()) continue;
-    const std::size_t j = it->second;
-    Frame& other = r.frames[j];
-    looked_at_slots.append(other.looked_at_by) = f.character;  // in character order
-    // Both fixate within their tolerance of the other's eyes: once per pair, from the first.
-    if (other.looking_at != f.character || j < i) continue;
-    const auto fixates = [&](std::size_t from, std::size_t to) {
-      return glm::length(r.frames[from].fixation - GazeMotor::eyeCentre(characters[to].body())) <=
-             characters[from].profile().eye_contact_tolerance_m;
-    };
-    if (fixates(i, j) && fixates(j, i)) {
-      f.eye_contact = other.character;
-      other.eye_contact = f.character;
-      contacts_now.emplace_back(f.character < other.character ? std::pair(i, j) : std::pair(j, i));
-    }
-  }
-  // R28: the pairs of now against those of the last tick, both sorted by their ids.
-  using Pair = std::pair<std::size_t, std::size_t>;
-  const auto ids = [&](const Pair& p) {
-    return std::tie(characters[p.first].id(), characters[p.second].id());
-  };
-  std::sort(contacts_now.begin(), contacts_now.end(),
-            [&](const Pair& p, const Pair& q) { return ids(p) < ids(q); });
-  const auto emit_contact = [&](const std::string& a, const std::string& b, bool started) {
-    ContactChange& c = contact_slots.append(r.contacts);
-    c.tick = r.tick;
-    c.t = r.t;
-    c.a = a;
-    c.b = b;
-    c.started = started;
-  };
-  const auto compare = [&](const std::pair<std::string, std::string>& held, const Pair& p) {
-    return std::tie(held.first, held.second) <=> ids(p);
-  };
-  // Those that ended (held, not now), then those that began (now, not held): merge walks.
-  std::size_t k = 0;
-  for (const auto& held : contacts) {
-    while (k < contacts_now.size() && compare(held, contacts_now[k]) > 0) ++k;
-    if (k == contacts_now.size() || compare(held, contacts_now[k]) != 0)
-      emit_contact(held.first, held.second, false);
-  }
-  k = 0;
-  for (const Pair& p : contacts_now) {
-    while (k < contacts.size() && compare(contacts[k], p) < 0) ++k;
-    if (k == contacts.size() || compare(contacts[k], p) != 0)
-      emit_contact(characters[p.first].id(), characters[p.second].id(), true);
-  }
-  if (r.contacts.empty()) return;  // the same pairs as before
-  contacts.resize(contacts_now.size());
-  for (std::size_t c = 0; c < contacts_now.size(); ++c) {
-    contacts[c].first = characters[contacts_now[c].first].id();
-    contacts[c].second = characters[contacts_now[c].second].id();
-  }
-}
-
-void WorldImpl::endConversation(const std::string& id, const Emitter& emit) {
-  Conversation* conversation = findConversation(id);
-  for (const auto& member : conversation->members()) {
-    if (AttentionManager* c = find(member))
-      c->endRequestsOf(conversation->requester(), Reason::kConversationEnded, emit);
-  }
-  conversations.erase(conversations.begin() + (conversation - conversations.data()));
-}
-
-void WorldImpl::leaveConversations(const std::string& character, const Emitter& emit) {
-  for (std::size_t i = 0; i < conversations.size(); ++i) {
-    Conversation& conversation = conversations[i];
-    if (!conversation.hasMember(character)) continue;
-    conversation.removeMember(character);
-    if (conversation.members().size() < 2) endConversation(conversation.id(), emit);
-    return;  // one conversation at a time
-  }
 }
 
 void WorldImpl::refreshPeople() {
@@ -256,89 +151,6 @@ void WorldImpl::stepCharacters(StepResult& r, const Emitter& emit) {
 
 void World::setTaskRunner(std::shared_ptr<TaskRunner> runner) { impl_->runner = std::move(runner); }
 
-const ObjectState* WorldView::findPerson(const std::string& id) const {
-  if (!people_live_) return nullptr;
-  const auto it = character_index_->find(id);
-  return it == character_index_->end() ? nullptr : &people_[it->second];
-}
-
-const std::vector<std::pair<std::string, double>>* WorldView::findCharacterTags(
-    const std::string& id) const {
-  const auto it = character_index_->find(id);
-  return it == character_index_->end() ? nullptr : &(*characters_)[it->second].tags();
-}
-
-const BodyPose* WorldView::findCharacterBody(const std::string& id) const {
-  const auto it = character_index_->find(id);
-  return it == character_index_->end() ? nullptr : &(*characters_)[it->second].body();
-}
-
-std::size_t WorldView::objectIndexOf(std::uint32_t serial) const {
-  const auto it = std::lower_bound(serials_.begin(), serials_.end(), serial);
-  return it != serials_.end() && *it == serial ? static_cast<std::size_t>(it - serials_.begin())
-                                               : TargetHint::kNone;
-}
-
-std::size_t WorldView::characterIndexOf(std::uint32_t person_serial) const {
-  const std::vector<AttentionManager>& characters = *characters_;
-  const auto it = std::lower_bound(
-      characters.begin(), characters.end(), person_serial,
-      [](const AttentionManager& c, std::uint32_t serial) { return c.personSerial() < serial; });
-  return it != characters.end() && it->personSerial() == person_serial
-             ? static_cast<std::size_t>(it - characters.begin())
-             : TargetHint::kNone;
-}
-
-const std::string* WorldView::idOf(std::uint32_t serial) const {
-  if ((serial & kPersonBit) != 0) {
-    const std::size_t i = characterIndexOf(serial);
-    return i == TargetHint::kNone ? nullptr : &(*characters_)[i].id();
-  }
-  const std::size_t i = objectIndexOf(serial);
-  return i == TargetHint::kNone ? nullptr : &objects_[i].id;
-}
-
-const ObjectState* WorldView::findPerceived(std::uint32_t serial) const {
-  if ((serial & kPersonBit) != 0) {
-    if (!people_live_) return nullptr;
-    const std::size_t i = characterIndexOf(serial);
-    return i == TargetHint::kNone ? nullptr : &people_[i];
-  }
-  const std::size_t i = objectIndexOf(serial);
-  return i == TargetHint::kNone ? nullptr : &objects_[i];
-}
-
-std::size_t WorldView::characterIndex(const std::string& id, TargetHint& hint) const {
-  const std::vector<AttentionManager>& characters = *characters_;
-  const auto serialAt = [&](std::size_t i) {
-    return poses_live_ ? poses_[i].serial : characters[i].personSerial();
-  };
-  if (hint.index < characters.size() && serialAt(hint.index) == hint.serial) return hint.index;
-  const auto it = character_index_->find(id);
-  if (it == character_index_->end()) return TargetHint::kNone;
-  hint = {static_cast<std::uint32_t>(it->second), serialAt(it->second)};
-  return it->second;
-}
-
-namespace {
-WorldView::Pose poseOf(const AttentionManager& character) {
-  const BodyPose& body = character.body();
-  return {character.personSerial(), body.eye_height_m, body.position_m, body.heading_deg};
-}
-}  // namespace
-
-std::optional<WorldView::Pose> WorldView::findCharacterPose(const std::string& id,
-                                                            TargetHint& hint) const {
-  const std::size_t index = characterIndex(id, hint);
-  if (index == TargetHint::kNone) return std::nullopt;
-  return poses_live_ ? poses_[index] : poseOf((*characters_)[index]);
-}
-
-const ObjectState* WorldView::findPerson(const std::string& id, TargetHint& hint) const {
-  if (!people_live_) return nullptr;
-  const std::size_t index = characterIndex(id, hint);
-  return index == TargetHint::kNone ? nullptr : &people_[index];
-}
 World::~World() = default;
 World::World(World&&) noexcept = default;
 World& World::operator=(World&&) noexcept = default;

@@ -177,6 +177,9 @@ class WorldView {
   const std::unordered_map<std::string, std::size_t>* character_index_ = nullptr;
 };
 
+/// R26: what a look at the character reads of its body, between ticks (world_view.cpp).
+WorldView::Pose poseOf(const AttentionManager& character);
+
 /// Collects a tick's events and awareness changes, stamped with the tick and time. With
 /// slot pools (during a step), each is written into a slot of an earlier tick's, whose
 /// strings keep their buffers: a steady tick's events need no allocation.

@@ -1,0 +1,64 @@
+// R6 Undirected attention, R7 Looking around, R8 Random direction: where the eyes go when
+// nothing asks for them.
+
+#include "attention/attention_manager.hpp"
+
+#include "common/geometry.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace gazecast {
+
+// R6-R8: undirected attention, when nothing else asks for the eyes.
+void AttentionManager::undirected(const WorldView& view, const Emitter& emit) {
+  Request& request = undirected_request_;
+  resetKeepingBuffers(request);
+  request.glance = Glance::kDontCare;
+  aimUndirected(view, request);
+  startLook(Source::kUndirected, request, false, view, emit);
+}
+
+// Target::local(direction), written into `target` (its strings' buffers kept).
+void aimLocal(const Vec3& direction, Target& target) {
+  resetKeepingBuffers(target);
+  target.kind = TargetKind::kLocal;
+  target.point = direction;
+}
+
+void AttentionManager::aimUndirected(const WorldView& view, Request& request) {
+  request.min_distance_m = kNoMinimumDistance;
+  if (!rng_.bernoulli(profile_.p_look_around)) {
+    // R6: the default direction, forward and pitched by the preferred angle, no variation.
+    aimLocal(geom::directionOf(0.0, profile_.preferred_pitch_deg), request.target);
+    return;
+  }
+  if (!rng_.bernoulli(profile_.p_random_location) && !awareness_.empty()) {
+    // R7: a uniform pick from the awareness list, accepted with probability = interest;
+    // R27: the list holds characters too, looked at in the eyes.
+    const int tries = static_cast<int>(profile_.max_object_tries);
+    for (int attempt = 0; attempt < tries; ++attempt) {
+      const AwareEntry& pick = awareness_[rng_.index(awareness_.size())];
+      const ObjectState* object = view.findPerceived(pick.serial);
+      if (object == nullptr || !rng_.bernoulli(object->interest)) continue;
+      aimAt(*object, view, request.target);
+      request.min_distance_m = kUndirectedMinDistanceM;
+      if (checkRequest(request, view) == Reason::kNone) return;
+      request.min_distance_m = kNoMinimumDistance;  // behind or hidden: try another
+    }
+  }
+  // R8: a random direction in the front half, at the preferred pitch with its probability.
+  const double yaw = rng_.uniform(-90.0, 90.0);
+  const double pitch =
+      rng_.bernoulli(profile_.p_keep_preferred_pitch)
+          ? profile_.preferred_pitch_deg
+          : rng_.uniform(profile_.random_pitch_min_deg, profile_.random_pitch_max_deg);
+  aimLocal(geom::directionOf(yaw, pitch), request.target);
+}
+
+// R1: immediate (handled before this) > monitor > undirected.
+void AttentionManager::chooseNext(const WorldView& view, const Emitter& emit) {
+  if (!chooseMonitor(view, emit)) undirected(view, emit);
+}
+
+}  // namespace gazecast
