@@ -1,4 +1,5 @@
 #include "convert.hpp"
+#include "wire_enum.hpp"
 
 #include "gazecast/profile.hpp"
 
@@ -92,23 +93,13 @@ Status toCore(const pb::Target& in, Target& out, const std::string& where) {
       out = Target::local(toCore(in.local_direction()));
       return {};
     case pb::Target::kCharacter: {  // R26
-      CharacterPart part = CharacterPart::kEyes;
-      switch (in.character().part()) {
-        case pb::CHARACTER_PART_UNSPECIFIED:
-        case pb::CHARACTER_PART_EYES:
-          break;
-        case pb::CHARACTER_PART_HEAD:
-          part = CharacterPart::kHead;
-          break;
-        case pb::CHARACTER_PART_BODY:
-          part = CharacterPart::kBody;
-          break;
-        default:
-          return Status::invalid(where +
-                                 ".character.part: " + std::to_string(in.character().part()) +
-                                 " is not a CharacterPart (EYES, HEAD, BODY)");
+      const auto part =
+          fromWire<pb::CharacterPart, CharacterPart>(in.character().part(), CharacterPart::kEyes);
+      if (!part) {
+        return Status::invalid(where + ".character.part: " + std::to_string(in.character().part()) +
+                               " is not a CharacterPart (EYES, HEAD, BODY)");
       }
-      out = Target::character(in.character().character_id(), part);
+      out = Target::character(in.character().character_id(), *part);
       return {};
     }
     case pb::Target::KIND_NOT_SET:
@@ -120,21 +111,13 @@ Status toCore(const pb::Target& in, Target& out, const std::string& where) {
 }
 
 Status toCore(int glance, Glance& out, const std::string& where) {
-  switch (glance) {
-    case pb::GLANCE_GLANCE:
-      out = Glance::kGlance;
-      return {};
-    case pb::GLANCE_GAZE:
-      out = Glance::kGaze;
-      return {};
-    case pb::GLANCE_UNSPECIFIED:
-    case pb::GLANCE_DONT_CARE:
-      out = Glance::kDontCare;
-      return {};
-    default:
-      return Status::invalid(where + ": " + std::to_string(glance) +
-                             " is not a Glance (GLANCE_GLANCE, GLANCE_GAZE, GLANCE_DONT_CARE)");
+  const auto value = fromWire<pb::Glance, Glance>(glance, Glance::kDontCare);
+  if (!value) {
+    return Status::invalid(where + ": " + std::to_string(glance) +
+                           " is not a Glance (GLANCE_GLANCE, GLANCE_GAZE, GLANCE_DONT_CARE)");
   }
+  out = *value;
+  return {};
 }
 
 void toProto(const Target& in, pb::Target* out) {
@@ -155,50 +138,14 @@ void toProto(const Target& in, pb::Target* out) {
   }
 }
 
-pb::CharacterPart toProto(CharacterPart part) {
-  switch (part) {
-    case CharacterPart::kEyes:
-      return pb::CHARACTER_PART_EYES;
-    case CharacterPart::kHead:
-      return pb::CHARACTER_PART_HEAD;
-    case CharacterPart::kBody:
-      return pb::CHARACTER_PART_BODY;
-  }
-  return pb::CHARACTER_PART_UNSPECIFIED;
-}
+pb::CharacterPart toProto(CharacterPart part) { return toWire<pb::CharacterPart>(part); }
 
-pb::Glance toProto(Glance glance) {
-  switch (glance) {
-    case Glance::kGlance:
-      return pb::GLANCE_GLANCE;
-    case Glance::kGaze:
-      return pb::GLANCE_GAZE;
-    case Glance::kDontCare:
-      break;
-  }
-  return pb::GLANCE_DONT_CARE;
-}
+pb::Glance toProto(Glance glance) { return toWire<pb::Glance>(glance); }
 
 Status toCore(const pb::ControllerSpec& in, ControllerSpec& out, const std::string& where) {
-  switch (in.kind()) {
-    case pb::CONTROLLER_KIND_INTEREST:
-      out.kind = ControllerKind::kInterest;
-      break;
-    case pb::CONTROLLER_KIND_MOVING:
-      out.kind = ControllerKind::kMoving;
-      break;
-    case pb::CONTROLLER_KIND_PATH:
-      out.kind = ControllerKind::kPath;
-      break;
-    case pb::CONTROLLER_KIND_TAG:
-      out.kind = ControllerKind::kTag;
-      break;
-    case pb::CONTROLLER_KIND_REACT:
-      out.kind = ControllerKind::kReact;
-      break;
-    default:
-      return Status::invalid(where + ": kind must be INTEREST, MOVING, PATH, TAG or REACT");
-  }
+  const auto kind = fromWire<pb::ControllerKind, ControllerKind>(in.kind());
+  if (!kind) return Status::invalid(where + ": kind must be INTEREST, MOVING, PATH, TAG or REACT");
+  out.kind = *kind;
   out.tag_name = in.tag_name();
   out.action = in.action_id();
   if (in.has_within_m()) out.within_m = in.within_m();
@@ -316,79 +263,9 @@ ParameterList setParameters(const pb::Profile& in) {
   return out;
 }
 
-pb::Reason toProto(Reason reason) {
-  switch (reason) {
-    case Reason::kNone:
-      return pb::REASON_UNSPECIFIED;
-    case Reason::kTooClose:
-      return pb::REASON_TOO_CLOSE;
-    case Reason::kOccluded:
-      return pb::REASON_OCCLUDED;
-    case Reason::kHeadMustStayStill:
-      return pb::REASON_HEAD_MUST_STAY_STILL;
-    case Reason::kUnknownObject:
-      return pb::REASON_UNKNOWN_OBJECT;
-    case Reason::kMaxTimes:
-      return pb::REASON_MAX_TIMES;
-    case Reason::kPurged:
-      return pb::REASON_PURGED;
-    case Reason::kObjectRemoved:
-      return pb::REASON_OBJECT_REMOVED;
-    case Reason::kDuplicateId:
-      return pb::REASON_DUPLICATE_ID;
-    case Reason::kUnknownRequest:
-      return pb::REASON_UNKNOWN_REQUEST;
-    case Reason::kInterrupted:
-      return pb::REASON_INTERRUPTED;
-    case Reason::kCharacterRemoved:
-      return pb::REASON_CHARACTER_REMOVED;
-    case Reason::kShutdown:
-      return pb::REASON_SHUTDOWN;
-    case Reason::kWorldDeleted:
-      return pb::REASON_WORLD_DELETED;
-    case Reason::kPreempted:
-      return pb::REASON_PREEMPTED;
-    case Reason::kConversationEnded:
-      return pb::REASON_CONVERSATION_ENDED;
-    case Reason::kActionEnded:
-      return pb::REASON_ACTION_ENDED;
-    case Reason::kActionStopped:
-      return pb::REASON_ACTION_STOPPED;
-  }
-  return pb::REASON_UNSPECIFIED;
-}
+pb::Reason toProto(Reason reason) { return toWire<pb::Reason>(reason); }
 
-pb::EventKind toProto(EventKind kind) {
-  switch (kind) {
-    case EventKind::kAccepted:
-      return pb::EVENT_KIND_ACCEPTED;
-    case EventKind::kLockBusy:
-      return pb::EVENT_KIND_LOCK_BUSY;
-    case EventKind::kRejected:
-      return pb::EVENT_KIND_REJECTED;
-    case EventKind::kStarted:
-      return pb::EVENT_KIND_STARTED;
-    case EventKind::kArrived:
-      return pb::EVENT_KIND_ARRIVED;
-    case EventKind::kEnded:
-      return pb::EVENT_KIND_ENDED;
-    case EventKind::kSkipped:
-      return pb::EVENT_KIND_SKIPPED;
-    case EventKind::kMonitorRemoved:
-      return pb::EVENT_KIND_MONITOR_REMOVED;
-    case EventKind::kCancelled:
-      return pb::EVENT_KIND_CANCELLED;
-    case EventKind::kActionStarted:
-      return pb::EVENT_KIND_ACTION_STARTED;
-    case EventKind::kPeriodStarted:
-      return pb::EVENT_KIND_PERIOD_STARTED;
-    case EventKind::kActionEnded:
-      return pb::EVENT_KIND_ACTION_ENDED;
-    case EventKind::kActionCancelled:
-      return pb::EVENT_KIND_ACTION_CANCELLED;
-  }
-  return pb::EVENT_KIND_UNSPECIFIED;
-}
+pb::EventKind toProto(EventKind kind) { return toWire<pb::EventKind>(kind); }
 
 void toProto(const ContactChange& in, pb::ContactChange* out) {
   out->set_tick(in.tick);
@@ -407,41 +284,17 @@ void toProto(const Frame& f, pb::CharacterFrame* out) {
   if (!f.has_focus) {
     focus->set_kind(pb::FOCUS_KIND_NONE);
   } else {
-    switch (f.focus_kind) {
-      case TargetKind::kObject:
-        focus->set_kind(pb::FOCUS_KIND_OBJECT);
-        focus->set_object_id(f.focus_object);
-        break;
-      case TargetKind::kLocation:
-        focus->set_kind(pb::FOCUS_KIND_LOCATION);
-        break;
-      case TargetKind::kLocal:
-        focus->set_kind(pb::FOCUS_KIND_LOCAL);
-        break;
-      case TargetKind::kCharacter:
-        focus->set_kind(pb::FOCUS_KIND_CHARACTER);
-        focus->set_character_id(f.focus_character);
-        focus->set_part(toProto(f.focus_part));
-        break;
+    focus->set_kind(toWire<pb::FocusKind>(f.focus_kind));
+    if (f.focus_kind == TargetKind::kObject) focus->set_object_id(f.focus_object);
+    if (f.focus_kind == TargetKind::kCharacter) {  // R26 Characters as targets
+      focus->set_character_id(f.focus_character);
+      focus->set_part(toProto(f.focus_part));
     }
     toProto(f.focus_point, focus->mutable_point_m());
   }
-  switch (f.source) {
-    case Source::kImmediate:
-      out->set_source(pb::SOURCE_IMMEDIATE);
-      break;
-    case Source::kMonitor:
-      out->set_source(pb::SOURCE_MONITOR);
-      break;
-    case Source::kUndirected:
-      out->set_source(pb::SOURCE_UNDIRECTED);
-      break;
-    case Source::kPeripheral:
-      out->set_source(pb::SOURCE_PERIPHERAL);
-      break;
-  }
-  out->set_look(f.look == LookClass::kGlance ? pb::LOOK_CLASS_GLANCE : pb::LOOK_CLASS_GAZE);
-  out->set_phase(f.phase == Phase::kShifting ? pb::PHASE_SHIFTING : pb::PHASE_FIXATING);
+  out->set_source(toWire<pb::Source>(f.source));
+  out->set_look(toWire<pb::LookClass>(f.look));
+  out->set_phase(toWire<pb::Phase>(f.phase));
   out->mutable_left_eye()->set_yaw_deg(f.left_eye.yaw_deg);
   out->mutable_left_eye()->set_pitch_deg(f.left_eye.pitch_deg);
   out->mutable_right_eye()->set_yaw_deg(f.right_eye.yaw_deg);
@@ -490,21 +343,13 @@ Status toCore(const pb::ActionTemplate& in, ActionTemplate& out) {
       const std::string where =
           "action.periods[" + std::to_string(i) + "].requests[" + std::to_string(j) + "]";
       ActionRequest request;
-      switch (r.kind()) {
-        case pb::ACTION_REQUEST_KIND_UNSPECIFIED:
-        case pb::ACTION_REQUEST_KIND_IMMEDIATE:
-          request.kind = ActionRequest::Kind::kImmediate;
-          break;
-        case pb::ACTION_REQUEST_KIND_MONITOR:
-          request.kind = ActionRequest::Kind::kMonitor;
-          break;
-        case pb::ACTION_REQUEST_KIND_PURGE:
-          request.kind = ActionRequest::Kind::kPurge;
-          break;
-        default:
-          return Status::invalid(where + ".kind: " + std::to_string(r.kind()) +
-                                 " is not an ActionRequestKind");
+      const auto kind = fromWire<pb::ActionRequestKind, ActionRequest::Kind>(
+          r.kind(), ActionRequest::Kind::kImmediate);
+      if (!kind) {
+        return Status::invalid(where + ".kind: " + std::to_string(r.kind()) +
+                               " is not an ActionRequestKind");
       }
+      request.kind = *kind;
       request.target = r.target();
       if (Status s = toCore(r.glance(), request.glance, where + ".glance"); !s.ok()) return s;
       request.keep_head_still = r.keep_head_still();
@@ -531,10 +376,7 @@ void toProto(const ActionTemplate& in, pb::ActionTemplate* out) {
     period->set_keep_head_still(p.keep_head_still);
     for (const ActionRequest& r : p.requests) {
       pb::ActionRequest* request = period->add_requests();
-      request->set_kind(r.kind == ActionRequest::Kind::kMonitor ? pb::ACTION_REQUEST_KIND_MONITOR
-                        : r.kind == ActionRequest::Kind::kPurge
-                            ? pb::ACTION_REQUEST_KIND_PURGE
-                            : pb::ACTION_REQUEST_KIND_IMMEDIATE);
+      request->set_kind(toWire<pb::ActionRequestKind>(r.kind));
       request->set_target(r.target);
       request->set_glance(toProto(r.glance));
       request->set_keep_head_still(r.keep_head_still);

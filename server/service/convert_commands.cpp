@@ -2,6 +2,7 @@
 // requests (toCall, for replaying scenes over the service), and replies.
 
 #include "convert.hpp"
+#include "wire_enum.hpp"
 
 #include "gazecast/profile.hpp"
 
@@ -52,24 +53,10 @@ Converted<std::vector<ControllerSpec>> controllersOf(
 }
 
 void toProto(const ControllerSpec& in, pb::ControllerSpec* out) {
-  switch (in.kind) {
-    case ControllerKind::kInterest:
-      out->set_kind(pb::CONTROLLER_KIND_INTEREST);
-      break;
-    case ControllerKind::kMoving:
-      out->set_kind(pb::CONTROLLER_KIND_MOVING);
-      break;
-    case ControllerKind::kPath:
-      out->set_kind(pb::CONTROLLER_KIND_PATH);
-      break;
-    case ControllerKind::kTag:
-      out->set_kind(pb::CONTROLLER_KIND_TAG);
-      break;
-    case ControllerKind::kReact:
-      out->set_kind(pb::CONTROLLER_KIND_REACT);
-      out->set_action_id(in.action);
-      out->set_within_m(in.within_m);
-      break;
+  out->set_kind(toWire<pb::ControllerKind>(in.kind));
+  if (in.kind == ControllerKind::kReact) {  // R34 Reactive actions
+    out->set_action_id(in.action);
+    out->set_within_m(in.within_m);
   }
   out->set_tag_name(in.tag_name);
   toProto(in.overrides, out->mutable_overrides());

@@ -2,6 +2,7 @@
 // field (a pose keeps which fields it carries); the core's status codes map to gRPC's.
 
 #include "convert.hpp"
+#include "wire_enum.hpp"
 
 #include <gtest/gtest.h>
 
@@ -121,6 +122,39 @@ TEST(ConvertTest, MalformedLookRulesAndControllerTraitsAreRefused) {
   controller->set_kind(pb::CONTROLLER_KIND_MOVING);
   controller->mutable_overrides()->mutable_traits()->set_shyness(1);
   EXPECT_TRUE(std::holds_alternative<Status>(toCommand(traits_in_controller)));
+}
+
+template <typename P, typename E>
+std::vector<std::string> unmatched() {
+  return WireEnum<P, E>::get().unmatched();
+}
+
+// The wire values come from the core's names (enum_names.hpp): each core value has its
+// proto value and each proto value (but UNSPECIFIED, and FOCUS_KIND_NONE, a frame without a
+// focus) its core one, so a value added on one side only is found here.
+TEST(ConvertTest, EveryEnumHasTheSameValuesOnTheWireAndInTheCore) {
+  using Names = std::vector<std::string>;
+  EXPECT_EQ((unmatched<pb::Source, Source>()), Names{});
+  EXPECT_EQ((unmatched<pb::LookClass, LookClass>()), Names{});
+  EXPECT_EQ((unmatched<pb::Phase, Phase>()), Names{});
+  EXPECT_EQ((unmatched<pb::FocusKind, TargetKind>()), Names{"FOCUS_KIND_NONE"});
+  EXPECT_EQ((unmatched<pb::CharacterPart, CharacterPart>()), Names{});
+  EXPECT_EQ((unmatched<pb::Glance, Glance>()), Names{});
+  EXPECT_EQ((unmatched<pb::EventKind, EventKind>()), Names{});
+  EXPECT_EQ((unmatched<pb::Reason, Reason>()), Names{});
+  EXPECT_EQ((unmatched<pb::ControllerKind, ControllerKind>()), Names{});
+  EXPECT_EQ((unmatched<pb::ActionRequestKind, ActionRequest::Kind>()), Names{});
+
+  EXPECT_EQ(toProto(Reason::kNone), pb::REASON_UNSPECIFIED);
+  EXPECT_EQ(toProto(Reason::kWorldDeleted), pb::REASON_WORLD_DELETED);
+  EXPECT_EQ(toWire<pb::EventKind>(EventKind::kActionCancelled), pb::EVENT_KIND_ACTION_CANCELLED);
+  EXPECT_EQ(toProto(Glance::kDontCare), pb::GLANCE_DONT_CARE);
+  Glance glance = Glance::kGaze;
+  EXPECT_TRUE(toCore(pb::GLANCE_UNSPECIFIED, glance, "glance").ok());
+  EXPECT_EQ(glance, Glance::kDontCare);
+  EXPECT_EQ(toCore(-1, glance, "glance").message(),
+            "glance: -1 is not a Glance (GLANCE_GLANCE, GLANCE_GAZE, GLANCE_DONT_CARE)");
+  EXPECT_FALSE(toCore(99, glance, "glance").ok());
 }
 
 TEST(ConvertTest, CoreCodesMapToGrpcCodes) {

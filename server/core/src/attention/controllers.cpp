@@ -1,33 +1,17 @@
 #include "gazecast/controllers.hpp"
 
+#include "gazecast/enum_names.hpp"
 #include "gazecast/profile.hpp"
 
 #include <set>
 
 namespace gazecast {
 
-std::string_view toString(ControllerKind kind) {
-  switch (kind) {
-    case ControllerKind::kInterest:
-      return "interest";
-    case ControllerKind::kMoving:
-      return "moving";
-    case ControllerKind::kPath:
-      return "path";
-    case ControllerKind::kTag:
-      return "tag";
-    case ControllerKind::kReact:
-      return "react";
-  }
-  return "?";
-}
+// R17 Peripheral controllers: the kinds' names are enum_names.hpp's table.
+std::string_view toString(ControllerKind kind) { return enumName(kind); }
 
 std::optional<ControllerKind> controllerKindNamed(std::string_view name) {
-  for (const auto kind : {ControllerKind::kInterest, ControllerKind::kMoving, ControllerKind::kPath,
-                          ControllerKind::kTag, ControllerKind::kReact}) {
-    if (toString(kind) == name) return kind;
-  }
-  return std::nullopt;
+  return enumNamed<ControllerKind>(name);
 }
 
 std::string ControllerSpec::name() const {
