@@ -100,6 +100,7 @@ struct Profile {
   std::vector<LookRule> look_rules;
   /// R32: the traits the profile was made with (their parameters are already set above).
   Traits traits;
+  bool operator==(const Profile&) const = default;
 };
 
 /// A change to a profile: traits first (each one given replaces the profile's and sets its

@@ -11,11 +11,11 @@ Vec3 bodyForward(const BodyPose& body) { return geom::directionOf(body.heading_d
 
 }  // namespace
 
-AttentionManager::AttentionManager(std::string id, const Profile& profile, const BodyPose& body,
-                                   std::uint64_t world_seed)
+AttentionManager::AttentionManager(std::string id, std::shared_ptr<const Profile> profile,
+                                   const BodyPose& body, std::uint64_t world_seed)
     : id_(std::move(id)),
-      profile_(profile),
-      look_rules_(effectiveLookRules(profile)),
+      profile_(std::move(profile)),
+      look_rules_(effectiveLookRules(*profile_)),
       body_(body),
       rng_(world_seed, id_),
       lids_(world_seed, id_),
@@ -38,9 +38,9 @@ AttentionManager::AttentionManager(std::string id, const Profile& profile, const
   });
 }
 
-void AttentionManager::setProfile(const Profile& profile) {
-  profile_ = profile;
-  look_rules_ = effectiveLookRules(profile);
+void AttentionManager::setProfile(std::shared_ptr<const Profile> profile) {
+  profile_ = std::move(profile);
+  look_rules_ = effectiveLookRules(*profile_);
   setControllers(controllers());  // their parameters derive from the profile
 }
 
@@ -53,9 +53,12 @@ std::vector<ControllerSpec> AttentionManager::controllers() const {
 void AttentionManager::setControllers(const std::vector<ControllerSpec>& controllers) {
   controllers_.clear();
   for (const auto& spec : controllers) {
-    Controller c{spec, spec.name(), profile_, std::nullopt};
-    for (const auto& [name, value] : spec.overrides) (void)setParameter(c.params, name, value);
-    controllers_.push_back(std::move(c));
+    Profile p = *profile_;
+    for (const auto& [name, value] : spec.overrides) (void)setParameter(p, name, value);
+    const ControllerParams params{p.moving_speed_threshold_m_s, p.path_length_m,
+                                  p.path_half_width_m,          p.imminent_ttc_s,
+                                  p.p_monitor_peripheral,       p.peripheral_monitor_interval_s};
+    controllers_.push_back({spec, spec.name(), params, std::nullopt});
   }
 }
 
@@ -110,7 +113,7 @@ std::optional<Vec3> AttentionManager::resolvePoint(const Target& target, const W
       const double horizontal =
           std::hypot(object->position_m.x - eye.x, object->position_m.z - eye.z);
       const double wanted_y =
-          eye.y + horizontal * std::tan(geom::toRad(profile_.preferred_pitch_deg));
+          eye.y + horizontal * std::tan(geom::toRad(profile_->preferred_pitch_deg));
       point.y = std::clamp(wanted_y, low_y, high_y);
       return point;
     }
@@ -143,9 +146,9 @@ Reason AttentionManager::checkRequest(const Request& request, const WorldView& v
   if (request.keep_head_still || head_holds_ > 0) {  // R33: a period may hold the head
     const double from_gaze = geom::angleBetweenDeg(motor_.gazeDirection(body_), *point - eye);
     const auto from_head = motor_.targetRelativeToHead(body_, *point);
-    if (from_gaze > profile_.eye_only_range_deg ||
-        std::abs(from_head.yaw_deg) > profile_.eye_range_yaw_deg ||
-        std::abs(from_head.pitch_deg) > profile_.eye_range_pitch_deg) {
+    if (from_gaze > profile_->eye_only_range_deg ||
+        std::abs(from_head.yaw_deg) > profile_->eye_range_yaw_deg ||
+        std::abs(from_head.pitch_deg) > profile_->eye_range_pitch_deg) {
       return Reason::kHeadMustStayStill;
     }
   }
@@ -160,12 +163,13 @@ LookClass AttentionManager::chooseLookClass(Glance glance, const Vec3& point,
   if (glance == Glance::kGaze) return LookClass::kGaze;
   if (p_glance) return rng_.bernoulli(*p_glance) ? LookClass::kGlance : LookClass::kGaze;  // R30
   const auto frame = geom::Frame3::fromYawPitch(body_.heading_deg, 0.0);
-  const Vec3 preferred = frame.toWorld(geom::directionOf(0.0, profile_.preferred_pitch_deg));
+  const Vec3 preferred = frame.toWorld(geom::directionOf(0.0, profile_->preferred_pitch_deg));
   const Vec3 to_target = point - GazeMotor::eyeCentre(body_);
   const bool near = glm::length(to_target) > 1e-9 &&
-                    geom::angleBetweenDeg(preferred, to_target) <= profile_.near_preferred_deg;
-  return rng_.bernoulli(near ? profile_.p_glance_near : profile_.p_glance_far) ? LookClass::kGlance
-                                                                               : LookClass::kGaze;
+                    geom::angleBetweenDeg(preferred, to_target) <= profile_->near_preferred_deg;
+  return rng_.bernoulli(near ? profile_->p_glance_near : profile_->p_glance_far)
+             ? LookClass::kGlance
+             : LookClass::kGaze;
 }
 
 const LookRule* AttentionManager::lookRuleFor(const Target& target, const WorldView& view) const {
@@ -203,8 +207,8 @@ void AttentionManager::startLook(Source source, const Request& request, bool fro
   look.target = request.target;
   look.keep_head_still = request.keep_head_still || head_holds_ > 0;
   // R11: keep the preferred pitch with its probability (object targets only).
-  look.keep_preferred_pitch =
-      request.target.kind == TargetKind::kObject && rng_.bernoulli(profile_.p_keep_preferred_pitch);
+  look.keep_preferred_pitch = request.target.kind == TargetKind::kObject &&
+                              rng_.bernoulli(profile_->p_keep_preferred_pitch);
   look.last_point = resolvePoint(look.target, view, look.keep_preferred_pitch, look.hint).value();
   const LookRule* rule = lookRuleFor(request.target, view);  // R30
   look.look_class = chooseLookClass(request.glance, look.last_point,
@@ -213,8 +217,8 @@ void AttentionManager::startLook(Source source, const Request& request, bool fro
     look.length_s = *request.length_s;  // R29: a conversation's phase
   } else {
     look.length_s = look.look_class == LookClass::kGlance
-                        ? rng_.logNormalMeanSd(profile_.glance_mean_s, profile_.glance_sd_s)
-                        : rng_.logNormalMeanSd(profile_.gaze_mean_s, profile_.gaze_sd_s);
+                        ? rng_.logNormalMeanSd(profile_->glance_mean_s, profile_->glance_sd_s)
+                        : rng_.logNormalMeanSd(profile_->gaze_mean_s, profile_->gaze_sd_s);
     if (rule != nullptr) look.length_s *= rule->length_scale;
   }
   look.seq = ++look_seq_;
@@ -226,8 +230,8 @@ void AttentionManager::startLook(Source source, const Request& request, bool fro
   // R20: a large shift may bring a blink with it.
   lids_.onGazeShift(geom::angleBetweenDeg(motor_.gazeDirection(body_),
                                           look.last_point - GazeMotor::eyeCentre(body_)),
-                    view.t, profile_);
-  motor_.beginLook(body_, look.last_point, look.keep_head_still, profile_);
+                    view.t, *profile_);
+  motor_.beginLook(body_, look.last_point, look.keep_head_still, *profile_);
   fixation_.onLookStart(motor_.saccadeDurationS());  // R21: back on target with the saccade
   if (from_request) emit.event(id_, request.id, request.requester, EventKind::kStarted);
   markAwareOf(look.target, view, look.hint, emit);

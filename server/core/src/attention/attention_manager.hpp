@@ -19,6 +19,7 @@
 #include "world/world_view.hpp"
 
 #include <limits>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -40,7 +41,7 @@ inline constexpr double kLocalFocusDistanceM = 10.0;
 
 class AttentionManager {
  public:
-  AttentionManager(std::string id, const Profile& profile, const BodyPose& body,
+  AttentionManager(std::string id, std::shared_ptr<const Profile> profile, const BodyPose& body,
                    std::uint64_t world_seed);
 
   const std::string& id() const { return id_; }
@@ -48,8 +49,12 @@ class AttentionManager {
   void setBody(const BodyPose& body) { body_ = body; }
   /// Dead reckoning of the body between pose updates.
   void moveBody(double dt_s) { body_.position_m += body_.velocity_m_s * dt_s; }
-  const Profile& profile() const { return profile_; }
-  void setProfile(const Profile& profile);
+  const Profile& profile() const { return *profile_; }
+  /// The profile itself, for the world to share it with characters of an equal one.
+  const std::shared_ptr<const Profile>& sharedProfile() const { return profile_; }
+  void setProfile(std::shared_ptr<const Profile> profile);
+  /// Takes `equal`, a profile equal to its own, to share it (no behaviour changes).
+  void shareProfile(std::shared_ptr<const Profile> equal) { profile_ = std::move(equal); }
   /// R27: how the others perceive this character: interest, tags, and its serial
   /// (WorldView::kPersonBit | n, unique in its world).
   void setPresence(double interest, std::vector<std::pair<std::string, double>> tags,
@@ -168,10 +173,20 @@ class AttentionManager {
     std::uint32_t serial = 0;
     double last_seen_t = 0.0;
   };
+  // What a peripheral controller reads of the profile (R17, R18), with its overrides: a few
+  // numbers, not a whole Profile per controller.
+  struct ControllerParams {
+    double moving_speed_threshold_m_s = 0.0;
+    double path_length_m = 0.0;
+    double path_half_width_m = 0.0;
+    double imminent_ttc_s = 0.0;
+    double p_monitor_peripheral = 0.0;
+    double peripheral_monitor_interval_s = 0.0;
+  };
   struct Controller {
     ControllerSpec spec;
-    std::string name;  // the requester of its requests
-    Profile params;    // the character's profile with the controller's overrides
+    std::string name;         // the requester of its requests
+    ControllerParams params;  // the character's profile with the controller's overrides
     std::optional<CorridorQuery> corridor;  // kPath: this tick's corridor, if walking
   };
   // The most imminent object of a tick's scan, to become an immediate request (R18).
@@ -265,8 +280,8 @@ class AttentionManager {
   double fixationalSpreadDeg(const WorldView& view) const;
 
   std::string id_;
-  Profile profile_;
-  std::vector<LookRule> look_rules_;  // R30, R32: effectiveLookRules(profile_)
+  std::shared_ptr<const Profile> profile_;  // shared by the characters whose profiles are equal
+  std::vector<LookRule> look_rules_;        // R30, R32: effectiveLookRules(profile_)
   BodyPose body_;
   double interest_ = 0.5;                                // R27
   std::vector<std::pair<std::string, double>> tags_;     // R27

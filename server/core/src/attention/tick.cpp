@@ -18,7 +18,7 @@ double AttentionManager::fixationalSpreadDeg(const WorldView& view) const {
   constexpr double kPointDeg = 0.5;
   switch (look_->target.kind) {
     case TargetKind::kLocal:
-      return profile_.refixation_range_deg;
+      return profile_->refixation_range_deg;
     case TargetKind::kLocation:
     case TargetKind::kCharacter:  // a face: microsaccades only, steady on the eyes (R28)
       return 0.0;
@@ -42,14 +42,14 @@ void AttentionManager::step(const WorldView& view, const Emitter& emit, Frame& f
       look_->last_point = *point;
     }
     const bool over_the_shoulder_barred =
-        profile_.drop_passed_objects != 0.0 && look_->source == Source::kUndirected;  // R24
-    motor_.advance(body_, look_->last_point, profile_, view.dt,                       // R13, R14
+        profile_->drop_passed_objects != 0.0 && look_->source == Source::kUndirected;  // R24
+    motor_.advance(body_, look_->last_point, *profile_, view.dt,                       // R13, R14
                    over_the_shoulder_barred ? kUndirectedMaxHeadYawDeg
                                             : std::numeric_limits<double>::infinity());
     if (!look_->arrived && motor_.settled()) arrive(view, emit);
     markAwareOf(look_->target, view, look_->hint, emit);
   }
-  lids_.advance(view.t, profile_);  // R20
+  lids_.advance(view.t, *profile_);  // R20
   // R21: small saccades while the look fixates (arrived, no saccade under way), within what
   // R25's eye speed limit leaves after the motor's own movement this tick.
   const bool fixating = look_ && look_->arrived && !motor_.inSaccade();
@@ -59,10 +59,10 @@ void AttentionManager::step(const WorldView& view, const Emitter& emit, Frame& f
                std::hypot(motor_.rightEye().yaw_deg - right_before.yaw_deg,
                           motor_.rightEye().pitch_deg - right_before.pitch_deg));
   fixation_.advance(view.t, view.dt, fixating, fixating ? fixationalSpreadDeg(view) : 0.0,
-                    GazeMotor::kEyeSpeedLimitDegS * view.dt - motor_step, profile_);
+                    GazeMotor::kEyeSpeedLimitDegS * view.dt - motor_step, *profile_);
   // R24: an undirected look at an object (or a character, R27) ends once it falls behind,
   // checked every tick.
-  if (look_ && profile_.drop_passed_objects != 0.0 && look_->source == Source::kUndirected &&
+  if (look_ && profile_->drop_passed_objects != 0.0 && look_->source == Source::kUndirected &&
       (look_->target.kind == TargetKind::kObject || look_->target.kind == TargetKind::kCharacter) &&
       forwardDistance(look_->last_point) < kUndirectedMinDistanceM) {
     endLook(Reason::kNone, emit);
@@ -72,7 +72,7 @@ void AttentionManager::step(const WorldView& view, const Emitter& emit, Frame& f
   // character perceives (R41); with blinks_occlude, shut lids see nothing (R20). Otherwise
   // only the threat lane is gathered, for the collision courses (R19).
   if (perceivesThisTick(view) &&
-      (profile_.blinks_occlude == 0.0 || !lids_.shut(view.t, profile_))) {
+      (profile_->blinks_occlude == 0.0 || !lids_.shut(view.t, *profile_))) {
     perceive(view, emit);
   } else {
     refreshThreatLane(view);
@@ -117,10 +117,10 @@ void AttentionManager::fillFrame(const WorldView& view, Frame& frame) const {
   }
   // R21: the fixational movements drawn on top of the motor's eyes, inside their range.
   const auto withFixation = [&](EyeAngles e) {
-    e.yaw_deg = std::clamp(e.yaw_deg + fixation_.yawDeg(), -profile_.eye_range_yaw_deg,
-                           profile_.eye_range_yaw_deg);
-    e.pitch_deg = std::clamp(e.pitch_deg + fixation_.pitchDeg(), -profile_.eye_range_pitch_deg,
-                             profile_.eye_range_pitch_deg);
+    e.yaw_deg = std::clamp(e.yaw_deg + fixation_.yawDeg(), -profile_->eye_range_yaw_deg,
+                           profile_->eye_range_yaw_deg);
+    e.pitch_deg = std::clamp(e.pitch_deg + fixation_.pitchDeg(), -profile_->eye_range_pitch_deg,
+                             profile_->eye_range_pitch_deg);
     return e;
   };
   frame.left_eye = withFixation(motor_.leftEye());
@@ -128,9 +128,9 @@ void AttentionManager::fillFrame(const WorldView& view, Frame& frame) const {
   frame.head_yaw_deg = motor_.headYawDeg();
   frame.head_pitch_deg = motor_.headPitchDeg();
   frame.shoulder_yaw_deg = motor_.shoulderYawDeg();
-  frame.has_lids = EyeLids::live(profile_);  // R20
-  frame.left_lid_closure = lids_.closure(view.t, frame.left_eye.pitch_deg, profile_);
-  frame.right_lid_closure = lids_.closure(view.t, frame.right_eye.pitch_deg, profile_);
+  frame.has_lids = EyeLids::live(*profile_);  // R20
+  frame.left_lid_closure = lids_.closure(view.t, frame.left_eye.pitch_deg, *profile_);
+  frame.right_lid_closure = lids_.closure(view.t, frame.right_eye.pitch_deg, *profile_);
 }
 
 }  // namespace gazecast

@@ -28,15 +28,15 @@ void aimLocal(const Vec3& direction, Target& target) {
 
 void AttentionManager::aimUndirected(const WorldView& view, Request& request) {
   request.min_distance_m = kNoMinimumDistance;
-  if (!rng_.bernoulli(profile_.p_look_around)) {
+  if (!rng_.bernoulli(profile_->p_look_around)) {
     // R6: the default direction, forward and pitched by the preferred angle, no variation.
-    aimLocal(geom::directionOf(0.0, profile_.preferred_pitch_deg), request.target);
+    aimLocal(geom::directionOf(0.0, profile_->preferred_pitch_deg), request.target);
     return;
   }
-  if (!rng_.bernoulli(profile_.p_random_location) && !awareness_.empty()) {
+  if (!rng_.bernoulli(profile_->p_random_location) && !awareness_.empty()) {
     // R7: a uniform pick from the awareness list, accepted with probability = interest;
     // R27: the list holds characters too, looked at in the eyes.
-    const int tries = static_cast<int>(profile_.max_object_tries);
+    const int tries = static_cast<int>(profile_->max_object_tries);
     for (int attempt = 0; attempt < tries; ++attempt) {
       const AwareEntry& pick = awareness_[rng_.index(awareness_.size())];
       const ObjectState* object = view.findPerceived(pick.serial);
@@ -50,9 +50,9 @@ void AttentionManager::aimUndirected(const WorldView& view, Request& request) {
   // R8: a random direction in the front half, at the preferred pitch with its probability.
   const double yaw = rng_.uniform(-90.0, 90.0);
   const double pitch =
-      rng_.bernoulli(profile_.p_keep_preferred_pitch)
-          ? profile_.preferred_pitch_deg
-          : rng_.uniform(profile_.random_pitch_min_deg, profile_.random_pitch_max_deg);
+      rng_.bernoulli(profile_->p_keep_preferred_pitch)
+          ? profile_->preferred_pitch_deg
+          : rng_.uniform(profile_->random_pitch_min_deg, profile_->random_pitch_max_deg);
   aimLocal(geom::directionOf(yaw, pitch), request.target);
 }
 

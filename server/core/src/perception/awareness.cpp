@@ -33,7 +33,7 @@ void AttentionManager::markAwareOf(const Target& target, const WorldView& view, 
   const ObjectState* perceived = nullptr;
   if (target.kind == TargetKind::kObject) {
     perceived = view.find(target.object_id, hint);
-  } else if (target.kind == TargetKind::kCharacter && profile_.perceive_characters != 0.0) {
+  } else if (target.kind == TargetKind::kCharacter && profile_->perceive_characters != 0.0) {
     perceived = view.findPerson(target.character_id, hint);
   }
   if (perceived != nullptr) markAware(*perceived, view, emit);
@@ -78,7 +78,7 @@ void AttentionManager::updatePerceived(ObjectState& o) const {
   // R27: a box from the feet to a little above the eyes, as wide as the body.
   constexpr double kCrownAboveEyesM = 0.12;
   const double half_height = (body_.eye_height_m + kCrownAboveEyesM) / 2.0;
-  const double radius = std::max(profile_.body_radius_m, 0.05);
+  const double radius = std::max(profile_->body_radius_m, 0.05);
   o.position_m = body_.position_m + Vec3(0.0, half_height, 0.0);
   o.velocity_m_s = body_.velocity_m_s;
   o.shape = Box{Vec3(radius, half_height, radius)};

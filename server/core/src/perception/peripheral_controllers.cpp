@@ -22,12 +22,13 @@ double tagValue(const ObjectState& object, const std::string& tag) {
   return -1.0;  // absent
 }
 
-std::optional<CorridorQuery> pathCorridor(const BodyPose& body, const Profile& params) {
+std::optional<CorridorQuery> pathCorridor(const BodyPose& body, double length_m,
+                                          double half_width_m) {
   const double speed = std::hypot(body.velocity_m_s.x, body.velocity_m_s.z);
   if (speed < 1e-6) return std::nullopt;  // standing still: no path
   return CorridorQuery{body.position_m,
                        Vec3(body.velocity_m_s.x / speed, 0.0, body.velocity_m_s.z / speed),
-                       params.path_length_m, params.path_half_width_m};
+                       length_m, half_width_m};
 }
 
 // "CONTROLLER:OBJECT<kind>N" appended to `id`, with `kind` ":monitor:" or ":immediate:".
@@ -133,8 +134,8 @@ void AttentionManager::submitPeripheralImmediate(const Imminent& imminent, const
 // perception_hz (every tick at 0), on the ticks where (tick + phase) % k == 0, its phase a
 // fixed hash of its id so that each tick perceives about 1/k of the characters.
 int AttentionManager::perceptionPeriodTicks(const WorldView& view) const {
-  if (profile_.perception_hz <= 0.0) return 1;
-  return std::max(1, static_cast<int>(std::lround(1.0 / (view.dt * profile_.perception_hz))));
+  if (profile_->perception_hz <= 0.0) return 1;
+  return std::max(1, static_cast<int>(std::lround(1.0 / (view.dt * profile_->perception_hz))));
 }
 
 bool AttentionManager::perceivesThisTick(const WorldView& view) const {
@@ -151,14 +152,14 @@ bool AttentionManager::gatherThreatLane(const WorldView& view) {
   if (controllers_.empty()) return false;
   const Vec3 eye = GazeMotor::eyeCentre(body_);
   const double body_speed = glm::length(body_.velocity_m_s);
-  double horizon_s = profile_.collision_horizon_s;
+  double horizon_s = profile_->collision_horizon_s;
   for (const auto& c : controllers_) horizon_s = std::max(horizon_s, c.params.imminent_ttc_s);
-  threat_radius_m_ = (view.maxObjectSpeed() + body_speed) * horizon_s + profile_.body_radius_m;
+  threat_radius_m_ = (view.maxObjectSpeed() + body_speed) * horizon_s + profile_->body_radius_m;
   view.query(DiskQuery{eye, threat_radius_m_, -1}, candidates_);
-  const bool people = profile_.perceive_characters != 0.0 && view.hasPeople();
+  const bool people = profile_->perceive_characters != 0.0 && view.hasPeople();
   if (people) {
     const double person_reach =
-        (view.maxPersonSpeed() + body_speed) * horizon_s + profile_.body_radius_m;
+        (view.maxPersonSpeed() + body_speed) * horizon_s + profile_->body_radius_m;
     view.queryPeople(DiskQuery{eye, person_reach, -1}, candidates_);
     threat_radius_m_ = std::max(threat_radius_m_, person_reach);
   }
@@ -176,12 +177,13 @@ void AttentionManager::perceive(const WorldView& view, const Emitter& emit) {
   if (controllers_.empty()) return;
   const Vec3 eye = GazeMotor::eyeCentre(body_);
   const Vec3 vision = motor_.gazeDirection(body_);  // R16: the current centre of vision
-  const Periphery periphery(eye, vision, profile_.peripheral_half_angle_deg,
-                            profile_.perception_range_m);
+  const Periphery periphery(eye, vision, profile_->peripheral_half_angle_deg,
+                            profile_->perception_range_m);
   // Path lane: the corridor along the body's velocity (R17).
   for (auto& c : controllers_) {
-    c.corridor =
-        c.spec.kind == ControllerKind::kPath ? pathCorridor(body_, c.params) : std::nullopt;
+    c.corridor = c.spec.kind == ControllerKind::kPath
+                     ? pathCorridor(body_, c.params.path_length_m, c.params.path_half_width_m)
+                     : std::nullopt;
     if (!c.corridor) continue;
     view.query(*c.corridor, candidates_);
     if (people) view.queryPeople(*c.corridor, candidates_);
@@ -192,7 +194,7 @@ void AttentionManager::perceive(const WorldView& view, const Emitter& emit) {
   for (int back = 0; back < std::min(period, kSweepPhases) && back <= view.tick; ++back) {
     const int phase =
         period >= kSweepPhases ? -1 : static_cast<int>((view.tick - back) % kSweepPhases);
-    const DiskQuery sweep{eye, profile_.perception_range_m, phase};
+    const DiskQuery sweep{eye, profile_->perception_range_m, phase};
     view.query(sweep, candidates_);
     if (people) view.queryPeople(sweep, candidates_);
   }
@@ -269,7 +271,7 @@ void AttentionManager::findCollisions(const WorldView& view, Frame& frame) {
     if (!aware_index_.contains(point.serial)) continue;
     const ObjectState& object = view.perceived(index);
     if (const auto t =
-            collisionTime(body_, profile_.body_radius_m, object, profile_.collision_horizon_s)) {
+            collisionTime(body_, profile_->body_radius_m, object, profile_->collision_horizon_s)) {
       CollisionCourse& course = course_slots_.append(courses);
       course.object = object.id;
       course.ttc_s = *t;

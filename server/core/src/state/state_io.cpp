@@ -251,7 +251,7 @@ void AttentionManager::save(StateWriter& out, const WorldView& view) const {
 }
 void AttentionManager::load(StateReader& in) {
   transfer(in, nullptr);
-  look_rules_ = effectiveLookRules(profile_);  // derived, not saved
+  look_rules_ = effectiveLookRules(*profile_);  // derived, not saved
 }
 
 template <typename A>
@@ -285,8 +285,9 @@ void transferWorld(A& a, WorldImpl& w) {
   if constexpr (A::kReads) {
     w.characters.clear();
     for (std::size_t i = 0; i < characters && a.ok(); ++i) {
-      w.characters.emplace_back("", Profile{}, BodyPose{}, 0);
+      w.characters.emplace_back("", std::make_shared<const Profile>(), BodyPose{}, 0);
       w.characters.back().load(a);
+      w.characters.back().shareProfile(w.shareProfile(w.characters.back().profile()));
     }
   } else {
     for (const AttentionManager& c : w.characters) c.save(a, w.view);

@@ -10,6 +10,7 @@
 
 #include <cstdint>
 #include <cstring>
+#include <memory>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -178,6 +179,19 @@ void transfer(A& a, Profile& p) {
   for (const auto& info : profileParameters()) transfer(a, p.*(info.field));
   fields(a, p.look_rules, p.traits.curiosity, p.traits.shyness, p.traits.alertness,
          p.traits.sociability);
+}
+
+/// A shared profile: its values; read into a profile of its own (the world shares equal
+/// ones again after a restore).
+template <typename A>
+void transfer(A& a, std::shared_ptr<const Profile>& p) {
+  if constexpr (A::kReads) {
+    auto read = std::make_shared<Profile>();
+    transfer(a, *read);
+    p = std::move(read);
+  } else {
+    transfer(a, const_cast<Profile&>(*p));  // a writer only reads it
+  }
 }
 
 template <typename A>

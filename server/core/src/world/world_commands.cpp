@@ -62,7 +62,7 @@ class CommandApplier {
         return fail(Status::invalid(where + "aware_of names unknown object " + quoted(object_id)));
       }
     }
-    w_.characters.emplace_back(def.id, profile, def.body, w_.def.seed);
+    w_.characters.emplace_back(def.id, w_.shareProfile(profile), def.body, w_.def.seed);
     w_.characters.back().setControllers(controllers);
     w_.characters.back().setPresence(def.interest, def.tags,
                                      WorldView::kPersonBit | w_.next_person_serial++);
@@ -102,7 +102,7 @@ class CommandApplier {
     Profile profile = c.base.value_or(character->profile());
     if (Status s = withOverrides(profile, c.overrides, c.extras, where); !s.ok()) return fail(s);
     if (auto e = validateProfile(profile)) return fail(Status::invalid(where + *e));
-    character->setProfile(profile);
+    character->setProfile(w_.shareProfile(profile));
     return done(profile);
   }
 

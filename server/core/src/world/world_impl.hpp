@@ -25,6 +25,18 @@ struct WorldImpl {
   WorldView view;
   bool spatial_dirty = true;  // objects changed since the spatial indices were built
   std::vector<AttentionManager> characters;
+  // Profiles lately given to characters, shared by those with an equal one (a preset, a
+  // scene's crowd) instead of a copy each; at most kSharedProfiles, the oldest let go.
+  static constexpr std::size_t kSharedProfiles = 16;
+  std::vector<std::shared_ptr<const Profile>> shared_profiles;
+  std::shared_ptr<const Profile> shareProfile(const Profile& profile) {
+    for (const auto& shared : shared_profiles) {
+      if (*shared == profile) return shared;
+    }
+    if (shared_profiles.size() == kSharedProfiles) shared_profiles.erase(shared_profiles.begin());
+    shared_profiles.push_back(std::make_shared<const Profile>(profile));
+    return shared_profiles.back();
+  }
   std::unordered_map<std::string, std::size_t> character_index;
   // Events and awareness changes of commands applied between steps, stamped with next_tick.
   std::vector<Event> pending_events;
