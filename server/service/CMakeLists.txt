@@ -1,6 +1,7 @@
 # The gRPC adapter, a file per job: auth (tokens, routing key), convert (proto <-> core),
 # world_host (a core world on its strand), tick_wire and tick_fanout (ticks to watchers),
-# world_registry, the two streaming reactors, the thin handlers (service), the server.
+# world_registry, the two streaming reactors, the thin handlers (service, and by job
+# service_worlds, service_requests, service_watch), the server.
 # Checkpoint files on their own: the process tests read them without linking gRPC's
 # reflection library a second time.
 add_library(gazecast_service_checkpoint checkpoint.cpp)
@@ -21,6 +22,9 @@ add_library(gazecast_service
   reflection_v1.cpp
   server.cpp
   service.cpp
+  service_requests.cpp
+  service_watch.cpp
+  service_worlds.cpp
   snapshot_stream.cpp
   tick_fanout.cpp
   tick_wire.cpp
