@@ -6,6 +6,7 @@ include(GNUInstallDirs)
 add_library(gazecast_scene
   scene.cpp
   scene_actions.cpp
+  scene_characters.cpp
   scene_json.cpp
   runner.cpp
   script_player.cpp
