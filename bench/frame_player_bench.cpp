@@ -1,5 +1,5 @@
-// R35: what gazecast::client::FramePlayer costs a render loop. 1,000 characters whose frames
-// arrive at 30 Hz with 0-40 ms of jitter, every one sampled at each 120 Hz display frame;
+// R35 Frame player: what gazecast::client::FramePlayer costs a render loop. 1,000 characters whose
+// frames arrive at 30 Hz with 0-40 ms of jitter, every one sampled at each 120 Hz display frame;
 // the time is per character-sample, the pushes included (one push per character per tick).
 //   frame_player_bench [--benchmark_repetitions=5 --benchmark_report_aggregates_only=true]
 #include <gazecast/client/frame_player.hpp>

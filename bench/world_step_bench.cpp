@@ -18,10 +18,12 @@
 
 #include <atomic>
 #include <cmath>
+#include <cstdint>
 #include <cstdlib>
 #include <memory>
 #include <new>
 #include <string>
+#include <vector>
 
 namespace gazecast {
 namespace {
@@ -226,6 +228,22 @@ BENCHMARK(BM_Threads)
     ->UseRealTime()
     ->Unit(benchmark::kMillisecond)
     ->Iterations(10);
+
+// The physical bound beside the worlds above: how fast this machine streams memory that is
+// not in any cache (a 512 MiB buffer read and summed, 8 bytes at a time). A character-tick
+// that touches B bytes of memory outside the caches costs at least B / this rate.
+void BM_MemoryRead(benchmark::State& state) {
+  std::vector<std::uint64_t> buffer(std::size_t{64} << 20, 1);  // 512 MiB
+  std::uint64_t sum = 0;
+  for (auto _ : state) {
+    for (const std::uint64_t v : buffer) sum += v;
+    benchmark::DoNotOptimize(sum);
+  }
+  state.SetBytesProcessed(static_cast<std::int64_t>(state.iterations()) *
+                          static_cast<std::int64_t>(buffer.size() * sizeof(std::uint64_t)));
+}
+
+BENCHMARK(BM_MemoryRead)->Unit(benchmark::kMillisecond)->Iterations(5);
 
 }  // namespace
 }  // namespace gazecast

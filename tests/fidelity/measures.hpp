@@ -1,5 +1,5 @@
 #pragma once
-// Fidelity measures: how gazecast's eyes compare with people's (beyond-the-paper.md R20-R25).
+// Fidelity measures: how gazecast's eyes compare with people's (docs/model.md R20-R25).
 // Shared by the tests (which check each against its acceptance band) and by the fidelity
 // report (gazecast-fidelity, scripts/fidelity.sh), which prints them beside their human
 // references. Every measure runs the core as it is, from fixed seeds.
@@ -66,7 +66,7 @@ double fastestEyeDegS(const std::vector<Frame>& frames, double dt_s);
 
 /// One run of a scene: its first character's frames, a fingerprint of every look and event
 /// (to compare runs), and how many frames showed an undirected look at an object less than
-/// 0.3 m ahead of the eyes along the walking direction (R24).
+/// 0.3 m ahead of the eyes along the walking direction (R24 Passed objects).
 struct Walk {
   std::vector<Frame> frames;
   std::string looks;
@@ -74,7 +74,8 @@ struct Walk {
 };
 Walk walk(const Scene& scene, std::uint64_t seed, std::optional<double> tick_hz = {});
 
-// --- Blinks (R20) of a character standing among objects of interest. ----------------------
+// --- Blinks (R20 Blinks and lids) of a character standing among objects of interest.
+// ----------------------
 
 /// Its frames over `seconds` at 60 Hz: 8 spheres 4 m around it, looking about with
 /// `p_look_around` (0: gazing ahead at rest).

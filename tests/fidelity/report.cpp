@@ -173,8 +173,8 @@ std::vector<Row> report(int seeds) {
   row("blinks a minute at rest, mean", total / static_cast<double>(n), 12, 22, "/min", "17 at rest",
       bentivoglio);
   row("blink length, shortest", shortest, 0.15, 0.4, "s", "0.1-0.4 s, closing faster",
-      "beyond-the-paper.md R20");
-  row("blink length, longest", longest, 0.15, 0.4, "s", "0.1-0.4 s", "beyond-the-paper.md R20");
+      "docs/model.md R20");
+  row("blink length, longest", longest, 0.15, 0.4, "s", "0.1-0.4 s", "docs/model.md R20");
   row("longest time without a blink", gap, 0, 10, "s", "irregular, rarely over 10 s", bentivoglio);
   EvokedBlinks evoked;
   for (std::uint64_t seed = 1; seed <= std::min<std::uint64_t>(n, 10); ++seed) {
@@ -218,14 +218,14 @@ std::vector<Row> report(int seeds) {
   row("median fixation between saccades (eye over 30 deg/s), columns walks", median(fixations), 0.2,
       0.5, "s", "0.2-0.4 s", "issue 11");
   row("columns runs whose looks change without fixational movements", changed_looks, 0, 0, "runs",
-      "none: R21 moves the eyes only", "beyond-the-paper.md R21");
+      "none: R21 moves the eyes only", "docs/model.md R21");
   row("largest head-in-body yaw, columns walks", head_in_body, 0, 90, "deg",
-      "no looking back over the shoulder", "beyond-the-paper.md R24");
+      "no looking back over the shoulder", "docs/model.md R24");
   row("looks-ahead frames with the head beyond 60 deg",
       ahead_frames ? double(ahead_beyond_60) / double(ahead_frames) : 0.0, 0, 0.02, "share", "rare",
       "issue 11");
   row("frames of an undirected look at an object behind the eyes", behind, 0, 0, "frames", "none",
-      "beyond-the-paper.md R24");
+      "docs/model.md R24");
 
   // R22 the eye-head split.
   double head_at_15 = 0, largest_step = 0, eyes_least = 1e9, eyes_most = 0, share_25 = 0,
@@ -274,7 +274,7 @@ std::vector<Row> report(int seeds) {
   row("eyes at 38 deg or more in 120 and 160 deg shifts, longest", at_limit, 0, 0.15, "s",
       "the eyes wait at their limit briefly", "Guitton & Volle 1987");
   row("gaze error when ARRIVED, worst of 60-160 deg shifts", worst_arrival_error, 0, 0.999, "deg",
-      "on target", "beyond-the-paper.md R23");
+      "on target", "docs/model.md R23");
   row("head peak speed, 160 over 60 deg shift", peak_60 > 0 ? peak_160 / peak_60 : 0, 1.2, 100,
       "ratio", "grows with the shift", "Zangemeister et al. 1981");
   row("shifts with eyes and head setting off in opposite directions", opposite, 0, 0, "count",
@@ -301,7 +301,7 @@ std::vector<Row> report(int seeds) {
     }
   }
   row("fastest eye in any frame, every shipped scene at 60, 250, 1000 Hz", fastest, 0, 700, "deg/s",
-      "peak saccade speed about 700 deg/s", "R13; beyond-the-paper.md R25");
+      "peak saccade speed about 700 deg/s", "R13; docs/model.md R25");
   const Pursuit slow = pursue(40.0, 1.0 / 250.0, p), fast = pursue(250.0, 1.0 / 250.0, p);
   row("smooth pursuit speed, a 250 deg/s target", fast.fastest_smooth_deg_s, 0,
       p.pursuit_max_deg_s + 1, "deg/s", "up to about 100 deg/s", "Meyer, Lasker & Robinson 1985");

@@ -386,7 +386,7 @@ TEST_F(ActionWorld, ARestartedActionsLooksDoNotCollideWithTheLastRunsLiveLook) {
     if (e.requester == "action:point") by_request[e.request].push_back(e);
   ASSERT_EQ(by_request.size(), 2u);
   EXPECT_EQ(by_request["action:point:immediate:1"].front().kind, EventKind::kAccepted);
-  // The model's own answer to a look under the first one's lock (R3), not REJECTED.
+  // The model's own answer to a look under the first one's lock (R3 Immediate lock), not REJECTED.
   const std::vector<Event>& second = by_request["action:point:immediate:2"];
   ASSERT_EQ(second.size(), 1u);
   EXPECT_EQ(second[0].kind, EventKind::kLockBusy);

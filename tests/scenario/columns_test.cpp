@@ -132,7 +132,8 @@ void expectMotorLimits(const std::vector<Frame>& frames, const Profile& p, doubl
     ASSERT_LE(vergence, p.max_vergence_deg + 1e-9) << "eyes cross at tick " << f.tick;
     ASSERT_LE(std::abs(f.head_yaw_deg), p.head_range_yaw_deg + 1e-9);
     ASSERT_LE(std::abs(f.head_pitch_deg), p.head_range_pitch_deg + 1e-9);
-    // R23: a shift of up to 180 deg may carry head and shoulders at 2.5 deg/s per degree.
+    // R23 Coordinated large shifts: a shift of up to 180 deg may carry head and shoulders at 2.5
+    // deg/s per degree.
     const double largest_shift_speed = p.coordinated_shifts != 0.0 ? 2.5 * 180.0 : 0.0;
     const double head_speed = std::max(p.head_speed_deg_s, largest_shift_speed);
     const double shoulder_speed = std::max(p.shoulder_speed_deg_s, largest_shift_speed);
@@ -151,8 +152,8 @@ void expectMotorLimits(const std::vector<Frame>& frames, const Profile& p, doubl
   }
 }
 
-// R12, R13 over whole runs of both presets, several seeds each, with the lifelike eyes and
-// with the paper's.
+// R12 Eyes, head and shoulders, R13 over whole runs of both presets, several seeds each, with the
+// lifelike eyes and with the paper's.
 TEST(ColumnsSceneTest, EyesStayInRangeAndJointsRespectTheirSpeeds) {
   for (const char* name : {"columns.json", "columns-looks-ahead.json"}) {
     for (const bool paper : {false, true}) {
@@ -184,8 +185,8 @@ TEST(ShippedScenesTest, EveryRequestGetsExactlyOneTerminalEvent) {
       }
     }
     std::map<std::pair<std::string, std::string>, std::vector<Event>> by_request;
-    // R33: an action's own events, by (character, action): ACTION_STARTED first, exactly one
-    // terminal (ACTION_ENDED or ACTION_CANCELLED) last.
+    // R33 Action templates: an action's own events, by (character, action): ACTION_STARTED first,
+    // exactly one terminal (ACTION_ENDED or ACTION_CANCELLED) last.
     std::map<std::pair<std::string, std::string>, std::vector<EventKind>> by_action;
     for (const auto& s : r.steps) {
       for (const auto& e : s.events) {

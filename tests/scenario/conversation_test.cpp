@@ -151,7 +151,8 @@ TEST(ConversationTest, EveryRequestEndsOnce) {
   EXPECT_EQ(ended_with_it, 3u);  // one look per member was under way at the end
 }
 
-// R29: a member that leaves the world leaves the conversation; with one member left it ends.
+// R29 Conversation gaze: a member that leaves the world leaves the conversation; with one member
+// left it ends.
 TEST(ConversationTest, MembersThatLeaveEndIt) {
   World world = circleOfThree(2);
   ASSERT_TRUE(start(world, "ann").ok());
@@ -169,7 +170,8 @@ TEST(ConversationTest, MembersThatLeaveEndIt) {
   EXPECT_EQ(world.apply(cmd::SetSpeaker{"chat", "cy"}).status.code(), StatusCode::kNotFound);
 }
 
-// R29: what StartConversation, SetSpeaker and EndConversation refuse, changing nothing.
+// R29 Conversation gaze: what StartConversation, SetSpeaker and EndConversation refuse, changing
+// nothing.
 TEST(ConversationTest, BadConversationsAreRefused) {
   World world = circleOfThree(3);
   EXPECT_EQ(start(world, "", {"ann"}).code(), StatusCode::kInvalid);          // one member

@@ -1,4 +1,4 @@
-// Lifelike eyes (beyond-the-paper.md): R20 blinks and lids, R24 no looking back at what was
+// Lifelike eyes (docs/model.md): R20 blinks and lids, R24 no looking back at what was
 // passed; and the `paper` preset, which switches them off. Statistical checks use fixed
 // seeds; their tolerances are stated next to each.
 
@@ -31,8 +31,8 @@ std::vector<Blink> blinksOf(const std::vector<Frame>& frames, const Profile& p) 
   return fidelity::blinksOf(frames, p, 1.0 / kHz);
 }
 
-// R20: 12-22 blinks a minute at the default rate of 17, each 0.15-0.4 s, no gap over 10 s,
-// for a character at rest (gazing ahead: Bentivoglio's rest rate; large gaze shifts add
+// R20 Blinks and lids: 12-22 blinks a minute at the default rate of 17, each 0.15-0.4 s, no gap
+// over 10 s, for a character at rest (gazing ahead: Bentivoglio's rest rate; large gaze shifts add
 // their own blinks, tested below).
 // A minute holds about 17 intervals of coefficient of variation 0.6: the count's standard
 // deviation is about 2.5, so [12, 22] is two of them either side; every one of 20 seeds must
@@ -60,9 +60,9 @@ TEST(BlinkTest, SpontaneousBlinksComeAtAHumanRateAndLength) {
   EXPECT_NEAR(total / 20.0, 17.0, 1.5);
 }
 
-// R20: a gaze shift over 30 deg brings a blink starting within 50 ms with probability 0.9;
-// at least half must (with a hundred such shifts, 0.9 is many standard errors from 0.5).
-// A blink is seen from the first frame after it starts, so one frame more is allowed.
+// R20 Blinks and lids: a gaze shift over 30 deg brings a blink starting within 50 ms with
+// probability 0.9; at least half must (with a hundred such shifts, 0.9 is many standard errors from
+// 0.5). A blink is seen from the first frame after it starts, so one frame more is allowed.
 TEST(BlinkTest, LargeGazeShiftsBringABlink) {
   const Profile p;
   int large = 0, with_blink = 0;
@@ -87,15 +87,15 @@ TEST(BlinkTest, ThePaperPresetHasNoLids) {
 Scene loadScene(const std::string& name) { return testing::loadShippedScene(name); }
 
 // Frames of undirected looks at an object less than 0.3 m ahead of the eyes along the
-// walking direction (R24), over a columns walk with seeds 1-10.
+// walking direction (R24 Passed objects), over a columns walk with seeds 1-10.
 int looksBackAtPassedObjects(const Scene& scene) {
   int behind = 0;
   for (std::uint64_t seed = 1; seed <= 10; ++seed) behind += fidelity::walk(scene, seed).behind;
   return behind;
 }
 
-// R24: walking characters never keep an undirected look on what they have passed; with the
-// paper's eyes (whose undirected looks check the distance only when they start) they do.
+// R24 Passed objects: walking characters never keep an undirected look on what they have passed;
+// with the paper's eyes (whose undirected looks check the distance only when they start) they do.
 TEST(PassedObjectsTest, AnUndirectedLookEndsWhenItsObjectFallsBehind) {
   const Scene scene = loadScene("columns.json");
   EXPECT_EQ(looksBackAtPassedObjects(scene), 0);
@@ -123,7 +123,7 @@ Scene threeAbreast(double x_m) {
   return std::get<Scene>(std::move(parsed));
 }
 
-// R24: walkers do not look back over the shoulder. No undirected look turns head and
+// R24 Passed objects: walkers do not look back over the shoulder. No undirected look turns head and
 // shoulders more than 90 deg from the walking direction (it did, by up to 98 deg, when a
 // look's eye-head split, set from the look before, had the head lead a passing column).
 TEST(PassedObjectsTest, NoUndirectedLookTurnsTheHeadBeyond90Deg) {

@@ -31,8 +31,9 @@ constexpr int kTicks = 600;
 constexpr int kCharacters = 1000;
 
 // 1,000 characters walking among 1,000 objects on 120 m (one in five moving, a tenth
-// occluding, some tagged), perceiving each other (R27), with requests and monitors coming
-// in along the way, so every kind of event crosses the ranges' borders.
+// occluding, some tagged), perceiving each other (R27 Characters perceive characters), with
+// requests and monitors coming in along the way, so every kind of event crosses the ranges'
+// borders.
 World crowd() {
   World world({23, 60.0});
   std::uint64_t state = 23;

@@ -1,5 +1,6 @@
-// Characters perceiving characters (R27), target-dependent looks (R30) and traits (R32):
-// statistics over long runs with fixed seeds, tolerances from the sample sizes.
+// Characters perceiving characters (R27 Characters perceive characters), target-dependent looks
+// (R30) and traits (R32): statistics over long runs with fixed seeds, tolerances from the sample
+// sizes.
 
 #include "commands.hpp"
 #include "looks.hpp"
@@ -139,8 +140,8 @@ TEST(PerceiveCharactersTest, AMovingControllerCapturesARunner) {
       }
     }
   }
-  // R18: from the watcher's body (a vertical segment) to the runner's body surface, 0.3 m
-  // from its centre, closing at 4 m/s.
+  // R18 Time to contact: from the watcher's body (a vertical segment) to the runner's body surface,
+  // 0.3 m from its centre, closing at 4 m/s.
   const auto ttc = [](std::int64_t tick) {
     return (12.0 - 4.0 * static_cast<double>(tick) / 60.0 - 0.3) / 4.0;
   };
@@ -155,8 +156,8 @@ TEST(PerceiveCharactersTest, AMovingControllerCapturesARunner) {
   EXPECT_NE(std::find(aware.begin(), aware.end(), "runner"), aware.end());
 }
 
-// R27: a character never perceives itself, and one that leaves the world leaves the
-// others' awareness lists.
+// R27 Characters perceive characters: a character never perceives itself, and one that leaves the
+// world leaves the others' awareness lists.
 TEST(PerceiveCharactersTest, ACharacterThatLeavesLeavesAwareness) {
   World world = crowdWorld(Profile{}, 2);
   for (int i = 0; i < 120; ++i) world.step();
@@ -181,8 +182,8 @@ TEST(PerceiveCharactersTest, ThePaperPresetDoesNotPerceiveCharacters) {
   EXPECT_TRUE(world.awareness("watcher").empty());
 }
 
-// R30: the first matching rule decides. Looks at p0 (an id rule) are all gazes three times
-// as long as R10's; at the other people (the character rule) all glances.
+// R30 Target-dependent looks: the first matching rule decides. Looks at p0 (an id rule) are all
+// gazes three times as long as R10's; at the other people (the character rule) all glances.
 TEST(LookRulesTest, TheFirstMatchingRuleSetsGlanceAndLength) {
   Profile watcher;
   watcher.look_rules = {LookRule{LookRule::Match::kId, "p0", 0.0, 3.0},
@@ -211,7 +212,7 @@ TEST(LookRulesTest, TheFirstMatchingRuleSetsGlanceAndLength) {
   EXPECT_NEAR(mean, 3.0 * 1.8, 4.0 * se);
 }
 
-// R30: a tag rule matches objects and characters carrying the tag.
+// R30 Target-dependent looks: a tag rule matches objects and characters carrying the tag.
 TEST(LookRulesTest, ATagRuleMatchesTaggedPeople) {
   Profile watcher;
   watcher.look_rules = {LookRule{LookRule::Match::kTag, "guide", 1.0, 1.0}};
@@ -274,7 +275,7 @@ TEST(TraitsTest, TraitsMoveTheLookLengthAtPeople) {
                  std::to_string(aloof.mean) + " vs " + std::to_string(sociable.mean));
 }
 
-// R32: a parameter given beside the traits wins over the trait's value.
+// R32 Personality traits: a parameter given beside the traits wins over the trait's value.
 TEST(TraitsTest, AnExplicitParameterWinsOverItsTrait) {
   Profile p;
   ASSERT_FALSE(applyProfileChange(

@@ -114,12 +114,12 @@ TEST(PerceptionRateTest, ShippedScenesAreUnchangedWhenPerceivingEveryTick) {
 }
 
 // Ticks from an object's first tick in the world to the tick the character became aware of
-// it (R19), or -1 if not within 2 s. The object moves across the character's periphery,
-// far from any collision, so that only the sweep lane can capture it (R16-R18).
+// it (R19 Awareness list), or -1 if not within 2 s. The object moves across the character's
+// periphery, far from any collision, so that only the sweep lane can capture it (R16-R18).
 std::int64_t captureTicks(double perception_hz, int trial) {
   World world(WorldDef{static_cast<std::uint64_t>(1000 + trial), 60.0});
   CharacterDef def;
-  def.id = "watcher-" + std::to_string(trial);  // a phase of its own (R41)
+  def.id = "watcher-" + std::to_string(trial);  // a phase of its own (R41 Perception rate)
   def.profile.perception_hz = perception_hz;
   def.profile.p_look_around = 0.0;  // looks ahead (R6), so the ball stays in the periphery
   if (!world.apply(cmd::AddCharacter{def, {}, {}}).status.ok()) return -2;
@@ -146,8 +146,8 @@ std::int64_t captureTicks(double perception_hz, int trial) {
   return -1;
 }
 
-// R41: perceiving at 20 Hz in 60 Hz ticks (one tick in three) adds at most 50 ms plus one
-// tick to peripheral capture. Each trial pairs the same world at both rates: no pair is
+// R41 Perception rate: perceiving at 20 Hz in 60 Hz ticks (one tick in three) adds at most 50 ms
+// plus one tick to peripheral capture. Each trial pairs the same world at both rates: no pair is
 // further apart than that, and the mean extra, plus four standard errors, is within it.
 // (A perception sweeps the phases of the ticks since the last, so it is at most k - 1 = 2
 // ticks later, and earlier when one of those phases was the object's before it came.)

@@ -68,8 +68,8 @@ class StandingStillTest : public PerceptionTest {
   StandingStillTest() : PerceptionTest(looksAhead()) {}
 };
 
-// R18: a ball thrown at a standing character is looked at, by an immediate request from the
-// moving controller, before it arrives.
+// R18 Time to contact: a ball thrown at a standing character is looked at, by an immediate request
+// from the moving controller, before it arrives.
 TEST_F(StandingStillTest, ThrownBallIsLookedAtBeforeItArrives) {
   run(30);
   const Vec3 head(0, 1.5, 0);
@@ -96,8 +96,8 @@ TEST_F(StandingStillTest, ThrownBallIsLookedAtBeforeItArrives) {
   EXPECT_EQ(lastFrame().collisions[0].object, "ball");
 }
 
-// R18: a ball passing five metres to the side at 3 m/s (time to contact never under 3 s)
-// is monitored or only noted, never the object of an immediate request.
+// R18 Time to contact: a ball passing five metres to the side at 3 m/s (time to contact never under
+// 3 s) is monitored or only noted, never the object of an immediate request.
 TEST_F(StandingStillTest, PassingBallIsOnlyMonitoredOrNoted) {
   ObjectState ball = sphereAt("ball", {5, 1.5, 15}, 0.11);
   ball.velocity_m_s = {0, 0, -3};
@@ -114,7 +114,8 @@ TEST_F(StandingStillTest, PassingBallIsOnlyMonitoredOrNoted) {
   for (const auto& f : frames_) EXPECT_NE(f.source, Source::kPeripheral);
 }
 
-// R16: an object behind the character never captures attention, however fast it comes.
+// R16 Peripheral field: an object behind the character never captures attention, however fast it
+// comes.
 TEST_F(StandingStillTest, ObjectBehindNeverCaptures) {
   addObject(thrown("ball", {0, 1.5, -12}, {0, 1.5, 0}, 8.0));
   run(static_cast<int>(1.4 / kDt));
@@ -123,7 +124,8 @@ TEST_F(StandingStillTest, ObjectBehindNeverCaptures) {
   for (const auto& f : frames_) EXPECT_NE(f.focus_object, "ball");
 }
 
-// R16, R9: an occluded object is never captured, and an immediate request at it is refused.
+// R16 Peripheral field, R9: an occluded object is never captured, and an immediate request at it is
+// refused.
 TEST_F(StandingStillTest, OccludedObjectIsNeverCaptured) {
   addObject(boxAt("wall", {0, 1.5, 4}, {8, 1.5, 0.1}));
   ObjectState ball = sphereAt("ball", {-6, 1.5, 7}, 0.11);
@@ -141,7 +143,7 @@ TEST_F(StandingStillTest, OccludedObjectIsNeverCaptured) {
   }
 }
 
-// R18: two balls coming in together: the more imminent is looked at first.
+// R18 Time to contact: two balls coming in together: the more imminent is looked at first.
 TEST_F(StandingStillTest, MoreImminentBallFirst) {
   run(30);
   const Vec3 head(0, 1.5, 0);
@@ -165,8 +167,8 @@ class NoteOnlyTest : public PerceptionTest {
   NoteOnlyTest() : PerceptionTest(neverMonitors()) {}
 };
 
-// R18: an object that is only noted and keeps approaching becomes an immediate request in
-// time, once its time to contact falls under imminent_ttc_s.
+// R18 Time to contact: an object that is only noted and keeps approaching becomes an immediate
+// request in time, once its time to contact falls under imminent_ttc_s.
 TEST_F(NoteOnlyTest, UnattendedApproachingObjectBecomesImmediate) {
   ObjectState cart = boxAt("cart", {1.0, 0.6, 24}, {0.4, 0.6, 0.6}, false);
   cart.velocity_m_s = {0, 0, -2.0};
@@ -185,7 +187,7 @@ TEST_F(NoteOnlyTest, UnattendedApproachingObjectBecomesImmediate) {
   ASSERT_GE(imminent_tick, 0);
   EXPECT_LT(noticed + 60 * 5, imminent_tick);  // noted long before it was imminent
   // and looked at the first tick the character perceived once it was so: perceiving at
-  // 20 Hz in 60 Hz ticks, within three ticks (R41)
+  // 20 Hz in 60 Hz ticks, within three ticks (R41 Perception rate)
   EXPECT_GE(firstStart("cart"), imminent_tick);
   EXPECT_LT(firstStart("cart"), imminent_tick + 3);
   for (const auto& e : events_) EXPECT_EQ(e.request.find(":monitor:"), std::string::npos);

@@ -1,7 +1,7 @@
 // Soak (issue 10): an hour of simulated time in a STEPPED world of 100 walking characters
 // among moving and still objects, with random commands every half second. Checked all along:
-// every request's events in tick order and ending with exactly one terminal event (R15),
-// nothing after it; and the heap flat once the world has warmed up.
+// every request's events in tick order and ending with exactly one terminal event (R15 Request
+// events), nothing after it; and the heap flat once the world has warmed up.
 
 #include "commands.hpp"
 #include "common/geometry.hpp"

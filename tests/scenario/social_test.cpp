@@ -1,4 +1,4 @@
-// Social gaze (beyond-the-paper.md R26-R32) over whole scenes.
+// Social gaze (docs/model.md R26-R32) over whole scenes.
 
 #include "commands.hpp"
 #include "motor/gaze_motor.hpp"
@@ -28,8 +28,8 @@ std::map<std::string, std::vector<Event>> eventsByRequest(const Scene& scene) {
   return by_request;
 }
 
-// R31, the alarm scene: the tour's look at the painting (priority 1) is taken by the alarm
-// (priority 10), ending ENDED(PREEMPTED) as its one terminal event; a second tour request
+// R31 Request priorities, the alarm scene: the tour's look at the painting (priority 1) is taken by
+// the alarm (priority 10), ending ENDED(PREEMPTED) as its one terminal event; a second tour request
 // and a second alarm of the same priority get LOCK_BUSY naming the holder of the moment.
 TEST(PriorityTest, TheAlarmTakesTheLockFromTheTour) {
   auto events = eventsByRequest(loadScene("priority.json"));
@@ -70,8 +70,8 @@ Request lookAt(const std::string& id, Target target, Glance glance = Glance::kGa
   return r;
 }
 
-// R26: a character target tracks the other's live eyes: once ARRIVED, every frame's
-// fixation lies within 0.1 m of the walking character's eye midpoint.
+// R26 Characters as targets: a character target tracks the other's live eyes: once ARRIVED, every
+// frame's fixation lies within 0.1 m of the walking character's eye midpoint.
 TEST(CharacterTargetTest, TracksAWalkingCharactersEyes) {
   using namespace gazecast::testing;
   World world(WorldDef{7, 60.0});
@@ -104,7 +104,8 @@ TEST(CharacterTargetTest, TracksAWalkingCharactersEyes) {
   EXPECT_GT(checked, 30);
 }
 
-// R26: a character never targets itself, and objects and characters share one namespace.
+// R26 Characters as targets: a character never targets itself, and objects and characters share one
+// namespace.
 TEST(CharacterTargetTest, SelfTargetsAndIdClashesAreRefused) {
   using namespace gazecast::testing;
   World world(WorldDef{7, 60.0});
@@ -120,14 +121,14 @@ TEST(CharacterTargetTest, SelfTargetsAndIdClashesAreRefused) {
   ASSERT_TRUE(putObject(world, lamp).ok());
   EXPECT_EQ(addCharacter(world, characterAt("lamp", {1, 0, 0}, 0)).code(),
             StatusCode::kAlreadyExists);
-  // An unknown character is refused like an unknown object (R9).
+  // An unknown character is refused like an unknown object (R9 Request rejection).
   const CommandResult ghost =
       submitImmediate(world, "ann", lookAt("ghost", Target::character("nobody")));
   EXPECT_EQ(std::get<SubmitOutcome>(ghost.value).reason, Reason::kUnknownObject);
 }
 
-// R28, the corridor scene: two walkers exchange a glance. While both fixate each other's
-// eyes both frames name the other in eye_contact; each episode of contact gets exactly one
+// R28 Mutual gaze, the corridor scene: two walkers exchange a glance. While both fixate each
+// other's eyes both frames name the other in eye_contact; each episode of contact gets exactly one
 // start and one end, the end when the first looks away. The scripted exchange is the first;
 // later ones come from R27 (each walker's moving controller sees the other approach).
 TEST(MutualGazeTest, TheCorridorWalkersExchangeAGlance) {
@@ -216,7 +217,7 @@ TEST(CharacterTargetTest, LooksAtACharacterThatLeavesEnd) {
   EXPECT_TRUE(world.step().frames[0].looking_at.empty());
 }
 
-// R28: contact still held when the world ends ends with it.
+// R28 Mutual gaze: contact still held when the world ends ends with it.
 TEST(MutualGazeTest, ContactEndsWithTheWorld) {
   World world = facingPair();
   int started = 0;

@@ -61,7 +61,7 @@ double logNormalCdf(double x, double mean, double sd) {
   return normalCdf((std::log(x) - mu) / std::sqrt(sigma2));
 }
 
-// R7: each object is chosen with frequency proportional to its interest.
+// R7 Looking around: each object is chosen with frequency proportional to its interest.
 TEST(StatisticsTest, UndirectedObjectChoiceIsProportionalToInterest) {
   Profile p = quickLooks(Profile{});
   p.p_look_around = 1.0;
@@ -93,7 +93,7 @@ TEST(StatisticsTest, UndirectedObjectChoiceIsProportionalToInterest) {
   EXPECT_LT(chi2, 18.467);  // chi-square, 4 degrees of freedom, alpha = 0.001
 }
 
-// R10: look lengths mix two log-normals (glances and gazes): the distribution has two
+// R10 Look length: look lengths mix two log-normals (glances and gazes): the distribution has two
 // peaks, and it matches the mixture (Kolmogorov-Smirnov on the tick grid).
 TEST(StatisticsTest, LookLengthsAreTwoPeaked) {
   Profile p;
@@ -130,7 +130,7 @@ TEST(StatisticsTest, LookLengthsAreTwoPeaked) {
   EXPECT_LT(trough + 4 * std::sqrt(trough), gaze_peak - 4 * std::sqrt(gaze_peak));
 }
 
-// R10: DONT_CARE looks glance with p_glance_near near the preferred direction, else
+// R10 Look length: DONT_CARE looks glance with p_glance_near near the preferred direction, else
 // p_glance_far.
 TEST(StatisticsTest, GlanceProbabilityNearAndFarFromPreferredDirection) {
   Profile p = quickLooks(Profile{});
@@ -154,8 +154,9 @@ TEST(StatisticsTest, GlanceProbabilityNearAndFarFromPreferredDirection) {
   EXPECT_NEAR(fraction(far_glances, far), 0.8, proportionTolerance(0.8, far));
 }
 
-// R8: a random direction keeps the preferred pitch with probability p_keep_preferred_pitch,
-// otherwise its pitch is uniform in [random_pitch_min_deg, random_pitch_max_deg].
+// R8 Random direction: a random direction keeps the preferred pitch with probability
+// p_keep_preferred_pitch, otherwise its pitch is uniform in [random_pitch_min_deg,
+// random_pitch_max_deg].
 TEST(StatisticsTest, RandomDirectionKeepsPreferredPitchWithItsProbability) {
   Profile p = quickLooks(Profile{});
   p.p_look_around = 1.0;
@@ -183,8 +184,8 @@ TEST(StatisticsTest, RandomDirectionKeepsPreferredPitchWithItsProbability) {
   EXPECT_NEAR(fraction(below_mid, other), 0.5, proportionTolerance(0.5, other));
 }
 
-// R11: an object looked at with the preferred pitch is fixated where that pitch meets its
-// vertical extent; with probability 1 - p_keep_preferred_pitch at its centre.
+// R11 Preferred gaze angle: an object looked at with the preferred pitch is fixated where that
+// pitch meets its vertical extent; with probability 1 - p_keep_preferred_pitch at its centre.
 TEST(StatisticsTest, ObjectLooksKeepPreferredPitchWithItsProbability) {
   Profile p = quickLooks(Profile{});
   p.p_look_around = 1.0;
@@ -209,7 +210,8 @@ TEST(StatisticsTest, ObjectLooksKeepPreferredPitchWithItsProbability) {
   EXPECT_NEAR(fraction(kept, n), 0.7, proportionTolerance(0.7, n));
 }
 
-// R11: when the preferred pitch cannot reach the object, the nearest point of its extent.
+// R11 Preferred gaze angle: when the preferred pitch cannot reach the object, the nearest point of
+// its extent.
 TEST(StatisticsTest, ObjectBelowPreferredPitchUsesNearestPointOfExtent) {
   Profile p = quickLooks(Profile{});
   p.p_look_around = 1.0;

@@ -38,7 +38,7 @@ TEST(TerminalEventsTest, EveryRequestEndsWithExactlyOneTerminalEventWhereverTheW
     actions += check.actions;
   }
   // The runs reach what they should: many requests, some duplicates, some cancelled, and
-  // actions (R33) started, advanced, stopped and ended with the world.
+  // actions (R33 Action templates) started, advanced, stopped and ended with the world.
   EXPECT_GT(requests, 3000);
   EXPECT_GT(duplicates, 50);
   EXPECT_GT(cut_short, 100);

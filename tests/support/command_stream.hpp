@@ -58,8 +58,8 @@ CommandStream playCommandStream(Choices& choices, std::uint64_t seed, StreamShap
     (void)addCharacter(world, def);
     characters.push_back(def.id);
   }
-  // R33: two actions: one timed with a monitor and a duration, one client-driven that
-  // keeps the head still; started, advanced and stopped among the rest.
+  // R33 Action templates: two actions: one timed with a monitor and a duration, one client-driven
+  // that keeps the head still; started, advanced and stopped among the rest.
   const std::vector<std::string> actions = {"grab", "peek"};
   {
     ActionRequest look;
@@ -143,8 +143,8 @@ CommandStream playCommandStream(Choices& choices, std::uint64_t seed, StreamShap
         (void)world.apply(cmd::StopAction{character, action});
       }
     } else if (pick < 0.86) {
-      // R29: conversations start (members may be taken or gone: refused), change speaker
-      // and end, their requests keeping R15 like the rest.
+      // R29 Conversation gaze: conversations start (members may be taken or gone: refused), change
+      // speaker and end, their requests keeping R15 like the rest.
       const std::string conversation = numbered("k", choices.index(3));
       const double what = choices.uniform();
       if (what < 0.5) {
@@ -174,7 +174,7 @@ struct TerminalEventsCheck {
   int requests = 0;          // submissions seen, each ending with one terminal event
   int duplicate_events = 0;  // REJECTED DUPLICATE_ID of refused twins
   int cut_short = 0;         // CANCELLED by a removal or the world's end
-  int actions = 0;           // R33: actions started, each ending once
+  int actions = 0;           // R33 Action templates: actions started, each ending once
 };
 
 /// Every request's events arrive in tick order and end with exactly one terminal event,
@@ -186,7 +186,8 @@ inline TerminalEventsCheck checkTerminalEvents(const CommandStream& run) {
   };
   // (character, request id) -> its events, in the order they came.
   std::map<std::pair<std::string, std::string>, std::vector<const Event*>> by_request;
-  // R33: (character, action) -> its own events; a name may start again once it ended.
+  // R33 Action templates: (character, action) -> its own events; a name may start again once it
+  // ended.
   std::map<std::pair<std::string, std::string>, bool> action_open;
   std::int64_t last_tick = 0;
   for (const Event& e : run.events) {

@@ -10,7 +10,7 @@ namespace gazecast::testing {
 
 struct LookRecord {
   Frame first;             ///< the frame the look began in
-  int fixating_ticks = 0;  ///< frames after arrival: the look's length in ticks (R10)
+  int fixating_ticks = 0;  ///< frames after arrival: the look's length in ticks (R10 Look length)
   int total_ticks = 0;
   bool complete = false;  ///< a later look followed it (the last look may be cut by the run's end)
 };

@@ -132,8 +132,8 @@ class WorldFixture : public ::testing::Test {
   std::vector<Frame> frames_;
 };
 
-/// R15: for an accepted immediate exactly one of LOCK_BUSY, REJECTED, ENDED, CANCELLED; for
-/// a monitor exactly one of REJECTED, MONITOR_REMOVED, CANCELLED.
+/// R15 Request events: for an accepted immediate exactly one of LOCK_BUSY, REJECTED, ENDED,
+/// CANCELLED; for a monitor exactly one of REJECTED, MONITOR_REMOVED, CANCELLED.
 inline bool terminalKind(EventKind kind, bool is_monitor) {
   return kind == EventKind::kCancelled || kind == EventKind::kRejected ||
          (!is_monitor && (kind == EventKind::kLockBusy || kind == EventKind::kEnded)) ||

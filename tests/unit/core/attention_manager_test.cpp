@@ -1,5 +1,5 @@
 // Rule tests for the attention manager, through the public World API. Each test cites the
-// rule of attention-model.md it checks.
+// rule of docs/model.md it checks.
 
 #include "perception/spatial_index.hpp"
 #include "world_fixture.hpp"
@@ -27,7 +27,7 @@ class AttentionManagerTest : public testing::WorldFixture {
   }
 };
 
-// R2: an accepted immediate request shifts attention in the same tick.
+// R2 Immediate shift: an accepted immediate request shifts attention in the same tick.
 TEST_F(AttentionManagerTest, ImmediateShiftsAttentionInTheSameTick) {
   const std::uint64_t seq_before = lastFrame().look_seq;
   EXPECT_EQ(immediate(objectRequest("i1", "left")).kind, EventKind::kAccepted);
@@ -38,7 +38,8 @@ TEST_F(AttentionManagerTest, ImmediateShiftsAttentionInTheSameTick) {
   EXPECT_EQ(kindsOf("i1"), (std::vector{EventKind::kAccepted, EventKind::kStarted}));
 }
 
-// R3: a second immediate while locked is refused at once naming the holder; nothing changes.
+// R3 Immediate lock: a second immediate while locked is refused at once naming the holder; nothing
+// changes.
 TEST_F(AttentionManagerTest, LockBusyNamesHolderAndChangesNothing) {
   immediate(objectRequest("i1", "left"));
   step();
@@ -59,8 +60,9 @@ Request withPriority(Request r, int priority) {
   return r;
 }
 
-// R31: a higher priority takes the lock. The holder in its look ends ENDED(PREEMPTED), its
-// one terminal event, and the new request proceeds; equal or lower gets LOCK_BUSY.
+// R31 Request priorities: a higher priority takes the lock. The holder in its look ends
+// ENDED(PREEMPTED), its one terminal event, and the new request proceeds; equal or lower gets
+// LOCK_BUSY.
 TEST_F(AttentionManagerTest, AHigherPriorityPreemptsTheHolder) {
   immediate(objectRequest("low", "left", Glance::kGaze));
   step();
@@ -85,7 +87,8 @@ TEST_F(AttentionManagerTest, AHigherPriorityPreemptsTheHolder) {
   EXPECT_EQ(eventsOf("low").size(), 3u);  // nothing after its terminal event
 }
 
-// R31: a holder still waiting for its tick (ACCEPTED, not STARTED) is preempted too.
+// R31 Request priorities: a holder still waiting for its tick (ACCEPTED, not STARTED) is preempted
+// too.
 TEST_F(AttentionManagerTest, APendingHolderIsPreemptedBeforeItStarts) {
   immediate(objectRequest("first", "left"));
   EXPECT_EQ(immediate(withPriority(objectRequest("urgent", "right"), 1)).kind,
@@ -98,8 +101,8 @@ TEST_F(AttentionManagerTest, APendingHolderIsPreemptedBeforeItStarts) {
   EXPECT_EQ(kindsOf("first").size(), 2u);
 }
 
-// R3: the lock is released when eyes and head arrive; a later immediate then cuts the
-// first look short (ENDED INTERRUPTED).
+// R3 Immediate lock: the lock is released when eyes and head arrive; a later immediate then cuts
+// the first look short (ENDED INTERRUPTED).
 TEST_F(AttentionManagerTest, LockReleasedOnArrival) {
   immediate(objectRequest("i1", "left", Glance::kGaze));
   ASSERT_TRUE(runUntilEvent("i1", EventKind::kArrived, 120));
@@ -125,7 +128,8 @@ TEST_F(AttentionManagerTest, ImmediateRejectedAtProcessingReleasesLock) {
   EXPECT_EQ(immediate(objectRequest("i2", "right")).kind, EventKind::kAccepted);
 }
 
-// R1, R4 edge case: a monitor due while an immediate is active waits for that look to end.
+// R1 Channel priority, R4 edge case: a monitor due while an immediate is active waits for that look
+// to end.
 TEST_F(AttentionManagerTest, MonitorDueDuringImmediateWaits) {
   immediate(objectRequest("i1", "left", Glance::kGaze));
   step();
@@ -141,7 +145,8 @@ TEST_F(AttentionManagerTest, MonitorDueDuringImmediateWaits) {
   EXPECT_EQ(lastFrame().source, Source::kMonitor);
 }
 
-// R4: among due monitors, the one furthest past its interval wins; a new one is due at once.
+// R4 Monitor scheduling: among due monitors, the one furthest past its interval wins; a new one is
+// due at once.
 TEST_F(AttentionManagerTest, MonitorFurthestPastIntervalWins) {
   auto a = objectRequest("ma", "left");
   a.interval_s = 0.5;
@@ -149,7 +154,7 @@ TEST_F(AttentionManagerTest, MonitorFurthestPastIntervalWins) {
   b.interval_s = 5.0;
   monitor(a);
   monitor(b);
-  // R4: both are due at once but wait for the current (undirected) look to end.
+  // R4 Monitor scheduling: both are due at once but wait for the current (undirected) look to end.
   ASSERT_TRUE(runUntilEvent("ma", EventKind::kStarted));
   EXPECT_FALSE(hasEvent("mb", EventKind::kStarted));  // both new: first in the array wins
   EXPECT_EQ(lastFrame().focus_object, "left");
@@ -166,7 +171,7 @@ TEST_F(AttentionManagerTest, MonitorFurthestPastIntervalWins) {
   EXPECT_EQ(started_ma(), 2);
 }
 
-// R5: removed after max_times looks.
+// R5 Monitor removal: removed after max_times looks.
 TEST_F(AttentionManagerTest, MonitorRemovedAfterMaxTimes) {
   auto m = objectRequest("m1", "left", Glance::kGlance);
   m.interval_s = 0.0;
@@ -195,7 +200,7 @@ TEST_F(AttentionManagerTest, MonitorRemovedWhenObjectLeaves) {
   EXPECT_NE(lastFrame().focus_object, "right");
 }
 
-// R5: removed when the target is nearer than min distance, checked every tick.
+// R5 Monitor removal: removed when the target is nearer than min distance, checked every tick.
 TEST_F(AttentionManagerTest, MonitorRemovedWhenTooClose) {
   auto m = objectRequest("m1", "ahead");
   m.min_distance_m = 2.0;
@@ -210,7 +215,8 @@ TEST_F(AttentionManagerTest, MonitorRemovedWhenTooClose) {
   EXPECT_NEAR(world_.findBody("c")->position_m.z - 2.0 / 60.0, 4.0, 2.0 / 60.0 + 1e-9);
 }
 
-// R5: Purge by request, by requester, by target; an unknown id is harmless and reported.
+// R5 Monitor removal: Purge by request, by requester, by target; an unknown id is harmless and
+// reported.
 TEST_F(AttentionManagerTest, PurgeByRequestRequesterAndTarget) {
   auto m1 = objectRequest("m1", "left");
   auto m2 = objectRequest("m2", "right");
@@ -236,7 +242,7 @@ TEST_F(AttentionManagerTest, PurgeByRequestRequesterAndTarget) {
   EXPECT_EQ(lastFrame().source, Source::kUndirected);
 }
 
-// R9: each rejection reason, in the rule's order.
+// R9 Request rejection: each rejection reason, in the rule's order.
 TEST_F(AttentionManagerTest, RejectionReasons) {
   EXPECT_EQ(immediate(objectRequest("r1", "ghost")).reason, Reason::kUnknownObject);
   EXPECT_EQ(immediate(locationRequest("r2", {0, 1.6, -3})).reason, Reason::kTooClose);
@@ -282,7 +288,7 @@ TEST_F(AttentionManagerTest, RefusedMonitorLookIsSkippedAndStays) {
   EXPECT_EQ(terminalCount(eventsOf("m1"), true), 0);
 }
 
-// R10: a look's length counts from arrival, so every uninterrupted look arrives first.
+// R10 Look length: a look's length counts from arrival, so every uninterrupted look arrives first.
 TEST_F(AttentionManagerTest, EveryLookArrivesBeforeItEnds) {
   run(60 * 60);
   std::uint64_t seq = 0;
@@ -297,7 +303,7 @@ TEST_F(AttentionManagerTest, EveryLookArrivesBeforeItEnds) {
   }
 }
 
-// R14: the fixation point follows a moving object every tick.
+// R14 Target tracking: the fixation point follows a moving object every tick.
 TEST_F(AttentionManagerTest, TracksMovingObject) {
   ObjectState ball = sphereAt("ball", {-4, 1.6, 6}, 0.1);
   ball.velocity_m_s = {2, 0, 0};
@@ -326,7 +332,7 @@ TEST_F(AttentionManagerTest, BodyMovesByDeadReckoning) {
   EXPECT_NEAR(world_.findBody("c")->position_m.z, 1.2, 1e-9);
 }
 
-// R15: each accepted request gets exactly one terminal event, even at shutdown.
+// R15 Request events: each accepted request gets exactly one terminal event, even at shutdown.
 TEST_F(AttentionManagerTest, ExactlyOneTerminalEventIncludingShutdown) {
   immediate(objectRequest("i1", "left", Glance::kGaze));
   monitor(objectRequest("m1", "right"));
@@ -344,7 +350,8 @@ TEST_F(AttentionManagerTest, DuplicateLiveIdIsRejected) {
   EXPECT_EQ(monitor(objectRequest("x", "right")).reason, Reason::kDuplicateId);
 }
 
-// R19: awareness from attention, from the interest controller, and leaving with the object.
+// R19 Awareness list: awareness from attention, from the interest controller, and leaving with the
+// object.
 TEST_F(AttentionManagerTest, AwarenessJoinsAndLeaves) {
   immediate(objectRequest("i1", "left"));
   step();
@@ -404,8 +411,9 @@ class DefaultDirectionTest : public testing::WorldFixture {
   DefaultDirectionTest() : WorldFixture(alwaysDefaultDirection()) {}
 };
 
-// R6: without requests, undirected attention; with p_look_around = 0 every look is a Local
-// request in the default direction (forward, pitched by the preferred angle), no variation.
+// R6 Undirected attention: without requests, undirected attention; with p_look_around = 0 every
+// look is a Local request in the default direction (forward, pitched by the preferred angle), no
+// variation.
 TEST_F(DefaultDirectionTest, UndirectedDefaultDirectionHasNoVariation) {
   addObject(sphereAt("statue", {0, 1.6, 8}, 0.5, 1.0));
   run(60 * 30);

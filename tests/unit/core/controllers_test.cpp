@@ -1,4 +1,4 @@
-// R17: controller lists, their validation, and changing them at run time.
+// R17 Peripheral controllers: controller lists, their validation, and changing them at run time.
 
 #include "gazecast/controllers.hpp"
 #include "commands.hpp"
@@ -40,7 +40,7 @@ TEST(ControllersTest, ValidationNamesTheControllerAndTheProblem) {
       validateControllers({{ControllerKind::kTag, "ball", {}}, {ControllerKind::kTag, "cup", {}}}));
 }
 
-// R17: controllers can be replaced at any time; bad lists change nothing.
+// R17 Peripheral controllers: controllers can be replaced at any time; bad lists change nothing.
 TEST(ControllersTest, ChangedAtRunTime) {
   World world;
   CharacterDef def;

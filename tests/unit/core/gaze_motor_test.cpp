@@ -38,7 +38,8 @@ double gazeYawDeg(const GazeMotor& m) {
   return geom::yawPitchOf(m.gazeDirection(BodyPose{})).yaw_deg;
 }
 
-// R12: inside the centre window the eyes alone move; the head stays centred.
+// R12 Eyes, head and shoulders: inside the centre window the eyes alone move; the head stays
+// centred.
 TEST(GazeMotorTest, SmallShiftMovesEyesOnly) {
   GazeMotor motor;
   const Profile p = paperProfile();
@@ -50,8 +51,8 @@ TEST(GazeMotorTest, SmallShiftMovesEyesOnly) {
   EXPECT_NEAR(gazeYawDeg(motor), 10.0, 0.3);
 }
 
-// R12: outside both windows the head turns to the target; shoulders beyond the threshold
-// take half the head's yaw to the target; the head returns to centre afterwards.
+// R12 Eyes, head and shoulders: outside both windows the head turns to the target; shoulders beyond
+// the threshold take half the head's yaw to the target; the head returns to centre afterwards.
 TEST(GazeMotorTest, HeadAndShouldersTurnAndReturn) {
   GazeMotor motor;
   const Profile p = paperProfile();
@@ -81,8 +82,8 @@ TEST(GazeMotorTest, HeadAndShouldersTurnAndReturn) {
   EXPECT_NEAR(gazeYawDeg(motor), 5.0, 0.3);
 }
 
-// R12: the eyes converge on a near target, each from its own position, within limits;
-// they never diverge or cross, and stay within the ocular motor range.
+// R12 Eyes, head and shoulders: the eyes converge on a near target, each from its own position,
+// within limits; they never diverge or cross, and stay within the ocular motor range.
 TEST(GazeMotorTest, VergenceAndOcularMotorLimits) {
   const Profile p = paperProfile();
   GazeMotor motor;
@@ -108,7 +109,7 @@ TEST(GazeMotorTest, VergenceAndOcularMotorLimits) {
   EXPECT_NEAR(motor.rightEye().yaw_deg, p.eye_range_yaw_deg, 1e-6);
 }
 
-// R13: saccade duration follows the main sequence, 21 ms + 2.2 ms per degree.
+// R13 Motion dynamics: saccade duration follows the main sequence, 21 ms + 2.2 ms per degree.
 TEST(GazeMotorTest, SaccadeDurationFollowsMainSequence) {
   const Profile p = paperProfile();
   const double dt = 0.0005;                     // fine ticks to time the saccade
@@ -122,8 +123,8 @@ TEST(GazeMotorTest, SaccadeDurationFollowsMainSequence) {
   }
 }
 
-// R13: peak eye speed stays under about 700 deg/s, head and shoulders never exceed their
-// speeds, so no angle jumps between frames except within a saccade.
+// R13 Motion dynamics: peak eye speed stays under about 700 deg/s, head and shoulders never exceed
+// their speeds, so no angle jumps between frames except within a saccade.
 TEST(GazeMotorTest, SpeedsAreBounded) {
   const Profile p = paperProfile();
   GazeMotor motor;

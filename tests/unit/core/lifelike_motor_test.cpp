@@ -1,4 +1,4 @@
-// The lifelike motor (beyond-the-paper.md): R22 the eye-head split, R23 large shifts as one
+// The lifelike motor (docs/model.md): R22 the eye-head split, R23 large shifts as one
 // movement with ARRIVED on target, R25 pursuit at most pursuit_max_deg_s and no eye faster
 // than 700 deg/s. Default profile throughout; the paper's motor is gaze_motor_test.cpp's.
 
@@ -57,8 +57,8 @@ TEST(LifelikeMotorTest, TheEyeHeadSplitIsHuman) {
   }
 }
 
-// R22's ends: alignment 1 points the head at the target (R12); 0 turns it only as far as
-// keeps the eyes eye_margin_deg inside their range.
+// R22's ends: alignment 1 points the head at the target (R12 Eyes, head and shoulders); 0 turns it
+// only as far as keeps the eyes eye_margin_deg inside their range.
 TEST(LifelikeMotorTest, HeadAlignmentSpansMinimalToFullHeadTurns) {
   Profile p;
   p.head_alignment = 1;
@@ -69,9 +69,9 @@ TEST(LifelikeMotorTest, HeadAlignmentSpansMinimalToFullHeadTurns) {
   EXPECT_NEAR(eyeHeadSplit(25, p).head_share, 0.0, 0.01);  // within the eyes' reach: no head
 }
 
-// R23: eyes, head and shoulders shift as one movement: the eyes wait at their limit for at
-// most 150 ms, the gaze is on target by 3 ms x amplitude + 100 ms (Guitton & Volle 1987),
-// the head's peak speed grows with the shift, ARRIVED comes only under 1 deg of error.
+// R23 Coordinated large shifts: eyes, head and shoulders shift as one movement: the eyes wait at
+// their limit for at most 150 ms, the gaze is on target by 3 ms x amplitude + 100 ms (Guitton &
+// Volle 1987), the head's peak speed grows with the shift, ARRIVED comes only under 1 deg of error.
 TEST(LifelikeMotorTest, LargeShiftsAreOneMovementAndArriveOnTarget) {
   const Profile p;
   double previous_peak = 0.0;
@@ -109,8 +109,8 @@ TEST(LifelikeMotorTest, TheMainSequenceIsThePapers) {
   }
 }
 
-// R25: smooth pursuit up to pursuit_max_deg_s (Meyer, Lasker & Robinson 1985); a faster
-// target is followed at that speed and caught up with saccades.
+// R25 Smooth pursuit: smooth pursuit up to pursuit_max_deg_s (Meyer, Lasker & Robinson 1985); a
+// faster target is followed at that speed and caught up with saccades.
 TEST(LifelikeMotorTest, PursuitIsCappedAndCatchesUpWithSaccades) {
   const Profile p;
   constexpr double kDt = 1.0 / 250.0;
@@ -123,8 +123,8 @@ TEST(LifelikeMotorTest, PursuitIsCappedAndCatchesUpWithSaccades) {
   EXPECT_LE(fast.fastest_eye_deg_s, 700.0 + 1e-6);
 }
 
-// R25: an object flying through the head never makes an eye jump: at most 700 deg/s in
-// every frame at 60, 250 and 1000 Hz.
+// R25 Smooth pursuit: an object flying through the head never makes an eye jump: at most 700 deg/s
+// in every frame at 60, 250 and 1000 Hz.
 TEST(LifelikeMotorTest, AnObjectThroughTheHeadMakesNoPop) {
   const Profile p;
   for (const double hz : {60.0, 250.0, 1000.0}) {

@@ -1,4 +1,5 @@
-// R16, R18, R19: the periphery test, time to contact and the collision-course test.
+// R16 Peripheral field, R18, R19: the periphery test, time to contact and the collision-course
+// test.
 
 #include "perception/perception.hpp"
 
@@ -19,7 +20,8 @@ ObjectState ball(Vec3 position, Vec3 velocity, double radius = 0.1) {
   return o;
 }
 
-// R18: distance from the body segment (feet to eyes) to the surface, over closing speed.
+// R18 Time to contact: distance from the body segment (feet to eyes) to the surface, over closing
+// speed.
 TEST(TimeToContactTest, HeadOnSphere) {
   const BodyPose body;  // at the origin, eyes at 1.65
   const Contact c = timeToContact(body, ball({0, 1.5, 10}, {0, 0, -5}));
@@ -28,7 +30,8 @@ TEST(TimeToContactTest, HeadOnSphere) {
   EXPECT_NEAR(c.ttc_s, 9.9 / 5.0, 1e-12);
 }
 
-// R18: closing speed comes from relative velocities: a walking body closes on a still box.
+// R18 Time to contact: closing speed comes from relative velocities: a walking body closes on a
+// still box.
 TEST(TimeToContactTest, WalkingTowardsABox) {
   BodyPose body;
   body.velocity_m_s = {0, 0, 1.2};
@@ -71,7 +74,7 @@ TEST(TimeToContactTest, PassingBallStaysAboveThreeSeconds) {
   EXPECT_LT(lowest, 3.4);  // about (5 - 0.1)^2 * 2 / (3 * 2 * 4.9) at the nearest
 }
 
-// R16: within the half angle of the centre of vision and within range.
+// R16 Peripheral field: within the half angle of the centre of vision and within range.
 TEST(PeripheryTest, HalfAngleAndRange) {
   const Vec3 eye(0, 1.65, 0), ahead(0, 0, 1);
   EXPECT_TRUE(inPeriphery(eye, ahead, 90, 30, {5, 1.65, 0.1}));    // 89 degrees to the side

@@ -1,6 +1,6 @@
 #pragma once
-/// R33: actions tagged with attention requests (the paper's "Simple Actions"). A designer
-/// divides an action into periods and tags the start of each with requests on the action's
+/// R33 Action templates: actions tagged with attention requests (the paper's "Simple Actions"). A
+/// designer divides an action into periods and tags the start of each with requests on the action's
 /// named targets; whoever starts the action binds those names to objects, characters or
 /// places and gets the gaze without asking for it. R34's `react` controller starts one on
 /// an approaching object.
@@ -30,7 +30,7 @@ struct ActionRequest {
   std::optional<int> max_times;  ///< monitor [1..kMaxMonitorTimes]
   /// The action's own targets are often in hand or at the mouth: no minimum by default.
   double min_distance_m = -std::numeric_limits<double>::infinity();
-  int priority = 0;                ///< immediate (R31)
+  int priority = 0;                ///< immediate (R31 Request priorities)
   std::optional<double> length_s;  ///< the look's length instead of R10's draw
   bool operator==(const ActionRequest&) const = default;
 };

@@ -27,11 +27,13 @@ struct CharacterDef {
   Profile profile;
   BodyPose body;
   std::vector<std::string> aware_of;  ///< objects known from the start (R17, R19)
-  /// R27: how the other characters perceive this one: its interest for their undirected
-  /// attention (R7) [Limit: 0..1] and its tags (name -> value in [0, 1]) for tag controllers.
+  /// R27 Characters perceive characters: how the other characters perceive this one: its interest
+  /// for their undirected attention (R7 Looking around) [Limit: 0..1] and its tags (name -> value
+  /// in [0, 1]) for tag controllers.
   double interest = 0.5;
   std::vector<std::pair<std::string, double>> tags;
-  /// Peripheral controllers (R17); empty optional: the walking task's interest, moving, path.
+  /// Peripheral controllers (R17 Peripheral controllers); empty optional: the walking task's
+  /// interest, moving, path.
   std::optional<std::vector<ControllerSpec>> controllers;
 };
 
@@ -50,7 +52,8 @@ struct PosePatch {
   bool operator==(const PosePatch&) const = default;
 };
 
-/// What a Purge removes (R5): one request, all monitors of a requester or of a target.
+/// What a Purge removes (R5 Monitor removal): one request, all monitors of a requester or of a
+/// target.
 struct PurgeFilter {
   enum class By : std::uint8_t { kRequest, kRequester, kTarget };
   By by = By::kRequest;
@@ -62,8 +65,8 @@ struct PurgeFilter {
 namespace cmd {
 
 /// The parts of a profile change besides its parameters (see ProfileChange): traits are
-/// applied before the parameters, so an explicit parameter wins (R32); look rules replace
-/// the profile's own when given (R30).
+/// applied before the parameters, so an explicit parameter wins (R32 Personality traits); look
+/// rules replace the profile's own when given (R30 Target-dependent looks).
 struct ProfileExtras {
   std::optional<Traits> traits;
   std::optional<std::vector<LookRule>> look_rules;
@@ -86,7 +89,7 @@ struct SetProfile {
   ParameterList overrides;
   ProfileExtras extras;
 };
-/// R17: replaces the character's peripheral controllers.
+/// R17 Peripheral controllers: replaces the character's peripheral controllers.
 struct SetControllers {
   std::string character;
   std::vector<ControllerSpec> controllers;
@@ -117,47 +120,47 @@ struct Snapshot {
     return s;
   }
 };
-/// R2, R3, R9: answered at once with a SubmitOutcome.
+/// R2 Immediate shift, R3, R9: answered at once with a SubmitOutcome.
 struct Immediate {
   std::string character;
   Request request;
 };
-/// R4: answered at once with a SubmitOutcome.
+/// R4 Monitor scheduling: answered at once with a SubmitOutcome.
 struct Monitor {
   std::string character;
   Request request;
 };
-/// R5: answered with a PurgeResult.
+/// R5 Monitor removal: answered with a PurgeResult.
 struct Purge {
   std::string character;
   PurgeFilter filter;
 };
 
-/// R29: members' gaze follows the conversation until it ends. Members are characters of
-/// the world, 2 to kMaxConversationMembers, each in one conversation at a time; the speaker
-/// is one of them or empty (nobody speaks).
+/// R29 Conversation gaze: members' gaze follows the conversation until it ends. Members are
+/// characters of the world, 2 to kMaxConversationMembers, each in one conversation at a time; the
+/// speaker is one of them or empty (nobody speaks).
 struct StartConversation {
   std::string conversation;
   std::vector<std::string> members;
   std::string speaker;
 };
-/// R29: a turn change (empty: nobody speaks).
+/// R29 Conversation gaze: a turn change (empty: nobody speaks).
 struct SetSpeaker {
   std::string conversation;
   std::string speaker;
 };
-/// R29: the members' conversational requests end (ENDED CONVERSATION_ENDED).
+/// R29 Conversation gaze: the members' conversational requests end (ENDED CONVERSATION_ENDED).
 struct EndConversation {
   std::string conversation;
 };
 
-/// R33: defines an action template in the world, or replaces the one of the same name
-/// (actions under way keep the definition they started with).
+/// R33 Action templates: defines an action template in the world, or replaces the one of the same
+/// name (actions under way keep the definition they started with).
 struct DefineAction {
   ActionTemplate action;
 };
-/// R33: starts a defined action on a character, every target bound exactly once (an object
-/// or a character of the world, a location or a direction). Its events go to `requester`
+/// R33 Action templates: starts a defined action on a character, every target bound exactly once
+/// (an object or a character of the world, a location or a direction). Its events go to `requester`
 /// (empty: "action:NAME"); one action of a name at a time per character.
 struct StartAction {
   std::string character;
@@ -165,12 +168,14 @@ struct StartAction {
   std::string requester;
   std::vector<std::pair<std::string, Target>> bindings;  ///< target name -> target
 };
-/// R33: the action's next period starts at the next tick (after the last: the action ends).
+/// R33 Action templates: the action's next period starts at the next tick (after the last: the
+/// action ends).
 struct AdvanceAction {
   std::string character;
   std::string action;
 };
-/// R33: the action is cancelled (ACTION_CANCELLED, ACTION_STOPPED), its requests end.
+/// R33 Action templates: the action is cancelled (ACTION_CANCELLED, ACTION_STOPPED), its requests
+/// end.
 struct StopAction {
   std::string character;
   std::string action;
@@ -203,7 +208,7 @@ struct PurgeResult {
   int removed = 0;  ///< monitors removed
 };
 struct DefineActionResult {
-  bool replaced = false;  ///< a definition of the name existed (R33)
+  bool replaced = false;  ///< a definition of the name existed (R33 Action templates)
 };
 
 /// What World::apply returns: the status, the tick the command takes effect in, and the

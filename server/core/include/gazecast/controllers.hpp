@@ -1,7 +1,7 @@
 #pragma once
-/// Peripheral controllers (R17): what in the periphery of vision matters to a character's
-/// task. Each has a kind, for `tag` the tag it looks for, and optional overrides of the
-/// profile's parameters that apply to it alone (e.g. its own imminent_ttc_s).
+/// Peripheral controllers (R17 Peripheral controllers): what in the periphery of vision matters to
+/// a character's task. Each has a kind, for `tag` the tag it looks for, and optional overrides of
+/// the profile's parameters that apply to it alone (e.g. its own imminent_ttc_s).
 
 #include <cstdint>
 #include <optional>
@@ -19,8 +19,8 @@ enum class ControllerKind : std::uint8_t {
   kMoving,    ///< objects faster than moving_speed_threshold_m_s
   kPath,      ///< objects in the corridor along the body's velocity
   kTag,       ///< objects carrying the tag `tag_name`; its value scales p_monitor_peripheral
-  /// R34: a tag controller that also starts `action` on a tagged object once it is on a
-  /// collision course and within `within_m`, the object bound to the action's first target.
+  /// R34 Reactive actions: a tag controller that also starts `action` on a tagged object once it is
+  /// on a collision course and within `within_m`, the object bound to the action's first target.
   kReact,
 };
 

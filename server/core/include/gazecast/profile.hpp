@@ -1,5 +1,5 @@
 #pragma once
-/// A character's designer parameters (attention-model.md, "Designer parameters"). The field
+/// A character's designer parameters (docs/model.md, "Designer parameters"). The field
 /// names are the canonical parameter names: scene files, profile JSON and the proto use them.
 
 #include <cstddef>
@@ -13,8 +13,8 @@
 
 namespace gazecast {
 
-/// R30: a target-dependent look. The first rule of a profile that matches a look's target
-/// overrides R10's glance probability and scales the look's length.
+/// R30 Target-dependent looks: a target-dependent look. The first rule of a profile that matches a
+/// look's target overrides R10's glance probability and scales the look's length.
 struct LookRule {
   enum class Match : std::uint8_t {
     kTag,        ///< objects and characters carrying the tag `name`
@@ -31,7 +31,7 @@ inline constexpr double kMinLengthScale = 0.01;
 inline constexpr double kMaxLengthScale = 100.0;
 inline constexpr std::size_t kMaxLookRules = 32;
 
-/// R32: high-level traits, each in [0, 1] and optional; traitParameters() and
+/// R32 Personality traits: high-level traits, each in [0, 1] and optional; traitParameters() and
 /// traitLookRule() give what each stands for (the table in README.md, "Traits").
 struct Traits {
   std::optional<double> curiosity;    ///< looks around more, at objects rather than nowhere
@@ -51,12 +51,12 @@ struct Profile {
   double p_random_location = 0.2;            ///< looking around: random direction vs object (R7)
   double max_object_tries = 15;              ///< R7 [Limit: integer 1..1000]
   double preferred_pitch_deg = -10;          ///< preferred vertical gaze angle (R8, R11) [-60..60]
-  double p_keep_preferred_pitch = 0.7;       ///< R8, R11
+  double p_keep_preferred_pitch = 0.7;       ///< R8 Random direction, R11
   double random_pitch_min_deg = -30;         ///< R8 [-60..60]
   double random_pitch_max_deg = 20;          ///< R8 [-60..60], >= random_pitch_min_deg
   double near_preferred_deg = 20;            ///< R10 [0..180]
-  double p_glance_near = 0.3;                ///< R10
-  double p_glance_far = 0.7;                 ///< R10
+  double p_glance_near = 0.3;                ///< R10 Look length
+  double p_glance_far = 0.7;                 ///< R10 Look length
   double eye_only_range_deg = 30;            ///< keep-head-still limit (R9) [0..90]
   double head_window_yaw_deg = 15;           ///< R12 [0..90]
   double head_window_pitch_deg = 10;         ///< R12 [0..90]
@@ -71,19 +71,19 @@ struct Profile {
   double peripheral_half_angle_deg = 90;     ///< R16 [0..180]
   double perception_range_m = 30;            ///< R16 [0..10000]
   double imminent_ttc_s = 1.5;               ///< R18 [0..60]
-  double p_monitor_peripheral = 0.5;         ///< R18
+  double p_monitor_peripheral = 0.5;         ///< R18 Time to contact
   double peripheral_monitor_interval_s = 3;  ///< R18 [0..3600]
   double moving_speed_threshold_m_s = 0.2;   ///< R17 [0..1000]
   double path_half_width_m = 0.6;            ///< R17 [0..100]
   double path_length_m = 8;                  ///< R17 [0..1000]
-  // Extensions beyond the design table, for the collision-course output (R19).
+  // Extensions beyond the design table, for the collision-course output (R19 Awareness list).
   double collision_horizon_s = 3;  ///< look-ahead of the collision-course test [0..60]
   double body_radius_m = 0.3;      ///< the body as a vertical cylinder of this radius [0..5]
-  // Lifelike eyes (beyond-the-paper.md R20-R25); the `paper` preset turns each off.
+  // Lifelike eyes (docs/model.md R20-R25); the `paper` preset turns each off.
   double blink_rate_per_min = 17;     ///< R20 spontaneous blinks [0..120]
   double blink_duration_s = 0.2;      ///< R20 one blink, closing faster than opening [0.05..2]
   double gaze_evoked_blink_deg = 30;  ///< R20 shifts larger than this may bring a blink [0..360]
-  double p_gaze_evoked_blink = 0.9;   ///< R20
+  double p_gaze_evoked_blink = 0.9;   ///< R20 Blinks and lids
   double lid_pitch_follow = 0.01;     ///< R20 closure per degree the eyes look down [0..0.05]
   double blinks_occlude = 0;          ///< R20 1: no perception while the lids are shut [0, 1]
   double microsaccade_rate_hz = 1.5;  ///< R21 [0..10]
@@ -96,9 +96,11 @@ struct Profile {
   double coordinated_shifts = 1;   ///< R23, R25 1: eyes, head, shoulders as one movement [0, 1]
   double perceive_characters = 1;  ///< R27 1: other characters are perceived like objects [0, 1]
   double perception_hz = 20;       ///< R41 peripheral perception a second; 0: every tick [0..1000]
-  /// R30: the profile's own look rules, tried before the one its traits make.
+  /// R30 Target-dependent looks: the profile's own look rules, tried before the one its traits
+  /// make.
   std::vector<LookRule> look_rules;
-  /// R32: the traits the profile was made with (their parameters are already set above).
+  /// R32 Personality traits: the traits the profile was made with (their parameters are already set
+  /// above).
   Traits traits;
   bool operator==(const Profile&) const = default;
 };
@@ -141,15 +143,17 @@ std::optional<std::string> validateProfile(const Profile& profile);
 std::optional<std::string> applyParameters(
     Profile& profile, const std::vector<std::pair<std::string, double>>& parameters);
 
-/// R30: what is wrong with the rules (a bad name, a number out of range), or nothing.
+/// R30 Target-dependent looks: what is wrong with the rules (a bad name, a number out of range), or
+/// nothing.
 std::optional<std::string> checkLookRules(const std::vector<LookRule>& rules);
-/// R32: a trait out of [0, 1], or nothing.
+/// R32 Personality traits: a trait out of [0, 1], or nothing.
 std::optional<std::string> checkTraits(const Traits& traits);
-/// R32: the parameters the given traits stand for.
+/// R32 Personality traits: the parameters the given traits stand for.
 std::vector<std::pair<std::string, double>> traitParameters(const Traits& traits);
-/// R32: the look rule for people that shyness and sociability make, when either is given.
+/// R32 Personality traits: the look rule for people that shyness and sociability make, when either
+/// is given.
 std::optional<LookRule> traitLookRule(const Traits& traits);
-/// R30, R32: the rules a character follows: its own, then its traits' rule.
+/// R30 Target-dependent looks, R32: the rules a character follows: its own, then its traits' rule.
 std::vector<LookRule> effectiveLookRules(const Profile& profile);
 /// Applies the change (see ProfileChange), checking it whole; on error the profile is
 /// unchanged and the message names what was refused.

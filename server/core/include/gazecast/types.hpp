@@ -1,7 +1,7 @@
 #pragma once
 /// Value types shared by the whole attention core: ids, targets, requests, outputs.
 /// Units are in the names (metres, seconds, degrees); world frame is right-handed, +Y up;
-/// a character's local frame is +Z forward, +Y up, +X to its left (attention-model.md).
+/// a character's local frame is +Z forward, +Y up, +X to its left (docs/model.md).
 
 #include <glm/vec3.hpp>
 
@@ -68,7 +68,7 @@ struct BodyPose {
 };
 
 enum class TargetKind : std::uint8_t { kObject, kLocation, kLocal, kCharacter };
-/// R26: where on another character a look lands.
+/// R26 Characters as targets: where on another character a look lands.
 enum class CharacterPart : std::uint8_t {
   kEyes,  ///< the midpoint between the eyes (the default)
   kHead,  ///< the centre of the head
@@ -121,23 +121,24 @@ inline constexpr int kMaxPriority = 1000;         ///< |Request::priority| limit
 /// An attention request from a behavioural controller (paper: Attention Requests).
 struct Request {
   std::string id;         ///< chosen by the client; unique among the character's live requests
-  std::string requester;  ///< who hears every outcome of this request (R15)
+  std::string requester;  ///< who hears every outcome of this request (R15 Request events)
   Target target;
   Glance glance = Glance::kDontCare;
   double interval_s = 2.0;       ///< monitor only: approximate time between looks [Limit: >= 0]
   double min_distance_m = 0.3;   ///< signed distance along the body's forward axis (R5, R9)
   std::optional<int> max_times;  ///< monitor only: unlimited when empty [1..kMaxMonitorTimes]
   bool keep_head_still = false;  ///< head and shoulders must not move for this look (R9)
-  /// Immediate only (R31): a higher priority takes the lock from a lower one [Limit:
-  /// -kMaxPriority..kMaxPriority]. Peripheral captures (R18) have 0.
+  /// Immediate only (R31 Request priorities): a higher priority takes the lock from a lower one
+  /// [Limit: -kMaxPriority..kMaxPriority]. Peripheral captures (R18 Time to contact) have 0.
   int priority = 0;
   /// The look's length, from ARRIVED, instead of R10's draw [Limit: (0, kMaxLookLengthS]].
-  /// Set by conversations (R29) for their phases; clients' requests leave it absent.
+  /// Set by conversations (R29 Conversation gaze) for their phases; clients' requests leave it
+  /// absent.
   std::optional<double> length_s;
 };
 inline constexpr double kMaxLookLengthS = 3600.0;
 
-/// Which channel a look came from (R1).
+/// Which channel a look came from (R1 Channel priority).
 enum class Source : std::uint8_t { kImmediate, kMonitor, kUndirected, kPeripheral };
 enum class LookClass : std::uint8_t { kGlance, kGaze };
 enum class Phase : std::uint8_t { kShifting, kFixating };
@@ -153,7 +154,7 @@ enum class EventKind : std::uint8_t {
   kSkipped,
   kMonitorRemoved,
   kCancelled,
-  // R33: an action's own events, to whoever started it.
+  // R33 Action templates: an action's own events, to whoever started it.
   kActionStarted,
   kPeriodStarted,
   kActionEnded,      ///< terminal: it ran to its end
@@ -163,13 +164,13 @@ enum class EventKind : std::uint8_t {
 /// Why a request was refused, skipped, removed or ended.
 enum class Reason : std::uint8_t {
   kNone,
-  kTooClose,           ///< R9: nearer than min_distance_m along the forward axis
-  kOccluded,           ///< R9: an occluder meets the line of sight
-  kHeadMustStayStill,  ///< R9: keep_head_still and the target needs a head turn
-  kUnknownObject,      ///< R9: the object is not in the world
-  kMaxTimes,           ///< R5: looked at max_times
-  kPurged,             ///< R5: removed by a Purge
-  kObjectRemoved,      ///< R5: its object left the world
+  kTooClose,           ///< R9 Request rejection: nearer than min_distance_m along the forward axis
+  kOccluded,           ///< R9 Request rejection: an occluder meets the line of sight
+  kHeadMustStayStill,  ///< R9 Request rejection: keep_head_still and the target needs a head turn
+  kUnknownObject,      ///< R9 Request rejection: the object is not in the world
+  kMaxTimes,           ///< R5 Monitor removal: looked at max_times
+  kPurged,             ///< R5 Monitor removal: removed by a Purge
+  kObjectRemoved,      ///< R5 Monitor removal: its object left the world
   kDuplicateId,        ///< a live request of this character already has this id
   kUnknownRequest,     ///< a Purge named a request id that is not in the monitor array
   kInterrupted,        ///< ENDED: the look was cut short by a higher-priority request
@@ -177,8 +178,8 @@ enum class Reason : std::uint8_t {
   kShutdown,           ///< CANCELLED: the world ended
   kWorldDeleted,       ///< CANCELLED: the world was deleted
   kPreempted,          ///< ENDED: a higher-priority immediate request took the lock (R31)
-  kConversationEnded,  ///< ENDED, MONITOR_REMOVED: its conversation ended (R29)
-  kActionEnded,        ///< MONITOR_REMOVED: its action ended (R33)
+  kConversationEnded,  ///< ENDED, MONITOR_REMOVED: its conversation ended (R29 Conversation gaze)
+  kActionEnded,        ///< MONITOR_REMOVED: its action ended (R33 Action templates)
   kActionStopped,      ///< ENDED, MONITOR_REMOVED, ACTION_CANCELLED: StopAction (R33)
 };
 
@@ -204,12 +205,13 @@ struct Event {
   /// A REJECTED (DUPLICATE_ID) answering a second submission that reused a live request's
   /// id: it ends that submission, not the live request of the same id.
   bool duplicate = false;
-  /// R33: the action of ACTION_STARTED, PERIOD_STARTED, ACTION_ENDED and ACTION_CANCELLED
+  /// R33 Action templates: the action of ACTION_STARTED, PERIOD_STARTED, ACTION_ENDED and
+  /// ACTION_CANCELLED
   /// (`request` is empty for them), and the period of PERIOD_STARTED.
   std::string action, period;
 };
 
-/// An object joined or left a character's awareness list (R19).
+/// An object joined or left a character's awareness list (R19 Awareness list).
 struct AwarenessChange {
   std::int64_t tick = 0;
   double t = 0.0;
@@ -218,7 +220,7 @@ struct AwarenessChange {
   bool aware = true;
 };
 
-/// R28: two characters started or stopped holding eye contact (a before b by id).
+/// R28 Mutual gaze: two characters started or stopped holding eye contact (a before b by id).
 struct ContactChange {
   std::int64_t tick = 0;
   double t = 0.0;
@@ -261,12 +263,12 @@ struct Frame {
   Vec3 fixation{0.0};            ///< world point the eyes converge on
   /// Aware objects on a collision course (R19 output for navigation), soonest first.
   std::vector<CollisionCourse> collisions;
-  /// R28: the character whose body is the focus (empty: none), the one it holds eye
+  /// R28 Mutual gaze: the character whose body is the focus (empty: none), the one it holds eye
   /// contact with (empty: none), and the characters looking at it, in character order.
   std::string looking_at, eye_contact;
   std::vector<std::string> looked_at_by;
-  /// R20: each eye's lid closure, 0 open to 1 shut; `has_lids` is false for a character
-  /// without lids (the `paper` preset), whose closures stay 0.
+  /// R20 Blinks and lids: each eye's lid closure, 0 open to 1 shut; `has_lids` is false for a
+  /// character without lids (the `paper` preset), whose closures stay 0.
   bool has_lids = false;
   double left_lid_closure = 0.0, right_lid_closure = 0.0;
   /// Where the body stands at this tick (not a field of the simulator's frame line: the
@@ -281,7 +283,7 @@ struct StepResult {
   std::vector<Event> events;               ///< submissions first, then processing order
   std::vector<AwarenessChange> awareness;  ///< in order of occurrence
   std::vector<Frame> frames;               ///< one per character, in character order
-  std::vector<ContactChange> contacts;     ///< R28: eye contact that began or ended
+  std::vector<ContactChange> contacts;     ///< R28 Mutual gaze: eye contact that began or ended
 };
 
 }  // namespace gazecast

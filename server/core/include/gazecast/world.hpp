@@ -91,27 +91,28 @@ class World {
   std::vector<ControllerSpec> controllers(const std::string& character) const;
   /// Every character id, in the order the characters were added (the order of frames).
   std::vector<std::string> characterIds() const;
-  /// The character's awareness list (R19), in the order objects joined it.
+  /// The character's awareness list (R19 Awareness list), in the order objects joined it.
   std::vector<std::string> awareness(const std::string& character) const;
-  /// R27: how the others perceive the character: its interest (empty: no such character)
-  /// and its tags.
+  /// R27 Characters perceive characters: how the others perceive the character: its interest
+  /// (empty: no such character) and its tags.
   std::optional<double> findInterest(const std::string& character) const;
   std::vector<std::pair<std::string, double>> tags(const std::string& character) const;
-  /// R29: the conversations, in the order they started.
+  /// R29 Conversation gaze: the conversations, in the order they started.
   struct ConversationInfo {
     std::string id;
     std::vector<std::string> members;
     std::string speaker;  ///< empty: nobody speaks
   };
   std::vector<ConversationInfo> conversations() const;
-  /// R33: the actions under way, in the order they started.
+  /// R33 Action templates: the actions under way, in the order they started.
   struct ActionInfo {
     std::string character, action;
     std::string period;     ///< the period under way ("" before the first)
     std::string requester;  ///< who hears its events
   };
   std::vector<ActionInfo> actions() const;
-  /// R33: the defined actions' names, sorted, and one definition (null: not defined).
+  /// R33 Action templates: the defined actions' names, sorted, and one definition (null: not
+  /// defined).
   std::vector<std::string> actionNames() const;
   const ActionTemplate* findActionTemplate(const std::string& name) const;
 

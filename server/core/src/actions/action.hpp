@@ -1,7 +1,7 @@
 #pragma once
-// R33: an action under way on one character: its periods start at their times (or when
-// the client advances it), each submitting its tagged requests on the bound targets, and
-// it ends once, with ACTION_ENDED or ACTION_CANCELLED.
+// R33 Action templates: an action under way on one character: its periods start at their times (or
+// when the client advances it), each submitting its tagged requests on the bound targets, and it
+// ends once, with ACTION_ENDED or ACTION_CANCELLED.
 
 #include "attention/attention_manager.hpp"
 #include "world/world_view.hpp"

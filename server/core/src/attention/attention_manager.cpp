@@ -84,8 +84,8 @@ std::optional<Vec3> AttentionManager::resolvePoint(const Target& target, const W
       return eye + frame.toWorld(glm::normalize(target.point)) * kLocalFocusDistanceM;
     }
     case TargetKind::kCharacter: {
-      // R26: the other character's live pose: the midpoint of its eyes, its head's centre
-      // (behind the eyes) or its chest.
+      // R26 Characters as targets: the other character's live pose: the midpoint of its eyes, its
+      // head's centre (behind the eyes) or its chest.
       const auto other = view.findCharacterPose(target.character_id, hint);
       if (!other) return std::nullopt;
       const Vec3 eyes = GazeMotor::eyeCentre(other->position_m, other->eye_height_m);
@@ -106,7 +106,7 @@ std::optional<Vec3> AttentionManager::resolvePoint(const Target& target, const W
       }
       const ObjectState* object = view.find(target.object_id, hint);
       if (object == nullptr) return std::nullopt;
-      // R11: the point of its vertical extent nearest the preferred pitch.
+      // R11 Preferred gaze angle: the point of its vertical extent nearest the preferred pitch.
       Vec3 point = object->position_m;
       double low_y = 0.0, high_y = 0.0;
       geom::verticalExtent(object->shape, object->position_m, low_y, high_y);
@@ -129,7 +129,7 @@ double AttentionManager::forwardDistance(const Vec3& point) const {
   return glm::dot(point - GazeMotor::eyeCentre(body_), forward_);
 }
 
-// R9: the reasons a request cannot be looked at now, in the rule's order.
+// R9 Request rejection: the reasons a request cannot be looked at now, in the rule's order.
 Reason AttentionManager::checkRequest(const Request& request, const WorldView& view,
                                       TargetHint& hint) const {
   const auto point = resolvePoint(request.target, view, false, hint);
@@ -155,7 +155,7 @@ Reason AttentionManager::checkRequest(const Request& request, const WorldView& v
   return Reason::kNone;
 }
 
-// R10: the look class, from the request or, for DONT_CARE, from how far the target lies
+// R10 Look length: the look class, from the request or, for DONT_CARE, from how far the target lies
 // from the preferred gaze direction.
 LookClass AttentionManager::chooseLookClass(Glance glance, const Vec3& point,
                                             std::optional<double> p_glance) {
@@ -206,15 +206,15 @@ void AttentionManager::startLook(Source source, const Request& request, bool fro
   look.requester = request.requester;
   look.target = request.target;
   look.keep_head_still = request.keep_head_still || head_holds_ > 0;
-  // R11: keep the preferred pitch with its probability (object targets only).
+  // R11 Preferred gaze angle: keep the preferred pitch with its probability (object targets only).
   look.keep_preferred_pitch = request.target.kind == TargetKind::kObject &&
                               rng_.bernoulli(profile_->p_keep_preferred_pitch);
   look.last_point = resolvePoint(look.target, view, look.keep_preferred_pitch, look.hint).value();
-  const LookRule* rule = lookRuleFor(request.target, view);  // R30
+  const LookRule* rule = lookRuleFor(request.target, view);  // R30 Target-dependent looks
   look.look_class = chooseLookClass(request.glance, look.last_point,
                                     rule != nullptr ? rule->p_glance : std::nullopt);
   if (request.length_s) {
-    look.length_s = *request.length_s;  // R29: a conversation's phase
+    look.length_s = *request.length_s;  // R29 Conversation gaze: a conversation's phase
   } else {
     look.length_s = look.look_class == LookClass::kGlance
                         ? rng_.logNormalMeanSd(profile_->glance_mean_s, profile_->glance_sd_s)
@@ -227,7 +227,7 @@ void AttentionManager::startLook(Source source, const Request& request, bool fro
                                       : nullptr) {
     look.object_serial = view.serialOf(*object);
   }
-  // R20: a large shift may bring a blink with it.
+  // R20 Blinks and lids: a large shift may bring a blink with it.
   lids_.onGazeShift(geom::angleBetweenDeg(motor_.gazeDirection(body_),
                                           look.last_point - GazeMotor::eyeCentre(body_)),
                     view.t, *profile_);
@@ -245,8 +245,8 @@ void AttentionManager::releaseLockIf(const std::string& request_id) {
   }
 }
 
-// R31: a higher-priority request takes the lock. The holder, waiting for its tick or in its
-// look before ARRIVED, ends ENDED(PREEMPTED): its terminal event.
+// R31 Request priorities: a higher-priority request takes the lock. The holder, waiting for its
+// tick or in its look before ARRIVED, ends ENDED(PREEMPTED): its terminal event.
 void AttentionManager::preemptLockHolder(const Emitter& emit) {
   if (pending_immediate_ && pending_immediate_->id == lock_holder_) {
     emit.event(id_, pending_immediate_->id, pending_immediate_->requester, EventKind::kEnded,
@@ -258,7 +258,8 @@ void AttentionManager::preemptLockHolder(const Emitter& emit) {
   }
 }
 
-// Ends the current look. A monitor that has now been looked at max_times leaves (R5).
+// Ends the current look. A monitor that has now been looked at max_times leaves (R5 Monitor
+// removal).
 void AttentionManager::endLook(Reason reason, const Emitter& emit) {
   if (!look_) return;
   look_.reset();
@@ -280,7 +281,7 @@ void AttentionManager::endLook(Reason reason, const Emitter& emit) {
 }
 
 // R15 ARRIVED: eyes and head on target. For an immediate request this releases the lock
-// (R3); a monitor counts one more look (R5 max_times).
+// (R3 Immediate lock); a monitor counts one more look (R5 max_times).
 void AttentionManager::arrive(const WorldView& view, const Emitter& emit) {
   look_->arrived = true;
   look_->arrived_tick = view.tick;
@@ -309,7 +310,7 @@ void AttentionManager::removeMonitor(std::size_t index, Reason reason, const Emi
   spare_requests_.keep(std::move(request));
 }
 
-// R5: removal conditions checked every tick.
+// R5 Monitor removal: removal conditions checked every tick.
 void AttentionManager::checkMonitors(const WorldView& view, const Emitter& emit) {
   for (std::size_t i = 0; i < monitors_.size();) {
     const Request& r = monitors_[i].request;
@@ -324,8 +325,8 @@ void AttentionManager::checkMonitors(const WorldView& view, const Emitter& emit)
   }
 }
 
-// R2: an accepted immediate request shifts attention in this tick, cutting the current
-// look short. Refused now (the world changed since submission): REJECTED, lock released.
+// R2 Immediate shift: an accepted immediate request shifts attention in this tick, cutting the
+// current look short. Refused now (the world changed since submission): REJECTED, lock released.
 void AttentionManager::processImmediate(const WorldView& view, const Emitter& emit) {
   Request request = std::move(*pending_immediate_);
   pending_immediate_.reset();
@@ -339,8 +340,8 @@ void AttentionManager::processImmediate(const WorldView& view, const Emitter& em
   spare_requests_.keep(std::move(request));
 }
 
-// R4: of the monitors past their interval, the one furthest past it; a refused one is
-// SKIPPED and counts as chosen (so it waits an interval, not one tick, before retrying).
+// R4 Monitor scheduling: of the monitors past their interval, the one furthest past it; a refused
+// one is SKIPPED and counts as chosen (so it waits an interval, not one tick, before retrying).
 bool AttentionManager::chooseMonitor(const WorldView& view, const Emitter& emit) {
   for (;;) {
     Monitor* best = nullptr;

@@ -27,7 +27,7 @@
 namespace gazecast {
 
 // The immediate channel (R2, R3) carries clients' immediate requests and the peripheral
-// controllers' captures (R18).
+// controllers' captures (R18 Time to contact).
 inline bool isImmediateChannel(Source source) {
   return source == Source::kImmediate || source == Source::kPeripheral;
 }
@@ -55,8 +55,8 @@ class AttentionManager {
   void setProfile(std::shared_ptr<const Profile> profile);
   /// Takes `equal`, a profile equal to its own, to share it (no behaviour changes).
   void shareProfile(std::shared_ptr<const Profile> equal) { profile_ = std::move(equal); }
-  /// R27: how the others perceive this character: interest, tags, and its serial
-  /// (WorldView::kPersonBit | n, unique in its world).
+  /// R27 Characters perceive characters: how the others perceive this character: interest, tags,
+  /// and its serial (WorldView::kPersonBit | n, unique in its world).
   void setPresence(double interest, std::vector<std::pair<std::string, double>> tags,
                    std::uint32_t serial) {
     interest_ = interest;
@@ -66,32 +66,35 @@ class AttentionManager {
   std::uint32_t personSerial() const { return person_serial_; }
   double interest() const { return interest_; }
   const std::vector<std::pair<std::string, double>>& tags() const { return tags_; }
-  /// R27: this character's stand-in in the others' perception, as it stands now.
+  /// R27 Characters perceive characters: this character's stand-in in the others' perception, as it
+  /// stands now.
   ObjectState perceivedAs() const;
   /// Moves an existing stand-in to where this character stands now (no allocation).
   void updatePerceived(ObjectState& stand_in) const;
-  /// R17: the peripheral controllers, each with its own view of the parameters.
+  /// R17 Peripheral controllers: the peripheral controllers, each with its own view of the
+  /// parameters.
   void setControllers(const std::vector<ControllerSpec>& controllers);
   std::vector<ControllerSpec> controllers() const;
-  /// R19: the ids on the awareness list, in the order they joined it.
+  /// R19 Awareness list: the ids on the awareness list, in the order they joined it.
   std::vector<std::string> awareness(const WorldView& view) const;
 
-  /// R19: the object joins the awareness list (an AwarenessChange), or is seen again now.
-  /// R19. Returns the object's entry in aware_index_ (valid until the next change to it).
+  /// R19 Awareness list: the object joins the awareness list (an AwarenessChange), or is seen again
+  /// now. R19. Returns the object's entry in aware_index_ (valid until the next change to it).
   std::uint32_t* markAware(const ObjectState& object, const WorldView& view, const Emitter& emit);
 
   SubmitOutcome submitImmediate(const Request& request, const WorldView& view, const Emitter& emit);
   SubmitOutcome submitMonitor(Request request, const WorldView& view, const Emitter& emit);
   int purge(const PurgeFilter& filter, const Emitter& emit);
   void onObjectRemoved(const std::string& object_id, std::uint32_t serial, const Emitter& emit);
-  /// R26: another character left the world: monitors on it go, a look at it ends (both with
-  /// reason CHARACTER_REMOVED).
-  /// R27: it also leaves the awareness list.
+  /// R26 Characters as targets: another character left the world: monitors on it go, a look at it
+  /// ends (both with reason CHARACTER_REMOVED). R27 Characters perceive characters: it also leaves
+  /// the awareness list.
   void onCharacterRemoved(const std::string& character_id, std::uint32_t serial,
                           const Emitter& emit);
-  /// R29: the requester's live requests end (ENDED, or MONITOR_REMOVED) with the reason.
+  /// R29 Conversation gaze: the requester's live requests end (ENDED, or MONITOR_REMOVED) with the
+  /// reason.
   void endRequestsOf(const std::string& requester, Reason reason, const Emitter& emit);
-  /// Every live request gets CANCELLED with the reason (R15).
+  /// Every live request gets CANCELLED with the reason (R15 Request events).
   void cancelAll(Reason reason, const Emitter& emit);
   /// A request of this id is waiting, looked at or monitored.
   bool hasLive(const std::string& request_id) const { return isLive(request_id); }
@@ -99,14 +102,14 @@ class AttentionManager {
   /// the reason; returns how many.
   int removeMonitorsOf(const std::string& requester, const Target* target, Reason reason,
                        const Emitter& emit);
-  /// R33: while any hold lasts, every look keeps the head and shoulders still (R9 refuses
-  /// those that need them); taking the first hold stops them where they are.
+  /// R33 Action templates: while any hold lasts, every look keeps the head and shoulders still (R9
+  /// refuses those that need them); taking the first hold stops them where they are.
   void holdHead(bool hold);
   int headHolds() const { return head_holds_; }
 
-  /// R34: a react controller found its object within reach on a collision course this
-  /// tick. The world starts the action and then calls markReacted, so one object starts
-  /// it once.
+  /// R34 Reactive actions: a react controller found its object within reach on a collision course
+  /// this tick. The world starts the action and then calls markReacted, so one object starts it
+  /// once.
   struct Reaction {
     std::string controller;  ///< the controller's name, the action's requester
     std::string action;
@@ -148,10 +151,10 @@ class AttentionManager {
     bool from_request = false;  // immediate or monitor: its requester hears of it
     std::string request_id, requester;
     Target target;
-    bool keep_preferred_pitch = false;  // R11, object targets
+    bool keep_preferred_pitch = false;  // R11 Preferred gaze angle, object targets
     bool keep_head_still = false;
     LookClass look_class = LookClass::kGaze;
-    double length_s = 0.0;  // R10: counted from arrival
+    double length_s = 0.0;  // R10 Look length: counted from arrival
     bool arrived = false;
     std::int64_t arrived_tick = 0;
     std::uint64_t seq = 0;
@@ -176,12 +179,8 @@ class AttentionManager {
   // What a peripheral controller reads of the profile (R17, R18), with its overrides: a few
   // numbers, not a whole Profile per controller.
   struct ControllerParams {
-    double moving_speed_threshold_m_s = 0.0;
-    double path_length_m = 0.0;
-    double path_half_width_m = 0.0;
-    double imminent_ttc_s = 0.0;
-    double p_monitor_peripheral = 0.0;
-    double peripheral_monitor_interval_s = 0.0;
+    double moving_speed_threshold_m_s = 0.0, path_length_m = 0.0, path_half_width_m = 0.0;  // R17
+    double imminent_ttc_s = 0.0, p_monitor_peripheral = 0.0, peripheral_monitor_interval_s = 0.0;
   };
   struct Controller {
     ControllerSpec spec;
@@ -189,7 +188,8 @@ class AttentionManager {
     ControllerParams params;  // the character's profile with the controller's overrides
     std::optional<CorridorQuery> corridor;  // kPath: this tick's corridor, if walking
   };
-  // The most imminent object of a tick's scan, to become an immediate request (R18).
+  // The most imminent object of a tick's scan, to become an immediate request (R18 Time to
+  // contact).
   struct Imminent {
     const ObjectState* object = nullptr;
     double ttc_s = 0.0;
@@ -214,7 +214,7 @@ class AttentionManager {
     return checkRequest(request, view, once);
   }
   LookClass chooseLookClass(Glance glance, const Vec3& point, std::optional<double> p_glance);
-  /// R30: the first look rule matching the target, or null.
+  /// R30 Target-dependent looks: the first look rule matching the target, or null.
   const LookRule* lookRuleFor(const Target& target, const WorldView& view) const;
 
   void startLook(Source source, const Request& request, bool from_request, const WorldView& view,
@@ -235,7 +235,8 @@ class AttentionManager {
   /// R6-R8: what an undirected look aims at, written into `request`.
   void aimUndirected(const WorldView& view, Request& request);
   void perceive(const WorldView& view, const Emitter& emit);
-  /// R41: ticks between two perceptions (1: every tick), and whether this is one of them.
+  /// R41 Perception rate: ticks between two perceptions (1: every tick), and whether this is one of
+  /// them.
   int perceptionPeriodTicks(const WorldView& view) const;
   bool perceivesThisTick(const WorldView& view) const;
   /// The threat lane alone into candidates_ (unsorted); whether characters are in it.
@@ -254,7 +255,8 @@ class AttentionManager {
                                  const Emitter& emit);
   void findCollisions(const WorldView& view, Frame& frame);
   void findReactions(const WorldView& view, const Frame& frame);
-  /// The target's object, or its character when this one perceives characters (R27).
+  /// The target's object, or its character when this one perceives characters (R27 Characters
+  /// perceive characters).
   void markAwareOf(const Target& target, const WorldView& view, TargetHint& hint,
                    const Emitter& emit);
   /// aware_index_ from a restored awareness_, none captured; a serial listed twice makes
@@ -266,7 +268,7 @@ class AttentionManager {
         restored_awareness_malformed_ = true;
     }
   }
-  /// R19: an object or character that leaves the world leaves the awareness list.
+  /// R19 Awareness list: an object or character that leaves the world leaves the awareness list.
   void forget(std::uint32_t serial, const std::string& id, const Emitter& emit);
   /// What a look at a perceived object or character aims at (R27: a character's eyes),
   /// written into `target` (its strings' buffers kept).
@@ -283,22 +285,22 @@ class AttentionManager {
   std::shared_ptr<const Profile> profile_;  // shared by the characters whose profiles are equal
   std::vector<LookRule> look_rules_;        // R30, R32: effectiveLookRules(profile_)
   BodyPose body_;
-  double interest_ = 0.5;                                // R27
-  std::vector<std::pair<std::string, double>> tags_;     // R27
-  std::uint32_t person_serial_ = WorldView::kPersonBit;  // R27
+  double interest_ = 0.5;                                // R27 Characters perceive characters
+  std::vector<std::pair<std::string, double>> tags_;     // R27 Characters perceive characters
+  std::uint32_t person_serial_ = WorldView::kPersonBit;  // R27 Characters perceive characters
   Rng rng_;
   GazeMotor motor_;
-  EyeLids lids_;                  // R20, its own random stream
-  FixationalMovements fixation_;  // R21, its own random stream
+  EyeLids lids_;                  // R20 Blinks and lids, its own random stream
+  FixationalMovements fixation_;  // R21 Fixational movements, its own random stream
 
   Retained<Look> look_;  // the last look's strings kept for the next (no allocation a look)
   std::uint64_t look_seq_ = 0;
   std::optional<Request> pending_immediate_;    // accepted, processed at the next step (R2)
-  Source pending_source_ = Source::kImmediate;  // kPeripheral for captures (R18)
-  std::string lock_holder_, lock_requester_;    // R3: empty when the channel is free
-  int lock_priority_ = 0;                       // R31: the holder's priority
-  std::vector<Monitor> monitors_;               // R4: in order of submission
-  std::vector<AwareEntry> awareness_;           // R19: in order of joining
+  Source pending_source_ = Source::kImmediate;  // kPeripheral for captures (R18 Time to contact)
+  std::string lock_holder_, lock_requester_;    // R3 Immediate lock: empty when the channel is free
+  int lock_priority_ = 0;                       // R31 Request priorities: the holder's priority
+  std::vector<Monitor> monitors_;               // R4 Monitor scheduling: in order of submission
+  std::vector<AwareEntry> awareness_;           // R19 Awareness list: in order of joining
   // serial -> awareness_ index << 1, | kCaptured once a controller took the object up (R18;
   // only what is on the list can have been), so perception asks both in one probe.
   static constexpr std::uint32_t kCaptured = 1;
@@ -313,7 +315,7 @@ class AttentionManager {
   std::uint64_t peripheral_requests_ = 0;
   int head_holds_ = 0;                     // R33: keep-head-still periods under way
   SerialMap reacted_;                      // R34: objects that started a react action
-  std::vector<Reaction> reactions_;        // R34: this tick's, for the world
+  std::vector<Reaction> reactions_;        // R34 Reactive actions: this tick's, for the world
   std::vector<std::uint32_t> candidates_;  // scratch: this tick's perceived objects
   // Scratch: requests that ended (removed monitors, processed immediates), kept with their
   // strings' buffers for the controllers' next requests.

@@ -1,6 +1,6 @@
 // The requests a character holds, from the outside in: submission (R2-R5), Purge, the
 // removals of objects and characters, the ends that requesters and actions ask for (R29,
-// R33), and R15's cancellation of everything.
+// R33 Action templates), and R15's cancellation of everything.
 
 #include "attention/attention_manager.hpp"
 
@@ -19,13 +19,13 @@ SubmitOutcome AttentionManager::acceptImmediate(Request request, Source source,
   if (isLive(request.id)) {
     outcome = {EventKind::kRejected, Reason::kDuplicateId, {}, {}};
   } else if (!lock_holder_.empty() && request.priority <= lock_priority_) {
-    // R3: refused at once, naming the holder; nothing else changes. R31: so is a request
-    // of the holder's priority or lower.
+    // R3 Immediate lock: refused at once, naming the holder; nothing else changes. R31: so is a
+    // request of the holder's priority or lower.
     outcome = {EventKind::kLockBusy, Reason::kNone, lock_holder_, lock_requester_};
   } else if (const Reason reason = checkRequest(request, view); reason != Reason::kNone) {
     outcome = {EventKind::kRejected, reason, {}, {}};  // R9 at submission
   } else {
-    if (!lock_holder_.empty()) preemptLockHolder(emit);  // R31: higher priority
+    if (!lock_holder_.empty()) preemptLockHolder(emit);  // R31 Request priorities: higher priority
     outcome = {EventKind::kAccepted, Reason::kNone, {}, {}};
     pending_source_ = source;
     lock_holder_ = request.id;
@@ -91,7 +91,7 @@ void AttentionManager::onObjectRemoved(const std::string& object_id, std::uint32
   for (std::size_t i = 0; i < monitors_.size();) {
     const Target& target = monitors_[i].request.target;
     if (target.kind == TargetKind::kObject && target.object_id == object_id) {
-      removeMonitor(i, Reason::kObjectRemoved, emit);  // R5
+      removeMonitor(i, Reason::kObjectRemoved, emit);  // R5 Monitor removal
     } else {
       ++i;
     }
@@ -115,7 +115,7 @@ void AttentionManager::onCharacterRemoved(const std::string& character_id, std::
     }
   }
   if (look_ && onIt(look_->target)) endLook(Reason::kCharacterRemoved, emit);
-  forget(serial, character_id, emit);  // R27
+  forget(serial, character_id, emit);  // R27 Characters perceive characters
 }
 
 void AttentionManager::endRequestsOf(const std::string& requester, Reason reason,

@@ -11,9 +11,9 @@
 
 namespace gazecast {
 
-// R21: how far refixations may land from the look's target: an object's angular radius
-// (none for one under half a degree: a point), the whole range for R8's directions, none
-// for a location.
+// R21 Fixational movements: how far refixations may land from the look's target: an object's
+// angular radius (none for one under half a degree: a point), the whole range for R8's directions,
+// none for a location.
 double AttentionManager::fixationalSpreadDeg(const WorldView& view) const {
   constexpr double kPointDeg = 0.5;
   switch (look_->target.kind) {
@@ -49,9 +49,9 @@ void AttentionManager::step(const WorldView& view, const Emitter& emit, Frame& f
     if (!look_->arrived && motor_.settled()) arrive(view, emit);
     markAwareOf(look_->target, view, look_->hint, emit);
   }
-  lids_.advance(view.t, *profile_);  // R20
-  // R21: small saccades while the look fixates (arrived, no saccade under way), within what
-  // R25's eye speed limit leaves after the motor's own movement this tick.
+  lids_.advance(view.t, *profile_);  // R20 Blinks and lids
+  // R21 Fixational movements: small saccades while the look fixates (arrived, no saccade under
+  // way), within what R25's eye speed limit leaves after the motor's own movement this tick.
   const bool fixating = look_ && look_->arrived && !motor_.inSaccade();
   const double motor_step =
       std::max(std::hypot(motor_.leftEye().yaw_deg - left_before.yaw_deg,
@@ -60,8 +60,8 @@ void AttentionManager::step(const WorldView& view, const Emitter& emit, Frame& f
                           motor_.rightEye().pitch_deg - right_before.pitch_deg));
   fixation_.advance(view.t, view.dt, fixating, fixating ? fixationalSpreadDeg(view) : 0.0,
                     GazeMotor::kEyeSpeedLimitDegS * view.dt - motor_step, *profile_);
-  // R24: an undirected look at an object (or a character, R27) ends once it falls behind,
-  // checked every tick.
+  // R24 Passed objects: an undirected look at an object (or a character, R27) ends once it falls
+  // behind, checked every tick.
   if (look_ && profile_->drop_passed_objects != 0.0 && look_->source == Source::kUndirected &&
       (look_->target.kind == TargetKind::kObject || look_->target.kind == TargetKind::kCharacter) &&
       forwardDistance(look_->last_point) < kUndirectedMinDistanceM) {
@@ -69,8 +69,8 @@ void AttentionManager::step(const WorldView& view, const Emitter& emit, Frame& f
   }
   checkMonitors(view, emit);
   // R16-R18: may take the immediate channel for an imminent object, on the ticks the
-  // character perceives (R41); with blinks_occlude, shut lids see nothing (R20). Otherwise
-  // only the threat lane is gathered, for the collision courses (R19).
+  // character perceives (R41 Perception rate); with blinks_occlude, shut lids see nothing (R20).
+  // Otherwise only the threat lane is gathered, for the collision courses (R19 Awareness list).
   if (perceivesThisTick(view) &&
       (profile_->blinks_occlude == 0.0 || !lids_.shut(view.t, *profile_))) {
     perceive(view, emit);
@@ -78,7 +78,8 @@ void AttentionManager::step(const WorldView& view, const Emitter& emit, Frame& f
     refreshThreatLane(view);
   }
   if (pending_immediate_) processImmediate(view, emit);
-  // R10: a look lasts its length from arrival, then the next request is chosen this tick.
+  // R10 Look length: a look lasts its length from arrival, then the next request is chosen this
+  // tick.
   if (look_ && look_->arrived &&
       static_cast<double>(view.tick - look_->arrived_tick) * view.dt >= look_->length_s) {
     endLook(Reason::kNone, emit);
@@ -115,7 +116,8 @@ void AttentionManager::fillFrame(const WorldView& view, Frame& frame) const {
     frame.focus_point = eye + frame.gaze_dir;
     frame.fixation = frame.focus_point;
   }
-  // R21: the fixational movements drawn on top of the motor's eyes, inside their range.
+  // R21 Fixational movements: the fixational movements drawn on top of the motor's eyes, inside
+  // their range.
   const auto withFixation = [&](EyeAngles e) {
     e.yaw_deg = std::clamp(e.yaw_deg + fixation_.yawDeg(), -profile_->eye_range_yaw_deg,
                            profile_->eye_range_yaw_deg);
@@ -128,7 +130,7 @@ void AttentionManager::fillFrame(const WorldView& view, Frame& frame) const {
   frame.head_yaw_deg = motor_.headYawDeg();
   frame.head_pitch_deg = motor_.headPitchDeg();
   frame.shoulder_yaw_deg = motor_.shoulderYawDeg();
-  frame.has_lids = EyeLids::live(*profile_);  // R20
+  frame.has_lids = EyeLids::live(*profile_);  // R20 Blinks and lids
   frame.left_lid_closure = lids_.closure(view.t, frame.left_eye.pitch_deg, *profile_);
   frame.right_lid_closure = lids_.closure(view.t, frame.right_eye.pitch_deg, *profile_);
 }

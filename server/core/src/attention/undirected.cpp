@@ -29,13 +29,15 @@ void aimLocal(const Vec3& direction, Target& target) {
 void AttentionManager::aimUndirected(const WorldView& view, Request& request) {
   request.min_distance_m = kNoMinimumDistance;
   if (!rng_.bernoulli(profile_->p_look_around)) {
-    // R6: the default direction, forward and pitched by the preferred angle, no variation.
+    // R6 Undirected attention: the default direction, forward and pitched by the preferred angle,
+    // no variation.
     aimLocal(geom::directionOf(0.0, profile_->preferred_pitch_deg), request.target);
     return;
   }
   if (!rng_.bernoulli(profile_->p_random_location) && !awareness_.empty()) {
-    // R7: a uniform pick from the awareness list, accepted with probability = interest;
-    // R27: the list holds characters too, looked at in the eyes.
+    // R7 Looking around: a uniform pick from the awareness list, accepted with probability =
+    // interest; R27 Characters perceive characters: the list holds characters too, looked at in the
+    // eyes.
     const int tries = static_cast<int>(profile_->max_object_tries);
     for (int attempt = 0; attempt < tries; ++attempt) {
       const AwareEntry& pick = awareness_[rng_.index(awareness_.size())];
@@ -47,7 +49,8 @@ void AttentionManager::aimUndirected(const WorldView& view, Request& request) {
       request.min_distance_m = kNoMinimumDistance;  // behind or hidden: try another
     }
   }
-  // R8: a random direction in the front half, at the preferred pitch with its probability.
+  // R8 Random direction: a random direction in the front half, at the preferred pitch with its
+  // probability.
   const double yaw = rng_.uniform(-90.0, 90.0);
   const double pitch =
       rng_.bernoulli(profile_->p_keep_preferred_pitch)
@@ -56,7 +59,7 @@ void AttentionManager::aimUndirected(const WorldView& view, Request& request) {
   aimLocal(geom::directionOf(yaw, pitch), request.target);
 }
 
-// R1: immediate (handled before this) > monitor > undirected.
+// R1 Channel priority: immediate (handled before this) > monitor > undirected.
 void AttentionManager::chooseNext(const WorldView& view, const Emitter& emit) {
   if (!chooseMonitor(view, emit)) undirected(view, emit);
 }

@@ -1,6 +1,6 @@
 #pragma once
 // Angles, frames and intersection tests of the attention core. Radians inside, degrees
-// at the API boundary. Frames follow attention-model.md: +Z forward, +Y up, +X left.
+// at the API boundary. Frames follow docs/model.md: +Z forward, +Y up, +X left.
 
 #include "gazecast/types.hpp"
 

@@ -10,7 +10,7 @@
 namespace gazecast {
 namespace {
 
-// The design table of attention-model.md, with the valid range of each parameter.
+// The design table of docs/model.md, with the valid range of each parameter.
 constexpr std::array kParameters = {
     ParameterInfo{"glance_mean_s", &Profile::glance_mean_s, 0.01, 60, false,
                   "glance length mean (R10)"},
@@ -161,8 +161,8 @@ constexpr std::array kPresets = {
 constexpr std::array<std::string_view, kPresets.size()> kPresetNames = {
     kPresets[0].name, kPresets[1].name, kPresets[2].name, kPresets[3].name};
 
-// R32: what each trait stands for, a parameter going linearly from `at_0` (trait 0) to
-// `at_1` (trait 1); integers are rounded. README.md, "Traits", has this table.
+// R32 Personality traits: what each trait stands for, a parameter going linearly from `at_0` (trait
+// 0) to `at_1` (trait 1); integers are rounded. README.md, "Traits", has this table.
 struct TraitMapping {
   std::optional<double> Traits::*trait;
   std::string_view parameter;

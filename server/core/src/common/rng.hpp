@@ -1,7 +1,7 @@
 #pragma once
 // Deterministic random numbers: xoshiro256** seeded by splitmix64, and the few
 // distributions the model needs written out here, because the standard library's
-// distributions differ between implementations (attention-model.md, Conventions).
+// distributions differ between implementations (docs/model.md, Conventions).
 
 #include <cmath>
 #include <cstdint>
@@ -77,7 +77,8 @@ class Rng {
     return u * scale;
   }
 
-  /// Log-normal with the given mean and standard deviation of the variable itself (R10).
+  /// Log-normal with the given mean and standard deviation of the variable itself (R10 Look
+  /// length).
   double logNormalMeanSd(double mean, double sd) {
     if (sd <= 0.0) return mean;
     const double sigma2 = std::log1p((sd * sd) / (mean * mean));

@@ -1,5 +1,5 @@
 #pragma once
-// EyeLids: R20 blinks and lids (beyond-the-paper.md). Spontaneous blinks at
+// EyeLids: R20 blinks and lids (docs/model.md). Spontaneous blinks at
 // blink_rate_per_min with irregular (log-normal) intervals, gaze-evoked blinks with large
 // shifts, and lids that follow the eyes' pitch. Its own random stream, so R1-R19's
 // decisions never depend on it; it never changes the focus.

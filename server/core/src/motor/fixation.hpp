@@ -1,5 +1,5 @@
 #pragma once
-// FixationalMovements: R21 (beyond-the-paper.md). While a look fixates, the eyes make small
+// FixationalMovements: R21 (docs/model.md). While a look fixates, the eyes make small
 // saccades: microsaccades (0.1-1 deg) at about microsaccade_rate_hz and, on targets larger
 // than a point (objects, R8's directions), refixations within refixation_range_deg of the
 // target. They are an offset drawn on top of the motor's eyes with their own random stream:

@@ -14,16 +14,18 @@ constexpr double kCatchUpSaccadeDeg = 2.0;
 // "On target" tolerances for ARRIVED.
 constexpr double kEyeOnTargetDeg = 0.25;
 constexpr double kHeadOnTargetDeg = 0.5;
-// R23: ARRIVED needs the gaze this near its target (unless a limit stops it short).
+// R23 Coordinated large shifts: ARRIVED needs the gaze this near its target (unless a limit stops
+// it short).
 constexpr double kGazeOnTargetDeg = 1.0;
-// R23: head and shoulder peak speed per degree of gaze shift (Zangemeister et al. 1981:
-// peak head velocity grows about linearly with amplitude); head_speed_deg_s and
+// R23 Coordinated large shifts: head and shoulder peak speed per degree of gaze shift (Zangemeister
+// et al. 1981: peak head velocity grows about linearly with amplitude); head_speed_deg_s and
 // shoulder_speed_deg_s stay the floor, so small shifts move at the profile's pace.
 constexpr double kShiftSpeedPerDegS = 2.5;
-// R23: the eyes and the head never set off in opposite directions by more than this.
+// R23 Coordinated large shifts: the eyes and the head never set off in opposite directions by more
+// than this.
 constexpr double kOppositeDeg = 5.0;
-// R22: the head's share of a shift beyond its window approaches s_inf(alignment) with this
-// scale (deg) per unit of (1 - alignment); see eyeShare.
+// R22 Eye-head split: the head's share of a shift beyond its window approaches s_inf(alignment)
+// with this scale (deg) per unit of (1 - alignment); see eyeShare.
 constexpr double kShareScaleDeg = 28.0;
 constexpr double kShareExponent = 4.5;
 
@@ -31,15 +33,16 @@ double sign(double x) { return x < 0.0 ? -1.0 : 1.0; }
 // `share` of the way from `from` to `to` (a saccade's profile).
 double between(double from, double to, double share) { return from + (to - from) * share; }
 
-// R22: how much of a head-turning shift of `amplitude` (deg, from the head's position) the
-// eyes keep. The head's share s of the shift rises smoothly from 0 at the head window:
+// R22 Eye-head split: how much of a head-turning shift of `amplitude` (deg, from the head's
+// position) the eyes keep. The head's share s of the shift rises smoothly from 0 at the head
+// window:
 //   s = s_inf * (1 - exp(-(|amplitude| - window) / tau)),
 //   s_inf = 1 - (1 - alignment)^4.5, tau = 28 deg * (1 - alignment),
-// so alignment 1 points the head at the target (R12) and the default 0.4 gives a share of
-// about 0.23 at 20 deg, 0.40 at 25, 0.53 at 30, 0.84 at 60, 0.89 at 90 (Freedman & Sparks
-// 1997; Stahl 1999), the eyes ending 10-14 deg off centre. Whatever the alignment, the
-// eyes keep at most `eye_limit` (their range less eye_margin_deg): alignment 0 turns the
-// head only that far.
+// so alignment 1 points the head at the target (R12 Eyes, head and shoulders) and the default 0.4
+// gives a share of about 0.23 at 20 deg, 0.40 at 25, 0.53 at 30, 0.84 at 60, 0.89 at 90 (Freedman &
+// Sparks 1997; Stahl 1999), the eyes ending 10-14 deg off centre. Whatever the alignment, the eyes
+// keep at most `eye_limit` (their range less eye_margin_deg): alignment 0 turns the head only that
+// far.
 double eyeShare(double amplitude, double window, double eye_limit, double alignment) {
   if (alignment >= 1.0) return 0.0;
   const double size = std::abs(amplitude);
@@ -100,8 +103,9 @@ geom::YawPitch GazeMotor::targetRelativeToHead(const BodyPose& body, const Vec3&
   return geom::yawPitchOf(head.toLocal(target - eyeCentre(body)));
 }
 
-// The eyes' reach now: the ocular motor range, or (R23) while the head still turns toward
-// its goal, the range less eye_margin_deg, so the eyes never wait pinned at their limit.
+// The eyes' reach now: the ocular motor range, or (R23 Coordinated large shifts) while the head
+// still turns toward its goal, the range less eye_margin_deg, so the eyes never wait pinned at
+// their limit.
 GazeMotor::EyeLimits GazeMotor::eyeLimits(const Profile& profile) const {
   if (profile.coordinated_shifts != 0.0 && mode_ == HeadMode::kTrack && !neck_at_goal_) {
     return {std::max(1.0, profile.eye_range_yaw_deg - profile.eye_margin_deg),
@@ -110,8 +114,9 @@ GazeMotor::EyeLimits GazeMotor::eyeLimits(const Profile& profile) const {
   return {profile.eye_range_yaw_deg, profile.eye_range_pitch_deg};
 }
 
-// R12: each eye points at the fixation point from its own position (vergence), limited to
-// the ocular motor range and to max_vergence_deg; the eyes never diverge or cross.
+// R12 Eyes, head and shoulders: each eye points at the fixation point from its own position
+// (vergence), limited to the ocular motor range and to max_vergence_deg; the eyes never diverge or
+// cross.
 GazeMotor::EyeGoal GazeMotor::desiredEyes(const BodyPose& body, const Vec3& target,
                                           const Profile& profile, EyeLimits limits) const {
   const auto head = geom::Frame3::fromYawPitch(
@@ -133,8 +138,8 @@ GazeMotor::EyeGoal GazeMotor::desiredEyes(const BodyPose& body, const Vec3& targ
   double wanted = 0.5 * (left_yaw + right_yaw);
   if (profile.coordinated_shifts != 0.0 && mode_ != HeadMode::kHold &&
       std::abs(wanted) > range - half_vergence) {
-    // R23: a target out of the eyes' reach (behind, say) is sought on the side the head is
-    // turning to, so eyes and head never set off in opposite directions.
+    // R23 Coordinated large shifts: a target out of the eyes' reach (behind, say) is sought on the
+    // side the head is turning to, so eyes and head never set off in opposite directions.
     const double head_to_go =
         geom::wrapDeg(head_goal_yaw_deg_ - shoulder_yaw_.angle_deg - neck_yaw_.angle_deg);
     if (std::abs(head_to_go) > kOppositeDeg && sign(head_to_go) != sign(wanted)) {
@@ -164,9 +169,10 @@ void GazeMotor::startSaccade(const EyeGoal& goal) {
   saccade_start_ = {left_eye_yaw_deg_, right_eye_yaw_deg_, eye_pitch_deg_};
 }
 
-// R12: which head goal a target calls for. Inside the window around the centre the head
-// returns to the centre; inside the window around the current head it stays; otherwise it
-// turns to the target. A target the eyes could not reach from the goal makes the head turn.
+// R12 Eyes, head and shoulders: which head goal a target calls for. Inside the window around the
+// centre the head returns to the centre; inside the window around the current head it stays;
+// otherwise it turns to the target. A target the eyes could not reach from the goal makes the head
+// turn.
 void GazeMotor::updateHeadGoal(double target_yaw, double target_pitch, const Profile& profile) {
   const auto inWindow = [&](double yaw, double pitch) {
     return std::abs(geom::wrapDeg(target_yaw - yaw)) <= profile.head_window_yaw_deg &&
@@ -181,14 +187,14 @@ void GazeMotor::updateHeadGoal(double target_yaw, double target_pitch, const Pro
       return;
     case HeadMode::kCentre:
     case HeadMode::kStay:
-      // R14: the head follows once the target leaves its window.
+      // R14 Target tracking: the head follows once the target leaves its window.
       if (inWindow(head_goal_yaw_deg_, head_goal_pitch_deg_) &&
           eyesReach(head_goal_yaw_deg_, head_goal_pitch_deg_)) {
         return;
       }
       mode_ = HeadMode::kTrack;
-      // R22: the head takes its share of the shift from where it stands; the eyes keep the
-      // rest, and the head tracks the target keeping that split (R14).
+      // R22 Eye-head split: the head takes its share of the shift from where it stands; the eyes
+      // keep the rest, and the head tracks the target keeping that split (R14 Target tracking).
       eye_share_yaw_deg_ =
           eyeShare(geom::wrapDeg(target_yaw - head_goal_yaw_deg_), profile.head_window_yaw_deg,
                    profile.eye_range_yaw_deg - profile.eye_margin_deg, profile.head_alignment);
@@ -211,7 +217,7 @@ void GazeMotor::beginLook(const BodyPose& body, const Vec3& target, bool keep_he
   eye_share_yaw_deg_ = 0.0;
   eye_share_pitch_deg_ = 0.0;
   if (profile.coordinated_shifts != 0.0) {
-    // R23: the larger the shift, the faster head and shoulders carry it.
+    // R23 Coordinated large shifts: the larger the shift, the faster head and shoulders carry it.
     const Vec3 to_target = target - eyeCentre(body);
     const double amplitude =
         glm::length(to_target) > 1e-9 ? geom::angleBetweenDeg(gazeDirection(body), to_target) : 0.0;
@@ -251,8 +257,9 @@ void GazeMotor::advance(const BodyPose& body, const Vec3& target, const Profile&
 
   bool shoulders_at_goal = true;
   if (mode_ != HeadMode::kHold) {
-    // R12: the half shoulder turn beyond the threshold, else back to the body's forward
-    // (half the head's goal: with R22's split the head does not point at the target).
+    // R12 Eyes, head and shoulders: the half shoulder turn beyond the threshold, else back to the
+    // body's forward (half the head's goal: with R22's split the head does not point at the
+    // target).
     shoulder_goal_deg_ = std::abs(t.yaw_deg) > profile.shoulder_threshold_yaw_deg
                              ? 0.5 * (t.yaw_deg - eye_share_yaw_deg_)
                              : 0.0;
@@ -287,8 +294,8 @@ void GazeMotor::advance(const BodyPose& body, const Vec3& target, const Profile&
                             std::abs(goal.pitch_deg - eye_pitch_deg_) < kEyeOnTargetDeg;
   settled_ = eyes_on_goal && neck_at_goal_;
   if (profile.coordinated_shifts != 0.0 && settled_) {
-    // R23: on target means the gaze within a degree of it, every joint at rest; short of it
-    // only when a limit stops the eyes and every joint has stopped there.
+    // R23 Coordinated large shifts: on target means the gaze within a degree of it, every joint at
+    // rest; short of it only when a limit stops the eyes and every joint has stopped there.
     const Vec3 to_target = target - eyeCentre(body);
     const bool on_target = glm::length(to_target) < 1e-9 ||
                            geom::angleBetweenDeg(gazeDirection(body), to_target) < kGazeOnTargetDeg;
@@ -296,8 +303,8 @@ void GazeMotor::advance(const BodyPose& body, const Vec3& target, const Profile&
   }
 }
 
-// R13, R14 as the paper has them: saccades snap to the goal at their end; between them the
-// eyes follow it at the head's and shoulders' speeds plus pursuit_max_deg_s (100 in the
+// R13 Motion dynamics, R14 as the paper has them: saccades snap to the goal at their end; between
+// them the eyes follow it at the head's and shoulders' speeds plus pursuit_max_deg_s (100 in the
 // paper preset).
 void GazeMotor::advancePaperEyes(const EyeGoal& goal, const Profile& profile, double dt_s) {
   if (in_saccade_) {
@@ -334,9 +341,9 @@ void GazeMotor::advancePaperEyes(const EyeGoal& goal, const Profile& profile, do
   }
 }
 
-// R23, R25: the eyes hold the target while head and shoulders turn (their counter-rotation
-// is free), follow the target's own motion at most at pursuit_max_deg_s and catch up with a
-// saccade once they lag more than kCatchUpSaccadeDeg; no frame moves an eye faster than
+// R23 Coordinated large shifts, R25: the eyes hold the target while head and shoulders turn (their
+// counter-rotation is free), follow the target's own motion at most at pursuit_max_deg_s and catch
+// up with a saccade once they lag more than kCatchUpSaccadeDeg; no frame moves an eye faster than
 // kEyeSpeedLimitDegS, and a goal that jumps (a ball through the head) is caught up with a
 // saccade, never in one tick.
 void GazeMotor::advanceCoordinatedEyes(const EyeGoal& goal, const geom::YawPitch& target,
@@ -357,7 +364,7 @@ void GazeMotor::advanceCoordinatedEyes(const EyeGoal& goal, const geom::YawPitch
       in_saccade_ = false;
     }
   } else {
-    // R25: pursuit lags the target's motion by what exceeds pursuit_max_deg_s.
+    // R25 Smooth pursuit: pursuit lags the target's motion by what exceeds pursuit_max_deg_s.
     lag_yaw_deg_ += moved_yaw;
     lag_pitch_deg_ += moved_pitch;
     const double lag = std::hypot(lag_yaw_deg_, lag_pitch_deg_);
@@ -375,7 +382,8 @@ void GazeMotor::advanceCoordinatedEyes(const EyeGoal& goal, const geom::YawPitch
     wanted.right_yaw_deg -= lag_yaw_deg_;
     wanted.pitch_deg -= lag_pitch_deg_;
   }
-  // R25: at most kEyeSpeedLimitDegS in any frame, both eyes slowed by the same fraction.
+  // R25 Smooth pursuit: at most kEyeSpeedLimitDegS in any frame, both eyes slowed by the same
+  // fraction.
   const double d_left = wanted.left_yaw_deg - left_eye_yaw_deg_;
   const double d_right = wanted.right_yaw_deg - right_eye_yaw_deg_;
   const double d_pitch = wanted.pitch_deg - eye_pitch_deg_;

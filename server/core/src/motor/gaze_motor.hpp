@@ -2,7 +2,7 @@
 // GazeMotor: turns a fixation point into eye, head and shoulder angles over time.
 // R12 (head windows, half shoulder turn, per-eye vergence, ocular motor and neck limits),
 // R13 (saccade main sequence, speed-limited smooth head and shoulder motion), R14 (tracking);
-// beyond the paper (beyond-the-paper.md): R22 the eye-head split by head_alignment, and with
+// beyond the paper (docs/model.md): R22 the eye-head split by head_alignment, and with
 // coordinated_shifts R23 (one movement, head speed growing with the shift, ARRIVED on
 // target) and R25 (pursuit at most pursuit_max_deg_s, no eye faster than 700 deg/s). With
 // the paper preset (head_alignment 1, coordinated_shifts 0) every angle is the paper's.
@@ -40,24 +40,25 @@ struct SmoothAxis {
 
 class GazeMotor {
  public:
-  /// R25: no frame shows an eye turning faster than 700 deg/s (the fastest human saccades);
-  /// the motor keeps a hair under it, so speeds measured from printed angles never exceed it.
+  /// R25 Smooth pursuit: no frame shows an eye turning faster than 700 deg/s (the fastest human
+  /// saccades); the motor keeps a hair under it, so speeds measured from printed angles never
+  /// exceed it.
   static constexpr double kEyeSpeedLimitDegS = 700.0 * 0.995;
 
-  /// R12: plans how head and shoulders take part in a new look and starts the saccade.
-  /// R33: the head and shoulders stop where they are for the rest of the look; the eyes
-  /// carry on alone.
+  /// R12 Eyes, head and shoulders: plans how head and shoulders take part in a new look and starts
+  /// the saccade. R33 Action templates: the head and shoulders stop where they are for the rest of
+  /// the look; the eyes carry on alone.
   void holdHead() { mode_ = HeadMode::kHold; }
   void beginLook(const BodyPose& body, const Vec3& target, bool keep_head_still,
                  const Profile& profile);
-  /// R13, R14: advances every joint by dt toward the (possibly moving) target. The head's
-  /// goal stays within `max_head_yaw_deg` of the body's heading (shoulders and neck
+  /// R13 Motion dynamics, R14: advances every joint by dt toward the (possibly moving) target. The
+  /// head's goal stays within `max_head_yaw_deg` of the body's heading (shoulders and neck
   /// together; R24 for undirected looks), the eyes taking the rest.
   void advance(const BodyPose& body, const Vec3& target, const Profile& profile, double dt_s,
                double max_head_yaw_deg = std::numeric_limits<double>::infinity());
   /// Eyes and head are on target (or as near as their limits allow) and at rest.
   bool settled() const { return settled_; }
-  /// A saccade is under way (R13); its duration, main sequence, when it started.
+  /// A saccade is under way (R13 Motion dynamics); its duration, main sequence, when it started.
   bool inSaccade() const { return in_saccade_; }
   double saccadeDurationS() const { return saccade_duration_s_; }
 
@@ -137,11 +138,13 @@ class GazeMotor {
   EyeGoal saccade_start_{0.0, 0.0, 0.0};
   bool settled_ = false;
 
-  // R22: the part of a head-turning shift left to the eyes (0 with head_alignment 1).
+  // R22 Eye-head split: the part of a head-turning shift left to the eyes (0 with head_alignment
+  // 1).
   double eye_share_yaw_deg_ = 0.0, eye_share_pitch_deg_ = 0.0;
-  // R23: this look's head and shoulder peak speeds (0: the profile's).
+  // R23 Coordinated large shifts: this look's head and shoulder peak speeds (0: the profile's).
   double shift_head_speed_deg_s_ = 0.0, shift_shoulder_speed_deg_s_ = 0.0;
-  // R25: the target's direction last tick (body frame) and how far pursuit lags behind it.
+  // R25 Smooth pursuit: the target's direction last tick (body frame) and how far pursuit lags
+  // behind it.
   double last_target_yaw_deg_ = 0.0, last_target_pitch_deg_ = 0.0;
   double lag_yaw_deg_ = 0.0, lag_pitch_deg_ = 0.0;
 };

@@ -43,8 +43,8 @@ void AttentionManager::forget(std::uint32_t serial, const std::string& id, const
   reacted_.erase(serial);
   const std::uint32_t* entry = aware_index_.find(serial);
   if (entry == nullptr) return;
-  // R19: what leaves the world leaves the list (which keeps its joining order); those after
-  // it move up one.
+  // R19 Awareness list: what leaves the world leaves the list (which keeps its joining order);
+  // those after it move up one.
   const std::size_t index = *entry >> 1;
   aware_index_.erase(serial);
   awareness_.erase(awareness_.begin() + static_cast<std::ptrdiff_t>(index));
@@ -75,7 +75,8 @@ ObjectState AttentionManager::perceivedAs() const {
 }
 
 void AttentionManager::updatePerceived(ObjectState& o) const {
-  // R27: a box from the feet to a little above the eyes, as wide as the body.
+  // R27 Characters perceive characters: a box from the feet to a little above the eyes, as wide as
+  // the body.
   constexpr double kCrownAboveEyesM = 0.12;
   const double half_height = (body_.eye_height_m + kCrownAboveEyesM) / 2.0;
   const double radius = std::max(profile_->body_radius_m, 0.05);

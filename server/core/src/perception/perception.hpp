@@ -8,8 +8,8 @@
 
 namespace gazecast {
 
-/// R18: distance from the body (a vertical segment from the feet to the eyes) to the
-/// object's surface, the speed at which it shrinks, and their ratio.
+/// R18 Time to contact: distance from the body (a vertical segment from the feet to the eyes) to
+/// the object's surface, the speed at which it shrinks, and their ratio.
 struct Contact {
   double distance_m = 0.0;         ///< <= 0 when touching
   double closing_speed_m_s = 0.0;  ///< > 0 when approaching (from relative velocities)
@@ -17,7 +17,7 @@ struct Contact {
 };
 Contact timeToContact(const BodyPose& body, const ObjectState& object);
 
-/// R16: the periphery of vision, from the eyes around the centre of vision.
+/// R16 Peripheral field: the periphery of vision, from the eyes around the centre of vision.
 class Periphery {
  public:
   Periphery(const Vec3& eye, const Vec3& centre_of_vision, double half_angle_deg, double range_m);

@@ -1,6 +1,6 @@
-// AttentionManager, part two: perception. Peripheral controllers (R17) scan what the
-// character can see (R16), capture what matters by time to contact (R18), keep the awareness
-// list (R19), and report aware objects on a collision course.
+// AttentionManager, part two: perception. Peripheral controllers (R17 Peripheral controllers) scan
+// what the character can see (R16 Peripheral field), capture what matters by time to contact (R18),
+// keep the awareness list (R19 Awareness list), and report aware objects on a collision course.
 
 #include "attention/attention_manager.hpp"
 #include "perception/perception.hpp"
@@ -41,7 +41,7 @@ void appendPeripheralId(std::string& id, const std::string& controller, const st
 
 }  // namespace
 
-// R17: which objects each controller finds relevant.
+// R17 Peripheral controllers: which objects each controller finds relevant.
 bool AttentionManager::selects(const Controller& c, const ObjectState& object,
                                const WorldView::PerceivedPoint& point) const {
   switch (c.spec.kind) {
@@ -51,7 +51,7 @@ bool AttentionManager::selects(const Controller& c, const ObjectState& object,
     case ControllerKind::kPath:
       return selects(c, point);
     case ControllerKind::kTag:
-    case ControllerKind::kReact:  // R34: first of all a tag controller
+    case ControllerKind::kReact:  // R34 Reactive actions: first of all a tag controller
       return tagValue(object, c.spec.tag_name) >= 0.0;
   }
   return false;
@@ -65,8 +65,8 @@ bool AttentionManager::selects(const Controller& c, const WorldView::PerceivedPo
          c.corridor->matches(point.position_m.x, point.position_m.z, point.horizontal_radius_m);
 }
 
-// R17: whether a controller that asks for looks (all but kInterest's) may select the
-// object, from its point alone: false means none does. A tagged object may be a tag
+// R17 Peripheral controllers: whether a controller that asks for looks (all but kInterest's) may
+// select the object, from its point alone: false means none does. A tagged object may be a tag
 // controller's, which the full state decides.
 bool AttentionManager::mayAskFor(const WorldView::PerceivedPoint& point) const {
   for (const auto& c : controllers_) {
@@ -86,12 +86,12 @@ bool AttentionManager::mayAskFor(const WorldView::PerceivedPoint& point) const {
   return false;
 }
 
-// R18: no new request for an object that is the focus or has an immediate request pending.
-// A monitored object is not "dealt with" until it is looked at: when it grows imminent it
+// R18 Time to contact: no new request for an object that is the focus or has an immediate request
+// pending. A monitored object is not "dealt with" until it is looked at: when it grows imminent it
 // still becomes an immediate request. Compared by id only when the serial matches, so the
 // common case costs an integer comparison.
 bool AttentionManager::busyWith(const ObjectState& object, const WorldView& view) const {
-  if (view.isPerson(object)) {  // R27
+  if (view.isPerson(object)) {  // R27 Characters perceive characters
     const auto aims = [&](const Target& t) {
       return t.kind == TargetKind::kCharacter && t.character_id == object.id;
     };
@@ -145,8 +145,9 @@ bool AttentionManager::perceivesThisTick(const WorldView& view) const {
 }
 
 // Threat lane: all that could be imminent or meet the body within the collision horizon
-// (R18), objects and, with R27, the other characters (their stand-ins indexed apart). It is
-// gathered every tick, perceiving or not, for the collision courses (R19).
+// (R18 Time to contact), objects and, with R27, the other characters (their stand-ins indexed
+// apart). It is gathered every tick, perceiving or not, for the collision courses (R19 Awareness
+// list).
 bool AttentionManager::gatherThreatLane(const WorldView& view) {
   candidates_.clear();
   if (controllers_.empty()) return false;
@@ -179,7 +180,7 @@ void AttentionManager::perceive(const WorldView& view, const Emitter& emit) {
   const Vec3 vision = motor_.gazeDirection(body_);  // R16: the current centre of vision
   const Periphery periphery(eye, vision, profile_->peripheral_half_angle_deg,
                             profile_->perception_range_m);
-  // Path lane: the corridor along the body's velocity (R17).
+  // Path lane: the corridor along the body's velocity (R17 Peripheral controllers).
   for (auto& c : controllers_) {
     c.corridor = c.spec.kind == ControllerKind::kPath
                      ? pathCorridor(body_, c.params.path_length_m, c.params.path_half_width_m)
@@ -189,7 +190,8 @@ void AttentionManager::perceive(const WorldView& view, const Emitter& emit) {
     if (people) view.queryPeople(*c.corridor, candidates_);
   }
   // Sweep lane: one phase of the whole periphery a tick, all of it every kSweepPhases ticks;
-  // perceiving on one tick in k (R41), the phases of the k ticks since it last perceived.
+  // perceiving on one tick in k (R41 Perception rate), the phases of the k ticks since it last
+  // perceived.
   const int period = perceptionPeriodTicks(view);
   for (int back = 0; back < std::min(period, kSweepPhases) && back <= view.tick; ++back) {
     const int phase =
@@ -206,9 +208,9 @@ void AttentionManager::perceive(const WorldView& view, const Emitter& emit) {
     const WorldView::PerceivedPoint& point = view.point(index);
     if (!periphery.contains(point.position_m)) continue;  // R16: outside, nothing captures
     const std::uint32_t serial = point.serial;
-    if (serial == person_serial_) continue;  // R27: not itself
-    // What is on the list already can only be captured or grow imminent (R18) through a
-    // controller that asks for looks; most candidates are skipped here on their point.
+    if (serial == person_serial_) continue;  // R27 Characters perceive characters: not itself
+    // What is on the list already can only be captured or grow imminent (R18 Time to contact)
+    // through a controller that asks for looks; most candidates are skipped here on their point.
     const std::uint32_t* aware = aware_index_.find(serial);
     if (aware != nullptr && !mayAskFor(point)) continue;
     const ObjectState& object = view.perceived(index);
@@ -236,13 +238,14 @@ void AttentionManager::perceive(const WorldView& view, const Emitter& emit) {
     const bool unaware = aware == nullptr;
     if (!imminent && !capture && !unaware) continue;  // nothing new: spare the ray test
     if (view.occluded(eye, object.position_m, &object)) continue;  // R16: only what is seen
-    std::uint32_t* entry = markAware(object, view, emit);          // R19
+    std::uint32_t* entry = markAware(object, view, emit);          // R19 Awareness list
     if (requesting != nullptr) *entry |= kCaptured;
     if (imminent) {
-      // R18: the most imminent of the tick becomes an immediate request.
+      // R18 Time to contact: the most imminent of the tick becomes an immediate request.
       if (best.object == nullptr || ttc_s < best.ttc_s) best = {&object, ttc_s, imminent_by};
     } else if (capture) {
-      // R18: a monitor with its probability (a tag's value scales it), else awareness only.
+      // R18 Time to contact: a monitor with its probability (a tag's value scales it), else
+      // awareness only.
       const bool tagged = requesting->spec.kind == ControllerKind::kTag ||
                           requesting->spec.kind == ControllerKind::kReact;
       const double tag = tagged ? tagValue(object, requesting->spec.tag_name) : 1.0;
@@ -285,8 +288,8 @@ void AttentionManager::findCollisions(const WorldView& view, Frame& frame) {
   }
 }
 
-// R34: a react controller's tagged object, aware and on a collision course (this tick's
-// collisions), within within_m of the body: the world starts the controller's action on it.
+// R34 Reactive actions: a react controller's tagged object, aware and on a collision course (this
+// tick's collisions), within within_m of the body: the world starts the controller's action on it.
 void AttentionManager::findReactions(const WorldView& view, const Frame& frame) {
   reactions_.clear();
   for (const Controller& c : controllers_) {

@@ -70,8 +70,8 @@ class SpatialIndex {
   /// that asks several queries sorts and dedupes them all at once (perception, R16).
   virtual void query(const DiskQuery& q, std::vector<std::uint32_t>& out) const = 0;
   virtual void query(const CorridorQuery& q, std::vector<std::uint32_t>& out) const = 0;
-  /// R9, R16: true when the segment a-b passes through an indexed object other than
-  /// `target`, ignoring objects that contain `a` (see WorldView::occluded).
+  /// R9 Request rejection, R16: true when the segment a-b passes through an indexed object other
+  /// than `target`, ignoring objects that contain `a` (see WorldView::occluded).
   virtual bool segmentBlocked(const Vec3& a, const Vec3& b, const ObjectState* target) const = 0;
 };
 

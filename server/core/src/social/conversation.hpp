@@ -1,6 +1,6 @@
 #pragma once
-// R29: a conversation groups characters and names who speaks; its members' gaze follows
-// human dyad and group data. Listeners look at the speaker about 75 % of the time and
+// R29 Conversation gaze: a conversation groups characters and names who speaks; its members' gaze
+// follows human dyad and group data. Listeners look at the speaker about 75 % of the time and
 // speakers at a listener about 40 % (Argyle & Cook 1976), in episodes of one to three
 // seconds (Rogers et al. 2018), speakers averting regularly (Andrist et al. 2014), and at a
 // turn change everyone looks to the new speaker while the new speaker looks away first.

@@ -50,7 +50,7 @@ void WorldImpl::updateMutualGaze(StepResult& r) {
       contacts_now.emplace_back(f.character < other.character ? std::pair(i, j) : std::pair(j, i));
     }
   }
-  // R28: the pairs of now against those of the last tick, both sorted by their ids.
+  // R28 Mutual gaze: the pairs of now against those of the last tick, both sorted by their ids.
   using Pair = std::pair<std::size_t, std::size_t>;
   const auto ids = [&](const Pair& p) {
     return std::tie(characters[p.first].id(), characters[p.second].id());

@@ -306,7 +306,7 @@ void transferWorld(A& a, WorldImpl& w) {
   } else {
     for (Conversation& c : w.conversations) c.transfer(a);
   }
-  // R33: templates in name order, then the actions under way.
+  // R33 Action templates: templates in name order, then the actions under way.
   std::vector<ActionTemplate> templates;
   for (const auto& [name, action] : w.action_templates) templates.push_back(action);
   transfer(a, templates);
@@ -404,7 +404,7 @@ std::variant<World, Status> World::restore(std::string_view bytes) {
     if (!w.character_index.emplace(c.id(), index).second)
       return Status::invalid("saved world: character '" + c.id() + "' twice");
   }
-  // R28: contact only between characters of the world, each pair once, in order.
+  // R28 Mutual gaze: contact only between characters of the world, each pair once, in order.
   for (std::size_t i = 0; i < w.contacts.size(); ++i) {
     const auto& [a, b] = w.contacts[i];
     if (!(a < b) || !w.character_index.contains(a) || !w.character_index.contains(b) ||
@@ -412,7 +412,8 @@ std::variant<World, Status> World::restore(std::string_view bytes) {
       return Status::invalid("saved world: eye contact between unknown characters");
     }
   }
-  // R29: members are characters of the world, each in one conversation; speakers members.
+  // R29 Conversation gaze: members are characters of the world, each in one conversation; speakers
+  // members.
   std::set<std::string> in_conversation;
   for (const Conversation& c : w.conversations) {
     const auto members = c.members();
@@ -424,8 +425,8 @@ std::variant<World, Status> World::restore(std::string_view bytes) {
         });
     if (!well_formed) return Status::invalid("saved world: a conversation is malformed");
   }
-  // R33: well-formed templates and runs, one run of a name per character, head holds that
-  // match the runs holding them.
+  // R33 Action templates: well-formed templates and runs, one run of a name per character, head
+  // holds that match the runs holding them.
   for (const auto& [name, action] : w.action_templates) {
     if (Status s = checkActionTemplate(action); !s.ok() || name != action.name)
       return Status::invalid("saved world: a malformed action template");

@@ -31,7 +31,8 @@ Status checkId(std::string_view what, const std::string& id, bool may_be_empty) 
                          std::to_string(id.size()) + " bytes)");
 }
 
-// What R7 and the tag controllers read of an object, or of a character (R27).
+// What R7 and the tag controllers read of an object, or of a character (R27 Characters perceive
+// characters).
 Status checkInterestAndTags(double interest,
                             const std::vector<std::pair<std::string, double>>& tags,
                             const std::string& where) {

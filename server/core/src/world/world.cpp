@@ -296,12 +296,13 @@ const StepResult& World::step() {
   }
   r.frames.resize(w.characters.size());
   const Emitter emit{&r.events, &r.awareness, tick, t, &w.event_slots, &w.awareness_slots};
-  // R29: conversations ask for their members' next looks, which this tick then processes.
+  // R29 Conversation gaze: conversations ask for their members' next looks, which this tick then
+  // processes.
   for (auto& conversation : w.conversations)
     conversation.step(w.characters, w.character_index, w.view, emit);
-  w.stepActions(emit);  // R33: likewise the periods that begin now
+  w.stepActions(emit);  // R33 Action templates: likewise the periods that begin now
   w.stepCharacters(r, emit);
-  w.startReactions(emit);  // R34
+  w.startReactions(emit);  // R34 Reactive actions
   w.updateMutualGaze(r);
   w.view.people_live_ = false;  // R27: stand-ins for this tick only, refreshed by the next
   w.view.poses_live_ = false;
@@ -326,7 +327,7 @@ StepResult World::end(Reason reason) {
   for (auto& c : w.characters) c.cancelAll(reason, emit);
   for (auto& action : w.actions) action.cancel(w.find(action.character()), reason, false, emit);
   w.actions.clear();
-  // R28: contact held to the end ends with the world.
+  // R28 Mutual gaze: contact held to the end ends with the world.
   for (const auto& [a, b] : w.contacts) r.contacts.push_back({r.tick, r.t, a, b, false});
   w.contacts.clear();
   return r;

@@ -41,7 +41,7 @@ class CommandApplier {
     const std::string where = characterPlace(def.id);
     if (w_.character_index.contains(def.id))
       return fail(Status::alreadyExists(where + "already exists"));
-    // R26: objects and characters share one namespace.
+    // R26 Characters as targets: objects and characters share one namespace.
     if (w_.view.find(def.id) != nullptr)
       return fail(Status::alreadyExists(where + "an object of the world has this id"));
     if (w_.characters.size() >= w_.def.limits.max_characters) {
@@ -90,7 +90,7 @@ class CommandApplier {
     for (auto& other : w_.characters) {
       other.onCharacterRemoved(c.character, serial, w_.betweenSteps());
     }
-    w_.leaveConversations(c.character, w_.betweenSteps());  // R29
+    w_.leaveConversations(c.character, w_.betweenSteps());  // R29 Conversation gaze
     w_.people_stale = true;
     return done();
   }
@@ -175,7 +175,7 @@ class CommandApplier {
     return done(result);
   }
 
-  // R29: members are characters of the world, each in one conversation at a time.
+  // R29 Conversation gaze: members are characters of the world, each in one conversation at a time.
   CommandResult operator()(const cmd::StartConversation& c) {
     if (Status s = checkId("conversation id", c.conversation); !s.ok()) return fail(s);
     const std::string where = "conversation " + quoted(c.conversation) + ": ";
@@ -229,7 +229,8 @@ class CommandApplier {
     return done();
   }
 
-  // R33: a new name, or a new definition of a known one (actions under way keep theirs).
+  // R33 Action templates: a new name, or a new definition of a known one (actions under way keep
+  // theirs).
   CommandResult operator()(const cmd::DefineAction& c) {
     if (Status s = checkActionTemplate(c.action); !s.ok()) return fail(s);
     if (!w_.action_templates.contains(c.action.name) &&
@@ -349,7 +350,8 @@ class CommandApplier {
     return {};
   }
 
-  // R34: a react controller names a defined action with a target to bind its object to.
+  // R34 Reactive actions: a react controller names a defined action with a target to bind its
+  // object to.
   Status checkReactActions(const std::vector<ControllerSpec>& list, const std::string& character) {
     for (const ControllerSpec& c : list) {
       if (c.kind != ControllerKind::kReact) continue;

@@ -47,16 +47,19 @@ struct WorldImpl {
   SlotPool<Event> event_slots;
   SlotPool<AwarenessChange> awareness_slots;
   SlotPool<ContactChange> contact_slots;
-  // R27: numbers the characters' perception serials (WorldView::kPersonBit | n).
+  // R27 Characters perceive characters: numbers the characters' perception serials
+  // (WorldView::kPersonBit | n).
   std::uint32_t next_person_serial = 0;
-  // R27: the stand-ins' ids, interests and tags must be rebuilt (characters came or went).
+  // R27 Characters perceive characters: the stand-ins' ids, interests and tags must be rebuilt
+  // (characters came or went).
   bool people_stale = true;
-  // R29: in order of starting.
+  // R29 Conversation gaze: in order of starting.
   std::vector<Conversation> conversations;
-  // R33: the defined actions by name, and the actions under way in order of starting.
+  // R33 Action templates: the defined actions by name, and the actions under way in order of
+  // starting.
   std::map<std::string, ActionTemplate> action_templates;
   std::vector<ActionRun> actions;
-  // R28: the pairs holding eye contact after the last tick (a < b), sorted.
+  // R28 Mutual gaze: the pairs holding eye contact after the last tick (a < b), sorted.
   std::vector<std::pair<std::string, std::string>> contacts;
   // Scratch of updateMutualGaze: this tick's pairs (character indices), and the strings of
   // the last frames' looked_at_by lists.
@@ -135,10 +138,11 @@ struct WorldImpl {
                                  [&](const Conversation& c) { return c.id() == id; });
     return it == conversations.end() ? nullptr : &*it;
   }
-  /// R29: its members' conversational requests end (CONVERSATION_ENDED) and it goes.
+  /// R29 Conversation gaze: its members' conversational requests end (CONVERSATION_ENDED) and it
+  /// goes.
   void endConversation(const std::string& id, const Emitter& emit);
-  /// R29: a character left the world: its conversation goes on without it, or ends when
-  /// fewer than two members remain.
+  /// R29 Conversation gaze: a character left the world: its conversation goes on without it, or
+  /// ends when fewer than two members remain.
   void leaveConversations(const std::string& character, const Emitter& emit);
 
   ActionRun* findAction(const std::string& character, const std::string& name) {
@@ -147,31 +151,33 @@ struct WorldImpl {
     });
     return it == actions.end() ? nullptr : &*it;
   }
-  /// R33: ACTION_STARTED now; its periods start from the next stepActions.
+  /// R33 Action templates: ACTION_STARTED now; its periods start from the next stepActions.
   void startAction(const std::string& character, const ActionTemplate& action,
                    const std::string& requester, std::vector<Target> bound, const Emitter& emit);
-  /// R33: each action's due periods start, and those that end go (before the characters
-  /// step, so this tick processes their requests).
+  /// R33 Action templates: each action's due periods start, and those that end go (before the
+  /// characters step, so this tick processes their requests).
   void stepActions(const Emitter& emit);
-  /// R34: the actions the characters' react controllers asked for this tick start, and
-  /// their first periods with them.
+  /// R34 Reactive actions: the actions the characters' react controllers asked for this tick start,
+  /// and their first periods with them.
   void startReactions(const Emitter& emit);
-  /// R33: the character's actions are cancelled with the reason (it left the world).
+  /// R33 Action templates: the character's actions are cancelled with the reason (it left the
+  /// world).
   void cancelActionsOf(const std::string& character, Reason reason, const Emitter& emit);
 
-  /// R27: the characters as the others perceive them this tick, when any of them does.
+  /// R27 Characters perceive characters: the characters as the others perceive them this tick, when
+  /// any of them does.
   void refreshPeople();
   /// Every character's tick, on the runner's threads when it has more than one; events in
   /// character order either way.
   void stepCharacters(StepResult& r, const Emitter& emit);
 
-  /// R28: looking_at, eye_contact and looked_at_by on this tick's frames, and the contact
-  /// changes against the last tick's pairs (world.cpp).
+  /// R28 Mutual gaze: looking_at, eye_contact and looked_at_by on this tick's frames, and the
+  /// contact changes against the last tick's pairs (world.cpp).
   void updateMutualGaze(StepResult& r);
 
   // Changes that cannot fail, once a command has been checked whole.
   void upsertObject(const ObjectState& object);
-  /// Monitors on it go (R5 OBJECT_REMOVED), awareness lists drop it (R19).
+  /// Monitors on it go (R5 OBJECT_REMOVED), awareness lists drop it (R19 Awareness list).
   bool removeObject(const std::string& id);
 };
 

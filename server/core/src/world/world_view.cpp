@@ -1,4 +1,5 @@
-// WorldView's lookups: objects, characters and their stand-ins (R27) by id, serial and hint.
+// WorldView's lookups: objects, characters and their stand-ins (R27 Characters perceive characters)
+// by id, serial and hint.
 
 #include "world/world_view.hpp"
 

@@ -29,9 +29,10 @@ struct TargetHint {
 
 class WorldView {
  public:
-  /// R26: another character's body as it stands this tick, or null (world.cpp).
+  /// R26 Characters as targets: another character's body as it stands this tick, or null
+  /// (world.cpp).
   const BodyPose* findCharacterBody(const std::string& id) const;
-  /// R27, R30: another character's tags, or null.
+  /// R27 Characters perceive characters, R30: another character's tags, or null.
   const std::vector<std::pair<std::string, double>>* findCharacterTags(const std::string& id) const;
   const ObjectState* find(const std::string& id) const {
     const auto it = index_.find(id);
@@ -53,22 +54,22 @@ class WorldView {
     hint = {static_cast<std::uint32_t>(it->second), serials_[it->second]};
     return &objects_[it->second];
   }
-  /// R26: what a look at another character needs of its body, and its serial.
+  /// R26 Characters as targets: what a look at another character needs of its body, and its serial.
   struct Pose {
     std::uint32_t serial = 0;
     double eye_height_m = 0.0;
     Vec3 position_m{0.0};
     double heading_deg = 0.0;
   };
-  /// R26: the same for another character's pose (world.cpp).
+  /// R26 Characters as targets: the same for another character's pose (world.cpp).
   std::optional<Pose> findCharacterPose(const std::string& id, TargetHint& hint) const;
-  /// R27: the same for a character's stand-in, during a tick.
+  /// R27 Characters perceive characters: the same for a character's stand-in, during a tick.
   const ObjectState* findPerson(const std::string& id, TargetHint& hint) const;
   std::span<const ObjectState> objects() const { return objects_; }
 
-  /// R27: during a tick, the characters as the others perceive them, each an object-like
-  /// stand-in (a box from the feet to above the eyes, the character's interest and tags).
-  /// Perception indices with kPersonBit set name these; so do their serials.
+  /// R27 Characters perceive characters: during a tick, the characters as the others perceive them,
+  /// each an object-like stand-in (a box from the feet to above the eyes, the character's interest
+  /// and tags). Perception indices with kPersonBit set name these; so do their serials.
   static constexpr std::uint32_t kPersonBit = 0x80000000u;
   bool isPerson(const ObjectState& o) const {
     return people_live_ && &o >= people_.data() && &o < people_.data() + people_.size();
@@ -80,10 +81,10 @@ class WorldView {
     return findPerson(id);
   }
   const ObjectState* findPerson(const std::string& id) const;
-  /// R19: by serial, for lists that keep serials rather than ids (world.cpp). Serials grow
-  /// with each object (and each character) added, and both keep the order they were added
-  /// in, so a binary search finds them.
-  /// The id of the object or character of `serial`, or null when it is no longer here.
+  /// R19 Awareness list: by serial, for lists that keep serials rather than ids (world.cpp).
+  /// Serials grow with each object (and each character) added, and both keep the order they were
+  /// added in, so a binary search finds them. The id of the object or character of `serial`, or
+  /// null when it is no longer here.
   const std::string* idOf(std::uint32_t serial) const;
   /// During a tick, the object or the character's stand-in of `serial`, or null.
   const ObjectState* findPerceived(std::uint32_t serial) const;
@@ -119,7 +120,8 @@ class WorldView {
   void query(const CorridorQuery& q, std::vector<std::uint32_t>& out) const {
     index_all_->query(q, out);
   }
-  /// R27: the same for the perceived characters, their indices marked with kPersonBit.
+  /// R27 Characters perceive characters: the same for the perceived characters, their indices
+  /// marked with kPersonBit.
   template <typename Query>
   void queryPeople(const Query& q, std::vector<std::uint32_t>& out) const {
     if (!people_live_) return;
@@ -132,9 +134,9 @@ class WorldView {
   double maxPersonSpeed() const { return max_person_speed_; }
   /// The highest object speed in the world, so threat queries know how far to reach.
   double maxObjectSpeed() const { return max_object_speed_; }
-  /// R9, R16: true when the segment from `from` to `to` meets an occluder other than
-  /// `target` (the object looked at, or null). Occluders that contain `from` are ignored,
-  /// so a character standing inside a trigger volume still sees out of it.
+  /// R9 Request rejection, R16: true when the segment from `from` to `to` meets an occluder other
+  /// than `target` (the object looked at, or null). Occluders that contain `from` are ignored, so a
+  /// character standing inside a trigger volume still sees out of it.
   bool occluded(const Vec3& from, const Vec3& to, const ObjectState* target) const;
 
   std::int64_t tick = 0;
@@ -153,8 +155,8 @@ class WorldView {
   std::unique_ptr<SpatialIndex> index_all_, index_occluders_, index_people_;
   std::vector<PerceivedPoint> object_points_, people_points_;  // refreshed with the indices
   double max_object_speed_ = 0.0;
-  // R27: refreshed at the start of every tick from the characters, in their order; live
-  // during the tick only.
+  // R27 Characters perceive characters: refreshed at the start of every tick from the characters,
+  // in their order; live during the tick only.
   bool people_live_ = false;
   std::vector<ObjectState> people_;
   std::vector<std::uint32_t> people_serials_;
@@ -177,7 +179,8 @@ class WorldView {
   const std::unordered_map<std::string, std::size_t>* character_index_ = nullptr;
 };
 
-/// R26: what a look at the character reads of its body, between ticks (world_view.cpp).
+/// R26 Characters as targets: what a look at the character reads of its body, between ticks
+/// (world_view.cpp).
 WorldView::Pose poseOf(const AttentionManager& character);
 
 /// Collects a tick's events and awareness changes, stamped with the tick and time. With
