@@ -43,6 +43,7 @@ class EyeLids {
   void scheduleNext(double from_t_s, const Profile& p);
   template <typename Archive>
   void transfer(Archive& a);
+  friend struct StreamedState;  // state_io.cpp: saves and loads the stream and the fields
 
   Rng rng_;
   bool blinking_ = false;

@@ -43,6 +43,7 @@ class FixationalMovements {
   void moveTo(double yaw_deg, double pitch_deg, double duration_s);
   template <typename Archive>
   void transfer(Archive& a);
+  friend struct StreamedState;  // state_io.cpp: saves and loads the stream and the fields
 
   Rng rng_;
   double yaw_deg_ = 0.0, pitch_deg_ = 0.0;  // the offset from the motor's eyes

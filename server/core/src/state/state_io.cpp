@@ -92,15 +92,7 @@ void AttentionManager::transfer(A& a, const WorldView* view) {
     rng_.save(a);
     motor_.save(a);
   }
-  bool has_look = look_.has_value();
-  transfer(a, has_look);
-  if constexpr (A::kReads) {
-    if (has_look)
-      look_.emplace();
-    else
-      look_.reset();
-  }
-  if (look_) {
+  if (transferPresence(a, look_)) {
     Look& l = *look_;
     fields(a, l.source, l.from_request, l.request_id, l.requester, l.target, l.keep_preferred_pitch,
            l.keep_head_still, l.look_class, l.length_s, l.arrived, l.arrived_tick, l.seq,
@@ -207,18 +199,27 @@ std::optional<std::string> AttentionManager::restoredError(std::int64_t next_tic
   return failed(checkControllers(controllers(), id_));
 }
 
+// A part with a random stream of its own (R20's lids, R21's movements): the stream, then
+// the part's fields.
+struct StreamedState {
+  template <typename Part>
+  static void save(const Part& part, StateWriter& out) {
+    part.rng_.save(out);
+    const_cast<Part&>(part).transfer(out);
+  }
+  template <typename Part>
+  static void load(Part& part, StateReader& in) {
+    part.rng_.load(in);
+    part.transfer(in);
+  }
+};
+
 template <typename A>
 void EyeLids::transfer(A& a) {
   fields(a, blinking_, blink_start_t_, scheduled_, next_blink_t_);
 }
-void EyeLids::save(StateWriter& out) const {
-  rng_.save(out);
-  const_cast<EyeLids*>(this)->transfer(out);
-}
-void EyeLids::load(StateReader& in) {
-  rng_.load(in);
-  transfer(in);
-}
+void EyeLids::save(StateWriter& out) const { StreamedState::save(*this, out); }
+void EyeLids::load(StateReader& in) { StreamedState::load(*this, in); }
 bool EyeLids::restoredWellFormed() const {
   return std::isfinite(blink_start_t_) && std::isfinite(next_blink_t_);
 }
@@ -228,14 +229,8 @@ void FixationalMovements::transfer(A& a) {
   fields(a, yaw_deg_, pitch_deg_, moving_, from_yaw_deg_, from_pitch_deg_, to_yaw_deg_,
          to_pitch_deg_, elapsed_s_, duration_s_, scheduled_, next_t_);
 }
-void FixationalMovements::save(StateWriter& out) const {
-  rng_.save(out);
-  const_cast<FixationalMovements*>(this)->transfer(out);
-}
-void FixationalMovements::load(StateReader& in) {
-  rng_.load(in);
-  transfer(in);
-}
+void FixationalMovements::save(StateWriter& out) const { StreamedState::save(*this, out); }
+void FixationalMovements::load(StateReader& in) { StreamedState::load(*this, in); }
 bool FixationalMovements::restoredWellFormed() const {
   // Offsets of fixational size only: R21 keeps them within refixation_range_deg's bound.
   for (double v :

@@ -127,8 +127,10 @@ void transfer(A& a, Vec3& v) {
   transfer(a, v.z);
 }
 
-template <typename A, typename T>
-void transfer(A& a, std::optional<T>& v) {
+/// Whether `v` (an optional, or anything with has_value, emplace and reset) holds a value;
+/// when reading, it then holds a default one or none. The caller transfers the value.
+template <typename A, typename Optional>
+bool transferPresence(A& a, Optional& v) {
   bool present = v.has_value();
   transfer(a, present);
   if constexpr (A::kReads) {
@@ -137,7 +139,12 @@ void transfer(A& a, std::optional<T>& v) {
     else
       v.reset();
   }
-  if (present) transfer(a, *v);
+  return present;
+}
+
+template <typename A, typename T>
+void transfer(A& a, std::optional<T>& v) {
+  if (transferPresence(a, v)) transfer(a, *v);
 }
 
 template <typename A, typename T>
