@@ -3,6 +3,7 @@
 // distributions the model needs written out here, because the standard library's
 // distributions differ between implementations (docs/model.md, Conventions).
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <string_view>
@@ -84,6 +85,12 @@ class Rng {
     const double sigma2 = std::log1p((sd * sd) / (mean * mean));
     const double mu = std::log(mean) - 0.5 * sigma2;
     return std::exp(mu + std::sqrt(sigma2) * normal());
+  }
+
+  /// An interval between spontaneous events (R20's blinks, R21's saccades): log-normal by its
+  /// mean, its standard deviation a share of the mean, cut to [shortest_s, longest_s].
+  double interval(double mean_s, double sd_share, double shortest_s, double longest_s) {
+    return std::clamp(logNormalMeanSd(mean_s, sd_share * mean_s), shortest_s, longest_s);
   }
 
   // The generator's state (state_io.cpp).

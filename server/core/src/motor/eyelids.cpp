@@ -28,8 +28,8 @@ void EyeLids::scheduleNext(double from_t_s, const Profile& p) {
   const double mean_s = 60.0 / p.blink_rate_per_min;
   const double longest_s = kLongestIntervalAtRate17S * 17.0 / p.blink_rate_per_min;
   const double shortest_s = p.blink_duration_s + kRestBetweenBlinksS;
-  next_blink_t_ = from_t_s + std::clamp(rng_.logNormalMeanSd(mean_s, kIntervalSdShare * mean_s),
-                                        shortest_s, std::max(shortest_s, longest_s));
+  next_blink_t_ = from_t_s + rng_.interval(mean_s, kIntervalSdShare, shortest_s,
+                                           std::max(shortest_s, longest_s));
 }
 
 void EyeLids::startBlink(double t_s, const Profile& p) {

@@ -51,8 +51,8 @@ void FixationalMovements::scheduleNext(double from_t_s, double spread_deg, const
   scheduled_ = rate > 0.0;
   if (!scheduled_) return;
   const double mean_s = 1.0 / rate;
-  next_t_ = from_t_s + std::clamp(rng_.logNormalMeanSd(mean_s, kIntervalSdShare * mean_s),
-                                  kShortestIntervalShare * mean_s, kLongestIntervalShare * mean_s);
+  next_t_ = from_t_s + rng_.interval(mean_s, kIntervalSdShare, kShortestIntervalShare * mean_s,
+                                     kLongestIntervalShare * mean_s);
 }
 
 void FixationalMovements::advance(double t_s, double dt_s, bool fixating, double spread_deg,
