@@ -6,6 +6,8 @@
 
 #include "gazecast/profile.hpp"
 
+#include <google/protobuf/descriptor.h>
+
 #include <algorithm>
 
 namespace gazecast::convert {
@@ -29,10 +31,10 @@ Status requestOf(const Message& m, Request& r) {
   return {};
 }
 
+// The fields Immediate and Monitor share, from a core request.
 template <typename Message>
-void requestToProto(const std::string& world_id, const std::string& character, const Request& r,
-                    Message& m) {
-  m.set_world_id(world_id);
+Message requestToProto(const std::string& character, const Request& r) {
+  Message m;
   m.set_character_id(character);
   m.set_request_id(r.id);
   m.set_requester(r.requester);
@@ -40,6 +42,7 @@ void requestToProto(const std::string& world_id, const std::string& character, c
   m.set_glance(toProto(r.glance));
   m.set_keep_head_still(r.keep_head_still);
   m.set_min_distance_m(r.min_distance_m);
+  return m;
 }
 
 Converted<std::vector<ControllerSpec>> controllersOf(
@@ -68,11 +71,6 @@ void toProto(const PosePatch& in, pb::BodyPose* out) {
   if (in.velocity_m_s) toProto(*in.velocity_m_s, out->mutable_velocity_m_s());
   if (in.eye_height_m) out->set_eye_height_m(*in.eye_height_m);
   if (in.ipd_m) out->set_ipd_m(*in.ipd_m);
-}
-
-template <typename Message>
-Call call(std::string rpc, Message message) {
-  return {std::move(rpc), std::make_shared<Message>(std::move(message))};
 }
 
 }  // namespace
@@ -241,140 +239,174 @@ Converted<cmd::Purge> toCommand(const pb::PurgeRequest& in) {
   return c;
 }
 
+namespace {
+
+// Each command as its request, all but the world (toCall sets it).
+
+pb::AddCharacterRequest requestOf(const cmd::AddCharacter& c) {
+  // The whole profile travels, over the default preset; so do its overrides.
+  pb::AddCharacterRequest m;
+  m.set_character_id(c.def.id);
+  Profile profile = c.def.profile;
+  (void)applyProfileChange(
+      profile, {c.profile_extras.traits, c.profile_overrides, c.profile_extras.look_rules});
+  toProto(profile, m.mutable_profile());
+  toProto(c.def.body, m.mutable_body());
+  if (c.def.controllers) {
+    for (const auto& spec : *c.def.controllers)
+      toProto(spec, m.mutable_controllers()->add_controllers());
+  }
+  for (const auto& id : c.def.aware_of) m.add_aware_of(id);
+  m.set_interest(c.def.interest);
+  for (const auto& [name, value] : c.def.tags) (*m.mutable_tags())[name] = value;
+  return m;
+}
+
+pb::RemoveCharacterRequest requestOf(const cmd::RemoveCharacter& c) {
+  pb::RemoveCharacterRequest m;
+  m.set_character_id(c.character);
+  return m;
+}
+
+pb::UpdateProfileRequest requestOf(const cmd::SetProfile& c) {
+  pb::UpdateProfileRequest m;
+  m.set_character_id(c.character);
+  if (c.base) {
+    // A base profile travels whole, with its overrides applied.
+    Profile profile = *c.base;
+    (void)applyProfileChange(profile, {c.extras.traits, c.overrides, c.extras.look_rules});
+    toProto(profile, m.mutable_profile());
+  } else {
+    toProto(c.overrides, m.mutable_profile());
+    toProto(c.extras, m.mutable_profile());
+  }
+  return m;
+}
+
+pb::SetControllersRequest requestOf(const cmd::SetControllers& c) {
+  pb::SetControllersRequest m;
+  m.set_character_id(c.character);
+  for (const auto& spec : c.controllers) toProto(spec, m.add_controllers());
+  return m;
+}
+
+pb::PushSnapshotRequest requestOf(const cmd::Snapshot& c) {
+  pb::PushSnapshotRequest m;
+  m.set_kind(c.full ? pb::SNAPSHOT_KIND_FULL : pb::SNAPSHOT_KIND_DELTA);
+  for (const auto& o : c.objects) toProto(o, m.add_objects());
+  for (const auto& id : c.removed_ids) m.add_removed_object_ids(id);
+  for (const auto& body : c.bodies) {
+    auto* pose = m.add_bodies();
+    pose->set_character_id(body.character);
+    toProto(body, pose->mutable_body());
+  }
+  return m;
+}
+
+pb::ImmediateRequest requestOf(const cmd::Immediate& c) {
+  auto m = requestToProto<pb::ImmediateRequest>(c.character, c.request);
+  m.set_priority(c.request.priority);  // R31 Request priorities
+  return m;
+}
+
+pb::MonitorRequest requestOf(const cmd::Monitor& c) {
+  auto m = requestToProto<pb::MonitorRequest>(c.character, c.request);
+  m.set_interval_s(c.request.interval_s);
+  if (c.request.max_times) m.set_max_times(static_cast<std::uint32_t>(*c.request.max_times));
+  return m;
+}
+
+pb::PurgeRequest requestOf(const cmd::Purge& c) {
+  pb::PurgeRequest m;
+  m.set_character_id(c.character);
+  m.set_purger(c.filter.purger);
+  switch (c.filter.by) {
+    case PurgeFilter::By::kRequest:
+      m.set_request_id(c.filter.name);
+      break;
+    case PurgeFilter::By::kRequester:
+      m.set_requester(c.filter.name);
+      break;
+    case PurgeFilter::By::kTarget:
+      toProto(c.filter.target, m.mutable_target());
+      break;
+  }
+  return m;
+}
+
+// R29 Conversation gaze: each call names its conversation.
+template <typename Message>
+Message conversationRequest(const std::string& conversation) {
+  Message m;
+  m.set_conversation_id(conversation);
+  return m;
+}
+
+pb::StartConversationRequest requestOf(const cmd::StartConversation& c) {
+  auto m = conversationRequest<pb::StartConversationRequest>(c.conversation);
+  for (const auto& member : c.members) m.add_members(member);
+  m.set_speaker(c.speaker);
+  return m;
+}
+
+pb::SetSpeakerRequest requestOf(const cmd::SetSpeaker& c) {
+  auto m = conversationRequest<pb::SetSpeakerRequest>(c.conversation);
+  m.set_speaker(c.speaker);
+  return m;
+}
+
+pb::EndConversationRequest requestOf(const cmd::EndConversation& c) {
+  return conversationRequest<pb::EndConversationRequest>(c.conversation);
+}
+
+// R33 Action templates: StartAction, AdvanceAction and StopAction name a character's action.
+template <typename Message, typename C>
+Message actionRequest(const C& c) {
+  Message m;
+  m.set_character_id(c.character);
+  m.set_action_id(c.action);
+  return m;
+}
+
+pb::DefineActionRequest requestOf(const cmd::DefineAction& c) {
+  pb::DefineActionRequest m;
+  toProto(c.action, m.mutable_action());
+  return m;
+}
+
+pb::StartActionRequest requestOf(const cmd::StartAction& c) {
+  auto m = actionRequest<pb::StartActionRequest>(c);
+  m.set_requester(c.requester);
+  for (const auto& [name, target] : c.bindings) toProto(target, &(*m.mutable_bindings())[name]);
+  return m;
+}
+
+pb::AdvanceActionRequest requestOf(const cmd::AdvanceAction& c) {
+  return actionRequest<pb::AdvanceActionRequest>(c);
+}
+
+pb::StopActionRequest requestOf(const cmd::StopAction& c) {
+  return actionRequest<pb::StopActionRequest>(c);
+}
+
+// The name of the Gazecast method that takes `request_type`.
+std::string rpcTaking(const google::protobuf::Descriptor* request_type) {
+  const auto* service = request_type->file()->FindServiceByName("Gazecast");
+  for (int i = 0; i < service->method_count(); ++i) {
+    if (service->method(i)->input_type() == request_type) return service->method(i)->name();
+  }
+  return {};
+}
+
+}  // namespace
+
 Call toCall(const Command& command, const std::string& world_id) {
   return std::visit(
       [&](const auto& c) -> Call {
-        using T = std::decay_t<decltype(c)>;
-        if constexpr (std::is_same_v<T, cmd::AddCharacter>) {
-          // The whole profile travels, over the default preset; so do its overrides.
-          pb::AddCharacterRequest m;
-          m.set_world_id(world_id);
-          m.set_character_id(c.def.id);
-          Profile profile = c.def.profile;
-          (void)applyProfileChange(
-              profile, {c.profile_extras.traits, c.profile_overrides, c.profile_extras.look_rules});
-          toProto(profile, m.mutable_profile());
-          toProto(c.def.body, m.mutable_body());
-          if (c.def.controllers) {
-            for (const auto& spec : *c.def.controllers)
-              toProto(spec, m.mutable_controllers()->add_controllers());
-          }
-          for (const auto& id : c.def.aware_of) m.add_aware_of(id);
-          m.set_interest(c.def.interest);
-          for (const auto& [name, value] : c.def.tags) (*m.mutable_tags())[name] = value;
-          return call("AddCharacter", std::move(m));
-        } else if constexpr (std::is_same_v<T, cmd::RemoveCharacter>) {
-          pb::RemoveCharacterRequest m;
-          m.set_world_id(world_id);
-          m.set_character_id(c.character);
-          return call("RemoveCharacter", std::move(m));
-        } else if constexpr (std::is_same_v<T, cmd::SetProfile>) {
-          pb::UpdateProfileRequest m;
-          m.set_world_id(world_id);
-          m.set_character_id(c.character);
-          if (c.base) {
-            // A base profile travels whole, with its overrides applied.
-            Profile profile = *c.base;
-            (void)applyProfileChange(profile, {c.extras.traits, c.overrides, c.extras.look_rules});
-            toProto(profile, m.mutable_profile());
-          } else {
-            toProto(c.overrides, m.mutable_profile());
-            toProto(c.extras, m.mutable_profile());
-          }
-          return call("UpdateProfile", std::move(m));
-        } else if constexpr (std::is_same_v<T, cmd::SetControllers>) {
-          pb::SetControllersRequest m;
-          m.set_world_id(world_id);
-          m.set_character_id(c.character);
-          for (const auto& spec : c.controllers) toProto(spec, m.add_controllers());
-          return call("SetControllers", std::move(m));
-        } else if constexpr (std::is_same_v<T, cmd::Snapshot>) {
-          pb::PushSnapshotRequest m;
-          m.set_world_id(world_id);
-          m.set_kind(c.full ? pb::SNAPSHOT_KIND_FULL : pb::SNAPSHOT_KIND_DELTA);
-          for (const auto& o : c.objects) toProto(o, m.add_objects());
-          for (const auto& id : c.removed_ids) m.add_removed_object_ids(id);
-          for (const auto& body : c.bodies) {
-            auto* pose = m.add_bodies();
-            pose->set_character_id(body.character);
-            toProto(body, pose->mutable_body());
-          }
-          return call("PushSnapshot", std::move(m));
-        } else if constexpr (std::is_same_v<T, cmd::Immediate>) {
-          pb::ImmediateRequest m;
-          requestToProto(world_id, c.character, c.request, m);
-          m.set_priority(c.request.priority);
-          return call("Immediate", std::move(m));
-        } else if constexpr (std::is_same_v<T, cmd::Monitor>) {
-          pb::MonitorRequest m;
-          requestToProto(world_id, c.character, c.request, m);
-          m.set_interval_s(c.request.interval_s);
-          if (c.request.max_times)
-            m.set_max_times(static_cast<std::uint32_t>(*c.request.max_times));
-          return call("Monitor", std::move(m));
-        } else if constexpr (std::is_same_v<T, cmd::StartConversation>) {
-          pb::StartConversationRequest m;
-          m.set_world_id(world_id);
-          m.set_conversation_id(c.conversation);
-          for (const auto& member : c.members) m.add_members(member);
-          m.set_speaker(c.speaker);
-          return call("StartConversation", std::move(m));
-        } else if constexpr (std::is_same_v<T, cmd::SetSpeaker>) {
-          pb::SetSpeakerRequest m;
-          m.set_world_id(world_id);
-          m.set_conversation_id(c.conversation);
-          m.set_speaker(c.speaker);
-          return call("SetSpeaker", std::move(m));
-        } else if constexpr (std::is_same_v<T, cmd::EndConversation>) {
-          pb::EndConversationRequest m;
-          m.set_world_id(world_id);
-          m.set_conversation_id(c.conversation);
-          return call("EndConversation", std::move(m));
-        } else if constexpr (std::is_same_v<T, cmd::DefineAction>) {
-          pb::DefineActionRequest m;
-          m.set_world_id(world_id);
-          toProto(c.action, m.mutable_action());
-          return call("DefineAction", std::move(m));
-        } else if constexpr (std::is_same_v<T, cmd::StartAction>) {
-          pb::StartActionRequest m;
-          m.set_world_id(world_id);
-          m.set_character_id(c.character);
-          m.set_action_id(c.action);
-          m.set_requester(c.requester);
-          for (const auto& [name, target] : c.bindings)
-            toProto(target, &(*m.mutable_bindings())[name]);
-          return call("StartAction", std::move(m));
-        } else if constexpr (std::is_same_v<T, cmd::AdvanceAction>) {
-          pb::AdvanceActionRequest m;
-          m.set_world_id(world_id);
-          m.set_character_id(c.character);
-          m.set_action_id(c.action);
-          return call("AdvanceAction", std::move(m));
-        } else if constexpr (std::is_same_v<T, cmd::StopAction>) {
-          pb::StopActionRequest m;
-          m.set_world_id(world_id);
-          m.set_character_id(c.character);
-          m.set_action_id(c.action);
-          return call("StopAction", std::move(m));
-        } else {
-          static_assert(std::is_same_v<T, cmd::Purge>);
-          pb::PurgeRequest m;
-          m.set_world_id(world_id);
-          m.set_character_id(c.character);
-          m.set_purger(c.filter.purger);
-          switch (c.filter.by) {
-            case PurgeFilter::By::kRequest:
-              m.set_request_id(c.filter.name);
-              break;
-            case PurgeFilter::By::kRequester:
-              m.set_requester(c.filter.name);
-              break;
-            case PurgeFilter::By::kTarget:
-              toProto(c.filter.target, m.mutable_target());
-              break;
-          }
-          return call("Purge", std::move(m));
-        }
+        auto m = requestOf(c);
+        m.set_world_id(world_id);
+        using Message = decltype(m);
+        return {rpcTaking(Message::descriptor()), std::make_shared<Message>(std::move(m))};
       },
       command);
 }

@@ -34,6 +34,15 @@ constexpr int kExitUsage = 2;
 
 void printError(const std::string& message) { std::cerr << "gazecast-sim: " << message << '\n'; }
 
+// Opens `file` for `path` (--out, --plot) when one is given; false, the error printed, when
+// it cannot be written.
+bool openOutput(std::ofstream& file, const std::string& path) {
+  if (path.empty()) return true;
+  file.open(path, std::ios::binary | std::ios::trunc);
+  if (!file) printError(path + ": cannot write: " + std::strerror(errno));
+  return static_cast<bool>(file);
+}
+
 // CLI11's own checks would accept "-1" for an unsigned seed (it wraps) and print the
 // largest double in full for an infinite duration; these say plainly what is wrong.
 CLI::Validator nonNegativeInteger() {
@@ -142,22 +151,8 @@ int main(int argc, char** argv) {
   }
   const double run_tick_hz = std::get<gazecast::RunSettings>(settings).world.tick_hz;
 
-  std::ofstream file;
-  if (!out_path.empty()) {
-    file.open(out_path, std::ios::binary | std::ios::trunc);
-    if (!file) {
-      printError(out_path + ": cannot write: " + std::strerror(errno));
-      return kExitIo;
-    }
-  }
-  std::ofstream plot_file;
-  if (!plot_path.empty()) {
-    plot_file.open(plot_path, std::ios::binary | std::ios::trunc);
-    if (!plot_file) {
-      printError(plot_path + ": cannot write: " + std::strerror(errno));
-      return kExitIo;
-    }
-  }
+  std::ofstream file, plot_file;
+  if (!openOutput(file, out_path) || !openOutput(plot_file, plot_path)) return kExitIo;
   std::ostream& out = out_path.empty() ? std::cout : file;
   // With --plot the SVG is the product: JSON lines only when --out asks for them too.
   const bool write_lines = !summary_only && (plot_path.empty() || !out_path.empty());

@@ -14,15 +14,23 @@ OrderedJson vec3Json(const Vec3& v) { return OrderedJson::array({v.x, v.y, v.z})
 // reproduce it exactly from the tick.
 double tickTime(std::int64_t tick, double tick_hz) { return static_cast<double>(tick) / tick_hz; }
 
-// The keys every line starts with: {"type", "tick", "t", "character"}.
-OrderedJson lineHead(const char* type, std::int64_t tick, double tick_hz,
-                     const std::string& character) {
+// The keys every line starts with, from the record it tells of: {"type", "tick", "t"},
+// and "character" for the records of one character (all but a contact's).
+template <typename Record>
+OrderedJson lineHead(const char* type, const Record& record, double tick_hz) {
   OrderedJson j;
   j["type"] = type;
-  j["tick"] = tick;
-  j["t"] = tickTime(tick, tick_hz);
-  j["character"] = character;
+  j["tick"] = record.tick;
+  j["t"] = tickTime(record.tick, tick_hz);
+  if constexpr (requires { record.character; }) j["character"] = record.character;
   return j;
+}
+
+// A key only when its value says something, so that lines without it stay as they were
+// byte for byte (the paper's output has none of R28's or R33's keys).
+template <typename Value>
+void putIfAny(OrderedJson& j, const char* key, const Value& value) {
+  if (!value.empty()) j[key] = value;
 }
 
 OrderedJson eyeJson(const EyeAngles& eye) {
@@ -35,7 +43,7 @@ OrderedJson eyeJson(const EyeAngles& eye) {
 }  // namespace
 
 OrderedJson frameToJson(const Frame& frame, double tick_hz) {
-  OrderedJson j = lineHead("frame", frame.tick, tick_hz, frame.character);
+  OrderedJson j = lineHead("frame", frame, tick_hz);
   j["look_seq"] = frame.look_seq;
   OrderedJson focus;
   if (frame.has_focus) {
@@ -80,38 +88,34 @@ OrderedJson frameToJson(const Frame& frame, double tick_hz) {
     collisions.push_back(std::move(entry));
   }
   j["collision"] = std::move(collisions);
-  // R28, only when there is something to say (so the paper's output stays byte for byte).
-  if (!frame.looking_at.empty()) j["looking_at"] = frame.looking_at;
-  if (!frame.eye_contact.empty()) j["eye_contact"] = frame.eye_contact;
-  if (!frame.looked_at_by.empty()) j["looked_at_by"] = frame.looked_at_by;
+  putIfAny(j, "looking_at", frame.looking_at);  // R28 Mutual gaze
+  putIfAny(j, "eye_contact", frame.eye_contact);
+  putIfAny(j, "looked_at_by", frame.looked_at_by);
   return j;
 }
 
 OrderedJson eventToJson(const Event& event, double tick_hz) {
-  OrderedJson j = lineHead("event", event.tick, tick_hz, event.character);
+  OrderedJson j = lineHead("event", event, tick_hz);
   j["request"] = event.request;
   j["requester"] = event.requester;
   j["event"] = std::string(toString(event.kind));
   if (event.reason != Reason::kNone) j["reason"] = std::string(toString(event.reason));
   if (event.kind == EventKind::kLockBusy) j["holder"] = event.holder;
   if (event.duplicate) j["duplicate"] = true;
-  if (!event.action.empty()) j["action"] = event.action;  // R33
-  if (!event.period.empty()) j["period"] = event.period;
+  putIfAny(j, "action", event.action);  // R33 Action templates
+  putIfAny(j, "period", event.period);
   return j;
 }
 
 OrderedJson awarenessToJson(const AwarenessChange& change, double tick_hz) {
-  OrderedJson j = lineHead("aware", change.tick, tick_hz, change.character);
+  OrderedJson j = lineHead("aware", change, tick_hz);
   j["object"] = change.object;
   j["aware"] = change.aware;
   return j;
 }
 
 OrderedJson contactToJson(const ContactChange& change, double tick_hz) {
-  OrderedJson j;
-  j["type"] = "contact";
-  j["tick"] = change.tick;
-  j["t"] = tickTime(change.tick, tick_hz);
+  OrderedJson j = lineHead("contact", change, tick_hz);  // R28 Mutual gaze
   j["a"] = change.a;
   j["b"] = change.b;
   j["started"] = change.started;
