@@ -203,7 +203,8 @@ TEST_F(WatchAreaTest, ABudgetIsNeverExceededAndTheNearestComeFirst) {
   // Past the first 20 s, in which every character becomes aware of the others (R19, R27;
   // perceiving at 20 Hz, R41, 10 s no longer covers them): those awareness changes
   // alone would take the budget of several seconds.
-  step("w", t, 1200, false);
+  // A second a call: 1,200 ticks in one outlast its deadline under the sanitizers.
+  for (int second = 0; second < 20; ++second) step("w", t, 60, false);
   constexpr double kBudget = 30000;  // 500 bytes a tick at 60 Hz
   pb::WatchRequest request;
   request.set_encoding(pb::FRAME_ENCODING_COMPACT);

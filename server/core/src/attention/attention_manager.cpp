@@ -366,6 +366,9 @@ bool AttentionManager::chooseMonitor(const WorldView& view, const Emitter& emit)
   }
 }
 
-namespace {}  // namespace
+// R1 Channel priority: immediate (handled before this) > monitor > undirected.
+void AttentionManager::chooseNext(const WorldView& view, const Emitter& emit) {
+  if (!chooseMonitor(view, emit)) undirected(view, emit);
+}
 
 }  // namespace gazecast

@@ -19,12 +19,16 @@ void AttentionManager::undirected(const WorldView& view, const Emitter& emit) {
   startLook(Source::kUndirected, request, false, view, emit);
 }
 
+namespace {
+
 // Target::local(direction), written into `target` (its strings' buffers kept).
 void aimLocal(const Vec3& direction, Target& target) {
   resetKeepingBuffers(target);
   target.kind = TargetKind::kLocal;
   target.point = direction;
 }
+
+}  // namespace
 
 void AttentionManager::aimUndirected(const WorldView& view, Request& request) {
   request.min_distance_m = kNoMinimumDistance;
@@ -57,11 +61,6 @@ void AttentionManager::aimUndirected(const WorldView& view, Request& request) {
           ? profile_->preferred_pitch_deg
           : rng_.uniform(profile_->random_pitch_min_deg, profile_->random_pitch_max_deg);
   aimLocal(geom::directionOf(yaw, pitch), request.target);
-}
-
-// R1 Channel priority: immediate (handled before this) > monitor > undirected.
-void AttentionManager::chooseNext(const WorldView& view, const Emitter& emit) {
-  if (!chooseMonitor(view, emit)) undirected(view, emit);
 }
 
 }  // namespace gazecast

@@ -85,26 +85,14 @@ template <typename A>
 void AttentionManager::transfer(A& a, const WorldView* view) {
   using gazecast::transfer;
   fields(a, id_, profile_, body_, interest_, tags_, person_serial_);
-  if constexpr (A::kReads) {
-    rng_.load(a);
-    motor_.load(a);
-  } else {
-    rng_.save(a);
-    motor_.save(a);
-  }
+  saveOrLoad(a, rng_, motor_);
   if (transferPresence(a, look_)) {
     Look& l = *look_;
     fields(a, l.source, l.from_request, l.request_id, l.requester, l.target, l.keep_preferred_pitch,
            l.keep_head_still, l.look_class, l.length_s, l.arrived, l.arrived_tick, l.seq,
            l.last_point, l.object_serial);
   }
-  if constexpr (A::kReads) {
-    lids_.load(a);
-    fixation_.load(a);
-  } else {
-    lids_.save(a);
-    fixation_.save(a);
-  }
+  saveOrLoad(a, lids_, fixation_);
   fields(a, look_seq_, pending_immediate_, pending_source_, lock_holder_, lock_requester_,
          lock_priority_);
   sequence(a, monitors_,

@@ -161,6 +161,16 @@ void fields(A& a, T&... values) {
   (transfer(a, values), ...);
 }
 
+/// Each of `parts`, in order, by its own save or load (parts that keep their state apart).
+template <typename A, typename... Part>
+void saveOrLoad(A& a, Part&... parts) {
+  if constexpr (A::kReads) {
+    (parts.load(a), ...);
+  } else {
+    (parts.save(a), ...);
+  }
+}
+
 /// A container's count, then `each(element)` for every element (resized when reading).
 template <typename A, typename T, typename Each>
 void sequence(A& a, std::vector<T>& list, Each&& each) {
