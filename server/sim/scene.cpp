@@ -93,7 +93,7 @@ namespace {
 using namespace scene_parts;
 
 // Immediate and monitor requests share one set of keys (the request parameters of
-// attention-model.md); interval_s and max_times are validated on both but only a monitor
+// docs/model.md); interval_s and max_times are validated on both but only a monitor
 // uses them. A missing requester defaults to "scene".
 Request parseRequest(const Node& node) {
   node.requireObject({"id", "requester", "target", "glance", "interval_s", "max_times",
