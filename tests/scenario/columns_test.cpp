@@ -2,6 +2,7 @@
 // the R15 terminal-event contract over every shipped scene, and the determinism hash.
 
 #include "common/geometry.hpp"
+#include "common/rng.hpp"
 #include "looks.hpp"
 #include "output.hpp"
 #include "runner.hpp"
@@ -246,15 +247,6 @@ TEST(ShippedScenesTest, EveryRequestGetsExactlyOneTerminalEvent) {
   EXPECT_GE(scenes, 6);
 }
 
-std::uint64_t fnv1a(const std::string& text) {
-  std::uint64_t h = 0xCBF29CE484222325ULL;
-  for (unsigned char c : text) {
-    h ^= c;
-    h *= 0x100000001B3ULL;
-  }
-  return h;
-}
-
 std::string jsonLines(const Scene& scene, RunOptions options) {
   std::ostringstream out;
   JsonLinesWriter writer(out, options.tick_hz.value_or(scene.world.tick_hz));
@@ -304,8 +296,8 @@ TEST(DeterminismTest, GoldenHashOfLongColumnsRunOutput) {
   RunOptions other_seed = long_run;
   other_seed.seed = scene.world.seed + 1;
   EXPECT_NE(first, jsonLines(scene, other_seed));
-  EXPECT_EQ(fnv1a(first), 0xcc6da14fb7660489ULL)
-      << std::hex << "0x" << fnv1a(first) << " over "
+  EXPECT_EQ(fnv1a64(first), 0xcc6da14fb7660489ULL)
+      << std::hex << "0x" << fnv1a64(first) << " over "
       << std::count(first.begin(), first.end(), '\n') << std::dec << " lines";
 }
 

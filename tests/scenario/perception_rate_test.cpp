@@ -5,6 +5,7 @@
 // - Peripheral capture at 20 Hz comes at most 50 ms plus one tick later than at the tick
 //   rate, over many seeded runs.
 
+#include "common/rng.hpp"
 #include "output.hpp"
 #include "runner.hpp"
 #include "scene.hpp"
@@ -26,15 +27,6 @@
 
 namespace gazecast {
 namespace {
-
-std::uint64_t fnv1a(const std::string& text) {
-  std::uint64_t h = 0xCBF29CE484222325ULL;
-  for (unsigned char c : text) {
-    h ^= c;
-    h *= 0x100000001B3ULL;
-  }
-  return h;
-}
 
 std::string jsonLines(const Scene& scene, const RunOptions& options) {
   std::ostringstream out;
@@ -99,9 +91,9 @@ TEST(PerceptionRateTest, ShippedScenesAreUnchangedWhenPerceivingEveryTick) {
     const Scene scene = testing::loadShippedScene(name);
     RunOptions paper;
     paper.paper = true;
-    const std::uint64_t paper_hash = fnv1a(jsonLines(scene, paper));
+    const std::uint64_t paper_hash = fnv1a64(jsonLines(scene, paper));
     const std::uint64_t lifelike_hash =
-        fnv1a(jsonLines(withPerceptionHz(scene, scene.world.tick_hz), RunOptions()));
+        fnv1a64(jsonLines(withPerceptionHz(scene, scene.world.tick_hz), RunOptions()));
     const auto golden = kBeforeR41.find(name);
     if (golden == kBeforeR41.end()) {
       ADD_FAILURE() << "no golden hashes: {\"" << name << "\", {0x" << std::hex << paper_hash

@@ -55,9 +55,12 @@ void AttentionManager::setControllers(const std::vector<ControllerSpec>& control
   for (const auto& spec : controllers) {
     Profile p = *profile_;
     for (const auto& [name, value] : spec.overrides) (void)setParameter(p, name, value);
-    const ControllerParams params{p.moving_speed_threshold_m_s, p.path_length_m,
-                                  p.path_half_width_m,          p.imminent_ttc_s,
-                                  p.p_monitor_peripheral,       p.peripheral_monitor_interval_s};
+    const ControllerParams params{.moving_speed_threshold_m_s = p.moving_speed_threshold_m_s,
+                                  .path_length_m = p.path_length_m,
+                                  .path_half_width_m = p.path_half_width_m,
+                                  .imminent_ttc_s = p.imminent_ttc_s,
+                                  .p_monitor_peripheral = p.p_monitor_peripheral,
+                                  .peripheral_monitor_interval_s = p.peripheral_monitor_interval_s};
     controllers_.push_back({spec, spec.name(), params, std::nullopt});
   }
 }

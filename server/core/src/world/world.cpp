@@ -280,21 +280,18 @@ const StepResult& World::step() {
             std::back_inserter(r.awareness));
   w.pending_events.clear();
   w.pending_awareness.clear();
-  if (r.frames.size() < w.characters.size()) {
-    // A new character's frame: the strings that name what it looks at get their buffers now,
-    // not in the tick of its first look at another character (R26, R28), and room for a few
-    // who look at it (more grow the list once, as the crowd gathers).
-    constexpr std::size_t kLookedAtByReserve = 4;
-    const std::size_t from = r.frames.size();
-    r.frames.resize(w.characters.size());
-    for (std::size_t i = from; i < r.frames.size(); ++i) {
-      Frame& f = r.frames[i];
-      for (std::string* s : {&f.focus_object, &f.focus_character, &f.looking_at, &f.eye_contact})
-        s->reserve(kIdBufferBytes);
-      f.looked_at_by.reserve(kLookedAtByReserve);
-    }
-  }
+  // A new character's frame: the strings that name what it looks at get their buffers now,
+  // not in the tick of its first look at another character (R26, R28), and room for a few
+  // who look at it (more grow the list once, as the crowd gathers).
+  constexpr std::size_t kLookedAtByReserve = 4;
+  const std::size_t first_new = r.frames.size();
   r.frames.resize(w.characters.size());
+  for (std::size_t i = first_new; i < r.frames.size(); ++i) {
+    Frame& f = r.frames[i];
+    for (std::string* s : {&f.focus_object, &f.focus_character, &f.looking_at, &f.eye_contact})
+      s->reserve(kIdBufferBytes);
+    f.looked_at_by.reserve(kLookedAtByReserve);
+  }
   const Emitter emit{&r.events, &r.awareness, tick, t, &w.event_slots, &w.awareness_slots};
   // R29 Conversation gaze: conversations ask for their members' next looks, which this tick then
   // processes.
