@@ -19,6 +19,7 @@ add_library(gazecast_core
   src/perception/perception.cpp
   src/perception/peripheral_controllers.cpp
   src/perception/spatial_index.cpp
+  src/perception/threat_lane.cpp
   src/social/conversation.cpp
   src/social/mutual_gaze.cpp
   src/state/state_io.cpp

@@ -41,6 +41,7 @@ AttentionManager::AttentionManager(std::string id, std::shared_ptr<const Profile
 void AttentionManager::setProfile(std::shared_ptr<const Profile> profile) {
   profile_ = std::move(profile);
   look_rules_ = effectiveLookRules(*profile_);
+  threat_lane_.invalidate();
   setControllers(controllers());  // their parameters derive from the profile
 }
 
@@ -51,6 +52,7 @@ std::vector<ControllerSpec> AttentionManager::controllers() const {
 }
 
 void AttentionManager::setControllers(const std::vector<ControllerSpec>& controllers) {
+  threat_lane_.invalidate();
   controllers_.clear();
   for (const auto& spec : controllers) {
     Profile p = *profile_;
@@ -68,8 +70,7 @@ void AttentionManager::setControllers(const std::vector<ControllerSpec>& control
 bool AttentionManager::isLive(const std::string& request_id) const {
   if (pending_immediate_ && pending_immediate_->id == request_id) return true;
   if (look_ && look_->from_request && look_->request_id == request_id) return true;
-  return std::any_of(monitors_.begin(), monitors_.end(),
-                     [&](const Monitor& m) { return m.request.id == request_id; });
+  return monitors_.find(request_id) < monitors_.size();
 }
 
 // The point a target stands for this tick. R11: an object looked at with the preferred
@@ -87,20 +88,10 @@ std::optional<Vec3> AttentionManager::resolvePoint(const Target& target, const W
       return eye + frame.toWorld(glm::normalize(target.point)) * kLocalFocusDistanceM;
     }
     case TargetKind::kCharacter: {
-      // R26 Characters as targets: the other character's live pose: the midpoint of its eyes, its
-      // head's centre (behind the eyes) or its chest.
+      // R26 Characters as targets: the other character's live pose.
       const auto other = view.findCharacterPose(target.character_id, hint);
       if (!other) return std::nullopt;
-      const Vec3 eyes = GazeMotor::eyeCentre(other->position_m, other->eye_height_m);
-      switch (target.part) {
-        case CharacterPart::kEyes:
-          return eyes;
-        case CharacterPart::kHead:
-          return eyes - geom::directionOf(other->heading_deg, 0.0) * kEyesAheadOfHeadCentreM;
-        case CharacterPart::kBody:
-          return eyes - Vec3(0.0, kChestBelowEyesM, 0.0);
-      }
-      return eyes;
+      return partPoint(*other, target.part);
     }
     case TargetKind::kObject: {
       if (!keep_preferred_pitch) {
@@ -273,13 +264,10 @@ void AttentionManager::endLook(Reason reason, const Emitter& emit) {
     releaseLockIf(ended.request_id);  // R3: a look cut short before arrival frees the channel
     return;
   }
-  for (std::size_t i = 0; i < monitors_.size(); ++i) {
-    const Monitor& m = monitors_[i];
-    if (m.request.id == ended.request_id && m.request.max_times &&
-        m.times_looked >= *m.request.max_times) {
-      removeMonitor(i, Reason::kMaxTimes, emit);
-      break;
-    }
+  const std::size_t i = monitors_.find(ended.request_id);
+  if (i < monitors_.size() && monitors_.request(i).max_times &&
+      monitors_.schedule(i).times_looked >= *monitors_.request(i).max_times) {
+    removeMonitor(i, Reason::kMaxTimes, emit);
   }
 }
 
@@ -293,15 +281,13 @@ void AttentionManager::arrive(const WorldView& view, const Emitter& emit) {
   if (isImmediateChannel(look_->source)) {
     releaseLockIf(look_->request_id);
   } else {
-    for (auto& m : monitors_) {
-      if (m.request.id == look_->request_id) ++m.times_looked;
-    }
+    const std::size_t i = monitors_.find(look_->request_id);
+    if (i < monitors_.size()) ++monitors_.schedule(i).times_looked;
   }
 }
 
 void AttentionManager::removeMonitor(std::size_t index, Reason reason, const Emitter& emit) {
-  Request request = std::move(monitors_[index].request);
-  monitors_.erase(monitors_.begin() + static_cast<std::ptrdiff_t>(index));
+  Request request = monitors_.remove(index);
   // A monitor removed while it is being looked at ends that look first.
   if (look_ && look_->from_request && look_->source == Source::kMonitor &&
       look_->request_id == request.id) {
@@ -313,14 +299,21 @@ void AttentionManager::removeMonitor(std::size_t index, Reason reason, const Emi
   spare_requests_.keep(std::move(request));
 }
 
-// R5 Monitor removal: removal conditions checked every tick.
+// R5 Monitor removal: removal conditions checked every tick, from the monitors' schedules: a
+// target still where its hint says is read from there, and looked up by id only otherwise.
 void AttentionManager::checkMonitors(const WorldView& view, const Emitter& emit) {
   for (std::size_t i = 0; i < monitors_.size();) {
-    const Request& r = monitors_[i].request;
-    const auto point = resolvePoint(r.target, view, false, monitors_[i].hint);
+    MonitorTable::Schedule& s = monitors_.schedule(i);
+    std::optional<Vec3> point;
+    if (s.kind == TargetKind::kObject) {
+      if (const Vec3* position = view.livePositionAt(s.hint)) point = *position;
+    } else if (s.kind == TargetKind::kCharacter) {
+      if (const WorldView::Pose* pose = view.livePoseAt(s.hint)) point = partPoint(*pose, s.part);
+    }
+    if (!point) point = resolvePoint(monitors_.request(i).target, view, false, s.hint);
     if (!point) {
       removeMonitor(i, Reason::kObjectRemoved, emit);
-    } else if (forwardDistance(*point) < r.min_distance_m) {
+    } else if (forwardDistance(*point) < s.min_distance_m) {
       removeMonitor(i, Reason::kTooClose, emit);
     } else {
       ++i;
@@ -347,24 +340,27 @@ void AttentionManager::processImmediate(const WorldView& view, const Emitter& em
 // one is SKIPPED and counts as chosen (so it waits an interval, not one tick, before retrying).
 bool AttentionManager::chooseMonitor(const WorldView& view, const Emitter& emit) {
   for (;;) {
-    Monitor* best = nullptr;
+    std::size_t best = monitors_.size();
     double best_overdue = -1.0;
-    for (auto& m : monitors_) {
-      const double overdue = m.last_chosen_t ? (view.t - *m.last_chosen_t) - m.request.interval_s
-                                             : std::numeric_limits<double>::infinity();
+    for (std::size_t i = 0; i < monitors_.size(); ++i) {
+      const MonitorTable::Schedule& s = monitors_.schedule(i);
+      const double overdue = s.chosen ? (view.t - s.last_chosen_t) - s.interval_s
+                                      : std::numeric_limits<double>::infinity();
       if (overdue > 0.0 && overdue > best_overdue) {
-        best = &m;
+        best = i;
         best_overdue = overdue;
       }
     }
-    if (best == nullptr) return false;
-    best->last_chosen_t = view.t;
-    if (const Reason reason = checkRequest(best->request, view, best->hint);
-        reason != Reason::kNone) {
-      emit.event(id_, best->request.id, best->request.requester, EventKind::kSkipped, reason);
+    if (best == monitors_.size()) return false;
+    MonitorTable::Schedule& chosen = monitors_.schedule(best);
+    chosen.chosen = true;
+    chosen.last_chosen_t = view.t;
+    const Request& request = monitors_.request(best);
+    if (const Reason reason = checkRequest(request, view, chosen.hint); reason != Reason::kNone) {
+      emit.event(id_, request.id, request.requester, EventKind::kSkipped, reason);
       continue;
     }
-    startLook(Source::kMonitor, best->request, true, view, emit);  // copies what it keeps
+    startLook(Source::kMonitor, request, true, view, emit);  // copies what it keeps
     return true;
   }
 }

@@ -4,6 +4,8 @@
 // chosen request (R9-R11), drives the GazeMotor (R12-R14), reports R15 events and keeps the
 // awareness list with the default interest controller (R17, R19).
 
+#include "attention/monitor_table.hpp"
+#include "common/geometry.hpp"
 #include "common/recycle.hpp"
 #include "common/rng.hpp"
 #include "common/serial_map.hpp"
@@ -16,6 +18,7 @@
 #include "motor/fixation.hpp"
 #include "motor/gaze_motor.hpp"
 #include "perception/spatial_index.hpp"
+#include "perception/threat_lane.hpp"
 #include "world/world_view.hpp"
 
 #include <limits>
@@ -166,12 +169,6 @@ class AttentionManager {
       resetKeepingMembers(look, &Look::request_id, &Look::requester, &Look::target);
     }
   };
-  struct Monitor {
-    Request request;
-    std::optional<double> last_chosen_t;  // empty: never chosen, due at once (R4)
-    int times_looked = 0;
-    TargetHint hint;  // where R5's check found the target last tick
-  };
   struct AwareEntry {  // the object's (or character's) serial: its id is the world's
     std::uint32_t serial = 0;
     double last_seen_t = 0.0;
@@ -206,6 +203,20 @@ class AttentionManager {
   }
   std::optional<Vec3> resolvePoint(const Target& target, const WorldView& view,
                                    bool keep_preferred_pitch, TargetHint& hint) const;
+  /// R26 Characters as targets: the midpoint of another character's eyes, its head's centre
+  /// (behind the eyes) or its chest.
+  static Vec3 partPoint(const WorldView::Pose& other, CharacterPart part) {
+    const Vec3 eyes = GazeMotor::eyeCentre(other.position_m, other.eye_height_m);
+    switch (part) {
+      case CharacterPart::kEyes:
+        return eyes;
+      case CharacterPart::kHead:
+        return eyes - geom::directionOf(other.heading_deg, 0.0) * kEyesAheadOfHeadCentreM;
+      case CharacterPart::kBody:
+        return eyes - Vec3(0.0, kChestBelowEyesM, 0.0);
+    }
+    return eyes;
+  }
   double forwardDistance(const Vec3& point) const;
   /// R9; `hint` caches where the target was found (a monitor's, or a scratch one).
   Reason checkRequest(const Request& request, const WorldView& view, TargetHint& hint) const;
@@ -239,10 +250,8 @@ class AttentionManager {
   /// them.
   int perceptionPeriodTicks(const WorldView& view) const;
   bool perceivesThisTick(const WorldView& view) const;
-  /// The threat lane alone into candidates_ (unsorted); whether characters are in it.
+  /// The threat lane alone into candidates_ (sorted); whether characters are in it.
   bool gatherThreatLane(const WorldView& view);
-  /// On a tick without perception: the threat lane, sorted, for the collision courses.
-  void refreshThreatLane(const WorldView& view);
   bool selects(const Controller& c, const ObjectState& object,
                const WorldView::PerceivedPoint& point) const;
   bool selects(const Controller& c,
@@ -299,7 +308,7 @@ class AttentionManager {
   Source pending_source_ = Source::kImmediate;  // kPeripheral for captures (R18 Time to contact)
   std::string lock_holder_, lock_requester_;    // R3 Immediate lock: empty when the channel is free
   int lock_priority_ = 0;                       // R31 Request priorities: the holder's priority
-  std::vector<Monitor> monitors_;               // R4 Monitor scheduling: in order of submission
+  MonitorTable monitors_;                       // R4 Monitor scheduling: in order of submission
   std::vector<AwareEntry> awareness_;           // R19 Awareness list: in order of joining
   // serial -> awareness_ index << 1, | kCaptured once a controller took the object up (R18;
   // only what is on the list can have been), so perception asks both in one probe.
@@ -322,7 +331,8 @@ class AttentionManager {
   SpareValues<Request, 2> spare_requests_;
   Request undirected_request_;              // scratch: R6-R8's next look, its buffers kept
   SlotPool<CollisionCourse> course_slots_;  // scratch: the last frame's collision courses
-  double threat_radius_m_ = 0.0;            // this tick's threat lane, around the eyes
+  ThreatLane threat_lane_;
+  double threat_radius_m_ = 0.0;  // this tick's threat lane, around the eyes
   // A cache of bodyForward(body_) for forwardDistance, valid while the heading is this.
   mutable double forward_heading_deg_ = std::numeric_limits<double>::quiet_NaN();
   mutable Vec3 forward_{0.0};

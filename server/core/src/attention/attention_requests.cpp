@@ -54,8 +54,8 @@ SubmitOutcome AttentionManager::submitMonitor(Request request, const WorldView& 
     outcome = {EventKind::kRejected, Reason::kTooClose, {}, {}};  // R5 would remove it at once
   } else {
     outcome = {EventKind::kAccepted, Reason::kNone, {}, {}};
-    monitors_.push_back({std::move(request), std::nullopt, 0, hint});  // R4: due at once
-    const Request& held = monitors_.back().request;
+    monitors_.add(std::move(request), hint);  // R4: due at once
+    const Request& held = monitors_.request(monitors_.size() - 1);
     emit.event(id_, held.id, held.requester, outcome.kind, outcome.reason);
     return outcome;
   }
@@ -68,7 +68,7 @@ SubmitOutcome AttentionManager::submitMonitor(Request request, const WorldView& 
 int AttentionManager::purge(const PurgeFilter& filter, const Emitter& emit) {
   int removed = 0;
   for (std::size_t i = 0; i < monitors_.size();) {
-    const Request& r = monitors_[i].request;
+    const Request& r = monitors_.request(i);
     const bool match = (filter.by == PurgeFilter::By::kRequest && r.id == filter.name) ||
                        (filter.by == PurgeFilter::By::kRequester && r.requester == filter.name) ||
                        (filter.by == PurgeFilter::By::kTarget && r.target == filter.target);
@@ -89,7 +89,7 @@ int AttentionManager::purge(const PurgeFilter& filter, const Emitter& emit) {
 void AttentionManager::onObjectRemoved(const std::string& object_id, std::uint32_t serial,
                                        const Emitter& emit) {
   for (std::size_t i = 0; i < monitors_.size();) {
-    const Target& target = monitors_[i].request.target;
+    const Target& target = monitors_.request(i).target;
     if (target.kind == TargetKind::kObject && target.object_id == object_id) {
       removeMonitor(i, Reason::kObjectRemoved, emit);  // R5 Monitor removal
     } else {
@@ -108,7 +108,7 @@ void AttentionManager::onCharacterRemoved(const std::string& character_id, std::
     return t.kind == TargetKind::kCharacter && t.character_id == character_id;
   };
   for (std::size_t i = 0; i < monitors_.size();) {
-    if (onIt(monitors_[i].request.target)) {
+    if (onIt(monitors_.request(i).target)) {
       removeMonitor(i, Reason::kCharacterRemoved, emit);
     } else {
       ++i;
@@ -127,7 +127,7 @@ void AttentionManager::endRequestsOf(const std::string& requester, Reason reason
   }
   if (look_ && look_->from_request && look_->requester == requester) endLook(reason, emit);
   for (std::size_t i = 0; i < monitors_.size();) {
-    if (monitors_[i].request.requester == requester) {
+    if (monitors_.request(i).requester == requester) {
       removeMonitor(i, reason, emit);
     } else {
       ++i;
@@ -139,7 +139,7 @@ int AttentionManager::removeMonitorsOf(const std::string& requester, const Targe
                                        Reason reason, const Emitter& emit) {
   int removed = 0;
   for (std::size_t i = 0; i < monitors_.size();) {
-    const Request& r = monitors_[i].request;
+    const Request& r = monitors_.request(i);
     if (r.requester == requester && (target == nullptr || r.target == *target)) {
       removeMonitor(i, reason, emit);
       ++removed;
@@ -170,8 +170,8 @@ void AttentionManager::cancelAll(Reason reason, const Emitter& emit) {
   if (look_ && look_->from_request && isImmediateChannel(look_->source)) {
     emit.event(id_, look_->request_id, look_->requester, EventKind::kCancelled, reason);
   }
-  for (const auto& m : monitors_) {
-    emit.event(id_, m.request.id, m.request.requester, EventKind::kCancelled, reason);
+  for (const Request& m : monitors_.requests()) {
+    emit.event(id_, m.id, m.requester, EventKind::kCancelled, reason);
   }
   monitors_.clear();
   lock_holder_.clear();

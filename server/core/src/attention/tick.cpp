@@ -75,7 +75,7 @@ void AttentionManager::step(const WorldView& view, const Emitter& emit, Frame& f
       (profile_->blinks_occlude == 0.0 || !lids_.shut(view.t, *profile_))) {
     perceive(view, emit);
   } else {
-    refreshThreatLane(view);
+    gatherThreatLane(view);
   }
   if (pending_immediate_) processImmediate(view, emit);
   // R10 Look length: a look lasts its length from arrival, then the next request is chosen this

@@ -4,6 +4,7 @@
 
 #include "attention/attention_manager.hpp"
 #include "perception/perception.hpp"
+#include "perception/threat_lane.hpp"
 
 #include <algorithm>
 #include <charconv>
@@ -145,32 +146,24 @@ bool AttentionManager::perceivesThisTick(const WorldView& view) const {
 }
 
 // Threat lane: all that could be imminent or meet the body within the collision horizon
-// (R18 Time to contact), objects and, with R27, the other characters (their stand-ins indexed
-// apart). It is gathered every tick, perceiving or not, for the collision courses (R19 Awareness
-// list).
+// (R18 Time to contact), objects and, with R27, the other characters. It is gathered every tick,
+// perceiving or not, for the collision courses (R19 Awareness list).
 bool AttentionManager::gatherThreatLane(const WorldView& view) {
   candidates_.clear();
   if (controllers_.empty()) return false;
-  const Vec3 eye = GazeMotor::eyeCentre(body_);
   const double body_speed = glm::length(body_.velocity_m_s);
   double horizon_s = profile_->collision_horizon_s;
   for (const auto& c : controllers_) horizon_s = std::max(horizon_s, c.params.imminent_ttc_s);
-  threat_radius_m_ = (view.maxObjectSpeed() + body_speed) * horizon_s + profile_->body_radius_m;
-  view.query(DiskQuery{eye, threat_radius_m_, -1}, candidates_);
-  const bool people = profile_->perceive_characters != 0.0 && view.hasPeople();
-  if (people) {
-    const double person_reach =
+  ThreatLane::Reach reach;
+  reach.object_reach_m = (view.maxObjectSpeed() + body_speed) * horizon_s + profile_->body_radius_m;
+  reach.people = profile_->perceive_characters != 0.0 && view.hasPeople();
+  if (reach.people) {
+    reach.person_reach_m =
         (view.maxPersonSpeed() + body_speed) * horizon_s + profile_->body_radius_m;
-    view.queryPeople(DiskQuery{eye, person_reach, -1}, candidates_);
-    threat_radius_m_ = std::max(threat_radius_m_, person_reach);
   }
-  return people;
-}
-
-void AttentionManager::refreshThreatLane(const WorldView& view) {
-  gatherThreatLane(view);
-  std::sort(candidates_.begin(), candidates_.end());
-  candidates_.erase(std::unique(candidates_.begin(), candidates_.end()), candidates_.end());
+  threat_radius_m_ = std::max(reach.object_reach_m, reach.person_reach_m);
+  threat_lane_.gather(view, GazeMotor::eyeCentre(body_), body_speed, reach, candidates_);
+  return reach.people;
 }
 
 void AttentionManager::perceive(const WorldView& view, const Emitter& emit) {

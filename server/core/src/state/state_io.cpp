@@ -78,6 +78,30 @@ bool GazeMotor::restoredWellFormed() const {
          shift_head_speed_deg_s_ >= 0.0 && shift_shoulder_speed_deg_s_ >= 0.0;
 }
 
+template <typename A>
+void MonitorTable::transfer(A& a) {
+  std::size_t n = size();
+  a.count(n);
+  if constexpr (A::kReads) {
+    requests_.resize(n);
+    schedules_.resize(n);
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    std::optional<double> last_chosen_t = schedules_[i].lastChosen();
+    int times_looked = schedules_[i].times_looked;
+    fields(a, requests_[i], last_chosen_t, times_looked);
+    if constexpr (A::kReads) {  // the schedule from the request, its hint found next tick
+      Schedule& s = schedules_[i] = scheduleOf(requests_[i], {});
+      s.chosen = last_chosen_t.has_value();
+      s.last_chosen_t = last_chosen_t.value_or(0.0);
+      s.times_looked = times_looked;
+    }
+  }
+}
+
+void MonitorTable::save(StateWriter& out) const { const_cast<MonitorTable*>(this)->transfer(out); }
+void MonitorTable::load(StateReader& in) { transfer(in); }
+
 void GazeMotor::save(StateWriter& out) const { const_cast<GazeMotor*>(this)->transfer(out); }
 void GazeMotor::load(StateReader& in) { transfer(in); }
 
@@ -95,8 +119,7 @@ void AttentionManager::transfer(A& a, const WorldView* view) {
   saveOrLoad(a, lids_, fixation_);
   fields(a, look_seq_, pending_immediate_, pending_source_, lock_holder_, lock_requester_,
          lock_priority_);
-  sequence(a, monitors_,
-           [&](Monitor& m) { fields(a, m.request, m.last_chosen_t, m.times_looked); });
+  saveOrLoad(a, monitors_);
   // The ids too, as before the list kept serials alone: restoring checks they agree.
   if constexpr (A::kReads) restored_aware_ids_.clear();
   sequence(a, awareness_, [&](AwareEntry& e) {
@@ -149,11 +172,13 @@ std::optional<std::string> AttentionManager::restoredError(std::int64_t next_tic
   if (pending_immediate_) {
     if (auto e = failed(gazecast::checkRequest(*pending_immediate_))) return e;
   }
-  for (const Monitor& m : monitors_) {
-    if (auto e = failed(gazecast::checkRequest(m.request))) return e;
-    if ((m.last_chosen_t && !std::isfinite(*m.last_chosen_t)) || m.times_looked < 0 ||
-        m.times_looked > kMaxMonitorTimes) {
-      return failed(Status::invalid("monitor '" + m.request.id + "' out of range"));
+  for (std::size_t i = 0; i < monitors_.size(); ++i) {
+    const Request& request = monitors_.request(i);
+    const MonitorTable::Schedule& s = monitors_.schedule(i);
+    if (auto e = failed(gazecast::checkRequest(request))) return e;
+    if (!std::isfinite(s.last_chosen_t) || s.times_looked < 0 ||
+        s.times_looked > kMaxMonitorTimes) {
+      return failed(Status::invalid("monitor '" + request.id + "' out of range"));
     }
   }
   if (look_) {

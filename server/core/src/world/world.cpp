@@ -168,6 +168,7 @@ void WorldImpl::upsertObject(const ObjectState& object) {
     view.index_.emplace(object.id, view.objects_.size() - 1);
   }
   spatial_dirty = true;
+  layoutChanged();
 }
 
 bool WorldImpl::removeObject(const std::string& id) {
@@ -178,6 +179,7 @@ bool WorldImpl::removeObject(const std::string& id) {
   view.serials_.erase(view.serials_.begin() + static_cast<std::ptrdiff_t>(it->second));
   rebuildIdIndex();
   spatial_dirty = true;
+  layoutChanged();
   refreshSpatial();
   const Emitter emit = betweenSteps();
   for (auto& c : characters) c.onObjectRemoved(id, serial, emit);

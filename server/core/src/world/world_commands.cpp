@@ -68,6 +68,7 @@ class CommandApplier {
                                      WorldView::kPersonBit | w_.next_person_serial++);
     w_.character_index.emplace(def.id, w_.characters.size() - 1);
     w_.people_stale = true;
+    w_.layoutChanged();
     const Emitter emit = w_.betweenSteps();
     for (const auto& object_id : def.aware_of) {
       w_.characters.back().markAware(*w_.view.find(object_id), w_.view, emit);
@@ -92,6 +93,7 @@ class CommandApplier {
     }
     w_.leaveConversations(c.character, w_.betweenSteps());  // R29 Conversation gaze
     w_.people_stale = true;
+    w_.layoutChanged();
     return done();
   }
 
@@ -103,6 +105,7 @@ class CommandApplier {
     if (Status s = withOverrides(profile, c.overrides, c.extras, where); !s.ok()) return fail(s);
     if (auto e = validateProfile(profile)) return fail(Status::invalid(where + *e));
     character->setProfile(w_.shareProfile(profile));
+    w_.layoutChanged();  // R27: whether anyone perceives characters may change
     return done(profile);
   }
 
@@ -112,6 +115,7 @@ class CommandApplier {
     if (Status s = checkControllers(c.controllers, c.character); !s.ok()) return fail(s);
     if (Status s = checkReactActions(c.controllers, c.character); !s.ok()) return fail(s);
     character->setControllers(c.controllers);
+    w_.layoutChanged();
     return done();
   }
 
@@ -172,6 +176,7 @@ class CommandApplier {
     for (const auto& o : c.objects) w_.upsertObject(o);
     result.upserted = static_cast<std::uint32_t>(c.objects.size());
     for (auto& [character, body] : bodies) character->setBody(body);
+    if (!bodies.empty()) w_.layoutChanged();
     return done(result);
   }
 

@@ -124,6 +124,9 @@ struct WorldImpl {
     spatial_dirty = false;
   }
 
+  /// Something moved other than by dead reckoning (WorldView::layoutEpoch).
+  void layoutChanged() { ++view.layout_epoch_; }
+
   static void refreshPoints(const std::vector<ObjectState>& perceived,
                             const std::vector<std::uint32_t>& serials,
                             std::vector<WorldView::PerceivedPoint>& points) {

@@ -45,6 +45,13 @@ class WorldView {
     if (find(id, hint) == nullptr) return nullptr;  // leaves hint on the object
     return poses_live_ ? &object_points_[hint.index].position_m : &objects_[hint.index].position_m;
   }
+  /// During a tick, where the object `hint` names stands, when the hint is current (else
+  /// null: look it up by id). R5's checks of every monitor read this, one cache line each.
+  const Vec3* livePositionAt(const TargetHint& hint) const {
+    if (!poses_live_ || hint.index >= object_points_.size()) return nullptr;
+    const PerceivedPoint& point = object_points_[hint.index];
+    return point.serial == hint.serial ? &point.position_m : nullptr;
+  }
   /// The same, trying `hint` first and leaving it where the object was found.
   const ObjectState* find(const std::string& id, TargetHint& hint) const {
     if (hint.index < objects_.size() && serials_[hint.index] == hint.serial)
@@ -63,6 +70,11 @@ class WorldView {
   };
   /// R26 Characters as targets: the same for another character's pose (world.cpp).
   std::optional<Pose> findCharacterPose(const std::string& id, TargetHint& hint) const;
+  /// During a tick, the pose of the character `hint` names, when the hint is current.
+  const Pose* livePoseAt(const TargetHint& hint) const {
+    if (!poses_live_ || hint.index >= poses_.size()) return nullptr;
+    return poses_[hint.index].serial == hint.serial ? &poses_[hint.index] : nullptr;
+  }
   /// R27 Characters perceive characters: the same for a character's stand-in, during a tick.
   const ObjectState* findPerson(const std::string& id, TargetHint& hint) const;
   std::span<const ObjectState> objects() const { return objects_; }
@@ -132,6 +144,10 @@ class WorldView {
   bool hasPeople() const { return people_live_; }
   /// The highest speed of a perceived character this tick.
   double maxPersonSpeed() const { return max_person_speed_; }
+  /// Changes whenever a command adds, removes or sets an object, a character, a body, a
+  /// profile or controllers. Between two ticks of one epoch, everything has moved by dead
+  /// reckoning alone, at the speeds below.
+  std::uint64_t layoutEpoch() const { return layout_epoch_; }
   /// The highest object speed in the world, so threat queries know how far to reach.
   double maxObjectSpeed() const { return max_object_speed_; }
   /// R9 Request rejection, R16: true when the segment from `from` to `to` meets an occluder other
@@ -155,6 +171,7 @@ class WorldView {
   std::unique_ptr<SpatialIndex> index_all_, index_occluders_, index_people_;
   std::vector<PerceivedPoint> object_points_, people_points_;  // refreshed with the indices
   double max_object_speed_ = 0.0;
+  std::uint64_t layout_epoch_ = 0;
   // R27 Characters perceive characters: refreshed at the start of every tick from the characters,
   // in their order; live during the tick only.
   bool people_live_ = false;
