@@ -47,7 +47,7 @@ Vec3 randomPoint(Rng& rng) {
 
 TEST(SpatialIndexTest, GridAgreesWithBruteForceOnRandomWorlds) {
   Rng rng(7, "spatial-index-property");
-  int non_empty = 0, blocked = 0;
+  int non_empty = 0, blocked = 0, with_people = 0;
   for (int world = 0; world < 20; ++world) {
     const auto objects = randomWorld(rng, 50 + static_cast<int>(rng.index(400)));
     auto grid = makeSpatialIndex(SpatialIndexKind::kGrid);
@@ -56,25 +56,32 @@ TEST(SpatialIndexTest, GridAgreesWithBruteForceOnRandomWorlds) {
     auto brute_occ = makeSpatialIndex(SpatialIndexKind::kBruteForce);
     grid->rebuild(objects, false);
     brute->rebuild(objects, false);
+    // R27: stand-ins of characters in a layer of their own, rebuilt apart from the objects'.
+    const auto people = randomWorld(rng, static_cast<int>(rng.index(200)));
+    grid->rebuildPeople(people);
+    brute->rebuildPeople(people);
     grid_occ->rebuild(objects, true);
     brute_occ->rebuild(objects, true);
     for (int q = 0; q < 200; ++q) {
       std::vector<std::uint32_t> a, b;
       const DiskQuery disk{randomPoint(rng), rng.uniform(0, 40),
                            rng.bernoulli(0.5) ? static_cast<int>(rng.index(kSweepPhases)) : -1};
-      grid->query(disk, a);
-      brute->query(disk, b);
-      ASSERT_EQ(ascending(a), b) << "disk query " << q << " in world " << world;
+      const Layers layers = rng.bernoulli(0.5) ? Layers::kObjectsAndPeople : Layers::kObjects;
+      grid->query(disk, layers, a);
+      brute->query(disk, layers, b);
+      ASSERT_EQ(ascending(a), ascending(b)) << "disk query " << q << " in world " << world;
       non_empty += !a.empty();
+      with_people +=
+          std::any_of(a.begin(), a.end(), [](std::uint32_t i) { return (i & kPersonBit) != 0; });
 
       a.clear();
       b.clear();
       const double heading = rng.uniform(-3.2, 3.2);
       const CorridorQuery corridor{randomPoint(rng), Vec3(std::sin(heading), 0, std::cos(heading)),
                                    rng.uniform(0, 30), rng.uniform(0, 3)};
-      grid->query(corridor, a);
-      brute->query(corridor, b);
-      ASSERT_EQ(ascending(a), b) << "corridor query " << q << " in world " << world;
+      grid->query(corridor, layers, a);
+      brute->query(corridor, layers, b);
+      ASSERT_EQ(ascending(a), ascending(b)) << "corridor query " << q << " in world " << world;
 
       const Vec3 from = randomPoint(rng), to = randomPoint(rng);
       const ObjectState* target = &objects[rng.index(objects.size())];
@@ -85,6 +92,7 @@ TEST(SpatialIndexTest, GridAgreesWithBruteForceOnRandomWorlds) {
   }
   // The queries exercised both outcomes, so agreement means something.
   EXPECT_GT(non_empty, 1000);
+  EXPECT_GT(with_people, 200);  // the people's layer answered too
   EXPECT_GT(blocked, 200);
   EXPECT_LT(blocked, 3800);
 }
@@ -112,8 +120,8 @@ TEST(SpatialIndexTest, WorldSpanningSegmentsAndQueriesAreAnsweredLikeTheBruteFor
     blocked += g;
     std::vector<std::uint32_t> a, b;
     const DiskQuery disk{from, 3e4, -1};  // the threat radius of an object at 1e4 m/s
-    grid->query(disk, a);
-    brute->query(disk, b);
+    grid->query(disk, Layers::kObjects, a);
+    brute->query(disk, Layers::kObjects, b);
     ASSERT_EQ(ascending(a), b) << "disk query " << q;
   }
   EXPECT_GT(blocked, 0);  // from inside the crowd, some far segments cross an occluder

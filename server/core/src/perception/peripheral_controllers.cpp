@@ -179,8 +179,7 @@ void AttentionManager::perceive(const WorldView& view, const Emitter& emit) {
                      ? pathCorridor(body_, c.params.path_length_m, c.params.path_half_width_m)
                      : std::nullopt;
     if (!c.corridor) continue;
-    view.query(*c.corridor, candidates_);
-    if (people) view.queryPeople(*c.corridor, candidates_);
+    view.query(*c.corridor, people, candidates_);
   }
   // Sweep lane: one phase of the whole periphery a tick, all of it every kSweepPhases ticks;
   // perceiving on one tick in k (R41 Perception rate), the phases of the k ticks since it last
@@ -190,8 +189,7 @@ void AttentionManager::perceive(const WorldView& view, const Emitter& emit) {
     const int phase =
         period >= kSweepPhases ? -1 : static_cast<int>((view.tick - back) % kSweepPhases);
     const DiskQuery sweep{eye, profile_->perception_range_m, phase};
-    view.query(sweep, candidates_);
-    if (people) view.queryPeople(sweep, candidates_);
+    view.query(sweep, people, candidates_);
   }
   std::sort(candidates_.begin(), candidates_.end());
   candidates_.erase(std::unique(candidates_.begin(), candidates_.end()), candidates_.end());

@@ -61,17 +61,32 @@ struct CorridorQuery {
   }
 };
 
+/// R27 Characters perceive characters: perception indices with this bit set name the characters'
+/// stand-ins (WorldView::perceived), those without it the world's objects.
+inline constexpr std::uint32_t kPersonBit = 0x80000000u;
+
+/// What a query looks among: the objects alone, or the characters' stand-ins too.
+enum class Layers : std::uint8_t { kObjects, kObjectsAndPeople };
+
+/// One index of what characters perceive, in two layers: the world's objects, rebuilt when
+/// they change, and the characters' stand-ins (R27), rebuilt every tick on their own. A query
+/// visits each cell once for both.
 class SpatialIndex {
  public:
   virtual ~SpatialIndex() = default;
   /// Indexes `objects` (the world's array; indices refer to it), keeping those selected.
   virtual void rebuild(std::span<const ObjectState> objects, bool occluders_only) = 0;
-  /// Appends the indices of matching objects, in no set order and maybe repeated: a caller
-  /// that asks several queries sorts and dedupes them all at once (perception, R16).
-  virtual void query(const DiskQuery& q, std::vector<std::uint32_t>& out) const = 0;
-  virtual void query(const CorridorQuery& q, std::vector<std::uint32_t>& out) const = 0;
+  /// The stand-ins' layer (indices into `people`, marked with kPersonBit); the objects'
+  /// layer stays as it is.
+  virtual void rebuildPeople(std::span<const ObjectState> people) = 0;
+  /// Appends the indices of matching objects (and stand-ins), in no set order and maybe
+  /// repeated: a caller that asks several queries sorts and dedupes them all at once
+  /// (perception, R16).
+  virtual void query(const DiskQuery& q, Layers layers, std::vector<std::uint32_t>& out) const = 0;
+  virtual void query(const CorridorQuery& q, Layers layers,
+                     std::vector<std::uint32_t>& out) const = 0;
   /// R9 Request rejection, R16: true when the segment a-b passes through an indexed object other
-  /// than `target`, ignoring objects that contain `a` (see WorldView::occluded).
+  /// than `target`, ignoring objects that contain `a` (see WorldView::occluded). Objects only.
   virtual bool segmentBlocked(const Vec3& a, const Vec3& b, const ObjectState* target) const = 0;
 };
 

@@ -10,12 +10,14 @@ void ThreatLane::fill(const WorldView& view, const Vec3& eye, double body_speed_
   // body's speeds together (a character's by the fastest character's).
   const double ticks = static_cast<double>(kReuseTicks) * view.dt;
   const double object_margin = ticks * (view.maxObjectSpeed() + body_speed_m_s) + kRoundingM;
-  wide_.clear();
-  view.query(DiskQuery{eye, reach.object_reach_m + object_margin, -1}, wide_);
+  double radius = reach.object_reach_m + object_margin;
   if (reach.people) {
     const double person_margin = ticks * (view.maxPersonSpeed() + body_speed_m_s) + kRoundingM;
-    view.queryPeople(DiskQuery{eye, reach.person_reach_m + person_margin, -1}, wide_);
+    radius = std::max(radius, reach.person_reach_m + person_margin);
   }
+  // One query of both layers, as wide as the wider: gather filters each by its own reach.
+  wide_.clear();
+  view.query(DiskQuery{eye, radius, -1}, reach.people, wide_);
   std::sort(wide_.begin(), wide_.end());
   wide_.erase(std::unique(wide_.begin(), wide_.end()), wide_.end());
   // Scratch that keeps twice the room this lane needs (four times once half full), so that

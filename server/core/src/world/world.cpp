@@ -23,9 +23,8 @@ World::World(WorldDef def) : impl_(std::make_unique<Impl>()) {
   if (!checkWorldDef(def).ok()) def.tick_hz = defaultWorldDef().tick_hz;
   impl_->def = def;
   impl_->view.dt = impl_->tickSeconds();
-  impl_->view.index_all_ = makeSpatialIndex(def.spatial_index);
+  impl_->view.perceived_index_ = makeSpatialIndex(def.spatial_index);
   impl_->view.index_occluders_ = makeSpatialIndex(def.spatial_index);
-  impl_->view.index_people_ = makeSpatialIndex(def.spatial_index);
   impl_->view.characters_ = &impl_->characters;
   impl_->view.character_index_ = &impl_->character_index;
 }
@@ -52,7 +51,7 @@ void WorldImpl::refreshPeople() {
     view.max_person_speed_ =
         std::max(view.max_person_speed_, glm::length(characters[i].body().velocity_m_s));
   }
-  view.index_people_->rebuild(view.people_, false);
+  view.perceived_index_->rebuildPeople(view.people_);
   refreshPoints(view.people_, view.people_serials_, view.people_points_);
 }
 

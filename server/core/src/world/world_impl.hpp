@@ -114,7 +114,7 @@ struct WorldImpl {
   // The spatial indices see the objects as they stand; rebuilt (O(n)) when they changed.
   void refreshSpatial() {
     if (!spatial_dirty) return;
-    view.index_all_->rebuild(view.objects_, false);
+    view.perceived_index_->rebuild(view.objects_, false);
     view.index_occluders_->rebuild(view.objects_, true);
     refreshPoints(view.objects_, view.serials_, view.object_points_);
     view.max_object_speed_ = 0.0;

@@ -82,7 +82,7 @@ class WorldView {
   /// R27 Characters perceive characters: during a tick, the characters as the others perceive them,
   /// each an object-like stand-in (a box from the feet to above the eyes, the character's interest
   /// and tags). Perception indices with kPersonBit set name these; so do their serials.
-  static constexpr std::uint32_t kPersonBit = 0x80000000u;
+  static constexpr std::uint32_t kPersonBit = gazecast::kPersonBit;
   bool isPerson(const ObjectState& o) const {
     return people_live_ && &o >= people_.data() && &o < people_.data() + people_.size();
   }
@@ -100,7 +100,7 @@ class WorldView {
   const std::string* idOf(std::uint32_t serial) const;
   /// During a tick, the object or the character's stand-in of `serial`, or null.
   const ObjectState* findPerceived(std::uint32_t serial) const;
-  /// What a perception index (from query or queryPeople) names.
+  /// What a perception index (from query) names.
   const ObjectState& perceived(std::uint32_t index) const {
     return (index & kPersonBit) != 0 ? people_[index & ~kPersonBit] : objects_[index];
   }
@@ -125,21 +125,13 @@ class WorldView {
       return people_serials_[static_cast<std::size_t>(&object - people_.data())];
     return serials_[static_cast<std::size_t>(&object - objects_.data())];
   }
-  /// Appends matching object indices (ascending, no repeats) through the world's index.
-  void query(const DiskQuery& q, std::vector<std::uint32_t>& out) const {
-    index_all_->query(q, out);
-  }
-  void query(const CorridorQuery& q, std::vector<std::uint32_t>& out) const {
-    index_all_->query(q, out);
-  }
-  /// R27 Characters perceive characters: the same for the perceived characters, their indices
-  /// marked with kPersonBit.
+  /// Appends the indices of matching objects and, with `people` during a tick, of the
+  /// characters' stand-ins (R27 Characters perceive characters, marked with kPersonBit), in no
+  /// set order and maybe repeated, through the world's one index of what is perceived.
   template <typename Query>
-  void queryPeople(const Query& q, std::vector<std::uint32_t>& out) const {
-    if (!people_live_) return;
-    const std::size_t from = out.size();
-    index_people_->query(q, out);
-    for (std::size_t i = from; i < out.size(); ++i) out[i] |= kPersonBit;
+  void query(const Query& q, bool people, std::vector<std::uint32_t>& out) const {
+    perceived_index_->query(
+        q, people && people_live_ ? Layers::kObjectsAndPeople : Layers::kObjects, out);
   }
   bool hasPeople() const { return people_live_; }
   /// The highest speed of a perceived character this tick.
@@ -168,7 +160,9 @@ class WorldView {
   std::vector<std::uint32_t> serials_;  // parallel to objects_
   std::uint32_t next_serial_ = 0;
   std::unordered_map<std::string, std::size_t> index_;
-  std::unique_ptr<SpatialIndex> index_all_, index_occluders_, index_people_;
+  // What is perceived (objects, and the stand-ins during a tick), and the occluders apart,
+  // for the ray tests.
+  std::unique_ptr<SpatialIndex> perceived_index_, index_occluders_;
   std::vector<PerceivedPoint> object_points_, people_points_;  // refreshed with the indices
   double max_object_speed_ = 0.0;
   std::uint64_t layout_epoch_ = 0;
