@@ -197,18 +197,25 @@ test('the sample VRM avatar follows the live frames: eye bones, neck + head, che
       const blinkRate = await page.evaluate((c) => window.gazecast.profiles[c]?.blink_rate_per_min, character);
       const reply = await page.evaluate((c) => window.gazecast.setProfile(c, { blink_rate_per_min: 40 }), character);
       assert.equal(reply.ok, true, JSON.stringify(reply));
-      // A gaze at an object well to one side, so the head turns (and the neck with it).
-      const target = await gazeToOneSide(page);
-      await page.waitForFunction((c) => Math.abs(window.gazecast.posed[c].frame.head.yaw_deg) > 10, character, { timeout: 10000 });
-      const result = await measureAvatar(page, { seconds: 2, maxSeconds: 20, lidSeen: 0.3 });
+      // A gaze at an object well to one side, so the head turns (and the neck with it). On a
+      // loaded machine the page may render so few frames that the look has ended before the
+      // measurement begins: then the gaze is asked for again, at most three times.
+      const rangeOf = (measured, key) => {
+        const values = measured.samples.map((sample) => sample[key]);
+        return [Math.min(...values), Math.max(...values)];
+      };
+      let target, result;
+      for (let attempt = 0; attempt < 3; attempt += 1) {
+        target = await gazeToOneSide(page);
+        await page.waitForFunction((c) => Math.abs(window.gazecast.posed[c].frame.head.yaw_deg) > 10, character, { timeout: 10000 });
+        result = await measureAvatar(page, { seconds: 2, maxSeconds: 20, lidSeen: 0.3 });
+        if (Math.max(...rangeOf(result, 'headYaw').map(Math.abs)) > 5) break;
+      }
       checkMeasurement(result, 'sample avatar');
       // The lids moved while measuring (a blink, or lids following the eyes down), so the
       // weights were compared with closures other than 0.
       assert.ok(result.maxClosure > 0.05, `the lids moved while measuring (up to ${result.maxClosure})`);
-      const range = (key) => {
-        const values = result.samples.map((s) => s[key]);
-        return [Math.min(...values), Math.max(...values)];
-      };
+      const range = (key) => rangeOf(result, key);
       console.log(`gaze at ${target.id} (bearing ${target.bearing.toFixed(0)} deg): head yaw ${range('headYaw').map((v) => v.toFixed(1)).join(' to ')}, left eye yaw ${range('leftEyeYaw').map((v) => v.toFixed(1)).join(' to ')} deg`);
       assert.ok(Math.max(...range('headYaw').map(Math.abs)) > 5, 'the head turned while measuring');
 

@@ -115,12 +115,16 @@ std::optional<Vec3> AttentionManager::resolvePoint(const Target& target, const W
   return std::nullopt;
 }
 
-double AttentionManager::forwardDistance(const Vec3& point) const {
-  if (!(forward_heading_deg_ == body_.heading_deg)) {  // R5 asks per monitor per tick
+const Vec3& AttentionManager::forwardAxis() const {
+  if (!(forward_heading_deg_ == body_.heading_deg)) {  // R5 asks every tick
     forward_ = bodyForward(body_);
     forward_heading_deg_ = body_.heading_deg;
   }
-  return glm::dot(point - GazeMotor::eyeCentre(body_), forward_);
+  return forward_;
+}
+
+double AttentionManager::forwardDistance(const Vec3& point) const {
+  return glm::dot(point - GazeMotor::eyeCentre(body_), forwardAxis());
 }
 
 // R9 Request rejection: the reasons a request cannot be looked at now, in the rule's order.
@@ -302,7 +306,11 @@ void AttentionManager::removeMonitor(std::size_t index, Reason reason, const Emi
 // R5 Monitor removal: removal conditions checked every tick, from the monitors' schedules: a
 // target still where its hint says is read from there, and looked up by id only otherwise.
 void AttentionManager::checkMonitors(const WorldView& view, const Emitter& emit) {
-  for (std::size_t i = 0; i < monitors_.size();) {
+  // The body stands still through the checks: its eyes and forward axis once for all
+  // (forwardDistance's arithmetic).
+  const Vec3 eye = GazeMotor::eyeCentre(body_);
+  const Vec3 forward = forwardAxis();
+  for (std::size_t i = 0, n = monitors_.size(); i < n;) {
     MonitorTable::Schedule& s = monitors_.schedule(i);
     std::optional<Vec3> point;
     if (s.kind == TargetKind::kObject) {
@@ -313,8 +321,10 @@ void AttentionManager::checkMonitors(const WorldView& view, const Emitter& emit)
     if (!point) point = resolvePoint(monitors_.request(i).target, view, false, s.hint);
     if (!point) {
       removeMonitor(i, Reason::kObjectRemoved, emit);
-    } else if (forwardDistance(*point) < s.min_distance_m) {
+      --n;
+    } else if (glm::dot(*point - eye, forward) < s.min_distance_m) {
       removeMonitor(i, Reason::kTooClose, emit);
+      --n;
     } else {
       ++i;
     }

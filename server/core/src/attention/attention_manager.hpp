@@ -217,6 +217,9 @@ class AttentionManager {
     }
     return eyes;
   }
+  /// The body's forward axis (horizontal, along its heading), cached while the heading stays.
+  const Vec3& forwardAxis() const;
+  /// R5, R9: how far ahead of the eyes `point` lies along the forward axis.
   double forwardDistance(const Vec3& point) const;
   /// R9; `hint` caches where the target was found (a monitor's, or a scratch one).
   Reason checkRequest(const Request& request, const WorldView& view, TargetHint& hint) const;

@@ -83,10 +83,20 @@ Vec3 GazeMotor::headDirection(const BodyPose& body) const {
                            neck_pitch_.angle_deg);
 }
 
+const geom::Frame3& GazeMotor::headFrame(const BodyPose& body) const {
+  const double yaw = body.heading_deg + shoulder_yaw_.angle_deg + neck_yaw_.angle_deg;
+  const double pitch = neck_pitch_.angle_deg;
+  if (!(yaw == head_frame_yaw_deg_ && pitch == head_frame_pitch_deg_)) {
+    head_frame_ = geom::Frame3::fromYawPitch(yaw, pitch);
+    head_frame_yaw_deg_ = yaw;
+    head_frame_pitch_deg_ = pitch;
+  }
+  return head_frame_;
+}
+
 Vec3 GazeMotor::gazeDirection(const BodyPose& body, double yaw_offset_deg,
                               double pitch_offset_deg) const {
-  const auto head = geom::Frame3::fromYawPitch(
-      body.heading_deg + shoulder_yaw_.angle_deg + neck_yaw_.angle_deg, neck_pitch_.angle_deg);
+  const geom::Frame3& head = headFrame(body);
   const double cyclopean_yaw = 0.5 * (left_eye_yaw_deg_ + right_eye_yaw_deg_);
   return head.toWorld(
       geom::directionOf(cyclopean_yaw + yaw_offset_deg, eye_pitch_deg_ + pitch_offset_deg));
@@ -98,8 +108,7 @@ geom::YawPitch GazeMotor::targetRelativeToBody(const BodyPose& body, const Vec3&
 }
 
 geom::YawPitch GazeMotor::targetRelativeToHead(const BodyPose& body, const Vec3& target) const {
-  const auto head = geom::Frame3::fromYawPitch(
-      body.heading_deg + shoulder_yaw_.angle_deg + neck_yaw_.angle_deg, neck_pitch_.angle_deg);
+  const geom::Frame3& head = headFrame(body);
   return geom::yawPitchOf(head.toLocal(target - eyeCentre(body)));
 }
 
@@ -119,8 +128,7 @@ GazeMotor::EyeLimits GazeMotor::eyeLimits(const Profile& profile) const {
 // cross.
 GazeMotor::EyeGoal GazeMotor::desiredEyes(const BodyPose& body, const Vec3& target,
                                           const Profile& profile, EyeLimits limits) const {
-  const auto head = geom::Frame3::fromYawPitch(
-      body.heading_deg + shoulder_yaw_.angle_deg + neck_yaw_.angle_deg, neck_pitch_.angle_deg);
+  const geom::Frame3& head = headFrame(body);
   const Vec3 centre = eyeCentre(body);
   const Vec3 half_ipd = head.left * (0.5 * body.ipd_m);
   const Vec3 to_centre = head.toLocal(target - centre);

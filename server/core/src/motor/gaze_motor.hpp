@@ -123,6 +123,10 @@ class GazeMotor {
   void transfer(Archive& a);
   template <typename Self, typename Visit>
   static void visitNumbers(Self& motor, Visit visit);
+  /// The head's frame in the world (the body's heading, the shoulders' and the neck's turn),
+  /// remembered for the angles it was made from: a tick asks for it up to four times with
+  /// the joints unchanged (aiming the eyes, settling, perception, the frame).
+  const geom::Frame3& headFrame(const BodyPose& body) const;
 
   SmoothAxis shoulder_yaw_, neck_yaw_, neck_pitch_;
   double left_eye_yaw_deg_ = 0.0, right_eye_yaw_deg_ = 0.0, eye_pitch_deg_ = 0.0;
@@ -147,6 +151,11 @@ class GazeMotor {
   // behind it.
   double last_target_yaw_deg_ = 0.0, last_target_pitch_deg_ = 0.0;
   double lag_yaw_deg_ = 0.0, lag_pitch_deg_ = 0.0;
+
+  // headFrame's: not state, derived from the joints.
+  mutable double head_frame_yaw_deg_ = std::numeric_limits<double>::quiet_NaN();
+  mutable double head_frame_pitch_deg_ = std::numeric_limits<double>::quiet_NaN();
+  mutable geom::Frame3 head_frame_{};
 };
 
 }  // namespace gazecast
