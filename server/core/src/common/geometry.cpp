@@ -11,10 +11,7 @@ double wrapDeg(double deg) {
   return w - 180.0;
 }
 
-YawPitch yawPitchOf(const Vec3& d) {
-  const double horizontal = std::sqrt(d.x * d.x + d.z * d.z);
-  return {toDeg(std::atan2(d.x, d.z)), toDeg(std::atan2(d.y, horizontal))};
-}
+YawPitch yawPitchOf(const Vec3& d) { return {yawOf(d), pitchOf(d)}; }
 
 Vec3 directionOf(double yaw_deg, double pitch_deg) {
   const double y = toRad(yaw_deg), p = toRad(pitch_deg);

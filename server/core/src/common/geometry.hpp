@@ -25,6 +25,11 @@ struct YawPitch {
   double pitch_deg = 0.0;
 };
 YawPitch yawPitchOf(const Vec3& local_dir);
+/// Its yaw alone, or its pitch alone (yawPitchOf's, without the other's atan2).
+inline double yawOf(const Vec3& d) { return toDeg(std::atan2(d.x, d.z)); }
+inline double pitchOf(const Vec3& d) {
+  return toDeg(std::atan2(d.y, std::sqrt(d.x * d.x + d.z * d.z)));
+}
 /// Unit direction in a frame's local coordinates from yaw and pitch (degrees).
 Vec3 directionOf(double yaw_deg, double pitch_deg);
 

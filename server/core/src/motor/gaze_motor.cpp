@@ -135,9 +135,9 @@ GazeMotor::EyeGoal GazeMotor::desiredEyes(const BodyPose& body, const Vec3& targ
   if (glm::length(to_centre) < 1e-6) {
     return {left_eye_yaw_deg_, right_eye_yaw_deg_, eye_pitch_deg_};
   }
-  const double left_yaw = geom::yawPitchOf(head.toLocal(target - (centre + half_ipd))).yaw_deg;
-  const double right_yaw = geom::yawPitchOf(head.toLocal(target - (centre - half_ipd))).yaw_deg;
-  const double pitch = geom::yawPitchOf(to_centre).pitch_deg;
+  const double left_yaw = geom::yawOf(head.toLocal(target - (centre + half_ipd)));
+  const double right_yaw = geom::yawOf(head.toLocal(target - (centre - half_ipd)));
+  const double pitch = geom::pitchOf(to_centre);
 
   // The left eye sits at +X: converging on a near target turns it right (negative yaw).
   const double vergence = std::clamp(right_yaw - left_yaw, 0.0, profile.max_vergence_deg);

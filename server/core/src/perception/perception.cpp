@@ -49,14 +49,6 @@ Periphery::Periphery(const Vec3& eye, const Vec3& centre_of_vision, double half_
       cos_half_angle_(std::cos(geom::toRad(half_angle_deg))),
       range2_(range_m * range_m) {}
 
-bool Periphery::contains(const Vec3& point) const {
-  const Vec3 to_point = point - eye_;
-  const double dist2 = glm::dot(to_point, to_point);
-  if (dist2 > range2_) return false;
-  if (dist2 < 1e-12) return true;
-  return glm::dot(to_point, vision_) >= cos_half_angle_ * std::sqrt(dist2);
-}
-
 std::optional<double> collisionTime(const BodyPose& body, double body_radius_m,
                                     const ObjectState& object, double horizon_s) {
   double low = 0.0, high = 0.0;

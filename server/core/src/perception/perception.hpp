@@ -4,6 +4,9 @@
 
 #include "gazecast/types.hpp"
 
+#include <glm/geometric.hpp>
+
+#include <cmath>
 #include <optional>
 
 namespace gazecast {
@@ -21,8 +24,15 @@ Contact timeToContact(const BodyPose& body, const ObjectState& object);
 class Periphery {
  public:
   Periphery(const Vec3& eye, const Vec3& centre_of_vision, double half_angle_deg, double range_m);
-  /// The point lies within half_angle_deg of the centre of vision and range_m of the eyes.
-  bool contains(const Vec3& point) const;
+  /// The point lies within half_angle_deg of the centre of vision and range_m of the eyes
+  /// (inline: perception asks it of every candidate).
+  bool contains(const Vec3& point) const {
+    const Vec3 to_point = point - eye_;
+    const double dist2 = glm::dot(to_point, to_point);
+    if (dist2 > range2_) return false;
+    if (dist2 < 1e-12) return true;
+    return glm::dot(to_point, vision_) >= cos_half_angle_ * std::sqrt(dist2);
+  }
 
  private:
   Vec3 eye_, vision_;  // vision_ is a unit vector
