@@ -196,12 +196,14 @@ test('the face close-up blinks and the strip chart traces eyes, head and shoulde
     }
     await page.waitForFunction(() => window.gazecast.frames.ann?.eye_contact === 'bo' && window.gazecast.frames.bo?.eye_contact === 'ann',
       null, { timeout: 5000 });
-    await page.waitForFunction(() => document.getElementById('social').textContent === 'bo · eye contact', null, { timeout: 2000 });
+    // The panel and the drawing follow the frames at the page's pace, a few frames a second
+    // under software rendering beside a sanitizer build: waits of 10 s, not 2.
+    await page.waitForFunction(() => document.getElementById('social').textContent === 'bo · eye contact', null, { timeout: 10000 });
     assert.equal(await page.textContent('#lookedby'), 'bo');
     // One line for the pair, drawn by the rig of the lower id (its pixels depend on the
     // camera; the screenshot is kept for a look).
     await page.waitForFunction(() => window.gazecast.contactsDrawn.ann === 'bo' && !window.gazecast.contactsDrawn.bo,
-      null, { timeout: 2000 });
+      null, { timeout: 10000 });
     await page.screenshot({ path: join(shots, 'viewer-contact.png') });
 
     // R32: a trait slider sets the trait, which the profile keeps.
