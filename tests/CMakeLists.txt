@@ -52,6 +52,7 @@ gazecast_test_tier(gazecast_scenario_tests scenario
   scenario/perception_test.cpp
   scenario/perception_rate_test.cpp
   scenario/threat_lane_test.cpp
+  scenario/tracked_test.cpp
   scenario/save_restore_test.cpp
   scenario/social_test.cpp
   scenario/soak_test.cpp

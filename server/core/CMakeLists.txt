@@ -8,6 +8,7 @@ add_library(gazecast_core
   src/attention/attention_requests.cpp
   src/attention/controllers.cpp
   src/attention/tick.cpp
+  src/attention/tracked.cpp
   src/attention/undirected.cpp
   src/common/geometry.cpp
   src/common/profile.cpp
@@ -23,6 +24,7 @@ add_library(gazecast_core
   src/social/conversation.cpp
   src/social/mutual_gaze.cpp
   src/state/state_io.cpp
+  src/tracking/fixation_filter.cpp
   src/world/command_checks.cpp
   src/world/world.cpp
   src/world/world_commands.cpp

@@ -74,7 +74,10 @@ OrderedJson frameToJson(const Frame& frame, double tick_hz) {
   OrderedJson head;
   head["yaw_deg"] = frame.head_yaw_deg;
   head["pitch_deg"] = frame.head_pitch_deg;
+  if (frame.has_head_roll) head["roll_deg"] = frame.head_roll_deg;  // R36: tracked heads only
   j["head"] = std::move(head);
+  // R38: where a person's tracked eyes come from this frame (eye-tracked characters only).
+  if (frame.has_eye_source) j["eye_source"] = frame.eyes_tracked ? "tracked" : "model";
   OrderedJson shoulders;
   shoulders["yaw_deg"] = frame.shoulder_yaw_deg;
   j["shoulders"] = std::move(shoulders);

@@ -28,6 +28,8 @@ const char* bandColour(Source source, LookClass look) {
       return glance ? "#fde7c8" : "#f9d39e";
     case Source::kPeripheral:
       return glance ? "#e3d7f3" : "#cdb8ea";
+    case Source::kTracked:  // R39: a person's own fixations
+      return glance ? "#d4f0dc" : "#b5e3c2";
     case Source::kUndirected:
       break;
   }

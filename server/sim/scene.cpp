@@ -4,6 +4,8 @@
 
 #include "gazecast/enum_names.hpp"
 
+#include <glm/geometric.hpp>
+
 #include <algorithm>
 #include <cctype>
 #include <cerrno>
@@ -158,6 +160,39 @@ PosePatch parseSetBody(const Node& node, const std::set<std::string>& characters
   return body;
 }
 
+// R36 Tracked characters: {"at_s", "character", "tracked_pose": {"t_s", "head_position_m",
+// "head_orientation": [x, y, z, w], "left_eye_dir", "right_eye_dir", "left_lid", "right_lid"}};
+// t_s defaults to at_s. The world checks the rest (a unit quaternion, unit directions).
+TrackedPose parseTrackedPose(const Node& node, std::string character, double at_s) {
+  node.requireObject({"t_s", "head_position_m", "head_orientation", "left_eye_dir", "right_eye_dir",
+                      "left_lid", "right_lid"});
+  TrackedPose pose;
+  pose.character = std::move(character);
+  pose.t_s = optionalNumber(node, "t_s", at_s);
+  pose.head_position_m = node.get("head_position_m").vec3();
+  const Node orientation = node.get("head_orientation");
+  const std::vector<Node> q = orientation.elements();
+  if (q.size() != 4) orientation.fail("must be an array of 4 numbers, x y z w");
+  pose.head_orientation = {q[0].number(), q[1].number(), q[2].number(), q[3].number()};
+  const double length = std::sqrt(pose.head_orientation.x * pose.head_orientation.x +
+                                  pose.head_orientation.y * pose.head_orientation.y +
+                                  pose.head_orientation.z * pose.head_orientation.z +
+                                  pose.head_orientation.w * pose.head_orientation.w);
+  if (std::abs(length - 1.0) > kUnitTolerance)
+    orientation.fail("must be a unit quaternion (within 1e-3)");
+  for (const auto& [name, dir] : {std::pair{"left_eye_dir", &pose.left_eye_dir},
+                                  std::pair{"right_eye_dir", &pose.right_eye_dir}}) {
+    if (std::optional<Node> n = node.find(name)) {
+      *dir = n->vec3();
+      if (std::abs(glm::length(**dir) - 1.0) > kUnitTolerance)
+        n->fail("must be a unit vector (within 1e-3)");
+    }
+  }
+  if (std::optional<Node> n = node.find("left_lid")) pose.left_lid = n->numberIn(0.0, 1.0);
+  if (std::optional<Node> n = node.find("right_lid")) pose.right_lid = n->numberIn(0.0, 1.0);
+  return pose;
+}
+
 // R29: {"conversation": {"id", "members", "speaker"}}, {"set_speaker": {"conversation",
 // "speaker"}}, {"end_conversation": {"conversation"}}; "speaker" may be "" (nobody).
 Command parseConversationStep(std::string_view action, const Node& body,
@@ -188,11 +223,11 @@ ScriptStep parseStep(const Node& node, std::size_t index, const std::set<std::st
   const std::initializer_list<std::string_view> kActions = {
       "immediate",     "monitor",         "purge",          "set_object",  "remove_object",
       "set_body",      "set_controllers", "conversation",   "set_speaker", "end_conversation",
-      "define_action", "start_action",    "advance_action", "stop_action"};
+      "define_action", "start_action",    "advance_action", "stop_action", "tracked_pose"};
   node.requireObject({"at_s", "character", "immediate", "monitor", "purge", "set_object",
                       "remove_object", "set_body", "set_controllers", "conversation", "set_speaker",
                       "end_conversation", "define_action", "start_action", "advance_action",
-                      "stop_action"});
+                      "stop_action", "tracked_pose"});
   ScriptStep step;
   step.file_index = index;
   step.at_s = node.get("at_s").numberAtLeast(0.0);
@@ -200,8 +235,8 @@ ScriptStep parseStep(const Node& node, std::size_t index, const std::set<std::st
   const Node body = node.get(action);
   const bool acts =
       action == "start_action" || action == "advance_action" || action == "stop_action";
-  const bool needs_character =
-      action == "immediate" || action == "monitor" || action == "purge" || acts;
+  const bool needs_character = action == "immediate" || action == "monitor" || action == "purge" ||
+                               action == "tracked_pose" || acts;
   std::string character;
   if (needs_character) {
     character = knownCharacter(node.get("character"), characters);
@@ -224,6 +259,8 @@ ScriptStep parseStep(const Node& node, std::size_t index, const std::set<std::st
     step.command = cmd::Snapshot::removing(body.nonEmptyString());
   } else if (action == "set_body") {
     step.command = cmd::Snapshot::posing(parseSetBody(body, characters));
+  } else if (action == "tracked_pose") {
+    step.command = cmd::Snapshot::tracking(parseTrackedPose(body, character, step.at_s));
   } else if (action == "set_controllers") {
     body.requireObject({"character", "controllers"});
     step.command = cmd::SetControllers{knownCharacter(body.get("character"), characters),

@@ -4,6 +4,7 @@
 #include "scene_json.hpp"
 #include "scene_parts.hpp"
 
+#include "gazecast/enum_names.hpp"
 #include "gazecast/profile.hpp"
 
 #include <algorithm>
@@ -199,7 +200,8 @@ std::vector<ControllerSpec> parseControllers(const Node& node) {
 
 CharacterDef parseCharacter(const Node& node, const std::set<std::string>& object_ids) {
   node.requireObject({"id", "preset", "profile", "position", "heading_deg", "velocity",
-                      "eye_height_m", "ipd_m", "aware_of", "controllers", "interest", "tags"});
+                      "eye_height_m", "ipd_m", "aware_of", "controllers", "interest", "tags",
+                      "tracking"});
   CharacterDef def;
   def.id = node.get("id").nonEmptyString();
   def.profile = parseProfile(node);
@@ -225,6 +227,19 @@ CharacterDef parseCharacter(const Node& node, const std::set<std::string>& objec
   if (std::optional<Node> interest = node.find("interest"))
     def.interest = interest->numberIn(0.0, 1.0);
   def.tags = parseTags(node);
+  if (std::optional<Node> tracking = node.find("tracking")) {  // R36 Tracked characters
+    tracking->requireObject({"head", "eyes", "eye_privacy"});
+    def.tracking.head = optionalBool(*tracking, "head", false);
+    def.tracking.eyes = optionalBool(*tracking, "eyes", false);
+    if (def.tracking.eyes && !def.tracking.head)
+      tracking->get("eyes").fail("needs \"head\": true (eyes are read in the tracked head)");
+    if (std::optional<Node> privacy = tracking->find("eye_privacy")) {
+      const std::string name = privacy->string();
+      const auto value = enumNamed<EyePrivacy>(name);
+      if (!value) privacy->fail("must be \"FILTERED\" or \"RAW\"");
+      def.tracking.eye_privacy = *value;
+    }
+  }
   return def;
 }
 

@@ -13,7 +13,7 @@ namespace {
 constexpr double kHeadCentredDeg = 5.0;
 
 // The per-source and per-kind arrays of CharacterSummary are indexed by these enums.
-static_assert(static_cast<std::size_t>(Source::kPeripheral) + 1 ==
+static_assert(static_cast<std::size_t>(Source::kTracked) + 1 ==
               std::tuple_size_v<decltype(CharacterSummary::seconds_per_source)>);
 static_assert(static_cast<std::size_t>(EventKind::kActionCancelled) + 1 ==
               std::tuple_size_v<decltype(CharacterSummary::events_per_kind)>);
@@ -144,6 +144,8 @@ void Summary::print(std::ostream& out) const {
     out << "  time per source\n";
     row("", "s", "%");
     for (std::size_t i = 0; i < s.seconds_per_source.size(); ++i) {
+      // R39: only people's characters have tracked looks; the others' summaries stay as they were.
+      if (static_cast<Source>(i) == Source::kTracked && s.seconds_per_source[i] == 0.0) continue;
       const double share = s.seconds > 0.0 ? 100.0 * s.seconds_per_source[i] / s.seconds : 0.0;
       row(std::string(toString(static_cast<Source>(i))), fixed(s.seconds_per_source[i], 3),
           fixed(share, 1));

@@ -28,7 +28,7 @@ struct CharacterSummary {
   /// "none"; most looked-at first, ties by name.
   std::vector<std::pair<std::string, int>> looks_per_target;
   /// Seconds of frames per source channel, in Source order (immediate .. peripheral).
-  std::array<double, 4> seconds_per_source{};
+  std::array<double, 5> seconds_per_source{};
   LookLengths looks, glances, gazes;      ///< looks with a focus; a look cut by the end counts
   std::array<int, 13> events_per_kind{};  ///< in EventKind order
   double head_centred_fraction = 0.0;     ///< frames with |head yaw| < 5 deg
@@ -57,7 +57,7 @@ class Summary {
   struct Accumulator {
     std::int64_t frames = 0;
     std::map<std::uint64_t, Look> looks;  // by look_seq
-    std::array<std::int64_t, 4> frames_per_source{};
+    std::array<std::int64_t, 5> frames_per_source{};
     std::array<int, 13> events_per_kind{};
     std::int64_t head_centred_frames = 0;
     // Welford's running mean and sum of squared deviations of the gaze pitch.

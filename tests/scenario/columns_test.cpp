@@ -278,7 +278,7 @@ TEST(DeterminismTest, GoldenStateHashOfLongColumnsRun) {
   EXPECT_NE(other.back(), first.back());
   std::uint64_t folded = 0xCBF29CE484222325ULL;
   for (std::uint64_t h : first) folded = (folded ^ h) * 0x100000001B3ULL;
-  EXPECT_EQ(folded, 0x7f4909df4afc4fb3ULL) << std::hex << "0x" << folded;
+  EXPECT_EQ(folded, 0xbf282db6c0b027feULL) << std::hex << "0x" << folded;
 }
 
 // The output format stays what it was: the JSON lines of the same long run, hashed. (The

@@ -119,7 +119,7 @@ TEST(ParallelStepTest, OneTwoAndFourThreadsComputeTheSameTicks) {
   std::uint64_t folded = 0xCBF29CE484222325ULL;
   for (std::size_t t = 0; t < 120; ++t) folded = (folded ^ one.ticks[t]) * 0x100000001B3ULL;
   for (std::size_t h = 0; h < 12; ++h) folded = (folded ^ one.hashes[h]) * 0x100000001B3ULL;
-  EXPECT_EQ(folded, 0xc2728f833faa4884ULL) << std::hex << "0x" << folded;
+  EXPECT_EQ(folded, 0x422a6eb94417d26eULL) << std::hex << "0x" << folded;
   for (const int threads : {2, 4}) {
     const Ticks many = run(threads);
     for (std::size_t t = 0; t < one.ticks.size(); ++t)

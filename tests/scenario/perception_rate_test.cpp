@@ -64,7 +64,7 @@ struct GoldenHashes {
 };
 
 // Recorded from the build before R41 (commit d78e145), scene by scene, over each scene's
-// whole duration.
+// whole duration; scenes added later, from the build that added them.
 const std::map<std::string, GoldenHashes> kBeforeR41 = {
     {"catch-react.json", {0x83c1954bbc6590f4ULL, 0xa06c79afddf04f6aULL}},
     {"catch.json", {0x2cb8557a35c2593aULL, 0x971fb5c68f48789ULL}},
@@ -81,6 +81,8 @@ const std::map<std::string, GoldenHashes> kBeforeR41 = {
     {"priority.json", {0xc41a7e28a12dc7a1ULL, 0x7fc5bd765cb0a986ULL}},
     {"shelf.json", {0x8207a455785973e0ULL, 0xa2e7f01f015bbb16ULL}},
     {"shy.json", {0x9cba3d544d8bae74ULL, 0x3c254d0a0feff0e2ULL}},
+    // Newer scenes: recorded when they were added (R36-R39's people in headsets).
+    {"vr-meeting.json", {0xce8f5adfd6ab1201ULL, 0x678c306659132668ULL}},
 };
 
 TEST(PerceptionRateTest, ShippedScenesAreUnchangedWhenPerceivingEveryTick) {

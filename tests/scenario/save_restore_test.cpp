@@ -93,7 +93,7 @@ TEST(SaveRestoreTest, BytesThatAreNotASavedWorldAreRefused) {
   EXPECT_EQ(refused("GZCX"), "not a saved gazecast world");
   std::string other_version = saved;
   other_version[4] = 9;
-  EXPECT_EQ(refused(other_version), "saved world format 9, this build reads 5");
+  EXPECT_EQ(refused(other_version), "saved world format 9, this build reads 6");
   EXPECT_EQ(refused(saved.substr(0, saved.size() - 3)),
             "saved world is truncated or has trailing bytes");
   for (std::size_t at : {std::size_t{20}, saved.size() / 2, saved.size() - 9}) {

@@ -18,11 +18,13 @@ TEST(ProfileTest, DefaultsMatchTheDesignTable) {
   EXPECT_EQ(p.preferred_pitch_deg, -10);
   EXPECT_EQ(p.head_speed_deg_s, 180);
   EXPECT_EQ(p.peripheral_monitor_interval_s, 3);
-  // The table, two extensions, R20-R25's thirteen, R28's tolerance and R41's rate
+  // The table, two extensions, R20-R25's thirteen, R28's tolerance, R41's rate and R38's two
   // (docs/model.md).
   EXPECT_EQ(p.coordinated_shifts, 1);
-  EXPECT_EQ(p.perception_hz, 20);  // R41 Perception rate
-  EXPECT_EQ(profileParameters().size(), 51u);
+  EXPECT_EQ(p.perception_hz, 20);         // R41 Perception rate
+  EXPECT_EQ(p.tracking_timeout_s, 0.25);  // R38 Eye-tracking handover
+  EXPECT_EQ(p.handover_s, 0.15);
+  EXPECT_EQ(profileParameters().size(), 53u);
   EXPECT_EQ(p.blink_rate_per_min, 17);
   EXPECT_EQ(p.blink_duration_s, 0.2);
   EXPECT_EQ(p.gaze_evoked_blink_deg, 30);

@@ -35,6 +35,8 @@ struct CharacterDef {
   /// Peripheral controllers (R17 Peripheral controllers); empty optional: the walking task's
   /// interest, moving, path.
   std::optional<std::vector<ControllerSpec>> controllers;
+  /// R36 Tracked characters: what a client tracks (nothing: the model drives it all).
+  Tracking tracking;
 };
 
 /// A partial body pose: the fields given replace the character's current (dead-reckoned)
@@ -102,6 +104,9 @@ struct Snapshot {
   std::vector<ObjectState> objects;      ///< whole states, upserted
   std::vector<std::string> removed_ids;  ///< delta only
   std::vector<PosePatch> bodies;
+  /// R36 Tracked characters: poses of tracked heads (and eyes), applied after the bodies; of
+  /// several for one character the latest by t_s is kept.
+  std::vector<TrackedPose> tracked_poses;
 
   /// The one-change deltas of a scene script's set_object, remove_object and set_body.
   static Snapshot upserting(ObjectState object) {
@@ -117,6 +122,11 @@ struct Snapshot {
   static Snapshot posing(PosePatch body) {
     Snapshot s;
     s.bodies.push_back(std::move(body));
+    return s;
+  }
+  static Snapshot tracking(TrackedPose pose) {
+    Snapshot s;
+    s.tracked_poses.push_back(std::move(pose));
     return s;
   }
 };

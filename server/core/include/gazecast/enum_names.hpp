@@ -32,7 +32,10 @@ inline constexpr std::array<std::string_view, 0> kEnumNames{};
 // R1 Channel priority: the channels a look comes from.
 template <>
 inline constexpr auto kEnumNames<Source> =
-    namesThrough<Source::kPeripheral>({"immediate", "monitor", "undirected", "peripheral"});
+    namesThrough<Source::kTracked>({"immediate", "monitor", "undirected", "peripheral", "tracked"});
+// R39 Gaze privacy.
+template <>
+inline constexpr auto kEnumNames<EyePrivacy> = namesThrough<EyePrivacy::kRaw>({"FILTERED", "RAW"});
 template <>
 inline constexpr auto kEnumNames<LookClass> = namesThrough<LookClass::kGaze>({"glance", "gaze"});
 template <>

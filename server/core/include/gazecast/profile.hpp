@@ -96,6 +96,8 @@ struct Profile {
   double coordinated_shifts = 1;   ///< R23, R25 1: eyes, head, shoulders as one movement [0, 1]
   double perceive_characters = 1;  ///< R27 1: other characters are perceived like objects [0, 1]
   double perception_hz = 20;       ///< R41 peripheral perception a second; 0: every tick [0..1000]
+  double tracking_timeout_s = 0.25;  ///< R38 the model takes tracked eyes after this [0.01..10]
+  double handover_s = 0.15;          ///< R38 returning samples take the eyes back over this [0..2]
   /// R30 Target-dependent looks: the profile's own look rules, tried before the one its traits
   /// make.
   std::vector<LookRule> look_rules;

@@ -67,6 +67,39 @@ struct BodyPose {
   double ipd_m = 0.064;        ///< [Limit: 0..kMaxIpdM] inter-pupillary distance
 };
 
+/// R39 Gaze privacy: what watchers receive of a person's tracked eyes.
+enum class EyePrivacy : std::uint8_t {
+  kFiltered,  ///< fixations only, made into the model's own looks (the default)
+  kRaw,       ///< the samples themselves (needs the world's admin token over gRPC)
+};
+/// R36 Tracked characters: what of a character a client tracks (a person in a headset).
+/// `eyes` needs `head`: eye directions are read inside the tracked head.
+struct Tracking {
+  bool head = false;
+  bool eyes = false;
+  EyePrivacy eye_privacy = EyePrivacy::kFiltered;
+  bool tracked() const { return head; }
+  bool operator==(const Tracking&) const = default;
+};
+/// A rotation as a unit quaternion, x y z w (glTF's, WebXR's and OpenXR's order).
+struct Quat {
+  double x = 0.0, y = 0.0, z = 0.0, w = 1.0;
+  bool operator==(const Quat&) const = default;
+};
+/// How far a quaternion's length may be from 1 (TrackedPose::head_orientation) and an eye
+/// direction's (TrackedPose::left_eye_dir); both are normalised once accepted.
+inline constexpr double kUnitTolerance = 1e-3;
+/// R36 Tracked characters: one sample of a tracked head (and eyes), in world coordinates.
+struct TrackedPose {
+  std::string character;
+  double t_s = 0.0;           ///< the client's clock, seconds [Limit: finite, >= 0]
+  Vec3 head_position_m{0.0};  ///< the midpoint between the eyes (WebXR's viewer pose)
+  Quat head_orientation;      ///< the face's: +Z forward, +Y up [Limit: unit within 1e-3]
+  std::optional<Vec3> left_eye_dir, right_eye_dir;  ///< world unit vectors (eye tracking)
+  std::optional<double> left_lid, right_lid;        ///< closure, 0 open to 1 shut
+  bool operator==(const TrackedPose&) const = default;
+};
+
 enum class TargetKind : std::uint8_t { kObject, kLocation, kLocal, kCharacter };
 /// R26 Characters as targets: where on another character a look lands.
 enum class CharacterPart : std::uint8_t {
@@ -139,7 +172,8 @@ struct Request {
 inline constexpr double kMaxLookLengthS = 3600.0;
 
 /// Which channel a look came from (R1 Channel priority).
-enum class Source : std::uint8_t { kImmediate, kMonitor, kUndirected, kPeripheral };
+/// kTracked: R38, R39: a fixation of a person's tracked eyes.
+enum class Source : std::uint8_t { kImmediate, kMonitor, kUndirected, kPeripheral, kTracked };
 enum class LookClass : std::uint8_t { kGlance, kGaze };
 enum class Phase : std::uint8_t { kShifting, kFixating };
 
@@ -258,6 +292,14 @@ struct Frame {
   Phase phase = Phase::kShifting;
   EyeAngles left_eye, right_eye;
   double head_yaw_deg = 0.0, head_pitch_deg = 0.0;
+  /// R36 Tracked characters: a tracked head's roll about its forward axis (right-handed: positive
+  /// lifts the left ear); `has_head_roll` only for tracked heads.
+  bool has_head_roll = false;
+  double head_roll_deg = 0.0;
+  /// R38 Eye-tracking handover: for tracked eyes, whether this frame's eyes come from the
+  /// samples (false: the model has them, the samples stopped).
+  bool has_eye_source = false;
+  bool eyes_tracked = false;
   double shoulder_yaw_deg = 0.0;
   Vec3 gaze_dir{0.0, 0.0, 1.0};  ///< world-space unit direction of the cyclopean gaze
   Vec3 fixation{0.0};            ///< world point the eyes converge on

@@ -87,6 +87,10 @@ class World {
   std::size_t characterCount() const;
   const BodyPose* findBody(const std::string& character) const;
   const Profile* findProfile(const std::string& character) const;
+  /// R36 Tracked characters: what a client tracks of the character (null: no such character), and
+  /// its last tracked pose (null: none yet, or not tracked).
+  const Tracking* findTracking(const std::string& character) const;
+  const TrackedPose* findTrackedPose(const std::string& character) const;
   /// The character's controllers, in the order they scan.
   std::vector<ControllerSpec> controllers(const std::string& character) const;
   /// Every character id, in the order the characters were added (the order of frames).

@@ -19,6 +19,7 @@
 #include "motor/gaze_motor.hpp"
 #include "perception/spatial_index.hpp"
 #include "perception/threat_lane.hpp"
+#include "tracking/fixation_filter.hpp"
 #include "world/world_view.hpp"
 
 #include <limits>
@@ -50,14 +51,31 @@ class AttentionManager {
   const std::string& id() const { return id_; }
   const BodyPose& body() const { return body_; }
   void setBody(const BodyPose& body) { body_ = body; }
-  /// Dead reckoning of the body between pose updates.
-  void moveBody(double dt_s) { body_.position_m += body_.velocity_m_s * dt_s; }
+  /// Dead reckoning of the body between pose updates; a tracked head is held where its last
+  /// pose put it (R36), and the body with it.
+  void moveBody(double dt_s) {
+    if (!tracked_) body_.position_m += body_.velocity_m_s * dt_s;
+  }
   const Profile& profile() const { return *profile_; }
   /// The profile itself, for the world to share it with characters of an equal one.
   const std::shared_ptr<const Profile>& sharedProfile() const { return profile_; }
   void setProfile(std::shared_ptr<const Profile> profile);
   /// Takes `equal`, a profile equal to its own, to share it (no behaviour changes).
   void shareProfile(std::shared_ptr<const Profile> equal) { profile_ = std::move(equal); }
+  /// R36 Tracked characters: what a client tracks of this character (nothing, for the model's own).
+  const Tracking& tracking() const;
+  /// Set once, when the character is added (a checked Tracking: eyes only with the head).
+  void setTracking(const Tracking& tracking);
+  /// A checked, normalised pose of the tracked head (and eyes): it applies at the next tick. A
+  /// pose older (by t_s) than the last one is dropped.
+  void applyTrackedPose(const TrackedPose& pose);
+  /// The last tracked pose, or null (none yet, or not tracked).
+  const TrackedPose* trackedPose() const;
+  /// R36: the body stands under the tracked head (the eyes' midpoint at head_position_m, the
+  /// root's height kept where it can be) and the motor's head is the tracked one. Before each
+  /// tick, and after each pose, so that what the world reports between ticks agrees.
+  void followTrackedHead();
+
   /// R27 Characters perceive characters: how the others perceive this character: interest, tags,
   /// and its serial (WorldView::kPersonBit | n, unique in its world).
   void setPresence(double interest, std::vector<std::pair<std::string, double>> tags,
@@ -291,6 +309,35 @@ class AttentionManager {
     return target;
   }
   void fillFrame(const WorldView& view, Frame& frame) const;
+
+  // R36-R39 (attention/tracked.cpp).
+  struct TrackedState {
+    Tracking tracking;
+    bool has_pose = false;
+    TrackedPose pose;           // the last, normalised (its character id cleared)
+    bool fresh = false;         // arrived since the last tick
+    bool eyes_live = false;     // R38: samples within tracking_timeout_s
+    double last_sample_t = 0;   // R38: the tick time the last eye sample applied at
+    double returned_t = 0;      // R38: when the samples last came back (the handover's start)
+    bool handing_back = false;  // R38, RAW: the frames' eyes are still on their way to the samples
+    EyeAngles shown_left, shown_right;  // the last frame's eyes
+    FixationFilter filter;              // R39
+  };
+  /// R38, R39, at the start of a tick: the samples' liveness, the fixations and their looks.
+  void trackEyes(const WorldView& view, const Emitter& emit);
+  bool eyesLive() const { return tracked_ && tracked_->eyes_live; }
+  /// R39: the current fixation's target: what the person looks at (an object on the awareness
+  /// list or a character, within kFixationSnapDeg) or the point the eyes converge on.
+  Target fixationTarget(const WorldView& view) const;
+  /// R36-R38: a tracked character's frame: the head's roll, where its eyes come from and, with
+  /// RAW privacy, the samples' eyes (blended over handover_s as they return) and lids.
+  void finishTrackedFrame(const WorldView& view, Frame& frame);
+  void showSampledEyes(const WorldView& view, Frame& frame);
+  /// R37 Head-only headset eyes: the eyes reach `point` inside the tracked head (less
+  /// eye_margin_deg).
+  bool eyesReach(const Vec3& point) const;
+  /// R37: a direction given relative to the tracked head, as a kLocal target (the body's frame).
+  Vec3 headToBodyLocal(const Vec3& head_dir) const;
   double fixationalSpreadDeg(const WorldView& view) const;
 
   std::string id_;
@@ -335,7 +382,8 @@ class AttentionManager {
   Request undirected_request_;              // scratch: R6-R8's next look, its buffers kept
   SlotPool<CollisionCourse> course_slots_;  // scratch: the last frame's collision courses
   ThreatLane threat_lane_;
-  double threat_radius_m_ = 0.0;  // this tick's threat lane, around the eyes
+  std::unique_ptr<TrackedState> tracked_;  // R36-R39: null for the model's characters
+  double threat_radius_m_ = 0.0;           // this tick's threat lane, around the eyes
   // A cache of bodyForward(body_) for forwardDistance, valid while the heading is this.
   mutable double forward_heading_deg_ = std::numeric_limits<double>::quiet_NaN();
   mutable Vec3 forward_{0.0};

@@ -36,6 +36,7 @@ double AttentionManager::fixationalSpreadDeg(const WorldView& view) const {
 void AttentionManager::step(const WorldView& view, const Emitter& emit, Frame& frame) {
   // Motion over the tick that just passed (tick 0 is the initial state: nothing moves).
   const EyeAngles left_before = motor_.leftEye(), right_before = motor_.rightEye();
+  if (tracked_ && tracked_->tracking.eyes) trackEyes(view, emit);  // R38, R39
   if (look_ && view.tick > 0) {
     if (const auto point =
             resolvePoint(look_->target, view, look_->keep_preferred_pitch, look_->hint)) {
@@ -77,7 +78,8 @@ void AttentionManager::step(const WorldView& view, const Emitter& emit, Frame& f
   } else {
     gatherThreatLane(view);
   }
-  if (pending_immediate_) processImmediate(view, emit);
+  // R38: while a person's eyes are tracked, requests wait for the model to have them.
+  if (pending_immediate_ && !eyesLive()) processImmediate(view, emit);
   // R10 Look length: a look lasts its length from arrival, then the next request is chosen this
   // tick.
   if (look_ && look_->arrived &&
@@ -86,6 +88,7 @@ void AttentionManager::step(const WorldView& view, const Emitter& emit, Frame& f
   }
   if (!look_) chooseNext(view, emit);
   fillFrame(view, frame);
+  if (tracked_) finishTrackedFrame(view, frame);
   findCollisions(view, frame);
   findReactions(view, frame);
 }
@@ -130,6 +133,10 @@ void AttentionManager::fillFrame(const WorldView& view, Frame& frame) const {
   frame.head_yaw_deg = motor_.headYawDeg();
   frame.head_pitch_deg = motor_.headPitchDeg();
   frame.shoulder_yaw_deg = motor_.shoulderYawDeg();
+  frame.has_head_roll = false;  // R36: finishTrackedFrame's, for tracked characters
+  frame.head_roll_deg = 0.0;
+  frame.has_eye_source = false;
+  frame.eyes_tracked = false;
   frame.has_lids = EyeLids::live(*profile_);  // R20 Blinks and lids
   frame.left_lid_closure = lids_.closure(view.t, frame.left_eye.pitch_deg, *profile_);
   frame.right_lid_closure = lids_.closure(view.t, frame.right_eye.pitch_deg, *profile_);

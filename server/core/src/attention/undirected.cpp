@@ -32,10 +32,17 @@ void aimLocal(const Vec3& direction, Target& target) {
 
 void AttentionManager::aimUndirected(const WorldView& view, Request& request) {
   request.min_distance_m = kNoMinimumDistance;
+  // R37 Head-only headset eyes: inside a tracked head, directions are the head's and choices
+  // only what the eyes reach.
+  const bool head_tracked = motor_.headTracked();
+  const auto aimDirection = [&](double yaw_deg, double pitch_deg) {
+    const Vec3 d = geom::directionOf(yaw_deg, pitch_deg);
+    aimLocal(head_tracked ? headToBodyLocal(d) : d, request.target);
+  };
   if (!rng_.bernoulli(profile_->p_look_around)) {
     // R6 Undirected attention: the default direction, forward and pitched by the preferred angle,
     // no variation.
-    aimLocal(geom::directionOf(0.0, profile_->preferred_pitch_deg), request.target);
+    aimDirection(0.0, profile_->preferred_pitch_deg);
     return;
   }
   if (!rng_.bernoulli(profile_->p_random_location) && !awareness_.empty()) {
@@ -49,18 +56,24 @@ void AttentionManager::aimUndirected(const WorldView& view, Request& request) {
       if (object == nullptr || !rng_.bernoulli(object->interest)) continue;
       aimAt(*object, view, request.target);
       request.min_distance_m = kUndirectedMinDistanceM;
-      if (checkRequest(request, view) == Reason::kNone) return;
+      if (checkRequest(request, view) == Reason::kNone &&
+          (!head_tracked || eyesReach(resolvePoint(request.target, view, false).value()))) {
+        return;
+      }
       request.min_distance_m = kNoMinimumDistance;  // behind or hidden: try another
     }
   }
   // R8 Random direction: a random direction in the front half, at the preferred pitch with its
-  // probability.
-  const double yaw = rng_.uniform(-90.0, 90.0);
-  const double pitch =
-      rng_.bernoulli(profile_->p_keep_preferred_pitch)
-          ? profile_->preferred_pitch_deg
-          : rng_.uniform(profile_->random_pitch_min_deg, profile_->random_pitch_max_deg);
-  aimLocal(geom::directionOf(yaw, pitch), request.target);
+  // probability; R37: within the eyes' reach of a tracked head.
+  const double reach_yaw = std::max(0.0, profile_->eye_range_yaw_deg - profile_->eye_margin_deg);
+  const double reach_pitch =
+      std::max(0.0, profile_->eye_range_pitch_deg - profile_->eye_margin_deg);
+  const double yaw = head_tracked ? rng_.uniform(-reach_yaw, reach_yaw) : rng_.uniform(-90.0, 90.0);
+  double pitch = rng_.bernoulli(profile_->p_keep_preferred_pitch)
+                     ? profile_->preferred_pitch_deg
+                     : rng_.uniform(profile_->random_pitch_min_deg, profile_->random_pitch_max_deg);
+  if (head_tracked) pitch = std::clamp(pitch, -reach_pitch, reach_pitch);
+  aimDirection(yaw, pitch);
 }
 
 }  // namespace gazecast

@@ -27,6 +27,33 @@ Frame3 Frame3::fromYawPitch(double yaw_deg, double pitch_deg) {
   return f;
 }
 
+Frame3 Frame3::rolled(double roll_deg) const {
+  if (roll_deg == 0.0) return *this;
+  const double r = toRad(roll_deg);
+  const double c = std::cos(r), s = std::sin(r);
+  return {left * c + up * s, up * c - left * s, forward};
+}
+
+Vec3 rotate(const Quat& q, const Vec3& v) {
+  // v + 2 w (u x v) + 2 u x (u x v), u the vector part.
+  const Vec3 u(q.x, q.y, q.z);
+  const Vec3 t = 2.0 * glm::cross(u, v);
+  return v + q.w * t + glm::cross(u, t);
+}
+
+YawPitchRoll yawPitchRollOf(const Quat& q) {
+  const Vec3 forward = rotate(q, Vec3(0.0, 0.0, 1.0));
+  const Vec3 up = rotate(q, Vec3(0.0, 1.0, 0.0));
+  YawPitchRoll a;
+  // Facing straight up or down the yaw is the up axis's (the face turned that way).
+  const bool vertical = std::hypot(forward.x, forward.z) < 1e-9;
+  a.yaw_deg = vertical ? yawOf(forward.y > 0.0 ? -up : up) : yawOf(forward);
+  a.pitch_deg = pitchOf(forward);
+  const Frame3 unrolled = Frame3::fromYawPitch(a.yaw_deg, a.pitch_deg);
+  a.roll_deg = toDeg(std::atan2(-glm::dot(up, unrolled.left), glm::dot(up, unrolled.up)));
+  return a;
+}
+
 void verticalExtent(const Shape& shape, const Vec3& centre, double& low_y, double& high_y) {
   const double half = std::holds_alternative<Sphere>(shape) ? std::get<Sphere>(shape).radius_m
                                                             : std::get<Box>(shape).half_extents_m.y;

@@ -43,7 +43,20 @@ struct Frame3 {
   Vec3 toWorld(const Vec3& local) const {
     return left * local.x + up * local.y + forward * local.z;
   }
+  /// This frame turned by `roll_deg` about its forward axis (right-handed about +Z: positive
+  /// lifts the left axis toward up); the same frame, bit for bit, at 0.
+  Frame3 rolled(double roll_deg) const;
 };
+
+/// A rotation's yaw about world +Y, then pitch about the turned left axis, then roll about
+/// the face's forward axis (degrees): the order Frame3::fromYawPitch(yaw, pitch).rolled(roll)
+/// composes. `q` must be a unit quaternion.
+struct YawPitchRoll {
+  double yaw_deg = 0.0, pitch_deg = 0.0, roll_deg = 0.0;
+};
+YawPitchRoll yawPitchRollOf(const Quat& q);
+/// `v` rotated by the unit quaternion `q`.
+Vec3 rotate(const Quat& q, const Vec3& v);
 
 /// Vertical extent (lowest, highest y) of a shape centred at `centre`.
 void verticalExtent(const Shape& shape, const Vec3& centre, double& low_y, double& high_y);

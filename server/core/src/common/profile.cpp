@@ -113,6 +113,10 @@ constexpr std::array kParameters = {
                   "1: other characters are perceived like objects (R27)"},
     ParameterInfo{"perception_hz", &Profile::perception_hz, 0, 1000, false,
                   "peripheral perception a second, staggered; 0: every tick (R41)"},
+    ParameterInfo{"tracking_timeout_s", &Profile::tracking_timeout_s, 0.01, 10, false,
+                  "tracked eyes without a sample this long are the model's (R38)"},
+    ParameterInfo{"handover_s", &Profile::handover_s, 0, 2, false,
+                  "returning eye samples take the eyes back over this (R38)"},
 };
 
 // A preset: the default profile with a few parameters changed.

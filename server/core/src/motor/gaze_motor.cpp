@@ -86,12 +86,33 @@ Vec3 GazeMotor::headDirection(const BodyPose& body) const {
 const geom::Frame3& GazeMotor::headFrame(const BodyPose& body) const {
   const double yaw = body.heading_deg + shoulder_yaw_.angle_deg + neck_yaw_.angle_deg;
   const double pitch = neck_pitch_.angle_deg;
-  if (!(yaw == head_frame_yaw_deg_ && pitch == head_frame_pitch_deg_)) {
-    head_frame_ = geom::Frame3::fromYawPitch(yaw, pitch);
+  if (!(yaw == head_frame_yaw_deg_ && pitch == head_frame_pitch_deg_ &&
+        head_roll_deg_ == head_frame_roll_deg_)) {
+    head_frame_ = geom::Frame3::fromYawPitch(yaw, pitch).rolled(head_roll_deg_);
     head_frame_yaw_deg_ = yaw;
     head_frame_pitch_deg_ = pitch;
+    head_frame_roll_deg_ = head_roll_deg_;
   }
   return head_frame_;
+}
+
+void GazeMotor::setTrackedHead(double yaw_deg, double pitch_deg, double roll_deg) {
+  head_tracked_ = true;
+  mode_ = HeadMode::kHold;
+  shoulder_yaw_ = {};
+  neck_yaw_ = {geom::wrapDeg(yaw_deg), 0.0};
+  neck_pitch_ = {pitch_deg, 0.0};
+  head_roll_deg_ = roll_deg;
+  neck_at_goal_ = true;
+}
+
+void GazeMotor::placeEyes(const EyeAngles& left, const EyeAngles& right) {
+  left_eye_yaw_deg_ = left.yaw_deg;
+  right_eye_yaw_deg_ = right.yaw_deg;
+  eye_pitch_deg_ = 0.5 * (left.pitch_deg + right.pitch_deg);
+  in_saccade_ = false;
+  lag_yaw_deg_ = 0.0;
+  lag_pitch_deg_ = 0.0;
 }
 
 Vec3 GazeMotor::gazeDirection(const BodyPose& body, double yaw_offset_deg,
@@ -116,7 +137,9 @@ geom::YawPitch GazeMotor::targetRelativeToHead(const BodyPose& body, const Vec3&
 // still turns toward its goal, the range less eye_margin_deg, so the eyes never wait pinned at
 // their limit.
 GazeMotor::EyeLimits GazeMotor::eyeLimits(const Profile& profile) const {
-  if (profile.coordinated_shifts != 0.0 && mode_ == HeadMode::kTrack && !neck_at_goal_) {
+  // R37 Head-only headset eyes: the head will not come to help, so the eyes keep their margin.
+  if (head_tracked_ ||
+      (profile.coordinated_shifts != 0.0 && mode_ == HeadMode::kTrack && !neck_at_goal_)) {
     return {std::max(1.0, profile.eye_range_yaw_deg - profile.eye_margin_deg),
             std::max(1.0, profile.eye_range_pitch_deg - profile.eye_margin_deg)};
   }
@@ -240,7 +263,7 @@ void GazeMotor::beginLook(const BodyPose& body, const Vec3& target, bool keep_he
   last_target_pitch_deg_ = t.pitch_deg;
   lag_yaw_deg_ = 0.0;
   lag_pitch_deg_ = 0.0;
-  if (keep_head_still) {
+  if (keep_head_still || head_tracked_) {  // R37: the model never moves a tracked head
     mode_ = HeadMode::kHold;
   } else if (std::abs(t.yaw_deg) <= profile.head_window_yaw_deg &&
              std::abs(t.pitch_deg) <= profile.head_window_pitch_deg) {
@@ -253,7 +276,7 @@ void GazeMotor::beginLook(const BodyPose& body, const Vec3& target, bool keep_he
     head_goal_pitch_deg_ = head_pitch;
   }
   updateHeadGoal(t.yaw_deg, t.pitch_deg, profile);
-  neck_at_goal_ = false;
+  neck_at_goal_ = head_tracked_;  // R37: a tracked head is where it is
   settled_ = false;
   startSaccade(desiredEyes(body, target, profile, eyeLimits(profile)));
 }
@@ -301,7 +324,14 @@ void GazeMotor::advance(const BodyPose& body, const Vec3& target, const Profile&
                             std::abs(goal.right_yaw_deg - right_eye_yaw_deg_) < kEyeOnTargetDeg &&
                             std::abs(goal.pitch_deg - eye_pitch_deg_) < kEyeOnTargetDeg;
   settled_ = eyes_on_goal && neck_at_goal_;
-  if (profile.coordinated_shifts != 0.0 && settled_) {
+  if (head_tracked_ && settled_) {
+    // R37 Head-only headset eyes: ARRIVED only with the gaze within a degree of the target (a
+    // target beyond the eyes' reach waits for the person to turn).
+    const Vec3 to_target = target - eyeCentre(body);
+    settled_ =
+        !goal.limited && (glm::length(to_target) < 1e-9 ||
+                          geom::angleBetweenDeg(gazeDirection(body), to_target) < kGazeOnTargetDeg);
+  } else if (profile.coordinated_shifts != 0.0 && settled_) {
     // R23 Coordinated large shifts: on target means the gaze within a degree of it, every joint at
     // rest; short of it only when a limit stops the eyes and every joint has stopped there.
     const Vec3 to_target = target - eyeCentre(body);

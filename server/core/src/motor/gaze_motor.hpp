@@ -56,6 +56,14 @@ class GazeMotor {
   /// together; R24 for undirected looks), the eyes taking the rest.
   void advance(const BodyPose& body, const Vec3& target, const Profile& profile, double dt_s,
                double max_head_yaw_deg = std::numeric_limits<double>::infinity());
+  /// R36 Tracked characters: the head is where the client's tracker says (angles relative to the
+  /// body's heading, the shoulders at 0). From now on the motor drives the eyes alone (R37): it
+  /// never turns the head or the shoulders again.
+  void setTrackedHead(double yaw_deg, double pitch_deg, double roll_deg);
+  bool headTracked() const { return head_tracked_; }
+  double headRollDeg() const { return head_roll_deg_; }
+  /// R38 Eye-tracking handover: the model takes the eyes where they are shown (the samples').
+  void placeEyes(const EyeAngles& left, const EyeAngles& right);
   /// Eyes and head are on target (or as near as their limits allow) and at rest.
   bool settled() const { return settled_; }
   /// A saccade is under way (R13 Motion dynamics); its duration, main sequence, when it started.
@@ -79,6 +87,11 @@ class GazeMotor {
   /// by the given offsets (R21's fixational movements are drawn on top of the motor's eyes).
   Vec3 gazeDirection(const BodyPose& body, double yaw_offset_deg = 0.0,
                      double pitch_offset_deg = 0.0) const;
+  /// The head's frame in the world (the body's heading, the shoulders' and the neck's turn, a
+  /// tracked head's roll),
+  /// remembered for the angles it was made from: a tick asks for it up to four times with
+  /// the joints unchanged (aiming the eyes, settling, perception, the frame).
+  const geom::Frame3& headFrame(const BodyPose& body) const;
   /// Head forward direction in the world.
   Vec3 headDirection(const BodyPose& body) const;
   /// Target direction relative to the current head, degrees (for R9's keep-head-still test).
@@ -123,12 +136,10 @@ class GazeMotor {
   void transfer(Archive& a);
   template <typename Self, typename Visit>
   static void visitNumbers(Self& motor, Visit visit);
-  /// The head's frame in the world (the body's heading, the shoulders' and the neck's turn),
-  /// remembered for the angles it was made from: a tick asks for it up to four times with
-  /// the joints unchanged (aiming the eyes, settling, perception, the frame).
-  const geom::Frame3& headFrame(const BodyPose& body) const;
 
   SmoothAxis shoulder_yaw_, neck_yaw_, neck_pitch_;
+  bool head_tracked_ = false;   // R36: the joints above come from a tracker
+  double head_roll_deg_ = 0.0;  // R36: a tracked head's roll (0 for the model's heads)
   double left_eye_yaw_deg_ = 0.0, right_eye_yaw_deg_ = 0.0, eye_pitch_deg_ = 0.0;
 
   HeadMode mode_ = HeadMode::kCentre;
@@ -155,6 +166,7 @@ class GazeMotor {
   // headFrame's: not state, derived from the joints.
   mutable double head_frame_yaw_deg_ = std::numeric_limits<double>::quiet_NaN();
   mutable double head_frame_pitch_deg_ = std::numeric_limits<double>::quiet_NaN();
+  mutable double head_frame_roll_deg_ = 0.0;
   mutable geom::Frame3 head_frame_{};
 };
 

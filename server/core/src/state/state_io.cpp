@@ -18,8 +18,8 @@ namespace {
 
 constexpr char kMagic[4] = {'G', 'Z', 'C', 'W'};
 // 2: the lifelike parameters (R20-R25); 3: R21-R25 state; 4: R27 presence, R29-R30;
-// 5: R33-R34 actions
-constexpr std::uint32_t kFormatVersion = 5;
+// 5: R33-R34 actions; 6: R36-R39 tracked characters
+constexpr std::uint32_t kFormatVersion = 6;
 // A clock no world reaches (2^40 ticks: 35 years at 1000 Hz), so tick arithmetic never
 // overflows.
 constexpr std::int64_t kMaxRestoredTick = std::int64_t{1} << 40;
@@ -56,20 +56,40 @@ void GazeMotor::visitNumbers(Self& m, Visit visit) {
     visit(axis->angle_deg);
     visit(axis->velocity_deg_s);
   }
-  for (auto* v :
-       {&m.left_eye_yaw_deg_, &m.right_eye_yaw_deg_, &m.eye_pitch_deg_, &m.head_goal_yaw_deg_,
-        &m.head_goal_pitch_deg_, &m.shoulder_goal_deg_, &m.saccade_elapsed_s_,
-        &m.saccade_duration_s_, &m.saccade_start_.left_yaw_deg, &m.saccade_start_.right_yaw_deg,
-        &m.saccade_start_.pitch_deg, &m.eye_share_yaw_deg_, &m.eye_share_pitch_deg_,
-        &m.shift_head_speed_deg_s_, &m.shift_shoulder_speed_deg_s_, &m.last_target_yaw_deg_,
-        &m.last_target_pitch_deg_, &m.lag_yaw_deg_, &m.lag_pitch_deg_}) {
+  for (auto* v : {&m.left_eye_yaw_deg_,
+                  &m.right_eye_yaw_deg_,
+                  &m.eye_pitch_deg_,
+                  &m.head_goal_yaw_deg_,
+                  &m.head_goal_pitch_deg_,
+                  &m.shoulder_goal_deg_,
+                  &m.saccade_elapsed_s_,
+                  &m.saccade_duration_s_,
+                  &m.saccade_start_.left_yaw_deg,
+                  &m.saccade_start_.right_yaw_deg,
+                  &m.saccade_start_.pitch_deg,
+                  &m.eye_share_yaw_deg_,
+                  &m.eye_share_pitch_deg_,
+                  &m.shift_head_speed_deg_s_,
+                  &m.shift_shoulder_speed_deg_s_,
+                  &m.last_target_yaw_deg_,
+                  &m.last_target_pitch_deg_,
+                  &m.lag_yaw_deg_,
+                  &m.lag_pitch_deg_,
+                  &m.head_roll_deg_}) {
     visit(*v);
   }
 }
 template <typename A>
 void GazeMotor::transfer(A& a) {
   visitNumbers(*this, [&a](double& v) { gazecast::transfer(a, v); });
-  fields(a, mode_, neck_at_goal_, in_saccade_, settled_);
+  fields(a, mode_, neck_at_goal_, in_saccade_, settled_, head_tracked_);
+}
+
+template <typename A>
+void FixationFilter::transfer(A& a) {
+  for (Vec3& v : window_) gazecast::transfer(a, v);
+  fields(a, count_, smoothed_, last_t_s_, fixating_, sum_, sum_left_, sum_right_, samples_,
+         both_eyes_);
 }
 bool GazeMotor::restoredWellFormed() const {
   bool finite = true;
@@ -137,6 +157,16 @@ void AttentionManager::transfer(A& a, const WorldView* view) {
   transfer(a, peripheral_requests_);
   std::vector<std::uint32_t> reacted = reacted_.sortedSerials();
   fields(a, head_holds_, reacted);
+  // R36-R39: what a client tracks, its last pose and the eyes' hand-over and fixations.
+  bool tracked = tracked_ != nullptr;
+  transfer(a, tracked);
+  if constexpr (A::kReads) tracked_ = tracked ? std::make_unique<TrackedState>() : nullptr;
+  if (tracked) {
+    TrackedState& t = *tracked_;
+    fields(a, t.tracking, t.has_pose, t.pose, t.fresh, t.eyes_live, t.last_sample_t, t.returned_t,
+           t.handing_back, t.shown_left, t.shown_right);
+    t.filter.transfer(a);
+  }
   if constexpr (A::kReads) {
     reacted_.clear();
     for (const std::uint32_t serial : reacted) reacted_.insert(serial);
@@ -168,6 +198,22 @@ std::optional<std::string> AttentionManager::restoredError(std::int64_t next_tic
   if (!lids_.restoredWellFormed()) return failed(Status::invalid("lids out of range"));
   if (!fixation_.restoredWellFormed()) {
     return failed(Status::invalid("fixational movements out of range"));
+  }
+  if (tracked_) {  // R36-R39
+    const TrackedState& t = *tracked_;
+    if (auto e = failed(checkTracking(t.tracking, id_))) return e;
+    if (!t.tracking.tracked() || !motor_.headTracked())
+      return failed(Status::invalid("a tracked character without a tracked head"));
+    if (t.has_pose) {
+      TrackedPose pose = t.pose;
+      pose.character = id_;
+      if (auto e = failed(checkTrackedPose(pose))) return e;
+    }
+    if (!t.filter.restoredWellFormed() || !std::isfinite(t.last_sample_t) ||
+        !std::isfinite(t.returned_t))
+      return failed(Status::invalid("eye tracking out of range"));
+  } else if (motor_.headTracked()) {
+    return failed(Status::invalid("a tracked head on an untracked character"));
   }
   if (pending_immediate_) {
     if (auto e = failed(gazecast::checkRequest(*pending_immediate_))) return e;

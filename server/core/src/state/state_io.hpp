@@ -80,7 +80,8 @@ class StateReader {
 constexpr TargetKind enumLast(TargetKind) { return TargetKind::kCharacter; }
 constexpr CharacterPart enumLast(CharacterPart) { return CharacterPart::kBody; }
 constexpr Glance enumLast(Glance) { return Glance::kGaze; }
-constexpr Source enumLast(Source) { return Source::kPeripheral; }
+constexpr Source enumLast(Source) { return Source::kTracked; }
+constexpr EyePrivacy enumLast(EyePrivacy) { return EyePrivacy::kRaw; }
 constexpr LookClass enumLast(LookClass) { return LookClass::kGaze; }
 constexpr Phase enumLast(Phase) { return Phase::kFixating; }
 constexpr EventKind enumLast(EventKind) { return EventKind::kActionCancelled; }
@@ -214,6 +215,27 @@ void transfer(A& a, std::shared_ptr<const Profile>& p) {
 template <typename A>
 void transfer(A& a, BodyPose& b) {
   fields(a, b.position_m, b.heading_deg, b.velocity_m_s, b.eye_height_m, b.ipd_m);
+}
+
+template <typename A>
+void transfer(A& a, Tracking& t) {
+  fields(a, t.head, t.eyes, t.eye_privacy);
+}
+
+template <typename A>
+void transfer(A& a, Quat& q) {
+  fields(a, q.x, q.y, q.z, q.w);
+}
+
+template <typename A>
+void transfer(A& a, TrackedPose& p) {
+  fields(a, p.character, p.t_s, p.head_position_m, p.head_orientation, p.left_eye_dir,
+         p.right_eye_dir, p.left_lid, p.right_lid);
+}
+
+template <typename A>
+void transfer(A& a, EyeAngles& e) {
+  fields(a, e.yaw_deg, e.pitch_deg);
 }
 
 template <typename A>

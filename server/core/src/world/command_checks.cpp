@@ -77,6 +77,58 @@ Status checkBodyPose(const BodyPose& b, const std::string& character) {
   return {};
 }
 
+Status checkTracking(const Tracking& t, const std::string& character) {
+  const std::string where = characterPlace(character);
+  if (t.eyes && !t.head)
+    return Status::invalid(where + "tracking.eyes needs tracking.head (eyes are read in the head)");
+  if (t.eye_privacy != EyePrivacy::kFiltered && t.eye_privacy != EyePrivacy::kRaw)
+    return Status::invalid(where + "tracking.eye_privacy must be FILTERED or RAW");
+  return {};
+}
+
+namespace {
+
+bool nearUnit(double length) { return std::abs(length - 1.0) <= kUnitTolerance; }
+
+}  // namespace
+
+Status checkTrackedPose(const TrackedPose& p) {
+  const std::string where = characterPlace(p.character) + "tracked pose: ";
+  if (!(std::isfinite(p.t_s) && p.t_s >= 0.0))
+    return Status::invalid(where + "t_s must be finite and >= 0");
+  if (!within(p.head_position_m, kMaxCoordinateM))
+    return Status::invalid(where + "head_position_m must be finite, within +-1000000 m");
+  const Quat& q = p.head_orientation;
+  const double q_length = std::sqrt(q.x * q.x + q.y * q.y + q.z * q.z + q.w * q.w);
+  if (!(std::isfinite(q_length) && nearUnit(q_length))) {
+    return Status::invalid(where + "head_orientation must be a unit quaternion (x y z w), within " +
+                           "1e-3 (length " + std::to_string(q_length) + ")");
+  }
+  for (const auto& [name, dir] :
+       {std::pair{"left_eye_dir", &p.left_eye_dir}, std::pair{"right_eye_dir", &p.right_eye_dir}}) {
+    if (!*dir) continue;
+    const double length = glm::length(**dir);
+    if (!(within(**dir, 2.0) && nearUnit(length)))
+      return Status::invalid(where + name + " must be a unit vector, within 1e-3");
+  }
+  for (const auto& [name, lid] :
+       {std::pair{"left_lid", &p.left_lid}, std::pair{"right_lid", &p.right_lid}}) {
+    if (*lid && !(**lid >= 0.0 && **lid <= 1.0))
+      return Status::invalid(where + name + " must be in [0, 1]");
+  }
+  return {};
+}
+
+TrackedPose normalised(TrackedPose p) {
+  Quat& q = p.head_orientation;
+  const double length = std::sqrt(q.x * q.x + q.y * q.y + q.z * q.z + q.w * q.w);
+  q = {q.x / length, q.y / length, q.z / length, q.w / length};
+  for (auto* dir : {&p.left_eye_dir, &p.right_eye_dir}) {
+    if (*dir) **dir = glm::normalize(**dir);
+  }
+  return p;
+}
+
 Status checkTarget(const Target& t, const std::string& where) {
   switch (t.kind) {
     case TargetKind::kObject:

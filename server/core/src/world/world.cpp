@@ -209,6 +209,16 @@ const Profile* World::findProfile(const std::string& character) const {
   return c == nullptr ? nullptr : &c->profile();
 }
 
+const Tracking* World::findTracking(const std::string& character) const {
+  const AttentionManager* c = impl_->find(character);
+  return c == nullptr ? nullptr : &c->tracking();
+}
+
+const TrackedPose* World::findTrackedPose(const std::string& character) const {
+  const AttentionManager* c = impl_->find(character);
+  return c == nullptr ? nullptr : c->trackedPose();
+}
+
 const BodyPose* World::findBody(const std::string& character) const {
   const AttentionManager* c = impl_->find(character);
   return c == nullptr ? nullptr : &c->body();
@@ -265,6 +275,7 @@ const StepResult& World::step() {
   w.view.tick = tick;
   w.view.t = t;
   w.refreshSpatial();
+  for (auto& c : w.characters) c.followTrackedHead();  // R36: under their heads, whatever came
   w.refreshPeople();
   w.view.poses_.resize(w.characters.size());
   for (std::size_t i = 0; i < w.characters.size(); ++i) w.view.poses_[i] = poseOf(w.characters[i]);

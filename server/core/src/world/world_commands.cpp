@@ -49,6 +49,7 @@ class CommandApplier {
                                     std::to_string(w_.def.limits.max_characters) + " characters"));
     }
     if (Status s = checkBodyPose(def.body, def.id); !s.ok()) return fail(s);
+    if (Status s = checkTracking(def.tracking, def.id); !s.ok()) return fail(s);
     if (Status s = checkInterestAndTags(def.interest, def.tags, where); !s.ok()) return fail(s);
     Profile profile = def.profile;
     if (Status s = withOverrides(profile, c.profile_overrides, c.profile_extras, where); !s.ok())
@@ -64,6 +65,7 @@ class CommandApplier {
     }
     w_.characters.emplace_back(def.id, w_.shareProfile(profile), def.body, w_.def.seed);
     w_.characters.back().setControllers(controllers);
+    w_.characters.back().setTracking(def.tracking);  // R36
     w_.characters.back().setPresence(def.interest, def.tags,
                                      WorldView::kPersonBit | w_.next_person_serial++);
     w_.character_index.emplace(def.id, w_.characters.size() - 1);
@@ -156,6 +158,22 @@ class CommandApplier {
       if (Status s = checkBodyPose(bodies.back().second, c.bodies[i].character); !s.ok())
         return fail(s.prefixed(place("bodies", i)));
     }
+    // R36 Tracked characters: poses only for tracked heads.
+    std::vector<AttentionManager*> posed;
+    posed.reserve(c.tracked_poses.size());
+    for (std::size_t i = 0; i < c.tracked_poses.size(); ++i) {
+      const TrackedPose& pose = c.tracked_poses[i];
+      AttentionManager* character = w_.find(pose.character);
+      if (character == nullptr)
+        return fail(notFound(pose.character).prefixed(place("tracked_poses", i)));
+      if (!character->tracking().tracked()) {
+        return fail(Status::invalid(place("tracked_poses", i) + characterPlace(pose.character) +
+                                    "is not tracked (AddCharacter's tracking.head is false)"));
+      }
+      if (Status s = checkTrackedPose(pose); !s.ok())
+        return fail(s.prefixed(place("tracked_poses", i)));
+      posed.push_back(character);
+    }
     const std::size_t after = c.full ? c.objects.size() : w_.view.objects().size() + new_objects;
     if (after > w_.def.limits.max_objects) {
       return fail(Status::exhausted("the world would hold " + std::to_string(after) +
@@ -176,7 +194,12 @@ class CommandApplier {
     for (const auto& o : c.objects) w_.upsertObject(o);
     result.upserted = static_cast<std::uint32_t>(c.objects.size());
     for (auto& [character, body] : bodies) character->setBody(body);
-    if (!bodies.empty()) w_.layoutChanged();
+    for (std::size_t i = 0; i < posed.size(); ++i) {
+      posed[i]->applyTrackedPose(normalised(c.tracked_poses[i]));
+    }
+    // A body set on a tracked character stands under its head again (R36).
+    for (auto& [character, body] : bodies) character->followTrackedHead();
+    if (!bodies.empty() || !posed.empty()) w_.layoutChanged();
     return done(result);
   }
 

@@ -190,6 +190,13 @@ Status checkInterestAndTags(double interest,
                             const std::vector<std::pair<std::string, double>>& tags,
                             const std::string& where);
 Status checkBodyPose(const BodyPose& body, const std::string& character);
+/// R36 Tracked characters: a tracking that can be set (eyes only with the head).
+Status checkTracking(const Tracking& tracking, const std::string& character);
+/// R36: a pose's numbers (finite, in range, unit quaternion and directions within
+/// kUnitTolerance), not whom it is for.
+Status checkTrackedPose(const TrackedPose& pose);
+/// The pose with its quaternion and directions made unit.
+TrackedPose normalised(TrackedPose pose);
 Status checkId(std::string_view what, const std::string& id, bool may_be_empty = false);
 Status checkTarget(const Target& target, const std::string& where);
 Status checkRequest(const Request& request);

@@ -82,6 +82,14 @@ WorldView::Pose poseOf(const AttentionManager& character) {
   return {character.personSerial(), body.eye_height_m, body.position_m, body.heading_deg};
 }
 
+std::size_t WorldView::characterCount() const { return characters_->size(); }
+const std::string& WorldView::characterId(std::size_t index) const {
+  return (*characters_)[index].id();
+}
+WorldView::Pose WorldView::poseAt(std::size_t index) const {
+  return gazecast::poseOf((*characters_)[index]);
+}
+
 std::optional<WorldView::Pose> WorldView::findCharacterPose(const std::string& id,
                                                             TargetHint& hint) const {
   const std::size_t index = characterIndex(id, hint);

@@ -77,6 +77,13 @@ class WorldView {
   }
   /// R27 Characters perceive characters: the same for a character's stand-in, during a tick.
   const ObjectState* findPerson(const std::string& id, TargetHint& hint) const;
+  /// The world's characters, in their order: how many, and each one's id and pose (R39's
+  /// fixations find which of them a person looks at).
+  std::size_t characterCount() const;
+  const std::string& characterId(std::size_t index) const;
+  Pose characterPose(std::size_t index) const {
+    return poses_live_ ? poses_[index] : poseAt(index);
+  }
   std::span<const ObjectState> objects() const { return objects_; }
 
   /// R27 Characters perceive characters: during a tick, the characters as the others perceive them,
@@ -172,6 +179,7 @@ class WorldView {
   std::vector<ObjectState> people_;
   std::vector<std::uint32_t> people_serials_;
   double max_person_speed_ = 0.0;
+  Pose poseAt(std::size_t index) const;
   // The index of the character named `id`, or TargetHint::kNone (world.cpp).
   std::size_t characterIndex(const std::string& id, TargetHint& hint) const;
   // The index of the object, or of the character (a person serial), of `serial`, or
