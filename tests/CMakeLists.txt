@@ -83,7 +83,8 @@ if(GAZECAST_BUILD_SERVICE)
     service/tls_test.cpp
     service/watch_area_test.cpp
     service/watch_test.cpp
-    service/worlds_test.cpp)
+    service/worlds_test.cpp
+    service/tracking_test.cpp)
   target_link_libraries(gazecast_service_tests
     PRIVATE gazecast_service gazecast_scene_calls gazecast_health_proto)
   # GCC 12 at -O3 reports a false -Wrestrict inside std::string (GCC bug 105329), as load_bench.

@@ -81,6 +81,62 @@ void toProto(const BodyPose& in, pb::BodyPose* out) {
   out->set_ipd_m(in.ipd_m);
 }
 
+Converted<Tracking> toCore(const pb::Tracking& in) {
+  Tracking t;
+  t.head = in.head();
+  t.eyes = in.eyes();
+  if (in.eye_privacy() != pb::EYE_PRIVACY_UNSPECIFIED) {
+    const auto privacy = WireEnum<pb::EyePrivacy, EyePrivacy>::get().toCore(in.eye_privacy());
+    if (!privacy) {
+      return Status(StatusCode::kInvalid,
+                    "tracking.eye_privacy: " + std::to_string(in.eye_privacy()) +
+                        " is not an EyePrivacy (EYE_PRIVACY_FILTERED, "
+                        "EYE_PRIVACY_RAW)");
+    }
+    t.eye_privacy = *privacy;
+  }
+  return t;
+}
+
+void toProto(const Tracking& in, pb::Tracking* out) {
+  out->set_head(in.head);
+  out->set_eyes(in.eyes);
+  out->set_eye_privacy(toWire<pb::EyePrivacy>(in.eye_privacy));
+}
+
+Quat toCore(const pb::Quat& q) { return {q.x(), q.y(), q.z(), q.w()}; }
+void toProto(const Quat& q, pb::Quat* out) {
+  out->set_x(q.x);
+  out->set_y(q.y);
+  out->set_z(q.z);
+  out->set_w(q.w);
+}
+
+TrackedPose toCore(const pb::TrackedPose& in) {
+  TrackedPose p;
+  p.character = in.character_id();
+  p.t_s = in.t_s();
+  p.head_position_m = toCore(in.head_position_m());
+  // An absent orientation is the zero quaternion, refused by the core as not unit.
+  p.head_orientation = in.has_head_orientation() ? toCore(in.head_orientation()) : Quat{0, 0, 0, 0};
+  if (in.has_left_eye_dir()) p.left_eye_dir = toCore(in.left_eye_dir());
+  if (in.has_right_eye_dir()) p.right_eye_dir = toCore(in.right_eye_dir());
+  if (in.has_left_lid()) p.left_lid = in.left_lid();
+  if (in.has_right_lid()) p.right_lid = in.right_lid();
+  return p;
+}
+
+void toProto(const TrackedPose& in, pb::TrackedPose* out) {
+  out->set_character_id(in.character);
+  out->set_t_s(in.t_s);
+  toProto(in.head_position_m, out->mutable_head_position_m());
+  toProto(in.head_orientation, out->mutable_head_orientation());
+  if (in.left_eye_dir) toProto(*in.left_eye_dir, out->mutable_left_eye_dir());
+  if (in.right_eye_dir) toProto(*in.right_eye_dir, out->mutable_right_eye_dir());
+  if (in.left_lid) out->set_left_lid(*in.left_lid);
+  if (in.right_lid) out->set_right_lid(*in.right_lid);
+}
+
 Status toCore(const pb::Target& in, Target& out, const std::string& where) {
   switch (in.kind_case()) {
     case pb::Target::kObjectId:
@@ -301,6 +357,8 @@ void toProto(const Frame& f, pb::CharacterFrame* out) {
   out->mutable_right_eye()->set_pitch_deg(f.right_eye.pitch_deg);
   out->mutable_head()->set_yaw_deg(f.head_yaw_deg);
   out->mutable_head()->set_pitch_deg(f.head_pitch_deg);
+  if (f.has_head_roll) out->mutable_head()->set_roll_deg(f.head_roll_deg);  // R36
+  if (f.has_eye_source) out->set_eyes_tracked(f.eyes_tracked);              // R38
   out->set_shoulder_yaw_deg(f.shoulder_yaw_deg);
   toProto(f.gaze_dir, out->mutable_gaze_dir());
   toProto(f.fixation, out->mutable_fixation_m());

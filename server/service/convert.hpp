@@ -44,6 +44,13 @@ void toProto(const ParameterList& parameters, pb::Profile* out);
 Converted<cmd::ProfileExtras> extrasOf(const pb::Profile& in);
 void toProto(const cmd::ProfileExtras& extras, pb::Profile* out);
 /// Targets, glances and controllers; a refusal names `where`.
+/// R36 Tracked characters: a tracking (its eye privacy a known value, else INVALID), and poses.
+Converted<Tracking> toCore(const pb::Tracking& in);
+void toProto(const Tracking& in, pb::Tracking* out);
+Quat toCore(const pb::Quat& q);
+void toProto(const Quat& q, pb::Quat* out);
+TrackedPose toCore(const pb::TrackedPose& in);
+void toProto(const TrackedPose& in, pb::TrackedPose* out);
 Status toCore(const pb::Target& in, Target& out, const std::string& where);
 void toProto(const Target& in, pb::Target* out);
 Status toCore(int glance, Glance& out, const std::string& where);

@@ -120,6 +120,9 @@ Converted<cmd::AddCharacter> toCommand(const pb::AddCharacterRequest& in, const 
   if (in.has_interest()) c.def.interest = in.interest();  // R27; the core checks the range
   for (const auto& [name, value] : in.tags()) c.def.tags.emplace_back(name, value);
   std::sort(c.def.tags.begin(), c.def.tags.end());  // a map's order is unspecified
+  auto tracking = toCore(in.tracking());            // R36
+  if (auto* s = std::get_if<Status>(&tracking)) return *s;
+  c.def.tracking = std::get<Tracking>(tracking);
   return c;
 }
 
@@ -154,6 +157,8 @@ Converted<cmd::Snapshot> toCommand(const pb::PushSnapshotRequest& in) {
   }
   c.removed_ids.assign(in.removed_object_ids().begin(), in.removed_object_ids().end());
   for (const auto& pose : in.bodies()) c.bodies.push_back(toCore(pose.body(), pose.character_id()));
+  c.tracked_poses.reserve(static_cast<std::size_t>(in.tracked_poses_size()));
+  for (const auto& pose : in.tracked_poses()) c.tracked_poses.push_back(toCore(pose));  // R36
   return c;
 }
 
@@ -259,6 +264,7 @@ pb::AddCharacterRequest requestOf(const cmd::AddCharacter& c) {
   for (const auto& id : c.def.aware_of) m.add_aware_of(id);
   m.set_interest(c.def.interest);
   for (const auto& [name, value] : c.def.tags) (*m.mutable_tags())[name] = value;
+  if (c.def.tracking.tracked()) toProto(c.def.tracking, m.mutable_tracking());  // R36
   return m;
 }
 
@@ -300,6 +306,7 @@ pb::PushSnapshotRequest requestOf(const cmd::Snapshot& c) {
     pose->set_character_id(body.character);
     toProto(body, pose->mutable_body());
   }
+  for (const auto& pose : c.tracked_poses) toProto(pose, m.add_tracked_poses());  // R36
   return m;
 }
 

@@ -29,6 +29,16 @@ void countOutcome(const SubmitOutcome& outcome, Metrics& metrics) {
 void GazecastService::handleAddCharacter(
     Call<pb::AddCharacterRequest, pb::AddCharacterResponse>& call) {
   const auto& request = call.request;
+  // R39 Gaze privacy: raw eye samples identify people; only the operator may ask for them. A
+  // server without an admin token gives them to no one.
+  if (request.tracking().eye_privacy() == pb::EYE_PRIVACY_RAW &&
+      (registry_.admin().open() || !registry_.admin().carriedBy(call.context()))) {
+    call.finish(grpc::Status(
+        grpc::StatusCode::PERMISSION_DENIED,
+        "tracking.eye_privacy RAW needs the admin token" +
+            std::string(registry_.admin().open() ? " (this server has none: --admin-token)" : "")));
+    return;
+  }
   const auto base = preset(request.preset());
   auto command = base ? convert::toCommand(request, *base)
                       : gazecast::Status::invalid("preset '" + request.preset() + "' is unknown");

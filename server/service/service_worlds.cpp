@@ -111,6 +111,12 @@ void GazecastService::handleGetWorld(Call<pb::GetWorldRequest, pb::GetWorldRespo
       for (const auto& object : world.awareness(id)) c->add_aware_of(object);
       c->set_interest(world.findInterest(id).value_or(0.0));
       for (const auto& [name, value] : world.tags(id)) (*c->mutable_tags())[name] = value;
+      // R36: what is tracked, and the tracked head's last pose (never the eye samples).
+      convert::toProto(*world.findTracking(id), c->mutable_tracking());
+      if (const TrackedPose* pose = world.findTrackedPose(id)) {
+        convert::toProto(pose->head_position_m, c->mutable_tracked_head_position_m());
+        convert::toProto(pose->head_orientation, c->mutable_tracked_head_orientation());
+      }
     }
     for (const auto& conversation : world.conversations()) {
       auto* c = response.add_conversations();

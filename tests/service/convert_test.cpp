@@ -35,6 +35,29 @@ TEST(ConvertTest, APoseCarriesOnlyTheFieldsItNames) {
   EXPECT_EQ(back.bodies, snapshot.bodies);
 }
 
+// R36: a tracked pose travels whole, its optional eyes and lids only when given.
+TEST(ConvertTest, TrackedPosesSurviveTheRoundTrip) {
+  TrackedPose pose;
+  pose.character = "ann";
+  pose.t_s = 1.25;
+  pose.head_position_m = {0.5, 1.6, -2.0};
+  pose.head_orientation = {0.0, 0.38268343236508984, 0.0, 0.9238795325112867};
+  pose.left_eye_dir = Vec3(0.0, 0.0, 1.0);
+  pose.right_lid = 0.4;
+  const cmd::Snapshot back = roundTrip<pb::PushSnapshotRequest>(cmd::Snapshot::tracking(pose));
+  ASSERT_EQ(back.tracked_poses.size(), 1u);
+  EXPECT_EQ(back.tracked_poses[0], pose);
+  cmd::AddCharacter add;
+  add.def.id = "ann";
+  add.def.tracking = {true, true, EyePrivacy::kRaw};
+  const Call call = toCall(add, "w");
+  const auto& message = dynamic_cast<const pb::AddCharacterRequest&>(*call.request);
+  EXPECT_EQ(message.tracking().eye_privacy(), pb::EYE_PRIVACY_RAW);
+  const auto again = toCommand(message, Profile{});
+  ASSERT_TRUE(std::holds_alternative<cmd::AddCharacter>(again));
+  EXPECT_EQ(std::get<cmd::AddCharacter>(again).def.tracking, add.def.tracking);
+}
+
 TEST(ConvertTest, RequestsSurviveTheRoundTrip) {
   Request r;
   r.id = "m1";
@@ -144,6 +167,7 @@ TEST(ConvertTest, EveryEnumHasTheSameValuesOnTheWireAndInTheCore) {
   EXPECT_EQ((unmatched<pb::Reason, Reason>()), Names{});
   EXPECT_EQ((unmatched<pb::ControllerKind, ControllerKind>()), Names{});
   EXPECT_EQ((unmatched<pb::ActionRequestKind, ActionRequest::Kind>()), Names{});
+  EXPECT_EQ((unmatched<pb::EyePrivacy, EyePrivacy>()), Names{});  // R39
 
   EXPECT_EQ(toProto(Reason::kNone), pb::REASON_UNSPECIFIED);
   EXPECT_EQ(toProto(Reason::kWorldDeleted), pb::REASON_WORLD_DELETED);
