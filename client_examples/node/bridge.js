@@ -17,8 +17,15 @@
 //   {"type":"action","id":N,"op":"start|advance|stop","character":C,"action":A,
 //    "target_name":T,"object":O,"bindings":{NAME:ID}}   (R33: StartAction with O bound to
 //    the target T and any others named in bindings, AdvanceAction, StopAction)
+//   {"type":"join","id":N,"character":C,"tracking":{"head":true,"eyes":false},
+//    "position":[x,y,z],"heading_deg":H}   (R36: AddCharacter of a person in a headset; a
+//    character that exists already is joined again)
+//   {"type":"tracked_pose","character":C,"pose":{"t_s","head_position_m":[x,y,z],
+//    "head_orientation":[x,y,z,w],"left_eye_dir","right_eye_dir","left_lid","right_lid"}}
+//    (R36: no reply; the latest pose of each character goes upstream once per tick on one
+//    StreamSnapshots stream, so a 90 Hz headset costs the server one pose a tick)
 // Bridge -> browser: "hello" (world, objects, characters, actions under way, action names),
-// "state" (the same, a few times a second), "tick" (events, contacts, and with --encoding
+// "state" (the same, a few times a second), "pose_error" (the server refused a tracked pose), "tick" (events, contacts, and with --encoding
 // full, the default, frames and awareness; with --encoding compact, the stream's `compact`
 // changes for the browser to decode with gazecast-client's CompactDecoder, or `resync`, the
 // decoder state to restart from, and awareness), "reply" (to a request), "status".
@@ -121,6 +128,7 @@ function watch() {
           tick[SNAPSHOT] = () => decoder.snapshot();
         }
         fanOut(browsers, tick);
+        flushPoses();
       });
       stream.on('error', (error) => {
         setStatus(`watch ended: ${error.details || error.message}`);
@@ -154,6 +162,43 @@ async function pollState() {
     }
   }
   setTimeout(pollState, 1000 / stateHz);
+}
+
+// ---- upstream: tracked poses (R36) ----------------------------------------------------------
+
+const pendingPoses = new Map(); // character -> the latest pose, not yet sent
+const poseSenders = new Map(); // character -> the browser sending its poses (told of refusals)
+let poseStream = null;
+
+const vec3 = (a) => (Array.isArray(a) ? { x: a[0], y: a[1], z: a[2] } : undefined);
+function trackedPose(character, p) {
+  const q = p.head_orientation ?? [];
+  const pose = {
+    character_id: character,
+    t_s: p.t_s ?? 0,
+    head_position_m: vec3(p.head_position_m),
+    head_orientation: { x: q[0], y: q[1], z: q[2], w: q[3] },
+  };
+  for (const key of ['left_eye_dir', 'right_eye_dir']) if (p[key]) pose[key] = vec3(p[key]);
+  for (const key of ['left_lid', 'right_lid']) if (p[key] !== undefined) pose[key] = p[key];
+  return pose;
+}
+
+// One snapshot of every pose that came since the last tick: at most one a character a tick.
+function flushPoses() {
+  if (pendingPoses.size === 0) return;
+  if (!poseStream) {
+    poseStream = gazecast.streamSnapshots((error) => {
+      poseStream = null;
+      if (!error) return;
+      // The server refused a pose (and ended the stream): its browsers hear why.
+      const text = JSON.stringify({ type: 'pose_error', error: error.details || error.message });
+      for (const ws of new Set(poseSenders.values())) ws.send(text);
+    });
+  }
+  const tracked_poses = [...pendingPoses.entries()].map(([c, p]) => trackedPose(c, p));
+  pendingPoses.clear();
+  poseStream.write({ snapshot: { world_id: world, kind: 'SNAPSHOT_KIND_DELTA', tracked_poses } });
 }
 
 // ---- downstream: browsers ------------------------------------------------------------------
@@ -236,6 +281,22 @@ async function onBrowserMessage(ws, text) {
     } else if (m.type === 'conversation' && conversationCalls[m.action]) {
       const [method, request] = conversationCalls[m.action](m);
       reply({ ok: true, kind: 'conversation', result: await gazecast.call(method, request) });
+    } else if (m.type === 'tracked_pose') {
+      pendingPoses.set(m.character, m.pose ?? {}); // coalesced: sent with the next tick
+      poseSenders.set(m.character, ws);
+    } else if (m.type === 'join') {
+      const request = {
+        world_id: world,
+        character_id: m.character,
+        body: { position_m: vec3(m.position ?? [0, 0, 0]), heading_deg: m.heading_deg ?? 0 },
+        tracking: { head: true, eyes: false, ...(m.tracking ?? {}) },
+      };
+      try {
+        reply({ ok: true, kind: 'join', result: await gazecast.call('AddCharacter', request) });
+      } catch (error) {
+        if (error.code !== 6) throw error; // ALREADY_EXISTS: the person joins again
+        reply({ ok: true, kind: 'join', rejoined: true });
+      }
     } else if (m.type === 'action' && actionCalls[m.op]) {
       const [method, request] = actionCalls[m.op](m);
       reply({ ok: true, kind: 'action', op: m.op, result: await gazecast.call(method, request) });
@@ -254,6 +315,8 @@ const routes = {
   '/vendor/three.module.js': join(viewerRoot, 'node_modules/three/build/three.module.js'),
   '/vendor/three.core.js': join(viewerRoot, 'node_modules/three/build/three.core.js'),
   '/vendor/three-vrm.module.js': join(viewerRoot, 'node_modules/@pixiv/three-vrm/lib/three-vrm.module.js'),
+  // A WebXR runtime that emulates a headset (?xr=emulate): the viewer's VR without one.
+  '/vendor/iwer.module.js': join(viewerRoot, 'node_modules/iwer/build/iwer.module.js'),
 };
 // Whole folders under a prefix: gazecast-client's modules import one another by relative path.
 const folderRoutes = {

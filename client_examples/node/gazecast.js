@@ -39,6 +39,11 @@ export function connect(address, token, world, { timeoutMs = 10000 } = {}) {
         );
       });
     },
+    // A StreamSnapshots client stream: write(StreamSnapshotsRequest) as often as needed;
+    // `done(error)` once it ends (null when the server closed it cleanly).
+    streamSnapshots(done) {
+      return stub.StreamSnapshots(metadata(), (error) => done(error ?? null));
+    },
     // The Watch server stream: 'data' per WatchResponse, 'error' / 'end' when it stops.
     watch(request) {
       return stub.Watch(request, metadata());

@@ -18,6 +18,7 @@ import { Avatars, avatarChoice } from './avatars.js';
 import { drawChart, recordSample } from './chart.js';
 import { SOURCE_COLORS, short } from './common.js';
 import { FramePlayer, connectBridge } from 'gazecast-client';
+import { setupVr } from './vr.js';
 
 const DEG = Math.PI / 180;
 // The designer parameters of the paper's interface, with slider ranges inside the
@@ -259,7 +260,9 @@ function updateRig(rig, now) {
   rig.root.position.copy(reckon(body.pose.position_m, body.pose.velocity_m_s, body.at, now));
   rig.root.rotation.y = body.pose.heading_deg * DEG;
   rig.halo.visible = rig.id === state.selected;
-  const f = frameToDraw(rig.id, now);
+  rig.root.visible = !vrView?.hides(rig.id);
+  // R40: in a headset, a character looking at the person looks at their eyes as they are now.
+  const f = vrView ? vrView.eyeContact(frameToDraw(rig.id, now), body) : frameToDraw(rig.id, now);
   if (!f) return;
   state.drawn[rig.id] = f;
   rig.figure.pose(f, now);
@@ -370,11 +373,14 @@ function render() {
   placeCameras();
   placeFaceCamera();
   topView.renderer.render(scene, topCamera);
-  perspectiveView.renderer.render(scene, perspectiveView.camera);
+  if (vrView?.presenting) {
+    vrView.render(); // the headset's views, and its pose to the bridge
+  } else {
+    perspectiveView.renderer.render(scene, perspectiveView.camera);
+  }
   faceView.renderer.render(scene, faceView.camera);
   // The chart: the ticks as they arrived (a readout, not the player's frames).
   state.chart = drawChart($('chart'), state.history[state.selected] ?? []) ?? state.chart;
-  requestAnimationFrame(render);
 }
 
 
@@ -491,6 +497,13 @@ function renderEvents() {
 // gazecast-client's client of the bridge's protocol: it decodes the ticks (compact or full)
 // and gives each request's reply as a promise. It reconnects a second after a close.
 const bridge = connectBridge(`${location.protocol === 'https:' ? 'wss' : 'ws'}://${location.host}/ws`, { reconnectMs: 1000 });
+
+// R36, R40: the viewer in a headset ("Enter VR"); null until set up.
+let vrView = null;
+setupVr({ renderer: perspectiveView.renderer, scene, state, bridge, button: $('enter-vr') })
+  .then((v) => (vrView = v))
+  .catch((error) => console.error('vr:', error));
+bridge.on('pose_error', (m) => logEvents({ text: `tracked pose: ${m.error}` }));
 
 // A request from the menu (glance, gaze, monitor, purge) for a character and an object.
 async function request(kind, character, object) {
@@ -693,4 +706,6 @@ $('menu').addEventListener('click', (e) => {
 $('character').addEventListener('change', (e) => selectCharacter(e.target.value));
 
 listenToBridge();
-requestAnimationFrame(render);
+// The perspective view's renderer drives the loop: the window's frames, or in a headset the
+// session's (WebXR gives a page in immersive mode no other).
+perspectiveView.renderer.setAnimationLoop(render);

@@ -20,7 +20,8 @@ namespace pb = ::gazecast::v1;
 using namespace gazecast::testing;  // NOLINT: the test helpers
 
 // The live world every input starts from: two characters, four objects (one moving, one
-// tagged), a live immediate request and a monitor; saved once, restored per input.
+// tagged), a live immediate request and a monitor, and two people in headsets (R36: p0's
+// eyes tracked, p1's head only), each with a pose; saved once, restored per input.
 inline const std::string& baseWorld() {
   static const std::string saved = [] {
     World world(WorldDef{11, 60.0});
@@ -37,6 +38,18 @@ inline const std::string& baseWorld() {
       def.id = id;
       def.controllers = defaultControllers();
       (void)addCharacter(world, def);
+    }
+    for (const char* id : {"p0", "p1"}) {
+      CharacterDef def;
+      def.id = id;
+      def.body.position_m = {id[1] == '0' ? 1.0 : -1.0, 0, 0};
+      def.tracking = {true, id[1] == '0', EyePrivacy::kFiltered};
+      (void)addCharacter(world, def);
+      TrackedPose pose;
+      pose.character = id;
+      pose.head_position_m = def.body.position_m + Vec3(0, 1.6, 0);
+      if (def.tracking.eyes) pose.left_eye_dir = pose.right_eye_dir = Vec3(0, 0, 1);
+      (void)world.apply(cmd::Snapshot::tracking(pose));
     }
     (void)submitImmediate(world, "c0", objectRequest("i0", "o0"));
     (void)submitMonitor(world, "c1", objectRequest("m0", "o1"));

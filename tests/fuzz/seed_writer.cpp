@@ -106,6 +106,38 @@ int main(int argc, char** argv) {
   cup->mutable_position_m()->set_z(3);
   cup->mutable_shape()->mutable_sphere()->set_radius_m(0.1);
   seed("StreamSnapshots", streamed);
+  // R36: poses for the base world's people in headsets: p0 with its eyes, p1 its head alone.
+  pb::PushSnapshotRequest posed;
+  posed.set_world_id("w");
+  posed.set_kind(pb::SNAPSHOT_KIND_DELTA);
+  for (const char* id : {"p0", "p1"}) {
+    auto* pose = posed.add_tracked_poses();
+    pose->set_character_id(id);
+    pose->set_t_s(0.5);
+    pose->mutable_head_position_m()->set_y(1.6);
+    pose->mutable_head_orientation()->set_y(0.2588190451);
+    pose->mutable_head_orientation()->set_w(0.9659258263);
+    if (id[1] == '0') {
+      pose->mutable_left_eye_dir()->set_z(1.0);
+      pose->mutable_right_eye_dir()->set_x(0.6);
+      pose->mutable_right_eye_dir()->set_z(0.8);
+      pose->set_left_lid(0.2);
+    }
+  }
+  write(corpus / "request_fuzzer" / "PushSnapshot-tracked",
+        requestInput("PushSnapshot", posed.SerializeAsString()));
+  pb::StreamSnapshotsRequest streamed_pose;
+  *streamed_pose.mutable_snapshot() = posed;
+  write(corpus / "request_fuzzer" / "StreamSnapshots-tracked",
+        requestInput("StreamSnapshots", streamed_pose.SerializeAsString()));
+  pb::AddCharacterRequest person;
+  person.set_world_id("w");
+  person.set_character_id("p2");
+  person.mutable_tracking()->set_head(true);
+  person.mutable_tracking()->set_eyes(true);
+  person.mutable_tracking()->set_eye_privacy(pb::EYE_PRIVACY_RAW);
+  write(corpus / "request_fuzzer" / "AddCharacter-tracked",
+        requestInput("AddCharacter", person.SerializeAsString()));
   pb::GetWorldRequest get;
   get.set_world_id("w");
   get.set_include_state(true);

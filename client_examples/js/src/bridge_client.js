@@ -123,6 +123,15 @@ export function connectBridge(url, { WebSocket = globalThis.WebSocket, reconnect
     conversation: (fields) => send('conversation', fields),
     // { op: 'start'|'advance'|'stop', character, action, target_name?, object?, bindings? } (R33)
     action: (fields) => send('action', fields),
+    // R36: { character, tracking: { head, eyes }, position: [x, y, z], heading_deg }: a person in
+    // a headset joins as a tracked character (one that exists already is joined again).
+    join: (fields) => send('join', fields),
+    // R36: the headset's pose for `character` ({ t_s, head_position_m: [x, y, z],
+    // head_orientation: [x, y, z, w], left_eye_dir?, right_eye_dir?, left_lid?, right_lid? }):
+    // no reply; the bridge sends the latest once a tick, and a refusal comes as 'pose_error'.
+    sendPose(character, pose) {
+      if (socket?.readyState === OPEN) socket.send(JSON.stringify({ type: 'tracked_pose', character, pose }));
+    },
     // Whether the socket is open now.
     get connected() {
       return socket?.readyState === OPEN;
