@@ -12,6 +12,10 @@ if(GAZECAST_BUILD_SERVICE)
   target_link_libraries(load_bench PRIVATE gazecast_service gazecast_bench_proto CLI11::CLI11 gazecast_options)
   # GCC 12 at -O3 reports a false -Wrestrict inside std::string (GCC bug 105329).
   target_compile_options(load_bench PRIVATE -Wno-restrict)
+  # R36: people in headsets streaming their poses, against the model's characters.
+  add_executable(tracking_bench tracking_bench.cpp)
+  target_link_libraries(tracking_bench PRIVATE gazecast_service CLI11::CLI11 gazecast_options)
+  target_compile_options(tracking_bench PRIVATE -Wno-restrict)  # as load_bench
   # R35: the C++ client library's FramePlayer, 1,000 characters sampled at 120 Hz.
   add_executable(frame_player_bench frame_player_bench.cpp)
   target_link_libraries(frame_player_bench PRIVATE gazecast::client benchmark::benchmark gazecast_options)

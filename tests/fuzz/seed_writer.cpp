@@ -50,8 +50,12 @@ int main(int argc, char** argv) {
   for (const auto& entry : fs::directory_iterator(scenes)) {
     if (entry.path().extension() == ".json") scene_files.insert(entry.path());
   }
+  // Scenes past this size (a generated script of poses) are left out of the scene fuzzer's
+  // seeds: libFuzzer's inputs would grow to their size, and a hundred times slower.
+  constexpr std::uintmax_t kLargestSceneSeed = 16 * 1024;
   for (const fs::path& file : scene_files) {
-    fs::copy_file(file, corpus / "scene_fuzzer" / file.filename());
+    if (fs::file_size(file) <= kLargestSceneSeed)
+      fs::copy_file(file, corpus / "scene_fuzzer" / file.filename());
     auto loaded = gazecast::loadSceneFile(file.string());
     const auto& scene = std::get<gazecast::Scene>(loaded);
     auto settings = gazecast::resolveRunSettings(scene, {});
@@ -63,6 +67,21 @@ int main(int argc, char** argv) {
             input);
     }
   }
+  // R36: a small scene with people in headsets and their poses, for the scene fuzzer.
+  write(corpus / "scene_fuzzer" / "tracked.json", R"({"seed": 3, "tick_hz": 30, "duration_s": 1,
+  "objects": [{"id": "cup", "position": [0, 1, 2], "shape": {"sphere": {"radius": 0.1}}}],
+  "characters": [
+    {"id": "ann", "position": [0, 0, 0], "tracking": {"head": true, "eyes": true, "eye_privacy": "RAW"}},
+    {"id": "bo", "position": [1, 0, 2], "heading_deg": 180, "tracking": {"head": true}}
+  ],
+  "script": [
+    {"at_s": 0, "character": "ann", "tracked_pose": {"head_position_m": [0, 1.6, 0],
+     "head_orientation": [0, 0.2588, 0, 0.9659], "left_eye_dir": [0, 0, 1],
+     "right_eye_dir": [0.6, 0, 0.8], "left_lid": 0.1}},
+    {"at_s": 0.5, "character": "bo", "tracked_pose": {"t_s": 0.5, "head_position_m": [1, 1.7, 2],
+     "head_orientation": [0, 1, 0, 0]}},
+    {"at_s": 0.6, "character": "ann", "immediate": {"id": "look", "target": {"character": "bo"}}}
+  ]})");
   // Calls on the fuzzers' own world (request_paths.hpp: c0, c1, o0..o3), one of each kind
   // the scenes do not make.
   namespace pb = gazecast::v1;

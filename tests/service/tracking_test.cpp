@@ -96,6 +96,8 @@ TEST_F(TrackingTest, StreamedPosesMoveTheTrackedHeadAndShowInFramesAndGetWorld) 
     ASSERT_TRUE(status.ok()) << status.error_message();
     EXPECT_EQ(response.applied(), 5u);
   }
+  // A pose applies at the next tick: there the body comes to stand under the head.
+  const pb::StepResponse stepped = step("w", token_, 1);
   const pb::CharacterState user = state("user");
   EXPECT_TRUE(user.tracking().head());
   EXPECT_FALSE(user.tracking().eyes());
@@ -105,7 +107,6 @@ TEST_F(TrackingTest, StreamedPosesMoveTheTrackedHeadAndShowInFramesAndGetWorld) 
   EXPECT_NEAR(user.body().position_m().x(), 0.4, 1e-12);
   EXPECT_NEAR(user.body().eye_height_m(), 1.6, 1e-12);
   EXPECT_FALSE(state("model").tracking().head());
-  const pb::StepResponse stepped = step("w", token_, 1);
   ASSERT_EQ(stepped.ticks_size(), 1);
   for (const auto& frame : stepped.ticks(0).frames()) {
     if (frame.character_id() == "user") {
@@ -122,7 +123,7 @@ TEST_F(TrackingTest, BadPosesAreRefusedNamingWhatAndWhere) {
   ASSERT_TRUE(add(person("user", true), token_).ok());
   ASSERT_TRUE(addCharacter("w", token_, "model").ok());
   ASSERT_TRUE(push(headPose("user", 0.0, {0, 1.6, 0}, 0.0)).ok());
-  const auto before = state("user").body().SerializeAsString();
+  const auto before = state("user").SerializeAsString();  // its pose and body
 
   pb::TrackedPose pose = headPose("user", 0.1, {1, 1.6, 0}, 0.0);
   pose.mutable_head_orientation()->set_w(1.1);
@@ -143,7 +144,7 @@ TEST_F(TrackingTest, BadPosesAreRefusedNamingWhatAndWhere) {
   EXPECT_EQ(status.error_code(), StatusCode::INVALID_ARGUMENT);
   EXPECT_TRUE(says(status, "is not tracked")) << status.error_message();
   EXPECT_EQ(push(headPose("nobody", 0.1, {1, 1.6, 0}, 0.0)).error_code(), StatusCode::NOT_FOUND);
-  EXPECT_EQ(state("user").body().SerializeAsString(), before);  // nothing changed
+  EXPECT_EQ(state("user").SerializeAsString(), before);  // nothing changed
 
   pb::AddCharacterRequest bad = person("eyes", true);
   bad.mutable_tracking()->set_head(false);

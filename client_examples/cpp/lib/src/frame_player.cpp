@@ -48,6 +48,7 @@ Values valuesOf(const v1::CharacterFrame& f) {
   v[FramePlayer::kRightEyePitch] = f.right_eye().pitch_deg();
   v[FramePlayer::kHeadYaw] = f.head().yaw_deg();
   v[FramePlayer::kHeadPitch] = f.head().pitch_deg();
+  v[FramePlayer::kHeadRoll] = f.head().roll_deg();
   v[FramePlayer::kShoulderYaw] = f.shoulder_yaw_deg();
   v[FramePlayer::kLeftLid] = f.left_lid_closure();
   v[FramePlayer::kRightLid] = f.right_lid_closure();
@@ -87,6 +88,7 @@ void writeValues(const Values& v, v1::CharacterFrame& f) {
   f.mutable_right_eye()->set_pitch_deg(v[FramePlayer::kRightEyePitch]);
   f.mutable_head()->set_yaw_deg(v[FramePlayer::kHeadYaw]);
   f.mutable_head()->set_pitch_deg(v[FramePlayer::kHeadPitch]);
+  if (f.head().has_roll_deg()) f.mutable_head()->set_roll_deg(v[FramePlayer::kHeadRoll]);
   f.set_shoulder_yaw_deg(v[FramePlayer::kShoulderYaw]);
   f.set_left_lid_closure(v[FramePlayer::kLeftLid]);
   f.set_right_lid_closure(v[FramePlayer::kRightLid]);

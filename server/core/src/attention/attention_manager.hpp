@@ -66,14 +66,14 @@ class AttentionManager {
   const Tracking& tracking() const;
   /// Set once, when the character is added (a checked Tracking: eyes only with the head).
   void setTracking(const Tracking& tracking);
-  /// A checked, normalised pose of the tracked head (and eyes): it applies at the next tick. A
-  /// pose older (by t_s) than the last one is dropped.
+  /// A checked pose of the tracked head (and eyes), kept normalised: it applies at the next
+  /// tick. A pose older (by t_s) than the last one is dropped.
   void applyTrackedPose(const TrackedPose& pose);
   /// The last tracked pose, or null (none yet, or not tracked).
   const TrackedPose* trackedPose() const;
   /// R36: the body stands under the tracked head (the eyes' midpoint at head_position_m, the
   /// root's height kept where it can be) and the motor's head is the tracked one. Before each
-  /// tick, and after each pose, so that what the world reports between ticks agrees.
+  /// tick (the last pose since the one before applies), and after a body is set.
   void followTrackedHead();
 
   /// R27 Characters perceive characters: how the others perceive this character: interest, tags,

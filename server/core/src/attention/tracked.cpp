@@ -33,6 +33,16 @@ double convergence(const Vec3& a, const Vec3& dir, const Vec3& b, const Vec3& ot
   return (c * glm::dot(other, w) - glm::dot(dir, w)) / denominator;
 }
 
+// A checked pose's quaternion and directions made unit (within kUnitTolerance of it already).
+void normalise(TrackedPose& p) {
+  Quat& q = p.head_orientation;
+  const double length = std::sqrt(q.x * q.x + q.y * q.y + q.z * q.z + q.w * q.w);
+  q = {q.x / length, q.y / length, q.z / length, q.w / length};
+  for (auto* dir : {&p.left_eye_dir, &p.right_eye_dir}) {
+    if (*dir) **dir = glm::normalize(**dir);
+  }
+}
+
 EyeAngles anglesIn(const geom::Frame3& head, const Vec3& world_dir) {
   const auto a = geom::yawPitchOf(head.toLocal(world_dir));
   return {a.yaw_deg, a.pitch_deg};
@@ -63,17 +73,21 @@ const TrackedPose* AttentionManager::trackedPose() const {
 void AttentionManager::applyTrackedPose(const TrackedPose& pose) {
   TrackedState& s = *tracked_;
   if (s.has_pose && pose.t_s < s.pose.t_s) return;  // overtaken by a newer one
-  s.pose = pose;
-  s.pose.character.clear();
-  if (!s.tracking.eyes) {  // never kept: the character's eyes are not the samples'
-    s.pose.left_eye_dir.reset();
-    s.pose.right_eye_dir.reset();
-    s.pose.left_lid.reset();
-    s.pose.right_lid.reset();
-  }
+  // Field by field: the stored pose names no one (its character is this one).
+  TrackedPose& kept = s.pose;
+  kept.t_s = pose.t_s;
+  kept.head_position_m = pose.head_position_m;
+  kept.head_orientation = pose.head_orientation;
+  if (s.tracking.eyes) {
+    kept.left_eye_dir = pose.left_eye_dir;
+    kept.right_eye_dir = pose.right_eye_dir;
+    kept.left_lid = pose.left_lid;
+    kept.right_lid = pose.right_lid;
+  }  // else never kept: the character's eyes are not the samples'
+  normalise(kept);
   s.has_pose = true;
   s.fresh = true;
-  followTrackedHead();
+  // The body follows at the tick (World::step): of poses faster than the ticks, the last.
 }
 
 void AttentionManager::followTrackedHead() {

@@ -93,40 +93,30 @@ bool nearUnit(double length) { return std::abs(length - 1.0) <= kUnitTolerance; 
 }  // namespace
 
 Status checkTrackedPose(const TrackedPose& p) {
-  const std::string where = characterPlace(p.character) + "tracked pose: ";
-  if (!(std::isfinite(p.t_s) && p.t_s >= 0.0))
-    return Status::invalid(where + "t_s must be finite and >= 0");
+  // The place, built only for a refusal: poses stream in at a headset's rate.
+  const auto refused = [&](const std::string& what) {
+    return Status::invalid(characterPlace(p.character) + "tracked pose: " + what);
+  };
+  if (!(std::isfinite(p.t_s) && p.t_s >= 0.0)) return refused("t_s must be finite and >= 0");
   if (!within(p.head_position_m, kMaxCoordinateM))
-    return Status::invalid(where + "head_position_m must be finite, within +-1000000 m");
+    return refused("head_position_m must be finite, within +-1000000 m");
   const Quat& q = p.head_orientation;
   const double q_length = std::sqrt(q.x * q.x + q.y * q.y + q.z * q.z + q.w * q.w);
   if (!(std::isfinite(q_length) && nearUnit(q_length))) {
-    return Status::invalid(where + "head_orientation must be a unit quaternion (x y z w), within " +
-                           "1e-3 (length " + std::to_string(q_length) + ")");
+    return refused("head_orientation must be a unit quaternion (x y z w), within 1e-3 (length " +
+                   std::to_string(q_length) + ")");
   }
   for (const auto& [name, dir] :
        {std::pair{"left_eye_dir", &p.left_eye_dir}, std::pair{"right_eye_dir", &p.right_eye_dir}}) {
-    if (!*dir) continue;
-    const double length = glm::length(**dir);
-    if (!(within(**dir, 2.0) && nearUnit(length)))
-      return Status::invalid(where + name + " must be a unit vector, within 1e-3");
+    if (*dir && !(within(**dir, 2.0) && nearUnit(glm::length(**dir))))
+      return refused(std::string(name) + " must be a unit vector, within 1e-3");
   }
   for (const auto& [name, lid] :
        {std::pair{"left_lid", &p.left_lid}, std::pair{"right_lid", &p.right_lid}}) {
     if (*lid && !(**lid >= 0.0 && **lid <= 1.0))
-      return Status::invalid(where + name + " must be in [0, 1]");
+      return refused(std::string(name) + " must be in [0, 1]");
   }
   return {};
-}
-
-TrackedPose normalised(TrackedPose p) {
-  Quat& q = p.head_orientation;
-  const double length = std::sqrt(q.x * q.x + q.y * q.y + q.z * q.z + q.w * q.w);
-  q = {q.x / length, q.y / length, q.z / length, q.w / length};
-  for (auto* dir : {&p.left_eye_dir, &p.right_eye_dir}) {
-    if (*dir) **dir = glm::normalize(**dir);
-  }
-  return p;
 }
 
 Status checkTarget(const Target& t, const std::string& where) {

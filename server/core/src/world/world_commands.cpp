@@ -194,9 +194,7 @@ class CommandApplier {
     for (const auto& o : c.objects) w_.upsertObject(o);
     result.upserted = static_cast<std::uint32_t>(c.objects.size());
     for (auto& [character, body] : bodies) character->setBody(body);
-    for (std::size_t i = 0; i < posed.size(); ++i) {
-      posed[i]->applyTrackedPose(normalised(c.tracked_poses[i]));
-    }
+    for (std::size_t i = 0; i < posed.size(); ++i) posed[i]->applyTrackedPose(c.tracked_poses[i]);
     // A body set on a tracked character stands under its head again (R36).
     for (auto& [character, body] : bodies) character->followTrackedHead();
     if (!bodies.empty() || !posed.empty()) w_.layoutChanged();

@@ -195,8 +195,7 @@ Status checkTracking(const Tracking& tracking, const std::string& character);
 /// R36: a pose's numbers (finite, in range, unit quaternion and directions within
 /// kUnitTolerance), not whom it is for.
 Status checkTrackedPose(const TrackedPose& pose);
-/// The pose with its quaternion and directions made unit.
-TrackedPose normalised(TrackedPose pose);
+
 Status checkId(std::string_view what, const std::string& id, bool may_be_empty = false);
 Status checkTarget(const Target& target, const std::string& where);
 Status checkRequest(const Request& request);

@@ -71,6 +71,7 @@ class FramePlayer {
     kRightEyePitch,
     kHeadYaw,
     kHeadPitch,
+    kHeadRoll,  // R36: tracked heads only (0, and not written, for the others)
     kShoulderYaw,
     kLeftLid,
     kRightLid,
