@@ -176,11 +176,14 @@ double median(std::vector<double> v) {
 int main(int argc, char** argv) {
   CLI::App cli{"tracking_bench: server time per tick, tracked characters against model ones"};
   int characters = 100, ticks = 600, runs = 3, streams = 1;
+  std::string only;
   double pose_hz = 90.0;
   cli.add_option("--characters", characters)->check(CLI::Range(1, 10000));
   cli.add_option("--ticks", ticks)->check(CLI::Range(10, 100000));
   cli.add_option("--pose-hz", pose_hz)->check(CLI::Range(1.0, 1000.0));
   cli.add_option("--runs", runs)->check(CLI::Range(1, 50));
+  cli.add_option("--only", only, "run one variant alone (for a profiler)")
+      ->check(CLI::IsMember({"model", "tracked"}));
   cli.add_option("--streams", streams, "pose streams (1: a relay; the characters: one each)")
       ->check(CLI::Range(1, 10000));
   CLI11_PARSE(cli, argc, argv);
@@ -209,6 +212,7 @@ int main(int argc, char** argv) {
   std::vector<double> model, tracked;
   for (int r = 0; r < runs; ++r) {
     for (const bool with_tracking : {false, true}) {
+      if (!only.empty() && with_tracking != (only == "tracked")) continue;
       const Run run =
           runOnce(*stub, server_pid, "w" + std::to_string(r) + (with_tracking ? "t" : "m"),
                   with_tracking, characters, ticks, pose_hz, std::min(streams, characters));
@@ -221,12 +225,13 @@ int main(int argc, char** argv) {
           run.server_us_per_tick, run.wall_us_per_tick);
     }
   }
+  kill(server_pid, SIGKILL);  // the server handles SIGTERM as a request to drain
+  waitpid(server_pid, nullptr, 0);
+  if (model.empty() || tracked.empty()) return 0;
   const double m = median(model), t = median(tracked);
   std::printf(
       "{\"median_model_us_per_tick\":%.1f,\"median_tracked_us_per_tick\":%.1f,"
       "\"tracked_over_model\":%.3f}\n",
       m, t, t / m);
-  kill(server_pid, SIGTERM);
-  waitpid(server_pid, nullptr, 0);
   return 0;
 }

@@ -52,7 +52,7 @@ void SnapshotStream::apply() {
     return;
   }
   const std::string where = "snapshot " + std::to_string(response_.applied()) + ": ";
-  v1::StreamSnapshotsRequest request;
+  v1::StreamSnapshotsRequest& request = request_;
   if (grpc::Status parsed = parseMessage(read_, request, where); !parsed.ok()) {
     finish(parsed);
     return;

@@ -43,6 +43,9 @@ class SnapshotStream final : public grpc::ServerReadReactor<grpc::ByteBuffer>,
   grpc::ByteBuffer* reply_;               // the reply's bytes, written by finish()
   v1::StreamSnapshotsResponse response_;  // written on the strand, one message at a time
   grpc::ByteBuffer read_;                 // the read in flight, applied on the strand
+  // The message parsed from it, kept: a repeated field keeps its cleared elements (and their
+  // strings) for the next parse, so a stream of poses at a headset's rate allocates little.
+  v1::StreamSnapshotsRequest request_;
   std::shared_ptr<SnapshotStream> self_;  // set by start(), released in OnDone
   bool finished_ = false;                 // strand only
 };

@@ -49,4 +49,18 @@ start_bridge demo room
 (cd "$root/client_examples/viewer" &&
   GAZECAST_VIEWER_URL="http://127.0.0.1:$BRIDGE_PORT/?character=ann" \
   GAZECAST_VIEWER_CHARACTER=ann GAZECAST_SCREENSHOTS="${2:-$(mktemp -d)}" node --test test/*.test.js)
+# scenes/vr-meeting.json in the viewer: played into a STEPPED world in real time
+# (play_scene.js), its people in headsets watched through a bridge.
+start_server --no-world
+play_log=$(mktemp)
+server_logs+=("$play_log")
+"$(dirname "$GAZECAST_SERVER_BIN")/gazecast-scene-calls" "$root/scenes/vr-meeting.json" --world meeting |
+  node "$root/client_examples/node/play_scene.js" --server "127.0.0.1:$SERVER_PORT" >"$play_log" 2>&1 &
+node_pids+=($!)
+for _ in $(seq 200); do grep -q world_created "$play_log" && break; sleep 0.05; done
+meeting_token=$(sed -n 's/.*"access_token":"\([^"]*\)".*/\1/p' "$play_log")
+[[ -n $meeting_token ]] || { echo "the meeting was not created:" >&2; cat "$play_log" >&2; exit 1; }
+start_bridge "$meeting_token" meeting
+(cd "$root/client_examples/viewer" &&
+  GAZECAST_VR_MEETING_URL="http://127.0.0.1:$BRIDGE_PORT/?character=bob" node --test test/vr_meeting.test.js)
 echo "browser clients: all passed"
