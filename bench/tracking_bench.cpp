@@ -7,6 +7,9 @@
 //            server relays its users, every pose of a moment in one message on one stream;
 //            with --streams N, one stream per headset. The poses due before each tick are
 //            written before its Step.
+//   empty:   N model characters, and the same messages at the same rate on the same streams,
+//            each an empty snapshot: what the transport alone costs (the floor under
+//            "tracked").
 // Server time per tick is the server's CPU time (user + system, all its threads) over the
 // stepped ticks, divided by their number: the server runs in a child process of its own
 // (forked before anything of gRPC starts), so none of the clients' work is in it. The variants
@@ -86,8 +89,15 @@ struct Run {
   long poses = 0;
 };
 
-Run runOnce(pb::Gazecast::Stub& stub, pid_t server, const std::string& world, bool tracked,
+enum class Variant { kModel, kTracked, kEmpty };
+const char* nameOf(Variant v) {
+  return v == Variant::kModel ? "model" : v == Variant::kTracked ? "tracked" : "empty";
+}
+
+Run runOnce(pb::Gazecast::Stub& stub, pid_t server, const std::string& world, Variant variant,
             int characters, int ticks, double pose_hz, int streams) {
+  const bool tracked = variant == Variant::kTracked;
+  const bool streaming = variant != Variant::kModel;
   pb::CreateWorldRequest create;
   create.set_world_id(world);
   create.set_seed(1);
@@ -114,7 +124,7 @@ Run runOnce(pb::Gazecast::Stub& stub, pid_t server, const std::string& world, bo
     std::unique_ptr<grpc::ClientWriter<pb::StreamSnapshotsRequest>> writer;
     pb::StreamSnapshotsRequest message;
   };
-  std::vector<Stream> headsets(tracked ? static_cast<std::size_t>(streams) : 0);
+  std::vector<Stream> headsets(streaming ? static_cast<std::size_t>(streams) : 0);
   for (auto& h : headsets) {
     h.context = authorized(token, world);
     h.writer = stub.StreamSnapshots(h.context.get(), &h.response);
@@ -135,11 +145,12 @@ Run runOnce(pb::Gazecast::Stub& stub, pid_t server, const std::string& world, bo
   const auto wall0 = std::chrono::steady_clock::now();
   for (int tick = 30; tick < 30 + ticks; ++tick) {
     const double t = tick * tick_s;
-    for (; tracked && next_pose_s <= t; next_pose_s += 1.0 / pose_hz) {
-      for (std::size_t i = 0; i < adds.size(); ++i) {
+    for (; streaming && next_pose_s <= t; next_pose_s += 1.0 / pose_hz) {
+      for (std::size_t i = 0; tracked && i < adds.size(); ++i) {
         addPose(adds[i], next_pose_s, headsets[i % headsets.size()].message);
         ++poses;
       }
+      for (auto& h : headsets) h.message.mutable_snapshot()->set_kind(pb::SNAPSHOT_KIND_DELTA);
       for (auto& h : headsets) {
         if (!h.writer->Write(h.message)) std::exit(1);
         h.message.Clear();
@@ -183,7 +194,7 @@ int main(int argc, char** argv) {
   cli.add_option("--pose-hz", pose_hz)->check(CLI::Range(1.0, 1000.0));
   cli.add_option("--runs", runs)->check(CLI::Range(1, 50));
   cli.add_option("--only", only, "run one variant alone (for a profiler)")
-      ->check(CLI::IsMember({"model", "tracked"}));
+      ->check(CLI::IsMember({"model", "tracked", "empty"}));
   cli.add_option("--streams", streams, "pose streams (1: a relay; the characters: one each)")
       ->check(CLI::Range(1, 10000));
   CLI11_PARSE(cli, argc, argv);
@@ -209,29 +220,32 @@ int main(int argc, char** argv) {
   }
   auto stub = pb::Gazecast::NewStub(
       grpc::CreateChannel("127.0.0.1:" + std::to_string(port), grpc::InsecureChannelCredentials()));
-  std::vector<double> model, tracked;
+  std::vector<double> model, tracked, empty;
   for (int r = 0; r < runs; ++r) {
-    for (const bool with_tracking : {false, true}) {
-      if (!only.empty() && with_tracking != (only == "tracked")) continue;
-      const Run run =
-          runOnce(*stub, server_pid, "w" + std::to_string(r) + (with_tracking ? "t" : "m"),
-                  with_tracking, characters, ticks, pose_hz, std::min(streams, characters));
-      (with_tracking ? tracked : model).push_back(run.server_us_per_tick);
+    for (const Variant variant : {Variant::kModel, Variant::kTracked, Variant::kEmpty}) {
+      if (!only.empty() && only != nameOf(variant)) continue;
+      const Run run = runOnce(*stub, server_pid, "w" + std::to_string(r) + nameOf(variant), variant,
+                              characters, ticks, pose_hz, std::min(streams, characters));
+      (variant == Variant::kModel     ? model
+       : variant == Variant::kTracked ? tracked
+                                      : empty)
+          .push_back(run.server_us_per_tick);
       std::printf(
           "{\"variant\":\"%s\",\"characters\":%d,\"streams\":%d,\"ticks\":%d,\"poses\":%ld,"
           "\"server_us_per_tick\":%.1f,\"wall_us_per_tick\":%.1f}\n",
-          with_tracking ? "tracked" : "model", characters,
-          with_tracking ? std::min(streams, characters) : 0, ticks, run.poses,
+          nameOf(variant), characters,
+          variant == Variant::kModel ? 0 : std::min(streams, characters), ticks, run.poses,
           run.server_us_per_tick, run.wall_us_per_tick);
     }
   }
   kill(server_pid, SIGKILL);  // the server handles SIGTERM as a request to drain
   waitpid(server_pid, nullptr, 0);
-  if (model.empty() || tracked.empty()) return 0;
-  const double m = median(model), t = median(tracked);
+  if (model.empty() || tracked.empty() || empty.empty()) return 0;
+  const double m = median(model), t = median(tracked), e = median(empty);
   std::printf(
       "{\"median_model_us_per_tick\":%.1f,\"median_tracked_us_per_tick\":%.1f,"
-      "\"tracked_over_model\":%.3f}\n",
-      m, t, t / m);
+      "\"median_empty_us_per_tick\":%.1f,\"tracked_over_model\":%.3f,"
+      "\"empty_over_model\":%.3f}\n",
+      m, t, e, t / m, e / m);
   return 0;
 }

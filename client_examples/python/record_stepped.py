@@ -102,7 +102,13 @@ def tick_records(tick, tick_hz):
                  "eyes": {"left": angles(f.left_eye), "right": angles(f.right_eye)}}
         if f.has_lids:  # R20: as the simulator, no key for a character without lids
             frame["lids"] = {"left": f.left_lid_closure, "right": f.right_lid_closure}
-        frame.update({"head": angles(f.head), "shoulders": {"yaw_deg": f.shoulder_yaw_deg},
+        head = angles(f.head)
+        if f.head.HasField("roll_deg"):  # R36: a tracked head's roll, as the simulator
+            head["roll_deg"] = f.head.roll_deg
+        frame["head"] = head
+        if f.HasField("eyes_tracked"):  # R38: where an eye-tracked character's eyes come from
+            frame["eye_source"] = "tracked" if f.eyes_tracked else "model"
+        frame.update({"shoulders": {"yaw_deg": f.shoulder_yaw_deg},
                       "gaze_dir": xyz(f.gaze_dir), "fixation": xyz(f.fixation_m),
                       "collision": [{"object": c.object_id, "ttc_s": c.ttc_s}
                                     for c in f.collisions]})

@@ -95,8 +95,12 @@ TickFrames quantise(const pb::WorldTick& tick, const std::vector<pb::AwarenessCh
     v[kFocusY] = quantum(focus.point_m().y(), kPerMetre);
     v[kFocusZ] = quantum(focus.point_m().z(), kPerMetre);
     v[kLookSeq] = static_cast<std::int64_t>(f.look_seq());
+    // R36, R38: whether the head has a roll, and where tracked eyes come from (0: not tracked).
+    const int eyes = f.has_eyes_tracked() ? (f.eyes_tracked() ? 2 : 1) : 0;
     v[kState] = focus.kind() | f.source() << 3 | f.look() << 6 | f.phase() << 8 |
-                (f.has_lids() ? 1 : 0) << 10 | focus.part() << 11;
+                (f.has_lids() ? 1 : 0) << 10 | focus.part() << 11 |
+                (f.head().has_roll_deg() ? 1 : 0) << 14 | eyes << 15;
+    q.head_roll = f.head().has_roll_deg() ? quantum(f.head().roll_deg(), kPerDegree) : 0;
     if (focus.kind() == pb::FOCUS_KIND_OBJECT) {
       v[kFocusKey] = keyOf(focus.object_id()) + 1;
     } else if (focus.kind() == pb::FOCUS_KIND_CHARACTER) {
@@ -165,6 +169,10 @@ std::uint32_t diffRecord(const Quantised& now, const Before& before, Value value
       value(now.collisions[i + 1]);
     }
   }
+  if (now.head_roll != before.head_roll) {  // R36, after the lists
+    mask |= 1u << kHeadRollBit;
+    value(now.head_roll - before.head_roll);
+  }
   return mask;
 }
 
@@ -200,6 +208,7 @@ void StreamEncoder::record(const TickFrames& tick, std::uint32_t index, std::int
       [&](std::uint32_t k) { name(tick, k, out); });
   out->add_masks(mask);
   sent.values = now.values;
+  sent.head_roll = now.head_roll;
   sent.looked_at_by_changes = now.looked_at_by_changes;
   sent.collisions_changes = now.collisions_changes;
 }

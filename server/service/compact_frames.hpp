@@ -18,7 +18,8 @@ namespace gazecast::service::compact {
 
 namespace pb = ::gazecast::v1;
 
-/// CompactFrames' integer fields 0-21, then the two lists' mask bits.
+/// CompactFrames' integer fields 0-21, then the two lists' mask bits and a tracked head's roll
+/// (R36).
 enum Field : int {
   kFixationX,
   kFixationZ,
@@ -45,11 +46,13 @@ enum Field : int {
   kScalarFields,
   kLookedAtByBit = kScalarFields,
   kCollisionsBit,
+  kHeadRollBit,  // field 22, after the lists: head.roll_deg x100 (0 for untracked heads)
 };
 
 /// One character's frame as the integers a compact stream sends.
 struct Quantised {
   std::array<std::int64_t, kScalarFields> values{};
+  std::int64_t head_roll = 0;              // x100, R36 (tracked heads only)
   std::vector<std::int64_t> looked_at_by;  // keys
   std::vector<std::int64_t> collisions;    // object key, ttc in ms, ...
   /// How often each list has changed, the character's own count (0: never, empty): equal
@@ -127,6 +130,7 @@ class StreamEncoder {
   /// (enough to tell whether they changed since).
   struct Sent {
     std::array<std::int64_t, kScalarFields> values{};
+    std::int64_t head_roll = 0;
     std::uint64_t looked_at_by_changes = 0, collisions_changes = 0;
     std::uint64_t epoch = 0;  // the encode that last saw the character
   };

@@ -50,11 +50,24 @@ const Vectors& vectors() {
 }
 
 Values valuesOf(const pb::CharacterFrame& f) {
-  return {f.left_eye().yaw_deg(),    f.left_eye().pitch_deg(), f.right_eye().yaw_deg(),
-          f.right_eye().pitch_deg(), f.head().yaw_deg(),       f.head().pitch_deg(),
-          f.shoulder_yaw_deg(),      f.left_lid_closure(),     f.right_lid_closure(),
-          f.gaze_dir().x(),          f.gaze_dir().y(),         f.gaze_dir().z(),
-          f.fixation_m().x(),        f.fixation_m().y(),       f.fixation_m().z()};
+  Values v{};
+  v[FramePlayer::kLeftEyeYaw] = f.left_eye().yaw_deg();
+  v[FramePlayer::kLeftEyePitch] = f.left_eye().pitch_deg();
+  v[FramePlayer::kRightEyeYaw] = f.right_eye().yaw_deg();
+  v[FramePlayer::kRightEyePitch] = f.right_eye().pitch_deg();
+  v[FramePlayer::kHeadYaw] = f.head().yaw_deg();
+  v[FramePlayer::kHeadPitch] = f.head().pitch_deg();
+  v[FramePlayer::kHeadRoll] = f.head().roll_deg();
+  v[FramePlayer::kShoulderYaw] = f.shoulder_yaw_deg();
+  v[FramePlayer::kLeftLid] = f.left_lid_closure();
+  v[FramePlayer::kRightLid] = f.right_lid_closure();
+  v[FramePlayer::kGazeX] = f.gaze_dir().x();
+  v[FramePlayer::kGazeY] = f.gaze_dir().y();
+  v[FramePlayer::kGazeZ] = f.gaze_dir().z();
+  v[FramePlayer::kFixationX] = f.fixation_m().x();
+  v[FramePlayer::kFixationY] = f.fixation_m().y();
+  v[FramePlayer::kFixationZ] = f.fixation_m().z();
+  return v;
 }
 
 // How close a field must be to count as equal: angles, lids, vectors and positions.

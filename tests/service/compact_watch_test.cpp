@@ -55,6 +55,11 @@ void expectSameFrame(const pb::CharacterFrame& full, const pb::CharacterFrame& d
   EXPECT_NEAR(decoded.fixation_m().x(), full.fixation_m().x(), kHalfMillimetre);
   EXPECT_NEAR(decoded.fixation_m().y(), full.fixation_m().y(), kHalfMillimetre);
   EXPECT_NEAR(decoded.fixation_m().z(), full.fixation_m().z(), kHalfMillimetre);
+  // R36, R38: a tracked head's roll and where tracked eyes come from, only where set.
+  EXPECT_EQ(decoded.head().has_roll_deg(), full.head().has_roll_deg());
+  EXPECT_NEAR(decoded.head().roll_deg(), full.head().roll_deg(), kHalfDegreeQuantum);
+  EXPECT_EQ(decoded.has_eyes_tracked(), full.has_eyes_tracked());
+  EXPECT_EQ(decoded.eyes_tracked(), full.eyes_tracked());
   EXPECT_EQ(decoded.has_lids(), full.has_lids());
   EXPECT_NEAR(decoded.left_lid_closure(), full.left_lid_closure(), kHalfThousandth);
   EXPECT_NEAR(decoded.right_lid_closure(), full.right_lid_closure(), kHalfThousandth);
@@ -106,6 +111,37 @@ class CompactWatchTest : public ServiceTest {
 
 TEST_F(CompactWatchTest, DecodedCompactFramesAreTheFullFramesWithinTheQuantum) {
   const std::string t = ringWorld();
+  // R36: a person in a headset beside the ring, their eyes tracked until tick 150.
+  pb::AddCharacterRequest person;
+  person.set_world_id("w");
+  person.set_character_id("person");
+  person.mutable_body()->mutable_position_m()->set_z(-3.0);
+  person.mutable_tracking()->set_head(true);
+  person.mutable_tracking()->set_eyes(true);
+  pb::AddCharacterResponse added;
+  ASSERT_TRUE(stub_->AddCharacter(with(t).get(), person, &added).ok());
+  const auto pose = [&](int tick) {
+    pb::PushSnapshotRequest snapshot;
+    snapshot.set_world_id("w");
+    auto* p = snapshot.add_tracked_poses();
+    p->set_character_id("person");
+    p->set_t_s(tick / 60.0);
+    p->mutable_head_position_m()->set_y(1.6);
+    p->mutable_head_position_m()->set_z(-3.0);
+    const double yaw = 0.3 * std::sin(tick / 20.0), roll = 0.1 * std::cos(tick / 15.0);
+    // yaw about +Y then roll about +Z, as one quaternion (x y z w).
+    p->mutable_head_orientation()->set_x(std::sin(yaw / 2) * std::sin(roll / 2));
+    p->mutable_head_orientation()->set_y(std::sin(yaw / 2) * std::cos(roll / 2));
+    p->mutable_head_orientation()->set_z(std::cos(yaw / 2) * std::sin(roll / 2));
+    p->mutable_head_orientation()->set_w(std::cos(yaw / 2) * std::cos(roll / 2));
+    if (tick < 150) {
+      p->mutable_left_eye_dir()->set_z(1.0);
+      p->mutable_right_eye_dir()->set_z(1.0);
+    }
+    pb::PushSnapshotResponse pushed;
+    ASSERT_TRUE(stub_->PushSnapshot(with(t).get(), snapshot, &pushed).ok());
+  };
+  pose(0);
   step("w", t, 1, false);
   auto full_context = with(t), compact_context = with(t), subset_context = with(t);
   full_context->set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(60));
@@ -117,7 +153,8 @@ TEST_F(CompactWatchTest, DecodedCompactFramesAreTheFullFramesWithinTheQuantum) {
       watch(subset_context.get(), pb::FRAME_ENCODING_COMPACT, {"character-1", "character-2"});
   gazecast::client::CompactDecoder all_decoder, subset_decoder;
   std::size_t full_bytes = 0, compact_bytes = 0, frames_compared = 0, awareness_compared = 0;
-  bool saw_looking_at = false, saw_collision = false;
+  bool saw_looking_at = false, saw_collision = false, saw_roll = false;
+  int saw_eyes[2] = {0, 0};
   constexpr int kTicks = 300;
   for (int tick = 1; tick <= kTicks; ++tick) {
     pb::WatchResponse a, b, c;
@@ -147,6 +184,8 @@ TEST_F(CompactWatchTest, DecodedCompactFramesAreTheFullFramesWithinTheQuantum) {
       expectSameFrame(a.tick().frames(i), decoded[static_cast<std::size_t>(i)], a.tick().tick());
       saw_looking_at = saw_looking_at || !a.tick().frames(i).looking_at().empty();
       saw_collision = saw_collision || a.tick().frames(i).collisions_size() > 0;
+      saw_roll = saw_roll || std::abs(a.tick().frames(i).head().roll_deg()) > 1.0;
+      if (a.tick().frames(i).has_eyes_tracked()) ++saw_eyes[a.tick().frames(i).eyes_tracked()];
       ++frames_compared;
     }
     const auto decoded_subset = subset_decoder.apply(c).frames;
@@ -154,9 +193,13 @@ TEST_F(CompactWatchTest, DecodedCompactFramesAreTheFullFramesWithinTheQuantum) {
     expectSameFrame(a.tick().frames(1), decoded_subset[0], a.tick().tick());
     expectSameFrame(a.tick().frames(2), decoded_subset[1], a.tick().tick());
     if (HasFatalFailure()) return;
+    pose(tick);
     step("w", t, 1, false);
   }
-  EXPECT_EQ(frames_compared, 6u * kTicks);
+  EXPECT_EQ(frames_compared, 7u * kTicks);
+  EXPECT_TRUE(saw_roll);              // R36's roll took part
+  EXPECT_GT(saw_eyes[0], 0);          // R38: the model's eyes after the samples
+  EXPECT_GT(saw_eyes[1], 0);          // and the samples' before
   EXPECT_GT(awareness_compared, 6u);  // each character's first sweep at least
   EXPECT_TRUE(saw_looking_at);        // R28's fields took part
   EXPECT_TRUE(saw_collision);         // and the collision list

@@ -19,6 +19,7 @@ export const ENUMS = {
 const SCALAR_FIELDS = 22;
 const LOOKED_AT_BY_BIT = 22;
 const COLLISIONS_BIT = 23;
+const HEAD_ROLL_BIT = 24; // R36: field 22, after the lists: head.roll_deg x100
 const RADIANS = Math.PI / 180;
 
 const num = (v) => Number(v); // int64 may come as a string or a Long-like object elsewhere
@@ -47,12 +48,13 @@ export class CompactDecoder {
     for (const maskValue of m.masks ?? []) {
       const mask = num(maskValue);
       key += next();
-      if (key < 0 || mask < 0 || mask >= 1 << 24) throw new Error(`compact frames: bad key or mask at value ${at}`);
+      if (key < 0 || mask < 0 || mask >= 1 << 25) throw new Error(`compact frames: bad key or mask at value ${at}`);
       let s = this.state.get(key);
-      if (!s) this.state.set(key, (s = { v: new Array(SCALAR_FIELDS).fill(0), lookedAtBy: [], collisions: [] }));
+      if (!s) this.state.set(key, (s = { v: new Array(SCALAR_FIELDS).fill(0), roll: 0, lookedAtBy: [], collisions: [] }));
       for (let f = 0; f < SCALAR_FIELDS; f++) if (mask & (1 << f)) s.v[f] += next();
       if (mask & (1 << LOOKED_AT_BY_BIT)) s.lookedAtBy = list(next, 1);
       if (mask & (1 << COLLISIONS_BIT)) s.collisions = list(next, 2);
+      if (mask & (1 << HEAD_ROLL_BIT)) s.roll += next();
       frames.push(this.frame(key, s));
     }
     if (at !== records.length) throw new Error('compact frames: values left after the records');
@@ -99,7 +101,8 @@ export class CompactDecoder {
     const kind = ENUMS.FocusKind[v[18] & 7];
     const yaw = (v[8] / 100) * RADIANS;
     const pitch = (v[11] / 100) * RADIANS;
-    return {
+    const eyes = (v[18] >> 15) & 3; // R38: 0 not tracked, 1 the model's, 2 the samples'
+    const frame = {
       character_id: this.id(key),
       look_seq: v[17],
       focus: {
@@ -114,7 +117,9 @@ export class CompactDecoder {
       phase: ENUMS.Phase[(v[18] >> 8) & 3],
       left_eye: { yaw_deg: v[6] / 100, pitch_deg: v[9] / 100 },
       right_eye: { yaw_deg: (v[6] + v[12]) / 100, pitch_deg: (v[9] + v[13]) / 100 },
-      head: { yaw_deg: v[7] / 100, pitch_deg: v[10] / 100 },
+      head: (v[18] >> 14) & 1
+        ? { yaw_deg: v[7] / 100, pitch_deg: v[10] / 100, roll_deg: s.roll / 100 } // R36
+        : { yaw_deg: v[7] / 100, pitch_deg: v[10] / 100 },
       shoulder_yaw_deg: v[14] / 100,
       gaze_dir: { x: Math.cos(pitch) * Math.sin(yaw), y: Math.sin(pitch), z: Math.cos(pitch) * Math.cos(yaw) },
       fixation_m: { x: v[0] / 1000, y: v[2] / 1000, z: v[1] / 1000 },
@@ -126,6 +131,8 @@ export class CompactDecoder {
       eye_contact: v[21] > 0 ? this.id(v[21] - 1) : '',
       looked_at_by: s.lookedAtBy.map((k) => this.id(k)),
     };
+    if (eyes) frame.eyes_tracked = eyes === 2;
+    return frame;
   }
 }
 

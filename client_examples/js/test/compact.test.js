@@ -69,5 +69,27 @@ test('a message that breaks the format throws', () => {
   assert.throws(broken({ masks: [0], records: [1, 7] }), /values left/);
   assert.throws(broken({ awareness: [0, 0] }), /in threes/);
   assert.throws(broken({ masks: [0], records: [2] }), /key 1 has no id/);
-  assert.throws(broken({ masks: [1 << 24], records: [1] }), /bad key or mask/);
+  assert.throws(broken({ masks: [1 << 25], records: [1] }), /bad key or mask/);
+});
+
+// R36, R38: a tracked head's roll (mask bit 24, after the lists) and where tracked eyes come
+// from (state bits 14, 15-16).
+test('a tracked head carries its roll and its eyes say where they come from', () => {
+  const decoder = new CompactDecoder();
+  const state = (1 << 14) | (2 << 15); // has a roll; eyes from the samples
+  const { frames } = decoder.apply({
+    tick: 1,
+    compact: { ids: { 0: 'me' }, masks: [bits(F.ENUMS, 24)], records: [1, state, -1250] },
+  });
+  assert.equal(frames[0].head.roll_deg, -12.5);
+  assert.equal(frames[0].eyes_tracked, true);
+  const { frames: later } = decoder.apply({
+    tick: 2,
+    compact: { masks: [bits(F.ENUMS, 24)], records: [1, -(1 << 15), 250] }, // the model's eyes now
+  });
+  assert.equal(later[0].head.roll_deg, -10);
+  assert.equal(later[0].eyes_tracked, false);
+  const { frames: model } = new CompactDecoder().apply({ tick: 1, compact: { ids: { 0: 'm' }, masks: [0], records: [1] } });
+  assert.equal(model[0].head.roll_deg, undefined);
+  assert.equal(model[0].eyes_tracked, undefined);
 });

@@ -61,6 +61,18 @@ class CompactDecoderTest(unittest.TestCase):
         self.assertEqual(f.focus.object_id, "lamp")
         self.assertEqual(list(f.looked_at_by), ["bob"])
 
+    def test_a_tracked_head_carries_its_roll_and_its_eyes_source(self):
+        # R36, R38: the roll is field 22 at mask bit 24 (after the lists); the state's bit 14
+        # says there is one, bits 15-16 where tracked eyes come from (2: the samples).
+        frames, _ = CompactDecoder().apply(message(
+            1, [1, 1 << 14 | 2 << 15, -1250], [mask(STATE, 24)], ids={0: "me"}))
+        self.assertTrue(frames[0].head.HasField("roll_deg"))
+        self.assertAlmostEqual(frames[0].head.roll_deg, -12.5)
+        self.assertTrue(frames[0].HasField("eyes_tracked") and frames[0].eyes_tracked)
+        model, _ = CompactDecoder().apply(message(1, [1], [0], ids={0: "m"}))
+        self.assertFalse(model[0].head.HasField("roll_deg"))
+        self.assertFalse(model[0].HasField("eyes_tracked"))
+
     def test_gone_forgets_a_character(self):
         decoder = CompactDecoder()
         self.first(decoder)
@@ -72,7 +84,7 @@ class CompactDecoderTest(unittest.TestCase):
         for records, masks, ids, why in (
                 ([1, 5], [mask(LEFT_YAW, LEFT_PITCH)], ann, "cut short"),
                 ([1, 5, 6], [mask(LEFT_YAW)], ann, "values left"),
-                ([1], [1 << 24], ann, "bad key or mask"),
+                ([1], [1 << 25], ann, "bad key or mask"),
                 ([1, 5], [mask(LEFT_YAW)], {}, "has no id")):
             with self.subTest(why), self.assertRaisesRegex(ValueError, why):
                 CompactDecoder().apply(message(1, records, masks, ids))

@@ -11,6 +11,7 @@ class CompactDecoder:
     format: CompactFrames in proto/gazecast/v1/service.proto)."""
 
     SCALAR_FIELDS, LOOKED_AT_BY_BIT, COLLISIONS_BIT = 22, 22, 23
+    HEAD_ROLL_BIT = 24  # R36: field 22, after the lists: head.roll_deg x100
 
     def __init__(self):
         self.ids = {}    # key -> id
@@ -43,9 +44,9 @@ class CompactDecoder:
         key = -1
         for mask in m.masks:
             key += take()
-            if key < 0 or mask >> 24:
+            if key < 0 or mask >> 25:
                 raise ValueError(f"compact frames: bad key or mask at value {at}")
-            s = self.state.setdefault(key, [[0] * self.SCALAR_FIELDS, [], []])
+            s = self.state.setdefault(key, [[0] * self.SCALAR_FIELDS, [], [], 0])
             for f in range(self.SCALAR_FIELDS):
                 if mask >> f & 1:
                     s[0][f] += take()
@@ -53,6 +54,8 @@ class CompactDecoder:
                 s[1] = take_list(1)
             if mask >> self.COLLISIONS_BIT & 1:
                 s[2] = take_list(2)
+            if mask >> self.HEAD_ROLL_BIT & 1:
+                s[3] += take()
             frames.append(self._frame(key, s))
         if at != len(records):
             raise ValueError("compact frames: values left after the records")
@@ -73,7 +76,7 @@ class CompactDecoder:
 
     def _frame(self, key, s):
         """Field numbers as in CompactFrames."""
-        v, looked_at_by, collisions = s
+        v, looked_at_by, collisions, head_roll = s
         f = types.CharacterFrame(character_id=self._id(key), look_seq=v[17])
         state = v[18]
         f.focus.kind = state & 7
@@ -89,6 +92,11 @@ class CompactDecoder:
         f.left_eye.yaw_deg, f.left_eye.pitch_deg = v[6] / 100, v[9] / 100
         f.right_eye.yaw_deg, f.right_eye.pitch_deg = (v[6] + v[12]) / 100, (v[9] + v[13]) / 100
         f.head.yaw_deg, f.head.pitch_deg = v[7] / 100, v[10] / 100
+        if state >> 14 & 1:  # R36: a tracked head's roll
+            f.head.roll_deg = head_roll / 100
+        eyes = state >> 15 & 3  # R38: 0 not tracked, 1 the model's, 2 the samples'
+        if eyes:
+            f.eyes_tracked = eyes == 2
         f.shoulder_yaw_deg = v[14] / 100
         yaw, pitch = math.radians(v[8] / 100), math.radians(v[11] / 100)
         f.gaze_dir.x = math.cos(pitch) * math.sin(yaw)

@@ -329,6 +329,8 @@ class AttentionManager {
   /// R39: the current fixation's target: what the person looks at (an object on the awareness
   /// list or a character, within kFixationSnapDeg) or the point the eyes converge on.
   Target fixationTarget(const WorldView& view) const;
+  /// R39: the point the current fixation's rays converge on (or far along its direction).
+  Vec3 fixationPoint() const;
   /// R36-R38: a tracked character's frame: the head's roll, where its eyes come from and, with
   /// RAW privacy, the samples' eyes (blended over handover_s as they return) and lids.
   void finishTrackedFrame(const WorldView& view, Frame& frame);

@@ -150,8 +150,12 @@ Target AttentionManager::fixationTarget(const WorldView& view) const {
       found = true;
     }
   }
-  if (found) return target;
-  // Nothing there: the point the eyes converge on.
+  return found ? target : Target::location(fixationPoint());
+}
+
+Vec3 AttentionManager::fixationPoint() const {
+  const FixationFilter& filter = tracked_->filter;
+  const Vec3 eye = GazeMotor::eyeCentre(body_);
   double distance = kUnconvergedDistanceM;
   Vec3 left, right;
   if (filter.eyes(left, right)) {
@@ -159,7 +163,7 @@ Target AttentionManager::fixationTarget(const WorldView& view) const {
     const double along = convergence(eye + half_ipd, left, eye - half_ipd, right);
     if (along >= kNearestVergenceM && along <= kFarthestVergenceM) distance = along;
   }
-  return Target::location(eye + dir * distance);
+  return eye + filter.direction() * distance;
 }
 
 void AttentionManager::trackEyes(const WorldView& view, const Emitter& emit) {
@@ -203,7 +207,7 @@ void AttentionManager::trackEyes(const WorldView& view, const Emitter& emit) {
       // The fixation's point, from more of its samples (an object or a character stays itself).
       if (look_ && look_->source == Source::kTracked &&
           look_->target.kind == TargetKind::kLocation) {
-        look_->target.point = fixationTarget(view).point;
+        look_->target.point = fixationPoint();
       }
       break;
     case FixationFilter::Step::kNone:

@@ -54,6 +54,7 @@ class CompactDecoder {
       }
       if (mask >> kLookedAtByBit & 1) s.looked_at_by = list(next, 1);
       if (mask >> kCollisionsBit & 1) s.collisions = list(next, 2);
+      if (mask >> kHeadRollBit & 1) s.head_roll += next();
       out.frames.push_back(frame(static_cast<std::uint32_t>(key), s));
     }
     if (at != r.size()) throw std::runtime_error("compact frames: values left after the records");
@@ -71,9 +72,10 @@ class CompactDecoder {
 
  private:
   static constexpr int kScalarFields = 22, kLookedAtByBit = 22, kCollisionsBit = 23,
-                       kFieldBits = 24;
+                       kHeadRollBit = 24, kFieldBits = 25;
   struct State {
     std::array<std::int64_t, kScalarFields> v{};
+    std::int64_t head_roll = 0;  // field 22, x100
     std::vector<std::int64_t> looked_at_by, collisions;
   };
 
@@ -123,6 +125,8 @@ class CompactDecoder {
     f.mutable_right_eye()->set_pitch_deg(static_cast<double>(v[9] + v[13]) / 100.0);
     f.mutable_head()->set_yaw_deg(degrees(7));
     f.mutable_head()->set_pitch_deg(degrees(10));
+    if (state >> 14 & 1) f.mutable_head()->set_roll_deg(static_cast<double>(s.head_roll) / 100.0);
+    if (const std::int64_t eyes = state >> 15 & 3) f.set_eyes_tracked(eyes == 2);  // R38
     f.set_shoulder_yaw_deg(degrees(14));
     constexpr double kRadians = std::numbers::pi / 180.0;
     const double yaw = degrees(8) * kRadians, pitch = degrees(11) * kRadians;
