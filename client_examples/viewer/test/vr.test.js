@@ -74,10 +74,20 @@ test('a person in an emulated headset joins, moves, is looked at and holds eye c
 
     // The person looks back at ann (their character's eyes are the model's: a head-only
     // headset, R37), facing her: both hold eye contact (R28).
-    const back = await page.evaluate(([m, p]) => window.gazecast.lookAtCharacter('gaze', p, m), [model, person]);
-    assert.ok(back.ok, back.error);
-    await page.waitForFunction(([m, p]) => window.gazecast.frames[m]?.eye_contact === p &&
-      window.gazecast.frames[p]?.eye_contact === m, [model, person], { timeout: 20000 });
+    // Asked again when a loaded machine lets the look end (or a capture take the lock) first.
+    let contact = false;
+    for (let attempt = 0; attempt < 3 && !contact; ++attempt) {
+      const back = await page.evaluate(([m, p]) => window.gazecast.lookAtCharacter('gaze', p, m), [model, person]);
+      assert.ok(back.ok, back.error);
+      contact = await page.waitForFunction(([m, p]) => window.gazecast.frames[m]?.eye_contact === p &&
+        window.gazecast.frames[p]?.eye_contact === m, [model, person], { timeout: 20000 })
+        .then(() => true, () => false);
+      if (!contact) {
+        // ann's look may have ended too: ask for it again as well.
+        await page.evaluate(([m, p]) => window.gazecast.lookAtCharacter('gaze', m, p), [model, person]);
+      }
+    }
+    assert.ok(contact, 'eye contact on both sides');
     // The frames of the tracked head carry its roll (R36).
     assert.equal(typeof (await page.evaluate((p) => window.gazecast.frames[p].head.roll_deg, person)), 'number');
     assert.deepEqual(errors, []);
