@@ -16,6 +16,9 @@ int main(int argc, char** argv) {
   std::string address = "127.0.0.1:50051", service;
   int timeout_ms = 2000;
   CLI::App cli{"gazecast-health-probe: is a gazecast server serving?"};
+  // A flag given twice takes its last value, so flags typed after an image's defaults
+  // (`podman run gazecast-server --listen ...`) override them.
+  cli.option_defaults()->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
   cli.add_option("--address", address, "HOST:PORT")->capture_default_str();
   cli.add_option("--service", service, "service name (\"\": the whole server)");
   cli.add_option("--timeout-ms", timeout_ms)->check(CLI::Range(1, 600000))->capture_default_str();

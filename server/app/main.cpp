@@ -18,6 +18,9 @@ int main(int argc, char** argv) {
   int shutdown_deadline_ms = 2000;
 
   CLI::App cli{"gazecast-server: the attention model of Gillies & Dodgson over gRPC"};
+  // A flag given twice takes its last value, so flags typed after an image's defaults
+  // (`podman run gazecast-server --listen ...`) override them.
+  cli.option_defaults()->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
   // Every flag can also come from a config file (TOML or INI: `listen = "0.0.0.0:50051"`).
   cli.set_config("--config", "", "config file of flag values, by their long names");
   cli.add_option("--listen", options.listen, "HOST:PORT to serve on (port 0: any free port)")

@@ -10,6 +10,9 @@
 
 int main(int argc, char** argv) {
   CLI::App cli{"gazecast-scene-calls: a scene as the gRPC calls that replay it"};
+  // A flag given twice takes its last value, so flags typed after an image's defaults
+  // (`podman run gazecast-server --listen ...`) override them.
+  cli.option_defaults()->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
   std::string scene_path, world_id = "recording";
   gazecast::RunOptions options;
   cli.add_option("scene", scene_path, "scene file (scenes/README.md)")->required();

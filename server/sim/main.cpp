@@ -79,6 +79,9 @@ int main(int argc, char** argv) {
   std::ios::sync_with_stdio(false);
 
   CLI::App app{"Runs a gazecast scene offline and writes its frames and events as JSON lines."};
+  // A flag given twice takes its last value, so flags typed after an image's defaults
+  // (`podman run gazecast-server --listen ...`) override them.
+  app.option_defaults()->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
   std::string scene_path;
   std::uint64_t seed = 0;
   double duration_s = 0.0;

@@ -375,6 +375,23 @@ TEST(ServerProcessTest, ReflectionV1ListsAndDescribesTheService) {
   EXPECT_EQ(server.terminate(), 0);
 }
 
+// A flag given twice takes the last value, as after an image's ENTRYPOINT defaults
+// (`podman run gazecast-server --listen 127.0.0.1:7000`).
+TEST(ServerProcessTest, AFlagGivenTwiceTakesTheLastValue) {
+  ServerProcess server({"--listen", "0.0.0.0:1", "--metrics-listen", "127.0.0.1:1", "--no-world",
+                        "--listen", "127.0.0.1:0", "--metrics-listen", ""});
+  const std::string listening = server.waitFor("listening");
+  ASSERT_FALSE(listening.empty()) << "the server did not start";
+  EXPECT_NE(listening.find("127.0.0.1"), std::string::npos) << listening;
+  const int port = portOf(listening);
+  ASSERT_GT(port, 1);
+  auto channel =
+      grpc::CreateChannel("127.0.0.1:" + std::to_string(port), grpc::InsecureChannelCredentials());
+  EXPECT_TRUE(
+      channel->WaitForConnected(std::chrono::system_clock::now() + std::chrono::seconds(10)));
+  EXPECT_EQ(server.terminate(), 0);
+}
+
 TEST(ServerProcessTest, BadFlagsAndFilesAreRefused) {
   ServerProcess bad_profile({"--listen", "127.0.0.1:0", "--profiles-dir", "/nonexistent-dir"});
   EXPECT_EQ(bad_profile.terminate() == 0, false);
