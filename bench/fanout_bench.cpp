@@ -1,16 +1,19 @@
 // The fan-out's own CPU per Watch message, without gRPC: what a WatchStream does for each
-// message of an area watcher (FrameSelector::choose, StreamEncoder::encode, watchMessage,
-// FrameSelector::sent), over load_bench's grid world (1,000 standing characters among 200
-// objects) and 1,000 watchers, each of its 50 nearest, as scripts/load_bench.sh's second
-// configuration asks. load_bench's cpu_us_per_message is this plus gRPC, the kernel, the
-// clients and the world's step; this part alone does not move with a shared machine's noise.
+// message of an area watcher (its WatchComposer: FrameSelector::choose,
+// StreamEncoder::encode, watchMessage, FrameSelector::sent), over load_bench's grid world
+// (1,000 standing characters among 200 objects) and 1,000 watchers, each of its 50
+// nearest, as scripts/load_bench.sh's second configuration asks; and a tick of 100 compact
+// watchers of the whole world, each composing its own messages or sharing one view's. load_bench's
+// cpu_us_per_message is this plus gRPC, the kernel, the clients and the world's step; this part
+// alone does not move with a shared machine's noise.
 //
 //   cmake --preset bench && cmake --build --preset bench --target fanout_bench
 //   build-bench/bench/fanout_bench --benchmark_counters_tabular=true
 
 #include "compact_frames.hpp"
+#include "frame_selector.hpp"
 #include "tick_wire.hpp"
-#include "watch_area.hpp"
+#include "watch_composer.hpp"
 
 #include "gazecast/world.hpp"
 
@@ -63,55 +66,46 @@ const Fixture& fixture() {
   return f;
 }
 
-// One area watcher's state, as a WatchStream holds it.
-struct Watcher {
-  FrameSelector selector{1, 60.0};
-  compact::StreamEncoder encoder;
-  pb::CompactFrames compact;
-  FrameSelector::Choice choice;
-  explicit Watcher(const Vec3& centre) {
-    AreaOfInterest area;
-    area.point = centre;
-    area.radius_m = 1e6;
-    area.max_characters = 50;
-    selector.setArea(area);
+WatchSettings areaSettings(const Vec3& centre) {
+  WatchSettings settings;
+  settings.compact = true;
+  AreaOfInterest area;
+  area.point = centre;
+  area.radius_m = 1e6;
+  area.max_characters = 50;
+  settings.area = area;
+  return settings;
+}
+
+// The next pass through the second of ticks: the same frames, later ticks (untimed).
+void nextPass(benchmark::State& state, std::vector<TickPtr>& ticks) {
+  state.PauseTiming();
+  for (TickPtr& t : ticks) {
+    auto later = std::make_shared<TickData>(*t);
+    later->tick += kTicks;
+    t = later;
   }
-};
+  state.ResumeTiming();
+}
 
 // Each iteration is one message: watcher (i mod 1,000) at the round's tick; the rounds go
 // through the second of ticks again and again, tick numbers rising.
 void BM_AreaMessage(benchmark::State& state) {
   const Fixture& f = fixture();
-  std::vector<std::unique_ptr<Watcher>> watchers;
-  for (const Vec3& c : f.centres) watchers.push_back(std::make_unique<Watcher>(c));
+  std::vector<std::unique_ptr<WatchComposer>> watchers;
+  for (const Vec3& c : f.centres)
+    watchers.push_back(std::make_unique<WatchComposer>(areaSettings(c), 60.0));
   std::vector<TickPtr> ticks = f.ticks;
-  const WireBatch no_entries;
   std::size_t w = 0, round = 0, bytes = 0;
-  const auto no_cost = [](std::uint32_t) -> std::size_t { return 0; };
   for (auto _ : state) {
-    Watcher& watcher = *watchers[w];
+    WatchComposer& watcher = *watchers[w];
     const TickData& tick = *ticks[round % ticks.size()];
-    watcher.selector.choose(tick, nullptr, no_cost, 0, false, watcher.choice);
-    compact::StreamEncoder::agesAt(tick.tick, &watcher.compact);
-    watcher.encoder.encode(*tick.quantised, watcher.choice.send, watcher.choice.kept,
-                           &watcher.compact);
-    static const TickData::Frames kNoFrames{std::make_shared<const std::string>(), 0};
-    const grpc::ByteBuffer message =
-        watchMessage(tick, kNoFrames, no_entries, 0, false, &watcher.compact);
-    watcher.selector.sent(tick, watcher.choice, message.Length());
+    watcher.hear(tick);
+    const grpc::ByteBuffer message = toByteBuffer(*watcher.compose(tick, ""));
     bytes += message.Length();
     if (++w == watchers.size()) {
       w = 0;
-      if (++round % ticks.size() == 0) {
-        // The next pass through the second: the same frames, later ticks.
-        state.PauseTiming();
-        for (TickPtr& t : ticks) {
-          auto later = std::make_shared<TickData>(*t);
-          later->tick += kTicks;
-          t = later;
-        }
-        state.ResumeTiming();
-      }
+      if (++round % ticks.size() == 0) nextPass(state, ticks);
     }
   }
   state.counters["us_per_message"] =
@@ -121,7 +115,40 @@ void BM_AreaMessage(benchmark::State& state) {
       static_cast<double>(bytes) / static_cast<double>(state.iterations());
 }
 
+// 100 compact watchers of the whole world, one tick's messages per iteration: each its own
+// composer (arg 0), or one view's composer and 100 copies of its buffer (arg 1).
+void BM_WholeWorldTick(benchmark::State& state) {
+  constexpr int kWholeWorldWatchers = 100;
+  const bool shared = state.range(0) == 1;
+  const Fixture& f = fixture();
+  WatchSettings settings;
+  settings.compact = true;
+  std::vector<std::unique_ptr<WatchComposer>> composers;
+  for (int i = 0; i < (shared ? 1 : kWholeWorldWatchers); ++i)
+    composers.push_back(std::make_unique<WatchComposer>(settings, 60.0));
+  std::vector<TickPtr> ticks = f.ticks;
+  std::size_t round = 0;
+  std::vector<grpc::ByteBuffer> written(kWholeWorldWatchers);
+  for (auto _ : state) {
+    const TickData& tick = *ticks[round % ticks.size()];
+    for (int w = 0; w < kWholeWorldWatchers; ++w) {
+      if (shared && w > 0) {
+        written[static_cast<std::size_t>(w)] = written[0];  // the slices, shared
+        continue;
+      }
+      WatchComposer& composer = *composers[static_cast<std::size_t>(w)];
+      composer.hear(tick);
+      written[static_cast<std::size_t>(w)] = toByteBuffer(*composer.compose(tick, ""));
+    }
+    if (++round % ticks.size() == 0) nextPass(state, ticks);
+  }
+  state.counters["us_per_tick"] =
+      benchmark::Counter(static_cast<double>(state.iterations()) * 1e-6,
+                         benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+
 BENCHMARK(BM_AreaMessage)->Unit(benchmark::kMicrosecond)->MinTime(2.0);
+BENCHMARK(BM_WholeWorldTick)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond)->MinTime(2.0);
 
 }  // namespace
 }  // namespace gazecast::service

@@ -81,7 +81,7 @@ if(GAZECAST_BUILD_SERVICE)
     service/tick_fanout_test.cpp
     service/tick_wire_test.cpp
     service/tls_test.cpp
-    service/watch_area_test.cpp
+    service/frame_selector_test.cpp
     service/watch_test.cpp
     service/worlds_test.cpp
     service/tracking_test.cpp)

@@ -28,7 +28,8 @@ add_library(gazecast_service
   snapshot_stream.cpp
   tick_fanout.cpp
   tick_wire.cpp
-  watch_area.cpp
+  frame_selector.cpp
+  watch_composer.cpp
   watch_stream.cpp
   world_host.cpp
   world_registry.cpp)
@@ -37,5 +38,5 @@ target_link_libraries(gazecast_service
   PUBLIC gazecast::core gazecast_parallel gazecast_service_checkpoint gazecast_proto
          gazecast_reflection_v1_proto
          gRPC::grpc++ Boost::system
-         spdlog::spdlog absl::flat_hash_map
+         spdlog::spdlog absl::flat_hash_map absl::synchronization
   PRIVATE gRPC::grpc++_reflection gazecast_options)

@@ -24,7 +24,9 @@ constexpr double kDegrees = 180.0 / std::numbers::pi;
 }  // namespace
 
 std::uint32_t Keys::keyOf(const std::string& id) {
-  return keys_.try_emplace(id, static_cast<std::uint32_t>(keys_.size())).first->second;
+  const auto [it, added] = keys_.try_emplace(id, static_cast<std::uint32_t>(keys_.size()));
+  if (added) ids_.push_back(&it->first);
+  return it->second;
 }
 
 void Keys::countListChanges(std::uint32_t key, Quantised& q) {
@@ -268,6 +270,15 @@ void StreamEncoder::queueAwareness(const TickFrames& tick, std::size_t i, pb::Co
   out->add_awareness(a.tick);
   out->add_awareness(a.character);
   out->add_awareness(std::int64_t{a.object} * 2 + (a.aware ? 1 : 0));
+}
+
+void StreamEncoder::nameAsIn(const StreamEncoder& other, const Keys& keys, pb::CompactFrames* out) {
+  if (named_.size() < other.named_.size()) named_.resize(other.named_.size());
+  for (std::uint32_t key = 0; key < other.named_.size(); ++key) {
+    if (!other.named_[key] || named_[key]) continue;
+    named_[key] = true;
+    (*out->mutable_ids())[key] = keys.idOf(key);
+  }
 }
 
 void StreamEncoder::agesAt(std::int64_t message_tick, pb::CompactFrames* out) {

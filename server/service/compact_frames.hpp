@@ -65,12 +65,15 @@ struct Quantised {
 class Keys {
  public:
   std::uint32_t keyOf(const std::string& id);
+  /// The id of a key keyOf gave.
+  const std::string& idOf(std::uint32_t key) const { return *ids_[key]; }
   /// Counts a change of the lists in `q` against character `key`'s last ones, and stamps
   /// `q` with its counts.
   void countListChanges(std::uint32_t key, Quantised& q);
 
  private:
   std::unordered_map<std::string, std::uint32_t> keys_;
+  std::vector<const std::string*> ids_;  // by key, into keys_ (its nodes stay put)
   struct Lists {
     std::vector<std::int64_t> looked_at_by, collisions;
     std::uint64_t looked_at_by_changes = 0, collisions_changes = 0;
@@ -122,6 +125,8 @@ class StreamEncoder {
   /// Queues the tick's awareness change `i` in `out` (the next message), with the tick it
   /// happened at in place of its age: agesAt makes it one.
   void queueAwareness(const TickFrames& tick, std::size_t i, pb::CompactFrames* out);
+  /// Names in `out` every key `other` has named and this stream has not (ids from `keys`).
+  void nameAsIn(const StreamEncoder& other, const Keys& keys, pb::CompactFrames* out);
   /// The queued awareness changes' ticks as their ages at `message_tick`.
   static void agesAt(std::int64_t message_tick, pb::CompactFrames* out);
 

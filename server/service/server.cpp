@@ -3,6 +3,7 @@
 #include "log.hpp"
 #include "task_pool.hpp"
 
+#include <absl/synchronization/mutex.h>
 #include <grpcpp/ext/proto_server_reflection_plugin.h>
 #include <grpcpp/health_check_service_interface.h>
 #include <grpcpp/security/server_credentials.h>
@@ -33,6 +34,10 @@ Server::Server(ServerOptions options) : options_(std::move(options)) {}
 Server::~Server() { shutdown(std::chrono::milliseconds(500)); }
 
 std::optional<std::string> Server::start(const BeforeServing& before_serving) {
+  // Debian's Abseil is built with its Mutex deadlock detector on, which gRPC's locks then
+  // pay for on every acquisition (a graph of lock orders: some 6 % of a busy fan-out's CPU).
+  // The server's own locks are std::mutex, checked by the thread-safety analysis and TSan.
+  absl::SetMutexDeadlockDetectionMode(absl::OnDeadlockCycle::kIgnore);
   std::shared_ptr<grpc::ServerCredentials> credentials = grpc::InsecureServerCredentials();
   if (!options_.tls_cert_file.empty() || !options_.tls_key_file.empty()) {
     const auto cert = readFile(options_.tls_cert_file);

@@ -35,59 +35,33 @@ grpc::ServerWriteReactor<grpc::ByteBuffer>* GazecastService::handleWatch(
   if (Status parsed = parseMessage(*raw, request); !parsed.ok()) return new RefusedWatch(parsed);
   auto found = registry_.authorize(context, request.world_id());
   if (auto* status = std::get_if<Status>(&found)) return new RefusedWatch(*status);
-  if (!(request.rate_hz() >= 0.0 && request.rate_hz() <= 1000.0)) {
-    return new RefusedWatch(invalid("rate_hz must be in [0, 1000]"));
-  }
-  if (!pb::FrameEncoding_IsValid(request.encoding())) {
-    return new RefusedWatch(invalid("encoding " + std::to_string(request.encoding()) +
-                                    " is not a FrameEncoding (FULL, COMPACT)"));
-  }
-  std::optional<AreaOfInterest> area;
-  if (request.has_area()) {
-    auto checked = areaOf(request.area(), "area");
-    if (auto* status = std::get_if<Status>(&checked)) return new RefusedWatch(*status);
-    area = std::get<AreaOfInterest>(std::move(checked));
-  }
-  if (Status budget = checkBudget(request.max_bytes_per_s(), "max_bytes_per_s"); !budget.ok()) {
-    return new RefusedWatch(budget);
-  }
+  auto settings = WatchSettings::parse(request);
+  if (auto* status = std::get_if<Status>(&settings)) return new RefusedWatch(*status);
   const auto& world = std::get<HostedWorld>(found);
-  return WatchStream::start(world.host, world.fanout, request, std::move(area),
+  return WatchStream::start(world.host, world.fanout, std::get<WatchSettings>(std::move(settings)),
                             options_.max_event_backlog, registry_.openCalls());
 }
 
 void GazecastService::handleUpdateWatch(
     Call<pb::UpdateWatchRequest, pb::UpdateWatchResponse>& call) {
-  const pb::UpdateWatchRequest& request = call.request;
-  std::optional<AreaOfInterest> area;
-  if (request.has_area()) {
-    auto checked = areaOf(request.area(), "area");
-    if (auto* status = std::get_if<Status>(&checked)) return call.finish(*status);
-    area = std::get<AreaOfInterest>(std::move(checked));
-  }
-  std::optional<double> budget;
-  if (request.has_max_bytes_per_s()) {
-    if (Status checked = checkBudget(request.max_bytes_per_s(), "max_bytes_per_s"); !checked.ok()) {
-      return call.finish(checked);
-    }
-    budget = request.max_bytes_per_s();
-  }
-  onWorld(call, request.world_id(), [&call, area, budget](const HostedWorld& world) {
-    const std::string& id = call.request.watch_id();
-    WatchSink* watch = world.fanout->findWatcher(id);
-    if (watch == nullptr) {
-      return Status(StatusCode::NOT_FOUND,
-                    "watch_id: no watch '" + id + "' on world '" + world.host->id() + "'");
-    }
-    if (area) {
-      if (Status missing = checkCentre(*area, world.host->world(), world.host->id());
-          !missing.ok()) {
-        return missing;
-      }
-    }
-    watch->update(area, budget);
-    return Status::OK;
-  });
+  auto parsed = WatchSettings::parse(call.request);
+  if (auto* status = std::get_if<Status>(&parsed)) return call.finish(*status);
+  onWorld(call, call.request.world_id(),
+          [&call,
+           change = std::get<WatchSettings::Change>(std::move(parsed))](const HostedWorld& world) {
+            if (change.area) {
+              if (Status missing = checkCentre(*change.area, world.host->world(), world.host->id());
+                  !missing.ok()) {
+                return missing;
+              }
+            }
+            const std::string& id = call.request.watch_id();
+            if (!world.fanout->updateWatcher(id, change)) {
+              return Status(StatusCode::NOT_FOUND,
+                            "watch_id: no watch '" + id + "' on world '" + world.host->id() + "'");
+            }
+            return Status::OK;
+          });
 }
 
 }  // namespace gazecast::service

@@ -12,30 +12,133 @@ TickFanout::TickFanout(Strand strand, std::string world_id, std::size_t max_watc
       metrics_(std::move(metrics)),
       runner_(std::move(runner)) {}
 
-void TickFanout::deliverToAll(const TickPtr& tick) {
-  later_.clear();
-  for (const auto& watcher : watchers_) {
-    if (!tick->events.empty() && watcher->awaits(*tick)) {
-      watcher->deliver(tick);
-    } else {
-      later_.push_back(watcher.get());
+bool TickFanout::sameView(const WatchSettings& a, const WatchSettings& b) {
+  return a.compact == b.compact && a.omit_awareness == b.omit_awareness && a.rate_hz == b.rate_hz &&
+         a.characters == b.characters && a.requesters == b.requesters;
+}
+
+TickFanout::View* TickFanout::viewFor(const Member& member, const TickData& tick) {
+  for (const auto& view : views_) {
+    // A view that composed this tick is at the phase a watcher due now can join.
+    if (view->composer.lastSentTick() == tick.tick &&
+        sameView(view->composer.settings(), member.settings)) {
+      return view.get();
     }
   }
-  // Below this many watchers a tick's fan-out is cheaper than waking another thread.
-  constexpr std::size_t kWatchersPerTask = 16;
-  if (!runner_ || runner_->threads() < 2 || later_.size() < 2 * kWatchersPerTask) {
-    for (WatchSink* watcher : later_) watcher->deliver(tick);
+  return nullptr;
+}
+
+bool TickFanout::awaits(const WatchSettings& settings, const TickData& tick) const {
+  return std::any_of(tick.events.begin(), tick.events.end(), [&](const pb::RequestEvent& e) {
+    return settings.requesters.contains(e.requester());
+  });
+}
+
+void TickFanout::forEach(std::size_t count, const std::function<void(std::size_t)>& work) {
+  // Below this many items a tick's work is cheaper than waking another thread.
+  constexpr std::size_t kItemsPerTask = 16;
+  if (!runner_ || runner_->threads() < 2 || count < 2 * kItemsPerTask) {
+    for (std::size_t i = 0; i < count; ++i) work(i);
     return;
   }
   // Contiguous slices, a few per thread so that a slow one (a large write) is evened out.
   const std::size_t tasks =
-      std::min(later_.size() / kWatchersPerTask, static_cast<std::size_t>(runner_->threads()) * 4);
+      std::min(count / kItemsPerTask, static_cast<std::size_t>(runner_->threads()) * 4);
   const auto slice = [&](std::size_t task) {
-    const std::size_t begin = later_.size() * task / tasks;
-    const std::size_t end = later_.size() * (task + 1) / tasks;
-    for (std::size_t i = begin; i < end; ++i) later_[i]->deliver(tick);
+    const std::size_t end = count * (task + 1) / tasks;
+    for (std::size_t i = count * task / tasks; i < end; ++i) work(i);
   };
   runner_->run(tasks, TaskFn(slice));
+}
+
+void TickFanout::composeView(View& view, const TickPtr& tick) {
+  view.message.reset();
+  // A member still holding earlier messages leaves before this one is made: its copy of
+  // the composer is then at the last message it was given.
+  for (Member*& member : view.members) {
+    if (!member->sink->lagging()) continue;
+    member->sink->detach(view.composer);
+    member->sink->deliver(tick);  // this tick's entries, on its own from now on
+    member->view = nullptr;
+    member = nullptr;
+  }
+  std::erase(view.members, nullptr);
+  if (view.members.empty()) return;  // the view is dropped after the tick
+  view.composer.hear(*tick);
+  if (!view.composer.due(*tick)) return;
+  if (std::optional<WireMessage> m = view.composer.compose(*tick, "")) {
+    view.message = toByteBuffer(*m);
+    view.frames = view.composer.lastFrames();
+    view.skipped = view.composer.lastSkipped();
+  }
+}
+
+void TickFanout::sendView(View& view) {
+  if (!view.message) return;
+  for (Member* member : view.members) member->sink->send(*view.message, view.frames, view.skipped);
+}
+
+void TickFanout::serveAlone(Member& member, const TickPtr& tick) {
+  if (!viewable(member.settings)) {
+    member.sink->deliver(tick);
+    return;
+  }
+  View* view = viewFor(member, *tick);
+  std::optional<WatchComposer> founder;
+  if (!member.sink->deliverAndJoin(tick, view ? &view->composer : nullptr, keys_, &founder)) {
+    return;
+  }
+  if (view == nullptr) {
+    views_.push_back(std::make_unique<View>(std::move(*founder)));
+    view = views_.back().get();
+  }
+  view->members.push_back(&member);
+  member.view = view;
+}
+
+void TickFanout::serveAll(const TickPtr& tick) {
+  // Interactive first: the views and watchers that await this tick's events, at once.
+  view_work_.clear();
+  member_work_.clear();
+  for (const auto& view : views_) {
+    if (!tick->events.empty() && awaits(view->composer.settings(), *tick)) {
+      composeView(*view, tick);
+      sendView(*view);
+    } else {
+      view_work_.push_back(view.get());
+    }
+  }
+  for (const auto& member : watchers_) {
+    if (member->view != nullptr) continue;
+    if (!tick->events.empty() && awaits(member->settings, *tick)) {
+      serveAlone(*member, tick);
+    } else {
+      member_work_.push_back(member.get());
+    }
+  }
+  // Then the bulk: views compose (each its own), their members are written, and the
+  // watchers on their own are served.
+  forEach(view_work_.size(), [&](std::size_t i) { composeView(*view_work_[i], tick); });
+  std::vector<std::pair<View*, Member*>> writes;
+  for (View* view : view_work_) {
+    if (!view->message) continue;
+    for (Member* member : view->members) writes.emplace_back(view, member);
+  }
+  forEach(writes.size(), [&](std::size_t i) {
+    auto [view, member] = writes[i];
+    member->sink->send(*view->message, view->frames, view->skipped);
+  });
+  // Those that can join a view are served here, on the strand (views change); the others,
+  // in parallel.
+  std::vector<Member*> joining;
+  std::erase_if(member_work_, [&](Member* m) {
+    if (!viewable(m->settings)) return false;
+    joining.push_back(m);
+    return true;
+  });
+  forEach(member_work_.size(), [&](std::size_t i) { member_work_[i]->sink->deliver(tick); });
+  for (Member* member : joining) serveAlone(*member, tick);
+  std::erase_if(views_, [](const auto& view) { return view->members.empty(); });
 }
 
 void TickFanout::onTick(const StepResult& result) {
@@ -45,13 +148,23 @@ void TickFanout::onTick(const StepResult& result) {
   watched_sets_.clear();
   TickNeeds needs;
   for (const auto& w : watchers_) {
-    watched_sets_.push_back(&w->characters());
-    const TickNeeds own = needsOf(*w);
+    watched_sets_.push_back(&w->settings.characters);
+    const TickNeeds own = needsOf(w->settings);
     if (own.keys != nullptr) needs.keys = own.keys;
     needs.frame_entries = needs.frame_entries || own.frame_entries;
   }
   last_tick_ = encodeTick(result, watched_sets_, needs);
-  deliverToAll(last_tick_);
+  serveAll(last_tick_);
+}
+
+void TickFanout::detachAll() {
+  for (const auto& view : views_) {
+    for (Member* member : view->members) {
+      member->sink->detach(view->composer);
+      member->view = nullptr;
+    }
+  }
+  views_.clear();
 }
 
 void TickFanout::onClose(const StepResult& last_events, Reason reason) {
@@ -62,8 +175,9 @@ void TickFanout::onClose(const StepResult& last_events, Reason reason) {
           ? grpc::Status(grpc::StatusCode::NOT_FOUND, "world '" + world_id_ + "' was deleted")
           : grpc::Status(grpc::StatusCode::UNAVAILABLE, "the server is shutting down");
   const TickPtr last = closingTick(last_tick_, last_events, keys_);
-  for (const auto& watcher : watchers_) watcher->deliver(withFrames(last, watcher->characters()));
-  for (const auto& watcher : watchers_) watcher->end(status);
+  detachAll();  // each its own last message
+  for (const auto& w : watchers_) w->sink->deliver(withFrames(last, w->settings.characters));
+  for (const auto& w : watchers_) w->sink->end(status);
   metrics_->watchers -= static_cast<std::int64_t>(watchers_.size());
   watchers_.clear();
 }
@@ -74,12 +188,12 @@ grpc::Status TickFanout::addWatcher(const std::shared_ptr<WatchSink>& sink) {
   if (watchers_.size() >= max_watchers_) {
     return {grpc::StatusCode::RESOURCE_EXHAUSTED, "the world has its limit of watchers"};
   }
-  watchers_.push_back(sink);
+  watchers_.push_back(std::make_unique<Member>(Member{sink, sink->settings(), nullptr}));
   metrics_->watchers += 1;
   if (last_tick_) {
-    // A late joiner starts from the current state.
-    last_tick_ = withFrames(last_tick_, sink->characters());
-    last_tick_ = withNeeds(last_tick_, needsOf(*sink));
+    // A late joiner starts from the current state, on its own; it joins a view later.
+    last_tick_ = withFrames(last_tick_, sink->settings().characters);
+    last_tick_ = withNeeds(last_tick_, needsOf(sink->settings()));
     sink->deliver(last_tick_);
   }
   return grpc::Status::OK;
@@ -87,21 +201,53 @@ grpc::Status TickFanout::addWatcher(const std::shared_ptr<WatchSink>& sink) {
 
 void TickFanout::removeWatcher(const WatchSink* sink) {
   assertOnStrand(strand_);
-  metrics_->watchers -= static_cast<std::int64_t>(
-      std::erase_if(watchers_, [&](const auto& w) { return w.get() == sink; }));
+  const auto it = std::find_if(watchers_.begin(), watchers_.end(),
+                               [&](const auto& w) { return w->sink.get() == sink; });
+  if (it == watchers_.end()) return;
+  if (View* view = (*it)->view) {
+    std::erase(view->members, it->get());
+    if (view->members.empty()) {
+      std::erase_if(views_, [&](const auto& v) { return v.get() == view; });
+    }
+  }
+  watchers_.erase(it);
+  metrics_->watchers -= 1;
 }
 
-WatchSink* TickFanout::findWatcher(const std::string& watch_id) const {
+bool TickFanout::updateWatcher(const std::string& watch_id, const WatchSettings::Change& change) {
   assertOnStrand(strand_);
   for (const auto& w : watchers_) {
-    if (w->watchId() == watch_id) return w.get();
+    if (w->sink->watchId() != watch_id) continue;
+    if (View* view = w->view) {  // a changed watcher goes on its own
+      w->sink->detach(view->composer);
+      std::erase(view->members, w.get());
+      w->view = nullptr;
+      if (view->members.empty()) {
+        std::erase_if(views_, [&](const auto& v) { return v.get() == view; });
+      }
+    }
+    w->settings.apply(change);
+    w->sink->update(change);
+    return true;
   }
-  return nullptr;
+  return false;
 }
 
 std::size_t TickFanout::watcherCount() const {
   assertOnStrand(strand_);
   return watchers_.size();
+}
+
+std::size_t TickFanout::viewCount() const {
+  assertOnStrand(strand_);
+  return views_.size();
+}
+
+std::size_t TickFanout::viewedWatcherCount() const {
+  assertOnStrand(strand_);
+  std::size_t n = 0;
+  for (const auto& view : views_) n += view->members.size();
+  return n;
 }
 
 }  // namespace gazecast::service

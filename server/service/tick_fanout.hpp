@@ -1,46 +1,71 @@
 #pragma once
 // TickFanout: a world's watchers. It hears the host's ticks on the world's strand, converts
-// each once (tick_wire) with the frames every watched set needs, and hands the shared tick
-// to every watcher; when the world ends, it sends the closing events and ends every watcher.
-// A tick's watchers are served on the server's step threads when it has them (--threads):
-// each watcher's message is chosen, encoded and written independently of the others', and
-// the strand waits for them all, so a watcher still gets its ticks one at a time, in order.
-// Watchers whose requesters have events in the tick go first: a client waiting for its
-// Immediate's answer does not wait behind a thousand others' frames.
+// each once (tick_wire) with what its watchers need, and serves every watcher the tick;
+// when the world ends, it sends the closing events and ends every watcher.
+//
+// Views: watchers whose messages would be byte-identical share them. A view is the
+// watchers of one character set, encoding, rate and phase, and requesters (without an area
+// or a budget, whose choices depend on each watcher's own history); its one composer makes
+// each message once, and every watcher in step with it is written the same buffer
+// (reference-counted slices). A watcher joins a view at a message of the view's that it
+// can send at once, having named every id the view's clients know; one that falls more
+// than a few messages behind leaves it, with a copy of the view's composer, and is served
+// on its own (latest-wins, as before) until it can join again. So a slow reader costs only
+// itself, and a thousand watchers of one view cost one encode a tick.
+//
+// A tick's work is shared out over the server's step threads when it has them (--threads):
+// views compose, then their watchers are written, then the watchers on their own are
+// served, each phase in parallel; a watcher still gets its ticks one at a time, in order.
+// Views and watchers whose requesters have events in the tick go first, on the strand: a
+// client waiting for its Immediate's answer does not wait behind a thousand others' frames.
 
+#include "frame_selector.hpp"
 #include "tick_wire.hpp"
-#include "watch_area.hpp"
+#include "watch_composer.hpp"
 #include "world_host.hpp"
 
+#include <grpcpp/support/byte_buffer.h>
 #include <grpcpp/support/status.h>
 
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
 namespace gazecast::service {
 
-/// The fan-out's side of a Watch stream. Called on the world's strand, except deliver:
-/// different sinks' may run at once on the step threads while the strand waits for them.
+/// The fan-out's side of a Watch stream. Called on the world's strand, or on the step
+/// threads during a tick (while the strand waits); never two calls on one sink at once.
 class WatchSink {
  public:
   virtual ~WatchSink() = default;
-  /// The characters it watches (empty: all).
-  virtual const CharacterSet& characters() const = 0;
-  /// Whether it sends compact frames (which need each tick's frames quantised).
-  virtual bool compact() const = 0;
-  /// Whether it chooses frames by area or budget (which needs keys, positions, and for
-  /// full frames each frame's bytes).
-  virtual bool selective() const = 0;
+  /// What it asked for, as at its start (the fan-out keeps track of updates).
+  virtual const WatchSettings& settings() const = 0;
   /// Names it to UpdateWatch.
   virtual const std::string& watchId() const = 0;
-  /// UpdateWatch: the new area (none: every watched character) and, when given, budget.
-  virtual void update(std::optional<AreaOfInterest> area, std::optional<double> budget) = 0;
-  /// Whether `tick` has events for its requesters (an Immediate's STARTED, say): such a
-  /// watcher is served before the others.
-  virtual bool awaits(const TickData& tick) const = 0;
+
+  // Served on its own, by its own composer.
+  /// Hears the tick, and sends its next message when it can (its rate, its pace).
   virtual void deliver(const TickPtr& tick) = 0;
+  /// As deliver, and when idle and due composes its message at this tick and joins a view:
+  /// `view` (which has composed this tick) is named in full first, and true returned; or
+  /// without one, its composer is moved into `founder`, a new view's. False: not now.
+  virtual bool deliverAndJoin(const TickPtr& tick, const WatchComposer* view,
+                              const compact::Keys& keys, std::optional<WatchComposer>* founder) = 0;
+  /// UpdateWatch's change, to its own composer (it is on its own by then).
+  virtual void update(const WatchSettings::Change& change) = 0;
+
+  // Served by a view.
+  /// Whether it is too far behind the view's messages to take another.
+  virtual bool lagging() const = 0;
+  /// Leaves the view: from now on on its own, with a copy of the view's composer (which
+  /// has composed the last message it was given).
+  virtual void detach(const WatchComposer& view) = 0;
+  /// One of the view's messages: `frames` character frames, `skipped` ticks skipped.
+  virtual void send(const grpc::ByteBuffer& message, std::size_t frames, std::uint32_t skipped) = 0;
+
   /// The world is going away (deleted, shutdown): send what is queued, then this status.
+  /// Only on its own.
   virtual void end(grpc::Status status) = 0;
 };
 
@@ -57,11 +82,53 @@ class TickFanout final : public TickListener {
   /// why not (UNAVAILABLE once closed, RESOURCE_EXHAUSTED at the watcher limit).
   grpc::Status addWatcher(const std::shared_ptr<WatchSink>& sink);
   void removeWatcher(const WatchSink* sink);
-  /// The watcher of that watch id, or null.
-  WatchSink* findWatcher(const std::string& watch_id) const;
+  /// UpdateWatch: the watcher of `watch_id` takes `change`; false: there is none.
+  bool updateWatcher(const std::string& watch_id, const WatchSettings::Change& change);
   std::size_t watcherCount() const;
+  /// How many views its watchers share, and how many watchers are in one (for tests and
+  /// metrics).
+  std::size_t viewCount() const;
+  std::size_t viewedWatcherCount() const;
 
  private:
+  struct View;
+  struct Member {
+    std::shared_ptr<WatchSink> sink;
+    WatchSettings settings;  // the sink's, with its updates
+    View* view = nullptr;    // null: on its own
+  };
+  struct View {
+    explicit View(WatchComposer c) : composer(std::move(c)) {}
+    WatchComposer composer;
+    std::vector<Member*> members;
+    std::optional<grpc::ByteBuffer> message;  // this tick's, once composed
+    std::size_t frames = 0;
+    std::uint32_t skipped = 0;
+  };
+
+  /// Whether `settings` can share a view at all (no area, no budget).
+  static bool viewable(const WatchSettings& settings) { return !settings.selective(); }
+  static bool sameView(const WatchSettings& a, const WatchSettings& b);
+  /// The view `member` may join at `tick` (one that has composed it), or null.
+  View* viewFor(const Member& member, const TickData& tick);
+  /// What the ticks must hold for a watcher: keys for compact or choosing streams, each
+  /// frame's bytes for full ones that choose.
+  TickNeeds needsOf(const WatchSettings& settings) {
+    return {settings.compact || settings.selective() ? &keys_ : nullptr,
+            !settings.compact && settings.selective()};
+  }
+  bool awaits(const WatchSettings& settings, const TickData& tick) const;
+  /// Lets a view's laggards go, then composes its message if one is due.
+  void composeView(View& view, const TickPtr& tick);
+  /// Writes a composed view's message to its members.
+  void sendView(View& view);
+  /// A watcher on its own: hears the tick, and joins or founds a view when it can.
+  void serveAlone(Member& member, const TickPtr& tick);
+  void serveAll(const TickPtr& tick);
+  /// Runs `work(i)` for i in [0, count), on the runner's threads when worth it.
+  void forEach(std::size_t count, const std::function<void(std::size_t)>& work);
+  void detachAll();
+
   Strand strand_;
   std::string world_id_;
   std::size_t max_watchers_;
@@ -69,18 +136,12 @@ class TickFanout final : public TickListener {
   std::shared_ptr<TaskRunner> runner_;
   bool closed_ = false;
   TickPtr last_tick_;
-  std::vector<std::shared_ptr<WatchSink>> watchers_;
+  std::vector<std::unique_ptr<Member>> watchers_;
+  std::vector<std::unique_ptr<View>> views_;
   std::vector<const CharacterSet*> watched_sets_;  // scratch of onTick, kept for its capacity
-  std::vector<WatchSink*> later_;                  // scratch of deliverToAll
+  std::vector<View*> view_work_;                   // scratch of serveAll
+  std::vector<Member*> member_work_;               // scratch of serveAll
   compact::Keys keys_;                             // the compact streams' keys for ids
-  /// Delivers `tick` to every watcher, on the runner's threads when there are enough.
-  void deliverToAll(const TickPtr& tick);
-  /// What the ticks must hold for `sink`: keys for compact or choosing streams, each
-  /// frame's bytes for full ones that choose.
-  TickNeeds needsOf(const WatchSink& sink) {
-    return {sink.compact() || sink.selective() ? &keys_ : nullptr,
-            !sink.compact() && sink.selective()};
-  }
 };
 
 }  // namespace gazecast::service

@@ -205,10 +205,9 @@ void toProto(const StepResult& result, pb::WorldTick* out) {
   for (const auto& c : result.contacts) convert::toProto(c, out->add_contacts());
 }
 
-grpc::ByteBuffer watchMessage(const TickData& tick, const TickData::Frames& frames,
-                              const WireBatch& batch, std::uint32_t skipped_ticks,
-                              bool initial_state, pb::CompactFrames* compact,
-                              const std::string& watch_id) {
+WireMessage watchMessage(const TickData& tick, const TickData::Frames& frames,
+                         const WireBatch& batch, std::uint32_t skipped_ticks, bool initial_state,
+                         pb::CompactFrames* compact, const std::string& watch_id) {
   // The rest of the WorldTick in field order: tick, t_s, then the entries.
   pb::WorldTick clock;
   clock.set_tick(tick.tick);
@@ -235,7 +234,12 @@ grpc::ByteBuffer watchMessage(const TickData& tick, const TickData::Frames& fram
     compact->SerializeWithCachedSizesToArray(reinterpret_cast<std::uint8_t*>(tail.data() + at));
     compact->Clear();
   }
-  grpc::Slice slices[3] = {grpc::Slice(head), sharedSlice(frames.wire), grpc::Slice(tail)};
+  return {std::move(head), frames.wire, std::move(tail)};
+}
+
+grpc::ByteBuffer toByteBuffer(const WireMessage& message) {
+  grpc::Slice slices[3] = {grpc::Slice(message.head), sharedSlice(message.frames),
+                           grpc::Slice(message.tail)};
   return grpc::ByteBuffer(slices, 3);
 }
 

@@ -117,13 +117,24 @@ TickPtr closingTick(const TickPtr& last, const StepResult& end, compact::Keys& k
 /// The whole tick as a Step reply carries it.
 void toProto(const StepResult& result, pb::WorldTick* out);
 
+/// One Watch message, serialised: a WatchResponse in three parts, the middle one the tick's
+/// shared frame bytes (never copied: gRPC sends them from the tick).
+struct WireMessage {
+  std::string head;
+  std::shared_ptr<const std::string> frames;
+  std::string tail;
+  std::size_t size() const { return head.size() + frames->size() + tail.size(); }
+};
+/// The message as gRPC sends it. Copies of the buffer share its slices (reference-counted),
+/// so watchers of one view are written the same bytes without a copy each.
+grpc::ByteBuffer toByteBuffer(const WireMessage& message);
+
 /// WatchResponse { tick = WorldTick { frames, tick, t_s, awareness, events, contacts },
 /// skipped_ticks, initial_state, compact, watch_id }, with `frames` the shared bytes (none
 /// for a compact stream, whose frames are `compact`, emptied) and the rest of the tick from
 /// `batch`.
-grpc::ByteBuffer watchMessage(const TickData& tick, const TickData::Frames& frames,
-                              const WireBatch& batch, std::uint32_t skipped_ticks,
-                              bool initial_state, pb::CompactFrames* compact = nullptr,
-                              const std::string& watch_id = "");
+WireMessage watchMessage(const TickData& tick, const TickData::Frames& frames,
+                         const WireBatch& batch, std::uint32_t skipped_ticks, bool initial_state,
+                         pb::CompactFrames* compact = nullptr, const std::string& watch_id = "");
 
 }  // namespace gazecast::service

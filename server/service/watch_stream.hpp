@@ -1,10 +1,12 @@
 #pragma once
-// WatchStream: the reactor of one Watch call. The fan-out delivers ticks on the world's
-// strand; gRPC calls OnWriteDone and OnCancel on its own threads; one mutex orders them,
-// and gRPC is only called (StartWrite, Finish) with it released, since a reaction may run
-// inline; so Finish waits for the write in flight (it must not overtake its StartWrite).
-// One write in flight: each tick replaces the frames waiting to go (latest-wins), events
-// and awareness changes accumulate until sent.
+// WatchStream: the reactor of one Watch call. The fan-out serves it on the world's strand
+// or step threads; gRPC calls OnWriteDone and OnCancel on its own threads; one mutex
+// orders them, and gRPC is only called (StartWrite, Finish) with it released, since a
+// reaction may run inline; so Finish waits for the write in flight (it must not overtake
+// its StartWrite). One write in flight. In a view, the view's messages queue (shared
+// buffers) until written; on its own, its composer makes the next message from the newest
+// tick whenever the last is written (latest-wins: a slow reader skips frames, never
+// events).
 
 #include "open_calls.hpp"
 #include "thread_annotations.hpp"
@@ -12,11 +14,9 @@
 
 #include <grpcpp/support/server_callback.h>
 
-#include <atomic>
+#include <deque>
 #include <memory>
 #include <optional>
-#include <unordered_set>
-#include <vector>
 
 namespace gazecast::service {
 
@@ -26,19 +26,19 @@ class WatchStream final : public grpc::ServerWriteReactor<grpc::ByteBuffer>,
  public:
   /// Makes the stream and registers it with the world's fan-out; it owns itself until
   /// OnDone, like every reactor of the service.
-  /// `area` is the request's, checked.
   static WatchStream* start(std::shared_ptr<WorldHost> host, std::shared_ptr<TickFanout> fanout,
-                            const pb::WatchRequest& request, std::optional<AreaOfInterest> area,
-                            std::size_t max_backlog, OpenCalls& open_calls);
+                            WatchSettings settings, std::size_t max_backlog, OpenCalls& open_calls);
 
-  const CharacterSet& characters() const override { return characters_; }
-  bool compact() const override { return compact_; }
-  bool selective() const override { return selective_; }
+  const WatchSettings& settings() const override { return settings_; }
   const std::string& watchId() const override { return watch_id_; }
-  void update(std::optional<AreaOfInterest> area, std::optional<double> budget) override
-      GAZECAST_EXCLUDES(mutex_);
-  bool awaits(const TickData& tick) const override;
   void deliver(const TickPtr& tick) override GAZECAST_EXCLUDES(mutex_);
+  bool deliverAndJoin(const TickPtr& tick, const WatchComposer* view, const compact::Keys& keys,
+                      std::optional<WatchComposer>* founder) override GAZECAST_EXCLUDES(mutex_);
+  void update(const WatchSettings::Change& change) override GAZECAST_EXCLUDES(mutex_);
+  bool lagging() const override GAZECAST_EXCLUDES(mutex_);
+  void detach(const WatchComposer& view) override GAZECAST_EXCLUDES(mutex_);
+  void send(const grpc::ByteBuffer& message, std::size_t frames, std::uint32_t skipped) override
+      GAZECAST_EXCLUDES(mutex_);
   void end(grpc::Status status) override GAZECAST_EXCLUDES(mutex_);
 
   void OnWriteDone(bool ok) override GAZECAST_EXCLUDES(mutex_);
@@ -46,8 +46,7 @@ class WatchStream final : public grpc::ServerWriteReactor<grpc::ByteBuffer>,
   void OnDone() override;
 
   WatchStream(std::shared_ptr<WorldHost> host, std::shared_ptr<TickFanout> fanout,
-              const pb::WatchRequest& request, std::optional<AreaOfInterest> area,
-              std::size_t max_backlog, OpenCalls& open_calls);
+              WatchSettings settings, std::size_t max_backlog, OpenCalls& open_calls);
 
  private:
   // What to ask of gRPC once the mutex is released.
@@ -56,52 +55,26 @@ class WatchStream final : public grpc::ServerWriteReactor<grpc::ByteBuffer>,
     std::optional<grpc::Status> finish;
   };
   void perform(const Action& action);
-  bool watches(const std::string& character) const {
-    return characters_.empty() || characters_.contains(character);
-  }
+  /// Hears `tick` on its own composer; an action if the backlog ends the stream.
+  std::optional<Action> hearLocked(const TickPtr& tick) GAZECAST_REQUIRES(mutex_);
   Action finishLocked(grpc::Status status) GAZECAST_REQUIRES(mutex_);
+  /// The next write: a queued view message, or its own composer's from the newest tick.
   Action nextLocked() GAZECAST_REQUIRES(mutex_);
-  /// The latest tick's compact frames into compact_frames_ (those of choice_ when
-  /// `chosen`, else every watched character's); returns how many.
-  std::size_t encodeCompactLocked(bool chosen) GAZECAST_REQUIRES(mutex_);
-  /// The watched characters' frame indices in the latest tick into indices_ (all: null).
-  const std::vector<std::uint32_t>* watchedLocked() GAZECAST_REQUIRES(mutex_);
-  /// By area and budget: the frames of the next message into choice_; false: wait.
-  bool chooseLocked() GAZECAST_REQUIRES(mutex_);
-  void queueCompactAwarenessLocked(const TickData& tick) GAZECAST_REQUIRES(mutex_);
-  /// The tick's awareness changes that are this watcher's, by index in order: of watched
-  /// characters, in the area when there is one.
-  const std::vector<std::uint32_t>& awarenessOfLocked(const TickData& tick)
-      GAZECAST_REQUIRES(mutex_);
-  /// Whether `character` was in the area at the last message (R28: its contacts are sent).
-  bool inAreaLocked(const TickData& tick, const std::string& character) const
+  Action writeLocked(grpc::ByteBuffer message, std::size_t frames, std::uint32_t skipped)
       GAZECAST_REQUIRES(mutex_);
 
   OpenCalls::Scope open_call_;
   const std::shared_ptr<WorldHost> host_;
   const std::shared_ptr<TickFanout> fanout_;
-  const CharacterSet characters_;
-  const bool compact_;
+  const WatchSettings settings_;
   const std::string watch_id_;
-  const bool omit_awareness_;
-  std::atomic<bool> selective_;  // read by the fan-out on the strand, set under mutex_
-  const std::unordered_set<std::string> requesters_;
   const std::size_t max_backlog_;
-  const std::int64_t ticks_per_message_;
   std::shared_ptr<WatchStream> self_;  // set by start(), released in OnDone
 
-  Mutex mutex_;
-  TickPtr latest_ GAZECAST_GUARDED_BY(mutex_);
-  WireBatch pending_ GAZECAST_GUARDED_BY(mutex_);  // entries not yet sent (R28: contacts too)
-  std::int64_t last_sent_tick_ GAZECAST_GUARDED_BY(mutex_) = -1;
-  compact::StreamEncoder encoder_ GAZECAST_GUARDED_BY(mutex_);
-  // The next message's compact part: the ids and awareness changes queued since the last.
-  pb::CompactFrames compact_frames_ GAZECAST_GUARDED_BY(mutex_);
-  std::vector<std::uint32_t> indices_ GAZECAST_GUARDED_BY(mutex_);  // scratch of nextLocked
-  FrameSelector selector_ GAZECAST_GUARDED_BY(mutex_);
-  FrameSelector::Choice choice_ GAZECAST_GUARDED_BY(mutex_);
-  std::vector<std::uint32_t> area_members_ GAZECAST_GUARDED_BY(mutex_);       // keys, ascending
-  std::vector<std::uint32_t> awareness_indices_ GAZECAST_GUARDED_BY(mutex_);  // scratch
+  mutable Mutex mutex_;
+  std::optional<WatchComposer> own_ GAZECAST_GUARDED_BY(mutex_);     // set while on its own
+  TickPtr latest_ GAZECAST_GUARDED_BY(mutex_);                       // the newest tick heard
+  std::deque<grpc::ByteBuffer> queued_ GAZECAST_GUARDED_BY(mutex_);  // view messages to write
   grpc::ByteBuffer buffer_;  // the write in flight: set under the mutex while none is
   std::optional<grpc::Status> end_status_ GAZECAST_GUARDED_BY(mutex_);
   // A Finish asked for while a write was in flight: OnWriteDone issues it.

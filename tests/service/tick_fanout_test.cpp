@@ -21,31 +21,33 @@ namespace {
 class RecordingSink final : public WatchSink {
  public:
   RecordingSink(std::string requester, std::mutex& mutex, std::vector<const WatchSink*>& order)
-      : requester_(std::move(requester)), mutex_(mutex), order_(order) {}
-  const CharacterSet& characters() const override { return all_; }
-  bool compact() const override { return false; }
-  bool selective() const override { return false; }
-  const std::string& watchId() const override { return requester_; }
-  void update(std::optional<AreaOfInterest>, std::optional<double>) override {}
-  bool awaits(const TickData& tick) const override {
-    for (const auto& e : tick.events) {
-      if (e.requester() == requester_) return true;
-    }
-    return false;
+      : requester_(std::move(requester)), mutex_(mutex), order_(order) {
+    settings_.requesters = {requester_};
   }
+  const WatchSettings& settings() const override { return settings_; }
+  const std::string& watchId() const override { return requester_; }
   void deliver(const TickPtr& tick) override {
     std::lock_guard lock(mutex_);
     ticks.push_back(tick->tick);
     threads[std::this_thread::get_id()] += 1;
     order_.push_back(this);
   }
+  bool deliverAndJoin(const TickPtr& tick, const WatchComposer*, const compact::Keys&,
+                      std::optional<WatchComposer>*) override {
+    deliver(tick);
+    return false;  // on its own throughout
+  }
+  void update(const WatchSettings::Change&) override {}
+  bool lagging() const override { return false; }
+  void detach(const WatchComposer&) override {}
+  void send(const grpc::ByteBuffer&, std::size_t, std::uint32_t) override {}
   void end(grpc::Status) override {}
 
   std::vector<std::int64_t> ticks;
   std::map<std::thread::id, int> threads;
 
  private:
-  const CharacterSet all_;
+  WatchSettings settings_;
   const std::string requester_;
   std::mutex& mutex_;
   std::vector<const WatchSink*>& order_;

@@ -70,8 +70,8 @@ TEST(TickWireTest, WatchMessageParsesAsAWatchResponse) {
   const TickPtr tick = encodeTick(threeCharacters(), {&pair_set});
   WireBatch batch;
   batch.events = tick->events_wire.wire;
-  grpc::ByteBuffer buffer = watchMessage(*tick, tick->framesOf({"ann", "cy"}), batch,
-                                         /*skipped_ticks=*/3, /*initial_state=*/true);
+  grpc::ByteBuffer buffer = toByteBuffer(watchMessage(*tick, tick->framesOf({"ann", "cy"}), batch,
+                                                      /*skipped_ticks=*/3, /*initial_state=*/true));
   grpc::Slice slice;
   ASSERT_TRUE(buffer.DumpToSingleSlice(&slice).ok());
   pb::WatchResponse message;
@@ -106,8 +106,9 @@ TEST(TickWireTest, EntriesSerialisedOnceGiveTheSameBytesAsTheWholeMessage) {
   tick->events_wire.appendTo(batch.events, 1);
   batch.contacts = tick->contacts_wire.wire;
   grpc::Slice slice;
-  ASSERT_TRUE(
-      watchMessage(*tick, tick->framesOf({}), batch, 0, false).DumpToSingleSlice(&slice).ok());
+  ASSERT_TRUE(toByteBuffer(watchMessage(*tick, tick->framesOf({}), batch, 0, false))
+                  .DumpToSingleSlice(&slice)
+                  .ok());
 
   pb::WatchResponse expected;
   pb::WorldTick& t = *expected.mutable_tick();

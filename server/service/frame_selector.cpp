@@ -1,4 +1,4 @@
-#include "watch_area.hpp"
+#include "frame_selector.hpp"
 
 #include "convert.hpp"
 
