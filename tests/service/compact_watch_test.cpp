@@ -78,6 +78,7 @@ void expectSameFrame(const pb::CharacterFrame& full, const pb::CharacterFrame& d
 
 class CompactWatchTest : public ServiceTest {
  protected:
+  std::uint64_t slow_skipped_ = 0;  // skipped ticks a slow reader was told of
   // Six characters in a ring (lifelike eyes, and "paper" ones without lids) who look at
   // each other and at the objects, one of them rolling into the ring.
   std::string ringWorld() {
@@ -307,6 +308,201 @@ TEST_F(CompactWatchTest, IdsAreNamedOnceAndARemovedCharacterIsGone) {
   EXPECT_EQ(message.compact().gone(0), removed_key);
   EXPECT_EQ(decoder.apply(message).frames.size(), 5u);
   context->TryCancel();
+}
+
+// Watch messages as the bytes on the wire (a reader of ByteBuffers on the same method).
+std::unique_ptr<grpc::ClientReader<grpc::ByteBuffer>> rawWatch(grpc::Channel* channel,
+                                                               grpc::ClientContext* context,
+                                                               const pb::WatchRequest& request) {
+  static const grpc::internal::RpcMethod kWatch("/gazecast.v1.Gazecast/Watch",
+                                                grpc::internal::RpcMethod::SERVER_STREAMING);
+  return std::unique_ptr<grpc::ClientReader<grpc::ByteBuffer>>(
+      grpc::internal::ClientReaderFactory<grpc::ByteBuffer>::Create(channel, kWatch, context,
+                                                                    request));
+}
+
+std::string bytesOf(const grpc::ByteBuffer& buffer) {
+  grpc::Slice slice;
+  EXPECT_TRUE(buffer.DumpToSingleSlice(&slice).ok());
+  return {reinterpret_cast<const char*>(slice.begin()), slice.size()};
+}
+
+pb::WatchResponse parsed(const std::string& bytes) {
+  pb::WatchResponse message;
+  EXPECT_TRUE(message.ParseFromString(bytes));
+  return message;
+}
+
+pb::WatchRequest watchOf(pb::FrameEncoding encoding, const std::vector<std::string>& characters,
+                         const std::string& requester = "", bool omit_awareness = false) {
+  pb::WatchRequest request;
+  request.set_omit_awareness(omit_awareness);
+  request.set_world_id("w");
+  request.set_encoding(encoding);
+  for (const auto& c : characters) request.add_character_ids(c);
+  if (!requester.empty()) request.add_requesters(requester);
+  return request;
+}
+
+// Watchers of one view (the same set, encoding, rate and requesters) are written the same
+// bytes, one buffer shared; watchers of other views are not; and every compact one decodes
+// to the full frames, from the ids its own first message and the view's named.
+TEST_F(CompactWatchTest, WatchersOfOneViewReceiveTheSameBytesAndOthersDoNot) {
+  const std::string t = ringWorld();
+  step("w", t, 1, false);
+  const auto all = pb::FRAME_ENCODING_COMPACT, full = pb::FRAME_ENCODING_FULL;
+  // 0-2: one view; 3: a subset; 4: requester "nav"; 5-6: full frames, one view.
+  const std::vector<pb::WatchRequest> requests = {
+      watchOf(all, {}),        watchOf(all, {}),  watchOf(all, {}), watchOf(all, {"character-1"}),
+      watchOf(all, {}, "nav"), watchOf(full, {}), watchOf(full, {})};
+  std::vector<std::unique_ptr<grpc::ClientContext>> contexts;
+  std::vector<std::unique_ptr<grpc::ClientReader<grpc::ByteBuffer>>> readers;
+  for (const auto& request : requests) {
+    contexts.push_back(with(t));
+    contexts.back()->set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(60));
+    readers.push_back(rawWatch(channel_.get(), contexts.back().get(), request));
+  }
+  std::vector<gazecast::client::CompactDecoder> decoders(readers.size());
+  constexpr int kTicks = 60, kEventTick = 30;
+  int same_view_ticks = 0, event_ticks = 0;
+  for (int tick = 1; tick <= kTicks; ++tick) {
+    std::vector<std::string> bytes(readers.size());
+    for (std::size_t w = 0; w < readers.size(); ++w) {
+      grpc::ByteBuffer buffer;
+      ASSERT_TRUE(readers[w]->Read(&buffer)) << "watcher " << w << ", message " << tick;
+      bytes[w] = bytesOf(buffer);
+    }
+    const pb::WatchResponse reference = parsed(bytes[5]);
+    for (std::size_t w = 0; w < 5; ++w) {
+      const pb::WatchResponse message = parsed(bytes[w]);
+      ASSERT_EQ(message.tick().tick(), reference.tick().tick());
+      const auto decoded = decoders[w].apply(message).frames;
+      if (w == 3) {
+        ASSERT_EQ(decoded.size(), 1u);
+        expectSameFrame(reference.tick().frames(1), decoded[0], message.tick().tick());
+        continue;
+      }
+      ASSERT_EQ(decoded.size(), 6u);
+      for (std::size_t i = 0; i < 6; ++i) {
+        expectSameFrame(reference.tick().frames(static_cast<int>(i)), decoded[i],
+                        message.tick().tick());
+      }
+    }
+    if (HasFatalFailure()) return;
+    // The first message of each is its own (initial_state, its watch id); within a few
+    // ticks each has joined its view, and from then on the view's bytes are its.
+    if (tick > 5) {
+      EXPECT_EQ(bytes[0], bytes[1]) << "tick " << tick;
+      EXPECT_EQ(bytes[0], bytes[2]) << "tick " << tick;
+      EXPECT_EQ(bytes[5], bytes[6]) << "tick " << tick;
+      EXPECT_NE(bytes[0], bytes[3]) << "tick " << tick;  // another set
+      EXPECT_NE(bytes[0], bytes[5]) << "tick " << tick;  // another encoding
+      // Another requester: its bytes differ once there is an event for it.
+      if (parsed(bytes[4]).tick().events_size() > 0) {
+        EXPECT_NE(bytes[0], bytes[4]);
+        ++event_ticks;
+      }
+      same_view_ticks += bytes[0] == bytes[1] && bytes[0] == bytes[2];
+    }
+    if (tick >= kEventTick && tick < kEventTick + 6) {  // one of them is accepted
+      immediate("w", t, "character-" + std::to_string(tick - kEventTick),
+                "look-" + std::to_string(tick), locationTarget(0, 1.5, 0), "nav");
+    }
+    step("w", t, 1, false);
+  }
+  EXPECT_EQ(same_view_ticks, kTicks - 5);
+  EXPECT_GT(event_ticks, 0);  // the Immediate's ACCEPTED-then-STARTED reached "nav" only
+}
+
+// A watcher whose client stops reading falls behind its view: it leaves it, skips frames
+// on its own (latest-wins) with a copy of the view's composer, so what it decodes is still
+// the full frames; once it reads again it catches up and joins the view again, while the
+// view's other watchers never wait for it.
+TEST_F(CompactWatchTest, ASlowReaderLeavesItsViewAndJoinsAgainWhenItCatchesUp) {
+  const std::string t = ringWorld();
+  for (int i = 6; i < 40; ++i) {  // larger messages: the slow reader's window fills sooner
+    ASSERT_TRUE(
+        addCharacter("w", t, "character-" + std::to_string(i), "", Vec3{0.5 * i, 0.0, -4.0}).ok());
+  }
+  step("w", t, 1, false);
+  // The slow reader's own connection takes 4 KB ahead of its reads, no more.
+  grpc::ChannelArguments small_window;
+  small_window.SetInt(GRPC_ARG_HTTP2_STREAM_LOOKAHEAD_BYTES, 4096);
+  small_window.SetInt(GRPC_ARG_HTTP2_BDP_PROBE, 0);
+  auto slow_channel = grpc::CreateCustomChannel("127.0.0.1:" + std::to_string(server_->port()),
+                                                grpc::InsecureChannelCredentials(), small_window);
+  std::vector<std::unique_ptr<grpc::ClientContext>> contexts;
+  for (int i = 0; i < 3; ++i) {
+    contexts.push_back(with(t));
+    contexts.back()->set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(60));
+  }
+  // Frames and events only: the awareness changes of 120 ticks would exceed the backlog
+  // the fixture allows (200), which ends a watcher that far behind.
+  const pb::WatchRequest request = watchOf(pb::FRAME_ENCODING_COMPACT, {}, "", true);
+  auto fast = rawWatch(channel_.get(), contexts[0].get(), request);
+  auto slow = rawWatch(slow_channel.get(), contexts[1].get(), request);
+  auto reference =
+      rawWatch(channel_.get(), contexts[2].get(), watchOf(pb::FRAME_ENCODING_FULL, {}));
+  gazecast::client::CompactDecoder fast_decoder, slow_decoder;
+  std::map<std::int64_t, pb::WatchResponse> full_by_tick;
+  const auto readPair = [&](std::int64_t* at, std::string* fast_bytes) {
+    grpc::ByteBuffer a, b;
+    ASSERT_TRUE(fast->Read(&a));
+    ASSERT_TRUE(reference->Read(&b));
+    *fast_bytes = bytesOf(a);
+    const pb::WatchResponse f = parsed(bytesOf(b));
+    const auto decoded = fast_decoder.apply(parsed(*fast_bytes)).frames;
+    ASSERT_EQ(decoded.size(), 40u);
+    for (int i = 0; i < 40; ++i)
+      expectSameFrame(f.tick().frames(i), decoded[static_cast<std::size_t>(i)], f.tick().tick());
+    *at = f.tick().tick();
+    full_by_tick[*at] = f;
+  };
+  const auto readSlow = [&](std::string* bytes) -> std::int64_t {
+    grpc::ByteBuffer buffer;
+    if (!slow->Read(&buffer)) {
+      ADD_FAILURE() << "the slow watcher ended: " << slow->Finish().error_message();
+      return -1;
+    }
+    *bytes = bytesOf(buffer);
+    const pb::WatchResponse message = parsed(*bytes);
+    const auto decoded = slow_decoder.apply(message).frames;
+    const auto it = full_by_tick.find(message.tick().tick());
+    EXPECT_NE(it, full_by_tick.end()) << "tick " << message.tick().tick();
+    if (it == full_by_tick.end()) return -1;
+    EXPECT_EQ(decoded.size(), 40u);
+    for (std::size_t i = 0; i < std::min<std::size_t>(decoded.size(), 40); ++i) {
+      expectSameFrame(it->second.tick().frames(static_cast<int>(i)), decoded[i],
+                      message.tick().tick());
+    }
+    slow_skipped_ += message.skipped_ticks();
+    return message.tick().tick();
+  };
+  std::int64_t at = 0;
+  std::string fast_bytes, slow_bytes;
+  // 120 ticks with the slow client reading nothing: the fast one gets every tick.
+  for (int tick = 0; tick < 120; ++tick) {
+    readPair(&at, &fast_bytes);
+    if (HasFatalFailure()) return;
+    step("w", t, 1, false);
+  }
+  readPair(&at, &fast_bytes);
+  // The slow one reads again: it skipped ticks, and what it decodes is the full frames.
+  std::int64_t slow_at = 0;
+  while (slow_at < at) {
+    slow_at = readSlow(&slow_bytes);
+    if (HasFailure()) return;
+  }
+  EXPECT_GT(slow_skipped_, 0u);
+  // Then side by side again: within a few ticks the same bytes as the fast one's.
+  int same = 0;
+  for (int tick = 0; tick < 30; ++tick) {
+    step("w", t, 1, false);
+    readPair(&at, &fast_bytes);
+    ASSERT_EQ(readSlow(&slow_bytes), at);
+    if (tick >= 5) same += slow_bytes == fast_bytes;
+  }
+  EXPECT_EQ(same, 25);
 }
 
 TEST_F(CompactWatchTest, AnUnknownEncodingIsInvalidArgument) {
