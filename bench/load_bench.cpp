@@ -492,6 +492,7 @@ int main(int argc, char** argv) {
     const auto& metrics = *options.service.metrics;
     const std::uint64_t ticks_before = metrics.ticks, tick_ns_before = metrics.tick_nanoseconds,
                         step_ns_before = metrics.step_nanoseconds;
+    const auto events_before = metrics.event_written.counts();
     const auto start = Clock::now();
     int probe = 0;
     std::vector<double> rss_each_second_mb;  // memory through the window: flat, or growing
@@ -533,6 +534,12 @@ int main(int argc, char** argv) {
     const double step_ms =
         1e-6 * static_cast<double>(metrics.step_nanoseconds - step_ns_before) /
         static_cast<double>(std::max<std::uint64_t>(1, metrics.ticks - ticks_before));
+    // Where the interactive path is decided: from the tick with a request's event to gRPC
+    // done writing the message that carries it (the server's histogram, this window's).
+    auto events_window = metrics.event_written.counts();
+    for (std::size_t b = 0; b < events_window.size(); ++b) events_window[b] -= events_before[b];
+    const double event_written_p99_ms =
+        1e3 * gazecast::service::LatencyHistogram::quantileBound(events_window, 0.99);
     std::uint64_t frames = 0, skipped = 0, messages = 0, bytes = 0;
     for (auto& w : all) {
       frames += w->frames_;
@@ -648,11 +655,12 @@ int main(int argc, char** argv) {
         "\"raw_limit_messages_per_s\":%.1f,\"raw_limit_one_stream_per_watcher_messages_per_s\":%."
         "1f,\"delivered_over_min_offered_raw\":%.3f,"
         "\"immediate_to_frame_ms_p50\":%.2f,\"immediate_to_frame_ms_p99\":%.2f,\"probes\":%zu,"
+        "\"server_event_written_ms_p99_at_most\":%.2f,"
         "\"server_ms_per_tick\":%.2f,\"step_ms_per_tick\":%.2f,\"tick_over_step\":%.3f}\n",
         characters, watchers, elapsed, size, delivered, static_cast<double>(frames) / elapsed,
         static_cast<unsigned long long>(skipped), offered, raw_per_s, raw_all_per_s,
         delivered / std::min(offered, raw_per_s), percentile(latencies_ms, 0.5),
-        percentile(latencies_ms, 0.99), latencies_ms.size(), tick_ms, step_ms,
+        percentile(latencies_ms, 0.99), latencies_ms.size(), event_written_p99_ms, tick_ms, step_ms,
         tick_ms / std::max(step_ms, 1e-9));
     std::fflush(stdout);
   }

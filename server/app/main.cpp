@@ -43,6 +43,14 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber);
   cli.add_option("--max-watchers", options.service.host.max_watchers, "limit per world")
       ->check(CLI::PositiveNumber);
+  cli.add_option("--max-event-backlog", options.service.watch.max_backlog,
+                 "events a watcher may be behind by before --watch-stall-s applies")
+      ->check(CLI::Range(std::size_t{1}, std::size_t{10000000}))
+      ->capture_default_str();
+  cli.add_option("--watch-stall-s", options.service.watch.stall_s,
+                 "seconds a watcher that far behind may take no message (stopped reading)")
+      ->check(CLI::Range(0.1, 3600.0))
+      ->capture_default_str();
   cli.add_option("--max-requests-per-s", options.service.host.max_requests_per_s,
                  "calls per second on one world (0: no limit)")
       ->check(CLI::Range(0.0, 1e9));

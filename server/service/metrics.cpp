@@ -4,6 +4,8 @@
 #include <boost/asio/streambuf.hpp>
 #include <boost/asio/write.hpp>
 
+#include <algorithm>
+#include <cmath>
 #include <sstream>
 
 namespace gazecast::service {
@@ -21,6 +23,49 @@ void gauge(std::ostringstream& out, const char* name, const char* help, std::int
 }
 
 }  // namespace
+
+void LatencyHistogram::record(double seconds) {
+  std::size_t b = 0;
+  while (b < kBounds.size() && seconds > kBounds[b]) ++b;
+  buckets_[b] += 1;
+  count_ += 1;
+  sum_ns_ += static_cast<std::uint64_t>(std::max(0.0, seconds) * 1e9);
+}
+
+LatencyHistogram::Counts LatencyHistogram::counts() const {
+  Counts out{};
+  for (std::size_t b = 0; b < buckets_.size(); ++b) out[b] = buckets_[b].load();
+  return out;
+}
+
+double LatencyHistogram::quantileBound(const Counts& counts, double p) {
+  double total = 0;
+  for (const std::uint64_t c : counts) total += static_cast<double>(c);
+  if (total == 0) return 0.0;
+  double below = 0;
+  for (std::size_t b = 0; b < counts.size(); ++b) {
+    below += static_cast<double>(counts[b]);
+    if (below >= p * total) return b < kBounds.size() ? kBounds[b] : INFINITY;
+  }
+  return INFINITY;
+}
+
+void LatencyHistogram::render(std::ostringstream& out, const char* name, const char* help) const {
+  out << "# HELP " << name << ' ' << help << "\n# TYPE " << name << " histogram\n";
+  std::uint64_t cumulative = 0;
+  for (std::size_t b = 0; b < buckets_.size(); ++b) {
+    cumulative += buckets_[b].load();
+    out << name << "_bucket{le=\"";
+    if (b < kBounds.size()) {
+      out << kBounds[b];
+    } else {
+      out << "+Inf";
+    }
+    out << "\"} " << cumulative << '\n';
+  }
+  out << name << "_sum " << static_cast<double>(sum_ns_.load()) * 1e-9 << '\n'
+      << name << "_count " << count_.load() << '\n';
+}
 
 std::string Metrics::render() const {
   std::ostringstream out;
@@ -41,6 +86,15 @@ std::string Metrics::render() const {
           frames_sent.load());
   counter(out, "gazecast_frames_skipped_total", "Ticks slow watchers skipped (latest-wins).",
           frames_skipped.load());
+  gauge(out, "gazecast_watch_views",
+        "Views: watchers of one set, encoding, rate and requesters sharing each message.",
+        watch_views.load());
+  counter(out, "gazecast_watchers_stalled_total",
+          "Watchers ended because their clients took no message (stopped reading).",
+          watchers_stalled.load());
+  event_written.render(out, "gazecast_event_written_seconds",
+                       "From the tick deciding a request's event to its message written, per "
+                       "watcher awaiting it.");
   out << "# HELP gazecast_requests_total Immediate and Monitor requests by outcome.\n"
       << "# TYPE gazecast_requests_total counter\n"
       << "gazecast_requests_total{outcome=\"accepted\"} " << requests_accepted.load() << '\n'

@@ -5,15 +5,39 @@
 #include <boost/asio/io_context.hpp>
 #include <boost/asio/ip/tcp.hpp>
 
+#include <array>
 #include <atomic>
 #include <cstdint>
 #include <functional>
 #include <memory>
 #include <optional>
+#include <sstream>
 #include <string>
 #include <thread>
 
 namespace gazecast::service {
+
+/// Seconds in fixed buckets (a Prometheus histogram), counted from any thread.
+class LatencyHistogram {
+ public:
+  /// Upper bounds, seconds: 0.25 ms to 256 ms, doubling; then +Inf.
+  static constexpr std::array<double, 11> kBounds = {0.00025, 0.0005, 0.001, 0.002, 0.004, 0.008,
+                                                     0.016,   0.032,  0.064, 0.128, 0.256};
+  using Counts = std::array<std::uint64_t, kBounds.size() + 1>;
+  void record(double seconds);
+  std::uint64_t count() const { return count_.load(); }
+  /// Each bucket's count (not cumulative), the last beyond kBounds.
+  Counts counts() const;
+  /// The upper bound of the bucket the p-quantile of `counts` falls in (+Inf: beyond the
+  /// last), 0 without samples: e.g. of the difference of two counts() for a window.
+  static double quantileBound(const Counts& counts, double p);
+  void render(std::ostringstream& out, const char* name, const char* help) const;
+
+ private:
+  std::array<std::atomic<std::uint64_t>, kBounds.size() + 1> buckets_{};  // not cumulative
+  std::atomic<std::uint64_t> count_{0};
+  std::atomic<std::uint64_t> sum_ns_{0};
+};
 
 struct Metrics {
   std::atomic<std::uint64_t> ticks{0};
@@ -21,8 +45,13 @@ struct Metrics {
   std::atomic<std::uint64_t> step_nanoseconds{0};  // of that, in World::step alone
   std::atomic<std::uint64_t> late_ticks{0};
   std::atomic<std::int64_t> watchers{0};
-  std::atomic<std::uint64_t> frames_sent{0};     // character frames written to watchers
-  std::atomic<std::uint64_t> frames_skipped{0};  // ticks a slow watcher did not get (latest-wins)
+  std::atomic<std::uint64_t> frames_sent{0};       // character frames written to watchers
+  std::atomic<std::uint64_t> frames_skipped{0};    // ticks a slow watcher did not get (latest-wins)
+  std::atomic<std::int64_t> watch_views{0};        // views watchers share (tick_fanout)
+  std::atomic<std::uint64_t> watchers_stalled{0};  // ended: their clients stopped reading
+  /// From the tick that decided a request's event (ACCEPTED's STARTED, ARRIVED...) to the
+  /// message carrying it handed over by gRPC, for each watcher awaiting it.
+  LatencyHistogram event_written;
   std::atomic<std::uint64_t> requests_accepted{0};
   std::atomic<std::uint64_t> requests_lock_busy{0};
   std::atomic<std::uint64_t> requests_rejected{0};

@@ -23,7 +23,11 @@ struct ServiceOptions {
   std::string admin_token;  ///< empty: anyone may create worlds
   std::size_t max_worlds = 100;
   HostLimits host;
-  std::size_t max_event_backlog = 10000;    ///< per watcher, before RESOURCE_EXHAUSTED
+  /// Watchers: entries (events, awareness changes, contacts) a watcher may be behind by,
+  /// and how long its client may take no message while it is that far behind, before it is
+  /// ended with RESOURCE_EXHAUSTED. A client that keeps reading, however slowly, is never
+  /// ended below 16 times the backlog (--watch-stall-s).
+  WatchLimits watch;
   std::size_t max_reply_bytes = 16 << 20;   ///< the largest reply (the server's message limit)
   CheckpointOptions checkpoints;            ///< --checkpoint-dir, --checkpoint-interval-s
   std::map<std::string, Profile> presets;   ///< extra presets by name (from profile files)

@@ -38,8 +38,9 @@ grpc::ServerWriteReactor<grpc::ByteBuffer>* GazecastService::handleWatch(
   auto settings = WatchSettings::parse(request);
   if (auto* status = std::get_if<Status>(&settings)) return new RefusedWatch(*status);
   const auto& world = std::get<HostedWorld>(found);
-  return WatchStream::start(world.host, world.fanout, std::get<WatchSettings>(std::move(settings)),
-                            options_.max_event_backlog, registry_.openCalls());
+  return WatchStream::start(context, world.host, world.fanout,
+                            std::get<WatchSettings>(std::move(settings)), options_.watch,
+                            registry_.openCalls());
 }
 
 void GazecastService::handleUpdateWatch(

@@ -53,6 +53,7 @@ void TickFanout::forEach(std::size_t count, const std::function<void(std::size_t
 
 void TickFanout::composeView(View& view, const TickPtr& tick) {
   view.message.reset();
+  view.sent_decided.reset();
   // A member still holding earlier messages leaves before this one is made: its copy of
   // the composer is then at the last message it was given.
   for (Member*& member : view.members) {
@@ -65,17 +66,20 @@ void TickFanout::composeView(View& view, const TickPtr& tick) {
   std::erase(view.members, nullptr);
   if (view.members.empty()) return;  // the view is dropped after the tick
   view.composer.hear(*tick);
+  if (awaits(view.composer.settings(), *tick) && !view.decided) view.decided = tick->decided_at;
   if (!view.composer.due(*tick)) return;
   if (std::optional<WireMessage> m = view.composer.compose(*tick, "")) {
     view.message = toByteBuffer(*m);
     view.frames = view.composer.lastFrames();
     view.skipped = view.composer.lastSkipped();
+    view.sent_decided = std::exchange(view.decided, std::nullopt);
   }
 }
 
 void TickFanout::sendView(View& view) {
   if (!view.message) return;
-  for (Member* member : view.members) member->sink->send(*view.message, view.frames, view.skipped);
+  for (Member* member : view.members)
+    member->sink->send(*view.message, view.frames, view.skipped, view.sent_decided);
 }
 
 void TickFanout::serveAlone(Member& member, const TickPtr& tick) {
@@ -91,31 +95,40 @@ void TickFanout::serveAlone(Member& member, const TickPtr& tick) {
   if (view == nullptr) {
     views_.push_back(std::make_unique<View>(std::move(*founder)));
     view = views_.back().get();
+    metrics_->watch_views += 1;
   }
   view->members.push_back(&member);
   member.view = view;
 }
 
 void TickFanout::serveAll(const TickPtr& tick) {
-  // Interactive first: the views and watchers that await this tick's events, at once.
+  // Who is where as the tick starts (a member leaving its view below is served by it, not
+  // again on its own); those awaiting this tick's events first.
+  const bool has_events = !tick->events.empty();
+  std::vector<View*> awaited_views;
+  std::vector<Member*> awaited_alone, joining;
   view_work_.clear();
   member_work_.clear();
   for (const auto& view : views_) {
-    if (!tick->events.empty() && awaits(view->composer.settings(), *tick)) {
-      composeView(*view, tick);
-      sendView(*view);
-    } else {
-      view_work_.push_back(view.get());
-    }
+    const bool awaited = has_events && awaits(view->composer.settings(), *tick);
+    (awaited ? awaited_views : view_work_).push_back(view.get());
   }
   for (const auto& member : watchers_) {
     if (member->view != nullptr) continue;
-    if (!tick->events.empty() && awaits(member->settings, *tick)) {
-      serveAlone(*member, tick);
+    if (has_events && awaits(member->settings, *tick)) {
+      awaited_alone.push_back(member.get());
     } else {
-      member_work_.push_back(member.get());
+      // Those that can join a view are served on the strand (views change); the others in
+      // parallel.
+      (viewable(member->settings) ? joining : member_work_).push_back(member.get());
     }
   }
+  // Interactive first: the views and watchers that await this tick's events, at once.
+  for (View* view : awaited_views) {
+    composeView(*view, tick);
+    sendView(*view);
+  }
+  for (Member* member : awaited_alone) serveAlone(*member, tick);
   // Then the bulk: views compose (each its own), their members are written, and the
   // watchers on their own are served.
   forEach(view_work_.size(), [&](std::size_t i) { composeView(*view_work_[i], tick); });
@@ -126,19 +139,11 @@ void TickFanout::serveAll(const TickPtr& tick) {
   }
   forEach(writes.size(), [&](std::size_t i) {
     auto [view, member] = writes[i];
-    member->sink->send(*view->message, view->frames, view->skipped);
-  });
-  // Those that can join a view are served here, on the strand (views change); the others,
-  // in parallel.
-  std::vector<Member*> joining;
-  std::erase_if(member_work_, [&](Member* m) {
-    if (!viewable(m->settings)) return false;
-    joining.push_back(m);
-    return true;
+    member->sink->send(*view->message, view->frames, view->skipped, view->sent_decided);
   });
   forEach(member_work_.size(), [&](std::size_t i) { member_work_[i]->sink->deliver(tick); });
   for (Member* member : joining) serveAlone(*member, tick);
-  std::erase_if(views_, [](const auto& view) { return view->members.empty(); });
+  dropEmptyViews();
 }
 
 void TickFanout::onTick(const StepResult& result) {
@@ -164,7 +169,13 @@ void TickFanout::detachAll() {
       member->view = nullptr;
     }
   }
+  metrics_->watch_views -= static_cast<std::int64_t>(views_.size());
   views_.clear();
+}
+
+void TickFanout::dropEmptyViews() {
+  metrics_->watch_views -= static_cast<std::int64_t>(
+      std::erase_if(views_, [](const auto& view) { return view->members.empty(); }));
 }
 
 void TickFanout::onClose(const StepResult& last_events, Reason reason) {
@@ -206,9 +217,7 @@ void TickFanout::removeWatcher(const WatchSink* sink) {
   if (it == watchers_.end()) return;
   if (View* view = (*it)->view) {
     std::erase(view->members, it->get());
-    if (view->members.empty()) {
-      std::erase_if(views_, [&](const auto& v) { return v.get() == view; });
-    }
+    dropEmptyViews();
   }
   watchers_.erase(it);
   metrics_->watchers -= 1;
@@ -222,9 +231,7 @@ bool TickFanout::updateWatcher(const std::string& watch_id, const WatchSettings:
       w->sink->detach(view->composer);
       std::erase(view->members, w.get());
       w->view = nullptr;
-      if (view->members.empty()) {
-        std::erase_if(views_, [&](const auto& v) { return v.get() == view; });
-      }
+      dropEmptyViews();
     }
     w->settings.apply(change);
     w->sink->update(change);

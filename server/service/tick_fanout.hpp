@@ -27,6 +27,7 @@
 #include <grpcpp/support/byte_buffer.h>
 #include <grpcpp/support/status.h>
 
+#include <chrono>
 #include <memory>
 #include <optional>
 #include <string>
@@ -61,8 +62,10 @@ class WatchSink {
   /// Leaves the view: from now on on its own, with a copy of the view's composer (which
   /// has composed the last message it was given).
   virtual void detach(const WatchComposer& view) = 0;
-  /// One of the view's messages: `frames` character frames, `skipped` ticks skipped.
-  virtual void send(const grpc::ByteBuffer& message, std::size_t frames, std::uint32_t skipped) = 0;
+  /// One of the view's messages: `frames` character frames, `skipped` ticks skipped; with
+  /// events its requesters await, decided at `decided`.
+  virtual void send(const grpc::ByteBuffer& message, std::size_t frames, std::uint32_t skipped,
+                    std::optional<std::chrono::steady_clock::time_point> decided) = 0;
 
   /// The world is going away (deleted, shutdown): send what is queued, then this status.
   /// Only on its own.
@@ -104,6 +107,9 @@ class TickFanout final : public TickListener {
     std::optional<grpc::ByteBuffer> message;  // this tick's, once composed
     std::size_t frames = 0;
     std::uint32_t skipped = 0;
+    // The first tick since its last message with events its requesters await, and that of
+    // this tick's message.
+    std::optional<std::chrono::steady_clock::time_point> decided, sent_decided;
   };
 
   /// Whether `settings` can share a view at all (no area, no budget).
@@ -128,6 +134,7 @@ class TickFanout final : public TickListener {
   /// Runs `work(i)` for i in [0, count), on the runner's threads when worth it.
   void forEach(std::size_t count, const std::function<void(std::size_t)>& work);
   void detachAll();
+  void dropEmptyViews();
 
   Strand strand_;
   std::string world_id_;

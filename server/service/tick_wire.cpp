@@ -48,6 +48,7 @@ TickData::TickData()
 TickData::TickData(const TickData& other)
     : tick(other.tick),
       t_s(other.t_s),
+      decided_at(other.decided_at),
       arena(frameArena()),
       frames(google::protobuf::Arena::CreateMessage<pb::WorldTick>(arena.get())),
       frames_by_set(other.frames_by_set),

@@ -10,6 +10,7 @@
 #include <google/protobuf/arena.h>
 #include <grpcpp/support/byte_buffer.h>
 
+#include <chrono>
 #include <cstdint>
 #include <map>
 #include <memory>
@@ -61,6 +62,8 @@ struct TickData {
 
   std::int64_t tick = 0;
   double t_s = 0.0;
+  /// When the tick was converted, right after its step: when its events were decided.
+  std::chrono::steady_clock::time_point decided_at = std::chrono::steady_clock::now();
   /// Holds `frames`: a few large blocks a tick instead of some ten allocations a frame.
   std::unique_ptr<google::protobuf::Arena> arena;
   /// Every character's frame, in character order (only WorldTick.frames is set).

@@ -21,6 +21,16 @@
 
 namespace gazecast::service {
 
+/// How far a watcher may fall behind (the server's, for every watcher).
+struct WatchLimits {
+  /// Entries (events, awareness changes, contacts) held for a watcher beyond which it is
+  /// ended if its client has taken no message for `stall_s` (it stopped reading), or in
+  /// any case at kHardFactor times this many (memory).
+  std::size_t max_backlog = 10000;
+  double stall_s = 10.0;
+  static constexpr std::size_t kHardFactor = 16;
+};
+
 /// A Watch request, checked: what a watcher asked for.
 struct WatchSettings {
   CharacterSet characters;  ///< empty: every character

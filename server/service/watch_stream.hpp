@@ -14,6 +14,7 @@
 
 #include <grpcpp/support/server_callback.h>
 
+#include <chrono>
 #include <deque>
 #include <memory>
 #include <optional>
@@ -24,10 +25,12 @@ class WatchStream final : public grpc::ServerWriteReactor<grpc::ByteBuffer>,
                           public WatchSink,
                           public std::enable_shared_from_this<WatchStream> {
  public:
+  using Clock = std::chrono::steady_clock;
   /// Makes the stream and registers it with the world's fan-out; it owns itself until
   /// OnDone, like every reactor of the service.
-  static WatchStream* start(std::shared_ptr<WorldHost> host, std::shared_ptr<TickFanout> fanout,
-                            WatchSettings settings, std::size_t max_backlog, OpenCalls& open_calls);
+  static WatchStream* start(grpc::CallbackServerContext* context, std::shared_ptr<WorldHost> host,
+                            std::shared_ptr<TickFanout> fanout, WatchSettings settings,
+                            WatchLimits limits, OpenCalls& open_calls);
 
   const WatchSettings& settings() const override { return settings_; }
   const std::string& watchId() const override { return watch_id_; }
@@ -37,49 +40,73 @@ class WatchStream final : public grpc::ServerWriteReactor<grpc::ByteBuffer>,
   void update(const WatchSettings::Change& change) override GAZECAST_EXCLUDES(mutex_);
   bool lagging() const override GAZECAST_EXCLUDES(mutex_);
   void detach(const WatchComposer& view) override GAZECAST_EXCLUDES(mutex_);
-  void send(const grpc::ByteBuffer& message, std::size_t frames, std::uint32_t skipped) override
-      GAZECAST_EXCLUDES(mutex_);
+  void send(const grpc::ByteBuffer& message, std::size_t frames, std::uint32_t skipped,
+            std::optional<Clock::time_point> decided) override GAZECAST_EXCLUDES(mutex_);
   void end(grpc::Status status) override GAZECAST_EXCLUDES(mutex_);
 
   void OnWriteDone(bool ok) override GAZECAST_EXCLUDES(mutex_);
   void OnCancel() override GAZECAST_EXCLUDES(mutex_);
   void OnDone() override;
 
-  WatchStream(std::shared_ptr<WorldHost> host, std::shared_ptr<TickFanout> fanout,
-              WatchSettings settings, std::size_t max_backlog, OpenCalls& open_calls);
+  WatchStream(grpc::CallbackServerContext* context, std::shared_ptr<WorldHost> host,
+              std::shared_ptr<TickFanout> fanout, WatchSettings settings, WatchLimits limits,
+              OpenCalls& open_calls);
 
  private:
   // What to ask of gRPC once the mutex is released.
   struct Action {
     bool write = false;
     std::optional<grpc::Status> finish;
+    bool cancel = false;  // its client stopped reading
   };
   void perform(const Action& action);
   /// Hears `tick` on its own composer; an action if the backlog ends the stream.
   std::optional<Action> hearLocked(const TickPtr& tick) GAZECAST_REQUIRES(mutex_);
+  /// Whether the write in flight has waited limits_.stall_s for its client.
+  bool stalledLocked() const GAZECAST_REQUIRES(mutex_);
+  /// Cancels the call (once) if its client has stopped reading.
+  Action cancelIfStalledLocked() GAZECAST_REQUIRES(mutex_);
   Action finishLocked(grpc::Status status) GAZECAST_REQUIRES(mutex_);
+  /// Finishes if end() asked for it (nothing is left to send then).
+  Action endIfAskedLocked() GAZECAST_REQUIRES(mutex_);
+  void logEnd(const grpc::Status& status) const;
   /// The next write: a queued view message, or its own composer's from the newest tick.
   Action nextLocked() GAZECAST_REQUIRES(mutex_);
-  Action writeLocked(grpc::ByteBuffer message, std::size_t frames, std::uint32_t skipped)
-      GAZECAST_REQUIRES(mutex_);
+  Action writeLocked(grpc::ByteBuffer message, std::size_t frames, std::uint32_t skipped,
+                     std::optional<Clock::time_point> decided) GAZECAST_REQUIRES(mutex_);
+  Action startWriteLocked(std::optional<Clock::time_point> decided) GAZECAST_REQUIRES(mutex_);
 
   OpenCalls::Scope open_call_;
+  grpc::CallbackServerContext* const context_;  // the call's, until OnDone
   const std::shared_ptr<WorldHost> host_;
   const std::shared_ptr<TickFanout> fanout_;
   const WatchSettings settings_;
   const std::string watch_id_;
-  const std::size_t max_backlog_;
+  const WatchLimits limits_;
   std::shared_ptr<WatchStream> self_;  // set by start(), released in OnDone
 
   mutable Mutex mutex_;
-  std::optional<WatchComposer> own_ GAZECAST_GUARDED_BY(mutex_);     // set while on its own
-  TickPtr latest_ GAZECAST_GUARDED_BY(mutex_);                       // the newest tick heard
-  std::deque<grpc::ByteBuffer> queued_ GAZECAST_GUARDED_BY(mutex_);  // view messages to write
+  std::optional<WatchComposer> own_ GAZECAST_GUARDED_BY(mutex_);  // set while on its own
+  TickPtr latest_ GAZECAST_GUARDED_BY(mutex_);                    // the newest tick heard
+  // View messages to write, each with when its awaited events were decided (if any).
+  struct Queued {
+    grpc::ByteBuffer message;
+    std::optional<Clock::time_point> decided;
+  };
+  std::deque<Queued> queued_ GAZECAST_GUARDED_BY(mutex_);
+  // On its own: the first tick since its last message with events its requesters await.
+  std::optional<Clock::time_point> awaited_since_ GAZECAST_GUARDED_BY(mutex_);
+  // The write in flight's: when its awaited events were decided (timed at OnWriteDone).
+  std::optional<Clock::time_point> in_flight_decided_ GAZECAST_GUARDED_BY(mutex_);
   grpc::ByteBuffer buffer_;  // the write in flight: set under the mutex while none is
   std::optional<grpc::Status> end_status_ GAZECAST_GUARDED_BY(mutex_);
   // A Finish asked for while a write was in flight: OnWriteDone issues it.
   std::optional<grpc::Status> deferred_finish_ GAZECAST_GUARDED_BY(mutex_);
   bool in_flight_ GAZECAST_GUARDED_BY(mutex_) = false;
+  bool cancelled_ GAZECAST_GUARDED_BY(mutex_) = false;
+  // When the write in flight started: a client that takes no message for
+  // limits_.stall_s has stopped reading.
+  Clock::time_point write_started_ GAZECAST_GUARDED_BY(mutex_);
   bool finishing_ GAZECAST_GUARDED_BY(mutex_) = false;
   bool done_ GAZECAST_GUARDED_BY(mutex_) = false;
 };

@@ -28,7 +28,8 @@ class ServiceTest : public ::testing::Test {
     service::ServerOptions options;
     options.listen = "127.0.0.1:0";
     options.metrics_listen = "127.0.0.1:0";
-    options.service.max_event_backlog = 200;
+    options.service.watch.max_backlog = 200;
+    configure(options);
     server_ = std::make_unique<service::Server>(options);
     ASSERT_FALSE(server_->start());
     channel_ = grpc::CreateChannel("127.0.0.1:" + std::to_string(server_->port()),
@@ -36,6 +37,8 @@ class ServiceTest : public ::testing::Test {
     stub_ = pb::Gazecast::NewStub(channel_);
   }
   void TearDown() override { server_->shutdown(); }
+  /// A test's own server options, over the fixture's.
+  virtual void configure(service::ServerOptions&) {}
 
   static std::unique_ptr<grpc::ClientContext> with(const std::string& token) {
     auto context = std::make_unique<grpc::ClientContext>();

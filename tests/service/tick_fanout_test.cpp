@@ -40,7 +40,8 @@ class RecordingSink final : public WatchSink {
   void update(const WatchSettings::Change&) override {}
   bool lagging() const override { return false; }
   void detach(const WatchComposer&) override {}
-  void send(const grpc::ByteBuffer&, std::size_t, std::uint32_t) override {}
+  void send(const grpc::ByteBuffer&, std::size_t, std::uint32_t,
+            std::optional<std::chrono::steady_clock::time_point>) override {}
   void end(grpc::Status) override {}
 
   std::vector<std::int64_t> ticks;

@@ -144,3 +144,102 @@ TEST_F(ServiceTest, VanishedWatcherIsRemoved) {
 
 }  // namespace
 }  // namespace gazecast
+
+namespace gazecast {
+namespace {
+
+namespace pb = ::gazecast::v1;
+using testing::ServiceTest;
+
+// A watcher more than max_backlog (20 here) events behind is ended only when its client has
+// taken no message for stall_s (2 s here): a client that reads slowly keeps its stream and
+// gets every event; one that stopped reading is ended, and its call cancelled.
+class WatchBacklogTest : public ServiceTest {
+ protected:
+  void configure(service::ServerOptions& options) override {
+    options.service.watch.max_backlog = 20;
+    options.service.watch.stall_s = 2.0;
+    metrics_ = options.service.metrics;
+  }
+  std::shared_ptr<service::Metrics> metrics_;
+};
+
+TEST_F(WatchBacklogTest, ASlowReaderKeepsItsStreamAndAStoppedOneIsEnded) {
+  const std::string t = createWorld("w");
+  for (int i = 0; i < 6; ++i) {
+    ASSERT_TRUE(addCharacter("w", t, "c" + std::to_string(i), "", Vec3{2.0 * i, 0.0, 0.0}).ok());
+  }
+  step("w", t, 1, false);
+  // The slow and the stopped reader each on a connection that takes 4 KB ahead of its reads.
+  grpc::ChannelArguments small_window;
+  small_window.SetInt(GRPC_ARG_HTTP2_STREAM_LOOKAHEAD_BYTES, 4096);
+  small_window.SetInt(GRPC_ARG_HTTP2_BDP_PROBE, 0);
+  const auto channel = [&] {
+    return grpc::CreateCustomChannel("127.0.0.1:" + std::to_string(server_->port()),
+                                     grpc::InsecureChannelCredentials(), small_window);
+  };
+  const auto slow_channel = channel(), stopped_channel = channel();
+  auto slow_stub = pb::Gazecast::NewStub(slow_channel);
+  auto stopped_stub = pb::Gazecast::NewStub(stopped_channel);
+  pb::WatchRequest request;
+  request.set_world_id("w");
+  request.add_requesters("nav");
+  auto contexts = std::array{with(t), with(t), with(t)};
+  for (auto& c : contexts)
+    c->set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(60));
+  auto fast = stub_->Watch(contexts[0].get(), request);
+  auto slow = slow_stub->Watch(contexts[1].get(), request);
+  auto stopped = stopped_stub->Watch(contexts[2].get(), request);
+
+  std::size_t fast_events = 0, slow_events = 0;
+  std::int64_t fast_tick = 0, slow_tick = 0;
+  std::uint64_t slow_skipped = 0;
+  pb::WatchResponse m;
+  constexpr int kTicks = 200;
+  for (int tick = 1; tick <= kTicks; ++tick) {
+    // A new look each tick, one of the six characters in turn: STARTED, ARRIVED, ENDED...
+    immediate("w", t, "c" + std::to_string(tick % 6), "look-" + std::to_string(tick),
+              locationTarget(2.0 * (tick % 6) + (tick % 2 ? 3.0 : -3.0), 1.6, 4.0), "nav");
+    step("w", t, 1, false);
+    ASSERT_TRUE(fast->Read(&m));
+    fast_events += m.tick().events_size();
+    fast_tick = m.tick().tick();
+    if (tick % 10 == 0) {  // reading, slowly: some 10 ticks' events wait each time
+      ASSERT_TRUE(slow->Read(&m)) << "the slow reader was ended at tick " << tick << ": "
+                                  << slow->Finish().error_message();
+      slow_events += m.tick().events_size();
+      slow_skipped += m.skipped_ticks();
+      slow_tick = m.tick().tick();
+    }
+  }
+  // The fast reader's last message (it reads one behind the steps), then the slow reader
+  // catches up: every event the fast one had, none dropped.
+  ASSERT_TRUE(fast->Read(&m));
+  fast_events += m.tick().events_size();
+  fast_tick = m.tick().tick();
+  while (slow_tick < fast_tick) {
+    ASSERT_TRUE(slow->Read(&m)) << slow->Finish().error_message();
+    slow_events += m.tick().events_size();
+    slow_skipped += m.skipped_ticks();
+    slow_tick = m.tick().tick();
+  }
+  EXPECT_GT(slow_skipped, 0u);  // it was behind: frames skipped (latest-wins)
+  EXPECT_EQ(slow_events, fast_events);
+  EXPECT_GT(fast_events, 3u * 20u);  // far more than max_backlog came while it was behind
+  EXPECT_LE(metrics_->watchers_stalled.load(), 1u);  // the stopped one, on a slow machine
+
+  // The stopped reader, 2 s and more without taking a message with its backlog over 20:
+  // the next tick ends it.
+  std::this_thread::sleep_for(std::chrono::milliseconds(2500));
+  step("w", t, 1, false);
+  ASSERT_TRUE(fast->Read(&m));
+  while (stopped->Read(&m)) {
+  }
+  EXPECT_FALSE(stopped->Finish().ok());
+  EXPECT_EQ(metrics_->watchers_stalled.load(), 1u);
+  // The slow one goes on.
+  ASSERT_TRUE(slow->Read(&m));
+}
+
+}  // namespace
+}  // namespace gazecast
