@@ -654,13 +654,15 @@ int main(int argc, char** argv) {
         "\"skipped_ticks\":%llu,\"offered_messages_per_s\":%.0f,"
         "\"raw_limit_messages_per_s\":%.1f,\"raw_limit_one_stream_per_watcher_messages_per_s\":%."
         "1f,\"delivered_over_min_offered_raw\":%.3f,"
-        "\"immediate_to_frame_ms_p50\":%.2f,\"immediate_to_frame_ms_p99\":%.2f,\"probes\":%zu,"
+        "\"immediate_to_frame_ms_p50\":%.2f,\"immediate_to_frame_ms_p90\":%.2f,"
+        "\"immediate_to_frame_ms_p99\":%.2f,\"immediate_to_frame_ms_max\":%.2f,\"probes\":%zu,"
         "\"server_event_written_ms_p99_at_most\":%.2f,"
         "\"server_ms_per_tick\":%.2f,\"step_ms_per_tick\":%.2f,\"tick_over_step\":%.3f}\n",
         characters, watchers, elapsed, size, delivered, static_cast<double>(frames) / elapsed,
         static_cast<unsigned long long>(skipped), offered, raw_per_s, raw_all_per_s,
         delivered / std::min(offered, raw_per_s), percentile(latencies_ms, 0.5),
-        percentile(latencies_ms, 0.99), latencies_ms.size(), event_written_p99_ms, tick_ms, step_ms,
+        percentile(latencies_ms, 0.9), percentile(latencies_ms, 0.99),
+        percentile(latencies_ms, 1.0), latencies_ms.size(), event_written_p99_ms, tick_ms, step_ms,
         tick_ms / std::max(step_ms, 1e-9));
     std::fflush(stdout);
   }

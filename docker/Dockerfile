@@ -1,6 +1,6 @@
 # gazecast images, built from one multi-stage recipe on Debian 12. Targets:
 #   server  gazecast-server (non-root, health-checked through grpc.health.v1)
-#   router  nginx routing gRPC calls by world id (docker/router)
+#   router  nginx routing gRPC calls by world id, or (GAZECAST_ROUTER_KIND=relay) browsers over bridges (docker/router)
 #   bridge  the Node WebSocket bridge serving the viewer
 #   driver  the C++ columns_walk client, driving a scene through the router
 # Build them all with `bash scripts/build_images.sh`, or one with (the secret is the
@@ -87,7 +87,7 @@ RUN apt-get update -q \
  && apt-get install -y -q --no-install-recommends nginx-light gettext-base \
  && apt-get clean && rm -rf /var/lib/apt/lists/* \
  && mkdir -p /run/nginx /var/lib/nginx && chown -R www-data /run/nginx /var/lib/nginx /var/log/nginx
-COPY docker/router/gazecast.conf.template /etc/gazecast/gazecast.conf.template
+COPY docker/router/gazecast.conf.template docker/router/relay.conf.template /etc/gazecast/
 COPY docker/router/entrypoint.sh /usr/local/bin/gazecast-router
 COPY docker/router/health.sh /usr/local/bin/gazecast-router-health
 USER www-data
@@ -114,6 +114,8 @@ COPY --from=node-packages /opt/gazecast/client_examples/node/node_modules client
 COPY --from=node-packages /opt/gazecast/client_examples/viewer/node_modules client_examples/viewer/node_modules
 USER gazecast
 EXPOSE 8080
+# Healthy once it watches its world and has its state (GET /readyz): a relay sends browsers
+# only to such bridges. (/healthz answers whenever it serves: Kubernetes' liveness.)
 HEALTHCHECK --interval=10s --timeout=3s --start-period=5s --retries=3 \
-  CMD ["node", "-e", "fetch('http://127.0.0.1:8080/healthz').then((r) => process.exit(r.ok ? 0 : 1), () => process.exit(1))"]
+  CMD ["node", "-e", "fetch('http://127.0.0.1:8080/readyz').then((r) => process.exit(r.ok ? 0 : 1), () => process.exit(1))"]
 ENTRYPOINT ["node", "client_examples/node/bridge.js", "--listen", "0.0.0.0:8080"]

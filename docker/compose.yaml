@@ -1,6 +1,7 @@
 # The containerized rig: a gRPC router hashing on the world id, two gazecast-server
-# replicas that checkpoint their worlds to a volume each, the Node bridge with the viewer,
-# and a client driving the columns scene through the router.
+# replicas that checkpoint their worlds to a volume each, a client driving the columns
+# scene through the router, and the relay tier: two Node bridges with the viewer behind
+# nginx (the browsers spread over them, the server paying one watcher per bridge).
 #   bash scripts/build_images.sh
 #   podman-compose -f docker/compose.yaml up -d    (or: docker compose -f docker/compose.yaml up -d)
 #   then open http://localhost:8080/?character=looks-ahead
@@ -25,6 +26,13 @@ x-replica: &replica
   restart: unless-stopped
   # SIGTERM checkpoints every world before the server exits.
   stop_grace_period: 30s
+
+x-bridge: &bridge
+  image: gazecast-bridge:${GAZECAST_IMAGE_TAG:-latest}
+  build: { context: .., dockerfile: docker/Dockerfile, target: bridge }
+  depends_on: [router, driver]
+  # Healthy (the image's HEALTHCHECK, GET /readyz) once it watches the world.
+  restart: unless-stopped
 
 services:
   gazecast-1:
@@ -56,12 +64,26 @@ services:
     depends_on: [router]
     restart: on-failure
 
-  bridge:
-    image: gazecast-bridge:${GAZECAST_IMAGE_TAG:-latest}
-    build: { context: .., dockerfile: docker/Dockerfile, target: bridge }
+  # The relay tier: two bridges of the world, each one watcher of it, and nginx spreading
+  # the browsers over them (least connections; the router image, as a WebSocket relay).
+  bridge-1:
+    <<: *bridge
     command: ["--server", "router:8080", "--world", "columns-walk",
-              "--token", "${GAZECAST_ADMIN_TOKEN:-rig-admin}"]
-    depends_on: [router, driver]
+              "--token", "${GAZECAST_ADMIN_TOKEN:-rig-admin}", "--name", "bridge-1"]
+  bridge-2:
+    <<: *bridge
+    command: ["--server", "router:8080", "--world", "columns-walk",
+              "--token", "${GAZECAST_ADMIN_TOKEN:-rig-admin}", "--name", "bridge-2"]
+
+  relay:
+    image: gazecast-router:${GAZECAST_IMAGE_TAG:-latest}
+    build: { context: .., dockerfile: docker/Dockerfile, target: router }
+    environment:
+      GAZECAST_ROUTER_KIND: relay
+      GAZECAST_BRIDGES: "bridge-1:8080 bridge-2:8080"
+    depends_on:
+      bridge-1: { condition: service_healthy }
+      bridge-2: { condition: service_healthy }
     ports: ["${GAZECAST_BIND:-127.0.0.1}:${GAZECAST_VIEWER_PORT:-8080}:8080"]
     restart: unless-stopped
 

@@ -28,10 +28,13 @@
 // "state" (the same, a few times a second), "pose_error" (the server refused a tracked pose), "tick" (events, contacts, and with --encoding
 // full, the default, frames and awareness; with --encoding compact, the stream's `compact`
 // changes for the browser to decode with gazecast-client's CompactDecoder, or `resync`, the
-// decoder state to restart from, and awareness), "reply" (to a request), "status".
+// decoder state to restart from, and awareness), "reply" (to a request), "status" (upstream,
+// and `bridge`, this bridge's --name). Several bridges of one world behind nginx are a relay
+// tier (docker/router/relay.conf.template): /readyz tells a balancer which can take browsers.
 // gazecast-client's connectBridge (client_examples/js) is the browser side of all this.
 
 import { createServer } from 'node:http';
+import { hostname } from 'node:os';
 import { readFile, stat } from 'node:fs/promises';
 import { dirname, extname, join, normalize, resolve } from 'node:path';
 import { fileURLToPath } from 'node:url';
@@ -49,6 +52,8 @@ const { values: options } = parseArgs({
     world: { type: 'string', default: 'columns' },
     token: { type: 'string', default: '' },
     listen: { type: 'string', default: '127.0.0.1:8080' },
+    // Which bridge this is, in its "status" messages (one of several behind a relay).
+    name: { type: 'string', default: hostname() },
     viewer: { type: 'string', default: join(here, '..', 'viewer') },
     'rate-hz': { type: 'string', default: '30' },
     'state-hz': { type: 'string', default: '5' },
@@ -125,7 +130,10 @@ function watch() {
           // to a browser that joins or falls behind.
           tick.compact = message.compact;
           tick[AWARENESS] = decoder.apply(message).awareness;
-          tick[SNAPSHOT] = () => decoder.snapshot();
+          // Made once a tick, however many browsers behind need it (a crowd joining or
+          // lagging would otherwise make one each, each tick).
+          let snapshot = null;
+          tick[SNAPSHOT] = () => (snapshot ??= decoder.snapshot());
         }
         fanOut(browsers, tick);
         flushPoses();
@@ -148,7 +156,7 @@ function watch() {
 function setStatus(text) {
   upstream = text;
   console.log(JSON.stringify({ event: 'upstream', status: text }));
-  broadcast({ type: 'status', upstream });
+  broadcast({ type: 'status', upstream, bridge: options.name });
 }
 
 async function pollState() {
@@ -308,7 +316,7 @@ async function onBrowserMessage(ws, text) {
   }
 }
 
-// ---- HTTP: the viewer's files, its packages and /healthz ------------------------------------
+// ---- HTTP: the viewer's files, its packages, /healthz and /readyz ---------------------------
 
 const viewerRoot = resolve(options.viewer);
 const routes = {
@@ -344,10 +352,15 @@ function fileFor(path) {
 
 async function serveFile(request, response) {
   const path = new URL(request.url, 'http://localhost').pathname;
-  if (path === '/healthz') {
-    // For container health checks: the bridge serves; `upstream` says whether it is watching.
-    response.writeHead(200, { 'content-type': 'application/json' });
-    response.end(JSON.stringify({ serving: true, upstream, world }) + '\n');
+  if (path === '/healthz' || path === '/readyz') {
+    // /healthz (liveness): the bridge serves; `upstream` says whether it is watching.
+    // /readyz (readiness, for a relay's or Kubernetes' balancing): 503 until it watches the
+    // world and has its state, so no browser is sent to a bridge with nothing to show.
+    const ready = upstream === 'watching' && hello !== null;
+    response.writeHead(path === '/readyz' && !ready ? 503 : 200, { 'content-type': 'application/json' });
+    response.end(
+      JSON.stringify({ serving: true, ready, upstream, world, bridge: options.name, browsers: browsers.size }) + '\n',
+    );
     return;
   }
   if (path === '/favicon.ico') {
@@ -374,7 +387,7 @@ const sockets = new WebSocketServer({ server: http, path: '/ws' });
 sockets.on('connection', (ws) => {
   ws.needsResync = true; // its first compact tick is the whole state
   browsers.add(ws);
-  ws.send(JSON.stringify({ type: 'status', upstream }));
+  ws.send(JSON.stringify({ type: 'status', upstream, bridge: options.name }));
   if (hello) ws.send(JSON.stringify(hello));
   ws.on('message', (data) => onBrowserMessage(ws, data.toString()));
   ws.on('close', () => browsers.delete(ws));

@@ -1,5 +1,8 @@
 #!/bin/sh
 # gazecast-router: renders the router template from the environment and runs nginx.
+#   GAZECAST_ROUTER_KIND  grpc (default): the gRPC router in front of the replicas;
+#     relay: the WebSocket relay in front of bridges (docker/router/relay.conf.template),
+#     which are named by GAZECAST_BRIDGES (e.g. "bridge-1:8080 bridge-2:8080")
 #   GAZECAST_REPLICAS  the replicas, space-separated HOST:PORT (e.g. "gazecast-1:50051 gazecast-2:50051")
 #   GAZECAST_ROUTER_LISTEN  the address to listen on (default 0.0.0.0:8080)
 #   GAZECAST_ROUTER_RESOLVE_S  seconds between looks at the replicas' addresses (default 2)
@@ -10,9 +13,19 @@
 # that restarts comes back at a new address (a container's or a pod's). So this script
 # waits until every name resolves, runs nginx, and reloads it whenever an address changes.
 set -eu
+template=/etc/gazecast/gazecast.conf.template
+if [ "${GAZECAST_ROUTER_KIND:-grpc}" = relay ]; then
+  : "${GAZECAST_BRIDGES:?name the bridges, e.g. GAZECAST_BRIDGES='bridge-1:8080 bridge-2:8080'}"
+  template=/etc/gazecast/relay.conf.template
+  # Interchangeable: a bridge that fails is passed over for 5 s.
+  export GAZECAST_REPLICAS=$GAZECAST_BRIDGES GAZECAST_ROUTER_FAILOVER=relay
+fi
 : "${GAZECAST_REPLICAS:?name the replicas, e.g. GAZECAST_REPLICAS='gazecast-1:50051 gazecast-2:50051'}"
 replicas=$GAZECAST_REPLICAS
-if [ "${GAZECAST_ROUTER_FAILOVER:-0}" = 1 ]; then
+if [ "${GAZECAST_ROUTER_FAILOVER:-0}" = relay ]; then
+  peer="max_fails=1 fail_timeout=5s"
+  export GAZECAST_ROUTER_UNAVAILABLE=""
+elif [ "${GAZECAST_ROUTER_FAILOVER:-0}" = 1 ]; then
   peer="max_fails=1 fail_timeout=30s"
   export GAZECAST_ROUTER_UNAVAILABLE="the gazecast replica serving this world is unavailable; create the world again to place it on a live replica"
 else
@@ -23,12 +36,12 @@ servers=""
 for replica in $replicas; do
   servers="$servers server $replica $peer;"
 done
-export GAZECAST_REPLICAS="$servers"
+export GAZECAST_REPLICAS="$servers" GAZECAST_BRIDGES="$servers"
 export GAZECAST_ROUTER_LISTEN="${GAZECAST_ROUTER_LISTEN:-0.0.0.0:8080}"
 export GAZECAST_ROUTER_ACCESS_LOG=/dev/stdout
 resolve_every=${GAZECAST_ROUTER_RESOLVE_S:-2}
-envsubst '${GAZECAST_REPLICAS} ${GAZECAST_ROUTER_LISTEN} ${GAZECAST_ROUTER_ACCESS_LOG} ${GAZECAST_ROUTER_UNAVAILABLE}' \
-  </etc/gazecast/gazecast.conf.template >/tmp/gazecast.conf
+envsubst '${GAZECAST_REPLICAS} ${GAZECAST_BRIDGES} ${GAZECAST_ROUTER_LISTEN} ${GAZECAST_ROUTER_ACCESS_LOG} ${GAZECAST_ROUTER_UNAVAILABLE}' \
+  <"$template" >/tmp/gazecast.conf
 cat >/tmp/nginx.conf <<CONF
 # A fixed count: "auto" would count the host's cores, not the container's share.
 worker_processes ${GAZECAST_ROUTER_WORKERS:-2};

@@ -4,7 +4,7 @@
 # installs only the C++ build's packages and builds the image preset's targets that the
 # run-time stages copy; every source file a stage copies exists; every package a run-time
 # stage installs exists in Debian 12; every compose target is a stage; and the router's
-# entrypoint renders configurations, pinned and failover, that nginx accepts.
+# entrypoint renders configurations, pinned and failover, and the relay's, that nginx accepts.
 #   docker_recipe.sh BUILD_DIR
 set -euo pipefail
 build=$(cd "$1" && pwd)
@@ -61,7 +61,8 @@ done
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 mkdir -p "$work/bin" "$work/etc/gazecast"
-cp "$root/docker/router/gazecast.conf.template" "$work/etc/gazecast/"
+cp "$root/docker/router/gazecast.conf.template" "$root/docker/router/relay.conf.template" \
+  "$work/etc/gazecast/"
 cat >"$work/bin/nginx" <<STUB
 #!/bin/sh
 exec /usr/sbin/nginx -t -p "$work" "\$@"
@@ -84,4 +85,15 @@ for mode in 0 1; do
     fail "nginx refused the rendered router configuration (failover $mode): $out"
   fi
 done
+# The same image as the relay tier's WebSocket relay in front of bridges.
+if out=$(PATH="$work/bin:$PATH" GAZECAST_ROUTER_KIND=relay GAZECAST_BRIDGES="127.0.0.1:8081 localhost:8082" \
+  GAZECAST_ROUTER_LISTEN=127.0.0.1:18081 GAZECAST_ROUTER_RESOLVE_S=0.1 sh "$work/entrypoint.sh" 2>&1); then
+  grep -q "server localhost:8082 max_fails=1 fail_timeout=5s" "$work/gazecast.conf" ||
+    fail "bridges not rendered as interchangeable servers"
+  grep -q "least_conn" "$work/gazecast.conf" && grep -q 'proxy_set_header Upgrade' "$work/gazecast.conf" ||
+    fail "the relay does not balance WebSockets"
+  echo "ok: relay configuration accepted by nginx -t"
+else
+  fail "nginx refused the rendered relay configuration: $out"
+fi
 exit $failed

@@ -7,9 +7,10 @@ pods). podman 4.3 plays Pods, Deployments, ConfigMaps and PersistentVolumeClaims
 StatefulSet, Service or Secret, so the output is the same fleet in those terms: one Pod per
 StatefulSet replica (gazecast-0, gazecast-1) with a claim each, the Deployment as one Pod,
 the Secret's values put in place, $(VAR) in args expanded as Kubernetes does, no
-containerPorts (podman would publish them on the host), and the replicas' stable names
+containerPorts (podman would publish them on the host), the replicas' stable names
 without the headless Service's domain (podman's network resolves pod names, not
-pod.service).
+pod.service), and a Service in front of a Deployment as that Deployment's pod at its
+container's port.
     kube_play.py OUTPUT.yaml MANIFEST.yaml...    prints what was converted and what was left out
 """
 import base64
@@ -87,12 +88,33 @@ def main():
     played = []
     headless = {s["metadata"]["name"] for s in by_kind.get("Service", {}).values()
                 if s["spec"].get("clusterIP") == "None"}
+    # A Service in front of a Deployment is, under podman, the Deployment's one pod at the
+    # container's port: gazecast-router:50051 -> gazecast-router:8080.
+    service_addresses = {}
+    for name, service in by_kind.get("Service", {}).items():
+        if name in headless:
+            continue
+        for deployment in by_kind.get("Deployment", {}).values():
+            template = deployment["spec"]["template"]
+            if not service["spec"]["selector"].items() <= template["metadata"]["labels"].items():
+                continue
+            ports = {p["name"]: p["containerPort"] for c in containers(template["spec"])
+                     for p in c.get("ports", [])}
+            for port in service["spec"]["ports"]:
+                target = ports.get(port["targetPort"], port["targetPort"])
+                service_addresses[f"{name}:{port['port']}"] = f"{deployment['metadata']['name']}:{target}"
+
+    def as_played(value):
+        for service in headless:  # gazecast-0.gazecast:50051 -> gazecast-0:50051
+            value = value.replace(f".{service}:", ":")
+        for address, pod_address in service_addresses.items():
+            value = re.sub(rf"(?<![\w.-]){re.escape(address)}(?!\d)", pod_address, value)
+        return value
+
     for config in config_maps.values():
         config = copy.deepcopy(config)
         for key, value in config.get("data", {}).items():
-            for service in headless:  # gazecast-0.gazecast:50051 -> gazecast-0:50051
-                value = value.replace(f".{service}:", ":")
-            config["data"][key] = value
+            config["data"][key] = as_played(value)
         played.append(config)
 
     def pod(name, template, claims):
@@ -110,8 +132,8 @@ def main():
             for ref in c.get("envFrom", []):
                 environment.update(config_maps[ref["configMapRef"]["name"]].get("data", {}))
             environment.update({e["name"]: e["value"] for e in c.get("env", []) if "value" in e})
-            c["args"] = [re.sub(r"\$\(([A-Za-z_][A-Za-z0-9_]*)\)",
-                                lambda m: environment.get(m.group(1), m.group(0)), a)
+            c["args"] = [as_played(re.sub(r"\$\(([A-Za-z_][A-Za-z0-9_]*)\)",
+                                          lambda m: environment.get(m.group(1), m.group(0)), a))
                          for a in c.get("args", [])]
             # A containerPort is informational in Kubernetes, but podman publishes it on the
             # host, where the pods' equal ports would collide.

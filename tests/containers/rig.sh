@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # The containers tier: builds every image (scripts/build_images.sh), brings up
 # docker/compose.yaml under its own project name and free host ports, and checks it:
-# each container's health check; the viewer, through the bridge container, in headless
-# Chromium showing the driver's walkers; calls through the router; a killed replica's
+# each container's health check (the bridges': ready, /readyz); the viewer, through the
+# relay and a bridge, in headless Chromium showing the driver's walkers; browsers spread by
+# the relay over both bridges (relay_spread.mjs); calls through the router; a killed replica's
 # worlds UNAVAILABLE while the other's answer; and its worlds back from its checkpoint
 # volume once its container starts again (tests/containers/rig_test.py).
 #   rig.sh [SCREENSHOT_DIR]
@@ -61,7 +62,7 @@ healthy() {
     [[ $(docker inspect --format '{{.State.Health.Status}}' "$1") == healthy ]]
   fi
 }
-for service in gazecast-1 gazecast-2 router bridge; do
+for service in gazecast-1 gazecast-2 router bridge-1 bridge-2 relay; do
   name=$(container "$service")
   [[ -n $name ]] || { echo "FAILED: compose started no $service container" >&2; exit 1; }
   for _ in $(seq 120); do
@@ -74,6 +75,7 @@ done
 
 node "$here/viewer_walkers.mjs" "http://127.0.0.1:$GAZECAST_VIEWER_PORT/?character=looks-ahead" \
   "$shots/rig-viewer.png"
+node "$here/relay_spread.mjs" "ws://127.0.0.1:$GAZECAST_VIEWER_PORT/ws" 8
 
 replica_args=()
 for n in 1 2; do
