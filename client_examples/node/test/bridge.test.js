@@ -109,12 +109,16 @@ async function exercise(a, b) {
   assert.equal((await a.next((m) => m.id === 13, 'reply 13')).result.removed, 1);
 }
 
-test('the bridge answers /healthz with whether it watches its world', { timeout: 15000 }, async () => {
+test('the bridge answers /healthz and /readyz with whether it watches its world', { timeout: 15000 }, async () => {
   assert.ok(url, 'GAZECAST_BRIDGE_URL must name the bridge');
-  const health = new URL('/healthz', url.replace(/^ws/, 'http'));
-  const response = await fetch(health);
-  assert.equal(response.status, 200);
-  assert.deepEqual(await response.json(), { serving: true, upstream: 'watching', world: 'columns' });
+  for (const path of ['/healthz', '/readyz']) {
+    const response = await fetch(new URL(path, url.replace(/^ws/, 'http')));
+    assert.equal(response.status, 200, path); // watching: alive and ready
+    const { browsers, bridge, ...rest } = await response.json();
+    assert.deepEqual(rest, { serving: true, ready: true, upstream: 'watching', world: 'columns' }, path);
+    assert.equal(typeof bridge, 'string', path); // its --name (the host name by default)
+    assert.ok(Number.isInteger(browsers), path);
+  }
 });
 
 test('the bridge serves the viewer\'s packages, and nothing beside them', { timeout: 15000 }, async () => {
