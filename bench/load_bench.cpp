@@ -300,7 +300,7 @@ int main(int argc, char** argv) {
   bool verify = false;
   std::uint32_t nearest = 0, check_nearest = 50;
   double rate_hz = 0.0, budget = 0.0, warm_up_s = 0.0;
-  bool omit_awareness = false;
+  bool omit_awareness = false, probe_apart = false;
   CLI::App cli{"load_bench: gazecast Watch throughput and Immediate-to-frame latency"};
   cli.add_option("--characters", characters)->check(CLI::Range(1, 100000));
   cli.add_option("--watchers", watcher_counts)->delimiter(',');
@@ -316,6 +316,9 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0.0, 1000.0));
   cli.add_option("--budget", budget, "each watcher's max_bytes_per_s (0: none)");
   cli.add_flag("--omit-awareness", omit_awareness, "watch frames and events only");
+  cli.add_flag("--probe-apart", probe_apart,
+               "the probe watches on a connection of its own, not its Immediates' (an experiment: "
+               "its stream's flow control then cannot hold up the calls' replies)");
   cli.add_option("--warm-up", warm_up_s,
                  "seconds the world runs before the watchers join (past its first sweeps)")
       ->check(CLI::Range(0.0, 60.0));
@@ -397,8 +400,10 @@ int main(int argc, char** argv) {
       }
       // The probe watches on the connection its Immediates go on, as an avatar client
       // would; the other watchers share kMaxConnections between them.
-      all.push_back(std::make_unique<Watcher>(
-          w == 0 ? channel : watch_channels[w % watch_channels.size()], token, request));
+      all.push_back(
+          std::make_unique<Watcher>(w == 0 ? (probe_apart ? connections(target, 1)[0] : channel)
+                                           : watch_channels[w % watch_channels.size()],
+                                    token, request));
     }
     // With --nearest: the first watcher's nearest characters (the world must stand still),
     // and the bytes of its messages by world time, to check them against --budget.
@@ -495,6 +500,7 @@ int main(int argc, char** argv) {
     const auto events_before = metrics.event_written.counts();
     const auto start = Clock::now();
     int probe = 0;
+    std::vector<double> immediate_call_ms;
     std::vector<double> rss_each_second_mb;  // memory through the window: flat, or growing
     while (Clock::now() - start < std::chrono::duration<double>(seconds)) {
       if (Clock::now() - start >= std::chrono::seconds(rss_each_second_mb.size() + 1)) {
@@ -517,7 +523,11 @@ int main(int argc, char** argv) {
         std::lock_guard lock(probe_mutex);
         sent[request.request_id()] = Clock::now();
       }
+      const auto called = Clock::now();
       stub->Immediate(authorized(token).get(), request, &response);
+      // The call's own round trip: how much of Immediate-to-frame is the request's way in.
+      immediate_call_ms.push_back(
+          std::chrono::duration<double, std::milli>(Clock::now() - called).count());
       if (response.outcome().outcome() != pb::OUTCOME_ACCEPTED) {
         std::lock_guard lock(probe_mutex);
         sent.erase(request.request_id());
@@ -656,13 +666,15 @@ int main(int argc, char** argv) {
         "1f,\"delivered_over_min_offered_raw\":%.3f,"
         "\"immediate_to_frame_ms_p50\":%.2f,\"immediate_to_frame_ms_p90\":%.2f,"
         "\"immediate_to_frame_ms_p99\":%.2f,\"immediate_to_frame_ms_max\":%.2f,\"probes\":%zu,"
-        "\"server_event_written_ms_p99_at_most\":%.2f,"
+        "\"server_event_written_ms_p99_at_most\":%.2f,\"immediate_call_ms_p99\":%.2f,"
+        "\"immediate_call_ms_max\":%.2f,"
         "\"server_ms_per_tick\":%.2f,\"step_ms_per_tick\":%.2f,\"tick_over_step\":%.3f}\n",
         characters, watchers, elapsed, size, delivered, static_cast<double>(frames) / elapsed,
         static_cast<unsigned long long>(skipped), offered, raw_per_s, raw_all_per_s,
         delivered / std::min(offered, raw_per_s), percentile(latencies_ms, 0.5),
         percentile(latencies_ms, 0.9), percentile(latencies_ms, 0.99),
-        percentile(latencies_ms, 1.0), latencies_ms.size(), event_written_p99_ms, tick_ms, step_ms,
+        percentile(latencies_ms, 1.0), latencies_ms.size(), event_written_p99_ms,
+        percentile(immediate_call_ms, 0.99), percentile(immediate_call_ms, 1.0), tick_ms, step_ms,
         tick_ms / std::max(step_ms, 1e-9));
     std::fflush(stdout);
   }
