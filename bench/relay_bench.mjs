@@ -1,6 +1,8 @@
 // relay_bench: the relay tier on loopback. A gazecast-server with a world of 100 characters
-// among 50 objects (REALTIME, 60 Hz), two bridges watching it (compact frames, 30 Hz), nginx
-// in front of them as docker/router/relay.conf.template writes it, and 1,000 WebSocket
+// among 50 objects (REALTIME, 60 Hz), two bridges watching it (compact frames, 30 Hz, and
+// the world's state once a second, --state-hz 1: at the default 5 Hz the state messages,
+// not the ticks, are most of the bytes), nginx in front of them as
+// docker/router/relay.conf.template writes it, and 1,000 WebSocket
 // browsers through nginx (500 a bridge). It measures what the browsers got against what
 // their bridges' rate offers, the tick-to-browser delay (each tick's arrival against the
 // earliest arrival of any tick, for the world clock's offset), the Immediate-to-frame delay
@@ -83,6 +85,9 @@ function cpuSeconds(pid) {
   return seconds;
 }
 
+// The browsers' side as cheap as it can be, so that the bench measures the relay rather than
+// its own one Node thread: no per-byte UTF-8 check, no compression.
+const BROWSER_OPTIONS = { skipUTF8Validation: true, perMessageDeflate: false };
 const sleep = (s) => new Promise((resolve) => setTimeout(resolve, 1000 * s));
 const percentile = (values, p) => {
   if (values.length === 0) return 0;
@@ -115,7 +120,7 @@ for (const name of ['bridge-1', 'bridge-2']) {
     process.execPath,
     [join(root, 'client_examples/node/bridge.js'), '--server', `127.0.0.1:${grpcPort}`, '--world', 'relay',
       '--token', 'bench', '--listen', '127.0.0.1:0', '--encoding', 'compact', '--rate-hz', String(bridgeRateHz),
-      '--name', name],
+      '--name', name, '--state-hz', '1'],
     (line) => (line.includes('"listening"') ? JSON.parse(line).port : undefined),
   );
   bridgePorts.push(port);
@@ -177,7 +182,7 @@ async function watchers() {
 
 // ---- the server's cost with one browser a bridge -----------------------------------------
 // (A bridge with browsers also reads the world's state a few times a second, --state-hz.)
-const pair = [new WebSocket(`ws://127.0.0.1:${relayPort}/ws`), new WebSocket(`ws://127.0.0.1:${relayPort}/ws`)];
+const pair = [new WebSocket(`ws://127.0.0.1:${relayPort}/ws`, BROWSER_OPTIONS), new WebSocket(`ws://127.0.0.1:${relayPort}/ws`, BROWSER_OPTIONS)];
 await Promise.all(pair.map((ws) => new Promise((resolve) => ws.on('open', resolve))));
 await sleep(1);
 const quietStart = cpuSeconds(server.child.pid);
@@ -197,7 +202,7 @@ const sockets = [];
 await new Promise((resolve, reject) => {
   let open = 0;
   for (let i = 0; i < browsers; ++i) {
-    const ws = new WebSocket(`ws://127.0.0.1:${relayPort}/ws`);
+    const ws = new WebSocket(`ws://127.0.0.1:${relayPort}/ws`, BROWSER_OPTIONS);
     sockets.push(ws);
     ws.on('message', (data) => {
       const text = data.toString();
@@ -258,6 +263,7 @@ counting = true;
 const busyStart = cpuSeconds(server.child.pid);
 const bridgeStart = children.slice(1, 3).map((c) => cpuSeconds(c.pid));
 const nginxStart = cpuSeconds(nginx.pid);
+const clientStart = process.cpuUsage();
 const windowStart = performance.now();
 await sleep(seconds);
 const elapsed = (performance.now() - windowStart) / 1000;
@@ -266,6 +272,8 @@ clearInterval(probe);
 const busyCores = (cpuSeconds(server.child.pid) - busyStart) / elapsed;
 const bridgeCores = children.slice(1, 3).map((c, k) => (cpuSeconds(c.pid) - bridgeStart[k]) / elapsed);
 const nginxCores = (cpuSeconds(nginx.pid) - nginxStart) / elapsed;
+const clientUsage = process.cpuUsage(clientStart);
+const clientCores = (clientUsage.user + clientUsage.system) / 1e6 / elapsed; // this process: the browsers
 
 const total = received.reduce((a, b) => a + b, 0);
 const delays = arrivals.map((a) => 1000 * (a - offset));
@@ -290,6 +298,7 @@ console.log(JSON.stringify({
   server_all_over_one_a_bridge: Number((busyCores / Math.max(quietCores, 1e-3)).toFixed(3)),
   bridge_cores: bridgeCores.map((c) => Number(c.toFixed(3))),
   nginx_cores: Number(nginxCores.toFixed(3)),
+  browsers_process_cores: Number(clientCores.toFixed(3)),
 }));
 for (const ws of sockets) ws.terminate();
 process.exit(0);
