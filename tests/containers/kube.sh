@@ -47,14 +47,24 @@ podman network exists "$network" || podman network create "$network" >/dev/null
 podman kube play --network "$network" "$work/played.yaml"
 
 # The containers podman made of the pods: POD-CONTAINER.
+# The relay waits for its bridges' name to resolve before nginx starts (as the router waits
+# for the replicas'): it is given longer, and says why when it fails.
 for container in gazecast-0-gazecast-server gazecast-1-gazecast-server gazecast-router-router \
   gazecast-relay-relay; do
-  for _ in $(seq 120); do
+  tries=120
+  [[ $container == gazecast-relay-relay ]] && tries=360
+  for _ in $(seq "$tries"); do
     podman healthcheck run "$container" >/dev/null 2>&1 && break
     sleep 0.5
   done
-  podman healthcheck run "$container" >/dev/null 2>&1 ||
-    { echo "FAILED: $container never passed its liveness probe" >&2; exit 1; }
+  if ! podman healthcheck run "$container" >/dev/null 2>&1; then
+    echo "FAILED: $container never passed its liveness probe" >&2
+    podman inspect --format '{{.State.Status}} (exit {{.State.ExitCode}}, restarts {{.RestartCount}})' \
+      "$container" >&2 || true
+    podman logs --tail 30 "$container" >&2 || true
+    podman exec "$container" sh -c 'getent ahostsv4 gazecast-bridge; cat /tmp/gazecast.conf' >&2 || true
+    exit 1
+  fi
   echo "ok: $container passes its liveness probe"
 done
 
