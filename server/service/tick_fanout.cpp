@@ -28,12 +28,6 @@ TickFanout::View* TickFanout::viewFor(const Member& member, const TickData& tick
   return nullptr;
 }
 
-bool TickFanout::awaits(const WatchSettings& settings, const TickData& tick) const {
-  return std::any_of(tick.events.begin(), tick.events.end(), [&](const pb::RequestEvent& e) {
-    return settings.requesters.contains(e.requester());
-  });
-}
-
 void TickFanout::forEach(std::size_t count, const std::function<void(std::size_t)>& work) {
   // Below this many items a tick's work is cheaper than waking another thread.
   constexpr std::size_t kItemsPerTask = 16;
@@ -66,7 +60,7 @@ void TickFanout::composeView(View& view, const TickPtr& tick) {
   std::erase(view.members, nullptr);
   if (view.members.empty()) return;  // the view is dropped after the tick
   view.composer.hear(*tick);
-  if (awaits(view.composer.settings(), *tick) && !view.decided) view.decided = tick->decided_at;
+  if (view.composer.settings().awaits(*tick) && !view.decided) view.decided = tick->decided_at;
   if (!view.composer.due(*tick)) return;
   if (std::optional<WireMessage> m = view.composer.compose(*tick, "")) {
     view.message = toByteBuffer(*m);
@@ -105,44 +99,42 @@ void TickFanout::serveAll(const TickPtr& tick) {
   // Who is where as the tick starts (a member leaving its view below is served by it, not
   // again on its own); those awaiting this tick's events first.
   const bool has_events = !tick->events.empty();
-  std::vector<View*> awaited_views;
-  std::vector<Member*> awaited_alone, joining;
-  view_work_.clear();
-  member_work_.clear();
+  for (auto* list : {&awaited_views_, &view_work_}) list->clear();
+  for (auto* list : {&awaited_alone_, &joining_, &member_work_}) list->clear();
+  writes_.clear();
   for (const auto& view : views_) {
-    const bool awaited = has_events && awaits(view->composer.settings(), *tick);
-    (awaited ? awaited_views : view_work_).push_back(view.get());
+    const bool awaited = has_events && view->composer.settings().awaits(*tick);
+    (awaited ? awaited_views_ : view_work_).push_back(view.get());
   }
   for (const auto& member : watchers_) {
     if (member->view != nullptr) continue;
-    if (has_events && awaits(member->settings, *tick)) {
-      awaited_alone.push_back(member.get());
+    if (has_events && member->settings.awaits(*tick)) {
+      awaited_alone_.push_back(member.get());
     } else {
       // Those that can join a view are served on the strand (views change); the others in
       // parallel.
-      (viewable(member->settings) ? joining : member_work_).push_back(member.get());
+      (viewable(member->settings) ? joining_ : member_work_).push_back(member.get());
     }
   }
   // Interactive first: the views and watchers that await this tick's events, at once.
-  for (View* view : awaited_views) {
+  for (View* view : awaited_views_) {
     composeView(*view, tick);
     sendView(*view);
   }
-  for (Member* member : awaited_alone) serveAlone(*member, tick);
+  for (Member* member : awaited_alone_) serveAlone(*member, tick);
   // Then the bulk: views compose (each its own), their members are written, and the
   // watchers on their own are served.
   forEach(view_work_.size(), [&](std::size_t i) { composeView(*view_work_[i], tick); });
-  std::vector<std::pair<View*, Member*>> writes;
   for (View* view : view_work_) {
     if (!view->message) continue;
-    for (Member* member : view->members) writes.emplace_back(view, member);
+    for (Member* member : view->members) writes_.emplace_back(view, member);
   }
-  forEach(writes.size(), [&](std::size_t i) {
-    auto [view, member] = writes[i];
+  forEach(writes_.size(), [&](std::size_t i) {
+    auto [view, member] = writes_[i];
     member->sink->send(*view->message, view->frames, view->skipped, view->sent_decided);
   });
   forEach(member_work_.size(), [&](std::size_t i) { member_work_[i]->sink->deliver(tick); });
-  for (Member* member : joining) serveAlone(*member, tick);
+  for (Member* member : joining_) serveAlone(*member, tick);
   dropEmptyViews();
 }
 
@@ -243,18 +235,6 @@ bool TickFanout::updateWatcher(const std::string& watch_id, const WatchSettings:
 std::size_t TickFanout::watcherCount() const {
   assertOnStrand(strand_);
   return watchers_.size();
-}
-
-std::size_t TickFanout::viewCount() const {
-  assertOnStrand(strand_);
-  return views_.size();
-}
-
-std::size_t TickFanout::viewedWatcherCount() const {
-  assertOnStrand(strand_);
-  std::size_t n = 0;
-  for (const auto& view : views_) n += view->members.size();
-  return n;
 }
 
 }  // namespace gazecast::service

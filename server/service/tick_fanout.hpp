@@ -88,10 +88,6 @@ class TickFanout final : public TickListener {
   /// UpdateWatch: the watcher of `watch_id` takes `change`; false: there is none.
   bool updateWatcher(const std::string& watch_id, const WatchSettings::Change& change);
   std::size_t watcherCount() const;
-  /// How many views its watchers share, and how many watchers are in one (for tests and
-  /// metrics).
-  std::size_t viewCount() const;
-  std::size_t viewedWatcherCount() const;
 
  private:
   struct View;
@@ -123,7 +119,6 @@ class TickFanout final : public TickListener {
     return {settings.compact || settings.selective() ? &keys_ : nullptr,
             !settings.compact && settings.selective()};
   }
-  bool awaits(const WatchSettings& settings, const TickData& tick) const;
   /// Lets a view's laggards go, then composes its message if one is due.
   void composeView(View& view, const TickPtr& tick);
   /// Writes a composed view's message to its members.
@@ -146,9 +141,11 @@ class TickFanout final : public TickListener {
   std::vector<std::unique_ptr<Member>> watchers_;
   std::vector<std::unique_ptr<View>> views_;
   std::vector<const CharacterSet*> watched_sets_;  // scratch of onTick, kept for its capacity
-  std::vector<View*> view_work_;                   // scratch of serveAll
-  std::vector<Member*> member_work_;               // scratch of serveAll
-  compact::Keys keys_;                             // the compact streams' keys for ids
+  // Scratch of serveAll, kept for their capacity: who is where as a tick starts.
+  std::vector<View*> awaited_views_, view_work_;
+  std::vector<Member*> awaited_alone_, joining_, member_work_;
+  std::vector<std::pair<View*, Member*>> writes_;
+  compact::Keys keys_;  // the compact streams' keys for ids
 };
 
 }  // namespace gazecast::service

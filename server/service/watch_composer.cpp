@@ -65,6 +65,11 @@ void WatchSettings::apply(const Change& change) {
   if (change.max_bytes_per_s) max_bytes_per_s = *change.max_bytes_per_s;
 }
 
+bool WatchSettings::awaits(const TickData& tick) const {
+  return std::any_of(tick.events.begin(), tick.events.end(),
+                     [&](const pb::RequestEvent& e) { return requesters.contains(e.requester()); });
+}
+
 std::int64_t WatchSettings::ticksPerMessage(double tick_hz) const {
   if (rate_hz <= 0.0) return 1;
   return std::max<std::int64_t>(1, static_cast<std::int64_t>(std::ceil(tick_hz / rate_hz - 1e-9)));

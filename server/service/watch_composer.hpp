@@ -60,6 +60,8 @@ struct WatchSettings {
   bool watches(const std::string& character) const {
     return characters.empty() || characters.contains(character);
   }
+  /// Whether `tick` has events for its requesters (an Immediate's STARTED, say).
+  bool awaits(const TickData& tick) const;
 };
 
 class WatchComposer {

@@ -3,7 +3,6 @@
 #include "auth.hpp"
 #include "log.hpp"
 
-#include <algorithm>
 #include <utility>
 
 namespace gazecast::service {
@@ -72,11 +71,7 @@ std::optional<WatchStream::Action> WatchStream::hearLocked(const TickPtr& tick) 
   // takes that write is still let go.
   if (deferred_finish_) return cancelIfStalledLocked();
   latest_ = tick;
-  if (!awaited_since_ && std::any_of(tick->events.begin(), tick->events.end(), [&](const auto& e) {
-        return settings_.requesters.contains(e.requester());
-      })) {
-    awaited_since_ = tick->decided_at;
-  }
+  if (!awaited_since_ && settings_.awaits(*tick)) awaited_since_ = tick->decided_at;
   const std::size_t behind = own_->hear(*tick);
   if (behind <= limits_.max_backlog) return std::nullopt;
   // Events are never dropped silently. A client that still reads gets them all, however
@@ -177,8 +172,7 @@ void WatchStream::send(const grpc::ByteBuffer& message, std::size_t frames, std:
     if (done_ || finishing_ || deferred_finish_) return;
     if (in_flight_) {
       queued_.push_back({message, decided});  // the buffer's slices, shared
-      host_->metrics().frames_sent += frames;
-      host_->metrics().frames_skipped += skipped;
+      countSent(frames, skipped);
       return;
     }
     action = writeLocked(message, frames, skipped, decided);
@@ -259,12 +253,16 @@ void WatchStream::logEnd(const grpc::Status& status) const {
   }
 }
 
+void WatchStream::countSent(std::size_t frames, std::uint32_t skipped) const {
+  host_->metrics().frames_sent += frames;
+  host_->metrics().frames_skipped += skipped;
+}
+
 WatchStream::Action WatchStream::writeLocked(grpc::ByteBuffer message, std::size_t frames,
                                              std::uint32_t skipped,
                                              std::optional<Clock::time_point> decided) {
   buffer_ = std::move(message);
-  host_->metrics().frames_sent += frames;
-  host_->metrics().frames_skipped += skipped;
+  countSent(frames, skipped);
   return startWriteLocked(decided);
 }
 

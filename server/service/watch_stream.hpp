@@ -70,6 +70,8 @@ class WatchStream final : public grpc::ServerWriteReactor<grpc::ByteBuffer>,
   /// Finishes if end() asked for it (nothing is left to send then).
   Action endIfAskedLocked() GAZECAST_REQUIRES(mutex_);
   void logEnd(const grpc::Status& status) const;
+  /// A message's frames and skipped ticks in the metrics (when written or queued).
+  void countSent(std::size_t frames, std::uint32_t skipped) const;
   /// The next write: a queued view message, or its own composer's from the newest tick.
   Action nextLocked() GAZECAST_REQUIRES(mutex_);
   Action writeLocked(grpc::ByteBuffer message, std::size_t frames, std::uint32_t skipped,
