@@ -479,8 +479,18 @@ int main(int argc, char** argv) {
         }
       }
     };
+    // The window opens once every watcher has its first message: a crowd joining at once
+    // is its own cost (watchers_joined_ms), not the steady state's.
+    const auto joining = Clock::now();
     for (auto& w : all) w->start();
-    std::this_thread::sleep_for(std::chrono::milliseconds(300));  // let the watchers join
+    const auto joined = [&] {
+      return std::all_of(all.begin(), all.end(), [](const auto& w) { return w->messages_ > 0; });
+    };
+    while (!joined() && Clock::now() - joining < std::chrono::seconds(60)) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    }
+    const double joined_ms =
+        std::chrono::duration<double, std::milli>(Clock::now() - joining).count();
     for (auto& w : all) {
       w->frames_ = 0;
       w->skipped_ = 0;
@@ -498,9 +508,11 @@ int main(int argc, char** argv) {
     const std::uint64_t ticks_before = metrics.ticks, tick_ns_before = metrics.tick_nanoseconds,
                         step_ns_before = metrics.step_nanoseconds;
     const auto events_before = metrics.event_written.counts();
+    const auto waits_before = metrics.world_call_wait.counts();
     const auto start = Clock::now();
     int probe = 0;
     std::vector<double> immediate_call_ms;
+    std::vector<std::pair<double, double>> slow_calls;  // (seconds into the window, ms)
     std::vector<double> rss_each_second_mb;  // memory through the window: flat, or growing
     while (Clock::now() - start < std::chrono::duration<double>(seconds)) {
       if (Clock::now() - start >= std::chrono::seconds(rss_each_second_mb.size() + 1)) {
@@ -528,6 +540,10 @@ int main(int argc, char** argv) {
       // The call's own round trip: how much of Immediate-to-frame is the request's way in.
       immediate_call_ms.push_back(
           std::chrono::duration<double, std::milli>(Clock::now() - called).count());
+      if (immediate_call_ms.back() > 50.0 && slow_calls.size() < 8) {
+        slow_calls.emplace_back(std::chrono::duration<double>(called - start).count(),
+                                immediate_call_ms.back());
+      }
       if (response.outcome().outcome() != pb::OUTCOME_ACCEPTED) {
         std::lock_guard lock(probe_mutex);
         sent.erase(request.request_id());
@@ -546,10 +562,15 @@ int main(int argc, char** argv) {
         static_cast<double>(std::max<std::uint64_t>(1, metrics.ticks - ticks_before));
     // Where the interactive path is decided: from the tick with a request's event to gRPC
     // done writing the message that carries it (the server's histogram, this window's).
-    auto events_window = metrics.event_written.counts();
-    for (std::size_t b = 0; b < events_window.size(); ++b) events_window[b] -= events_before[b];
-    const double event_written_p99_ms =
-        1e3 * gazecast::service::LatencyHistogram::quantileBound(events_window, 0.99);
+    const auto windowP99Ms = [](const gazecast::service::LatencyHistogram& histogram,
+                                auto counts_before) {
+      auto window = histogram.counts();
+      for (std::size_t b = 0; b < window.size(); ++b) window[b] -= counts_before[b];
+      return 1e3 * gazecast::service::LatencyHistogram::quantileBound(window, 0.99);
+    };
+    const double event_written_p99_ms = windowP99Ms(metrics.event_written, events_before);
+    // And on the request's way in: from its arrival in the server to its turn on the strand.
+    const double call_wait_p99_ms = windowP99Ms(metrics.world_call_wait, waits_before);
     std::uint64_t frames = 0, skipped = 0, messages = 0, bytes = 0;
     for (auto& w : all) {
       frames += w->frames_;
@@ -650,6 +671,11 @@ int main(int argc, char** argv) {
         "\"cpu_cores\":%.2f,\"cpu_us_per_message\":%.1f,\"raw_cpu_us_per_message\":%.1f,",
         cpu_s / elapsed, 1e6 * cpu_s / static_cast<double>(std::max<std::uint64_t>(1, messages)),
         1e6 * raw_cpu_s / static_cast<double>(std::max<std::uint64_t>(1, raw_all_messages.load())));
+    // When the slow Immediate calls (over 50 ms) were, and how slow: bursts or a steady trickle.
+    std::printf("\"watchers_joined_ms\":%.1f,\"immediate_calls_over_50ms\":[", joined_ms);
+    for (std::size_t i = 0; i < slow_calls.size(); ++i)
+      std::printf("%s[%.2f,%.1f]", i == 0 ? "" : ",", slow_calls[i].first, slow_calls[i].second);
+    std::printf("],");
     if (reference) {
       std::printf(
           "\"verified_frames\":%llu,\"verify_mismatches\":%llu,\"max_angle_error_deg\":%.4f,"
@@ -666,14 +692,15 @@ int main(int argc, char** argv) {
         "1f,\"delivered_over_min_offered_raw\":%.3f,"
         "\"immediate_to_frame_ms_p50\":%.2f,\"immediate_to_frame_ms_p90\":%.2f,"
         "\"immediate_to_frame_ms_p99\":%.2f,\"immediate_to_frame_ms_max\":%.2f,\"probes\":%zu,"
-        "\"server_event_written_ms_p99_at_most\":%.2f,\"immediate_call_ms_p99\":%.2f,"
+        "\"server_event_written_ms_p99_at_most\":%.2f,\"server_call_wait_ms_p99_at_most\":%.2f,"
+        "\"immediate_call_ms_p99\":%.2f,"
         "\"immediate_call_ms_max\":%.2f,"
         "\"server_ms_per_tick\":%.2f,\"step_ms_per_tick\":%.2f,\"tick_over_step\":%.3f}\n",
         characters, watchers, elapsed, size, delivered, static_cast<double>(frames) / elapsed,
         static_cast<unsigned long long>(skipped), offered, raw_per_s, raw_all_per_s,
         delivered / std::min(offered, raw_per_s), percentile(latencies_ms, 0.5),
         percentile(latencies_ms, 0.9), percentile(latencies_ms, 0.99),
-        percentile(latencies_ms, 1.0), latencies_ms.size(), event_written_p99_ms,
+        percentile(latencies_ms, 1.0), latencies_ms.size(), event_written_p99_ms, call_wait_p99_ms,
         percentile(immediate_call_ms, 0.99), percentile(immediate_call_ms, 1.0), tick_ms, step_ms,
         tick_ms / std::max(step_ms, 1e-9));
     std::fflush(stdout);

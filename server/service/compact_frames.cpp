@@ -59,10 +59,16 @@ TickFrames quantise(const pb::WorldTick& tick, const std::vector<pb::AwarenessCh
   TickFrames out;
   out.character_keys.reserve(static_cast<std::size_t>(tick.frames_size()));
   out.frames.resize(static_cast<std::size_t>(tick.frames_size()));
+  // Each key's name once: a tick uses some keys many times (focus, looked_at_by...).
   std::vector<std::pair<std::uint32_t, std::string>> names;
+  std::vector<bool> named;
   const auto keyOf = [&](const std::string& id) {
     const std::uint32_t key = keys.keyOf(id);
-    names.emplace_back(key, id);
+    if (key >= named.size()) named.resize(std::max<std::size_t>(key + 1, 2 * named.size()));
+    if (!named[key]) {
+      named[key] = true;
+      names.emplace_back(key, id);
+    }
     return key;
   };
   for (const pb::CharacterFrame& f : tick.frames())
@@ -119,9 +125,6 @@ TickFrames quantise(const pb::WorldTick& tick, const std::vector<pb::AwarenessCh
   }
   std::sort(names.begin(), names.end(),
             [](const auto& a, const auto& b) { return a.first < b.first; });
-  names.erase(std::unique(names.begin(), names.end(),
-                          [](const auto& a, const auto& b) { return a.first == b.first; }),
-              names.end());
   out.names = std::move(names);
   return out;
 }
@@ -260,6 +263,7 @@ void StreamEncoder::encode(const TickFrames& tick, std::span<const std::uint32_t
 void StreamEncoder::encodeAll(const TickFrames& tick, pb::CompactFrames* out) {
   all_.resize(tick.frames.size());
   for (std::uint32_t i = 0; i < all_.size(); ++i) all_[i] = i;
+  sent_.reserve(all_.size());  // a new stream's first message: one allocation, no rehashes
   encode(tick, all_, {}, out);
 }
 

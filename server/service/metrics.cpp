@@ -95,6 +95,8 @@ std::string Metrics::render() const {
   event_written.render(out, "gazecast_event_written_seconds",
                        "From the tick deciding a request's event to its message written, per "
                        "watcher awaiting it.");
+  world_call_wait.render(out, "gazecast_world_call_wait_seconds",
+                         "From a call on a world arriving to its turn on the world's strand.");
   out << "# HELP gazecast_requests_total Immediate and Monitor requests by outcome.\n"
       << "# TYPE gazecast_requests_total counter\n"
       << "gazecast_requests_total{outcome=\"accepted\"} " << requests_accepted.load() << '\n'

@@ -52,6 +52,9 @@ struct Metrics {
   /// From the tick that decided a request's event (ACCEPTED's STARTED, ARRIVED...) to the
   /// message carrying it handed over by gRPC, for each watcher awaiting it.
   LatencyHistogram event_written;
+  /// From a call on a world arriving to its turn on the world's strand: how long requests
+  /// wait behind the world's ticks and other calls.
+  LatencyHistogram world_call_wait;
   std::atomic<std::uint64_t> requests_accepted{0};
   std::atomic<std::uint64_t> requests_lock_busy{0};
   std::atomic<std::uint64_t> requests_rejected{0};

@@ -5,6 +5,7 @@
 #include "convert.hpp"
 #include "service.hpp"
 
+#include <chrono>
 #include <memory>
 #include <string>
 #include <utility>
@@ -33,8 +34,12 @@ void GazecastService::onWorld(UnaryCall& call, const std::string& world_id, Work
   }
   auto world = std::get<HostedWorld>(std::move(found));
   auto open = std::make_shared<OpenCalls::Scope>(registry_.openCalls());
-  world.host->post([this, world, &call, is_request, work = std::move(work), open]() mutable {
+  const auto arrived = std::chrono::steady_clock::now();
+  world.host->post([this, world, &call, is_request, work = std::move(work), open,
+                    arrived]() mutable {
     WorldHost& host = *world.host;
+    host.metrics().world_call_wait.record(
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - arrived).count());
     grpc::Status status;
     if (host.closed()) {
       status = grpc::Status(grpc::StatusCode::UNAVAILABLE, "world '" + host.id() + "' is closed");

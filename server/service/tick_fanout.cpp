@@ -140,17 +140,17 @@ void TickFanout::serveAll(const TickPtr& tick) {
 
 void TickFanout::onTick(const StepResult& result) {
   assertOnStrand(strand_);
-  // Every distinct watched set is serialised here, once, so the tick is final when shared
-  // (encodeTick skips the sets it has already; no set is copied).
+  // Every distinct set read as it is is serialised here, once, so the tick is final when
+  // shared (encodeTick skips the sets it has already; no set is copied).
   watched_sets_.clear();
   TickNeeds needs;
   for (const auto& w : watchers_) {
-    watched_sets_.push_back(&w->settings.characters);
+    if (readsSetFrames(w->settings)) watched_sets_.push_back(&w->settings.characters);
     const TickNeeds own = needsOf(w->settings);
     if (own.keys != nullptr) needs.keys = own.keys;
     needs.frame_entries = needs.frame_entries || own.frame_entries;
   }
-  last_tick_ = encodeTick(result, watched_sets_, needs);
+  last_tick_ = encodeTick(result, watched_sets_, needs, runner_.get());
   serveAll(last_tick_);
 }
 
@@ -195,7 +195,8 @@ grpc::Status TickFanout::addWatcher(const std::shared_ptr<WatchSink>& sink) {
   metrics_->watchers += 1;
   if (last_tick_) {
     // A late joiner starts from the current state, on its own; it joins a view later.
-    last_tick_ = withFrames(last_tick_, sink->settings().characters);
+    if (readsSetFrames(sink->settings()))
+      last_tick_ = withFrames(last_tick_, sink->settings().characters);
     last_tick_ = withNeeds(last_tick_, needsOf(sink->settings()));
     sink->deliver(last_tick_);
   }

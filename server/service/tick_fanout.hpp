@@ -115,6 +115,11 @@ class TickFanout final : public TickListener {
   View* viewFor(const Member& member, const TickData& tick);
   /// What the ticks must hold for a watcher: keys for compact or choosing streams, each
   /// frame's bytes for full ones that choose.
+  /// Whether a watcher is sent its set's frames as they are (full, not choosing): only
+  /// those sets are serialised.
+  static bool readsSetFrames(const WatchSettings& settings) {
+    return !settings.compact && !settings.selective();
+  }
   TickNeeds needsOf(const WatchSettings& settings) {
     return {settings.compact || settings.selective() ? &keys_ : nullptr,
             !settings.compact && settings.selective()};

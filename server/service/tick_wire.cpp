@@ -116,34 +116,46 @@ TickData::Frames TickData::framesOf(const CharacterSet& characters) const {
 }
 
 TickPtr encodeTick(const StepResult& result, const std::vector<const CharacterSet*>& sets,
-                   TickNeeds needs) {
+                   TickNeeds needs, TaskRunner* runner) {
   auto data = std::make_shared<TickData>();
   data->tick = result.tick;
   data->t_s = result.t;
-  data->frames->mutable_frames()->Reserve(static_cast<int>(result.frames.size()));
-  data->positions.reserve(result.frames.size());
-  for (const Frame& frame : result.frames) {
-    convert::toProto(frame, data->frames->add_frames());
-    data->positions.push_back(frame.body_position);
+  // Two independent halves, side by side when a second thread is free: an awaited event's
+  // watcher is served after both (and its compact frames after the quantising that needs
+  // both).
+  const auto frames = [&] {
+    data->frames->mutable_frames()->Reserve(static_cast<int>(result.frames.size()));
+    data->positions.reserve(result.frames.size());
+    for (const Frame& frame : result.frames) {
+      convert::toProto(frame, data->frames->add_frames());
+      data->positions.push_back(frame.body_position);
+    }
+    for (const CharacterSet* set : sets) {
+      if (!data->frames_by_set.contains(*set))
+        data->frames_by_set.emplace(*set, serialise(*data->frames, *set));
+    }
+  };
+  const auto entries = [&] {
+    data->events.resize(result.events.size());
+    for (std::size_t i = 0; i < result.events.size(); ++i) {
+      convert::toProto(result.events[i], &data->events[i]);
+    }
+    data->awareness.resize(result.awareness.size());
+    for (std::size_t i = 0; i < result.awareness.size(); ++i) {
+      convert::toProto(result.awareness[i], &data->awareness[i]);
+    }
+    data->contacts.resize(result.contacts.size());
+    for (std::size_t i = 0; i < result.contacts.size(); ++i) {
+      convert::toProto(result.contacts[i], &data->contacts[i]);
+    }
+    data->serialiseEntries();
+  };
+  if (runner != nullptr && runner->threads() > 1) {
+    runner->run(2, TaskFn([&](std::size_t half) { half == 0 ? frames() : entries(); }));
+  } else {
+    frames();
+    entries();
   }
-  data->frames_by_set.emplace(CharacterSet{}, serialise(*data->frames, {}));
-  for (const CharacterSet* set : sets) {
-    if (!data->frames_by_set.contains(*set))
-      data->frames_by_set.emplace(*set, serialise(*data->frames, *set));
-  }
-  data->events.resize(result.events.size());
-  for (std::size_t i = 0; i < result.events.size(); ++i) {
-    convert::toProto(result.events[i], &data->events[i]);
-  }
-  data->awareness.resize(result.awareness.size());
-  for (std::size_t i = 0; i < result.awareness.size(); ++i) {
-    convert::toProto(result.awareness[i], &data->awareness[i]);
-  }
-  data->contacts.resize(result.contacts.size());
-  for (std::size_t i = 0; i < result.contacts.size(); ++i) {
-    convert::toProto(result.contacts[i], &data->contacts[i]);
-  }
-  data->serialiseEntries();
   if (needs.keys != nullptr) {
     quantiseFrames(*data, *needs.keys);
   }

@@ -3,6 +3,7 @@
 // every watcher, and a Watch message assembled from its shared bytes without copying them.
 
 #include "compact_frames.hpp"
+#include "gazecast/task_runner.hpp"
 #include "gazecast/v1/service.pb.h"
 #include "gazecast/world.hpp"
 #include "ground_grid.hpp"
@@ -104,10 +105,11 @@ struct TickNeeds {
   bool frame_entries = false;     ///< full streams choosing frames by area or budget
 };
 
-/// One tick, with the frames of every set in `sets` serialised (each distinct set once),
-/// and what `needs` asks for.
+/// One tick, with the frames of every set in `sets` serialised (each distinct set once;
+/// framesOf makes any other on demand), and what `needs` asks for; on `runner`'s threads
+/// when it has two.
 TickPtr encodeTick(const StepResult& result, const std::vector<const CharacterSet*>& sets,
-                   TickNeeds needs = {});
+                   TickNeeds needs = {}, TaskRunner* runner = nullptr);
 /// `tick` with the frames of `characters` serialised too (a watcher joining with a new set).
 TickPtr withFrames(const TickPtr& tick, const CharacterSet& characters);
 /// `tick` with what `needs` asks for too (a watcher joining).

@@ -2,6 +2,7 @@
 // is built, and Watch messages assembled from those shared bytes.
 
 #include "tick_wire.hpp"
+#include "task_pool.hpp"
 
 #include <gtest/gtest.h>
 
@@ -39,12 +40,12 @@ std::vector<std::string> idsOf(const std::string& wire) {
 TEST(TickWireTest, EveryWatchedSetIsSerialisedOnceWhenTheTickIsBuilt) {
   const CharacterSet pair_set{"cy", "ann"}, bob{"bob"}, pair_again{"ann", "cy"};
   const TickPtr tick = encodeTick(threeCharacters(), {&pair_set, &bob, &pair_again});
-  ASSERT_EQ(tick->frames_by_set.size(), 3u);  // all, {ann, cy}, {bob}
+  ASSERT_EQ(tick->frames_by_set.size(), 2u);  // {ann, cy}, {bob}: only the sets asked for
   const auto pair = tick->framesOf({"ann", "cy"});
   EXPECT_EQ(pair.wire.get(), tick->framesOf({"cy", "ann"}).wire.get());  // shared, not copied
   EXPECT_EQ(pair.count, 2u);
   EXPECT_EQ(idsOf(*pair.wire), (std::vector<std::string>{"ann", "cy"}));  // character order
-  EXPECT_EQ(tick->framesOf({}).count, 3u);
+  EXPECT_EQ(tick->framesOf({}).count, 3u);                                // made on demand
   EXPECT_EQ(idsOf(*tick->framesOf({"bob"}).wire), std::vector<std::string>{"bob"});
   ASSERT_EQ(tick->events.size(), 1u);
   EXPECT_EQ(tick->events[0].request_id(), "i1");
@@ -52,7 +53,8 @@ TEST(TickWireTest, EveryWatchedSetIsSerialisedOnceWhenTheTickIsBuilt) {
 
 // A late joiner with a new set gets a copy that has it; the shared tick is never changed.
 TEST(TickWireTest, ANewSetMakesACopyAndLeavesTheSharedTickAlone) {
-  const TickPtr tick = encodeTick(threeCharacters(), {});
+  const CharacterSet everyone;
+  const TickPtr tick = encodeTick(threeCharacters(), {&everyone});
   EXPECT_EQ(withFrames(tick, {}).get(), tick.get());
   const TickPtr joined = withFrames(tick, {"bob"});
   EXPECT_NE(joined.get(), tick.get());
@@ -84,6 +86,33 @@ TEST(TickWireTest, WatchMessageParsesAsAWatchResponse) {
   EXPECT_EQ(message.tick().events(0).requester(), "nav");
   EXPECT_EQ(message.skipped_ticks(), 3u);
   EXPECT_TRUE(message.initial_state());
+}
+
+// The two halves of a tick's encoding (frames; events, awareness, contacts) run side by
+// side on a pool: the tick is the one encoded on one thread, byte for byte.
+TEST(TickWireTest, ATickEncodedOnTwoThreadsIsTheOneEncodedOnOne) {
+  StepResult r = threeCharacters();
+  r.awareness.push_back({r.tick, r.t, "bob", "ball", true});
+  r.contacts.push_back({r.tick, r.t, "ann", "cy", true});
+  const CharacterSet pair_set{"ann", "cy"};
+  compact::Keys keys_one, keys_two;
+  TaskPool pool(2);
+  const TickPtr one = encodeTick(r, {&pair_set}, {&keys_one, true});
+  const TickPtr two = encodeTick(r, {&pair_set}, {&keys_two, true}, &pool);
+  EXPECT_EQ(two->frames->SerializeAsString(), one->frames->SerializeAsString());
+  EXPECT_EQ(*two->framesOf(pair_set).wire, *one->framesOf(pair_set).wire);
+  EXPECT_EQ(two->frames_by_set.size(), 1u);
+  for (const auto& [a, b] : {std::pair{&one->events_wire, &two->events_wire},
+                             {&one->awareness_wire, &two->awareness_wire},
+                             {&one->contacts_wire, &two->contacts_wire},
+                             {&one->frame_entries, &two->frame_entries}}) {
+    EXPECT_EQ(b->wire, a->wire);
+    EXPECT_EQ(b->ends, a->ends);
+  }
+  ASSERT_TRUE(one->quantised && two->quantised);
+  EXPECT_EQ(two->quantised->names, one->quantised->names);
+  EXPECT_EQ(two->quantised->character_keys, one->quantised->character_keys);
+  EXPECT_EQ(two->positions.size(), 3u);
 }
 
 // A watcher's message carries the tick's entries as serialised once for every watcher: it
