@@ -60,9 +60,18 @@ WatchStream::WatchStream(grpc::CallbackServerContext* context, std::shared_ptr<W
   own_.emplace(settings_, host_->worldDef().tick_hz);
 }
 
-void WatchStream::perform(const Action& action) {
+void WatchStream::perform(const Action& action, From from) {
   if (action.cancel) context_->TryCancel();
-  if (action.write) StartWrite(&buffer_);
+  if (action.write) {
+    // Interactive first, to the socket: a tick writes its awaited events itself, and leaves
+    // the bulk to the io threads. buffer_ stays put until OnWriteDone, and a Finish waits
+    // for it (the write is in flight from now on).
+    if (from == From::kTick && !action.awaited) {
+      host_->postOffStrand([self = shared_from_this()] { self->StartWrite(&self->buffer_); });
+    } else {
+      StartWrite(&buffer_);
+    }
+  }
   if (action.finish) Finish(*action.finish);
 }
 
@@ -116,7 +125,7 @@ void WatchStream::deliver(const TickPtr& tick) {
     std::optional<Action> ended = hearLocked(tick);
     action = ended ? *ended : nextLocked();
   }
-  perform(action);
+  perform(action, From::kTick);
 }
 
 bool WatchStream::deliverAndJoin(const TickPtr& tick, const WatchComposer* view,
@@ -144,7 +153,7 @@ bool WatchStream::deliverAndJoin(const TickPtr& tick, const WatchComposer* view,
       }
     }
   }
-  perform(action);
+  perform(action, From::kTick);
   return joined;
 }
 
@@ -177,7 +186,7 @@ void WatchStream::send(const grpc::ByteBuffer& message, std::size_t frames, std:
     }
     action = writeLocked(message, frames, skipped, decided);
   }
-  perform(action);
+  perform(action, From::kTick);
 }
 
 void WatchStream::end(grpc::Status status) {
@@ -270,7 +279,10 @@ WatchStream::Action WatchStream::startWriteLocked(std::optional<Clock::time_poin
   in_flight_ = true;
   in_flight_decided_ = decided;
   write_started_ = Clock::now();
-  return {true, std::nullopt};
+  Action write;
+  write.write = true;
+  write.awaited = decided.has_value();
+  return write;
 }
 
 WatchStream::Action WatchStream::endIfAskedLocked() {

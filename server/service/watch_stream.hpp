@@ -3,7 +3,8 @@
 // or step threads; gRPC calls OnWriteDone and OnCancel on its own threads; one mutex
 // orders them, and gRPC is only called (StartWrite, Finish) with it released, since a
 // reaction may run inline; so Finish waits for the write in flight (it must not overtake
-// its StartWrite). One write in flight. In a view, the view's messages queue (shared
+// its StartWrite). One write in flight; a tick starts only its awaited events' writes
+// itself, and posts the others off the strand. In a view, the view's messages queue (shared
 // buffers) until written; on its own, its composer makes the next message from the newest
 // tick whenever the last is written (latest-wins: a slow reader skips frames, never
 // events).
@@ -57,9 +58,13 @@ class WatchStream final : public grpc::ServerWriteReactor<grpc::ByteBuffer>,
   struct Action {
     bool write = false;
     std::optional<grpc::Status> finish;
-    bool cancel = false;  // its client stopped reading
+    bool cancel = false;   // its client stopped reading
+    bool awaited = false;  // the write carries events its requesters await
   };
-  void perform(const Action& action);
+  /// Where a write is started: on the calling thread, or (bulk frames from a tick) posted
+  /// off the world's strand, so that the tick does not wait for gRPC's transport.
+  enum class From { kAnyThread, kTick };
+  void perform(const Action& action, From from = From::kAnyThread);
   /// Hears `tick` on its own composer; an action if the backlog ends the stream.
   std::optional<Action> hearLocked(const TickPtr& tick) GAZECAST_REQUIRES(mutex_);
   /// Whether the write in flight has waited limits_.stall_s for its client.

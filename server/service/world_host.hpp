@@ -84,6 +84,12 @@ class WorldHost : public std::enable_shared_from_this<WorldHost> {
   void post(F&& work) {
     boost::asio::post(strand_, std::forward<F>(work));
   }
+  /// Runs `work` on the server's io threads, off the strand (the world's ticks and calls
+  /// go on meanwhile).
+  template <typename F>
+  void postOffStrand(F&& work) {
+    boost::asio::post(strand_.get_inner_executor(), std::forward<F>(work));
+  }
   /// Starts ticking (REALTIME worlds).
   void start();
 
