@@ -506,7 +506,8 @@ int main(int argc, char** argv) {
     const double cpu_start_s = cpuSeconds();
     const auto& metrics = *options.service.metrics;
     const std::uint64_t ticks_before = metrics.ticks, tick_ns_before = metrics.tick_nanoseconds,
-                        step_ns_before = metrics.step_nanoseconds;
+                        step_ns_before = metrics.step_nanoseconds,
+                        off_strand_ns_before = metrics.off_strand_nanoseconds;
     const auto events_before = metrics.event_written.counts();
     const auto waits_before = metrics.world_call_wait.counts();
     const auto start = Clock::now();
@@ -559,6 +560,11 @@ int main(int argc, char** argv) {
     // Of that, World::step alone: the rest is the service's own cost.
     const double step_ms =
         1e-6 * static_cast<double>(metrics.step_nanoseconds - step_ns_before) /
+        static_cast<double>(std::max<std::uint64_t>(1, metrics.ticks - ticks_before));
+    // Of the fan-out, what is done off the world's strand (watchers with an area or a
+    // budget and no requesters), after each tick: not in server_ms_per_tick, but its CPU.
+    const double off_strand_ms =
+        1e-6 * static_cast<double>(metrics.off_strand_nanoseconds - off_strand_ns_before) /
         static_cast<double>(std::max<std::uint64_t>(1, metrics.ticks - ticks_before));
     // Where the interactive path is decided: from the tick with a request's event to gRPC
     // done writing the message that carries it (the server's histogram, this window's).
@@ -695,14 +701,15 @@ int main(int argc, char** argv) {
         "\"server_event_written_ms_p99_at_most\":%.2f,\"server_call_wait_ms_p99_at_most\":%.2f,"
         "\"immediate_call_ms_p99\":%.2f,"
         "\"immediate_call_ms_max\":%.2f,"
-        "\"server_ms_per_tick\":%.2f,\"step_ms_per_tick\":%.2f,\"tick_over_step\":%.3f}\n",
+        "\"server_ms_per_tick\":%.2f,\"step_ms_per_tick\":%.2f,\"tick_over_step\":%.3f,"
+        "\"off_strand_ms_per_tick\":%.2f}\n",
         characters, watchers, elapsed, size, delivered, static_cast<double>(frames) / elapsed,
         static_cast<unsigned long long>(skipped), offered, raw_per_s, raw_all_per_s,
         delivered / std::min(offered, raw_per_s), percentile(latencies_ms, 0.5),
         percentile(latencies_ms, 0.9), percentile(latencies_ms, 0.99),
         percentile(latencies_ms, 1.0), latencies_ms.size(), event_written_p99_ms, call_wait_p99_ms,
         percentile(immediate_call_ms, 0.99), percentile(immediate_call_ms, 1.0), tick_ms, step_ms,
-        tick_ms / std::max(step_ms, 1e-9));
+        tick_ms / std::max(step_ms, 1e-9), off_strand_ms);
     std::fflush(stdout);
   }
   raw_server->Shutdown();

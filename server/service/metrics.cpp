@@ -80,6 +80,12 @@ std::string Metrics::render() const {
       << "# TYPE gazecast_step_seconds_total counter\n"
       << "gazecast_step_seconds_total " << static_cast<double>(step_nanoseconds.load()) * 1e-9
       << '\n';
+  out << "# HELP gazecast_fanout_off_strand_seconds_total Time spent serving watchers off the "
+         "worlds' strands (those with an area or a budget and no requesters), after their "
+         "ticks.\n"
+      << "# TYPE gazecast_fanout_off_strand_seconds_total counter\n"
+      << "gazecast_fanout_off_strand_seconds_total "
+      << static_cast<double>(off_strand_nanoseconds.load()) * 1e-9 << '\n';
   counter(out, "gazecast_late_ticks_total", "REALTIME ticks that ran late.", late_ticks.load());
   gauge(out, "gazecast_watchers", "Open Watch streams.", watchers.load());
   counter(out, "gazecast_frames_sent_total", "Character frames written to watchers.",

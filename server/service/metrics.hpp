@@ -43,6 +43,8 @@ struct Metrics {
   std::atomic<std::uint64_t> ticks{0};
   std::atomic<std::uint64_t> tick_nanoseconds{0};  // summed over ticks
   std::atomic<std::uint64_t> step_nanoseconds{0};  // of that, in World::step alone
+  // Serving watchers off the world's strand (tick_fanout's off_strand_), after their ticks.
+  std::atomic<std::uint64_t> off_strand_nanoseconds{0};
   std::atomic<std::uint64_t> late_ticks{0};
   std::atomic<std::int64_t> watchers{0};
   std::atomic<std::uint64_t> frames_sent{0};       // character frames written to watchers

@@ -7,6 +7,7 @@ namespace gazecast::service {
 TickFanout::TickFanout(Strand strand, std::string world_id, std::size_t max_watchers,
                        std::shared_ptr<Metrics> metrics, std::shared_ptr<TaskRunner> runner)
     : strand_(std::move(strand)),
+      off_strand_(boost::asio::make_strand(strand_.get_inner_executor())),
       world_id_(std::move(world_id)),
       max_watchers_(max_watchers),
       metrics_(std::move(metrics)),
@@ -28,21 +29,35 @@ TickFanout::View* TickFanout::viewFor(const Member& member, const TickData& tick
   return nullptr;
 }
 
-void TickFanout::forEach(std::size_t count, const std::function<void(std::size_t)>& work) {
+void TickFanout::forEach(TaskRunner* runner, std::size_t count,
+                         const std::function<void(std::size_t)>& work) {
   // Below this many items a tick's work is cheaper than waking another thread.
   constexpr std::size_t kItemsPerTask = 16;
-  if (!runner_ || runner_->threads() < 2 || count < 2 * kItemsPerTask) {
+  if (runner == nullptr || runner->threads() < 2 || count < 2 * kItemsPerTask) {
     for (std::size_t i = 0; i < count; ++i) work(i);
     return;
   }
   // Contiguous slices, a few per thread so that a slow one (a large write) is evened out.
   const std::size_t tasks =
-      std::min(count / kItemsPerTask, static_cast<std::size_t>(runner_->threads()) * 4);
+      std::min(count / kItemsPerTask, static_cast<std::size_t>(runner->threads()) * 4);
   const auto slice = [&](std::size_t task) {
     const std::size_t end = count * (task + 1) / tasks;
     for (std::size_t i = count * task / tasks; i < end; ++i) work(i);
   };
-  runner_->run(tasks, TaskFn(slice));
+  runner->run(tasks, TaskFn(slice));
+}
+
+void TickFanout::serveOffStrand(const TickPtr& tick,
+                                std::vector<std::shared_ptr<WatchSink>> sinks) {
+  boost::asio::post(
+      off_strand_, [tick, sinks = std::move(sinks), runner = runner_, metrics = metrics_] {
+        const auto started = std::chrono::steady_clock::now();
+        forEach(runner.get(), sinks.size(), [&](std::size_t i) { sinks[i]->deliver(tick); });
+        metrics->off_strand_nanoseconds +=
+            static_cast<std::uint64_t>(std::chrono::duration_cast<std::chrono::nanoseconds>(
+                                           std::chrono::steady_clock::now() - started)
+                                           .count());
+      });
 }
 
 void TickFanout::composeView(View& view, const TickPtr& tick) {
@@ -106,9 +121,12 @@ void TickFanout::serveAll(const TickPtr& tick) {
     const bool awaited = has_events && view->composer.settings().awaits(*tick);
     (awaited ? awaited_views_ : view_work_).push_back(view.get());
   }
+  std::vector<std::shared_ptr<WatchSink>> off_strand;
   for (const auto& member : watchers_) {
     if (member->view != nullptr) continue;
-    if (has_events && member->settings.awaits(*tick)) {
+    if (member->off_strand) {
+      off_strand.push_back(member->sink);
+    } else if (has_events && member->settings.awaits(*tick)) {
       awaited_alone_.push_back(member.get());
     } else {
       // Those that can join a view are served on the strand (views change); the others in
@@ -116,6 +134,8 @@ void TickFanout::serveAll(const TickPtr& tick) {
       (viewable(member->settings) ? joining_ : member_work_).push_back(member.get());
     }
   }
+  // The watchers that await nothing and share nothing, off the strand.
+  if (!off_strand.empty()) serveOffStrand(tick, std::move(off_strand));
   // Interactive first: the views and watchers that await this tick's events, at once.
   for (View* view : awaited_views_) {
     composeView(*view, tick);
@@ -179,8 +199,20 @@ void TickFanout::onClose(const StepResult& last_events, Reason reason) {
           : grpc::Status(grpc::StatusCode::UNAVAILABLE, "the server is shutting down");
   const TickPtr last = closingTick(last_tick_, last_events, keys_);
   detachAll();  // each its own last message
-  for (const auto& w : watchers_) w->sink->deliver(withFrames(last, w->settings.characters));
-  for (const auto& w : watchers_) w->sink->end(status);
+  for (const auto& w : watchers_) {
+    const TickPtr own_last = withFrames(last, w->settings.characters);
+    if (w->off_strand) {  // after the ticks it has still to be served
+      boost::asio::post(off_strand_, [sink = w->sink, own_last, status] {
+        sink->deliver(own_last);
+        sink->end(status);
+      });
+    } else {
+      w->sink->deliver(own_last);
+    }
+  }
+  for (const auto& w : watchers_) {
+    if (!w->off_strand) w->sink->end(status);
+  }
   metrics_->watchers -= static_cast<std::int64_t>(watchers_.size());
   watchers_.clear();
 }
@@ -191,7 +223,9 @@ grpc::Status TickFanout::addWatcher(const std::shared_ptr<WatchSink>& sink) {
   if (watchers_.size() >= max_watchers_) {
     return {grpc::StatusCode::RESOURCE_EXHAUSTED, "the world has its limit of watchers"};
   }
-  watchers_.push_back(std::make_unique<Member>(Member{sink, sink->settings(), nullptr}));
+  const bool off_strand = sink->settings().requesters.empty() && !viewable(sink->settings());
+  watchers_.push_back(
+      std::make_unique<Member>(Member{sink, sink->settings(), nullptr, off_strand}));
   metrics_->watchers += 1;
   if (last_tick_) {
     // A late joiner starts from the current state, on its own; it joins a view later.
@@ -220,6 +254,7 @@ bool TickFanout::updateWatcher(const std::string& watch_id, const WatchSettings:
   assertOnStrand(strand_);
   for (const auto& w : watchers_) {
     if (w->sink->watchId() != watch_id) continue;
+    // An update applies from a tick on: off the strand, from the next one it is served.
     if (View* view = w->view) {  // a changed watcher goes on its own
       w->sink->detach(view->composer);
       std::erase(view->members, w.get());

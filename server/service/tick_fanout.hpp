@@ -95,6 +95,9 @@ class TickFanout final : public TickListener {
     std::shared_ptr<WatchSink> sink;
     WatchSettings settings;  // the sink's, with its updates
     View* view = nullptr;    // null: on its own
+    // Served off the world's strand, in tick order (off_strand_), for its whole life: it
+    // awaits no events and joins no view (an area or a budget when it started).
+    bool off_strand = false;
   };
   struct View {
     explicit View(WatchComposer c) : composer(std::move(c)) {}
@@ -132,11 +135,20 @@ class TickFanout final : public TickListener {
   void serveAlone(Member& member, const TickPtr& tick);
   void serveAll(const TickPtr& tick);
   /// Runs `work(i)` for i in [0, count), on the runner's threads when worth it.
-  void forEach(std::size_t count, const std::function<void(std::size_t)>& work);
+  static void forEach(TaskRunner* runner, std::size_t count,
+                      const std::function<void(std::size_t)>& work);
+  void forEach(std::size_t count, const std::function<void(std::size_t)>& work) {
+    forEach(runner_.get(), count, work);
+  }
+  /// Serves `sinks` the tick on off_strand_, after the ticks posted before it.
+  void serveOffStrand(const TickPtr& tick, std::vector<std::shared_ptr<WatchSink>> sinks);
   void detachAll();
   void dropEmptyViews();
 
   Strand strand_;
+  // Where the watchers that await nothing and share nothing are served, one tick after the
+  // other, while the world's strand goes on with its calls and its next tick.
+  Strand off_strand_;
   std::string world_id_;
   std::size_t max_watchers_;
   std::shared_ptr<Metrics> metrics_;

@@ -20,9 +20,14 @@ namespace {
 // Records the ticks it is given, and in what order across sinks.
 class RecordingSink final : public WatchSink {
  public:
+  /// Without a requester: an area watcher (it awaits nothing and shares no view).
   RecordingSink(std::string requester, std::mutex& mutex, std::vector<const WatchSink*>& order)
       : requester_(std::move(requester)), mutex_(mutex), order_(order) {
-    settings_.requesters = {requester_};
+    if (requester_.empty()) {
+      settings_.area = AreaOfInterest{Vec3{0.0, 0.0, 0.0}, "", 10.0, 5, 0.0};
+    } else {
+      settings_.requesters = {requester_};
+    }
   }
   const WatchSettings& settings() const override { return settings_; }
   const std::string& watchId() const override { return requester_; }
@@ -30,6 +35,7 @@ class RecordingSink final : public WatchSink {
     std::lock_guard lock(mutex_);
     ticks.push_back(tick->tick);
     threads[std::this_thread::get_id()] += 1;
+    if (world_strand != nullptr) on_world_strand += world_strand->running_in_this_thread();
     order_.push_back(this);
   }
   bool deliverAndJoin(const TickPtr& tick, const WatchComposer*, const compact::Keys&,
@@ -46,6 +52,8 @@ class RecordingSink final : public WatchSink {
 
   std::vector<std::int64_t> ticks;
   std::map<std::thread::id, int> threads;
+  const Strand* world_strand = nullptr;  // when set: how many ticks were served on it
+  int on_world_strand = 0;
 
  private:
   WatchSettings settings_;
@@ -123,6 +131,49 @@ TEST(TickFanoutTest, FewWatchersAreServedOnTheStrand) {
     EXPECT_EQ(s->ticks, std::vector<std::int64_t>{1});
     EXPECT_EQ(s->threads.size(), 1u);
     EXPECT_TRUE(s->threads.contains(strand_thread));
+  }
+}
+
+// Watchers that await nothing and share nothing (an area, no requesters) are served off
+// the world's strand, every tick once and in order, while the strand goes on; those with
+// requesters are served on it, as the tick runs.
+TEST(TickFanoutTest, AreaWatchersWithoutRequestersAreServedOffTheStrandInTickOrder) {
+  boost::asio::io_context io;
+  const Strand strand = boost::asio::make_strand(io);
+  TickFanout fanout(strand, "w", 1000, std::make_shared<Metrics>(), std::make_shared<TaskPool>(2));
+  std::mutex mutex;
+  std::vector<const WatchSink*> order;
+  std::vector<std::shared_ptr<RecordingSink>> areas, requesters;
+  for (int i = 0; i < 60; ++i) areas.push_back(std::make_shared<RecordingSink>("", mutex, order));
+  for (int i = 0; i < 3; ++i) {
+    requesters.push_back(std::make_shared<RecordingSink>("r" + std::to_string(i), mutex, order));
+  }
+  for (auto* group : {&areas, &requesters}) {
+    for (const auto& s : *group) s->world_strand = &strand;
+  }
+  constexpr int kTicks = 30;
+  boost::asio::post(strand, [&] {
+    for (auto* group : {&areas, &requesters}) {
+      for (const auto& s : *group) ASSERT_TRUE(fanout.addWatcher(s).ok());
+    }
+    for (int tick = 1; tick <= kTicks; ++tick) {
+      fanout.onTick(tickWithEventFor(tick, "r1"));
+      std::lock_guard lock(mutex);
+      for (const auto& s : requesters) EXPECT_EQ(s->ticks.back(), tick);  // served as it ran
+    }
+  });
+  std::thread second([&] { io.run(); });  // the off-strand work may run beside the strand
+  io.run();
+  second.join();
+  std::vector<std::int64_t> every_tick;
+  for (int tick = 1; tick <= kTicks; ++tick) every_tick.push_back(tick);
+  for (const auto& s : areas) {
+    EXPECT_EQ(s->ticks, every_tick);
+    EXPECT_EQ(s->on_world_strand, 0);
+  }
+  for (const auto& s : requesters) {
+    EXPECT_EQ(s->ticks, every_tick);
+    EXPECT_EQ(s->on_world_strand, kTicks);
   }
 }
 
