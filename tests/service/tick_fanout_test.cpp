@@ -79,18 +79,22 @@ StepResult tickWithEventFor(std::int64_t tick, const std::string& requester) {
   return r;
 }
 
-TEST(TickFanoutTest, ManyWatchersEachGetEveryTickOnceTheAwaitedFirst) {
+// A world's strand and fan-out (its runner two threads), and sinks recording into one log.
+class TickFanoutTest : public testing::Test {
+ protected:
+  std::shared_ptr<RecordingSink> sink(const std::string& requester) {
+    return std::make_shared<RecordingSink>(requester, mutex, order);
+  }
   boost::asio::io_context io;
   const Strand strand = boost::asio::make_strand(io);
-  auto pool = std::make_shared<TaskPool>(2);
-  TickFanout fanout(strand, "w", 1000, std::make_shared<Metrics>(), pool);
+  TickFanout fanout{strand, "w", 1000, std::make_shared<Metrics>(), std::make_shared<TaskPool>(2)};
   std::mutex mutex;
-  std::vector<const WatchSink*> order;
+  std::vector<const WatchSink*> order;  // the sinks served, in order
+};
+
+TEST_F(TickFanoutTest, ManyWatchersEachGetEveryTickOnceTheAwaitedFirst) {
   std::vector<std::shared_ptr<RecordingSink>> sinks;
-  for (int i = 0; i < 200; ++i) {
-    sinks.push_back(
-        std::make_shared<RecordingSink>("requester-" + std::to_string(i), mutex, order));
-  }
+  for (int i = 0; i < 200; ++i) sinks.push_back(sink("requester-" + std::to_string(i)));
   constexpr int kTicks = 30;
   boost::asio::post(strand, [&] {
     for (const auto& s : sinks) ASSERT_TRUE(fanout.addWatcher(s).ok());
@@ -109,16 +113,9 @@ TEST(TickFanoutTest, ManyWatchersEachGetEveryTickOnceTheAwaitedFirst) {
   for (const auto& s : sinks) EXPECT_EQ(s->ticks, every_tick);
 }
 
-TEST(TickFanoutTest, FewWatchersAreServedOnTheStrand) {
-  boost::asio::io_context io;
-  const Strand strand = boost::asio::make_strand(io);
-  TickFanout fanout(strand, "w", 1000, std::make_shared<Metrics>(), std::make_shared<TaskPool>(2));
-  std::mutex mutex;
-  std::vector<const WatchSink*> order;
+TEST_F(TickFanoutTest, FewWatchersAreServedOnTheStrand) {
   std::vector<std::shared_ptr<RecordingSink>> sinks;
-  for (int i = 0; i < 5; ++i) {
-    sinks.push_back(std::make_shared<RecordingSink>("r" + std::to_string(i), mutex, order));
-  }
+  for (int i = 0; i < 5; ++i) sinks.push_back(sink("r" + std::to_string(i)));
   std::thread::id strand_thread;
   boost::asio::post(strand, [&] {
     strand_thread = std::this_thread::get_id();
@@ -137,17 +134,10 @@ TEST(TickFanoutTest, FewWatchersAreServedOnTheStrand) {
 // Watchers that await nothing and share nothing (an area, no requesters) are served off
 // the world's strand, every tick once and in order, while the strand goes on; those with
 // requesters are served on it, as the tick runs.
-TEST(TickFanoutTest, AreaWatchersWithoutRequestersAreServedOffTheStrandInTickOrder) {
-  boost::asio::io_context io;
-  const Strand strand = boost::asio::make_strand(io);
-  TickFanout fanout(strand, "w", 1000, std::make_shared<Metrics>(), std::make_shared<TaskPool>(2));
-  std::mutex mutex;
-  std::vector<const WatchSink*> order;
+TEST_F(TickFanoutTest, AreaWatchersWithoutRequestersAreServedOffTheStrandInTickOrder) {
   std::vector<std::shared_ptr<RecordingSink>> areas, requesters;
-  for (int i = 0; i < 60; ++i) areas.push_back(std::make_shared<RecordingSink>("", mutex, order));
-  for (int i = 0; i < 3; ++i) {
-    requesters.push_back(std::make_shared<RecordingSink>("r" + std::to_string(i), mutex, order));
-  }
+  for (int i = 0; i < 60; ++i) areas.push_back(sink(""));
+  for (int i = 0; i < 3; ++i) requesters.push_back(sink("r" + std::to_string(i)));
   for (auto* group : {&areas, &requesters}) {
     for (const auto& s : *group) s->world_strand = &strand;
   }
