@@ -443,6 +443,9 @@ int main(int argc, char** argv) {
         decoded_ticks.erase(tick);
       }
     };
+    // The probe's state, published to the threads its callbacks run on before a watch
+    // starts: through the mutex, since gRPC's own handoff is invisible to ThreadSanitizer.
+    const auto publishProbeState = [&] { std::lock_guard lock(probe_mutex); };
     if (verify && encoding == pb::FRAME_ENCODING_COMPACT) {
       pb::WatchRequest full;
       full.set_world_id(world);
@@ -452,6 +455,7 @@ int main(int argc, char** argv) {
         std::lock_guard lock(probe_mutex);
         keep(full_ticks, m.tick().tick(), {m.tick().frames().begin(), m.tick().frames().end()});
       };
+      publishProbeState();
       reference->start();
     }
     all[0]->on_message_ = [&](const pb::WatchResponse& m, Clock::time_point at) {
@@ -482,6 +486,7 @@ int main(int argc, char** argv) {
     // The window opens once every watcher has its first message: a crowd joining at once
     // is its own cost (watchers_joined_ms), not the steady state's.
     const auto joining = Clock::now();
+    publishProbeState();
     for (auto& w : all) w->start();
     const auto joined = [&] {
       return std::all_of(all.begin(), all.end(), [](const auto& w) { return w->messages_ > 0; });
