@@ -200,7 +200,7 @@ void TickFanout::onClose(const StepResult& last_events, Reason reason) {
   const TickPtr last = closingTick(last_tick_, last_events, keys_);
   detachAll();  // each its own last message
   for (const auto& w : watchers_) {
-    const TickPtr own_last = withFrames(last, w->settings.characters);
+    const TickPtr own_last = withFramesFor(last, w->settings);
     if (w->off_strand) {  // after the ticks it has still to be served
       boost::asio::post(off_strand_, [sink = w->sink, own_last, status] {
         sink->deliver(own_last);
@@ -229,8 +229,7 @@ grpc::Status TickFanout::addWatcher(const std::shared_ptr<WatchSink>& sink) {
   metrics_->watchers += 1;
   if (last_tick_) {
     // A late joiner starts from the current state, on its own; it joins a view later.
-    if (readsSetFrames(sink->settings()))
-      last_tick_ = withFrames(last_tick_, sink->settings().characters);
+    last_tick_ = withFramesFor(last_tick_, sink->settings());
     last_tick_ = withNeeds(last_tick_, needsOf(sink->settings()));
     sink->deliver(last_tick_);
   }

@@ -116,13 +116,17 @@ class TickFanout final : public TickListener {
   static bool sameView(const WatchSettings& a, const WatchSettings& b);
   /// The view `member` may join at `tick` (one that has composed it), or null.
   View* viewFor(const Member& member, const TickData& tick);
-  /// What the ticks must hold for a watcher: keys for compact or choosing streams, each
-  /// frame's bytes for full ones that choose.
   /// Whether a watcher is sent its set's frames as they are (full, not choosing): only
   /// those sets are serialised.
   static bool readsSetFrames(const WatchSettings& settings) {
     return !settings.compact && !settings.selective();
   }
+  /// `tick`, with `settings`' set's frames serialised if the watcher reads them.
+  static TickPtr withFramesFor(const TickPtr& tick, const WatchSettings& settings) {
+    return readsSetFrames(settings) ? withFrames(tick, settings.characters) : tick;
+  }
+  /// What the ticks must hold for a watcher: keys for compact or choosing streams, each
+  /// frame's bytes for full ones that choose.
   TickNeeds needsOf(const WatchSettings& settings) {
     return {settings.compact || settings.selective() ? &keys_ : nullptr,
             !settings.compact && settings.selective()};
